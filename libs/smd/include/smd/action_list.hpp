@@ -1,0 +1,50 @@
+#pragma once
+// The action-list model (DESIGN §4, format smd-actions/1): output of recognition, input of transfer.
+// Deliberately a readable, editable file.
+
+#include <smd/effort.hpp>
+
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace smd {
+
+enum class MatchKind { Exact, Approximate, Unknown };
+
+struct ActionSegment {
+    std::string action;
+    std::size_t first = 0;   // sample indices into the take's track, inclusive
+    std::size_t last = 0;
+    double t0 = 0.0;         // seconds
+    double t1 = 0.0;
+    MatchKind match = MatchKind::Exact;
+    int distance = 0;        // edit distance of an approximate match
+    std::optional<Effort> effort;  // absent = neutral
+};
+
+struct TrackActions {
+    std::string id;          // track id in the take
+    std::vector<ActionSegment> actions;
+};
+
+struct InteractionOccurrence {
+    std::string interaction;
+    std::vector<std::string> tracks;  // one track id per role, in role order
+    double t0 = 0.0;
+    double t1 = 0.0;
+};
+
+struct ActionList {
+    std::string take;      // the take file it was recognized from (informative)
+    std::string library;   // the library file used (informative)
+    std::vector<TrackActions> tracks;
+    std::vector<InteractionOccurrence> interactions;
+
+    const TrackActions* find(const std::string& id) const noexcept;
+};
+
+const char* to_string(MatchKind kind) noexcept;
+
+} // namespace smd

@@ -1,0 +1,37 @@
+#pragma once
+// The one exception type of the project: bad input and I/O failures, located.
+
+#include <cstddef>
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+namespace smd {
+
+// Where in an input the problem is. Every field is optional; what() joins those that are set:
+// "take.smd.json: line 3: track 'left', sample 12: time does not increase (0.5 after 0.6)".
+struct Location {
+    std::string file;                  // path as the user gave it, "-" / "<stdin>" for a pipe
+    std::optional<std::size_t> line;   // 1-based line (JSON parse errors, JSON Lines records)
+    std::optional<std::size_t> column; // 1-based column
+    std::string where;                 // a path inside the document: "track 'left', sample 12"
+};
+
+class Error : public std::runtime_error {
+public:
+    Error(Location location, const std::string& message);
+    explicit Error(const std::string& message) : Error(Location{}, message) {}
+
+    const Location& location() const noexcept { return m_location; }
+    // The message without the location prefix.
+    const std::string& message() const noexcept { return m_message; }
+
+private:
+    Location m_location;
+    std::string m_message;
+};
+
+// "file: line 3, column 7: where: " (only the parts that are set), used by Error::what().
+std::string format_location(const Location& location);
+
+} // namespace smd

@@ -1,0 +1,76 @@
+#pragma once
+// The action library model (DESIGN §4, format smd-library/1): what can be recognized and how it is
+// animated. Thesis §4.1.2 (action types), §6.2.1 (interactions), §6.3 (constraints).
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace smd {
+
+struct ClipRef {
+    std::string file;       // glTF/BVH file, relative to the library file's folder
+    std::string animation;  // animation (clip) name inside it
+    friend bool operator==(const ClipRef&, const ClipRef&) = default;
+};
+
+struct ActionSpec {
+    std::string name;
+    std::string pattern;     // token regular expression (syntax in DESIGN §4), checked by libs/recognition
+    bool cyclic = false;     // §4.1.2
+    bool in_place = false;
+    bool jumping = false;
+    bool loop = false;       // §4.5: the pattern may start at any cyclic shift
+    std::optional<ClipRef> clip;
+    std::map<std::string, bool> requires_state;  // §6.3.3 pre-conditions ("requires")
+    std::map<std::string, bool> sets_state;      // §6.3.3 post-conditions ("sets")
+    std::string extra_json;  // unknown members, kept verbatim ("" = none)
+};
+
+// Hall's proxemic zones (§6.3.1): thresholds are multiples of r_i + r_j (1, 2, 4, 8).
+enum class Zone { Intimate, Personal, Social, Public };
+
+// One interaction constraint (§6.3). Indices refer to the interaction's roles.
+struct Constraint {
+    enum class Type {
+        Distance,    // D(a, b, zone) or D(a, b, max_distance metres)
+        View,        // V(from, to, γ): dot(P_to − P_from, F_from) ≥ min_dot
+        MutualView,  // MV(a, b, β): dot(F_a, F_b) ≤ max_dot
+        State        // §6.3.3: role `a` must have the boolean state variables in `requires`
+    };
+    Type type = Type::Distance;
+    int a = 0;                              // Distance, MutualView, State; View: from
+    int b = 1;                              // Distance, MutualView; View: to
+    std::optional<Zone> zone;               // Distance: zone, or
+    std::optional<double> max_distance;     // Distance: explicit metres
+    double min_dot = 0.0;                   // View
+    double max_dot = 0.0;                   // MutualView
+    std::map<std::string, bool> requires_state;  // State
+};
+
+struct RoleSpec {
+    std::string action;   // the action each role's character performs (animated clip)
+    std::string pattern;  // token expression that role's track must match
+};
+
+struct InteractionSpec {
+    std::string name;
+    std::vector<RoleSpec> roles;
+    std::vector<Constraint> constraints;
+    bool any_constraint = false;  // §6.2: constraints combined by intersection (default) or union
+    std::string extra_json;
+};
+
+struct Library {
+    std::vector<ActionSpec> actions;
+    std::vector<InteractionSpec> interactions;
+    std::string extra_json;
+
+    const ActionSpec* find_action(const std::string& name) const noexcept;
+};
+
+const char* to_string(Zone zone) noexcept;
+const char* to_string(Constraint::Type type) noexcept;
+
+} // namespace smd

@@ -1,0 +1,18 @@
+#pragma once
+// Local (moving-frame) velocities of a prop, thesis eq. 4.1–4.2 read as DESIGN §3 fixes them:
+// local linear velocity  v_i = q_i⁻¹ (p_i − p_{i−1}) / Δt   (world displacement in the prop's frame)
+// local angular velocity ω_i = rotvec(q_{i−1}⁻¹ q_i) / Δt    (never differences of Euler angles)
+
+#include <smd/track.hpp>
+
+#include <glm/vec3.hpp>
+#include <vector>
+
+namespace smd {
+
+// One value per sample, per second. Sample 0 takes the value of sample 1 (backward differences
+// have no predecessor there); a track of 0 or 1 samples gives zeros.
+std::vector<glm::dvec3> local_linear_velocity(const Track& track);
+std::vector<glm::dvec3> local_angular_velocity(const Track& track);
+
+} // namespace smd

@@ -1,0 +1,21 @@
+#pragma once
+// A take (DESIGN §4, format smd-take/1): several synchronized tracks from one recording.
+
+#include <smd/track.hpp>
+
+#include <string>
+#include <vector>
+
+namespace smd {
+
+struct Take {
+    double rate_hz = 90.0;   // nominal device rate; sample-counting algorithms derive from it
+    std::string device;      // free text, e.g. "htc-vive-controller"
+    std::vector<Track> tracks;
+    std::string extra_json;  // unknown top-level members, kept verbatim as a JSON object ("" = none)
+
+    const Track* find(const std::string& id) const noexcept;
+    Track* find(const std::string& id) noexcept;
+};
+
+} // namespace smd

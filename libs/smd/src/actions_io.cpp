@@ -1,0 +1,1 @@
+// actions_io.cpp — being written.

@@ -1,0 +1,1 @@
+// arc_length.cpp — being written.

@@ -1,0 +1,1 @@
+// json_util.cpp — being written.

@@ -1,0 +1,1 @@
+// kinematics.cpp — being written.

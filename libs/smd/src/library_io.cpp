@@ -1,0 +1,1 @@
+// library_io.cpp — being written.

@@ -1,0 +1,58 @@
+// Small lookups and names of the data model (take.hpp, library.hpp, action_list.hpp).
+#include <smd/action_list.hpp>
+#include <smd/library.hpp>
+#include <smd/take.hpp>
+
+#include <algorithm>
+
+namespace smd {
+
+namespace {
+template <class Range, class Key>
+auto find_by(Range& range, const Key& key, auto member) -> decltype(&*range.begin()) {
+    auto it = std::find_if(range.begin(), range.end(), [&](const auto& item) { return item.*member == key; });
+    return it == range.end() ? nullptr : &*it;
+}
+} // namespace
+
+const Track* Take::find(const std::string& id) const noexcept { return find_by(tracks, id, &Track::id); }
+Track* Take::find(const std::string& id) noexcept { return find_by(tracks, id, &Track::id); }
+
+const ActionSpec* Library::find_action(const std::string& name) const noexcept {
+    return find_by(actions, name, &ActionSpec::name);
+}
+
+const TrackActions* ActionList::find(const std::string& id) const noexcept {
+    return find_by(tracks, id, &TrackActions::id);
+}
+
+const char* to_string(Zone zone) noexcept {
+    switch (zone) {
+    case Zone::Intimate: return "intimate";
+    case Zone::Personal: return "personal";
+    case Zone::Social: return "social";
+    case Zone::Public: return "public";
+    }
+    return "?";
+}
+
+const char* to_string(Constraint::Type type) noexcept {
+    switch (type) {
+    case Constraint::Type::Distance: return "distance";
+    case Constraint::Type::View: return "view";
+    case Constraint::Type::MutualView: return "mutual_view";
+    case Constraint::Type::State: return "state";
+    }
+    return "?";
+}
+
+const char* to_string(MatchKind kind) noexcept {
+    switch (kind) {
+    case MatchKind::Exact: return "exact";
+    case MatchKind::Approximate: return "approximate";
+    case MatchKind::Unknown: return "unknown";
+    }
+    return "?";
+}
+
+} // namespace smd

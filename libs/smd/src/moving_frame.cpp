@@ -1,0 +1,1 @@
+// moving_frame.cpp — being written.

@@ -1,0 +1,1 @@
+// resample.cpp — being written.

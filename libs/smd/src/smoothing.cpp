@@ -1,0 +1,1 @@
+// smoothing.cpp — being written.

@@ -1,0 +1,1 @@
+// stream_io.cpp — being written.

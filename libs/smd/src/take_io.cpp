@@ -1,0 +1,1 @@
+// take_io.cpp — being written.

@@ -1,0 +1,1 @@
+// units.cpp — being written.

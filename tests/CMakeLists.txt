@@ -1,0 +1,34 @@
+# Unit and property tests: one Catch2 binary per library, every TEST_CASE registered with CTest.
+
+# Shared main and helpers (tests/support).
+add_library(smd_test_main STATIC support/catch_main.cpp support/test_support.cpp)
+target_link_libraries(smd_test_main PUBLIC Catch2::Catch2 smd::smd)
+target_include_directories(smd_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_compile_definitions(smd_test_main PUBLIC
+  SMD_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  SMD_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+
+file(GLOB SMD_CORE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/smd/test_*.cpp)
+add_executable(smd_core_tests ${SMD_CORE_TESTS})
+target_link_libraries(smd_core_tests PRIVATE smd_test_main nlohmann_json::nlohmann_json)
+smd_target_warnings(smd_core_tests)
+catch_discover_tests(smd_core_tests TEST_PREFIX "smd: " WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+
+# Tool-level tests (exit codes, messages, no partial output): tests/tools/*.sh run by CTest.
+file(GLOB SMD_TOOL_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_*.sh)
+foreach(script IN LISTS SMD_TOOL_TESTS)
+  get_filename_component(name ${script} NAME_WE)
+  add_test(NAME "tools: ${name}" COMMAND bash ${script} $<TARGET_FILE_DIR:smd-info> ${CMAKE_CURRENT_SOURCE_DIR}/data)
+endforeach()
+
+# The installed package works for a consumer: install into a scratch prefix, then configure and
+# build tests/consumer against it with find_package(smd).
+add_test(NAME "package: install and build a consumer"
+  COMMAND ${CMAKE_COMMAND}
+    -DSMD_BINARY_DIR=${PROJECT_BINARY_DIR}
+    -DSMD_CONSUMER_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+    -DSMD_SCRATCH_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer-scratch
+    -DSMD_GENERATOR=${CMAKE_GENERATOR}
+    -DSMD_CXX_COMPILER=${CMAKE_CXX_COMPILER}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
+set_tests_properties("package: install and build a consumer" PROPERTIES TIMEOUT 300)

@@ -1,0 +1,34 @@
+#pragma once
+// Helpers shared by the tests: paths to test data, random rigid motions, synthetic tracks.
+
+#include <smd/take.hpp>
+
+#include <functional>
+#include <optional>
+#include <random>
+#include <string>
+
+namespace smd::test {
+
+// tests/data/<name>
+std::string data_path(const std::string& name);
+// ../shared/data/<name> when present (third-party data, never copied into the project), else nullopt.
+std::optional<std::string> shared_data_path(const std::string& name);
+// A fresh empty folder under the build tree for one test.
+std::string scratch_dir(const std::string& name);
+
+// A track sampling f(t) = (position, orientation) at n points from t0 with step dt.
+Track make_track(const std::string& id, std::size_t n, double dt,
+                 const std::function<Sample(double)>& f);
+
+// Random unit quaternion / rigid transform from a seeded generator.
+glm::dquat random_rotation(std::mt19937_64& rng);
+struct Rigid {
+    glm::dquat rotation{1, 0, 0, 0};
+    glm::dvec3 translation{0.0};
+};
+Rigid random_rigid(std::mt19937_64& rng, double max_translation = 10.0);
+// Applies world ← rigid ∘ world to every sample (p' = R p + t, q' = R q).
+Track transformed(const Track& track, const Rigid& rigid);
+
+} // namespace smd::test

@@ -1,0 +1,15 @@
+# Thin command-line tools: CLI11 wiring around one library call each (DESIGN §5).
+add_library(smd_tool_support STATIC common/tool_support.cpp)
+target_include_directories(smd_tool_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
+target_link_libraries(smd_tool_support PUBLIC smd::smd CLI11::CLI11)
+smd_target_warnings(smd_tool_support)
+
+function(smd_add_tool name)
+  add_executable(${name} ${name}/main.cpp)
+  target_link_libraries(${name} PRIVATE smd_tool_support ${ARGN})
+  target_compile_definitions(${name} PRIVATE SMD_VERSION="${PROJECT_VERSION}")
+  smd_target_warnings(${name})
+  install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endfunction()
+
+smd_add_tool(smd-info)
