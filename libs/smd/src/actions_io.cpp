@@ -1,1 +1,190 @@
-// actions_io.cpp — being written.
+// Reader and writer of action lists, format smd-actions/1 (DESIGN §4): what recognition found in a
+// take — per track, the recognized actions (sample range, times, exact/approximate match, Laban
+// Effort, DESIGN §3) and the interactions between tracks. People edit these files before transfer,
+// so the reader rejects unknown members (a misspelt "efort" would otherwise vanish silently).
+#include <smd/error.hpp>
+#include <smd/io.hpp>
+
+#include "json_util.hpp"
+
+#include <cmath>
+#include <map>
+
+namespace smd {
+
+namespace {
+
+using json::Json;
+
+constexpr std::string_view kActionsFormat = "smd-actions/1";
+
+std::string display_name(const std::string& path) { return path == "-" ? "<stdin>" : path; }
+
+std::optional<double> read_effort_value(const Json& effort, std::string_view key, const json::Context& ctx,
+                                        const std::string& where) {
+    const Json* value = json::find(effort, key);
+    if (!value) return std::nullopt;
+    const std::string at = json::member_where(where, key);
+    const double x = json::get_finite(*value, ctx, at);
+    if (x < -1.0 || x > 1.0) ctx.fail(at, "effort value " + json::number(x) + " is outside [-1, 1]");
+    return x;
+}
+
+ActionSegment read_segment(const Json& value, const std::string& at, const json::Context& ctx) {
+    json::expect_object(value, ctx, at);
+    ActionSegment segment;
+    segment.action =
+        json::get_nonempty_string(json::require(value, "action", ctx, at), ctx, json::member_where(at, "action"));
+    const std::string named = at + " '" + segment.action + "'";
+    json::reject_unknown(value, {"action", "first", "last", "t0", "t1", "match", "distance", "effort"}, ctx, named);
+    segment.first = json::get_index(json::require(value, "first", ctx, named), ctx, json::member_where(named, "first"));
+    segment.last = json::get_index(json::require(value, "last", ctx, named), ctx, json::member_where(named, "last"));
+    if (segment.first > segment.last)
+        ctx.fail(named, "first sample " + std::to_string(segment.first) + " is after last sample " +
+                            std::to_string(segment.last));
+    segment.t0 = json::get_finite(json::require(value, "t0", ctx, named), ctx, json::member_where(named, "t0"));
+    segment.t1 = json::get_finite(json::require(value, "t1", ctx, named), ctx, json::member_where(named, "t1"));
+    if (segment.t0 > segment.t1)
+        ctx.fail(named, "t0 " + json::number(segment.t0) + " is after t1 " + json::number(segment.t1));
+    const std::string match = json::optional_string(value, "match", ctx, named, "exact");
+    if (match == "exact")
+        segment.match = MatchKind::Exact;
+    else if (match == "approximate")
+        segment.match = MatchKind::Approximate;
+    else if (match == "unknown")
+        segment.match = MatchKind::Unknown;
+    else
+        ctx.fail(json::member_where(named, "match"),
+                 "unknown match kind '" + match + "' (expected exact, approximate or unknown)");
+    if (const Json* distance = json::find(value, "distance"))
+        segment.distance = json::get_small_int(*distance, ctx, json::member_where(named, "distance"));
+    if (const Json* effort = json::find(value, "effort")) {
+        const std::string effort_at = json::member_where(named, "effort");
+        json::expect_object(*effort, ctx, effort_at);
+        json::reject_unknown(*effort, {"space", "time", "weight", "flow"}, ctx, effort_at);
+        Effort e;
+        e.space = read_effort_value(*effort, "space", ctx, effort_at);
+        e.time = read_effort_value(*effort, "time", ctx, effort_at);
+        e.weight = read_effort_value(*effort, "weight", ctx, effort_at);
+        e.flow = read_effort_value(*effort, "flow", ctx, effort_at);
+        segment.effort = e;
+    }
+    return segment;
+}
+
+InteractionOccurrence read_occurrence(const Json& value, std::size_t index, const json::Context& ctx) {
+    const std::string at = json::indexed("interactions", index);
+    json::expect_object(value, ctx, at);
+    InteractionOccurrence occurrence;
+    occurrence.interaction = json::get_nonempty_string(json::require(value, "interaction", ctx, at), ctx,
+                                                       json::member_where(at, "interaction"));
+    const std::string named = json::indexed("interactions", index, occurrence.interaction);
+    json::reject_unknown(value, {"interaction", "tracks", "t0", "t1"}, ctx, named);
+    const Json& tracks = json::require(value, "tracks", ctx, named);
+    const std::string tracks_at = json::member_where(named, "tracks");
+    json::expect_array(tracks, ctx, tracks_at);
+    if (tracks.empty()) ctx.fail(tracks_at, "an interaction involves at least one track");
+    for (std::size_t k = 0; k < tracks.size(); ++k)
+        occurrence.tracks.push_back(
+            json::get_nonempty_string(tracks[k], ctx, tracks_at + "[" + std::to_string(k) + "]"));
+    occurrence.t0 = json::get_finite(json::require(value, "t0", ctx, named), ctx, json::member_where(named, "t0"));
+    occurrence.t1 = json::get_finite(json::require(value, "t1", ctx, named), ctx, json::member_where(named, "t1"));
+    if (occurrence.t0 > occurrence.t1)
+        ctx.fail(named, "t0 " + json::number(occurrence.t0) + " is after t1 " + json::number(occurrence.t1));
+    return occurrence;
+}
+
+Json segment_json(const ActionSegment& segment) {
+    Json out = Json::object();
+    out["action"] = segment.action;
+    out["first"] = segment.first;
+    out["last"] = segment.last;
+    out["t0"] = segment.t0;
+    out["t1"] = segment.t1;
+    out["match"] = to_string(segment.match);
+    if (segment.match == MatchKind::Approximate || segment.distance != 0) out["distance"] = segment.distance;
+    if (segment.effort) {
+        Json effort = Json::object();
+        if (segment.effort->space) effort["space"] = *segment.effort->space;
+        if (segment.effort->time) effort["time"] = *segment.effort->time;
+        if (segment.effort->weight) effort["weight"] = *segment.effort->weight;
+        if (segment.effort->flow) effort["flow"] = *segment.effort->flow;
+        out["effort"] = std::move(effort);
+    }
+    return out;
+}
+
+} // namespace
+
+ActionList parse_actions(std::string_view text, const std::string& source) {
+    const json::Context ctx(source);
+    const Json doc = json::parse_document(text, source);
+    json::check_format(doc, ctx, kActionsFormat);
+    json::reject_unknown(doc, {"format", "take", "library", "tracks", "interactions"}, ctx, "");
+    ActionList list;
+    list.take = json::optional_string(doc, "take", ctx, "");
+    list.library = json::optional_string(doc, "library", ctx, "");
+    const Json& tracks = json::require(doc, "tracks", ctx, "");
+    json::expect_array(tracks, ctx, "member 'tracks'");
+    std::map<std::string, std::size_t> seen;
+    for (std::size_t i = 0; i < tracks.size(); ++i) {
+        const std::string at = json::indexed("tracks", i);
+        json::expect_object(tracks[i], ctx, at);
+        TrackActions track;
+        track.id =
+            json::get_nonempty_string(json::require(tracks[i], "id", ctx, at), ctx, json::member_where(at, "id"));
+        const std::string named = json::indexed("tracks", i, track.id);
+        json::reject_unknown(tracks[i], {"id", "actions"}, ctx, named);
+        const auto [it, inserted] = seen.emplace(track.id, i);
+        if (!inserted)
+            ctx.fail(named, "duplicate track id '" + track.id + "' (also tracks[" + std::to_string(it->second) + "])");
+        const Json& actions = json::require(tracks[i], "actions", ctx, named);
+        json::expect_array(actions, ctx, json::member_where(named, "actions"));
+        for (std::size_t k = 0; k < actions.size(); ++k)
+            track.actions.push_back(read_segment(actions[k], named + ", " + json::indexed("actions", k), ctx));
+        list.tracks.push_back(std::move(track));
+    }
+    if (const Json* interactions = json::find(doc, "interactions")) {
+        json::expect_array(*interactions, ctx, "member 'interactions'");
+        for (std::size_t i = 0; i < interactions->size(); ++i)
+            list.interactions.push_back(read_occurrence((*interactions)[i], i, ctx));
+    }
+    return list;
+}
+
+ActionList read_actions(const std::string& path) { return parse_actions(read_text(path), display_name(path)); }
+
+std::string format_actions(const ActionList& list) {
+    Json doc = Json::object();
+    doc["format"] = kActionsFormat;
+    if (!list.take.empty()) doc["take"] = list.take;
+    if (!list.library.empty()) doc["library"] = list.library;
+    Json tracks = Json::array();
+    for (const TrackActions& track : list.tracks) {
+        Json actions = Json::array();
+        for (const ActionSegment& segment : track.actions)
+            actions.push_back(segment_json(segment));
+        Json t = Json::object();
+        t["id"] = track.id;
+        t["actions"] = std::move(actions);
+        tracks.push_back(std::move(t));
+    }
+    doc["tracks"] = std::move(tracks);
+    if (!list.interactions.empty()) {
+        Json interactions = Json::array();
+        for (const InteractionOccurrence& occurrence : list.interactions) {
+            Json o = Json::object();
+            o["interaction"] = occurrence.interaction;
+            o["tracks"] = occurrence.tracks;
+            o["t0"] = occurrence.t0;
+            o["t1"] = occurrence.t1;
+            interactions.push_back(std::move(o));
+        }
+        doc["interactions"] = std::move(interactions);
+    }
+    return json::pretty(doc, 0, true) + "\n";
+}
+
+void write_actions(const ActionList& list, const std::string& path) { write_text_atomic(path, format_actions(list)); }
+
+} // namespace smd

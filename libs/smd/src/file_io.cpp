@@ -1,1 +1,157 @@
-// file_io.cpp — being written.
+// Reading and atomically writing whole text files (io.hpp, DESIGN §5: tools write -o FILE
+// atomically, "-" is a pipe), and format detection by the declared "format" member. POSIX calls
+// are used directly so that every failure has its errno for the message.
+#include <smd/error.hpp>
+#include <smd/io.hpp>
+
+#include "json_util.hpp"
+
+#include <atomic>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <iostream>
+#include <iterator>
+#include <utility>
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+namespace smd {
+
+namespace {
+
+std::string display_name(const std::string& path) { return path == "-" ? "<stdin>" : path; }
+
+[[noreturn]] void fail_errno(const std::string& path, const std::string& what, int error) {
+    throw Error(Location{path, {}, {}, {}}, what + ": " + std::strerror(error));
+}
+
+// Closes a descriptor on scope exit unless released.
+class Descriptor {
+public:
+    explicit Descriptor(int fd) : m_fd(fd) {}
+    Descriptor(const Descriptor&) = delete;
+    Descriptor& operator=(const Descriptor&) = delete;
+    ~Descriptor() {
+        if (m_fd >= 0) ::close(m_fd);
+    }
+    int get() const noexcept { return m_fd; }
+    int release() noexcept { return std::exchange(m_fd, -1); }
+
+private:
+    int m_fd;
+};
+
+bool write_all(int fd, std::string_view content) {
+    const char* data = content.data();
+    std::size_t left = content.size();
+    while (left > 0) {
+        const ssize_t written = ::write(fd, data, left);
+        if (written < 0) {
+            if (errno == EINTR) continue;
+            return false;
+        }
+        data += written;
+        left -= static_cast<std::size_t>(written);
+    }
+    return true;
+}
+
+std::atomic<unsigned> g_temp_counter{0};
+
+} // namespace
+
+const char* to_string(Format format) noexcept {
+    switch (format) {
+    case Format::Take: return "smd-take/1";
+    case Format::Stream: return "smd-stream/1";
+    case Format::Library: return "smd-library/1";
+    case Format::Actions: return "smd-actions/1";
+    case Format::Unknown: return "unknown";
+    }
+    return "unknown";
+}
+
+std::string read_text(const std::string& path) {
+    if (path == "-") {
+        std::string text{std::istreambuf_iterator<char>(std::cin), std::istreambuf_iterator<char>()};
+        if (std::cin.bad()) throw Error(Location{display_name(path), {}, {}, {}}, "cannot read standard input");
+        return text;
+    }
+    if (path.empty()) throw Error("cannot open a file with an empty name");
+    int fd = -1;
+    do {
+        fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    } while (fd < 0 && errno == EINTR);
+    if (fd < 0) fail_errno(path, "cannot open", errno);
+    const Descriptor file(fd);
+    struct stat info {};
+    if (::fstat(fd, &info) != 0) fail_errno(path, "cannot read", errno);
+    if (S_ISDIR(info.st_mode)) fail_errno(path, "cannot read", EISDIR);
+    std::string text;
+    if (S_ISREG(info.st_mode) && info.st_size > 0) text.reserve(static_cast<std::size_t>(info.st_size));
+    char buffer[1 << 16];
+    for (;;) {
+        const ssize_t got = ::read(fd, buffer, sizeof buffer);
+        if (got < 0) {
+            if (errno == EINTR) continue;
+            fail_errno(path, "cannot read", errno);
+        }
+        if (got == 0) break;
+        text.append(buffer, static_cast<std::size_t>(got));
+    }
+    return text;
+}
+
+void write_text_atomic(const std::string& path, std::string_view content) {
+    if (path == "-") {
+        std::cout.write(content.data(), static_cast<std::streamsize>(content.size()));
+        std::cout.flush();
+        if (!std::cout) throw Error(Location{"<stdout>", {}, {}, {}}, "cannot write standard output");
+        return;
+    }
+    if (path.empty()) throw Error("cannot write a file with an empty name");
+    const std::filesystem::path target(path);
+    const std::filesystem::path folder = target.has_parent_path() ? target.parent_path() : std::filesystem::path(".");
+    const std::string temp_name = "." + target.filename().string() + ".tmp-" + std::to_string(::getpid()) + "-" +
+                                  std::to_string(g_temp_counter.fetch_add(1));
+    const std::string temp = (folder / temp_name).string();
+
+    int fd = -1;
+    do {
+        fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    } while (fd < 0 && errno == EINTR);
+    if (fd < 0) fail_errno(path, "cannot write (creating a temporary file in '" + folder.string() + "')", errno);
+    Descriptor file(fd);
+    auto abandon = [&](const std::string& what, int error) {
+        if (file.get() >= 0) ::close(file.release());
+        ::unlink(temp.c_str());
+        fail_errno(path, what, error);
+    };
+    // Replacing a file keeps its permissions (the temp file was created with the umask's).
+    struct stat existing {};
+    if (::stat(path.c_str(), &existing) == 0 && S_ISREG(existing.st_mode)) ::fchmod(fd, existing.st_mode & 07777);
+    if (!write_all(fd, content)) abandon("cannot write", errno);
+    if (::fsync(fd) != 0) abandon("cannot write (fsync)", errno);
+    if (::close(file.release()) != 0) abandon("cannot write (close)", errno);
+    if (::rename(temp.c_str(), path.c_str()) != 0) abandon("cannot write (rename)", errno);
+    // Make the rename itself durable; failing here loses nothing already written, so it is best effort.
+    const int folder_fd = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (folder_fd >= 0) {
+        ::fsync(folder_fd);
+        ::close(folder_fd);
+    }
+}
+
+Format detect_format(std::string_view text) {
+    const std::optional<std::string> declared = json::declared_format(text);
+    if (!declared) return Format::Unknown;
+    for (Format format : {Format::Take, Format::Stream, Format::Library, Format::Actions})
+        if (*declared == to_string(format)) return format;
+    return Format::Unknown;
+}
+
+} // namespace smd

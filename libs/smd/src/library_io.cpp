@@ -1,1 +1,293 @@
-// library_io.cpp — being written.
+// Reader and writer of action libraries, format smd-library/1 (DESIGN §4): the actions that can be
+// recognized (thesis §4.1.2: cyclic, in place, jumping; §4.5 loop), their clips, the state they
+// require and set (§6.3.3), and the interactions between characters with their constraints (§6.2,
+// §6.3: proxemic distance, view, mutual view, state). Pattern syntax is checked by libs/recognition.
+#include <smd/error.hpp>
+#include <smd/io.hpp>
+
+#include "json_util.hpp"
+
+#include <map>
+
+namespace smd {
+
+namespace {
+
+using json::Json;
+
+constexpr std::string_view kLibraryFormat = "smd-library/1";
+
+std::string display_name(const std::string& path) { return path == "-" ? "<stdin>" : path; }
+
+std::map<std::string, bool> read_state(const Json& object, std::string_view key, const json::Context& ctx,
+                                       const std::string& where) {
+    std::map<std::string, bool> state;
+    const Json* value = json::find(object, key);
+    if (!value) return state;
+    const std::string at = json::member_where(where, key);
+    json::expect_object(*value, ctx, at);
+    for (const auto& [name, flag] : value->items()) {
+        if (name.empty()) ctx.fail(at, "empty state variable name");
+        state[name] = json::get_bool(flag, ctx, json::member_where(at, name));
+    }
+    return state;
+}
+
+ActionSpec read_action(const Json& value, std::size_t index, const json::Context& ctx) {
+    const std::string at = json::indexed("actions", index);
+    json::expect_object(value, ctx, at);
+    ActionSpec action;
+    action.name = json::get_nonempty_string(json::require(value, "name", ctx, at), ctx, json::member_where(at, "name"));
+    const std::string named = json::indexed("actions", index, action.name);
+    action.pattern = json::get_nonempty_string(json::require(value, "pattern", ctx, named), ctx,
+                                               json::member_where(named, "pattern"));
+    action.cyclic = json::optional_bool(value, "cyclic", ctx, named);
+    action.in_place = json::optional_bool(value, "in_place", ctx, named);
+    action.jumping = json::optional_bool(value, "jumping", ctx, named);
+    action.loop = json::optional_bool(value, "loop", ctx, named);
+    if (const Json* clip = json::find(value, "clip")) {
+        const std::string clip_at = json::member_where(named, "clip");
+        json::expect_object(*clip, ctx, clip_at);
+        json::reject_unknown(*clip, {"file", "animation"}, ctx, clip_at);
+        ClipRef ref;
+        ref.file = json::get_nonempty_string(json::require(*clip, "file", ctx, clip_at), ctx,
+                                             json::member_where(clip_at, "file"));
+        ref.animation = json::optional_string(*clip, "animation", ctx, clip_at);
+        action.clip = std::move(ref);
+    }
+    action.requires_state = read_state(value, "requires", ctx, named);
+    action.sets_state = read_state(value, "sets", ctx, named);
+    action.extra_json = json::collect_extras(
+        value, {"name", "pattern", "cyclic", "in_place", "jumping", "loop", "clip", "requires", "sets"});
+    return action;
+}
+
+int read_role(const Json& object, std::string_view key, std::size_t roles, const json::Context& ctx,
+              const std::string& where) {
+    const std::string at = json::member_where(where, key);
+    const int role = json::get_small_int(json::require(object, key, ctx, where), ctx, at);
+    if (static_cast<std::size_t>(role) >= roles)
+        ctx.fail(at, "role index " + std::to_string(role) + " out of range (the interaction has " +
+                         std::to_string(roles) + (roles == 1 ? " role)" : " roles)"));
+    return role;
+}
+
+Constraint read_constraint(const Json& value, const std::string& at, std::size_t roles, const json::Context& ctx) {
+    json::expect_object(value, ctx, at);
+    Constraint c;
+    const std::string type =
+        json::get_string(json::require(value, "type", ctx, at), ctx, json::member_where(at, "type"));
+    if (type == "distance") {
+        json::reject_unknown(value, {"type", "a", "b", "zone", "max"}, ctx, at);
+        c.type = Constraint::Type::Distance;
+        c.a = read_role(value, "a", roles, ctx, at);
+        c.b = read_role(value, "b", roles, ctx, at);
+        const Json* zone = json::find(value, "zone");
+        const Json* max = json::find(value, "max");
+        if (zone && max) ctx.fail(at, "give either 'zone' or 'max', not both");
+        if (!zone && !max) ctx.fail(at, "missing member 'zone' (intimate, personal, social, public) or 'max' (metres)");
+        if (zone) {
+            const std::string zone_at = json::member_where(at, "zone");
+            const std::string name = json::get_string(*zone, ctx, zone_at);
+            for (Zone z : {Zone::Intimate, Zone::Personal, Zone::Social, Zone::Public})
+                if (name == to_string(z)) c.zone = z;
+            if (!c.zone)
+                ctx.fail(zone_at, "unknown zone '" + name + "' (expected intimate, personal, social or public)");
+        } else {
+            const std::string max_at = json::member_where(at, "max");
+            const double metres = json::get_finite(*max, ctx, max_at);
+            if (!(metres > 0.0)) ctx.fail(max_at, "distance must be positive (got " + json::number(metres) + ")");
+            c.max_distance = metres;
+        }
+    } else if (type == "view") {
+        json::reject_unknown(value, {"type", "from", "to", "min_dot"}, ctx, at);
+        c.type = Constraint::Type::View;
+        c.a = read_role(value, "from", roles, ctx, at);
+        c.b = read_role(value, "to", roles, ctx, at);
+        c.min_dot = json::get_finite(json::require(value, "min_dot", ctx, at), ctx, json::member_where(at, "min_dot"));
+    } else if (type == "mutual_view") {
+        json::reject_unknown(value, {"type", "a", "b", "max_dot"}, ctx, at);
+        c.type = Constraint::Type::MutualView;
+        c.a = read_role(value, "a", roles, ctx, at);
+        c.b = read_role(value, "b", roles, ctx, at);
+        c.max_dot = json::get_finite(json::require(value, "max_dot", ctx, at), ctx, json::member_where(at, "max_dot"));
+    } else if (type == "state") {
+        json::reject_unknown(value, {"type", "role", "requires"}, ctx, at);
+        c.type = Constraint::Type::State;
+        c.a = read_role(value, "role", roles, ctx, at);
+        json::require(value, "requires", ctx, at);
+        c.requires_state = read_state(value, "requires", ctx, at);
+    } else {
+        ctx.fail(json::member_where(at, "type"),
+                 "unknown constraint type '" + type + "' (expected distance, view, mutual_view or state)");
+    }
+    return c;
+}
+
+InteractionSpec read_interaction(const Json& value, std::size_t index, const json::Context& ctx) {
+    const std::string at = json::indexed("interactions", index);
+    json::expect_object(value, ctx, at);
+    InteractionSpec interaction;
+    interaction.name =
+        json::get_nonempty_string(json::require(value, "name", ctx, at), ctx, json::member_where(at, "name"));
+    const std::string named = json::indexed("interactions", index, interaction.name);
+
+    const Json& roles = json::require(value, "roles", ctx, named);
+    json::expect_array(roles, ctx, json::member_where(named, "roles"));
+    if (roles.empty()) ctx.fail(json::member_where(named, "roles"), "an interaction needs at least one role");
+    for (std::size_t r = 0; r < roles.size(); ++r) {
+        const std::string role_at = named + ", " + json::indexed("roles", r);
+        json::expect_object(roles[r], ctx, role_at);
+        json::reject_unknown(roles[r], {"action", "pattern"}, ctx, role_at);
+        RoleSpec role;
+        role.action = json::get_nonempty_string(json::require(roles[r], "action", ctx, role_at), ctx,
+                                                json::member_where(role_at, "action"));
+        role.pattern = json::get_nonempty_string(json::require(roles[r], "pattern", ctx, role_at), ctx,
+                                                 json::member_where(role_at, "pattern"));
+        interaction.roles.push_back(std::move(role));
+    }
+    if (const Json* constraints = json::find(value, "constraints")) {
+        json::expect_array(*constraints, ctx, json::member_where(named, "constraints"));
+        for (std::size_t k = 0; k < constraints->size(); ++k)
+            interaction.constraints.push_back(
+                read_constraint((*constraints)[k], named + ", " + json::indexed("constraints", k), roles.size(), ctx));
+    }
+    const std::string combine = json::optional_string(value, "combine", ctx, named, "all");
+    if (combine != "all" && combine != "any")
+        ctx.fail(json::member_where(named, "combine"), "unknown combination '" + combine + "' (expected all or any)");
+    interaction.any_constraint = combine == "any";
+    interaction.extra_json = json::collect_extras(value, {"name", "roles", "constraints", "combine"});
+    return interaction;
+}
+
+Json state_json(const std::map<std::string, bool>& state) {
+    Json out = Json::object();
+    for (const auto& [name, flag] : state)
+        out[name] = flag;
+    return out;
+}
+
+Json constraint_json(const Constraint& c) {
+    Json out = Json::object();
+    out["type"] = to_string(c.type);
+    switch (c.type) {
+    case Constraint::Type::Distance:
+        out["a"] = c.a;
+        out["b"] = c.b;
+        if (c.zone)
+            out["zone"] = to_string(*c.zone);
+        else if (c.max_distance)
+            out["max"] = *c.max_distance;
+        break;
+    case Constraint::Type::View:
+        out["from"] = c.a;
+        out["to"] = c.b;
+        out["min_dot"] = c.min_dot;
+        break;
+    case Constraint::Type::MutualView:
+        out["a"] = c.a;
+        out["b"] = c.b;
+        out["max_dot"] = c.max_dot;
+        break;
+    case Constraint::Type::State:
+        out["role"] = c.a;
+        out["requires"] = state_json(c.requires_state);
+        break;
+    }
+    return out;
+}
+
+} // namespace
+
+Library parse_library(std::string_view text, const std::string& source) {
+    const json::Context ctx(source);
+    const Json doc = json::parse_document(text, source);
+    json::check_format(doc, ctx, kLibraryFormat);
+    Library library;
+    if (const Json* actions = json::find(doc, "actions")) {
+        json::expect_array(*actions, ctx, "member 'actions'");
+        std::map<std::string, std::size_t> seen;
+        for (std::size_t i = 0; i < actions->size(); ++i) {
+            ActionSpec action = read_action((*actions)[i], i, ctx);
+            const auto [it, inserted] = seen.emplace(action.name, i);
+            if (!inserted)
+                ctx.fail(json::indexed("actions", i, action.name), "duplicate action name '" + action.name +
+                                                                       "' (also actions[" + std::to_string(it->second) +
+                                                                       "])");
+            library.actions.push_back(std::move(action));
+        }
+    }
+    if (const Json* interactions = json::find(doc, "interactions")) {
+        json::expect_array(*interactions, ctx, "member 'interactions'");
+        std::map<std::string, std::size_t> seen;
+        for (std::size_t i = 0; i < interactions->size(); ++i) {
+            InteractionSpec interaction = read_interaction((*interactions)[i], i, ctx);
+            const auto [it, inserted] = seen.emplace(interaction.name, i);
+            if (!inserted)
+                ctx.fail(json::indexed("interactions", i, interaction.name),
+                         "duplicate interaction name '" + interaction.name + "' (also interactions[" +
+                             std::to_string(it->second) + "])");
+            library.interactions.push_back(std::move(interaction));
+        }
+    }
+    library.extra_json = json::collect_extras(doc, {"format", "actions", "interactions"});
+    return library;
+}
+
+Library read_library(const std::string& path) { return parse_library(read_text(path), display_name(path)); }
+
+std::string format_library(const Library& library) {
+    Json doc = Json::object();
+    doc["format"] = kLibraryFormat;
+    Json actions = Json::array();
+    for (const ActionSpec& action : library.actions) {
+        Json a = Json::object();
+        a["name"] = action.name;
+        a["pattern"] = action.pattern;
+        // The three §4.1.2 flags are always written, so that a person editing the file sees them.
+        a["cyclic"] = action.cyclic;
+        a["in_place"] = action.in_place;
+        a["jumping"] = action.jumping;
+        if (action.loop) a["loop"] = true;
+        if (action.clip) {
+            Json clip = Json::object();
+            clip["file"] = action.clip->file;
+            if (!action.clip->animation.empty()) clip["animation"] = action.clip->animation;
+            a["clip"] = std::move(clip);
+        }
+        if (!action.requires_state.empty()) a["requires"] = state_json(action.requires_state);
+        if (!action.sets_state.empty()) a["sets"] = state_json(action.sets_state);
+        json::merge_extras(a, action.extra_json, "action '" + action.name + "' extra_json");
+        actions.push_back(std::move(a));
+    }
+    doc["actions"] = std::move(actions);
+    if (!library.interactions.empty()) {
+        Json interactions = Json::array();
+        for (const InteractionSpec& interaction : library.interactions) {
+            Json i = Json::object();
+            i["name"] = interaction.name;
+            Json roles = Json::array();
+            for (const RoleSpec& role : interaction.roles)
+                roles.push_back(Json{{"action", role.action}, {"pattern", role.pattern}});
+            i["roles"] = std::move(roles);
+            if (!interaction.constraints.empty()) {
+                Json constraints = Json::array();
+                for (const Constraint& c : interaction.constraints)
+                    constraints.push_back(constraint_json(c));
+                i["constraints"] = std::move(constraints);
+            }
+            if (interaction.any_constraint) i["combine"] = "any";
+            json::merge_extras(i, interaction.extra_json, "interaction '" + interaction.name + "' extra_json");
+            interactions.push_back(std::move(i));
+        }
+        doc["interactions"] = std::move(interactions);
+    }
+    json::merge_extras(doc, library.extra_json, "library extra_json");
+    return json::pretty(doc, 0, true) + "\n";
+}
+
+void write_library(const Library& library, const std::string& path) {
+    write_text_atomic(path, format_library(library));
+}
+
+} // namespace smd

@@ -5,6 +5,7 @@
 // standard input / standard output.
 
 #include <smd/action_list.hpp>
+#include <smd/error.hpp>
 #include <smd/library.hpp>
 #include <smd/take.hpp>
 #include <smd/validate.hpp>

@@ -1,6 +1,7 @@
 #pragma once
 // Validation of takes (DESIGN §3, §4): every reader calls it; code that builds a Take by hand may too.
 
+#include <smd/error.hpp>
 #include <smd/take.hpp>
 
 #include <string>

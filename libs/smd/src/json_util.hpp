@@ -1,0 +1,108 @@
+#pragma once
+// Private helpers shared by the JSON readers and writers of libs/smd (take, stream, library, action
+// list). nlohmann-json stays behind this header: nothing public includes it (DESIGN §2).
+
+#include <smd/error.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <cstddef>
+#include <initializer_list>
+#include <optional>
+#include <string>
+#include <string_view>
+
+namespace smd::json {
+
+// Insertion-ordered, so unknown members are written back in the order the file had them.
+using Json = nlohmann::ordered_json;
+
+// Deeper documents are rejected: nothing we read nests beyond a handful of levels, and the writers
+// recurse on what they keep verbatim.
+inline constexpr std::size_t kMaxDepth = 128;
+
+struct ParseFailure {
+    std::size_t line = 1;   // 1-based, within the parsed text
+    std::size_t column = 1; // 1-based
+    std::string message;    // short, without nlohmann's prefix
+    bool positioned = true; // false when no position is known (nesting too deep)
+};
+
+// Parses one JSON document. On failure returns where and why; never throws.
+std::optional<ParseFailure> try_parse(std::string_view text, Json& out);
+
+// Parses one JSON document or throws Error{source, line, column}. `line`, when given, is the line of
+// the file that `text` is (JSON Lines): it replaces the line inside `text`.
+Json parse_document(std::string_view text, const std::string& source, std::optional<std::size_t> line = {});
+
+// The top-level "format" string of a document (of its first value for JSON Lines), read without
+// building the document; nullopt when there is none or the text is not JSON.
+std::optional<std::string> declared_format(std::string_view text);
+
+// Names one document (and possibly one line of it) in errors.
+class Context {
+public:
+    explicit Context(std::string source, std::optional<std::size_t> line = {})
+        : m_source(std::move(source)), m_line(line) {}
+    [[noreturn]] void fail(const std::string& where, const std::string& message) const;
+    const std::string& source() const noexcept { return m_source; }
+
+private:
+    std::string m_source;
+    std::optional<std::size_t> m_line;
+};
+
+// "member 'key'" inside `where` ("" → top level).
+std::string member_where(const std::string& where, std::string_view key);
+// "tracks[3]" or "tracks[3] 'left'".
+std::string indexed(std::string_view array, std::size_t index, const std::string& name = {});
+
+// Checks that the document is an object whose "format" is `expected` (e.g. "smd-take/1").
+void check_format(const Json& doc, const Context& ctx, std::string_view expected);
+
+const Json& expect_object(const Json& value, const Context& ctx, const std::string& where);
+const Json& expect_array(const Json& value, const Context& ctx, const std::string& where);
+// Member of an object, or nullptr.
+const Json* find(const Json& object, std::string_view key);
+// Member of an object, or error "missing member 'key'" at `where`.
+const Json& require(const Json& object, std::string_view key, const Context& ctx, const std::string& where);
+
+// Typed values; `where` names the value itself.
+std::string get_string(const Json& value, const Context& ctx, const std::string& where);
+std::string get_nonempty_string(const Json& value, const Context& ctx, const std::string& where);
+double get_number(const Json& value, const Context& ctx, const std::string& where);
+double get_finite(const Json& value, const Context& ctx, const std::string& where);
+bool get_bool(const Json& value, const Context& ctx, const std::string& where);
+std::size_t get_index(const Json& value, const Context& ctx, const std::string& where); // integer ≥ 0
+int get_small_int(const Json& value, const Context& ctx, const std::string& where);     // 0 ≤ n ≤ INT_MAX
+
+// Optional members: the value when present (typed as above), else `fallback`.
+std::string optional_string(const Json& object, std::string_view key, const Context& ctx, const std::string& where,
+                            const std::string& fallback = {});
+bool optional_bool(const Json& object, std::string_view key, const Context& ctx, const std::string& where,
+                   bool fallback = false);
+
+// Members of `object` not in `known`, as compact JSON object text ("" when none).
+std::string collect_extras(const Json& object, std::initializer_list<std::string_view> known);
+// Error "unknown member 'x'" for the first member not in `known` (objects with nowhere to keep them).
+void reject_unknown(const Json& object, std::initializer_list<std::string_view> known, const Context& ctx,
+                    const std::string& where);
+
+// --- writing ---------------------------------------------------------------------------------
+// Shortest text that reads back as exactly `value` ("90", "0.011111111111111112", "-0.0", "1e-05");
+// "null" for NaN and infinities, which JSON cannot carry.
+std::string number(double value);
+// JSON string literal; invalid UTF-8 is replaced by U+FFFD rather than failing.
+std::string quote(std::string_view text);
+// Adds the members of `extra_json` (a JSON object text, "" = none) to `object`, skipping keys it
+// already has. Throws Error naming `where` when the text is not a JSON object.
+void merge_extras(Json& object, const std::string& extra_json, const std::string& where);
+// Parses `extra_json` for a writer ("" → empty object); throws Error naming `where`.
+Json parse_extras(const std::string& extra_json, const std::string& where);
+// Human-readable layout: containers of scalars (and objects one level deeper) on one line, the rest
+// expanded one member a line, indented by two spaces. `expand` forces the outer level open.
+std::string pretty(const Json& value, std::size_t indent = 0, bool expand = false);
+// One value as compact JSON, numbers as by number().
+std::string compact(const Json& value);
+
+} // namespace smd::json

@@ -1,0 +1,240 @@
+// smd-library/1 reader and writer (DESIGN §4): golden round trip, programmatic round trip, defaults,
+// unknown members kept, and the bad inputs (duplicate names, missing pattern, role indices).
+#include <smd/io.hpp>
+
+#include "test_support.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <fstream>
+#include <sstream>
+
+using Catch::Matchers::Contains;
+
+namespace {
+
+std::string slurp(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream out;
+    out << in.rdbuf();
+    return out.str();
+}
+
+bool same_constraint(const smd::Constraint& a, const smd::Constraint& b) {
+    return a.type == b.type && a.a == b.a && a.b == b.b && a.zone == b.zone && a.max_distance == b.max_distance &&
+           a.min_dot == b.min_dot && a.max_dot == b.max_dot && a.requires_state == b.requires_state;
+}
+
+void require_same_library(const smd::Library& x, const smd::Library& y) {
+    REQUIRE(x.extra_json == y.extra_json);
+    REQUIRE(x.actions.size() == y.actions.size());
+    for (std::size_t i = 0; i < x.actions.size(); ++i) {
+        const smd::ActionSpec& a = x.actions[i];
+        const smd::ActionSpec& b = y.actions[i];
+        CHECK(a.name == b.name);
+        CHECK(a.pattern == b.pattern);
+        CHECK(a.cyclic == b.cyclic);
+        CHECK(a.in_place == b.in_place);
+        CHECK(a.jumping == b.jumping);
+        CHECK(a.loop == b.loop);
+        CHECK(a.clip == b.clip);
+        CHECK(a.requires_state == b.requires_state);
+        CHECK(a.sets_state == b.sets_state);
+        CHECK(a.extra_json == b.extra_json);
+    }
+    REQUIRE(x.interactions.size() == y.interactions.size());
+    for (std::size_t i = 0; i < x.interactions.size(); ++i) {
+        const smd::InteractionSpec& a = x.interactions[i];
+        const smd::InteractionSpec& b = y.interactions[i];
+        CHECK(a.name == b.name);
+        CHECK(a.any_constraint == b.any_constraint);
+        CHECK(a.extra_json == b.extra_json);
+        REQUIRE(a.roles.size() == b.roles.size());
+        for (std::size_t r = 0; r < a.roles.size(); ++r) {
+            CHECK(a.roles[r].action == b.roles[r].action);
+            CHECK(a.roles[r].pattern == b.roles[r].pattern);
+        }
+        REQUIRE(a.constraints.size() == b.constraints.size());
+        for (std::size_t k = 0; k < a.constraints.size(); ++k)
+            CHECK(same_constraint(a.constraints[k], b.constraints[k]));
+    }
+}
+
+std::string library_with_interaction(const std::string& constraint, const std::string& more = "") {
+    return R"({"format": "smd-library/1", "interactions": [{"name": "Hug", "roles": [)"
+           R"({"action": "Hug", "pattern": "T_Z"}, {"action": "Hug", "pattern": "T_Z"}], "constraints": [)" +
+           constraint + "]" + more + "}]}";
+}
+
+} // namespace
+
+TEST_CASE("golden library: parse then format gives the file back exactly") {
+    const std::string path = smd::test::data_path("golden/library.library.json");
+    const std::string text = slurp(path);
+    const smd::Library library = smd::parse_library(text, path);
+    CHECK(smd::format_library(library) == text);
+
+    REQUIRE(library.actions.size() == 5);
+    const smd::ActionSpec* walk = library.find_action("Walk");
+    REQUIRE(walk);
+    CHECK(walk->pattern == "(T_Z T_X_Z T_N_X_Z)+");
+    CHECK(walk->cyclic);
+    CHECK(!walk->in_place);
+    REQUIRE(walk->clip);
+    CHECK(walk->clip->file == "characters/mannequin.glb");
+    CHECK(walk->clip->animation == "Walk");
+    CHECK(library.find_action("Spin")->loop);
+    CHECK(!library.find_action("Spin")->clip);
+    CHECK(library.find_action("SitDown")->sets_state == std::map<std::string, bool>{{"sitting", true}});
+    CHECK(library.find_action("StandUp")->requires_state == std::map<std::string, bool>{{"sitting", true}});
+    CHECK(library.find_action("StandUp")->extra_json == R"({"author":"thesis §4.1.2"})");
+
+    REQUIRE(library.interactions.size() == 2);
+    const smd::InteractionSpec& kiss = library.interactions[0];
+    CHECK(kiss.name == "Kiss");
+    CHECK(kiss.roles.size() == 2);
+    CHECK(!kiss.any_constraint);
+    REQUIRE(kiss.constraints.size() == 4);
+    CHECK(kiss.constraints[0].type == smd::Constraint::Type::Distance);
+    CHECK(kiss.constraints[0].zone == smd::Zone::Intimate);
+    CHECK(kiss.constraints[2].type == smd::Constraint::Type::View);
+    CHECK(kiss.constraints[2].a == 1);
+    CHECK(kiss.constraints[2].b == 0);
+    CHECK(kiss.constraints[2].min_dot == 0.5);
+    CHECK(kiss.constraints[3].type == smd::Constraint::Type::MutualView);
+    CHECK(kiss.constraints[3].max_dot == -0.7);
+    const smd::InteractionSpec& chase = library.interactions[1];
+    CHECK(chase.any_constraint);
+    CHECK(chase.constraints[0].max_distance == 3.5);
+    CHECK(!chase.constraints[0].zone);
+    CHECK(chase.constraints[1].type == smd::Constraint::Type::State);
+    CHECK(chase.constraints[1].a == 1);
+    CHECK(chase.constraints[1].requires_state == std::map<std::string, bool>{{"sitting", false}});
+}
+
+TEST_CASE("a library built in code round trips") {
+    smd::Library library;
+    smd::ActionSpec a;
+    a.name = "Wave \"hello\"";
+    a.pattern = "(R_Z R_N_Z)+";
+    a.cyclic = true;
+    a.loop = true;
+    a.clip = smd::ClipRef{"clips/wave.bvh", ""};
+    a.requires_state = {{"standing", true}, {"busy", false}};
+    a.extra_json = R"({"weight":0.25,"tags":["greeting"]})";
+    library.actions.push_back(a);
+    smd::ActionSpec b;
+    b.name = "Still";
+    b.pattern = "T_STILL";
+    library.actions.push_back(b);
+    smd::InteractionSpec fight;
+    fight.name = "Fight";
+    fight.roles = {{"Punch", "T_Z"}, {"Dodge", "T_N_Z"}, {"Watch", "T_STILL"}};
+    smd::Constraint d;
+    d.type = smd::Constraint::Type::Distance;
+    d.a = 0;
+    d.b = 2;
+    d.zone = smd::Zone::Social;
+    smd::Constraint s;
+    s.type = smd::Constraint::Type::State;
+    s.a = 2;
+    s.requires_state = {{"angry", true}};
+    fight.constraints = {d, s};
+    fight.any_constraint = true;
+    fight.extra_json = R"({"note":"§6.3"})";
+    library.interactions.push_back(fight);
+    library.extra_json = R"({"author":"test","version":3})";
+
+    const std::string text = smd::format_library(library);
+    const smd::Library back = smd::parse_library(text, "code.library.json");
+    require_same_library(library, back);
+    CHECK(smd::format_library(back) == text);
+
+    const std::string dir = smd::test::scratch_dir("write_library");
+    smd::write_library(library, dir + "/l.library.json");
+    require_same_library(library, smd::read_library(dir + "/l.library.json"));
+}
+
+TEST_CASE("library defaults: flags false, combine all, no clip") {
+    const smd::Library library =
+        smd::parse_library(R"({"format": "smd-library/1", "actions": [{"name": "A", "pattern": "T_Z"}]})", "d.json");
+    REQUIRE(library.actions.size() == 1);
+    const smd::ActionSpec& a = library.actions[0];
+    CHECK(!a.cyclic);
+    CHECK(!a.in_place);
+    CHECK(!a.jumping);
+    CHECK(!a.loop);
+    CHECK(!a.clip);
+    CHECK(a.extra_json.empty());
+    CHECK(library.interactions.empty());
+    CHECK(smd::format_library(library) ==
+          "{\n  \"format\": \"smd-library/1\",\n  \"actions\": [\n    {\"name\": \"A\", \"pattern\": \"T_Z\", "
+          "\"cyclic\": false, \"in_place\": false, \"jumping\": false}\n  ]\n}\n");
+    CHECK(smd::parse_library(R"({"format": "smd-library/1"})", "e.json").actions.empty());
+}
+
+TEST_CASE("bad library: role index out of range names interaction and constraint") {
+    CHECK_THROWS_WITH(smd::read_library(smd::test::data_path("bad/bad_library_role.library.json")),
+                      Contains("bad_library_role.library.json: interactions[0] 'Kiss', constraints[1], member 'to': "
+                               "role index 2 out of range (the interaction has 2 roles)"));
+    CHECK_THROWS_WITH(
+        smd::parse_library(library_with_interaction(R"({"type": "state", "role": 5, "requires": {}})"), "s.json"),
+        Contains("s.json: interactions[0] 'Hug', constraints[0], member 'role': role index 5 out of range"));
+    CHECK_THROWS_WITH(
+        smd::parse_library(library_with_interaction(R"({"type": "mutual_view", "a": -1, "b": 0, "max_dot": 0})"),
+                           "m.json"),
+        Contains("m.json: interactions[0] 'Hug', constraints[0], member 'a': expected a non-negative integer"));
+}
+
+TEST_CASE("bad library: duplicate and missing names, missing or empty pattern") {
+    CHECK_THROWS_WITH(
+        smd::read_library(smd::test::data_path("bad/duplicate_action.library.json")),
+        Contains("duplicate_action.library.json: actions[2] 'Walk': duplicate action name 'Walk' (also actions[0])"));
+    CHECK_THROWS_WITH(smd::read_library(smd::test::data_path("bad/missing_pattern.library.json")),
+                      Contains("missing_pattern.library.json: actions[1] 'Jump': missing member 'pattern'"));
+    CHECK_THROWS_WITH(
+        smd::parse_library(R"({"format": "smd-library/1", "actions": [{"name": "A", "pattern": ""}]})", "p.json"),
+        Contains("p.json: actions[0] 'A', member 'pattern': must not be empty"));
+    CHECK_THROWS_WITH(smd::parse_library(R"({"format": "smd-library/1", "actions": [{"pattern": "T_Z"}]})", "n.json"),
+                      Contains("n.json: actions[0]: missing member 'name'"));
+    CHECK_THROWS_WITH(
+        smd::parse_library(R"({"format": "smd-library/1", "actions": [{"name": "A", "pattern": "T_Z", "cyclic": 1}]})",
+                           "b.json"),
+        Contains("b.json: actions[0] 'A', member 'cyclic': expected true or false"));
+    const std::string twice = R"({"format": "smd-library/1", "interactions": [)"
+                              R"({"name": "X", "roles": [{"action": "A", "pattern": "T_Z"}]},)"
+                              R"({"name": "X", "roles": [{"action": "A", "pattern": "T_Z"}]}]})";
+    CHECK_THROWS_WITH(smd::parse_library(twice, "i.json"),
+                      Contains("i.json: interactions[1] 'X': duplicate interaction name 'X'"));
+}
+
+TEST_CASE("bad library: constraints") {
+    CHECK_THROWS_WITH(
+        smd::parse_library(library_with_interaction(R"({"type": "distance", "a": 0, "b": 1, "zone": "cosy"})"),
+                           "z.json"),
+        Contains("z.json: interactions[0] 'Hug', constraints[0], member 'zone': unknown zone 'cosy'"));
+    CHECK_THROWS_WITH(smd::parse_library(library_with_interaction(R"({"type": "distance", "a": 0, "b": 1})"), "z.json"),
+                      Contains("z.json: interactions[0] 'Hug', constraints[0]: missing member 'zone'"));
+    CHECK_THROWS_WITH(
+        smd::parse_library(
+            library_with_interaction(R"({"type": "distance", "a": 0, "b": 1, "zone": "public", "max": 2})"), "z.json"),
+        Contains("constraints[0]: give either 'zone' or 'max', not both"));
+    CHECK_THROWS_WITH(
+        smd::parse_library(library_with_interaction(R"({"type": "distance", "a": 0, "b": 1, "max": -2})"), "z.json"),
+        Contains("constraints[0], member 'max': distance must be positive"));
+    CHECK_THROWS_WITH(smd::parse_library(library_with_interaction(R"({"type": "view", "from": 0, "to": 1})"), "v.json"),
+                      Contains("v.json: interactions[0] 'Hug', constraints[0]: missing member 'min_dot'"));
+    CHECK_THROWS_WITH(
+        smd::parse_library(library_with_interaction(R"({"type": "view", "from": 0, "to": 1, "min-dot": 1})"), "v.json"),
+        Contains("constraints[0]: unknown member 'min-dot'"));
+    CHECK_THROWS_WITH(
+        smd::parse_library(library_with_interaction(R"({"type": "touch"})"), "t.json"),
+        Contains("t.json: interactions[0] 'Hug', constraints[0], member 'type': unknown constraint type 'touch'"));
+    CHECK_THROWS_WITH(smd::parse_library(library_with_interaction("", R"(, "combine": "some")"), "c.json"),
+                      Contains("c.json: interactions[0] 'Hug', member 'combine': unknown combination 'some'"));
+    CHECK_THROWS_WITH(
+        smd::parse_library(R"({"format": "smd-library/1", "interactions": [{"name": "X", "roles": []}]})", "r.json"),
+        Contains("r.json: interactions[0] 'X', member 'roles': an interaction needs at least one role"));
+    CHECK_THROWS_WITH(smd::parse_library(R"({"format": "smd-library/2"})", "v.json"),
+                      Contains("v.json: unknown format version 'smd-library/2' (this build reads smd-library/1)"));
+}
