@@ -21,7 +21,8 @@ struct Kinematics {
     // World frame, per sample (metres, seconds).
     std::vector<glm::dvec3> velocity, acceleration, jerk;
     std::vector<glm::dvec3> angular_velocity, angular_acceleration, angular_jerk;  // rad/s, rad/s², rad/s³
-    // Moving frame (prop frame): v, v̇, v̈ of the local linear velocity.
+    // Moving frame (prop frame): local_velocity_i = q_i⁻¹ velocity_i (the sample-centred form of eq. 4.1),
+    // then its derivatives in that frame; local_angular_velocity_i = q_i⁻¹ angular_velocity_i.
     std::vector<glm::dvec3> local_velocity, local_acceleration, local_jerk;
     std::vector<glm::dvec3> local_angular_velocity;
     // Scalars of the world-frame curve.
@@ -31,10 +32,14 @@ struct Kinematics {
 };
 
 // Derivatives by finite differences on the (possibly non-uniform) sample times: central in the
-// interior, one-sided at the ends. An empty track gives an empty result; one sample gives zeros.
+// interior, one-sided at the ends (3-point formulas, second order), two samples the one difference.
+// World angular velocity: interval rates rotvec(q_{k+1} q_k⁻¹) / Δt combined at each sample with the
+// same weights. An empty track gives an empty result; one sample gives zeros. Throws Error naming
+// the track and sample when time does not strictly increase.
 Kinematics compute_kinematics(const Track& track);
 
-// d/dt of a sampled vector signal, same rule as above.
+// d/dt of a sampled vector signal, same rule as above. Throws Error for mismatched sizes or times that
+// do not strictly increase.
 std::vector<glm::dvec3> differentiate(const std::vector<double>& t, const std::vector<glm::dvec3>& values);
 std::vector<double> differentiate(const std::vector<double>& t, const std::vector<double>& values);
 

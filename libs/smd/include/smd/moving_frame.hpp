@@ -11,7 +11,8 @@
 namespace smd {
 
 // One value per sample, per second. Sample 0 takes the value of sample 1 (backward differences
-// have no predecessor there); a track of 0 or 1 samples gives zeros.
+// have no predecessor there); a track of 0 or 1 samples gives zeros. Throws Error naming the track
+// and sample when time does not strictly increase.
 std::vector<glm::dvec3> local_linear_velocity(const Track& track);
 std::vector<glm::dvec3> local_angular_velocity(const Track& track);
 
