@@ -1,2 +1,60 @@
-// being written
-int main() { return 0; }
+// smd-info: validates a take, stream, action library or action list and prints a summary.
+#include "tool_support.hpp"
+
+#include <smd/error.hpp>
+#include <smd/io.hpp>
+#include <smd/summary.hpp>
+
+#include <iostream>
+
+int main(int argc, char** argv) {
+    CLI::App app{"Validate an smd file (take, stream, library or action list) and summarize it.\n"
+                 "Exits 0 when valid, 1 with a located message when not, 2 on a usage error.",
+                 "smd-info"};
+    smd::tools::add_common_flags(app, SMD_VERSION);
+    std::string path;
+    bool json = false;
+    bool quiet = false;
+    app.add_option("FILE", path, "file to check; - reads standard input")->required();
+    app.add_flag("--json", json, "print the summary as JSON (format smd-info/1)");
+    app.add_flag("-q,--quiet", quiet, "print nothing; only the exit code tells");
+
+    return smd::tools::run(app, argc, argv, [&] {
+        const std::string source = smd::tools::display_name(path);
+        const std::string text = smd::read_text(path);
+        std::string report;
+        switch (smd::detect_format(text)) {
+        case smd::Format::Take: {
+            const smd::TakeSummary summary = smd::summarize(smd::parse_take(text, source));
+            report = json ? smd::report_json(summary) : smd::report_text(summary);
+            break;
+        }
+        case smd::Format::Stream: {
+            const smd::StreamReadResult stream = smd::parse_stream(text, source);
+            for (const std::string& warning : stream.warnings) std::cerr << "smd-info: warning: " << warning << "\n";
+            const smd::TakeSummary summary = smd::summarize(stream.take);
+            report = json ? smd::report_json(summary) : smd::report_text(summary);
+            break;
+        }
+        case smd::Format::Library: {
+            const smd::Library library = smd::parse_library(text, source);
+            report = json ? smd::report_json(library) : smd::report_text(library);
+            break;
+        }
+        case smd::Format::Actions: {
+            const smd::ActionList actions = smd::parse_actions(text, source);
+            report = json ? smd::report_json(actions) : smd::report_text(actions);
+            break;
+        }
+        case smd::Format::Unknown:
+            // Not JSON, no "format", or a version this build does not read: the take reader gives
+            // the located reason (JSON line and column, or the unknown version).
+            smd::parse_take(text, source);
+            throw smd::Error(smd::Location{source, {}, {}, {}},
+                             "not an smd file: expected a JSON document whose \"format\" is smd-take/1, "
+                             "smd-stream/1, smd-library/1 or smd-actions/1");
+        }
+        if (!quiet) std::cout << report;
+        return smd::tools::kExitOk;
+    });
+}

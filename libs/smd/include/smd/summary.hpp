@@ -1,6 +1,8 @@
 #pragma once
 // Summaries of a take for people and scripts (smd-info).
 
+#include <smd/action_list.hpp>
+#include <smd/library.hpp>
 #include <smd/take.hpp>
 
 #include <glm/vec3.hpp>
@@ -35,5 +37,13 @@ struct TakeSummary {
 
 TakeSummary summarize(const Take& take);
 Statistics statistics(std::vector<double> values);  // empty → all zero
+
+// Reports for people (aligned text) and scripts (a JSON document, "format": "smd-info/1").
+std::string report_text(const TakeSummary& summary);
+std::string report_json(const TakeSummary& summary);
+std::string report_text(const Library& library);
+std::string report_json(const Library& library);
+std::string report_text(const ActionList& actions);
+std::string report_json(const ActionList& actions);
 
 } // namespace smd

@@ -1,0 +1,7 @@
+# Benchmarks (Google Benchmark): one binary per tests/bench/bench_*.cpp, run by scripts/bench.
+file(GLOB SMD_BENCHES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
+foreach(source IN LISTS SMD_BENCHES)
+  get_filename_component(name ${source} NAME_WE)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE smd::smd benchmark::benchmark benchmark::benchmark_main)
+endforeach()

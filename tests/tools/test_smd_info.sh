@@ -1,0 +1,61 @@
+#!/usr/bin/env bash
+# smd-info as a user meets it: help and version, exit codes, stdin, JSON output, and for every bad
+# input file of tests/data/bad a non-zero exit with a message naming the file and the place.
+#   test_smd_info.sh TOOLS_DIR DATA_DIR
+set -uo pipefail
+tools=$1
+data=$2
+info=$tools/smd-info
+failures=0
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+scratch=$(mktemp -d)
+trap 'rm -rf "$scratch"' EXIT
+
+"$info" --help >"$scratch/out" 2>&1 || fail "--help exits non-zero"
+grep -q -- "--json" "$scratch/out" || fail "--help does not list --json"
+"$info" --version >"$scratch/out" 2>&1 || fail "--version exits non-zero"
+grep -qE '^smd-info [0-9]+\.[0-9]+' "$scratch/out" || fail "--version prints no version: $(cat "$scratch/out")"
+"$info" >/dev/null 2>&1; rc=$?
+[[ $rc -eq 2 ]] || fail "no argument should be a usage error (2), got $rc"
+"$info" --no-such-flag x >/dev/null 2>&1; rc=$?
+[[ $rc -eq 2 ]] || fail "unknown flag should be a usage error (2), got $rc"
+
+for good in "$data"/golden/*.json "$data"/golden/*.jsonl; do
+  [[ -e "$good" ]] || continue
+  "$info" "$good" >"$scratch/out" 2>"$scratch/err" || fail "$good rejected: $(cat "$scratch/err")"
+  "$info" --json "$good" >"$scratch/out.json" 2>"$scratch/err" || fail "$good --json rejected"
+  jq -e '.format == "smd-info/1"' "$scratch/out.json" >/dev/null || fail "$good --json is not smd-info/1 JSON"
+done
+
+take=$data/golden/take.smd.json
+if [[ -f "$take" ]]; then
+  "$info" - <"$take" >"$scratch/out" 2>&1 || fail "reading a take from stdin failed"
+  grep -q "track '" "$scratch/out" || fail "stdin summary lists no track"
+  samples=$(jq '[.tracks[].samples | length] | add' "$take")
+  reported=$("$info" --json "$take" | jq '[.tracks[].samples] | add')
+  [[ "$samples" == "$reported" ]] || fail "sample count $reported, file has $samples"
+else
+  fail "missing $take"
+fi
+
+"$info" "$scratch/does-not-exist.json" >/dev/null 2>"$scratch/err"; rc=$?
+[[ $rc -eq 1 ]] || fail "missing file should exit 1, got $rc"
+grep -q "does-not-exist.json" "$scratch/err" || fail "missing file not named: $(cat "$scratch/err")"
+
+# Every bad file: exit 1, stderr names the file and contains the expected place/reason.
+manifest=$data/bad/README.md
+[[ -f "$manifest" ]] || fail "missing $manifest"
+count=0
+while IFS=$'\t' read -r name expected; do
+  [[ "$name" =~ ^[A-Za-z0-9_.-]+$ && -n "$expected" ]] || continue
+  count=$((count + 1))
+  "$info" "$data/bad/$name" >"$scratch/out" 2>"$scratch/err"; rc=$?
+  [[ $rc -eq 1 ]] || fail "$name: expected exit 1, got $rc"
+  grep -qF "$name" "$scratch/err" || fail "$name: message does not name the file: $(cat "$scratch/err")"
+  grep -qF -- "$expected" "$scratch/err" || fail "$name: message lacks '$expected': $(cat "$scratch/err")"
+  [[ -s "$scratch/out" ]] && fail "$name: printed a summary although invalid"
+done <"$manifest"
+[[ $count -ge 10 ]] || fail "only $count bad-input cases in $manifest"
+
+echo "smd-info: $count bad inputs checked, $failures failure(s)"
+[[ $failures -eq 0 ]]

@@ -1,0 +1,29 @@
+#pragma once
+// What every smd tool shares (DESIGN §5): --help/--version, exit codes 0 / 1 (bad input, located
+// message on stderr) / 2 (usage), "-" for stdin/stdout, atomic output, progress only on a terminal.
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+#include <string>
+
+namespace smd::tools {
+
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitBadInput = 1;
+inline constexpr int kExitUsage = 2;
+
+// Adds --version to `app`. Call before adding the tool's own options.
+void add_common_flags(CLI::App& app, const std::string& version);
+
+// Parses the command line, then runs `body`, catching errors once: CLI11 usage errors → 2 (help and
+// version → 0), smd::Error and other exceptions → "<tool>: error: <message>" on stderr and 1.
+int run(CLI::App& app, int argc, char** argv, const std::function<int()>& body);
+
+// Name used for a path in messages: "<stdin>" for "-".
+std::string display_name(const std::string& path);
+
+// True when stderr is a terminal (progress output is shown only then, and never with --quiet).
+bool stderr_is_terminal();
+
+} // namespace smd::tools
