@@ -21,6 +21,7 @@ include(SmdSanitize)
 include(SmdDependencies)
 
 add_subdirectory(libs/smd)
+add_subdirectory(libs/recognition)
 
 if(SMD_BUILD_TOOLS)
   add_subdirectory(tools)

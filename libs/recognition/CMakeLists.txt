@@ -1,0 +1,20 @@
+# libs/recognition — motion tokens, the Segmenter, the token regular-expression engine (parse → AST →
+# Thompson NFA → DFA), the Matcher, learning and overlap checks. Thesis §4.2, §6.2–6.4.
+add_library(smd_recognition STATIC
+  src/token.cpp
+  src/pattern_parser.cpp
+  src/ast.cpp
+  src/nfa.cpp
+  src/dfa.cpp
+  src/pattern.cpp
+)
+add_library(smd::recognition ALIAS smd_recognition)
+set_target_properties(smd_recognition PROPERTIES EXPORT_NAME recognition POSITION_INDEPENDENT_CODE ON)
+target_include_directories(smd_recognition PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(smd_recognition PUBLIC smd::smd)
+smd_target_warnings(smd_recognition)
+
+install(TARGETS smd_recognition EXPORT smdTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/smd DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -1,0 +1,242 @@
+// Expression trees of token patterns: construction, simplification and canonical printing. The
+// simplification pass plays the role of RE2's Regexp::Simplify (DESIGN §6.4): it only rewrites to
+// equal languages, so that the Thompson program and the subset construction start smaller and so
+// that Pattern::to_string() reads like what a person would have written.
+#include "ast.hpp"
+
+#include <unordered_set>
+#include <utility>
+
+namespace smd::recognition::detail {
+
+Node Node::literal(Token token) {
+    Node node;
+    node.kind = Kind::Token;
+    node.token = token;
+    return node;
+}
+
+Node Node::concat(std::vector<Node> children) {
+    Node node;
+    node.kind = Kind::Concat;
+    node.children = std::move(children);
+    return node;
+}
+
+Node Node::alternate(std::vector<Node> children) {
+    Node node;
+    node.kind = Kind::Alternate;
+    node.children = std::move(children);
+    return node;
+}
+
+Node Node::repeat(Kind kind, Node child) {
+    Node node;
+    node.kind = kind;
+    node.children.push_back(std::move(child));
+    return node;
+}
+
+bool nullable(const Node& node) {
+    switch (node.kind) {
+    case Node::Kind::Token: return false;
+    case Node::Kind::Star:
+    case Node::Kind::Quest: return true;
+    case Node::Kind::Plus: return nullable(node.children.front());
+    case Node::Kind::Concat:
+        for (const Node& child : node.children)
+            if (!nullable(child)) return false;
+        return true;
+    case Node::Kind::Alternate:
+        for (const Node& child : node.children)
+            if (nullable(child)) return true;
+        return false;
+    }
+    return false;
+}
+
+namespace {
+
+using Kind = Node::Kind;
+
+// r{min,max} with min in {0, 1} and max in {1, ∞}: the bounds of each repetition kind.
+struct Bounds {
+    int min;
+    bool unbounded;
+};
+
+Bounds bounds_of(Kind kind) {
+    switch (kind) {
+    case Kind::Star: return {0, true};
+    case Kind::Plus: return {1, true};
+    case Kind::Quest: return {0, false};
+    default: return {1, false};
+    }
+}
+
+Kind kind_of_bounds(Bounds bounds) {
+    if (bounds.unbounded) return bounds.min == 0 ? Kind::Star : Kind::Plus;
+    return Kind::Quest; // {1, 1} never reaches here
+}
+
+// (x^a)^b for repetition kinds a (inner) and b (outer).
+Kind combine_repeats(Kind inner, Kind outer) {
+    if (inner == outer) return inner;
+    return Kind::Star; // any mix of *, + and ? is *
+}
+
+Node make_alternate(std::vector<Node> alternatives);
+Node make_repeat(Kind kind, Node child);
+
+// Flattens nested alternations, drops duplicates (first occurrence kept, order otherwise preserved).
+Node make_alternate(std::vector<Node> alternatives) {
+    std::vector<Node> flat;
+    for (Node& alternative : alternatives) {
+        if (alternative.kind == Kind::Alternate) {
+            for (Node& inner : alternative.children)
+                flat.push_back(std::move(inner));
+        } else {
+            flat.push_back(std::move(alternative));
+        }
+    }
+    std::vector<Node> unique;
+    std::unordered_set<std::string> seen;
+    for (Node& alternative : flat)
+        if (seen.insert(to_text(alternative)).second) unique.push_back(std::move(alternative));
+    if (unique.size() == 1) return std::move(unique.front());
+    return Node::alternate(std::move(unique));
+}
+
+// Under a star, ε and repetition inside the starred expression add nothing: (x*|y)* = (x|y)*, and a
+// concatenation of nullable parts is the alternation of its parts: (x* y?)* = (x|y)*.
+Node strip_under_star(Node node) {
+    if (node.is_repeat()) return strip_under_star(std::move(node.children.front()));
+    if (node.kind == Kind::Alternate) {
+        for (Node& alternative : node.children)
+            alternative = strip_under_star(std::move(alternative));
+        return make_alternate(std::move(node.children));
+    }
+    if (node.kind == Kind::Concat && nullable(node)) {
+        for (Node& part : node.children)
+            part = strip_under_star(std::move(part));
+        return make_alternate(std::move(node.children));
+    }
+    return node;
+}
+
+Node make_repeat(Kind kind, Node child) {
+    if (child.is_repeat()) {
+        const Kind combined = combine_repeats(child.kind, kind);
+        return make_repeat(combined, std::move(child.children.front()));
+    }
+    if (kind == Kind::Plus && nullable(child)) kind = Kind::Star;
+    if (kind == Kind::Quest && nullable(child)) return child;
+    if (kind == Kind::Star) {
+        Node stripped = strip_under_star(std::move(child));
+        return Node::repeat(Kind::Star, std::move(stripped));
+    }
+    return Node::repeat(kind, std::move(child));
+}
+
+// The base and bounds of a concatenation element: x* is (x, 0, ∞), x is (x, 1, 1).
+const Node& base_of(const Node& node) { return node.is_repeat() ? node.children.front() : node; }
+Bounds element_bounds(const Node& node) { return node.is_repeat() ? bounds_of(node.kind) : Bounds{1, false}; }
+
+// x^a x^b for one base x, when the result is a single repetition: at least one side unbounded and
+// at most one mandatory copy (x x* = x+, x* x* = x*, x? x+ = x+; x+ x+ and x? x? stay).
+bool merge_adjacent(std::vector<Node>& parts) {
+    if (parts.size() < 2) return false;
+    Node& left = parts[parts.size() - 2];
+    Node& right = parts.back();
+    const Bounds a = element_bounds(left);
+    const Bounds b = element_bounds(right);
+    if (!(a.unbounded || b.unbounded) || a.min + b.min > 1) return false;
+    if (!(base_of(left) == base_of(right))) return false;
+    Node base = left.is_repeat() ? std::move(left.children.front()) : std::move(left);
+    parts.pop_back();
+    parts.back() = make_repeat(kind_of_bounds({a.min + b.min, true}), std::move(base));
+    return true;
+}
+
+Node make_concat(std::vector<Node> parts) {
+    std::vector<Node> out;
+    auto push = [&out](Node part) {
+        out.push_back(std::move(part));
+        while (merge_adjacent(out)) {
+        }
+    };
+    for (Node& part : parts) {
+        if (part.kind == Kind::Concat) {
+            for (Node& inner : part.children)
+                push(std::move(inner));
+        } else {
+            push(std::move(part));
+        }
+    }
+    if (out.size() == 1) return std::move(out.front());
+    return Node::concat(std::move(out));
+}
+
+void print(const Node& node, std::string& out) {
+    switch (node.kind) {
+    case Kind::Token: out += token_name(node.token); return;
+    case Kind::Concat:
+        for (std::size_t i = 0; i < node.children.size(); ++i) {
+            if (i > 0) out += ' ';
+            const Node& part = node.children[i];
+            const bool parens = part.kind == Kind::Alternate || part.kind == Kind::Concat;
+            if (parens) out += '(';
+            print(part, out);
+            if (parens) out += ')';
+        }
+        return;
+    case Kind::Alternate:
+        for (std::size_t i = 0; i < node.children.size(); ++i) {
+            if (i > 0) out += '|';
+            const bool parens = node.children[i].kind == Kind::Alternate;
+            if (parens) out += '(';
+            print(node.children[i], out);
+            if (parens) out += ')';
+        }
+        return;
+    case Kind::Star:
+    case Kind::Plus:
+    case Kind::Quest: {
+        const Node& child = node.children.front();
+        const bool parens = child.kind != Kind::Token;
+        if (parens) out += '(';
+        print(child, out);
+        if (parens) out += ')';
+        out += node.kind == Kind::Star ? '*' : node.kind == Kind::Plus ? '+' : '?';
+        return;
+    }
+    }
+}
+
+} // namespace
+
+Node simplify(Node node) {
+    switch (node.kind) {
+    case Kind::Token: return node;
+    case Kind::Concat:
+        for (Node& child : node.children)
+            child = simplify(std::move(child));
+        return make_concat(std::move(node.children));
+    case Kind::Alternate:
+        for (Node& child : node.children)
+            child = simplify(std::move(child));
+        return make_alternate(std::move(node.children));
+    case Kind::Star:
+    case Kind::Plus:
+    case Kind::Quest: return make_repeat(node.kind, simplify(std::move(node.children.front())));
+    }
+    return node;
+}
+
+std::string to_text(const Node& node) {
+    std::string out;
+    print(node, out);
+    return out;
+}
+
+} // namespace smd::recognition::detail
