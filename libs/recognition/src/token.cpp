@@ -25,17 +25,17 @@ struct Names {
     std::array<std::string, kTokenCount + 1> by_id;  // last one is "?"
     std::vector<std::pair<std::string, Token>> sorted;  // by name, for lookups
     Names() {
-        for (int k = 0; k < 2; ++k) {
-            for (int d = 0; d < kDirectionCount; ++d) {
-                const auto s = direction_signs(d);
+        for (std::size_t k = 0; k < 2; ++k) {
+            for (std::size_t d = 0; d < kDirectionCount; ++d) {
+                const auto s = direction_signs(static_cast<int>(d));
                 std::string name = k == 0 ? "T" : "R";
                 const char* axes = "XYZ";
-                for (int a = 0; a < 3; ++a) {
-                    if (s[static_cast<std::size_t>(a)] == 0) continue;
-                    name += s[static_cast<std::size_t>(a)] < 0 ? "_N_" : "_";
+                for (std::size_t a = 0; a < 3; ++a) {
+                    if (s[a] == 0) continue;
+                    name += s[a] < 0 ? "_N_" : "_";
                     name += axes[a];
                 }
-                by_id[static_cast<std::size_t>(k * kDirectionCount + d)] = name;
+                by_id[k * kDirectionCount + d] = name;
             }
         }
         by_id[kStill] = "T_STILL";
