@@ -136,7 +136,7 @@ TEST_CASE("the writer omits absent optionals") {
     smd::ActionList list;
     smd::TrackActions track;
     track.id = "left";
-    track.actions.push_back(smd::ActionSegment{"Walk", 0, 9, 0.0, 0.1, smd::MatchKind::Exact, 0, std::nullopt});
+    track.actions.push_back(smd::ActionSegment{"Walk", 0, 9, 0.0, 0.1, smd::MatchKind::Exact, 0, std::nullopt, {}});
     list.tracks.push_back(track);
     CHECK(smd::format_actions(list) ==
           "{\n  \"format\": \"smd-actions/1\",\n  \"tracks\": [\n    {\n      \"id\": \"left\",\n"

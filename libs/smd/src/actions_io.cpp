@@ -36,7 +36,8 @@ ActionSegment read_segment(const Json& value, const std::string& at, const json:
     segment.action =
         json::get_nonempty_string(json::require(value, "action", ctx, at), ctx, json::member_where(at, "action"));
     const std::string named = at + " '" + segment.action + "'";
-    json::reject_unknown(value, {"action", "first", "last", "t0", "t1", "match", "distance", "effort"}, ctx, named);
+    json::reject_unknown(value, {"action", "first", "last", "t0", "t1", "match", "distance", "effort", "tokens"}, ctx,
+                         named);
     segment.first = json::get_index(json::require(value, "first", ctx, named), ctx, json::member_where(named, "first"));
     segment.last = json::get_index(json::require(value, "last", ctx, named), ctx, json::member_where(named, "last"));
     if (segment.first > segment.last)
@@ -69,7 +70,24 @@ ActionSegment read_segment(const Json& value, const std::string& at, const json:
         e.flow = read_effort_value(*effort, "flow", ctx, effort_at);
         segment.effort = e;
     }
+    if (const Json* tokens = json::find(value, "tokens"))
+        segment.tokens = json::get_string(*tokens, ctx, json::member_where(named, "tokens"));
     return segment;
+}
+
+TokenSpan read_token_span(const Json& value, const std::string& at, const json::Context& ctx) {
+    json::expect_object(value, ctx, at);
+    json::reject_unknown(value, {"token", "first", "last", "t0", "t1"}, ctx, at);
+    TokenSpan span;
+    span.token = json::get_nonempty_string(json::require(value, "token", ctx, at), ctx, json::member_where(at, "token"));
+    span.first = json::get_index(json::require(value, "first", ctx, at), ctx, json::member_where(at, "first"));
+    span.last = json::get_index(json::require(value, "last", ctx, at), ctx, json::member_where(at, "last"));
+    if (span.first > span.last)
+        ctx.fail(at, "first sample " + std::to_string(span.first) + " is after last sample " +
+                         std::to_string(span.last));
+    span.t0 = json::get_finite(json::require(value, "t0", ctx, at), ctx, json::member_where(at, "t0"));
+    span.t1 = json::get_finite(json::require(value, "t1", ctx, at), ctx, json::member_where(at, "t1"));
+    return span;
 }
 
 InteractionOccurrence read_occurrence(const Json& value, std::size_t index, const json::Context& ctx) {
@@ -111,6 +129,7 @@ Json segment_json(const ActionSegment& segment) {
         if (segment.effort->flow) effort["flow"] = *segment.effort->flow;
         out["effort"] = std::move(effort);
     }
+    if (!segment.tokens.empty()) out["tokens"] = segment.tokens;
     return out;
 }
 
@@ -134,7 +153,7 @@ ActionList parse_actions(std::string_view text, const std::string& source) {
         track.id =
             json::get_nonempty_string(json::require(tracks[i], "id", ctx, at), ctx, json::member_where(at, "id"));
         const std::string named = json::indexed("tracks", i, track.id);
-        json::reject_unknown(tracks[i], {"id", "actions"}, ctx, named);
+        json::reject_unknown(tracks[i], {"id", "actions", "tokens"}, ctx, named);
         const auto [it, inserted] = seen.emplace(track.id, i);
         if (!inserted)
             ctx.fail(named, "duplicate track id '" + track.id + "' (also tracks[" + std::to_string(it->second) + "])");
@@ -142,6 +161,12 @@ ActionList parse_actions(std::string_view text, const std::string& source) {
         json::expect_array(actions, ctx, json::member_where(named, "actions"));
         for (std::size_t k = 0; k < actions.size(); ++k)
             track.actions.push_back(read_segment(actions[k], named + ", " + json::indexed("actions", k), ctx));
+        if (const Json* tokens = json::find(tracks[i], "tokens")) {
+            json::expect_array(*tokens, ctx, json::member_where(named, "tokens"));
+            for (std::size_t k = 0; k < tokens->size(); ++k)
+                track.token_stream.push_back(
+                    read_token_span((*tokens)[k], named + ", " + json::indexed("tokens", k), ctx));
+        }
         list.tracks.push_back(std::move(track));
     }
     if (const Json* interactions = json::find(doc, "interactions")) {
@@ -167,6 +192,13 @@ std::string format_actions(const ActionList& list) {
         Json t = Json::object();
         t["id"] = track.id;
         t["actions"] = std::move(actions);
+        if (!track.token_stream.empty()) {
+            Json tokens = Json::array();
+            for (const TokenSpan& span : track.token_stream)
+                tokens.push_back(
+                    {{"token", span.token}, {"first", span.first}, {"last", span.last}, {"t0", span.t0}, {"t1", span.t1}});
+            t["tokens"] = std::move(tokens);
+        }
         tracks.push_back(std::move(t));
     }
     doc["tracks"] = std::move(tracks);

@@ -22,11 +22,22 @@ struct ActionSegment {
     MatchKind match = MatchKind::Exact;
     int distance = 0;        // edit distance of an approximate match
     std::optional<Effort> effort;  // absent = neutral
+    std::string tokens;            // the motion tokens it covered, space-separated ("" = not recorded)
+};
+
+// One motion token of a track's token stream (written with --tokens, for inspection and debugging).
+struct TokenSpan {
+    std::string token;       // token name, e.g. "T_N_X_Z"
+    std::size_t first = 0;   // sample indices, inclusive
+    std::size_t last = 0;
+    double t0 = 0.0;
+    double t1 = 0.0;
 };
 
 struct TrackActions {
     std::string id;          // track id in the take
     std::vector<ActionSegment> actions;
+    std::vector<TokenSpan> token_stream;  // optional; empty = not recorded
 };
 
 struct InteractionOccurrence {
