@@ -7,6 +7,11 @@ add_library(smd_recognition STATIC
   src/nfa.cpp
   src/dfa.cpp
   src/pattern.cpp
+  src/segmenter.cpp
+  src/calibration.cpp
+  src/matcher.cpp
+  src/approximate.cpp
+  src/synth.cpp
 )
 add_library(smd::recognition ALIAS smd_recognition)
 set_target_properties(smd_recognition PROPERTIES EXPORT_NAME recognition POSITION_INDEPENDENT_CODE ON)
@@ -14,6 +19,7 @@ target_include_directories(smd_recognition PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(smd_recognition PUBLIC smd::smd)
+target_link_libraries(smd_recognition PRIVATE nlohmann_json::nlohmann_json)
 smd_target_warnings(smd_recognition)
 
 install(TARGETS smd_recognition EXPORT smdTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})

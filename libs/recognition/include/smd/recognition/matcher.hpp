@@ -1,0 +1,118 @@
+#pragma once
+// The Matcher (thesis §4.2.3, Algorithm 1): turns a track's token stream into action segments.
+//
+// Every action of the library is matched in parallel from the current start token, as a lexer does
+// (maximal munch): the longest accepted prefix over all actions wins, ties go to the earlier action
+// in library order, and matching resumes right after it. When no action accepts any prefix from the
+// start, the stretch of tokens up to the next T_STILL is compared with every action by edit distance
+// on its run-collapsed form (approximate matching); failing that it is `unknown`. The rules, in the
+// order they apply, are documented on Matcher below.
+//
+// The Matcher is a streaming state machine (DESIGN §6.3): push() one TokenEvent at a time,
+// take_segments() whenever convenient, finish() at the end of the take; match() is the batch form and
+// gives the same segments.
+
+#include <smd/action_list.hpp>
+#include <smd/library.hpp>
+#include <smd/recognition/pattern.hpp>
+#include <smd/recognition/token.hpp>
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace smd::recognition {
+
+struct MatcherParams {
+    // Largest edit distance (insertions, deletions, substitutions of tokens) of an approximate
+    // match, the thesis's leven_threshold = 2. With 0 only run collapsing is forgiven ("T_Z T_Z T_X_Z"
+    // for "T_Z T_X_Z"); a negative value disables approximate matching.
+    int max_distance = 2;
+    // A stretch longer than this many raw tokens without a T_STILL is cut here for approximate
+    // matching, which bounds the memory and work of a gap (the exact path is not affected).
+    std::size_t max_gap_tokens = 512;
+    // Tokens a partial match may read past the last accepted end (or past the start when nothing
+    // was accepted yet) before the Matcher decides as if every DFA had died there. Bounds the buffer
+    // and the re-reading of pathological patterns ("(T_X)+ T_Y" over an endless T_X run); a cyclic
+    // match that keeps accepting is never cut.
+    std::size_t max_lookahead_tokens = 4096;
+    // When the library has an action of this name, runs of T_STILL that no action matches exactly
+    // become segments of it (the library's Idle is normally "(T_STILL)+" and matches them itself).
+    std::string idle_action = "Idle";
+};
+
+// One recognized segment and the tokens it covers (in input order, not collapsed).
+struct MatchedSegment {
+    ActionSegment segment; // action ("unknown" for no match), samples, times, kind
+    std::vector<Token> tokens;
+    std::optional<std::size_t> action_index; // into Library::actions; nullopt for unknown
+};
+// Field by field, segment included (ActionSegment itself has no comparison).
+bool operator==(const MatchedSegment& a, const MatchedSegment& b) noexcept;
+
+// Name given to segments no action explains.
+inline constexpr const char* kUnknownAction = "unknown";
+
+// Rules, in order, from the current start token s:
+//  1. Exact: the longest nonempty prefix from s accepted by some action's DFA; ties → library order.
+//     Reading stops once no DFA is live (partial matches are tracked until then).
+//  2. Cyclic extension (Algorithm 1, "last action is cyclic && partially matched → add read input to
+//     action curve segment"): when the winner is cyclic and its DFA stayed live past the accepted end
+//     (an unfinished last cycle), those tokens join its segment, unless an exact match starts right
+//     after the accepted end (exact beats the extension).
+//  3. T_STILL with no exact match: part of an `idle_action` segment when the library has that
+//     action, otherwise a separator that is dropped.
+//  4. Gap (no exact match, s not still): let r be the next T_STILL (or the end of the take, or
+//     s + max_gap_tokens) and p the first position in (s, r) from which some action matches exactly
+//     (p = r when none does). Two readings compete: (A) the whole stretch [s, r) is one action with
+//     errors: its run-collapsed tokens are compared with every action by edit distance to the
+//     action's language, the smallest distance ≤ max_distance winning (ties → library order),
+//     provided it is smaller than the collapsed length (a lone stray token is never "approximately"
+//     an action); (B) [s, p) is explained alone, the same way or else as `unknown`, and matching
+//     resumes at p. B costs its distance, or its collapsed length when unknown; A is taken only when
+//     strictly cheaper, so an exact match after a few stray tokens survives (exact beats
+//     approximate) while an action with an error in the middle is still recognized as a whole.
+class Matcher {
+public:
+    // Compiles every action's pattern once; a bad pattern throws its located smd::Error.
+    explicit Matcher(const Library& library, MatcherParams params = {}, PatternLimits limits = {});
+    ~Matcher();
+    Matcher(Matcher&&) noexcept;
+    Matcher& operator=(Matcher&&) noexcept;
+    Matcher(const Matcher&) = delete;
+    Matcher& operator=(const Matcher&) = delete;
+
+    // Feeds the next token. Segments become available as soon as they are decided.
+    void push(const TokenEvent& event);
+    // End of the take: decides everything still buffered.
+    void finish();
+    // Back to the initial state (segments not taken are discarded); the library stays compiled.
+    void reset();
+    // The segments decided so far, in order, and forgets them.
+    std::vector<MatchedSegment> take_segments();
+
+    // Events held for undecided segments: bounded by the current segment (or gap) in steady state.
+    std::size_t buffered_events() const noexcept;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> m_impl;
+};
+
+// Batch form: a Matcher fed every event, then finished.
+std::vector<MatchedSegment> match(const Library& library, std::span<const TokenEvent> events,
+                                  const MatcherParams& params = {}, const PatternLimits& limits = {});
+
+// Consecutive equal tokens merged into one ("T_X T_X T_Y" → "T_X T_Y").
+std::vector<Token> collapse_runs(std::span<const Token> tokens);
+
+// The smallest Levenshtein distance (unit-cost token insertions, deletions, substitutions) between
+// `word` and any word of the DFA's language, when it is ≤ max_distance; nullopt otherwise. Exact
+// dynamic programming over (position in word, DFA state), so `*`, `+` and `|` need no expansion.
+std::optional<int> language_edit_distance(const Dfa& dfa, std::span<const Token> word, int max_distance);
+
+} // namespace smd::recognition

@@ -1,0 +1,167 @@
+#pragma once
+// Doodle synthesis (thesis §6.4, "Implicit Actions"): the inverse of recognition. An action's pattern
+// gives a minimal word (its Levenshtein expression, §4.2.3), every token of it becomes a straight
+// stroke in the prop's current local frame, and the strokes are sized so that the Segmenter (§4.2.2)
+// emits exactly the planned tokens. Targets are reached by rotating, then scaling about the first point
+// (eq. 6.8), with the rotation spread over the translation samples (eq. 6.9) so the prop turns
+// gradually instead of jumping. `human` adds what a hand does, bounded so the tokens do not change.
+//
+// Sample budget (DESIGN §3: α = max(1, round(alpha_seconds · rate))): the Segmenter emits
+// floor(L / (α + 1)) tokens from a run of L samples of one class and drops the rest. So a run that must
+// emit k tokens gets between k(α+1) and k(α+1)+α samples. An action of duration t gets
+// N = round(t · rate) samples; when N exceeds what one pass of the word can fill, the word is stretched:
+// cyclic actions repeat the whole word (as the pattern allows), other tokens are repeated one at a
+// time, round-robin, where the pattern's DFA still accepts the result (the thesis's m = t·F_d/(n·α)
+// segments per token). Durations outside what the pattern allows throw smd::Error saying the bounds.
+//
+// Script format (JSON, "format": "smd-script/1"):
+//   { "format": "smd-script/1", "rate_hz": 90, "library": "optional/path.library.json",
+//     "tracks": [ { "id": "hero", "character": "knight",
+//                   "start": { "p": [x, y, z], "yaw": radians },
+//                   "actions": [ { "action": "Walk", "duration": 2.0, "target": [x, y, z], "repeat": 3 },
+//                                { "action": "Idle", "duration": 0.5 } ] } ] }
+// Consecutive actions follow each other directly: nothing is inserted unless the script says Idle.
+
+#include <smd/error.hpp>
+#include <smd/library.hpp>
+#include <smd/recognition/pattern.hpp>
+#include <smd/recognition/segmenter.hpp>
+#include <smd/recognition/token.hpp>
+#include <smd/take.hpp>
+#include <smd/track.hpp>
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <glm/gtc/quaternion.hpp>
+#include <glm/vec3.hpp>
+
+namespace smd::recognition {
+
+// What --human adds, and the Segmenter thresholds it keeps clear of (defaults: segmenter.hpp).
+struct HumanParams {
+    double speed_floor = 0.4;          // slowest sample of a stroke / its fastest (raised min-jerk bell)
+    double speed_jitter = 0.15;        // each stroke's speed × uniform [1 − j, 1 + j]
+    double tremor_amplitude = 0.0005;  // m, per axis, band 6–11 Hz (physiological tremor)
+    double tremor_angular_amplitude = 0.002; // rad, per axis
+    double tremor_min_hz = 6.0;
+    double tremor_max_hz = 11.0;
+    double pause_probability = 0.25;   // a corner between strokes holds still instead of blending
+    bool blend_corners = true;         // corners of up to floor(α/2) samples between strokes
+    double rho = kDefaultRho;
+    double still_floor_speed = kDefaultStillFloorSpeed;
+    double still_floor_angular = kDefaultStillFloorAngular;
+    double axis_cos = kDefaultAxisCos;
+};
+
+struct SynthParams {
+    double rate_hz = 90.0;
+    // Per-sample displacement D = speed / rate_hz (m) and angular step angular_speed / rate_hz (rad):
+    // the thesis's "2ε", kept physical so that a doodle lasts the same at any rate (DESIGN §3).
+    double speed = 0.5;          // m/s
+    double angular_speed = 2.0;  // rad/s
+    double alpha_seconds = kDefaultAlphaSeconds;  // must equal the Segmenter's
+    std::uint64_t seed = 1;
+    bool human = false;
+    HumanParams human_params;
+    // eq. 6.9: spread a target's rotation over the translation samples. Off: the rotation is rigid and
+    // the action's first sample carries the whole turn (it then reads as a rotation sample).
+    bool smooth_orientation = true;
+
+    // Throws smd::Error naming the first bad field.
+    void validate() const;
+};
+
+// A prop pose: position (m, world) and prop → world rotation.
+struct Pose {
+    glm::dvec3 p{0.0};
+    glm::dquat q{1.0, 0.0, 0.0, 0.0};
+};
+// Upright at `p`, facing `yaw` radians about world +Y (yaw 0 faces world +Z).
+Pose pose_from_yaw(const glm::dvec3& p, double yaw);
+
+// The minimal word of a pattern: Dfa::shortest_word(), i.e. the Levenshtein expression of §4.2.3 with
+// `+` taken once, `*` and `?` dropped and, among alternatives, the shortest (then smallest by token id)
+// chosen. Always a word the pattern accepts. Throws smd::Error for an empty language.
+std::vector<Token> levenshtein_word(const Pattern& pattern);
+
+// One action to synthesize.
+struct ActionRequest {
+    double duration = 1.0;                  // s; N = round(duration · rate) samples
+    std::optional<glm::dvec3> target;       // end position (eq. 6.8)
+    std::optional<std::size_t> repeat;      // passes of the word (cyclic actions); default: chosen
+    bool cyclic = false;                    // may repeat the whole word to fill the duration
+    std::string name;                       // for error messages
+};
+
+// A run of one class: `emissions` tokens from `samples` samples (+ `corner` transition samples after it).
+struct Stroke {
+    Token token = kStill;
+    std::size_t emissions = 1;
+    std::size_t samples = 0;
+    std::size_t corner = 0;
+};
+
+// The planned emissions and strokes of one action (what the Segmenter must emit, in order).
+struct ActionPlan {
+    std::vector<Token> emissions;
+    std::vector<Stroke> strokes;
+    std::size_t samples = 0;  // Σ stroke samples + corners = round(duration · rate)
+};
+
+// Emissions for `request` from the pattern's minimal word, stretched as above; throws smd::Error when
+// the duration is too short or longer than the pattern can fill (message gives the range in seconds).
+ActionPlan plan_action(const Pattern& pattern, const ActionRequest& request, const SynthParams& params);
+
+// Synthesizes one action as a track starting at `start` (sample 0 = start pose at t = 0, then each
+// sample displaced by its stroke). With a target the end lands on it (to ~1e-9 m).
+Track synthesize_action(const Pattern& pattern, const ActionRequest& request, const SynthParams& params,
+                        const Pose& start = {});
+// A plain token word, each token emitted once (equal neighbours emit one each): no stretching, so the
+// duration must lie in the word's range. Throws smd::Error otherwise.
+Track synthesize_word(std::span<const Token> word, double duration_s, const SynthParams& params,
+                      const Pose& start = {});
+
+// --- scripts -----------------------------------------------------------------------------------
+struct ScriptAction {
+    std::string action;
+    double duration = 0.0;
+    std::optional<glm::dvec3> target;
+    std::optional<std::size_t> repeat;
+};
+struct ScriptTrack {
+    std::string id;
+    std::string character;
+    Pose start;
+    std::vector<ScriptAction> actions;
+};
+struct Script {
+    double rate_hz = 90.0;
+    std::string library;  // optional path as written (relative to the script's folder), "" = default
+    std::vector<ScriptTrack> tracks;
+};
+
+// Parses smd-script/1. Errors are smd::Error{source, where = "track 1, action 2"} (1-based indices).
+Script parse_script(std::string_view text, const std::string& source);
+
+// Where each synthesized action lies in its track (what recognition should report).
+struct SynthesizedAction {
+    std::size_t track = 0;
+    std::string action;
+    std::size_t first = 0;  // sample indices, inclusive
+    std::size_t last = 0;
+    std::vector<Token> emissions;
+};
+
+// Every track of the script, actions resolved against `library` (unknown action → smd::Error naming
+// the track index, action index and name). The script's rate_hz overrides params.rate_hz; each track
+// uses the seed params.seed + track index. `placed`, when given, receives every action's samples.
+Take synthesize_script(const Script& script, const Library& library, const SynthParams& params,
+                       std::vector<SynthesizedAction>* placed = nullptr);
+
+} // namespace smd::recognition

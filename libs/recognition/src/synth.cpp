@@ -1,0 +1,776 @@
+// Doodle synthesis, thesis §6.4 ("Implicit Actions"): minimal SMD from an action's Levenshtein
+// expression (§4.2.3; here Dfa::shortest_word), one straight stroke per token in the prop's current
+// local frame (token → direction D of the token's normalized axis signs, magnitude speed / rate — the
+// thesis's 2ε), strokes sized by the Segmenter's α rule (§4.2.2: a run of L samples emits
+// floor(L/(α+1)) tokens), target reaching by rotation then scaling about the first point (eq. 6.8) and
+// the orientation smoothing of eq. 6.9, solved in closed form on the fraction of the target rotation
+// each sample carries. The `human` additions (raised minimum-jerk speed bells, corner blends and
+// pauses, band-limited tremor) are bounded sample by sample against the Segmenter's thresholds, so
+// they never change a planned token. Also the smd-script/1 parser and the script synthesizer.
+#include <smd/recognition/synth.hpp>
+
+#include <smd/rotation.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cstdio>
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <random>
+#include <string>
+#include <utility>
+
+#include <glm/geometric.hpp>
+#include <glm/gtc/quaternion.hpp>
+#include <nlohmann/json.hpp>
+
+namespace smd::recognition {
+
+namespace {
+
+using json = nlohmann::json;
+
+constexpr glm::dvec3 kUp{0.0, 1.0, 0.0};
+// A target needs the doodle to get somewhere: net travel at least this fraction of its path length.
+constexpr double kMinNetTravel = 0.1;
+
+std::string action_where(const std::string& name) { return name.empty() ? std::string{} : "action '" + name + "'"; }
+
+[[noreturn]] void fail(const std::string& where, const std::string& message) {
+    throw Error(Location{{}, {}, {}, where}, message);
+}
+
+std::string seconds(double s) {
+    char buffer[32];
+    std::snprintf(buffer, sizeof buffer, "%.3f s", s);
+    return buffer;
+}
+
+std::string hertz(double rate) {
+    char buffer[32];
+    std::snprintf(buffer, sizeof buffer, "%g Hz", rate);
+    return buffer;
+}
+
+glm::dvec3 unit_direction(Token token) {
+    const auto s = signs_of(token);
+    const glm::dvec3 d{static_cast<double>(s[0]), static_cast<double>(s[1]), static_cast<double>(s[2])};
+    const double n = glm::length(d);
+    return n > 0.0 ? d / n : glm::dvec3{0.0};
+}
+
+int axis_count(Token token) {
+    const auto s = signs_of(token);
+    return std::abs(s[0]) + std::abs(s[1]) + std::abs(s[2]);
+}
+
+glm::dquat exp_rotvec(const glm::dvec3& r) {
+    const double angle = glm::length(r);
+    if (angle < 1e-300) return glm::dquat{1.0, 0.0, 0.0, 0.0};
+    return glm::angleAxis(angle, r / angle);
+}
+
+// ---- planning -----------------------------------------------------------------------------------
+
+struct RunSpec {
+    Token token;
+    std::size_t k;
+};
+
+std::vector<RunSpec> group_runs(const std::vector<Token>& emissions) {
+    std::vector<RunSpec> runs;
+    for (const Token t : emissions) {
+        if (!runs.empty() && runs.back().token == t)
+            ++runs.back().k;
+        else
+            runs.push_back({t, 1});
+    }
+    return runs;
+}
+
+// Sample budget of a run sequence: corners of `corner` samples between runs, and reserves at the
+// action's ends where the neighbouring action continues the same token (the runs merge there).
+struct Budget {
+    std::size_t alpha = 5;
+    std::size_t corner = 0;
+    std::size_t reserve_left = 0;
+    std::size_t reserve_right = 0;
+
+    std::vector<std::size_t> caps(const std::vector<RunSpec>& runs) const {
+        std::vector<std::size_t> out(runs.size());
+        for (std::size_t r = 0; r < runs.size(); ++r) {
+            std::size_t used = 0;
+            if (r > 0) used += corner;
+            if (r + 1 < runs.size()) used += corner;
+            if (r == 0) used += reserve_left;
+            if (r + 1 == runs.size()) used += reserve_right;
+            out[r] = used >= alpha ? 0 : alpha - used;
+        }
+        return out;
+    }
+    std::size_t min_samples(const std::vector<RunSpec>& runs) const {
+        std::size_t n = 0;
+        for (const RunSpec& r : runs) n += r.k * (alpha + 1);
+        return n + (runs.empty() ? 0 : (runs.size() - 1) * corner);
+    }
+    std::size_t max_samples(const std::vector<RunSpec>& runs) const {
+        std::size_t n = min_samples(runs);
+        for (const std::size_t c : caps(runs)) n += c;
+        return n;
+    }
+};
+
+std::vector<Token> power(const std::vector<Token>& word, std::size_t times) {
+    std::vector<Token> out;
+    out.reserve(word.size() * times);
+    for (std::size_t i = 0; i < times; ++i) out.insert(out.end(), word.begin(), word.end());
+    return out;
+}
+
+// Emissions filling `samples` under `budget`, or nullopt when the pattern cannot fill them (too short
+// or too long); `why` says which.
+std::optional<std::vector<Token>> stretch(const std::vector<Token>& word, const Dfa* dfa, bool cyclic,
+                                          std::optional<std::size_t> repeat, std::size_t samples,
+                                          const Budget& budget, bool& too_short) {
+    too_short = false;
+    std::size_t passes = repeat.value_or(1);
+    if (cyclic && !repeat && dfa != nullptr) {
+        // Fewest passes whose longest strokes reach the duration: long strokes read most robustly.
+        while (budget.max_samples(group_runs(power(word, passes))) < samples) {
+            const auto next = power(word, passes + 1);
+            if (!dfa->matches(next) || budget.min_samples(group_runs(next)) > samples) break;
+            ++passes;
+        }
+    }
+    std::vector<Token> emissions = power(word, passes);
+    // Single tokens repeated round-robin where the pattern still accepts (§6.4's m segments per token).
+    while (dfa != nullptr && budget.max_samples(group_runs(emissions)) < samples) {
+        bool grew = false;
+        for (std::size_t i = 0; i < emissions.size() && budget.max_samples(group_runs(emissions)) < samples;) {
+            std::vector<Token> candidate = emissions;
+            candidate.insert(candidate.begin() + static_cast<std::ptrdiff_t>(i), emissions[i]);
+            if (dfa->matches(candidate)) {
+                emissions = std::move(candidate);
+                grew = true;
+                i += 2;
+            } else {
+                ++i;
+            }
+        }
+        if (!grew) break;
+    }
+    const auto runs = group_runs(emissions);
+    if (budget.min_samples(runs) > samples) {
+        too_short = true;
+        return std::nullopt;
+    }
+    if (budget.max_samples(runs) < samples) return std::nullopt;
+    return emissions;
+}
+
+struct PlanContext {
+    bool share_left = false;   // the previous action ends with this action's first token
+    bool share_right = false;  // the next action starts with this action's last token
+};
+
+ActionPlan make_plan(const std::vector<Token>& word, const Dfa* dfa, const ActionRequest& request,
+                     const SynthParams& params, const PlanContext& context) {
+    params.validate();
+    const std::string where = action_where(request.name);
+    if (word.empty()) fail(where, "the word to synthesize is empty");
+    if (!(request.duration > 0.0) || !std::isfinite(request.duration))
+        fail(where, "duration must be positive (got " + std::to_string(request.duration) + ")");
+    if (request.repeat && *request.repeat == 0) fail(where, "repeat must be at least 1");
+    if (request.repeat && dfa != nullptr && !dfa->matches(power(word, *request.repeat)))
+        fail(where, "the pattern does not accept its word repeated " + std::to_string(*request.repeat) + " times");
+    const std::size_t alpha = sensitivity_samples(params.rate_hz, params.alpha_seconds);
+    const auto samples = static_cast<std::size_t>(std::llround(request.duration * params.rate_hz));
+
+    Budget budget;
+    budget.alpha = alpha;
+    budget.reserve_left = context.share_left ? alpha / 2 : 0;
+    budget.reserve_right = context.share_right ? alpha - alpha / 2 : 0;
+    std::vector<std::size_t> corner_options;
+    if (params.human && params.human_params.blend_corners && alpha >= 2) corner_options.push_back(alpha / 2);
+    corner_options.push_back(0);
+
+    std::optional<std::vector<Token>> emissions;
+    bool too_short = false;
+    for (const std::size_t corner : corner_options) {
+        budget.corner = corner;
+        emissions = stretch(word, dfa, request.cyclic, request.repeat, samples, budget, too_short);
+        if (emissions) break;
+    }
+    if (!emissions) {
+        // Report the plain bounds of the word as given (one pass unless repeat says otherwise).
+        budget.corner = 0;
+        const auto runs = group_runs(power(word, request.repeat.value_or(1)));
+        const double lo = static_cast<double>(budget.min_samples(runs)) / params.rate_hz;
+        if (too_short)
+            fail(where, "duration " + seconds(request.duration) + " is too short: its " +
+                            std::to_string(word.size()) + "-token word needs at least " + seconds(lo) + " at " +
+                            hertz(params.rate_hz));
+        const double hi = static_cast<double>(budget.max_samples(runs)) / params.rate_hz;
+        fail(where, "duration " + seconds(request.duration) + " is longer than the pattern can fill (" +
+                        seconds(hi) + " with " + format_tokens(power(word, request.repeat.value_or(1))) +
+                        " and no token it lets repeat): split it or add an Idle");
+    }
+
+    ActionPlan plan;
+    plan.emissions = *emissions;
+    plan.samples = samples;
+    const auto runs = group_runs(plan.emissions);
+    const auto caps = budget.caps(runs);
+    std::vector<std::size_t> extra(runs.size(), 0);
+    std::size_t left = samples - budget.min_samples(runs);
+    while (left > 0) {
+        bool added = false;
+        for (std::size_t r = 0; r < runs.size() && left > 0; ++r)
+            if (extra[r] < caps[r]) {
+                ++extra[r];
+                --left;
+                added = true;
+            }
+        if (!added) break;  // unreachable: max_samples ≥ samples
+    }
+    for (std::size_t r = 0; r < runs.size(); ++r)
+        plan.strokes.push_back({runs[r].token, runs[r].k, runs[r].k * (alpha + 1) + extra[r],
+                                r + 1 < runs.size() ? budget.corner : 0});
+    return plan;
+}
+
+// ---- sample generation --------------------------------------------------------------------------
+
+// One sample's local motion: position step in the frame of the sample's own orientation (so that
+// q_i⁻¹ (p_i − p_{i−1}) = d exactly, DESIGN §3) and the local rotation vector from the previous sample.
+struct Increment {
+    glm::dvec3 d{0.0};
+    glm::dvec3 theta{0.0};
+    bool turnable = false;  // a translation core sample: may carry part of a target's turn (eq. 6.9)
+};
+
+// Band-limited tremor: per axis a sum of three sines in [min_hz, max_hz], seeded. `max_rate` bounds
+// the speed of the signal (|de/dt|), so per-sample increments are bounded by max_rate · Δt.
+class Tremor {
+public:
+    Tremor() = default;
+    Tremor(std::mt19937_64& rng, double amplitude, double min_hz, double max_hz) {
+        std::uniform_real_distribution<double> freq(min_hz, max_hz), phase(0.0, 2.0 * std::numbers::pi),
+            weight(0.5, 1.0);
+        double rate2 = 0.0;
+        for (auto& axis : m_terms) {
+            double rate = 0.0;
+            for (auto& term : axis) {
+                term = {amplitude / 3.0 * weight(rng), 2.0 * std::numbers::pi * freq(rng), phase(rng)};
+                rate += term[0] * term[1];
+            }
+            rate2 += rate * rate;
+        }
+        m_max_rate = std::sqrt(rate2);
+    }
+    glm::dvec3 at(double t) const {
+        glm::dvec3 e{0.0};
+        for (int a = 0; a < 3; ++a)
+            for (const auto& term : m_terms[static_cast<std::size_t>(a)]) e[a] += term[0] * std::sin(term[1] * t + term[2]);
+        return e;
+    }
+    double max_rate() const noexcept { return m_max_rate; }
+
+private:
+    std::array<std::array<std::array<double, 3>, 3>, 3> m_terms{};
+    double m_max_rate = 0.0;
+};
+
+// State carried along a track while actions are appended.
+struct TrackState {
+    std::mt19937_64 rng;
+    Tremor position_tremor;
+    Tremor angular_tremor;
+    Track track;
+    Pose pose;
+};
+
+double safe_ratio(double limit, double bound) { return bound > 0.0 ? std::min(1.0, limit / bound) : 1.0; }
+
+// Angular margin (rad) of a token's direction to the boundary of its bin (Segmenter rule: an axis
+// counts when its normalized component is ≥ axis_cos).
+double bin_margin(Token token, double axis_cos) {
+    const double edge = std::acos(std::clamp(axis_cos, -1.0, 1.0));
+    const double k = static_cast<double>(axis_count(token));
+    const double to_nonzero = edge - std::acos(1.0 / std::sqrt(k));
+    const double to_zero = k < 3.0 ? std::numbers::pi / 2.0 - edge : to_nonzero;
+    return std::max(0.0, std::min(to_nonzero, to_zero));
+}
+
+std::vector<Increment> generate(const ActionPlan& plan, const SynthParams& params, TrackState& state,
+                                std::size_t first_index) {
+    const double dt = 1.0 / params.rate_hz;
+    const double step = params.speed * dt;
+    const double angular_step = params.angular_speed * dt;
+    const HumanParams& h = params.human_params;
+    std::vector<Increment> out;
+    out.reserve(plan.samples);
+
+    enum class Role { TranslationCore, RotationCore, Still, Corner };
+    struct Limits {
+        double position;
+        double angular;
+    };
+    std::vector<Limits> limits;  // human only: tremor bounds per sample
+
+    std::uniform_real_distribution<double> unit(-1.0, 1.0), coin(0.0, 1.0);
+    for (std::size_t s = 0; s < plan.strokes.size(); ++s) {
+        const Stroke& stroke = plan.strokes[s];
+        const TokenKind kind = kind_of(stroke.token);
+        const glm::dvec3 dir = unit_direction(stroke.token);
+        const double factor = params.human ? 1.0 + h.speed_jitter * unit(state.rng) : 1.0;
+        // Raised minimum-jerk bell, mean 1 over the stroke (same length as the constant-speed stroke).
+        std::vector<double> profile(stroke.samples, 1.0);
+        if (params.human && stroke.samples > 0) {
+            double sum = 0.0;
+            for (std::size_t j = 0; j < stroke.samples; ++j) {
+                const double tau = (static_cast<double>(j) + 0.5) / static_cast<double>(stroke.samples);
+                profile[j] = h.speed_floor + (1.0 - h.speed_floor) * 16.0 * tau * tau * (1.0 - tau) * (1.0 - tau);
+                sum += profile[j];
+            }
+            for (double& p : profile) p *= static_cast<double>(stroke.samples) / sum;
+        }
+        const double kappa = std::sin(bin_margin(stroke.token, h.axis_cos) / 2.0);
+        for (std::size_t j = 0; j < stroke.samples; ++j) {
+            Increment inc;
+            Limits lim{0.5 * h.still_floor_speed * dt, 0.5 * h.still_floor_angular * dt};
+            if (kind == TokenKind::Translation) {
+                const double m = step * factor * profile[j];
+                inc.d = m * dir;
+                inc.turnable = true;
+                lim = {kappa * m, 0.25 * m / h.rho};
+            } else if (kind == TokenKind::Rotation) {
+                const double m = angular_step * factor * profile[j];
+                inc.theta = m * dir;
+                lim = {0.25 * h.rho * m, kappa * m};
+            }
+            out.push_back(inc);
+            limits.push_back(lim);
+        }
+        if (stroke.corner > 0 && s + 1 < plan.strokes.size()) {
+            const Stroke& next = plan.strokes[s + 1];
+            const bool pause = coin(state.rng) < h.pause_probability;
+            const glm::dvec3 a = unit_direction(stroke.token), b = unit_direction(next.token);
+            const bool at = kind_of(stroke.token) == TokenKind::Translation;
+            const bool bt = kind_of(next.token) == TokenKind::Translation;
+            const bool ar = kind_of(stroke.token) == TokenKind::Rotation;
+            const bool br = kind_of(next.token) == TokenKind::Rotation;
+            for (std::size_t j = 0; j < stroke.corner; ++j) {
+                Increment inc;
+                if (!pause) {
+                    const double w = (static_cast<double>(j) + 1.0) / (static_cast<double>(stroke.corner) + 1.0);
+                    const glm::dvec3 dv = (at ? (1.0 - w) * a : glm::dvec3{0.0}) + (bt ? w * b : glm::dvec3{0.0});
+                    const glm::dvec3 dw = (ar ? (1.0 - w) * a : glm::dvec3{0.0}) + (br ? w * b : glm::dvec3{0.0});
+                    inc.d = h.speed_floor * step * factor * dv;
+                    inc.theta = h.speed_floor * angular_step * factor * dw;
+                }
+                out.push_back(inc);
+                limits.push_back({0.5 * h.still_floor_speed * dt, 0.5 * h.still_floor_angular * dt});
+            }
+        }
+    }
+
+    if (params.human) {
+        const double pos_bound = state.position_tremor.max_rate() * dt;
+        const double ang_bound = state.angular_tremor.max_rate() * dt;
+        for (std::size_t i = 0; i < out.size(); ++i) {
+            const double t1 = static_cast<double>(first_index + i) * dt;
+            const double t0 = t1 - dt;
+            const glm::dvec3 de = state.position_tremor.at(t1) - state.position_tremor.at(t0);
+            const glm::dvec3 dr = state.angular_tremor.at(t1) - state.angular_tremor.at(t0);
+            out[i].d += safe_ratio(limits[i].position, pos_bound) * de;
+            out[i].theta += safe_ratio(limits[i].angular, ang_bound) * dr;
+        }
+    }
+    return out;
+}
+
+// Rotation taking direction `from` onto `to`: first about the vertical (headings), then the least
+// rotation for what remains (elevation), so level targets never tilt the prop.
+glm::dquat align(const glm::dvec3& from, const glm::dvec3& to) {
+    glm::dquat yaw{1.0, 0.0, 0.0, 0.0};
+    const glm::dvec3 fh{from.x, 0.0, from.z}, th{to.x, 0.0, to.z};
+    if (glm::length(fh) > 1e-9 * glm::length(from) && glm::length(th) > 1e-9 * glm::length(to)) {
+        const double angle = std::atan2(glm::dot(glm::cross(fh, th), kUp), glm::dot(fh, th));
+        yaw = glm::angleAxis(angle, kUp);
+    }
+    const glm::dvec3 f = glm::normalize(yaw * from), t = glm::normalize(to);
+    const glm::dvec3 c = glm::cross(f, t);
+    const double sin_angle = glm::length(c), cos_angle = glm::dot(f, t);
+    glm::dquat rest{1.0, 0.0, 0.0, 0.0};
+    if (sin_angle > 1e-15) {
+        rest = glm::angleAxis(std::atan2(sin_angle, cos_angle), c / sin_angle);
+    } else if (cos_angle < 0.0) {
+        glm::dvec3 axis = glm::cross(f, kUp);
+        if (glm::length(axis) < 1e-9) axis = glm::cross(f, glm::dvec3{1.0, 0.0, 0.0});
+        rest = glm::angleAxis(std::numbers::pi, glm::normalize(axis));
+    }
+    return glm::normalize(rest * yaw);
+}
+
+// Appends the samples of one action to the track: plain integration, or target reaching (eq. 6.8)
+// with the turn spread by eq. 6.9.
+void append(TrackState& state, std::vector<Increment> incs, const std::optional<glm::dvec3>& target,
+            const SynthParams& params, const std::string& where) {
+    const bool first_of_track = state.track.samples.empty();
+    if (first_of_track && !incs.empty()) incs.front() = Increment{};  // sample 0 is the start pose
+    const std::size_t n = incs.size();
+    const double dt = 1.0 / params.rate_hz;
+    const glm::dvec3 c1 = state.pose.p;
+
+    // Unturned orientations and world steps of the minimal doodle.
+    std::vector<glm::dquat> q0(n);
+    std::vector<glm::dvec3> e(n);
+    glm::dquat q = state.pose.q;
+    for (std::size_t i = 0; i < n; ++i) {
+        q = glm::normalize(q * exp_rotvec(incs[i].theta));
+        q0[i] = q;
+        e[i] = q * incs[i].d;
+    }
+
+    std::vector<double> u(n, 0.0);
+    glm::dquat rotation{1.0, 0.0, 0.0, 0.0};
+    double scale = 1.0;
+    if (target) {
+        const glm::dvec3 w = *target - c1;
+        if (glm::length(w) < 1e-12) fail(where, "the target is the action's start point");
+        // eq. 6.9 in closed form: minimizing Σ w_j (u_j − u_{j−1})² + γ1 (u_0 − 0)² + γ2 (u_{n−1} − 1)²
+        // (u_j = the fraction of the target rotation sample j carries; the initial increments are 0, as
+        // the rigid result has all u = 1; γ1 = γ2 = n/2) is a chain of springs in series: each drop is
+        // proportional to its compliance 1/w_j. w_j = mean|d| / |d_j| on translation samples (1 when the
+        // speed is constant, as in the thesis) and ∞ elsewhere: rotation and still samples must keep
+        // their own rotation or they would read as other tokens.
+        double mean_d = 0.0, count = 0.0;
+        for (const Increment& inc : incs)
+            if (inc.turnable) {
+                mean_d += glm::length(inc.d);
+                count += 1.0;
+            }
+        std::vector<double> compliance(n + 1, 0.0);  // [j] before sample j, [n] the end term
+        const double gamma = static_cast<double>(n) / 2.0;
+        double total = 0.0;
+        if (params.smooth_orientation && count > 0.0) {
+            mean_d /= count;
+            for (std::size_t j = 0; j < n; ++j)
+                if (incs[j].turnable) compliance[j] = j == 0 ? 1.0 / gamma : glm::length(incs[j].d) / mean_d;
+            compliance[n] = 1.0 / gamma;
+            for (const double c : compliance) total += c;
+            double acc = 0.0;
+            for (std::size_t j = 0; j < n; ++j) {
+                acc += compliance[j] / total;
+                u[j] = acc;
+            }
+        } else {
+            std::fill(u.begin(), u.end(), 1.0);  // rigid: the whole turn at the first sample
+        }
+        const auto end_of = [&](const glm::dquat& r) {
+            const glm::dvec3 rv = rotation_vector(r);
+            glm::dvec3 sum{0.0};
+            for (std::size_t j = 0; j < n; ++j) sum += exp_rotvec(u[j] * rv) * e[j];
+            return sum;
+        };
+        // Aiming a doodle that ends (nearly) where it started would blow it up out of all proportion.
+        double path = 0.0;
+        for (const glm::dvec3& step : e) path += glm::length(step);
+        glm::dvec3 net{0.0};
+        for (const glm::dvec3& step : e) net += step;
+        if (!(glm::length(net) >= kMinNetTravel * path))
+            fail(where, "the doodle returns to its start, so it cannot aim at a target (net travel " +
+                            std::to_string(path > 0.0 ? glm::length(net) / path : 0.0) + " of its path length)");
+        // The end displacement depends on the rotation through the partial turns: fixed-point
+        // iteration, then the (tiny) residual is applied rigidly so the end lands exactly.
+        for (int iteration = 0; iteration < 200; ++iteration) {
+            const glm::dvec3 end = end_of(rotation);
+            if (glm::length(end) < 1e-12) fail(where, "the doodle returns to its start, so it cannot aim at a target");
+            const glm::dquat residual = align(end, w);
+            if (angle_between(residual, glm::dquat{1.0, 0.0, 0.0, 0.0}) < 1e-13) break;
+            rotation = glm::normalize(residual * rotation);
+        }
+        const glm::dvec3 rv = rotation_vector(rotation);
+        glm::dvec3 end = end_of(rotation);
+        if (glm::length(end) < 1e-12) fail(where, "the doodle returns to its start, so it cannot aim at a target");
+        const glm::dquat residual = align(end, w);
+        end = residual * end;
+        scale = glm::length(w) / glm::length(end);
+        // Turning faster than |v| / ρ would read the translation samples as rotations.
+        const double budget = params.human ? 0.25 : 0.5;
+        double previous = 0.0;
+        for (std::size_t j = 0; j < n; ++j) {
+            const double turn = (u[j] - previous) * glm::length(rv);
+            previous = u[j];
+            if (!incs[j].turnable || !params.smooth_orientation) continue;
+            if (turn > budget * scale * glm::length(incs[j].d) / params.human_params.rho)
+                fail(where, "reaching the target needs a turn of " + std::to_string(glm::length(rv)) +
+                                " rad, too sharp for a translation of this length (the prop may turn at most "
+                                "|v| / rho while translating): lengthen the action or aim nearer its heading");
+        }
+        for (std::size_t j = 0; j < n; ++j) q0[j] = glm::normalize(residual * exp_rotvec(u[j] * rv) * q0[j]);
+    }
+
+    glm::dvec3 p = c1;
+    const std::size_t base = state.track.samples.size();
+    for (std::size_t i = 0; i < n; ++i) {
+        p += scale * (q0[i] * incs[i].d);
+        Sample sample;
+        sample.t = static_cast<double>(base + i) * dt;
+        sample.p = p;
+        sample.q = q0[i];
+        state.track.samples.push_back(sample);
+    }
+    if (target && n > 0) state.track.samples.back().p = *target;  // rounding only
+    if (n > 0) state.pose = {state.track.samples.back().p, state.track.samples.back().q};
+}
+
+TrackState start_track(const SynthParams& params, std::uint64_t seed, const Pose& start) {
+    TrackState state;
+    state.rng.seed(seed);
+    const HumanParams& h = params.human_params;
+    state.position_tremor = Tremor(state.rng, h.tremor_amplitude, h.tremor_min_hz, h.tremor_max_hz);
+    state.angular_tremor = Tremor(state.rng, h.tremor_angular_amplitude, h.tremor_min_hz, h.tremor_max_hz);
+    state.pose = start;
+    return state;
+}
+
+void check_finite(double value, const std::string& field, const std::string& expected, bool ok) {
+    if (!std::isfinite(value) || !ok)
+        throw Error(Location{{}, {}, {}, "synthesis parameter '" + field + "'"},
+                    "must be " + expected + " (got " + std::to_string(value) + ")");
+}
+
+} // namespace
+
+void SynthParams::validate() const {
+    check_finite(rate_hz, "rate_hz", "positive", rate_hz > 0.0);
+    check_finite(speed, "speed", "positive", speed > 0.0);
+    check_finite(angular_speed, "angular_speed", "positive", angular_speed > 0.0);
+    check_finite(alpha_seconds, "alpha_seconds", "positive", alpha_seconds > 0.0);
+    const HumanParams& h = human_params;
+    check_finite(h.speed_floor, "speed_floor", "in (0, 1]", h.speed_floor > 0.0 && h.speed_floor <= 1.0);
+    check_finite(h.speed_jitter, "speed_jitter", "in [0, 0.5]", h.speed_jitter >= 0.0 && h.speed_jitter <= 0.5);
+    check_finite(h.tremor_amplitude, "tremor_amplitude", "non-negative", h.tremor_amplitude >= 0.0);
+    check_finite(h.tremor_angular_amplitude, "tremor_angular_amplitude", "non-negative", h.tremor_angular_amplitude >= 0.0);
+    check_finite(h.tremor_min_hz, "tremor_min_hz", "positive", h.tremor_min_hz > 0.0);
+    check_finite(h.tremor_max_hz, "tremor_max_hz", "at least tremor_min_hz", h.tremor_max_hz >= h.tremor_min_hz);
+    check_finite(h.pause_probability, "pause_probability", "in [0, 1]", h.pause_probability >= 0.0 && h.pause_probability <= 1.0);
+    check_finite(h.rho, "rho", "positive", h.rho > 0.0);
+    check_finite(h.still_floor_speed, "still_floor_speed", "non-negative", h.still_floor_speed >= 0.0);
+    check_finite(h.still_floor_angular, "still_floor_angular", "non-negative", h.still_floor_angular >= 0.0);
+    check_finite(h.axis_cos, "axis_cos", "in (0, 1)", h.axis_cos > 0.0 && h.axis_cos < 1.0);
+}
+
+Pose pose_from_yaw(const glm::dvec3& p, double yaw) { return Pose{p, glm::angleAxis(yaw, kUp)}; }
+
+std::vector<Token> levenshtein_word(const Pattern& pattern) {
+    auto word = pattern.dfa().shortest_word();
+    if (!word) fail(action_where(pattern.action()), "the pattern accepts no word");
+    if (word->empty()) fail(action_where(pattern.action()), "the pattern's shortest word is empty (nothing to draw)");
+    return *word;
+}
+
+ActionPlan plan_action(const Pattern& pattern, const ActionRequest& request, const SynthParams& params) {
+    return make_plan(levenshtein_word(pattern), &pattern.dfa(), request, params, {});
+}
+
+Track synthesize_action(const Pattern& pattern, const ActionRequest& request, const SynthParams& params,
+                        const Pose& start) {
+    const ActionPlan plan = plan_action(pattern, request, params);
+    TrackState state = start_track(params, params.seed, start);
+    append(state, generate(plan, params, state, 0), request.target, params, action_where(request.name));
+    return std::move(state.track);
+}
+
+Track synthesize_word(std::span<const Token> word, double duration_s, const SynthParams& params, const Pose& start) {
+    ActionRequest request;
+    request.duration = duration_s;
+    const ActionPlan plan = make_plan(std::vector<Token>(word.begin(), word.end()), nullptr, request, params, {});
+    TrackState state = start_track(params, params.seed, start);
+    append(state, generate(plan, params, state, 0), std::nullopt, params, {});
+    return std::move(state.track);
+}
+
+// ---- scripts ------------------------------------------------------------------------------------
+
+namespace {
+
+std::string place(std::size_t track, std::optional<std::size_t> action = std::nullopt) {
+    std::string where = "track " + std::to_string(track + 1);
+    if (action) where += ", action " + std::to_string(*action + 1);
+    return where;
+}
+
+glm::dvec3 read_vec3(const json& value, const Location& at, const std::string& what) {
+    if (!value.is_array() || value.size() != 3) throw Error(at, what + " must be an array of 3 numbers");
+    glm::dvec3 out{0.0};
+    for (std::size_t i = 0; i < 3; ++i) {
+        if (!value[i].is_number() || !std::isfinite(value[i].get<double>()))
+            throw Error(at, what + " must be an array of 3 finite numbers");
+        out[static_cast<glm::length_t>(i)] = value[i].get<double>();
+    }
+    return out;
+}
+
+double read_number(const json& object, const char* key, const Location& at) {
+    const auto it = object.find(key);
+    if (it == object.end()) throw Error(at, std::string("missing '") + key + "'");
+    if (!it->is_number() || !std::isfinite(it->get<double>()))
+        throw Error(at, std::string("'") + key + "' must be a finite number");
+    return it->get<double>();
+}
+
+std::string read_string(const json& object, const char* key, const Location& at, bool required) {
+    const auto it = object.find(key);
+    if (it == object.end()) {
+        if (required) throw Error(at, std::string("missing '") + key + "'");
+        return {};
+    }
+    if (!it->is_string()) throw Error(at, std::string("'") + key + "' must be a string");
+    return it->get<std::string>();
+}
+
+} // namespace
+
+Script parse_script(std::string_view text, const std::string& source) {
+    json doc;
+    try {
+        doc = json::parse(text.begin(), text.end());
+    } catch (const json::parse_error& e) {
+        Location at{source, {}, {}, {}};
+        std::size_t line = 1, column = 1;
+        for (std::size_t i = 0; i + 1 < e.byte && i < text.size(); ++i) {
+            if (text[i] == '\n') {
+                ++line;
+                column = 1;
+            } else {
+                ++column;
+            }
+        }
+        at.line = line;
+        at.column = column;
+        throw Error(at, "not valid JSON");
+    }
+    const Location top{source, {}, {}, {}};
+    if (!doc.is_object()) throw Error(top, "a script must be a JSON object");
+    if (read_string(doc, "format", top, true) != "smd-script/1")
+        throw Error(top, "format must be \"smd-script/1\"");
+    Script script;
+    if (doc.contains("rate_hz")) {
+        script.rate_hz = read_number(doc, "rate_hz", Location{source, {}, {}, "rate_hz"});
+        if (!(script.rate_hz > 0.0)) throw Error(Location{source, {}, {}, "rate_hz"}, "must be positive");
+    }
+    script.library = read_string(doc, "library", top, false);
+    const auto tracks = doc.find("tracks");
+    if (tracks == doc.end() || !tracks->is_array() || tracks->empty())
+        throw Error(top, "'tracks' must be a non-empty array");
+    for (std::size_t ti = 0; ti < tracks->size(); ++ti) {
+        const json& jt = (*tracks)[ti];
+        const Location at{source, {}, {}, place(ti)};
+        if (!jt.is_object()) throw Error(at, "a track must be an object");
+        ScriptTrack track;
+        track.id = read_string(jt, "id", at, true);
+        if (track.id.empty()) throw Error(at, "'id' must not be empty");
+        for (const ScriptTrack& other : script.tracks)
+            if (other.id == track.id) throw Error(at, "duplicate track id '" + track.id + "'");
+        track.character = read_string(jt, "character", at, false);
+        if (const auto start = jt.find("start"); start != jt.end()) {
+            const Location sat{source, {}, {}, place(ti) + ", start"};
+            if (!start->is_object()) throw Error(sat, "'start' must be an object");
+            glm::dvec3 p{0.0};
+            double yaw = 0.0;
+            if (start->contains("p")) p = read_vec3((*start)["p"], sat, "'p'");
+            if (start->contains("yaw")) yaw = read_number(*start, "yaw", sat);
+            track.start = pose_from_yaw(p, yaw);
+        }
+        const auto actions = jt.find("actions");
+        if (actions == jt.end() || !actions->is_array() || actions->empty())
+            throw Error(at, "'actions' must be a non-empty array");
+        for (std::size_t ai = 0; ai < actions->size(); ++ai) {
+            const json& ja = (*actions)[ai];
+            const Location aat{source, {}, {}, place(ti, ai)};
+            if (!ja.is_object()) throw Error(aat, "an action must be an object");
+            ScriptAction action;
+            action.action = read_string(ja, "action", aat, true);
+            action.duration = read_number(ja, "duration", aat);
+            if (!(action.duration > 0.0))
+                throw Error(aat, "'duration' must be positive (got " + std::to_string(action.duration) + ")");
+            if (ja.contains("target")) action.target = read_vec3(ja["target"], aat, "'target'");
+            if (const auto repeat = ja.find("repeat"); repeat != ja.end()) {
+                if (!repeat->is_number_integer() || repeat->get<long long>() < 1)
+                    throw Error(aat, "'repeat' must be a positive integer");
+                action.repeat = static_cast<std::size_t>(repeat->get<long long>());
+            }
+            track.actions.push_back(std::move(action));
+        }
+        script.tracks.push_back(std::move(track));
+    }
+    return script;
+}
+
+Take synthesize_script(const Script& script, const Library& library, const SynthParams& base,
+                       std::vector<SynthesizedAction>* placed) {
+    SynthParams params = base;
+    params.rate_hz = script.rate_hz;
+    params.validate();
+    Take take;
+    take.rate_hz = script.rate_hz;
+    take.device = "smd-synth";
+    std::map<std::string, Pattern> patterns;
+    for (std::size_t ti = 0; ti < script.tracks.size(); ++ti) {
+        const ScriptTrack& st = script.tracks[ti];
+        // Resolve every action first: its spec, compiled pattern and minimal word.
+        struct Resolved {
+            const ActionSpec* spec;
+            const Pattern* pattern;
+            std::vector<Token> word;
+        };
+        std::vector<Resolved> resolved;
+        for (std::size_t ai = 0; ai < st.actions.size(); ++ai) {
+            const std::string& name = st.actions[ai].action;
+            const ActionSpec* spec = library.find_action(name);
+            if (spec == nullptr)
+                throw Error(Location{{}, {}, {}, place(ti, ai) + " ('" + st.id + "')"}, "unknown action '" + name + "'");
+            auto it = patterns.find(name);
+            if (it == patterns.end()) it = patterns.emplace(name, Pattern::compile(spec->pattern, name)).first;
+            resolved.push_back({spec, &it->second, levenshtein_word(it->second)});
+        }
+        TrackState state = start_track(params, params.seed + ti, st.start);
+        for (std::size_t ai = 0; ai < st.actions.size(); ++ai) {
+            const ScriptAction& sa = st.actions[ai];
+            const Resolved& r = resolved[ai];
+            const std::string where = place(ti, ai) + " ('" + st.id + "'), action '" + sa.action + "'";
+            ActionRequest request;
+            request.duration = sa.duration;
+            request.target = sa.target;
+            request.repeat = sa.repeat;
+            request.cyclic = r.spec->cyclic;
+            PlanContext context;
+            context.share_left = ai > 0 && resolved[ai - 1].word.back() == r.word.front();
+            context.share_right = ai + 1 < resolved.size() && resolved[ai + 1].word.front() == r.word.back();
+            ActionPlan plan;
+            try {
+                plan = make_plan(r.word, &r.pattern->dfa(), request, params, context);
+            } catch (const Error& e) {
+                throw Error(Location{{}, {}, {}, where}, e.message());
+            }
+            const std::size_t first = state.track.samples.size();
+            try {
+                append(state, generate(plan, params, state, first), request.target, params, where);
+            } catch (const Error& e) {
+                throw Error(Location{{}, {}, {}, where}, e.message());
+            }
+            if (placed != nullptr)
+                placed->push_back({ti, sa.action, first, state.track.samples.size() - 1, plan.emissions});
+        }
+        state.track.id = st.id;
+        state.track.character = st.character;
+        take.tracks.push_back(std::move(state.track));
+    }
+    return take;
+}
+
+} // namespace smd::recognition
