@@ -2,6 +2,7 @@
 add_library(smd_tool_support STATIC common/tool_support.cpp)
 target_include_directories(smd_tool_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
 target_link_libraries(smd_tool_support PUBLIC smd::smd CLI11::CLI11)
+target_compile_definitions(smd_tool_support PRIVATE SMD_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 smd_target_warnings(smd_tool_support)
 
 function(smd_add_tool name)
@@ -13,3 +14,9 @@ function(smd_add_tool name)
 endfunction()
 
 smd_add_tool(smd-info)
+smd_add_tool(smd-recognize smd::recognition)
+smd_add_tool(smd-synth smd::recognition)
+
+# The bundled data the tools default to (action library, examples).
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/data/actions ${PROJECT_SOURCE_DIR}/data/examples
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/smd)

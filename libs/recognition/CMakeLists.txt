@@ -12,6 +12,7 @@ add_library(smd_recognition STATIC
   src/matcher.cpp
   src/approximate.cpp
   src/synth.cpp
+  src/recognize.cpp
 )
 add_library(smd::recognition ALIAS smd_recognition)
 set_target_properties(smd_recognition PROPERTIES EXPORT_NAME recognition POSITION_INDEPENDENT_CODE ON)

@@ -5,9 +5,12 @@
 #include <smd/error.hpp>
 
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
+#include <filesystem>
 #include <iostream>
 #include <unistd.h>
+#include <vector>
 
 namespace smd::tools {
 
@@ -39,6 +42,23 @@ int run(CLI::App& app, int argc, char** argv, const std::function<int()>& body) 
 }
 
 std::string display_name(const std::string& path) { return path == "-" ? "<stdin>" : path; }
+
+std::string bundled_data(const std::string& relative) {
+    namespace fs = std::filesystem;
+    std::vector<fs::path> candidates;
+    if (const char* env = std::getenv("SMD_DATA_DIR"); env && *env) candidates.emplace_back(fs::path(env) / relative);
+    std::error_code ec;
+    const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+    if (!ec) candidates.push_back(exe.parent_path().parent_path() / "share" / "smd" / relative);
+    candidates.push_back(fs::path(SMD_SOURCE_DATA_DIR) / relative);
+    std::string tried;
+    for (const fs::path& candidate : candidates) {
+        if (fs::exists(candidate, ec)) return candidate.string();
+        tried += (tried.empty() ? "" : ", ") + candidate.string();
+    }
+    throw smd::Error("bundled data '" + relative + "' not found (looked in " + tried +
+                     "); set SMD_DATA_DIR to the data folder");
+}
 
 bool stderr_is_terminal() { return ::isatty(STDERR_FILENO) == 1; }
 

@@ -2,6 +2,8 @@
 // What every smd tool shares (DESIGN §5): --help/--version, exit codes 0 / 1 (bad input, located
 // message on stderr) / 2 (usage), "-" for stdin/stdout, atomic output, progress only on a terminal.
 
+#include <smd/error.hpp>
+
 #include <CLI/CLI.hpp>
 
 #include <functional>
@@ -23,7 +25,29 @@ int run(CLI::App& app, int argc, char** argv, const std::function<int()>& body);
 // Name used for a path in messages: "<stdin>" for "-".
 std::string display_name(const std::string& path);
 
+// A file of the bundled data (e.g. "actions/default.library.json"): from $SMD_DATA_DIR when set, else
+// the installed share/smd next to the executable, else the source tree's data/ the tool was built
+// from. Throws smd::Error naming the places looked in when none has it.
+std::string bundled_data(const std::string& relative);
+
+// Runs `work`; an smd::Error it throws without a file is thrown again naming `file`, for library
+// calls that check a document they did not read themselves (a script's actions against a library).
+template <class Work>
+auto within_file(const std::string& file, Work&& work) -> decltype(work());
+
 // True when stderr is a terminal (progress output is shown only then, and never with --quiet).
 bool stderr_is_terminal();
+
+template <class Work>
+auto within_file(const std::string& file, Work&& work) -> decltype(work()) {
+    try {
+        return work();
+    } catch (const smd::Error& e) {
+        if (!e.location().file.empty()) throw;
+        smd::Location location = e.location();
+        location.file = file;
+        throw smd::Error(location, e.message());
+    }
+}
 
 } // namespace smd::tools

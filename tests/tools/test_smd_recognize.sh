@@ -1,0 +1,78 @@
+#!/usr/bin/env bash
+# smd-synth and smd-recognize as a user pipes them: help and version, a synthesized story recognized
+# back in order through a pipe, --tokens, calibration, and bad input (exit 1, located message, no
+# partial output file).
+#   test_smd_recognize.sh TOOLS_DIR DATA_DIR
+set -uo pipefail
+tools=$1
+data=$2
+synth=$tools/smd-synth
+recognize=$tools/smd-recognize
+failures=0
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+scratch=$(mktemp -d)
+trap 'rm -rf "$scratch"' EXIT
+script=$data/scripts/story.script.json
+
+for tool in "$synth" "$recognize"; do
+  "$tool" --help >"$scratch/out" 2>&1 || fail "$tool --help exits non-zero"
+  "$tool" --version | grep -qE '^smd-[a-z]+ [0-9]+\.' || fail "$tool --version prints no version"
+  "$tool" --no-such-flag >/dev/null 2>&1; rc=$?
+  [[ $rc -eq 2 ]] || fail "$tool: unknown flag should exit 2, got $rc"
+done
+"$recognize" >/dev/null 2>&1; rc=$?
+[[ $rc -eq 2 ]] || fail "smd-recognize without a take should exit 2, got $rc"
+
+# The story, synthesized and recognized through a pipe, comes back in order.
+"$synth" "$script" | "$recognize" - --tokens >"$scratch/story.actions.json" 2>"$scratch/err" ||
+  fail "synth | recognize failed: $(cat "$scratch/err")"
+got=$(jq -r '.tracks[0].actions | map(.action) | join(",")' "$scratch/story.actions.json")
+want=$(jq -r '.tracks[0].actions | map(.action) | join(",")' "$script")
+[[ "$got" == "$want" ]] || fail "story recognized as [$got], scripted [$want]"
+jq -e '.tracks[0].tokens | length > 10' "$scratch/story.actions.json" >/dev/null || fail "--tokens wrote no token stream"
+jq -e '[.tracks[0].actions[].match] | all(. == "exact")' "$scratch/story.actions.json" >/dev/null ||
+  fail "plain synthesized story has non-exact matches"
+
+# --human doodles of the same story are recognized the same way, for several seeds.
+for seed in 1 2 3; do
+  "$synth" --human --seed "$seed" "$script" -o "$scratch/human.smd.json" || fail "synth --human failed"
+  got=$("$recognize" "$scratch/human.smd.json" | jq -r '.tracks[0].actions | map(.action) | join(",")')
+  [[ "$got" == "$want" ]] || fail "human seed $seed recognized as [$got]"
+done
+cmp -s <("$synth" --human --seed 5 "$script") <("$synth" --human --seed 5 "$script") || fail "--human is not deterministic per seed"
+
+# Calibration from three gestures, then recognition with the profile.
+"$synth" "$script" -o "$scratch/take.smd.json"
+jq '{format, rate_hz, tracks: [.tracks[0]]}' "$scratch/take.smd.json" >"$scratch/one.smd.json"
+"$recognize" calibrate --translation "$scratch/one.smd.json" --rotation "$data/golden/take_euler.smd.json" \
+  --slow "$scratch/one.smd.json" --user tester -o "$scratch/me.profile.json" 2>"$scratch/err" ||
+  fail "calibrate failed: $(cat "$scratch/err")"
+jq -e '.format == "smd-profile/1" and .user == "tester"' "$scratch/me.profile.json" >/dev/null ||
+  fail "calibrate wrote no smd-profile/1"
+jq '.rate_hz = 250' "$scratch/me.profile.json" >"$scratch/fast.profile.json"
+"$recognize" --profile "$scratch/fast.profile.json" "$scratch/one.smd.json" >/dev/null 2>"$scratch/err" ||
+  fail "recognize with profile failed: $(cat "$scratch/err")"
+grep -q "warning: .* 90 Hz but profile .* 250 Hz" "$scratch/err" || fail "no rate warning: $(cat "$scratch/err")"
+
+# A take too short to hold a token: an empty action list, exit 0.
+jq '.tracks[0].samples |= .[0:3]' "$scratch/one.smd.json" >"$scratch/short.smd.json"
+"$recognize" "$scratch/short.smd.json" -o "$scratch/short.actions.json" || fail "short take should exit 0"
+jq -e '.tracks[0].actions == []' "$scratch/short.actions.json" >/dev/null || fail "short take gave actions"
+
+# Bad input: exit 1, the message names the file and place, and no output file is left.
+jq '.actions[0].pattern = "(T_Z T_W)+"' "$data/../../data/actions/default.library.json" >"$scratch/bad.library.json"
+"$recognize" --library "$scratch/bad.library.json" "$scratch/one.smd.json" -o "$scratch/never.json" 2>"$scratch/err"; rc=$?
+[[ $rc -eq 1 ]] || fail "bad pattern should exit 1, got $rc"
+grep -q "action 'Walk'.*unknown token 'T_W' at column 6" "$scratch/err" || fail "bad pattern message: $(cat "$scratch/err")"
+[[ -e "$scratch/never.json" ]] && fail "a failed run left its output file"
+"$recognize" "$data/bad/nonmonotonic_time.smd.json" -o "$scratch/never.json" 2>"$scratch/err"; rc=$?
+[[ $rc -eq 1 ]] || fail "bad take should exit 1, got $rc"
+grep -q "nonmonotonic_time.smd.json.*sample 2" "$scratch/err" || fail "bad take message: $(cat "$scratch/err")"
+jq '.tracks[0].actions[1].action = "Fly"' "$script" >"$scratch/fly.script.json"
+"$synth" "$scratch/fly.script.json" -o "$scratch/never.json" 2>"$scratch/err"; rc=$?
+[[ $rc -eq 1 ]] || fail "unknown action in script should exit 1, got $rc"
+grep -q "fly.script.json.*unknown action 'Fly'" "$scratch/err" || fail "unknown action message: $(cat "$scratch/err")"
+[[ -e "$scratch/never.json" ]] && fail "a failed run left its output file"
+
+echo "smd-synth/smd-recognize: $failures failure(s)"
+[[ $failures -eq 0 ]]

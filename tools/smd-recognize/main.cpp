@@ -1,0 +1,90 @@
+// smd-recognize: a take (or capture stream) in, the actions it shows out (smd-actions/1).
+// Thesis §4.2; `calibrate` measures a user's profile from three minimal gestures (§4.2.2).
+#include "tool_support.hpp"
+
+#include <smd/io.hpp>
+#include <smd/recognition/calibration.hpp>
+#include <smd/recognition/recognize.hpp>
+
+#include <cmath>
+#include <iostream>
+
+namespace {
+
+const smd::Track& only_track(const smd::Take& take, const std::string& id, const std::string& source) {
+    if (!id.empty()) {
+        if (const smd::Track* track = take.find(id)) return *track;
+        throw smd::Error(smd::Location{source, {}, {}, {}}, "no track '" + id + "'");
+    }
+    if (take.tracks.size() != 1)
+        throw smd::Error(smd::Location{source, {}, {}, {}}, "has " + std::to_string(take.tracks.size()) +
+                                                                " tracks; name the gesture's with --track");
+    return take.tracks.front();
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"Recognize the actions of each track of a take (smd-take/1 or smd-stream/1) and write\n"
+                 "them as an action list (smd-actions/1). Exit 0 ok, 1 bad input, 2 usage.",
+                 "smd-recognize"};
+    smd::tools::add_common_flags(app, SMD_VERSION);
+    std::string take_path, library_path, profile_path, output = "-";
+    bool tokens = false, smooth = false;
+    smd::recognition::RecognizeOptions options;
+    app.add_option("TAKE", take_path, "take or stream to recognize; - reads standard input");
+    app.add_option("-l,--library", library_path, "action library (default: the bundled default library)");
+    app.add_option("-p,--profile", profile_path, "calibration profile (smd-profile/1) from 'calibrate'");
+    app.add_option("-o,--output", output, "action list to write; - is standard output")->capture_default_str();
+    app.add_flag("--tokens", tokens, "also write each track's token stream");
+    app.add_flag("--smooth", smooth, "Laplacian-smooth positions before tokenizing");
+    app.add_option("--max-distance", options.matcher.max_distance, "edit distance allowed for approximate matches")
+        ->capture_default_str()->check(CLI::Range(0, 8));
+    app.add_option("--rho", options.segmenter.rho, "translation/rotation ratio, m per rad")->capture_default_str()
+        ->check(CLI::PositiveNumber);
+
+    std::string translation, rotation, slow, track_id, user;
+    CLI::App* calibrate = app.add_subcommand("calibrate", "measure a user's profile from three minimal gestures");
+    calibrate->add_option("--translation", translation, "take of a minimal translation-only gesture")->required();
+    calibrate->add_option("--rotation", rotation, "take of a minimal rotation-only gesture")->required();
+    calibrate->add_option("--slow", slow, "take of a gesture at the slowest intended speed")->required();
+    calibrate->add_option("--track", track_id, "track to use in each take (default: the only one)");
+    calibrate->add_option("--user", user, "name stored in the profile");
+    calibrate->add_option("-o,--output", output, "profile to write; - is standard output")->capture_default_str();
+
+    return smd::tools::run(app, argc, argv, [&] {
+        if (calibrate->parsed()) {
+            const smd::Take t = smd::read_any_take(translation), r = smd::read_any_take(rotation),
+                            s = smd::read_any_take(slow);
+            smd::recognition::CalibrationOptions calibration;
+            calibration.user = user;
+            const auto profile = smd::recognition::calibrate(only_track(t, track_id, translation),
+                                                             only_track(r, track_id, rotation),
+                                                             only_track(s, track_id, slow), t.rate_hz, calibration);
+            smd::recognition::write_profile(profile, output);
+            return smd::tools::kExitOk;
+        }
+        if (take_path.empty()) {
+            std::cerr << "smd-recognize: error: a TAKE is required (see --help)\n";
+            return smd::tools::kExitUsage;
+        }
+        const smd::Take take = smd::read_any_take(take_path);
+        if (library_path.empty()) library_path = smd::tools::bundled_data("actions/default.library.json");
+        const smd::Library library = smd::read_library(library_path);
+        if (!profile_path.empty()) {
+            const auto profile = smd::recognition::read_profile(profile_path);
+            if (std::abs(take.rate_hz - profile.rate_hz) > 0.2 * profile.rate_hz)
+                std::cerr << "smd-recognize: warning: " << smd::tools::display_name(take_path) << " was recorded at "
+                          << take.rate_hz << " Hz but profile " << profile_path << " at " << profile.rate_hz
+                          << " Hz; thresholds may not fit this device\n";
+            options.segmenter = smd::recognition::params_from(profile, options.segmenter);
+        }
+        options.segmenter.smooth = smooth;
+        options.record_tokens = tokens;
+        smd::ActionList actions = smd::recognition::recognize(take, library, options);
+        actions.take = smd::tools::display_name(take_path);
+        actions.library = library_path;
+        smd::write_actions(actions, output);
+        return smd::tools::kExitOk;
+    });
+}

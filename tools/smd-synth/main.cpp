@@ -1,0 +1,48 @@
+// smd-synth: a story script (smd-script/1: per track, actions with durations and optional targets)
+// in, a take that performs it out (thesis §6.4) — for drafting scenes and for testing recognition.
+#include "tool_support.hpp"
+
+#include <smd/io.hpp>
+#include <smd/recognition/synth.hpp>
+
+#include <filesystem>
+
+int main(int argc, char** argv) {
+    CLI::App app{"Synthesize a take (smd-take/1) from a story script (smd-script/1).\n"
+                 "Exit 0 ok, 1 bad input, 2 usage.",
+                 "smd-synth"};
+    smd::tools::add_common_flags(app, SMD_VERSION);
+    std::string script_path, library_path, output = "-";
+    bool stream = false;
+    smd::recognition::SynthParams params;
+    app.add_option("SCRIPT", script_path, "story script; - reads standard input")->required();
+    app.add_option("-l,--library", library_path,
+                   "action library (default: the script's \"library\", else the bundled default library)");
+    app.add_option("-o,--output", output, "take to write; - is standard output")->capture_default_str();
+    app.add_flag("--human", params.human, "add what a hand does: speed bells, blended corners, tremor, pauses");
+    app.add_option("--seed", params.seed, "seed of the --human variations")->capture_default_str();
+    app.add_option("--speed", params.speed, "translation speed, m/s")->capture_default_str()->check(CLI::PositiveNumber);
+    app.add_option("--angular-speed", params.angular_speed, "rotation speed, rad/s")
+        ->capture_default_str()->check(CLI::PositiveNumber);
+    app.add_flag("--stream", stream, "write a capture stream (smd-stream/1) instead of a take");
+
+    return smd::tools::run(app, argc, argv, [&] {
+        const std::string source = smd::tools::display_name(script_path);
+        const smd::recognition::Script script = smd::recognition::parse_script(smd::read_text(script_path), source);
+        if (library_path.empty() && !script.library.empty()) {
+            const std::filesystem::path base =
+                script_path == "-" ? std::filesystem::current_path() : std::filesystem::path(script_path).parent_path();
+            library_path = (base / script.library).string();
+        }
+        if (library_path.empty()) library_path = smd::tools::bundled_data("actions/default.library.json");
+        params.rate_hz = script.rate_hz;
+        const smd::Library library = smd::read_library(library_path);
+        const smd::Take take = smd::tools::within_file(
+            source, [&] { return smd::recognition::synthesize_script(script, library, params); });
+        if (stream)
+            smd::write_stream(take, output);
+        else
+            smd::write_take(take, output);
+        return smd::tools::kExitOk;
+    });
+}
