@@ -14,12 +14,7 @@ using Catch::Matchers::Contains;
 
 namespace {
 
-std::string slurp(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream out;
-    out << in.rdbuf();
-    return out.str();
-}
+using smd::test::slurp;
 
 void require_same_actions(const smd::ActionList& x, const smd::ActionList& y) {
     REQUIRE(x.take == y.take);

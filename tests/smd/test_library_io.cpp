@@ -13,12 +13,7 @@ using Catch::Matchers::Contains;
 
 namespace {
 
-std::string slurp(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream out;
-    out << in.rdbuf();
-    return out.str();
-}
+using smd::test::slurp;
 
 bool same_constraint(const smd::Constraint& a, const smd::Constraint& b) {
     return a.type == b.type && a.a == b.a && a.b == b.b && a.zone == b.zone && a.max_distance == b.max_distance &&

@@ -14,12 +14,7 @@ using Catch::Matchers::Contains;
 
 namespace {
 
-std::string slurp(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream out;
-    out << in.rdbuf();
-    return out.str();
-}
+using smd::test::slurp;
 
 const std::string kHeader = R"({"format":"smd-stream/1","rate_hz":90})"
                             "\n";

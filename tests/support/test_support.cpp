@@ -2,6 +2,8 @@
 #include "test_support.hpp"
 
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
 namespace smd::test {
 
@@ -11,6 +13,13 @@ std::optional<std::string> shared_data_path(const std::string& name) {
     const std::filesystem::path path = std::filesystem::path(SMD_SHARED_DATA_DIR) / name;
     if (std::filesystem::exists(path)) return path.string();
     return std::nullopt;
+}
+
+std::string slurp(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream out;
+    out << in.rdbuf();
+    return out.str();
 }
 
 std::string scratch_dir(const std::string& name) {

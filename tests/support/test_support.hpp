@@ -14,6 +14,8 @@ namespace smd::test {
 std::string data_path(const std::string& name);
 // ../shared/data/<name> when present (third-party data, never copied into the project), else nullopt.
 std::optional<std::string> shared_data_path(const std::string& name);
+// The whole file as bytes ("" when it cannot be read: the test's comparison then fails visibly).
+std::string slurp(const std::string& path);
 // A fresh empty folder under the build tree for one test.
 std::string scratch_dir(const std::string& name);
 

@@ -41,8 +41,6 @@ int run(CLI::App& app, int argc, char** argv, const std::function<int()>& body) 
     return kExitBadInput;
 }
 
-std::string display_name(const std::string& path) { return path == "-" ? "<stdin>" : path; }
-
 std::string bundled_data(const std::string& relative) {
     namespace fs = std::filesystem;
     std::vector<fs::path> candidates;

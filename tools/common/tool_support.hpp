@@ -22,9 +22,6 @@ void add_common_flags(CLI::App& app, const std::string& version);
 // version → 0), smd::Error and other exceptions → "<tool>: error: <message>" on stderr and 1.
 int run(CLI::App& app, int argc, char** argv, const std::function<int()>& body);
 
-// Name used for a path in messages: "<stdin>" for "-".
-std::string display_name(const std::string& path);
-
 // A file of the bundled data (e.g. "actions/default.library.json"): from $SMD_DATA_DIR when set, else
 // the installed share/smd next to the executable, else the source tree's data/ the tool was built
 // from. Throws smd::Error naming the places looked in when none has it.

@@ -20,7 +20,7 @@ int main(int argc, char** argv) {
     app.add_flag("-q,--quiet", quiet, "print nothing; only the exit code tells");
 
     return smd::tools::run(app, argc, argv, [&] {
-        const std::string source = smd::tools::display_name(path);
+        const std::string source = smd::display_name(path);
         const std::string text = smd::read_text(path);
         std::string report;
         switch (smd::detect_format(text)) {

@@ -74,7 +74,7 @@ int main(int argc, char** argv) {
         if (!profile_path.empty()) {
             const auto profile = smd::recognition::read_profile(profile_path);
             if (std::abs(take.rate_hz - profile.rate_hz) > 0.2 * profile.rate_hz)
-                std::cerr << "smd-recognize: warning: " << smd::tools::display_name(take_path) << " was recorded at "
+                std::cerr << "smd-recognize: warning: " << smd::display_name(take_path) << " was recorded at "
                           << take.rate_hz << " Hz but profile " << profile_path << " at " << profile.rate_hz
                           << " Hz; thresholds may not fit this device\n";
             options.segmenter = smd::recognition::params_from(profile, options.segmenter);
@@ -82,7 +82,7 @@ int main(int argc, char** argv) {
         options.segmenter.smooth = smooth;
         options.record_tokens = tokens;
         smd::ActionList actions = smd::recognition::recognize(take, library, options);
-        actions.take = smd::tools::display_name(take_path);
+        actions.take = smd::display_name(take_path);
         actions.library = library_path;
         smd::write_actions(actions, output);
         return smd::tools::kExitOk;

@@ -27,7 +27,7 @@ int main(int argc, char** argv) {
     app.add_flag("--stream", stream, "write a capture stream (smd-stream/1) instead of a take");
 
     return smd::tools::run(app, argc, argv, [&] {
-        const std::string source = smd::tools::display_name(script_path);
+        const std::string source = smd::display_name(script_path);
         const smd::recognition::Script script = smd::recognition::parse_script(smd::read_text(script_path), source);
         if (library_path.empty() && !script.library.empty()) {
             const std::filesystem::path base =

@@ -18,7 +18,6 @@ using json::Json;
 
 constexpr std::string_view kActionsFormat = "smd-actions/1";
 
-std::string display_name(const std::string& path) { return path == "-" ? "<stdin>" : path; }
 
 std::optional<double> read_effort_value(const Json& effort, std::string_view key, const json::Context& ctx,
                                         const std::string& where) {

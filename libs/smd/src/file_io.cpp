@@ -21,9 +21,10 @@
 
 namespace smd {
 
+std::string display_name(const std::string& path) { return path == "-" ? "<stdin>" : path; }
+
 namespace {
 
-std::string display_name(const std::string& path) { return path == "-" ? "<stdin>" : path; }
 
 [[noreturn]] void fail_errno(const std::string& path, const std::string& what, int error) {
     throw Error(Location{path, {}, {}, {}}, what + ": " + std::strerror(error));

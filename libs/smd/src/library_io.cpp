@@ -17,7 +17,6 @@ using json::Json;
 
 constexpr std::string_view kLibraryFormat = "smd-library/1";
 
-std::string display_name(const std::string& path) { return path == "-" ? "<stdin>" : path; }
 
 std::map<std::string, bool> read_state(const Json& object, std::string_view key, const json::Context& ctx,
                                        const std::string& where) {

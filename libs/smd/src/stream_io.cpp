@@ -21,7 +21,6 @@ using json::Json;
 
 constexpr std::string_view kStreamFormat = "smd-stream/1";
 
-std::string display_name(const std::string& path) { return path == "-" ? "<stdin>" : path; }
 
 struct Line {
     std::size_t number = 0; // 1-based

@@ -20,7 +20,6 @@ using json::Json;
 
 constexpr std::string_view kTakeFormat = "smd-take/1";
 
-std::string display_name(const std::string& path) { return path == "-" ? "<stdin>" : path; }
 
 // Positions are divided by units-per-metre (exactly 100 or 1000) rather than multiplied by 0.01:
 // the division is correctly rounded, so "10" cm is exactly 0.1 m.

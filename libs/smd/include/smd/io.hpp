@@ -21,6 +21,9 @@ enum class Format { Take, Stream, Library, Actions, Unknown };
 
 const char* to_string(Format format) noexcept;
 
+// How a path is named in messages: "<stdin>" for "-", else the path as given.
+std::string display_name(const std::string& path);
+
 // Whole file as text; "-" reads standard input. Throws Error{file} when it cannot be read.
 std::string read_text(const std::string& path);
 
