@@ -50,4 +50,32 @@ void BM_RecognizeLongTake(benchmark::State& state) {
 }
 BENCHMARK(BM_RecognizeLongTake)->Unit(benchmark::kMillisecond);
 
+// The streaming path a live device takes: each sample pushed into the Segmenter, each token it
+// emits pushed into the Matcher (no output formatting).
+void BM_SegmenterMatcherStream(benchmark::State& state) {
+    const Fixture& f = fixture();
+    const smd::Track& track = f.take.tracks[0];
+    smd::recognition::Segmenter segmenter(f.take.rate_hz);
+    smd::recognition::Matcher matcher(f.library);
+    std::size_t segments = 0;
+    for (auto _ : state) {
+        segmenter.reset();
+        matcher.reset();
+        for (const smd::Sample& sample : track.samples) {
+            segmenter.push(sample);
+            if (!segmenter.tokens().empty()) {
+                for (const auto& event : segmenter.take_tokens()) matcher.push(event);
+                segments += matcher.take_segments().size();
+            }
+        }
+        segmenter.finish();
+        for (const auto& event : segmenter.take_tokens()) matcher.push(event);
+        matcher.finish();
+        segments += matcher.take_segments().size();
+    }
+    benchmark::DoNotOptimize(segments);
+    state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(track.size()));
+}
+BENCHMARK(BM_SegmenterMatcherStream)->Unit(benchmark::kMillisecond);
+
 } // namespace
