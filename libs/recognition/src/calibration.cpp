@@ -40,7 +40,7 @@ double quantile(std::vector<double>& values, double q) {
 
 // The robust minimum of a gesture's speeds: the low quantile of the samples at or above
 // moving_fraction × the 90th percentile (its peak, ignoring a few glitches).
-double robust_min_speed(std::vector<double> speeds, const std::string& role, const Track& gesture,
+double robust_min_speed(const std::vector<double>& speeds, const std::string& role, const Track& gesture,
                         const CalibrationOptions& options) {
     std::vector<double> sorted = speeds;
     const double peak = quantile(sorted, 0.9);
