@@ -207,6 +207,19 @@ TEST_CASE("synth: scripts parse, and bad scripts fail at the right place") {
     const Script unknown = parse_script(bad(R"({"action": "Fly", "duration": 1})"), "s.json");
     CHECK_THROWS_WITH(synthesize_script(unknown, library, {}),
                       Catch::Contains("track 2, action 2") && Catch::Contains("unknown action 'Fly'"));
+
+    // At 60 Hz (α = 3) two Idles sharing their T_STILL boundary cannot last 0.30 s each (18 samples
+    // fall between the lengths the shared runs can take), though 0.35 s can: the error says so
+    // rather than calling 0.30 s too short.
+    const auto two_idles = [](double seconds) {
+        const std::string d = std::to_string(seconds);
+        return parse_script(R"({"format": "smd-script/1", "rate_hz": 60, "tracks": [{"id": "a", "actions": [
+            {"action": "Idle", "duration": )" + d + R"(}, {"action": "Idle", "duration": )" + d + "}]}]}",
+                            "idle.json");
+    };
+    CHECK_THROWS_WITH(synthesize_script(two_idles(0.30), library, {}),
+                      Catch::Contains("cannot be filled exactly at 60") && !Catch::Contains("too short"));
+    CHECK_NOTHROW(synthesize_script(two_idles(0.35), library, {}));
 }
 
 TEST_CASE("synth: a script becomes a take whose tracks read back as the planned tokens") {

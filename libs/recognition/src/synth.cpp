@@ -207,6 +207,13 @@ ActionPlan make_plan(const std::vector<Token>& word, const Dfa* dfa, const Actio
         budget.corner = 0;
         const auto runs = group_runs(power(word, request.repeat.value_or(1)));
         const double lo = static_cast<double>(budget.min_samples(runs)) / params.rate_hz;
+        if (too_short && static_cast<double>(samples) >= static_cast<double>(budget.min_samples(runs)))
+            // Long enough, but between two lengths the runs can take: next to a neighbour that shares
+            // this action's edge token, a run's length is constrained to steps of α + 1 samples.
+            fail(where, "duration " + seconds(request.duration) + " cannot be filled exactly at " +
+                            hertz(params.rate_hz) + " (runs of " + std::to_string(alpha + 1) +
+                            " samples per token, partly shared with the neighbouring action): lengthen or "
+                            "shorten it by a few hundredths of a second");
         if (too_short)
             fail(where, "duration " + seconds(request.duration) + " is too short: its " +
                             std::to_string(word.size()) + "-token word needs at least " + seconds(lo) + " at " +
