@@ -13,6 +13,8 @@ add_library(smd_recognition STATIC
   src/approximate.cpp
   src/synth.cpp
   src/recognize.cpp
+  src/learn.cpp
+  src/overlap.cpp
 )
 add_library(smd::recognition ALIAS smd_recognition)
 set_target_properties(smd_recognition PROPERTIES EXPORT_NAME recognition POSITION_INDEPENDENT_CODE ON)

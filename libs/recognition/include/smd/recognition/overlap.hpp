@@ -1,0 +1,84 @@
+#pragma once
+// Overlap checks between action patterns (thesis §4.2.4) and looping actions (§4.5).
+//
+// §4.2.4 checks two token regular expressions for a common word: Thompson NFA → DFA (Pattern::compile),
+// complement, product, emptiness, and turns the intersection back into a regular expression (the
+// thesis's example: T_Z* T_Y+ T_X* ∩ T_Z* T_Y+ = T_Z* T_Y+). Besides common words, a word of one
+// action that is a proper prefix of a word of another decides longest-match outcomes in a stream, so
+// it is reported too. Only non-empty words count: the Matcher never reports an empty match.
+
+#include <smd/library.hpp>
+#include <smd/recognition/pattern.hpp>
+#include <smd/recognition/token.hpp>
+
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace smd::recognition {
+
+// §4.5: the words v·u for which u·v is a word of `dfa` (every cyclic shift; contains L(dfa)), as a
+// minimal DFA. Throws smd::Error when the subset construction needs more than max_states states.
+Dfa loop_closure(const Dfa& dfa, std::size_t max_states = 4096);
+
+// The words u for which u·v is accepted for some non-empty v (every state with a live successor
+// accepts), minimal.
+Dfa proper_prefixes(const Dfa& dfa);
+
+// The non-empty words of `dfa` (L ∖ {ε}), minimal.
+Dfa without_empty_word(const Dfa& dfa);
+
+inline constexpr std::size_t kDefaultMaxRegexLength = 2000;
+
+// A regular expression for L(dfa) by state elimination (states of fewest in × out edges first), with
+// light simplification (ε, ∅, x x* = x+, (x)? and unneeded parentheses). The result is accepted by
+// Pattern::compile and denotes the same language, except for the two languages the pattern syntax
+// cannot write: ∅ gives "" and {ε} gives "ε". nullopt when an intermediate expression grows past
+// max_length characters.
+std::optional<std::string> to_regex(const Dfa& dfa, std::size_t max_length = kDefaultMaxRegexLength);
+
+struct Finding {
+    enum Kind {
+        Intersect, // a non-empty word accepted by both a and b, neither language inside the other
+        Subset,    // L(a) ⊂ L(b) (proper; non-empty words)
+        Equal,     // L(a) = L(b) (non-empty words)
+        Prefix     // a non-empty word of a is a proper prefix of a word of b (longest match picks b)
+    };
+    Kind kind = Intersect;
+    std::string a, b;             // action names, or "Interaction/role k" (k 0-based, as in constraints)
+    std::vector<Token> witness;   // a shortest such word (smallest by token id among those)
+    std::vector<Token> continuation; // Prefix only: a shortest non-empty v with witness·v in L(b)
+    // Intersect/Subset/Equal: L(a) ∩ L(b); Prefix: the words of a that are proper prefixes of words of
+    // b. "" when too long (regex_too_long).
+    std::string intersection_regex;
+    bool regex_too_long = false;
+};
+
+const char* to_string(Finding::Kind kind) noexcept; // "intersect", "subset", "equal", "prefix"
+
+struct OverlapOptions {
+    PatternLimits pattern;                          // compiling each pattern
+    std::size_t max_product_states = kDefaultMaxProductStates;
+    std::size_t max_loop_states = 4096;             // loop_closure of "loop": true actions
+    std::size_t max_regex_length = kDefaultMaxRegexLength;
+    bool prefixes = true;                           // report Prefix findings
+    // Include interaction roles. A role is not compared with the action it performs (RoleSpec.action)
+    // nor with the other roles of its interaction: those overlaps are by design.
+    bool roles = true;
+};
+
+// Every pair of actions (and interaction roles): one symmetric finding (Intersect, Subset or Equal)
+// per unordered pair whose languages share a non-empty word, and one Prefix finding per ordered pair
+// (a, b) where one exists. In library order (pairs i < j; the prefix findings of (i, j) then (j, i)
+// after the pair's symmetric one). Actions with "loop": true are checked through loop_closure. Throws
+// smd::Error when a pattern does not compile or a limit is exceeded.
+std::vector<Finding> check_library(const Library& library, const OverlapOptions& options = {});
+
+// Human-readable report, one block per finding ("No overlaps." when none).
+std::string format_report(const std::vector<Finding>& findings);
+// {"clean": bool, "findings": [{"kind", "a", "b", "witness": [names], "continuation": [names]
+// (prefix), "intersection": string or null when too long}]}, with a final newline.
+std::string format_report_json(const std::vector<Finding>& findings);
+
+} // namespace smd::recognition
