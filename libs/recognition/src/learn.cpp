@@ -72,6 +72,7 @@ void add_unique(std::vector<std::string>& list, std::string item) {
 // The optional part õ_i of slot i ("" when every sequence's slot is empty).
 std::string optional_part(const std::vector<Split>& splits, std::size_t slot) {
     std::vector<std::vector<Token>> subsequences;
+    subsequences.reserve(splits.size());
     for (const Split& s : splits) subsequences.push_back(slot < s.slots.size() ? s.slots[slot] : std::vector<Token>{});
     const bool all_equal = std::all_of(subsequences.begin(), subsequences.end(),
                                        [&](const std::vector<Token>& o) { return o == subsequences.front(); });

@@ -69,9 +69,9 @@ Dfa proper_prefixes(const Dfa& dfa) {
 }
 
 Dfa loop_closure(const Dfa& input, std::size_t max_states) {
-    const Dfa d = input.minimized();
-    if (d.empty()) return d;
+    Dfa d = input.minimized();
     const auto n = static_cast<std::uint32_t>(d.state_count());
+    if (d.empty() || n == 0) return d;  // a complete DFA has a state; the guard keeps % n defined
     // NFA state (q, phase, p) → (q * n + p) * 2 + phase. Phase 0 reads v from q towards acceptance;
     // an accepting p moves by ε to phase 1 at the start, which reads u and accepts at p = q.
     const auto code = [n](std::uint32_t q, std::uint32_t phase, std::uint32_t p) {
