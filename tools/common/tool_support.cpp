@@ -9,7 +9,6 @@
 #include <exception>
 #include <filesystem>
 #include <iostream>
-#include <unistd.h>
 #include <vector>
 
 namespace smd::tools {
@@ -57,7 +56,5 @@ std::string bundled_data(const std::string& relative) {
     throw smd::Error("bundled data '" + relative + "' not found (looked in " + tried +
                      "); set SMD_DATA_DIR to the data folder");
 }
-
-bool stderr_is_terminal() { return ::isatty(STDERR_FILENO) == 1; }
 
 } // namespace smd::tools

@@ -32,9 +32,6 @@ std::string bundled_data(const std::string& relative);
 template <class Work>
 auto within_file(const std::string& file, Work&& work) -> decltype(work());
 
-// True when stderr is a terminal (progress output is shown only then, and never with --quiet).
-bool stderr_is_terminal();
-
 template <class Work>
 auto within_file(const std::string& file, Work&& work) -> decltype(work()) {
     try {

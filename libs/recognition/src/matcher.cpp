@@ -172,36 +172,27 @@ void Matcher::Impl::feed(std::size_t pos) noexcept {
     const Token token = events[pos].token;
     const std::size_t end = pos + 1;
     std::size_t kept = 0;
+    // A live (action, state) pair survives this token; in place, since kept never passes the read index.
+    const auto keep = [&](std::uint32_t action, std::uint32_t state) {
+        live_action[kept] = action;
+        live_state[kept] = state;
+        ++kept;
+        last_live[action] = end;
+        if (accepting[state] && end > best_end) {
+            best_end = end;
+            best_action = action;
+        }
+    };
     if (fresh) {
         fresh = false;
         const std::uint32_t b = dispatch_begin[token];
         const std::uint32_t e = dispatch_begin[static_cast<std::size_t>(token) + 1];
-        for (std::uint32_t k = b; k < e; ++k) {
-            const std::uint32_t action = dispatch_action[k];
-            const std::uint32_t state = dispatch_state[k];
-            live_action[kept] = action;
-            live_state[kept] = state;
-            ++kept;
-            last_live[action] = end;
-            if (accepting[state] && end > best_end) {
-                best_end = end;
-                best_action = action;
-            }
-        }
+        for (std::uint32_t k = b; k < e; ++k) keep(dispatch_action[k], dispatch_state[k]);
     } else {
         const std::uint32_t* table = next.data();
         for (std::size_t i = 0; i < live_count; ++i) {
             const std::uint32_t state = table[static_cast<std::size_t>(live_state[i]) * kTokenCount + token];
-            if (state == kDead) continue;
-            const std::uint32_t action = live_action[i];
-            live_action[kept] = action;
-            live_state[kept] = state;
-            ++kept;
-            last_live[action] = end;
-            if (accepting[state] && end > best_end) {
-                best_end = end;
-                best_action = action;
-            }
+            if (state != kDead) keep(live_action[i], state);
         }
     }
     live_count = kept;
