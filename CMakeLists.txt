@@ -22,6 +22,7 @@ include(SmdDependencies)
 
 add_subdirectory(libs/smd)
 add_subdirectory(libs/recognition)
+add_subdirectory(libs/animation)
 
 if(SMD_BUILD_TOOLS)
   add_subdirectory(tools)
