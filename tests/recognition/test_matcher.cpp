@@ -530,3 +530,26 @@ TEST_CASE("the lookahead past the last accepted end is bounded, long cyclic matc
         CHECK(segments[0].tokens.size() == 3000);
     }
 }
+
+TEST_CASE("matcher: a looping action is recognized from any cyclic shift (4.5)", "[matcher][loop]") {
+    smd::ActionSpec circle = act("Circle", "T_X T_Y T_N_X T_N_Y");
+    smd::Library plain = library_of({circle, act("Idle", "(T_STILL)+", true)});
+    smd::Library looping = plain;
+    looping.actions[0].loop = true;
+    const MatcherParams exact_only{.max_distance = -1};
+    for (const char* shifted : {"T_X T_Y T_N_X T_N_Y", "T_Y T_N_X T_N_Y T_X", "T_N_X T_N_Y T_X T_Y",
+                                "T_N_Y T_X T_Y T_N_X"}) {
+        INFO(shifted);
+        const auto events = events_of(std::string(shifted) + " T_STILL");
+        const auto with_loop = match(looping, events, exact_only);
+        REQUIRE(names(with_loop) == std::vector<std::string>{"Circle", "Idle"});
+        CHECK(with_loop[0].segment.match == MatchKind::Exact);
+        CHECK(with_loop[0].tokens.size() == 4);
+    }
+    // Without "loop" only the written start works.
+    CHECK(names(match(plain, events_of("T_Y T_N_X T_N_Y T_X T_STILL"), exact_only)) ==
+          std::vector<std::string>{"unknown", "Idle"});
+    // A shift is not a reordering: a word that is no rotation stays unmatched.
+    CHECK(names(match(looping, events_of("T_Y T_X T_N_X T_N_Y T_STILL"), exact_only)) ==
+          std::vector<std::string>{"unknown", "Idle"});
+}

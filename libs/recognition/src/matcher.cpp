@@ -1,7 +1,8 @@
 // The Matcher of thesis §4.2.3 (Algorithm 1): a streaming maximal-munch lexer over motion tokens
 // with every action of the library run in parallel, the cyclic-action extension of Algorithm 1,
 // T_STILL runs as Idle, and approximate matching (approximate.cpp) for stretches no action matches
-// exactly. The rules are listed on the class in matcher.hpp.
+// exactly. The rules are listed on the class in matcher.hpp. Actions with "loop": true are matched
+// through the union of their pattern's cyclic shifts (§4.5, overlap.cpp's loop_closure).
 //
 // Hot path: all actions' minimal DFAs are copied into one flat transition table whose state 0 is
 // the (shared) dead state, and only the actions still live are stepped, so a token costs one table
@@ -11,7 +12,9 @@
 // maximal-munch lexer must; after a match the tokens read past its end are read again.
 #include "approximate.hpp"
 
+#include <smd/error.hpp>
 #include <smd/recognition/matcher.hpp>
+#include <smd/recognition/overlap.hpp>
 
 #include <algorithm>
 #include <limits>
@@ -22,6 +25,16 @@ namespace smd::recognition {
 namespace {
 
 constexpr std::uint32_t kDead = 0;
+
+// The §4.5 closure of a "loop": true action, its state budget being the pattern's; a blow-up names
+// the action like a pattern error does.
+Dfa loop_closure_of(const Dfa& dfa, const std::string& action, const PatternLimits& limits) {
+    try {
+        return loop_closure(dfa, limits.max_dfa_states);
+    } catch (const Error& e) {
+        throw Error(Location{{}, {}, {}, "action '" + action + "'"}, e.message());
+    }
+}
 
 struct CompiledAction {
     std::string name;
@@ -100,15 +113,17 @@ Matcher::Impl::Impl(const Library& library, MatcherParams matcher_params, const 
     for (std::size_t i = 0; i < library.actions.size(); ++i) {
         const ActionSpec& spec = library.actions[i];
         const Pattern pattern = Pattern::compile(spec.pattern, spec.name, limits);
+        // §4.5: a looping action (a circle) may start at any of its cyclic shifts.
+        const Dfa dfa = spec.loop ? loop_closure_of(pattern.dfa(), spec.name, limits) : pattern.dfa();
         CompiledAction action;
         action.name = spec.name;
         action.library_index = i;
         action.cyclic = spec.cyclic;
-        add_action(pattern.dfa(), std::move(action));
-        levenshtein.emplace_back(pattern.dfa());
+        add_action(dfa, std::move(action));
+        levenshtein.emplace_back(dfa);
         if (!idle_index && spec.name == params.idle_action) {
             idle_index = i;
-            idle_dfa = pattern.dfa();
+            idle_dfa = dfa;
         }
     }
     // Rule 3: still runs the library's Idle does not match itself become Idle, after every action.

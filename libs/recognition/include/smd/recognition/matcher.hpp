@@ -59,6 +59,7 @@ inline constexpr const char* kUnknownAction = "unknown";
 
 // Rules, in order, from the current start token s:
 //  1. Exact: the longest nonempty prefix from s accepted by some action's DFA; ties → library order.
+//     (An action with "loop": true accepts every cyclic shift of its pattern, §4.5.)
 //     Reading stops once no DFA is live (partial matches are tracked until then).
 //  2. Cyclic extension (Algorithm 1, "last action is cyclic && partially matched → add read input to
 //     action curve segment"): when the winner is cyclic and its DFA stayed live past the accepted end
