@@ -17,6 +17,7 @@ smd_add_tool(smd-info)
 smd_add_tool(smd-recognize smd::recognition)
 smd_add_tool(smd-synth smd::recognition)
 smd_add_tool(smd-check smd::recognition)
+smd_add_tool(smd-learn smd::recognition)
 
 # The bundled data the tools default to (action library, examples).
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/data/actions ${PROJECT_SOURCE_DIR}/data/examples

@@ -15,6 +15,9 @@ add_library(smd_recognition STATIC
   src/recognize.cpp
   src/learn.cpp
   src/overlap.cpp
+  src/authoring.cpp
+  src/fewshot.cpp
+  src/dataset.cpp
 )
 add_library(smd::recognition ALIAS smd_recognition)
 set_target_properties(smd_recognition PROPERTIES EXPORT_NAME recognition POSITION_INDEPENDENT_CODE ON)

@@ -9,21 +9,6 @@
 #include <cmath>
 #include <iostream>
 
-namespace {
-
-const smd::Track& only_track(const smd::Take& take, const std::string& id, const std::string& source) {
-    if (!id.empty()) {
-        if (const smd::Track* track = take.find(id)) return *track;
-        throw smd::Error(smd::Location{source, {}, {}, {}}, "no track '" + id + "'");
-    }
-    if (take.tracks.size() != 1)
-        throw smd::Error(smd::Location{source, {}, {}, {}}, "has " + std::to_string(take.tracks.size()) +
-                                                                " tracks; name the gesture's with --track");
-    return take.tracks.front();
-}
-
-} // namespace
-
 int main(int argc, char** argv) {
     CLI::App app{"Recognize the actions of each track of a take (smd-take/1 or smd-stream/1) and write\n"
                  "them as an action list (smd-actions/1). Exit 0 ok, 1 bad input, 2 usage.",
@@ -58,9 +43,9 @@ int main(int argc, char** argv) {
                             s = smd::read_any_take(slow);
             smd::recognition::CalibrationOptions calibration;
             calibration.user = user;
-            const auto profile = smd::recognition::calibrate(only_track(t, track_id, translation),
-                                                             only_track(r, track_id, rotation),
-                                                             only_track(s, track_id, slow), t.rate_hz, calibration);
+            const auto profile = smd::recognition::calibrate(smd::select_track(t, track_id, translation),
+                                                             smd::select_track(r, track_id, rotation),
+                                                             smd::select_track(s, track_id, slow), t.rate_hz, calibration);
             smd::recognition::write_profile(profile, output);
             return smd::tools::kExitOk;
         }

@@ -3,9 +3,11 @@
 #include "tool_support.hpp"
 
 #include <smd/io.hpp>
+#include <smd/recognition/dataset.hpp>
 #include <smd/recognition/synth.hpp>
 
 #include <filesystem>
+#include <iostream>
 
 int main(int argc, char** argv) {
     CLI::App app{"Synthesize a take (smd-take/1) from a story script (smd-script/1).\n"
@@ -15,7 +17,7 @@ int main(int argc, char** argv) {
     std::string script_path, library_path, output = "-";
     bool stream = false;
     smd::recognition::SynthParams params;
-    app.add_option("SCRIPT", script_path, "story script; - reads standard input")->required();
+    app.add_option("SCRIPT", script_path, "story script; - reads standard input");
     app.add_option("-l,--library", library_path,
                    "action library (default: the script's \"library\", else the bundled default library)");
     app.add_option("-o,--output", output, "take to write; - is standard output")->capture_default_str();
@@ -26,7 +28,34 @@ int main(int argc, char** argv) {
         ->capture_default_str()->check(CLI::PositiveNumber);
     app.add_flag("--stream", stream, "write a capture stream (smd-stream/1) instead of a take");
 
+    smd::recognition::DatasetParams data;
+    std::string dir;
+    CLI::App* dataset = app.add_subcommand("dataset", "labelled gestures of simulated users: DIR/<user>/<action>/<k>.smd.json");
+    dataset->add_option("-o,--output", dir, "folder to fill")->required();
+    dataset->add_option("--users", data.users, "simulated users")->capture_default_str()->check(CLI::Range(1, 100));
+    dataset->add_option("--examples", data.examples, "takes per user and action")->capture_default_str()
+        ->check(CLI::Range(1, 1000));
+    dataset->add_option("--seed", data.seed, "seed of users, words and takes")->capture_default_str();
+    dataset->add_option("-l,--library", library_path, "action library (default: the bundled default library)");
+
     return smd::tools::run(app, argc, argv, [&] {
+        if (dataset->parsed()) {
+            if (library_path.empty()) library_path = smd::tools::bundled_data("actions/default.library.json");
+            const smd::Library library = smd::read_library(library_path);
+            const auto takes = smd::tools::within_file(smd::display_name(library_path), [&] {
+                return smd::recognition::synthesize_dataset(library, data);
+            });
+            for (const auto& t : takes) {
+                const std::filesystem::path folder = std::filesystem::path(dir) / t.user / t.action;
+                std::filesystem::create_directories(folder);
+                smd::write_take(t.take, (folder / (std::to_string(t.example) + ".smd.json")).string());
+            }
+            return smd::tools::kExitOk;
+        }
+        if (script_path.empty()) {
+            std::cerr << "smd-synth: error: a SCRIPT is required (see --help)\n";
+            return smd::tools::kExitUsage;
+        }
         const std::string source = smd::display_name(script_path);
         const smd::recognition::Script script = smd::recognition::parse_script(smd::read_text(script_path), source);
         if (library_path.empty() && !script.library.empty()) {

@@ -13,6 +13,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
+#include <sstream>
 #include <limits>
 #include <string>
 #include <utility>
@@ -198,29 +200,62 @@ Track mean_doodle(const std::vector<Track>& tracks, std::size_t count) {
     return mean;
 }
 
-LearnedAction learn_action(const std::vector<Track>& examples, double rate_hz, const SegmenterParams& params) {
+LearnedAction learn_action(const std::vector<Track>& examples, double rate_hz, const SegmenterParams& params,
+                           const std::vector<std::string>& sources) {
     if (examples.size() < 2)
         throw Error("learning an action needs at least two examples, got " + std::to_string(examples.size()));
     if (!(rate_hz > 0.0) || !std::isfinite(rate_hz)) throw Error("learning an action needs a positive rate");
+    const auto where = [&](std::size_t k) {
+        if (k < sources.size()) return Location{sources[k], {}, {}, {}};
+        return located(k < examples.size() ? "example " + std::to_string(k + 1) : "mean doodle");
+    };
     LearnedAction out;
-    const auto tokens_of = [&](const Track& track, const std::string& where) {
-        if (track.size() < 2) throw Error(located(where), "no motion: fewer than two samples");
+    const auto tokens_of = [&](const Track& track, std::size_t k) {
+        if (track.size() < 2) throw Error(where(k), "no motion: fewer than two samples");
         std::vector<Token> tokens;
         for (const TokenEvent& e : segment(track, rate_hz, params)) tokens.push_back(e.token);
-        if (std::none_of(tokens.begin(), tokens.end(), [](Token t) { return t != kStill; }))
-            throw Error(located(where), "no motion: the segmenter found no motion token");
-        return tokens;
+        // The stillness before and after the gesture is where the user held the prop, not the gesture.
+        const auto first = std::find_if(tokens.begin(), tokens.end(), [](Token t) { return t != kStill; });
+        if (first == tokens.end()) throw Error(where(k), "no motion: the segmenter found no motion token");
+        const auto last = std::find_if(tokens.rbegin(), tokens.rend(), [](Token t) { return t != kStill; }).base();
+        return std::vector<Token>(first, last);
     };
     double duration = 0.0;
     for (std::size_t k = 0; k < examples.size(); ++k) {
-        out.sequences.push_back(tokens_of(examples[k], "example " + std::to_string(k + 1)));
+        out.sequences.push_back(tokens_of(examples[k], k));
         duration += examples[k].duration();
     }
     const double count = std::round(duration / static_cast<double>(examples.size()) * rate_hz) + 1.0;
     out.mean = mean_doodle(examples, static_cast<std::size_t>(std::max(2.0, count)));
-    out.sequences.push_back(tokens_of(out.mean, "mean doodle"));
+    out.sequences.push_back(tokens_of(out.mean, examples.size()));
     out.pattern = learn_pattern(out.sequences);
     return out;
+}
+
+LearnedAction learn_examples(const std::vector<Example>& examples, const SegmenterParams& params,
+                             std::vector<std::string>* warnings, double max_duration_ratio) {
+    if (examples.size() < 2)
+        throw Error("learning an action needs at least two examples, got " + std::to_string(examples.size()));
+    const double rate = examples.front().rate_hz;
+    std::vector<Track> tracks;
+    std::vector<std::string> sources;
+    std::size_t shortest = 0, longest = 0;
+    for (std::size_t k = 0; k < examples.size(); ++k) {
+        const Example& e = examples[k];
+        if (e.track.size() < 2) throw Error(Location{e.file, {}, {}, {}}, "no motion: fewer than two samples");
+        tracks.push_back(std::abs(e.rate_hz - rate) > 1e-9 * rate ? resample_rate(e.track, rate) : e.track);
+        sources.push_back(e.file);
+        if (e.track.duration() < examples[shortest].track.duration()) shortest = k;
+        if (e.track.duration() > examples[longest].track.duration()) longest = k;
+    }
+    const double lo = examples[shortest].track.duration(), hi = examples[longest].track.duration();
+    if (warnings && hi > max_duration_ratio * lo) {
+        std::ostringstream w;
+        w << std::setprecision(3) << examples[longest].file << " lasts " << hi << " s but " << examples[shortest].file
+          << " only " << lo << " s; examples of very different lengths make a loose pattern";
+        warnings->push_back(w.str());
+    }
+    return learn_action(tracks, rate, params, sources);
 }
 
 } // namespace smd::recognition

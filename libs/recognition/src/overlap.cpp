@@ -421,6 +421,28 @@ bool skipped(const Item& x, const Item& y) {
 
 } // namespace
 
+std::vector<Shadowed> shadowed_actions(const Library& library, const OverlapOptions& options) {
+    std::vector<Dfa> languages;
+    for (const ActionSpec& a : library.actions) {
+        Dfa d = Pattern::compile(a.pattern, a.name, options.pattern).dfa();
+        if (a.loop) d = loop_closure(d, options.max_loop_states);
+        languages.push_back(without_empty_word(d));
+    }
+    std::vector<Shadowed> out;
+    for (std::size_t i = 0; i < languages.size(); ++i) {
+        if (languages[i].empty()) continue;  // accepts nothing: a pattern problem, not shadowing
+        Dfa left = languages[i];
+        Shadowed s{library.actions[i].name, {}};
+        for (std::size_t j = 0; j < i && !left.empty(); ++j) {
+            if (languages[j].intersect(left, options.max_product_states).empty()) continue;
+            s.by.push_back(library.actions[j].name);
+            left = left.intersect(languages[j].complement(), options.max_product_states).minimized();
+        }
+        if (left.empty()) out.push_back(std::move(s));
+    }
+    return out;
+}
+
 std::vector<Finding> check_library(const Library& library, const OverlapOptions& options) {
     std::vector<Item> items;
     for (const ActionSpec& a : library.actions) {

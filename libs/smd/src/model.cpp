@@ -1,4 +1,5 @@
 // Small lookups and names of the data model (take.hpp, library.hpp, action_list.hpp).
+#include <smd/error.hpp>
 #include <smd/action_list.hpp>
 #include <smd/library.hpp>
 #include <smd/take.hpp>
@@ -17,6 +18,19 @@ auto find_by(Range& range, const Key& key, auto member) -> decltype(&*range.begi
 
 const Track* Take::find(const std::string& id) const noexcept { return find_by(tracks, id, &Track::id); }
 Track* Take::find(const std::string& id) noexcept { return find_by(tracks, id, &Track::id); }
+
+const Track& select_track(const Take& take, const std::string& id, const std::string& source) {
+    if (!id.empty()) {
+        if (const Track* track = take.find(id)) return *track;
+        throw Error(Location{source, {}, {}, {}}, "no track '" + id + "'");
+    }
+    if (take.tracks.size() == 1) return take.tracks.front();
+    if (take.tracks.empty()) throw Error(Location{source, {}, {}, {}}, "has no track");
+    std::string ids;
+    for (const Track& track : take.tracks) ids += (ids.empty() ? "'" : ", '") + track.id + "'";
+    throw Error(Location{source, {}, {}, {}},
+                "has " + std::to_string(take.tracks.size()) + " tracks (" + ids + "); name one with --track");
+}
 
 const ActionSpec* Library::find_action(const std::string& name) const noexcept {
     return find_by(actions, name, &ActionSpec::name);

@@ -18,4 +18,9 @@ struct Take {
     Track* find(const std::string& id) noexcept;
 };
 
+// The track a one-gesture tool works on: the one named `id`, or the only track when `id` is empty.
+// Throws smd::Error located at `source` (the take's file) when there is no such track, or when the
+// take has several and none is named (the message lists their ids).
+const Track& select_track(const Take& take, const std::string& id, const std::string& source);
+
 } // namespace smd

@@ -56,8 +56,27 @@ struct LearnedAction {
 };
 
 // §4.2.5 end to end. The mean doodle gets round(mean duration · rate_hz) + 1 samples so that it is
-// segmented at the examples' rate. Throws smd::Error for fewer than two examples, an example with
-// fewer than two samples or without any motion token (only T_STILL or none), or a motionless mean.
-LearnedAction learn_action(const std::vector<Track>& examples, double rate_hz, const SegmenterParams& params = {});
+// segmented at the examples' rate. The T_STILL tokens before the first and after the last motion
+// token of each sequence are dropped (the prop held before and after the gesture); pauses inside
+// stay. Throws smd::Error for fewer than two examples, an example with fewer than two samples or
+// without any motion token (only T_STILL or none), or a motionless mean; `sources` (one name per
+// example, e.g. its file) locates those errors, else they say "example k".
+LearnedAction learn_action(const std::vector<Track>& examples, double rate_hz, const SegmenterParams& params = {},
+                           const std::vector<std::string>& sources = {});
+
+// An example gesture as read from a file.
+struct Example {
+    std::string file;   // where it came from (messages)
+    Track track;
+    double rate_hz = 90.0;
+    std::string label;  // the action it shows, when known (few-shot data sets)
+};
+
+// learn_action over examples read from files: examples at another rate than the first are resampled
+// to it, errors name the example's file, and `warnings` (when given) receives a message when the
+// longest example lasts more than `max_duration_ratio` times the shortest (a slip of the recorder, or
+// two different gestures).
+LearnedAction learn_examples(const std::vector<Example>& examples, const SegmenterParams& params = {},
+                             std::vector<std::string>* warnings = nullptr, double max_duration_ratio = 2.0);
 
 } // namespace smd::recognition

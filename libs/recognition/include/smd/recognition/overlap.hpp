@@ -75,6 +75,16 @@ struct OverlapOptions {
 // smd::Error when a pattern does not compile or a limit is exceeded.
 std::vector<Finding> check_library(const Library& library, const OverlapOptions& options = {});
 
+// Actions that can never win a match on their own (a doodle of it followed by a pause): every
+// non-empty word they accept is accepted by an action earlier in library order, which exact ties go
+// to. For each such action (in library order), its name and the earlier actions covering it. Loop
+// actions count through their closure.
+struct Shadowed {
+    std::string action;
+    std::vector<std::string> by;
+};
+std::vector<Shadowed> shadowed_actions(const Library& library, const OverlapOptions& options = {});
+
 // Human-readable report, one block per finding ("No overlaps." when none).
 std::string format_report(const std::vector<Finding>& findings);
 // {"clean": bool, "findings": [{"kind", "a", "b", "witness": [names], "continuation": [names]

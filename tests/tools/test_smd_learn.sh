@@ -1,0 +1,77 @@
+#!/usr/bin/env bash
+# smd-learn as a library author meets it: three example takes teach a new action (pattern printed,
+# library written, the new action recognized), replacing an action that would shadow another is
+# refused (exit 3, nothing written) unless --force, bad input names the file, and `eval` reports a
+# few-shot accuracy with a confusion matrix.
+#   test_smd_learn.sh TOOLS_DIR DATA_DIR
+set -uo pipefail
+tools=$1
+learn=$tools/smd-learn
+data=$2
+library=$data/../../data/actions/default.library.json
+failures=0
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+scratch=$(mktemp -d)
+trap 'rm -rf "$scratch"' EXIT
+
+"$learn" --help | grep -q -- "--force" || fail "--help does not list --force"
+"$learn" eval --help | grep -q -- "--shots" || fail "eval --help does not list --shots"
+"$learn" --name X >/dev/null 2>&1; rc=$?
+[[ $rc -eq 2 ]] || fail "no examples should be a usage error (2), got $rc"
+
+# Examples from two simulated users: user1's Stomp and Side Walk Left.
+"$tools/smd-synth" dataset --users 2 --examples 4 --seed 3 -o "$scratch/data" || fail "smd-synth dataset failed"
+stomp=("$scratch/data/user1/Stomp/1.smd.json" "$scratch/data/user1/Stomp/2.smd.json" "$scratch/data/user1/Stomp/3.smd.json")
+for f in "${stomp[@]}"; do [[ -s $f ]] || fail "dataset lacks $f"; done
+
+"$learn" --name "My Stomp" --in-place "${stomp[@]}" --library "$library" -o "$scratch/mine.library.json" \
+  2>"$scratch/report"; rc=$?
+[[ $rc -eq 0 ]] || fail "learning My Stomp should succeed, got $rc: $(cat "$scratch/report")"
+grep -q "^Added My Stomp: T_" "$scratch/report" || fail "report lacks the learned pattern: $(head -3 "$scratch/report")"
+jq -e '.actions | length == 29 and .[-1].name == "My Stomp" and .[-1].in_place == true' \
+  "$scratch/mine.library.json" >/dev/null || fail "library should end with My Stomp (in place)"
+# The fourth, unseen example is recognized as the learned action.
+"$tools/smd-recognize" "$scratch/data/user1/Stomp/4.smd.json" --library "$scratch/mine.library.json" |
+  jq -e '[.tracks[0].actions[].action] | index("My Stomp") != null or index("Stomp") != null' >/dev/null ||
+  fail "the held-out example is not recognized as a stomp"
+
+# Replacing Walk (first in the library) by a sideways stroke shadows Side Walk Left: refused.
+side=("$scratch/data/user1/Side Walk Left/1.smd.json" "$scratch/data/user1/Side Walk Left/2.smd.json")
+"$learn" --name Walk "${side[@]}" --library "$library" -o "$scratch/refused.json" 2>"$scratch/err"; rc=$?
+[[ $rc -eq 3 ]] || fail "shadowing Side Walk Left should be refused with 3, got $rc"
+grep -q "Unrecognizable: every doodle of Side Walk Left now reads as Walk" "$scratch/err" ||
+  fail "refusal message: $(cat "$scratch/err")"
+[[ -e "$scratch/refused.json" ]] && fail "a refused run wrote its library"
+"$learn" --name Walk "${side[@]}" --library "$library" -o "$scratch/forced.json" --force 2>/dev/null ||
+  fail "--force should write the library"
+jq -e '.actions[0].name == "Walk" and .actions[0].clip.animation == "Walk" and .actions[0].cyclic == false' \
+  "$scratch/forced.json" >/dev/null || fail "a replaced action keeps its place and clip"
+
+# Bad input: one example, a motionless take, a library that does not parse, different lengths.
+"$learn" --name A "${stomp[0]}" --library "$library" >/dev/null 2>&1; rc=$?
+[[ $rc -eq 2 ]] || fail "a single example should be a usage error (2), got $rc"
+jq '.tracks[0].samples |= map(.[1:4] = [0.1, 1.0, 0.2] | .[4:8] = [1, 0, 0, 0])' "${stomp[0]}" >"$scratch/still.smd.json"
+"$learn" --name A "$scratch/still.smd.json" "${stomp[1]}" --library "$library" -o "$scratch/never" 2>"$scratch/err"; rc=$?
+[[ $rc -eq 1 ]] || fail "a motionless example should exit 1, got $rc"
+grep -q "still.smd.json.*no motion" "$scratch/err" || fail "no-motion message: $(cat "$scratch/err")"
+printf '{"format": "smd-library/1", "actions": [' >"$scratch/broken.library.json"
+"$learn" --name A "${stomp[@]}" --library "$scratch/broken.library.json" -o "$scratch/never" 2>"$scratch/err"; rc=$?
+[[ $rc -eq 1 ]] || fail "a library that does not parse should exit 1, got $rc"
+grep -q "broken.library.json" "$scratch/err" || fail "bad library message: $(cat "$scratch/err")"
+[[ -e "$scratch/never" ]] && fail "a failed run left its output"
+jq '.tracks[0].samples |= map(.[0] *= 3)' "${stomp[1]}" >"$scratch/slow.smd.json"
+"$learn" --name Slow "${stomp[0]}" "$scratch/slow.smd.json" --library "$library" -o "$scratch/mixed.json" 2>"$scratch/err"
+grep -q "warning: .*lasts .* very different lengths" "$scratch/err" || fail "no length warning: $(cat "$scratch/err")"
+
+# Few-shot evaluation of user2 (3 shots, 1 test take per action).
+"$learn" eval "$scratch/data/user2" --shots 3 --json -o "$scratch/eval.json" || fail "eval failed"
+jq -e '.shots == 3 and .total == 27 and .accuracy > 0.5 and (.confusion | length) == 27 and
+       (.columns | last) == "unknown"' "$scratch/eval.json" >/dev/null ||
+  fail "eval JSON: $(jq -c '{shots, total, accuracy}' "$scratch/eval.json")"
+"$learn" eval "$scratch/data/user2" --shots 3 -o "$scratch/eval.txt" || fail "eval (text) failed"
+grep -q "Confusion matrix" "$scratch/eval.txt" || fail "eval text lacks the matrix"
+"$learn" eval "$scratch/data/user2" --shots 4 2>"$scratch/err"; rc=$?
+[[ $rc -eq 1 ]] && grep -q "no action has more than 4 takes" "$scratch/err" || fail "too many shots: $rc $(cat "$scratch/err")"
+
+echo "smd-learn: $failures failure(s)"
+[[ $failures -eq 0 ]]
