@@ -19,21 +19,34 @@ trap 'rm -rf "$scratch"' EXIT
 "$learn" --name X >/dev/null 2>&1; rc=$?
 [[ $rc -eq 2 ]] || fail "no examples should be a usage error (2), got $rc"
 
-# Examples from two simulated users: user1's Stomp and Side Walk Left.
-"$tools/smd-synth" dataset --users 2 --examples 4 --seed 3 -o "$scratch/data" || fail "smd-synth dataset failed"
+# Examples from two simulated users: a gesture the default library lacks, Stomp and Side Walk Left.
+cat >"$scratch/gestures.library.json" <<'JSON'
+{"format": "smd-library/1", "actions": [
+  {"name": "Zigzag", "pattern": "(T_X_Y)+ (T_N_X_Y)+ (T_X_Y)+"},
+  {"name": "Stomp", "pattern": "(T_Y)+ (T_N_Y)+"},
+  {"name": "Side Walk Left", "pattern": "(T_X)+", "cyclic": true}]}
+JSON
+"$tools/smd-synth" dataset --users 2 --examples 4 --seed 3 --library "$scratch/gestures.library.json" \
+  -o "$scratch/data" || fail "smd-synth dataset failed"
+zigzag=("$scratch/data/user1/Zigzag/1.smd.json" "$scratch/data/user1/Zigzag/2.smd.json" "$scratch/data/user1/Zigzag/3.smd.json")
 stomp=("$scratch/data/user1/Stomp/1.smd.json" "$scratch/data/user1/Stomp/2.smd.json" "$scratch/data/user1/Stomp/3.smd.json")
-for f in "${stomp[@]}"; do [[ -s $f ]] || fail "dataset lacks $f"; done
+for f in "${zigzag[@]}" "${stomp[@]}"; do [[ -s $f ]] || fail "dataset lacks $f"; done
 
-"$learn" --name "My Stomp" --in-place "${stomp[@]}" --library "$library" -o "$scratch/mine.library.json" \
+"$learn" --name Zigzag --in-place "${zigzag[@]}" --library "$library" -o "$scratch/mine.library.json" \
   2>"$scratch/report"; rc=$?
-[[ $rc -eq 0 ]] || fail "learning My Stomp should succeed, got $rc: $(cat "$scratch/report")"
-grep -q "^Added My Stomp: T_" "$scratch/report" || fail "report lacks the learned pattern: $(head -3 "$scratch/report")"
-jq -e '.actions | length == 29 and .[-1].name == "My Stomp" and .[-1].in_place == true' \
-  "$scratch/mine.library.json" >/dev/null || fail "library should end with My Stomp (in place)"
+[[ $rc -eq 0 ]] || fail "learning Zigzag should succeed, got $rc: $(cat "$scratch/report")"
+grep -q "^Added Zigzag: T_" "$scratch/report" || fail "report lacks the learned pattern: $(head -3 "$scratch/report")"
+jq -e '.actions | length == 29 and .[-1].name == "Zigzag" and .[-1].in_place == true' \
+  "$scratch/mine.library.json" >/dev/null || fail "library should end with Zigzag (in place)"
 # The fourth, unseen example is recognized as the learned action.
-"$tools/smd-recognize" "$scratch/data/user1/Stomp/4.smd.json" --library "$scratch/mine.library.json" |
-  jq -e '[.tracks[0].actions[].action] | index("My Stomp") != null or index("Stomp") != null' >/dev/null ||
-  fail "the held-out example is not recognized as a stomp"
+"$tools/smd-recognize" "$scratch/data/user1/Zigzag/4.smd.json" --library "$scratch/mine.library.json" |
+  jq -e '[.tracks[0].actions[].action] | index("Zigzag") != null' >/dev/null ||
+  fail "the held-out example is not recognized as Zigzag"
+# The same gesture learned again under a new name is never recognized (Zigzag takes its words).
+"$learn" --name "Zigzag 2" "${zigzag[@]}" --library "$scratch/mine.library.json" -o "$scratch/never" \
+  2>"$scratch/err"; rc=$?
+[[ $rc -eq 3 ]] && grep -q "Never recognized: every doodle of Zigzag 2 also reads as Zigzag" "$scratch/err" ||
+  fail "a shadowed new action should be refused: $rc $(head -3 "$scratch/err")"
 
 # Replacing Walk (first in the library) by a sideways stroke shadows Side Walk Left: refused.
 side=("$scratch/data/user1/Side Walk Left/1.smd.json" "$scratch/data/user1/Side Walk Left/2.smd.json")
@@ -65,7 +78,7 @@ grep -q "warning: .*lasts .* very different lengths" "$scratch/err" || fail "no 
 
 # Few-shot evaluation of user2 (3 shots, 1 test take per action).
 "$learn" eval "$scratch/data/user2" --shots 3 --json -o "$scratch/eval.json" || fail "eval failed"
-jq -e '.shots == 3 and .total == 27 and .accuracy > 0.5 and (.confusion | length) == 27 and
+jq -e '.shots == 3 and .total == 3 and .accuracy > 0.5 and (.confusion | length) == 3 and
        (.columns | last) == "unknown"' "$scratch/eval.json" >/dev/null ||
   fail "eval JSON: $(jq -c '{shots, total, accuracy}' "$scratch/eval.json")"
 "$learn" eval "$scratch/data/user2" --shots 3 -o "$scratch/eval.txt" || fail "eval (text) failed"
