@@ -76,6 +76,17 @@ jq '.tracks[0].samples |= map(.[0] *= 3)' "${stomp[1]}" >"$scratch/slow.smd.json
 "$learn" --name Slow "${stomp[0]}" "$scratch/slow.smd.json" --library "$library" -o "$scratch/mixed.json" 2>"$scratch/err"
 grep -q "warning: .*lasts .* very different lengths" "$scratch/err" || fail "no length warning: $(cat "$scratch/err")"
 
+# Takes with several tracks: the gesture's track is named with --track.
+for k in 1 2; do
+  jq '.tracks += [.tracks[0] | .id = "other"] | .tracks[0].id = "pen"' "${zigzag[$k]}" >"$scratch/two$k.smd.json"
+done
+"$learn" --name Z2 "$scratch/two1.smd.json" "$scratch/two2.smd.json" --library "$library" -o "$scratch/never" \
+  2>"$scratch/err"; rc=$?
+[[ $rc -eq 1 ]] && grep -q "two1.smd.json: has 2 tracks ('pen', 'other'); name one with --track" "$scratch/err" ||
+  fail "two tracks without --track: $rc $(cat "$scratch/err")"
+"$learn" --name Z2 "$scratch/two1.smd.json" "$scratch/two2.smd.json" --track pen --library "$library" \
+  -o "$scratch/z2.json" 2>/dev/null || fail "--track pen should work"
+
 # Few-shot evaluation of user2 (3 shots, 1 test take per action).
 "$learn" eval "$scratch/data/user2" --shots 3 --json -o "$scratch/eval.json" || fail "eval failed"
 jq -e '.shots == 3 and .total == 3 and .accuracy > 0.5 and (.confusion | length) == 3 and
