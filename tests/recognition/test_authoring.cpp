@@ -39,7 +39,7 @@ TEST_CASE("authoring: an action is shadowed when earlier actions accept all its 
     CHECK(shadowed[0].by == std::vector<std::string>{"Any"});
     CHECK(shadowed[1].action == "Both");
     CHECK(shadowed[2].action == "Mix");
-    CHECK(shadowed[2].by == std::vector<std::string>{"Any", "Z"});  // covered only by the two together
+    CHECK(shadowed[2].by == std::vector<std::string>{"Any", "Z"}); // covered only by the two together
     // Order matters: the general action last shadows nobody but itself.
     const auto reversed = shadowed_actions(library_of({act("Xs", "T_X+"), act("Any", "(T_X|T_Y)+")}));
     CHECK(reversed.empty());
@@ -59,7 +59,7 @@ TEST_CASE("authoring: put_action adds last, replaces in place, reports overlaps 
         CHECK((f.a == "Hop" || f.b == "Hop"));
         if (f.kind == Finding::Prefix && f.a == "Up" && f.b == "Hop") prefix_of_up = true;
     }
-    CHECK(prefix_of_up);  // T_Y (Up) is a proper prefix of T_Y T_N_Y
+    CHECK(prefix_of_up); // T_Y (Up) is a proper prefix of T_Y T_N_Y
 
     const AuthoringResult replaced = put_action(base, act("Walk", "(T_X|T_Z)+"));
     CHECK(replaced.replaced);
@@ -73,7 +73,7 @@ TEST_CASE("authoring: put_action adds last, replaces in place, reports overlaps 
 
     const AuthoringResult useless = put_action(base, act("Right", "T_X"));
     REQUIRE(useless.newly_shadowed.size() == 1);
-    CHECK(useless.newly_shadowed[0].action == "Right");  // Side takes every word of it
+    CHECK(useless.newly_shadowed[0].action == "Right"); // Side takes every word of it
     CHECK_THROWS_WITH(put_action(base, act("Bad", "(T_X")), Catch::Contains("action 'Bad'"));
 }
 
@@ -94,19 +94,20 @@ TEST_CASE("dataset: random words are words of the pattern, and vary", "[dataset]
 }
 
 TEST_CASE("fewshot: actions learned from 3 examples recognize held-out takes of the same user", "[fewshot]") {
-    const smd::Library library = library_of({act("Stomp", "((T_N_X)*) (T_Y)+ (T_N_Y)+"), act("Punch", "((T_X_Z)*) (T_N_Z)+ (T_Z)+ (T_N_Z)+"),
-                                             act("Greet", "(T_Y)+ (T_N_X)+ (T_X)+ (T_N_Y)+"), act("Idle", "(T_STILL)+")});
+    const smd::Library library =
+        library_of({act("Stomp", "((T_N_X)*) (T_Y)+ (T_N_Y)+"), act("Punch", "((T_X_Z)*) (T_N_Z)+ (T_Z)+ (T_N_Z)+"),
+                    act("Greet", "(T_Y)+ (T_N_X)+ (T_X)+ (T_N_Y)+"), act("Idle", "(T_STILL)+")});
     DatasetParams params;
     params.users = 2;
     params.examples = 5;
     params.seed = 11;
     const auto data = synthesize_dataset(library, params);
-    REQUIRE(data.size() == 2 * 3 * 5);  // Idle skipped
+    REQUIRE(data.size() == 2 * 3 * 5); // Idle skipped
     std::map<std::string, std::vector<LabelledTake>> by_user;
     for (const DatasetTake& d : data) {
         CHECK(d.take.tracks.size() == 1);
-        by_user[d.user].push_back({d.user + "/" + d.action + "/" + std::to_string(d.example), d.take.tracks[0],
-                                   d.take.rate_hz, d.action});
+        by_user[d.user].push_back(
+            {d.user + "/" + d.action + "/" + std::to_string(d.example), d.take.tracks[0], d.take.rate_hz, d.action});
     }
     for (const auto& [user, takes] : by_user) {
         const FewShotResult r = evaluate_few_shot(takes, FewShotOptions{});
@@ -116,16 +117,19 @@ TEST_CASE("fewshot: actions learned from 3 examples recognize held-out takes of 
         std::size_t sum = 0;
         for (const auto& row : r.confusion) {
             CHECK(row.size() == 4);
-            for (std::size_t n : row) sum += n;
+            for (std::size_t n : row)
+                sum += n;
         }
         CHECK(sum == r.total);
         CHECK(r.correct <= r.total);
-        CHECK(r.accuracy() >= 0.8);  // three clearly different gestures
-        for (const std::string& p : r.patterns) CHECK_NOTHROW(Pattern::compile(p, "learned"));
+        CHECK(r.accuracy() >= 0.8); // three clearly different gestures
+        for (const std::string& p : r.patterns)
+            CHECK_NOTHROW(Pattern::compile(p, "learned"));
     }
     FewShotOptions too_many;
     too_many.shots = 5;
-    CHECK_THROWS_WITH(evaluate_few_shot(by_user.begin()->second, too_many), Catch::Contains("no action has more than 5"));
+    CHECK_THROWS_WITH(evaluate_few_shot(by_user.begin()->second, too_many),
+                      Catch::Contains("no action has more than 5"));
     FewShotOptions one;
     one.shots = 1;
     CHECK_THROWS_WITH(evaluate_few_shot(by_user.begin()->second, one), Catch::Contains("at least 2 shots"));
@@ -133,8 +137,8 @@ TEST_CASE("fewshot: actions learned from 3 examples recognize held-out takes of 
 
 TEST_CASE("fewshot: position-only takes (identity orientations) learn and recognize in the world frame",
           "[fewshot][position-only]") {
-    const smd::Library library = library_of({act("Up Down", "(T_Y)+ (T_N_Y)+"), act("Right Left", "(T_X)+ (T_N_X)+"),
-                                             act("Idle", "(T_STILL)+")});
+    const smd::Library library = library_of(
+        {act("Up Down", "(T_Y)+ (T_N_Y)+"), act("Right Left", "(T_X)+ (T_N_X)+"), act("Idle", "(T_STILL)+")});
     DatasetParams params;
     params.users = 1;
     params.examples = 4;
@@ -149,7 +153,8 @@ TEST_CASE("fewshot: position-only takes (identity orientations) learn and recogn
             const smd::Sample& b = d.take.tracks[0].samples[i];
             pen.samples[i].p = pen.samples[i - 1].p + glm::inverse(b.q) * (b.p - a.p);
         }
-        for (smd::Sample& s : pen.samples) s.q = glm::dquat(1, 0, 0, 0);
+        for (smd::Sample& s : pen.samples)
+            s.q = glm::dquat(1, 0, 0, 0);
         takes.push_back({d.action + "/" + std::to_string(d.example), pen, d.take.rate_hz, d.action});
     }
     const FewShotResult r = evaluate_few_shot(takes, FewShotOptions{});

@@ -43,7 +43,8 @@ int main(int argc, char** argv) {
     bool json = false;
     CLI::App* eval = app.add_subcommand("eval", "few-shot accuracy: DIR/<action>/<take> learned from K each");
     eval->add_option("DIR", dir, "folder of one folder of example takes per action")->required();
-    eval->add_option("-k,--shots", shots, "examples learned from per action")->capture_default_str()
+    eval->add_option("-k,--shots", shots, "examples learned from per action")
+        ->capture_default_str()
         ->check(CLI::Range(2, 1000));
     eval->add_option("--track", track_id, "track of the gesture in each take (default: the only one)");
     eval->add_option("-p,--profile", profile_path, "calibration profile (smd-profile/1)");
@@ -64,15 +65,15 @@ int main(int argc, char** argv) {
                     std::cerr << "\rsmd-learn: learned " << i << " of " << n << " actions" << (i == n ? "\n" : "")
                               << std::flush;
                 };
-            const auto result = smd::recognition::evaluate_few_shot(smd::recognition::read_labelled_takes(dir, track_id),
-                                                                    options);
+            const auto result =
+                smd::recognition::evaluate_few_shot(smd::recognition::read_labelled_takes(dir, track_id), options);
             smd::write_text_atomic(output, json ? smd::recognition::format_few_shot_json(result)
                                                 : smd::recognition::format_few_shot(result));
             return smd::tools::kExitOk;
         }
         if (spec.name.empty() || examples.size() < 2) {
-            std::cerr << "smd-learn: error: --name and at least two EXAMPLE takes are required (got "
-                      << examples.size() << "; see --help)\n";
+            std::cerr << "smd-learn: error: --name and at least two EXAMPLE takes are required (got " << examples.size()
+                      << "; see --help)\n";
             return smd::tools::kExitUsage;
         }
         std::vector<smd::recognition::Example> learned_from;
@@ -85,7 +86,8 @@ int main(int argc, char** argv) {
         const smd::Library library = smd::read_library(library_path);
         std::vector<std::string> warnings;
         spec.pattern = smd::recognition::learn_examples(learned_from, segmenter, &warnings).pattern;
-        for (const std::string& w : warnings) std::cerr << "smd-learn: warning: " << w << "\n";
+        for (const std::string& w : warnings)
+            std::cerr << "smd-learn: warning: " << w << "\n";
         const auto result = smd::tools::within_file(smd::display_name(library_path),
                                                     [&] { return smd::recognition::put_action(library, spec); });
         std::cerr << smd::recognition::format_authoring(result, spec);

@@ -11,7 +11,7 @@
 namespace smd::recognition {
 
 AuthoringResult put_action(const Library& library, const ActionSpec& action, const OverlapOptions& options) {
-    (void)Pattern::compile(action.pattern, action.name, options.pattern);  // located error first
+    (void)Pattern::compile(action.pattern, action.name, options.pattern); // located error first
     AuthoringResult out;
     out.library = library;
     const auto same = std::find_if(out.library.actions.begin(), out.library.actions.end(),
@@ -30,7 +30,8 @@ AuthoringResult put_action(const Library& library, const ActionSpec& action, con
     }
 
     std::vector<std::string> before;
-    for (const Shadowed& s : shadowed_actions(library, options)) before.push_back(s.action);
+    for (const Shadowed& s : shadowed_actions(library, options))
+        before.push_back(s.action);
     for (Shadowed& s : shadowed_actions(out.library, options)) {
         const bool was = std::find(before.begin(), before.end(), s.action) != before.end();
         if (s.action == action.name || !was) out.newly_shadowed.push_back(std::move(s));
@@ -44,7 +45,8 @@ std::string format_authoring(const AuthoringResult& result, const ActionSpec& ac
     std::string out = (result.replaced ? "Replaced " : "Added ") + action.name + ": " + action.pattern + "\n";
     for (const Shadowed& s : result.newly_shadowed) {
         std::string by;
-        for (const std::string& b : s.by) by += (by.empty() ? "" : ", ") + b;
+        for (const std::string& b : s.by)
+            by += (by.empty() ? "" : ", ") + b;
         out += s.action == action.name ? "Never recognized: every doodle of " + s.action + " also reads as " + by + "\n"
                                        : "Unrecognizable: every doodle of " + s.action + " now reads as " + by + "\n";
     }

@@ -31,7 +31,8 @@ std::optional<std::vector<Token>> shortest_completion(const Dfa& dfa, Dfa::State
         queue.pop_front();
         if (dfa.accepting(s)) {
             std::vector<Token> path;
-            for (Dfa::State c = s; c != from; c = parent[c]) path.push_back(static_cast<Token>(via[c]));
+            for (Dfa::State c = s; c != from; c = parent[c])
+                path.push_back(static_cast<Token>(via[c]));
             std::reverse(path.begin(), path.end());
             return path;
         }
@@ -102,7 +103,8 @@ std::vector<DatasetTake> synthesize_dataset(const Library& library, const Datase
                 throw Error(Location{{}, {}, {}, "action '" + action.name + "'"}, e.message());
             }
             std::string personal;
-            for (const Token t : word) personal += (personal.empty() ? "(" : " (") + std::string(token_name(t)) + ")+";
+            for (const Token t : word)
+                personal += (personal.empty() ? "(" : " (") + std::string(token_name(t)) + ")+";
             // A cyclic word repeats whole; equal neighbours would merge into one stroke across passes.
             if (action.cyclic) personal = "(" + format_tokens(collapse_runs(word)) + ")+";
             Library mine;

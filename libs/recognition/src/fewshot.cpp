@@ -62,14 +62,17 @@ std::vector<LabelledTake> read_labelled_takes(const std::string& dir, const std:
             out.push_back(std::move(t));
         }
     }
-    if (folders == 0) throw Error(Location{dir, {}, {}, {}}, "has no label folder (expected DIR/<action>/<take>.smd.json)");
+    if (folders == 0)
+        throw Error(Location{dir, {}, {}, {}}, "has no label folder (expected DIR/<action>/<take>.smd.json)");
     return out;
 }
 
 FewShotResult evaluate_few_shot(const std::vector<LabelledTake>& takes, const FewShotOptions& options) {
-    if (options.shots < 2) throw Error("few-shot learning needs at least 2 shots, got " + std::to_string(options.shots));
+    if (options.shots < 2)
+        throw Error("few-shot learning needs at least 2 shots, got " + std::to_string(options.shots));
     std::map<std::string, std::vector<const LabelledTake*>> by_label;
-    for (const LabelledTake& t : takes) by_label[t.label].push_back(&t);
+    for (const LabelledTake& t : takes)
+        by_label[t.label].push_back(&t);
 
     FewShotResult result;
     result.shots = options.shots;
@@ -88,7 +91,8 @@ FewShotResult evaluate_few_shot(const std::vector<LabelledTake>& takes, const Fe
         const std::string& label = result.labels[i];
         const auto& list = by_label[label];
         std::vector<Example> examples;
-        for (std::size_t k = 0; k < options.shots; ++k) examples.push_back(*list[k]);
+        for (std::size_t k = 0; k < options.shots; ++k)
+            examples.push_back(*list[k]);
         const LearnedAction learned = learn_examples(examples, options.recognize.segmenter);
         ActionSpec spec;
         spec.name = label;
@@ -97,7 +101,8 @@ FewShotResult evaluate_few_shot(const std::vector<LabelledTake>& takes, const Fe
         result.patterns.push_back(learned.pattern);
         if (options.progress) options.progress(i + 1, result.labels.size());
     }
-    const bool has_idle = std::find(result.labels.begin(), result.labels.end(), options.idle_action) != result.labels.end();
+    const bool has_idle =
+        std::find(result.labels.begin(), result.labels.end(), options.idle_action) != result.labels.end();
     if (!has_idle) {
         ActionSpec idle;
         idle.name = options.idle_action;
@@ -128,8 +133,8 @@ FewShotResult evaluate_few_shot(const std::vector<LabelledTake>& takes, const Fe
                 }
             }
             const auto column = std::find(result.columns.begin(), result.columns.end(), predicted);
-            const auto c = static_cast<std::size_t>(
-                column == result.columns.end() ? result.columns.size() - 1 : column - result.columns.begin());
+            const auto c = static_cast<std::size_t>(column == result.columns.end() ? result.columns.size() - 1
+                                                                                   : column - result.columns.begin());
             ++result.confusion[i][c];
             ++result.total;
             if (c == i) ++result.correct;
@@ -145,17 +150,20 @@ std::string format_few_shot(const FewShotResult& result) {
     out << "Few-shot recognition, " << result.shots << " shots: " << 100.0 * result.accuracy() << "% ("
         << result.correct << " of " << result.total << ")\n\n";
     std::size_t width = 7;
-    for (const std::string& l : result.labels) width = std::max(width, l.size());
+    for (const std::string& l : result.labels)
+        width = std::max(width, l.size());
     for (std::size_t i = 0; i < result.labels.size(); ++i) {
         std::size_t total = 0;
-        for (std::size_t n : result.confusion[i]) total += n;
+        for (std::size_t n : result.confusion[i])
+            total += n;
         out << "  " << std::left << std::setw(static_cast<int>(width)) << result.labels[i] << std::right << "  "
-            << std::setw(3) << result.confusion[i][i] << "/" << std::left << std::setw(3) << total << std::right
-            << "  " << result.patterns[i] << "\n";
+            << std::setw(3) << result.confusion[i][i] << "/" << std::left << std::setw(3) << total << std::right << "  "
+            << result.patterns[i] << "\n";
     }
     if (!result.skipped.empty()) {
         out << "\nSkipped (fewer than " << result.shots + 1 << " takes):";
-        for (const std::string& s : result.skipped) out << " " << s;
+        for (const std::string& s : result.skipped)
+            out << " " << s;
         out << "\n";
     }
     out << "\nConfusion matrix (rows: true action, columns: recognized as; column k is the k-th row's action, "
@@ -167,7 +175,8 @@ std::string format_few_shot(const FewShotResult& result) {
     for (std::size_t i = 0; i < result.labels.size(); ++i) {
         out << std::setw(3) << i + 1 << " " << std::left << std::setw(static_cast<int>(width - 2)) << result.labels[i]
             << std::right;
-        for (std::size_t n : result.confusion[i]) out << std::setw(4) << (n == 0 ? std::string(".") : std::to_string(n));
+        for (std::size_t n : result.confusion[i])
+            out << std::setw(4) << (n == 0 ? std::string(".") : std::to_string(n));
         out << "\n";
     }
     return out.str();
@@ -182,7 +191,8 @@ std::string format_few_shot_json(const FewShotResult& result) {
     j["labels"] = nlohmann::ordered_json::array();
     for (std::size_t i = 0; i < result.labels.size(); ++i) {
         std::size_t total = 0;
-        for (std::size_t n : result.confusion[i]) total += n;
+        for (std::size_t n : result.confusion[i])
+            total += n;
         j["labels"].push_back({{"label", result.labels[i]},
                                {"pattern", result.patterns[i]},
                                {"correct", result.confusion[i][i]},

@@ -1,0 +1,70 @@
+#pragma once
+// Skeleton partition into spine, primary and secondary bones (thesis §5.4.1, Fig. 5.4): the motion
+// scale and reshaping operators (§5.4.2) treat the three classes differently.
+//
+// Spine: the joints on the paths pelvis → chest and pelvis → head. Primary: children of spine joints
+// that are not on the spine (shoulders, hips / upper legs, ...). Secondary: every other joint.
+//
+// Override file (smd-partition/1), one of two forms; joint names are matched exactly, else after the
+// same normalization as the automatic search (case, "mixamorig:"-style prefixes):
+//   {"format": "smd-partition/1", "pelvis": "Hips", "chest": "Spine2", "head": "Head"}
+//       — the thesis's semi-automatic form; "chest" may be left out.
+//   {"format": "smd-partition/1", "spine": ["Hips", "Spine", ..., "Head"], "primary": [...]}
+//       — explicit lists, pelvis first and head last; "primary" may be left out (then: children of
+//       the spine) and may also be given with the first form; "chest" may be added to name it.
+// "format" may be left out; no other member is allowed (a misspelt key is an error, not ignored).
+
+#include <smd/animation/skeleton.hpp>
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace smd::animation {
+
+enum class BoneClass : std::uint8_t { spine, primary, secondary };
+
+const char* to_string(BoneClass bone_class) noexcept;
+
+struct SkeletonPartition {
+    std::size_t pelvis = 0;
+    std::size_t chest = 0;
+    std::size_t head = 0;
+    std::vector<BoneClass> classes; // one per skeleton joint
+
+    bool is(std::size_t joint, BoneClass bone_class) const { return classes[joint] == bone_class; }
+};
+
+// Joints of one class, in skeleton order (parents first).
+std::vector<std::size_t> joints_of(const SkeletonPartition& partition, BoneClass bone_class);
+
+struct PartitionOverride {
+    std::string source; // where it came from, for messages ("hero.partition.json")
+    std::string pelvis;
+    std::string chest; // optional
+    std::string head;
+    std::vector<std::string> spine;   // explicit list; when set, pelvis/head are its ends
+    std::vector<std::string> primary; // explicit list; empty: children of the spine
+};
+
+// Throws smd::Error naming the source (with line and column for JSON syntax errors) for bad JSON, a
+// wrong "format", unknown members, wrong types, or neither a pelvis + head pair nor a spine list.
+PartitionOverride parse_partition_override(std::string_view json_text, const std::string& source);
+PartitionOverride read_partition_override(const std::string& path);
+
+// A joint name reduced for matching: lower case, without namespace prefixes ("mixamorig:",
+// "Armature|", anything up to the last ':' or '|'), without a "mixamorig"/"bip01"/"bip001"-style rig
+// prefix, and without separators (' ', '_', '-', '.'). "mixamorig:Spine1" → "spine1",
+// "Bip01 Pelvis" → "pelvis", "Armature|Hips" → "hips".
+std::string normalized_joint_name(std::string_view name);
+
+// Finds pelvis, chest and head by name and partitions. Throws smd::Error naming the skeleton and
+// listing the names it looked for when no pelvis with a head below it is found (and, like
+// Skeleton::validate, for a malformed skeleton).
+SkeletonPartition partition_skeleton(const Skeleton& skeleton);
+// The override wins over names. Throws smd::Error naming the override's source and the skeleton when
+// a named joint does not exist or the head / chest is not below the pelvis.
+SkeletonPartition partition_skeleton(const Skeleton& skeleton, const PartitionOverride& override_spec);
+
+} // namespace smd::animation

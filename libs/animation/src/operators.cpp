@@ -1,0 +1,264 @@
+// Animation modifier operators, thesis §5.4.2 (motion scale eq. 5.1, cohesion eq. 5.2, contact
+// preservation with FABRIK, the retiming family eq. 5.3, reshaping) and gesture-based retiming
+// §5.3.3. Every operator works on the local joint transforms of a uniformly sampled Clip.
+
+#include <smd/animation/ik.hpp>
+#include <smd/animation/operators.hpp>
+#include <smd/animation/pose.hpp>
+
+#include <smd/arc_length.hpp>
+#include <smd/error.hpp>
+
+#include <glm/gtc/quaternion.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace smd::animation {
+
+glm::dquat scale_rotation(const glm::dquat& q_in, double s) {
+    glm::dquat q = q_in.w < 0.0 ? -q_in : q_in; // shorter arc
+    const double sin_half = std::sqrt(q.x * q.x + q.y * q.y + q.z * q.z);
+    if (sin_half < 1e-15) return {1.0, 0.0, 0.0, 0.0};
+    const double angle = 2.0 * std::atan2(sin_half, q.w) * s;
+    const glm::dvec3 axis = glm::dvec3(q.x, q.y, q.z) / sin_half;
+    return {std::cos(angle / 2.0), axis * std::sin(angle / 2.0)};
+}
+
+namespace {
+
+double bone_scale(const SkeletonPartition& partition, std::size_t joint, double c, ScaleMode mode) {
+    if (mode == ScaleMode::full) return c;
+    return partition.classes[joint] == BoneClass::secondary ? 1.0 : c;
+}
+
+void check_frames(const Clip& clip, std::size_t first, std::size_t last, const char* what) {
+    if (first > last || last >= clip.frame_count)
+        throw Error(Location{{}, {}, {}, "animation '" + clip.name + "'"},
+                    std::string(what) + ": frames " + std::to_string(first) + "–" + std::to_string(last) +
+                        " are not inside the clip's " + std::to_string(clip.frame_count) + " frames");
+}
+
+} // namespace
+
+void motion_scale(Clip& clip, const SkeletonPartition& partition, std::size_t first, std::size_t last, double c,
+                  ScaleMode mode) {
+    check_frames(clip, first, last, "motion scale");
+    if (partition.classes.size() != clip.joint_count)
+        throw Error(Location{{}, {}, {}, "animation '" + clip.name + "'"}, "the partition is of another skeleton");
+    const std::vector<Transform> start(clip.frame(first).begin(), clip.frame(first).end());
+    const std::vector<Transform> old_end(clip.frame(last).begin(), clip.frame(last).end());
+    for (std::size_t f = first; f <= last; ++f)
+        for (std::size_t j = 0; j < clip.joint_count; ++j) {
+            const double s = bone_scale(partition, j, c, mode);
+            Transform& t = clip.at(f, j);
+            const glm::dquat d = start[j].rotation * glm::inverse(t.rotation);
+            t.rotation = glm::normalize(glm::inverse(scale_rotation(d, s)) * start[j].rotation);
+            t.translation = start[j].translation + s * (t.translation - start[j].translation);
+        }
+    // Eq. 5.2: cohesion of the frames after `last`.
+    if (last + 1 >= clip.frame_count) return;
+    const double t_e = double(last) / clip.rate_hz, t_n = double(clip.frame_count - 1) / clip.rate_hz;
+    for (std::size_t j = 0; j < clip.joint_count; ++j) {
+        const Transform& now = clip.at(last, j);
+        const glm::dquat delta = now.rotation * glm::inverse(old_end[j].rotation);
+        const glm::dvec3 shift = now.translation - old_end[j].translation;
+        for (std::size_t f = last + 1; f < clip.frame_count; ++f) {
+            const double w = 1.0 - (double(f) / clip.rate_hz - t_e) / (t_n - t_e);
+            Transform& t = clip.at(f, j);
+            t.rotation = glm::normalize(scale_rotation(delta, w) * t.rotation);
+            t.translation += shift * w;
+        }
+    }
+}
+
+std::vector<FootChain> find_legs(const Skeleton& skeleton, const SkeletonPartition& partition) {
+    const std::vector<glm::dvec3> rest = joint_positions(skeleton, rest_pose(skeleton));
+    std::vector<FootChain> legs;
+    for (const std::size_t p : joints_of(partition, BoneClass::primary)) {
+        if (rest[p].y >= rest[partition.pelvis].y) continue;
+        FootChain leg;
+        leg.joints[0] = p;
+        bool ok = true;
+        for (std::size_t k = 1; k < 3 && ok; ++k) {
+            const auto children = skeleton.children(leg.joints[k - 1]);
+            ok = !children.empty();
+            if (ok) leg.joints[k] = children.front();
+        }
+        if (ok) legs.push_back(leg);
+    }
+    return legs;
+}
+
+namespace {
+std::vector<std::vector<glm::dvec3>> foot_positions(const Clip& clip, const Skeleton& skeleton,
+                                                    const std::vector<FootChain>& legs) {
+    std::vector<std::vector<glm::dvec3>> out(clip.frame_count);
+    std::vector<glm::dmat4> world(skeleton.size());
+    for (std::size_t f = 0; f < clip.frame_count; ++f) {
+        forward_kinematics(skeleton, clip.frame(f), world);
+        for (const FootChain& leg : legs)
+            out[f].emplace_back(world[leg.joints[2]][3]);
+    }
+    return out;
+}
+} // namespace
+
+std::vector<std::vector<bool>> detect_contacts(const Clip& clip, const Skeleton& skeleton,
+                                               const std::vector<FootChain>& legs, const ContactParams& params) {
+    const auto feet = foot_positions(clip, skeleton, legs);
+    double lowest = std::numeric_limits<double>::infinity();
+    for (const auto& frame : feet)
+        for (const glm::dvec3& p : frame)
+            lowest = std::min(lowest, p.y);
+    std::vector<std::vector<bool>> contacts(clip.frame_count, std::vector<bool>(legs.size(), false));
+    for (std::size_t f = 0; f < clip.frame_count; ++f)
+        for (std::size_t l = 0; l < legs.size(); ++l) {
+            const std::size_t g = f + 1 < clip.frame_count ? f + 1 : (f > 0 ? f - 1 : f);
+            const double speed = glm::length(feet[g][l] - feet[f][l]) * clip.rate_hz;
+            contacts[f][l] = feet[f][l].y <= lowest + params.height && speed <= params.speed;
+        }
+    return contacts;
+}
+
+std::size_t preserve_contacts(Clip& clip, const Clip& before, const Skeleton& skeleton,
+                              const std::vector<FootChain>& legs, const std::vector<std::vector<bool>>& contacts) {
+    if (before.frame_count != clip.frame_count || contacts.size() != clip.frame_count)
+        throw Error(Location{{}, {}, {}, "animation '" + clip.name + "'"},
+                    "contact preservation needs the clip before and after the operator, frame for frame");
+    const auto old_feet = foot_positions(before, skeleton, legs);
+    std::vector<glm::dmat4> world(skeleton.size());
+    std::size_t corrected = 0;
+    for (std::size_t f = 0; f < clip.frame_count; ++f)
+        for (std::size_t l = 0; l < legs.size(); ++l) {
+            if (!contacts[f][l]) continue;
+            forward_kinematics(skeleton, clip.frame(f), world);
+            const FootChain& leg = legs[l];
+            const glm::dvec3 foot(world[leg.joints[2]][3]);
+            const glm::dvec3 target{foot.x, old_feet[f][l].y, foot.z};
+            if (std::abs(foot.y - target.y) < 1e-9) continue;
+            ChainIkOptions options;
+            options.fabrik.pole = glm::dvec3(world[leg.joints[1]][3]);
+            const std::array<std::size_t, 3> chain = leg.joints;
+            solve_chain_ik(skeleton, clip.frame(f), chain, target, options);
+            ++corrected;
+        }
+    return corrected;
+}
+
+double StageRetiming::forward(double t) const {
+    double out = 0.0;
+    for (std::size_t i = 0; i < 5; ++i) {
+        const double start = stage_start(source, i), end = source[i];
+        if (t <= start) break;
+        const double d = std::min(t, end) - start;
+        out += timing[i].a * std::pow(d, timing[i].b);
+        if (t <= end) break;
+    }
+    return out;
+}
+
+double StageRetiming::inverse(double tau) const {
+    double before = 0.0;
+    for (std::size_t i = 0; i < 5; ++i) {
+        const double start = stage_start(source, i), end = source[i];
+        const double span = timing[i].a * std::pow(end - start, timing[i].b);
+        if (tau <= before + span || i == 4) {
+            if (end <= start || timing[i].a <= 0.0) return start;
+            const double u = std::max(0.0, tau - before) / timing[i].a;
+            return std::min(end, start + std::pow(u, 1.0 / timing[i].b));
+        }
+        before += span;
+    }
+    return source[4];
+}
+
+StageEnds StageRetiming::output_ends() const {
+    StageEnds out{};
+    for (std::size_t i = 0; i < 5; ++i)
+        out[i] = forward(source[i]);
+    return out;
+}
+
+Clip retime(const Clip& clip, const std::function<double(double)>& source_time, double output_duration,
+            double rate_hz) {
+    if (!(rate_hz > 0.0) || !(output_duration >= 0.0) || !std::isfinite(output_duration))
+        throw Error(Location{{}, {}, {}, "animation '" + clip.name + "'"}, "retiming needs a rate and a duration");
+    Clip out;
+    out.name = clip.name;
+    out.joint_count = clip.joint_count;
+    out.weights = clip.weights;
+    const double intervals = std::ceil(output_duration * rate_hz - 1e-9);
+    out.frame_count = static_cast<std::size_t>(std::max(intervals, 0.0)) + 1;
+    out.rate_hz = out.frame_count > 1 ? double(out.frame_count - 1) / output_duration : rate_hz;
+    out.frames.resize(out.frame_count * out.joint_count);
+    for (std::size_t f = 0; f < out.frame_count; ++f) {
+        const double tau = f + 1 == out.frame_count ? output_duration : double(f) / out.rate_hz;
+        sample(clip, std::clamp(source_time(tau), 0.0, clip.duration()), out.frame(f));
+    }
+    return out;
+}
+
+Clip retime(const Clip& clip, const StageRetiming& retiming, double rate_hz) {
+    return retime(
+        clip, [&](double tau) { return retiming.inverse(tau); }, retiming.forward(retiming.source[4]), rate_hz);
+}
+
+Clip retime_to_gesture(const Clip& clip, const Track& gesture, ArcLength kind, double rate_hz) {
+    if (gesture.size() < 2)
+        throw Error(Location{{}, {}, {}, "track '" + gesture.id + "'"}, "a gesture needs two samples");
+    const std::vector<double> beta =
+        kind == ArcLength::translation ? arc_length_translation(gesture) : arc_length_rotation(gesture);
+    const double length = beta.back();
+    const double t0 = gesture.samples.front().t;
+    const double duration = gesture.duration();
+    const double source_duration = clip.duration();
+    return retime(
+        clip,
+        [&](double tau) {
+            if (length <= 0.0) return duration > 0.0 ? source_duration * tau / duration : 0.0;
+            return source_duration * arc_length_at(gesture, beta, t0 + tau) / length;
+        },
+        duration, rate_hz);
+}
+
+void reshape(Clip& clip, const SkeletonPartition& partition, const StageEnds& stages, ReshapeFeature feature,
+             double delta_theta) {
+    const BoneClass target = feature == ReshapeFeature::horizontal ? BoneClass::spine : BoneClass::primary;
+    const glm::dvec3 axis = feature == ReshapeFeature::horizontal ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 0, 1);
+    const double a0 = stage_start(stages, kAnticipation), a1 = stages[kAnticipation];
+    const double e1 = stages[kExecution], f1 = stages[kFollowThrough];
+    const auto weight = [&](double t) {
+        if (t < a0 || t > f1) return 0.0;
+        if (t < a1) return a1 > a0 ? (t - a0) / (a1 - a0) : 1.0;
+        if (t <= e1) return 1.0;
+        return f1 > e1 ? (f1 - t) / (f1 - e1) : 0.0;
+    };
+    for (std::size_t f = 0; f < clip.frame_count; ++f) {
+        const double w = weight(double(f) / clip.rate_hz);
+        if (w <= 0.0) continue;
+        const glm::dquat shift = glm::angleAxis(delta_theta * w, axis);
+        for (std::size_t j = 0; j < clip.joint_count; ++j)
+            if (partition.classes[j] == target) clip.at(f, j).rotation = glm::normalize(clip.at(f, j).rotation * shift);
+    }
+}
+
+std::vector<double> mean_joint_speeds(const Clip& clip, const Skeleton& skeleton) {
+    std::vector<double> out(clip.frame_count, 0.0);
+    if (clip.frame_count < 2 || skeleton.size() == 0) return out;
+    std::vector<glm::dmat4> a(skeleton.size()), b(skeleton.size());
+    forward_kinematics(skeleton, clip.frame(0), a);
+    for (std::size_t f = 0; f + 1 < clip.frame_count; ++f) {
+        forward_kinematics(skeleton, clip.frame(f + 1), b);
+        double sum = 0.0;
+        for (std::size_t j = 0; j < skeleton.size(); ++j)
+            sum += glm::length(glm::dvec3(b[j][3]) - glm::dvec3(a[j][3]));
+        out[f] = sum / double(skeleton.size()) * clip.rate_hz;
+        std::swap(a, b);
+    }
+    out.back() = out[clip.frame_count - 2];
+    return out;
+}
+
+} // namespace smd::animation

@@ -1,0 +1,293 @@
+// Operators of §5.4.2 / §5.3.3 and the Laban modifiers of §5.4.3 on a small humanoid: motion scale
+// (identity at c = 1, start pose at c = 0, partial leaves secondary bones alone, cohesion keeps the
+// clip continuous), contact preservation by IK, the retiming family (inverse, order and end times),
+// gesture retiming, reshaping, and the modifiers' documented properties (neutral = identity, Weight
+// keeps the duration, Time changes it, Sudden shortens the execution, Strong widens the motion).
+#include <smd/animation/laban_modifiers.hpp>
+#include <smd/animation/operators.hpp>
+#include <smd/animation/partition.hpp>
+#include <smd/animation/pose.hpp>
+#include <smd/error.hpp>
+
+#include <catch2/catch.hpp>
+#include <glm/gtc/quaternion.hpp>
+
+#include <cmath>
+#include <random>
+
+using namespace smd::animation;
+
+namespace {
+
+Skeleton humanoid() {
+    Skeleton s;
+    s.name = "test humanoid";
+    const auto add = [&](const char* name, int parent, glm::dvec3 t) {
+        Joint j;
+        j.name = name;
+        j.parent = parent;
+        j.rest.translation = t;
+        s.joints.push_back(j);
+        return static_cast<int>(s.joints.size() - 1);
+    };
+    const int hips = add("Hips", -1, {0, 0.95, 0});
+    const int spine = add("Spine", hips, {0, 0.12, 0});
+    const int chest = add("Spine2", spine, {0, 0.25, 0});
+    const int neck = add("Neck", chest, {0, 0.15, 0});
+    add("Head", neck, {0, 0.1, 0});
+    const int larm = add("LeftArm", chest, {0.2, 0.1, 0});
+    const int lfore = add("LeftForeArm", larm, {0.28, 0, 0});
+    add("LeftHand", lfore, {0.25, 0, 0});
+    const int rarm = add("RightArm", chest, {-0.2, 0.1, 0});
+    const int rfore = add("RightForeArm", rarm, {-0.28, 0, 0});
+    add("RightHand", rfore, {-0.25, 0, 0});
+    const int lup = add("LeftUpLeg", hips, {0.1, -0.05, 0});
+    const int lleg = add("LeftLeg", lup, {0, -0.42, 0});
+    add("LeftFoot", lleg, {0, -0.42, 0.02});
+    const int rup = add("RightUpLeg", hips, {-0.1, -0.05, 0});
+    const int rleg = add("RightLeg", rup, {0, -0.42, 0});
+    add("RightFoot", rleg, {0, -0.42, 0.02});
+    s.validate();
+    return s;
+}
+
+glm::dquat rot(double angle, glm::dvec3 axis) { return glm::angleAxis(angle, glm::normalize(axis)); }
+
+double smooth(double u) { return u <= 0 ? 0 : u >= 1 ? 1 : u * u * (3 - 2 * u); }
+
+// A punch: rest (prep) → wind back (anticipation) → strike (execution) → recoil → back to rest.
+// Stage ends 0.2, 0.5, 0.7, 1.0, 1.3; the body twists with it; the knees flex a little.
+Clip punch(const Skeleton& s, double rate = 60.0) {
+    RawClip raw;
+    raw.name = "Punch";
+    const std::vector<double> keys = {0.0, 0.2, 0.5, 0.7, 1.0, 1.3};
+    const std::vector<double> arm = {0.0, 0.1, -0.9, 1.2, 0.9, 0.0}; // about y: back then forward
+    const std::vector<double> twist = {0.0, 0.0, -0.3, 0.35, 0.2, 0.0};
+    const std::vector<double> crouch = {0.0, 0.0, -0.04, -0.02, -0.01, 0.0};
+    RawJointTrack a;
+    a.joint = *s.find("RightArm");
+    RawJointTrack sp;
+    sp.joint = *s.find("Spine");
+    RawJointTrack hips;
+    hips.joint = *s.find("Hips");
+    RawJointTrack fore;
+    fore.joint = *s.find("RightForeArm");
+    for (double t = 0.0; t <= 1.3 + 1e-9; t += 0.02) {
+        std::size_t k = 0;
+        while (k + 2 < keys.size() && t > keys[k + 1])
+            ++k;
+        const double u = smooth((t - keys[k]) / (keys[k + 1] - keys[k]));
+        const auto lerp = [&](const std::vector<double>& v) { return v[k] + (v[k + 1] - v[k]) * u; };
+        a.rotation.times.push_back(t);
+        a.rotation.values.push_back(rot(lerp(arm), {0, 1, 0}));
+        fore.rotation.times.push_back(t);
+        fore.rotation.values.push_back(rot(0.8 - 0.6 * std::abs(lerp(arm)) / 1.2, {0, 1, 0}));
+        sp.rotation.times.push_back(t);
+        sp.rotation.values.push_back(rot(lerp(twist), {0, 1, 0}));
+        hips.translation.times.push_back(t);
+        hips.translation.values.push_back({0, 0.95 + lerp(crouch), 0});
+    }
+    raw.tracks = {a, fore, sp, hips};
+    return build_clip(raw, s, rate);
+}
+
+const StageEnds kPunchStages{0.2, 0.5, 0.7, 1.0, 1.3};
+
+double rotation_range(const Clip& clip, const SkeletonPartition& p) {
+    double range = 0.0;
+    for (std::size_t j = 0; j < clip.joint_count; ++j) {
+        if (p.classes[j] == BoneClass::secondary) continue;
+        for (std::size_t f = 0; f < clip.frame_count; ++f)
+            range = std::max(range, glm::angle(clip.at(f, j).rotation * glm::inverse(clip.at(0, j).rotation)));
+    }
+    return range;
+}
+
+double max_pose_difference(const Clip& a, const Clip& b) {
+    double d = 0.0;
+    for (std::size_t i = 0; i < a.frames.size(); ++i) {
+        d = std::max(d, glm::length(a.frames[i].translation - b.frames[i].translation));
+        d = std::max(d, 1.0 - std::abs(glm::dot(a.frames[i].rotation, b.frames[i].rotation)));
+    }
+    return d;
+}
+
+} // namespace
+
+TEST_CASE("scale_rotation scales the angle about the same axis", "[operators]") {
+    const glm::dquat q = rot(0.8, {1, 2, 3});
+    CHECK(glm::angle(scale_rotation(q, 1.0) * glm::inverse(q)) == Approx(0.0).margin(1e-9));
+    CHECK(glm::angle(scale_rotation(q, 0.0)) == Approx(0.0).margin(1e-12));
+    CHECK(glm::angle(scale_rotation(q, 2.0)) == Approx(1.6));
+    CHECK(glm::angle(scale_rotation(-q, 0.5)) == Approx(0.4)); // the shorter arc of a sign-flipped q
+}
+
+TEST_CASE("motion scale: c = 1 is the identity, c = 0 holds the start pose, cohesion keeps continuity", "[operators]") {
+    const Skeleton s = humanoid();
+    const SkeletonPartition p = partition_skeleton(s);
+    const Clip neutral = punch(s);
+    Clip same = neutral;
+    motion_scale(same, p, 12, 42, 1.0, ScaleMode::full);
+    CHECK(max_pose_difference(same, neutral) < 1e-12);
+
+    Clip held = neutral;
+    motion_scale(held, p, 12, 30, 0.0, ScaleMode::full);
+    for (std::size_t f = 12; f <= 30; ++f)
+        for (std::size_t j = 0; j < s.size(); ++j) {
+            CHECK(glm::length(held.at(f, j).translation - neutral.at(12, j).translation) < 1e-12);
+            CHECK(std::abs(glm::dot(held.at(f, j).rotation, neutral.at(12, j).rotation)) == Approx(1.0).margin(1e-12));
+        }
+    // Eq. 5.2: no jump after the scaled stage, and the clip's last frame is untouched.
+    for (std::size_t j = 0; j < s.size(); ++j) {
+        const double step = glm::angle(held.at(31, j).rotation * glm::inverse(held.at(30, j).rotation));
+        const double neutral_step = glm::angle(neutral.at(31, j).rotation * glm::inverse(neutral.at(30, j).rotation));
+        CHECK(step < neutral_step + 0.08);
+        CHECK(glm::angle(held.at(held.frame_count - 1, j).rotation *
+                         glm::inverse(neutral.at(neutral.frame_count - 1, j).rotation)) < 1e-9);
+    }
+    // Partial: only spine and primary bones change.
+    Clip partial = neutral;
+    motion_scale(partial, p, 0, neutral.frame_count - 1, 2.0, ScaleMode::partial);
+    const std::size_t forearm = *s.find("RightForeArm"), arm = *s.find("RightArm");
+    CHECK(p.classes[forearm] == BoneClass::secondary);
+    for (std::size_t f = 0; f < neutral.frame_count; ++f)
+        CHECK(glm::dot(partial.at(f, forearm).rotation, neutral.at(f, forearm).rotation) == Approx(1.0).margin(1e-12));
+    CHECK(rotation_range(partial, p) > 1.5 * rotation_range(neutral, p));
+    CHECK_THROWS_AS(motion_scale(partial, p, 5, neutral.frame_count, 1.0, ScaleMode::full), smd::Error);
+    CHECK(glm::angle(partial.at(40, arm).rotation) > glm::angle(neutral.at(40, arm).rotation));
+}
+
+TEST_CASE("contact preservation puts planted feet back on the ground after a motion scale", "[operators][ik]") {
+    const Skeleton s = humanoid();
+    const SkeletonPartition p = partition_skeleton(s);
+    const Clip neutral = punch(s);
+    const auto legs = find_legs(s, p);
+    REQUIRE(legs.size() == 2);
+    CHECK(s.joints[legs[0].joints[2]].name.find("Foot") != std::string::npos);
+    const auto contacts = detect_contacts(neutral, s, legs);
+    std::size_t planted = 0;
+    for (const auto& frame : contacts)
+        planted += std::count(frame.begin(), frame.end(), true);
+    CHECK(planted > neutral.frame_count); // both feet stand for most of the punch
+
+    Clip scaled = neutral;
+    motion_scale(scaled, p, 0, neutral.frame_count - 1, 2.0, ScaleMode::full); // the crouch doubles: feet sink
+    const std::size_t corrected = preserve_contacts(scaled, neutral, s, legs, contacts);
+    CHECK(corrected > 0);
+    for (std::size_t f = 0; f < neutral.frame_count; ++f) {
+        const auto before = joint_positions(s, neutral.frame(f));
+        const auto after = joint_positions(s, scaled.frame(f));
+        for (std::size_t l = 0; l < legs.size(); ++l)
+            if (contacts[f][l]) CHECK(after[legs[l].joints[2]].y == Approx(before[legs[l].joints[2]].y).margin(1e-4));
+    }
+}
+
+TEST_CASE("stage retiming: forward and inverse agree, keep order and map the stage ends", "[operators]") {
+    StageRetiming r;
+    r.source = kPunchStages;
+    CHECK(r.forward(0.9) == Approx(0.9));
+    r.timing[kAnticipation] = {2.0, 1.0};
+    r.timing[kExecution] = {1.0 / 3.0, 0.6};
+    std::mt19937_64 rng(3);
+    std::uniform_real_distribution<double> u(0.0, 1.3);
+    double previous = -1.0;
+    for (double t = 0.0; t <= 1.3; t += 0.01) {
+        const double tau = r.forward(t);
+        CHECK(tau >= previous);
+        previous = tau;
+        CHECK(r.inverse(tau) == Approx(t).margin(1e-9));
+    }
+    const StageEnds out = r.output_ends();
+    CHECK(out[kPreparation] == Approx(0.2));
+    CHECK(out[kAnticipation] - out[kPreparation] == Approx(0.6));
+    CHECK(out[kExecution] - out[kAnticipation] == Approx(std::pow(0.2, 0.6) / 3.0));
+    CHECK(out[kTransition] - out[kFollowThrough] == Approx(0.3));
+    const Skeleton s = humanoid();
+    const Clip neutral = punch(s);
+    const Clip retimed = retime(neutral, r, 60.0);
+    CHECK(retimed.duration() == Approx(out[kTransition]).margin(1e-9));
+    for (std::size_t j = 0; j < s.size(); ++j) {
+        CHECK(glm::dot(retimed.at(retimed.frame_count - 1, j).rotation,
+                       neutral.at(neutral.frame_count - 1, j).rotation) == Approx(1.0).margin(1e-12));
+    }
+}
+
+TEST_CASE("gesture retiming follows the gesture's arc length", "[operators]") {
+    const Skeleton s = humanoid();
+    const Clip neutral = punch(s);
+    smd::Track gesture;
+    gesture.id = "g";
+    // Moves for 1 s, pauses 1 s, moves 1 s: the clip advances only while the gesture moves.
+    for (int k = 0; k <= 90; ++k) {
+        smd::Sample x;
+        x.t = k / 30.0;
+        const double moved = k <= 30 ? k : (k <= 60 ? 30 : k - 30);
+        x.p = {0.01 * moved, 1.0, 0.0};
+        gesture.samples.push_back(x);
+    }
+    const Clip r = retime_to_gesture(neutral, gesture, ArcLength::translation, 30.0);
+    CHECK(r.duration() == Approx(3.0));
+    const std::size_t arm = *s.find("RightArm");
+    std::vector<Transform> mid(s.size());
+    sample(neutral, neutral.duration() / 2.0, mid);
+    for (std::size_t f = 30; f <= 60; ++f)
+        CHECK(std::abs(glm::dot(r.at(f, arm).rotation, mid[arm].rotation)) == Approx(1.0).margin(1e-9));
+}
+
+TEST_CASE("reshape shifts spine bones during execution only", "[operators]") {
+    const Skeleton s = humanoid();
+    const SkeletonPartition p = partition_skeleton(s);
+    const Clip neutral = punch(s);
+    Clip shaped = neutral;
+    reshape(shaped, p, kPunchStages, ReshapeFeature::horizontal, 0.1);
+    const std::size_t spine = *s.find("Spine");
+    const auto frame = [&](double t) { return static_cast<std::size_t>(std::round(t * neutral.rate_hz)); };
+    CHECK(glm::angle(glm::inverse(neutral.at(frame(0.6), spine).rotation) * shaped.at(frame(0.6), spine).rotation) ==
+          Approx(0.1));
+    CHECK(glm::dot(neutral.at(frame(0.1), spine).rotation, shaped.at(frame(0.1), spine).rotation) == Approx(1.0));
+    CHECK(glm::dot(neutral.at(frame(1.2), spine).rotation, shaped.at(frame(1.2), spine).rotation) == Approx(1.0));
+}
+
+TEST_CASE("Laban modifiers: neutral is the identity; Weight keeps the duration, Time changes it", "[laban-modifiers]") {
+    const Skeleton s = humanoid();
+    const SkeletonPartition p = partition_skeleton(s);
+    const Clip neutral = punch(s, 30.0);
+    const StylizedClip same = stylize(neutral, s, p, kPunchStages, 0.0, 0.0);
+    CHECK(max_pose_difference(same.clip, neutral) < 1e-9);
+    for (double w : {-1.0, -0.5, 0.5, 1.0}) {
+        const StylizedClip out = apply_weight(neutral, s, p, kPunchStages, w);
+        CHECK(out.clip.duration() == Approx(neutral.duration()).margin(1e-9));
+    }
+    const StylizedClip sudden = apply_time(neutral, s, p, kPunchStages, 1.0);
+    const StylizedClip sustained = apply_time(neutral, s, p, kPunchStages, -1.0);
+    CHECK(std::abs(sudden.clip.duration() - neutral.duration()) > 0.05);
+    CHECK(std::abs(sustained.clip.duration() - neutral.duration()) > 0.02); // anticipation −0.15 s, execution +0.115 s
+    const auto execution = [](const StageEnds& e) { return e[kExecution] - e[kAnticipation]; };
+    CHECK(execution(sudden.stages) < execution(kPunchStages));
+    CHECK(execution(sustained.stages) > execution(kPunchStages));
+    CHECK(sudden.stages[kTransition] == Approx(sudden.clip.duration()));
+    CHECK_THROWS_WITH(apply_time(neutral, s, p, kPunchStages, 1.5), Catch::Contains("[-1, 1]"));
+    StageEnds bad = kPunchStages;
+    bad[kExecution] = 0.1;
+    CHECK_THROWS_WITH(apply_weight(neutral, s, p, bad, 0.5), Catch::Contains("must not decrease"));
+}
+
+TEST_CASE("Laban modifiers: Strong widens and Light narrows the spine and primary rotation range",
+          "[laban-modifiers]") {
+    const Skeleton s = humanoid();
+    const SkeletonPartition p = partition_skeleton(s);
+    const Clip neutral = punch(s, 30.0);
+    const double range = rotation_range(neutral, p);
+    CHECK(rotation_range(apply_weight(neutral, s, p, kPunchStages, 1.0).clip, p) > 1.3 * range);
+    CHECK(rotation_range(apply_weight(neutral, s, p, kPunchStages, -1.0).clip, p) < 0.8 * range);
+    // Sudden and Sustained down-scale the anticipation: the wind-back is smaller.
+    const std::size_t arm = *s.find("RightArm");
+    const auto wind_back = [&](const StylizedClip& c) {
+        double most = 0.0;
+        for (std::size_t f = 0; c.clip.frame_count > 0 && double(f) / c.clip.rate_hz <= c.stages[kAnticipation]; ++f)
+            most = std::max(most, glm::angle(c.clip.at(f, arm).rotation));
+        return most;
+    };
+    const StylizedClip none{neutral, kPunchStages};
+    CHECK(wind_back(apply_time(neutral, s, p, kPunchStages, 1.0)) < 0.5 * wind_back(none));
+}
