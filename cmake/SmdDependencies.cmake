@@ -12,3 +12,6 @@ endif()
 if(SMD_BUILD_BENCH)
   find_package(benchmark REQUIRED CONFIG)
 endif()
+# tinygltf (Debian libtinygltf-dev): header only for us, compiled once in libs/animation's
+# tinygltf_impl.cpp; its JSON parser is nlohmann-json's (found above).
+find_path(SMD_TINYGLTF_INCLUDE_DIR tiny_gltf.h REQUIRED)
