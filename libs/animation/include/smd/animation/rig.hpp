@@ -1,0 +1,85 @@
+#pragma once
+// The project's own characters as readable data (data/characters/README.md): a rig file
+// (smd-rig/1: joints, body capsules, joint groups) and keyframe clips (smd-keyframes/1: Euler-angle
+// key poses with cyclic / travel metadata and the five stage end times of thesis §2.1.2, Fig. 2.2).
+
+#include <smd/animation/capsule_mesh.hpp>
+#include <smd/animation/clip.hpp>
+#include <smd/animation/skeleton.hpp>
+
+#include <array>
+#include <cstddef>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace smd::animation {
+
+// A point fixed to a joint (its local space), e.g. the heel under the ankle.
+struct JointPoint {
+    std::size_t joint = 0;
+    glm::dvec3 point{0.0};
+};
+
+// One foot for ground contact: the ankle and toe joints and the sole points that touch the ground
+// when the foot stands flat (heel, ball, toe tip).
+struct FootGroup {
+    std::string name;
+    std::size_t ankle = 0;
+    std::size_t toe = 0;
+    std::vector<JointPoint> sole;
+};
+
+// Named joint groups (thesis §5.4.1: the spine is the chain pelvis → chest → head).
+struct RigGroups {
+    std::size_t pelvis = 0;
+    std::size_t chest = 0;
+    std::size_t head = 0;
+    std::vector<std::size_t> spine;
+    std::vector<std::size_t> hands;
+    std::vector<FootGroup> feet;
+};
+
+struct RigFile {
+    Skeleton skeleton;             // inverse bind matrices computed from the rest pose
+    std::vector<Capsule> capsules; // body shapes: the mannequin's mesh and collision capsules
+    RigGroups groups;
+    double height = 0.0; // declared standing height (metres)
+};
+
+// smd-rig/1. `source` names the document in messages. Throws smd::Error naming the file and the
+// element (joint, capsule, group) for unknown or repeated joint names, parents listed after their
+// children, non-finite numbers or non-positive radii.
+RigFile parse_rig(std::string_view text, const std::string& source);
+RigFile read_rig(const std::string& path);
+
+// The five stages of an action (thesis §2.1.2, Fig. 2.2), in order.
+enum class ActionStage { preparation, anticipation, execution, follow_through, transition };
+inline constexpr std::size_t action_stage_count = 5;
+const char* to_string(ActionStage stage) noexcept;
+
+struct KeyframeClip {
+    RawClip raw;            // one channel per animated joint, every channel keyed at the same times
+    bool cyclic = false;    // last key repeats the first (root advanced by stride_m along travel)
+    bool in_place = false;  // the root stays over its start
+    bool jumping = false;   // leaves the ground during execution
+    double stride_m = 0.0;  // root displacement per clip (per cycle when cyclic), 0 when in place
+    glm::dvec3 travel{0.0}; // unit travel direction in the character frame ({0,0,0} when in place)
+    double duration = 0.0;
+    // End time of each stage, non-decreasing, the last equal to the duration.
+    std::array<double, action_stage_count> stage_end{};
+    std::vector<double> key_times; // the clip's key times (shared by every channel)
+
+    double stage_start(ActionStage stage) const;
+    double stage_finish(ActionStage stage) const { return stage_end[static_cast<std::size_t>(stage)]; }
+};
+
+// smd-keyframes/1 for `skeleton`. Throws smd::Error naming the file and the element: unknown joint
+// names in a key, key times that do not increase or do not end at the duration, stage times out of
+// order or outside the clip, a cyclic clip whose last key differs from its first.
+KeyframeClip parse_keyframe_clip(std::string_view text, const std::string& source, const Skeleton& skeleton);
+KeyframeClip read_keyframe_clip(const std::string& path, const Skeleton& skeleton);
+// Every *.clip.json in a folder, sorted by clip name.
+std::vector<KeyframeClip> read_keyframe_clips(const std::string& folder, const Skeleton& skeleton);
+
+} // namespace smd::animation

@@ -1,0 +1,525 @@
+// Readers of the project's own character data (data/characters/README.md): smd-rig/1 rig files
+// (joints, body capsules, joint groups) into a Skeleton, and smd-keyframes/1 clips (Euler-angle key
+// poses, R = Rz·Ry·Rx as thesis eq. 4.3, with the five stage end times of §2.1.2 / Fig. 2.2) into a
+// RawClip. "smooth" clips use monotone cubic (Fritsch–Carlson / PCHIP) tangents per component: a
+// key that is an extreme of a channel gets a zero tangent, so every extreme pose is a point where
+// the motion comes to rest — the stage boundaries §5.3.2 looks for — and nothing overshoots a key
+// (a foot keyed on the ground does not dip below it between keys).
+
+#include <smd/animation/pose.hpp>
+#include <smd/animation/rig.hpp>
+#include <smd/error.hpp>
+#include <smd/io.hpp>
+#include <smd/rotation.hpp>
+#include <smd/units.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+#include <optional>
+#include <unordered_set>
+
+namespace smd::animation {
+
+namespace {
+
+using Json = nlohmann::json;
+
+constexpr double degree = std::numbers::pi / 180.0;
+constexpr std::array<const char*, action_stage_count> stage_names{"preparation", "anticipation", "execution",
+                                                                  "follow_through", "transition"};
+
+// Parses JSON text, mapping nlohmann's byte offset to a line and column of the source.
+Json parse_json(std::string_view text, const std::string& source) {
+    try {
+        return Json::parse(text.begin(), text.end());
+    } catch (const Json::parse_error& e) {
+        Location loc{source, {}, {}, {}};
+        const std::size_t offset = std::min<std::size_t>(e.byte > 0 ? e.byte - 1 : 0, text.size());
+        std::size_t line = 1, line_start = 0;
+        for (std::size_t i = 0; i < offset; ++i)
+            if (text[i] == '\n') {
+                ++line;
+                line_start = i + 1;
+            }
+        loc.line = line;
+        loc.column = offset - line_start + 1;
+        std::string message = e.what();
+        const std::size_t colon = message.rfind(": ");
+        if (colon != std::string::npos) message = message.substr(colon + 2);
+        throw Error(loc, "invalid JSON: " + message);
+    }
+}
+
+// Typed access that names the element in its errors.
+class Reader {
+public:
+    explicit Reader(std::string source) : m_source(std::move(source)) {}
+
+    [[noreturn]] void fail(const std::string& where, const std::string& message) const {
+        throw Error(Location{m_source, {}, {}, where}, message);
+    }
+    const Json& member(const Json& object, const char* key, const std::string& where) const {
+        if (!object.is_object()) fail(where, "expected an object");
+        const auto it = object.find(key);
+        if (it == object.end()) fail(where, std::string("missing \"") + key + "\"");
+        return *it;
+    }
+    const Json* optional_member(const Json& object, const char* key, const std::string& where) const {
+        if (!object.is_object()) fail(where, "expected an object");
+        const auto it = object.find(key);
+        return it == object.end() ? nullptr : &*it;
+    }
+    double number(const Json& value, const std::string& where) const {
+        if (!value.is_number()) fail(where, "expected a number");
+        const double v = value.get<double>();
+        if (!std::isfinite(v)) fail(where, "number is not finite");
+        return v;
+    }
+    bool boolean(const Json& object, const char* key, const std::string& where) const {
+        const Json* value = optional_member(object, key, where);
+        if (value == nullptr) return false;
+        if (!value->is_boolean()) fail(where + ", \"" + key + "\"", "expected true or false");
+        return value->get<bool>();
+    }
+    std::string string(const Json& value, const std::string& where) const {
+        if (!value.is_string()) fail(where, "expected a string");
+        return value.get<std::string>();
+    }
+    glm::dvec3 vec3(const Json& value, const std::string& where, double scale = 1.0) const {
+        if (!value.is_array() || value.size() != 3) fail(where, "expected [x, y, z]");
+        return {number(value[0], where) * scale, number(value[1], where) * scale, number(value[2], where) * scale};
+    }
+    const Json& array(const Json& value, const std::string& where) const {
+        if (!value.is_array()) fail(where, "expected an array");
+        return value;
+    }
+    void format(const Json& document, const char* expected) const {
+        const Json& f = member(document, "format", "document");
+        if (string(f, "\"format\"") != expected)
+            fail("\"format\"", "expected \"" + std::string(expected) + "\", found \"" + f.get<std::string>() + "\"");
+    }
+    double unit_scale(const Json& document) const {
+        const Json* units = optional_member(document, "units", "document");
+        if (units == nullptr) return 1.0;
+        try {
+            return metres_per_unit(string(*units, "\"units\""));
+        } catch (const Error& e) {
+            fail("\"units\"", e.message());
+        }
+    }
+    std::size_t joint(const Skeleton& skeleton, const Json& value, const std::string& where) const {
+        const std::string name = string(value, where);
+        const auto j = skeleton.find(name);
+        if (!j) fail(where, "unknown joint '" + name + "'");
+        return *j;
+    }
+
+private:
+    std::string m_source;
+};
+
+std::string single_quoted(const std::string& name) { return "'" + name + "'"; }
+
+void read_joints(const Reader& r, const Json& document, double scale, Skeleton& skeleton) {
+    const Json& joints = r.array(r.member(document, "joints", "document"), "\"joints\"");
+    if (joints.empty()) r.fail("\"joints\"", "a rig needs at least one joint");
+    for (std::size_t j = 0; j < joints.size(); ++j) {
+        const Json& item = joints[j];
+        std::string where = "joint " + std::to_string(j);
+        Joint joint;
+        joint.name = r.string(r.member(item, "name", where), where + ", \"name\"");
+        where += " " + single_quoted(joint.name);
+        if (joint.name.empty()) r.fail(where, "joint has no name");
+        if (skeleton.find(joint.name)) r.fail(where, "joint name is used twice");
+        const Json* parent = r.optional_member(item, "parent", where);
+        if (parent != nullptr && !parent->is_null()) {
+            const std::string parent_name = r.string(*parent, where + ", \"parent\"");
+            const auto p = skeleton.find(parent_name);
+            if (!p) r.fail(where, "parent " + single_quoted(parent_name) + " is not listed before the joint");
+            joint.parent = static_cast<int>(*p);
+        }
+        joint.rest.translation = r.vec3(r.member(item, "translation", where), where + ", \"translation\"", scale);
+        if (const Json* rotation = r.optional_member(item, "rotation", where)) {
+            const glm::dvec3 e = r.vec3(*rotation, where + ", \"rotation\"");
+            joint.rest.rotation = quat_from_euler_zyx(e.x * degree, e.y * degree, e.z * degree);
+        }
+        skeleton.joints.push_back(std::move(joint));
+    }
+}
+
+void read_capsules(const Reader& r, const Json& document, double scale, RigFile& rig) {
+    const Json* capsules = r.optional_member(document, "capsules", "document");
+    if (capsules == nullptr) return;
+    r.array(*capsules, "\"capsules\"");
+    for (std::size_t i = 0; i < capsules->size(); ++i) {
+        const Json& item = (*capsules)[i];
+        const std::string where = "capsule " + std::to_string(i);
+        Capsule c;
+        c.joint = r.joint(rig.skeleton, r.member(item, "joint", where), where + ", \"joint\"");
+        c.a = r.vec3(r.member(item, "a", where), where + ", \"a\"", scale);
+        c.b = r.vec3(r.member(item, "b", where), where + ", \"b\"", scale);
+        c.radius = r.number(r.member(item, "radius", where), where + ", \"radius\"") * scale;
+        if (!(c.radius > 0.0)) r.fail(where + ", \"radius\"", "radius must be positive");
+        rig.capsules.push_back(c);
+    }
+}
+
+void read_groups(const Reader& r, const Json& document, double scale, RigFile& rig) {
+    const Json* groups = r.optional_member(document, "groups", "document");
+    const Skeleton& sk = rig.skeleton;
+    if (groups == nullptr) return;
+    const std::string where = "groups";
+    auto joint_or_zero = [&](const char* key) -> std::size_t {
+        const Json* value = r.optional_member(*groups, key, where);
+        return value == nullptr ? 0 : r.joint(sk, *value, where + ", \"" + key + "\"");
+    };
+    auto joint_list = [&](const char* key) {
+        std::vector<std::size_t> out;
+        if (const Json* list = r.optional_member(*groups, key, where)) {
+            r.array(*list, where + ", \"" + key + "\"");
+            for (std::size_t i = 0; i < list->size(); ++i)
+                out.push_back(r.joint(sk, (*list)[i], where + ", \"" + key + "\" " + std::to_string(i)));
+        }
+        return out;
+    };
+    rig.groups.pelvis = joint_or_zero("pelvis");
+    rig.groups.chest = joint_or_zero("chest");
+    rig.groups.head = joint_or_zero("head");
+    rig.groups.spine = joint_list("spine");
+    rig.groups.hands = joint_list("hands");
+    const Json* feet = r.optional_member(*groups, "feet", where);
+    if (feet == nullptr) return;
+    r.array(*feet, where + ", \"feet\"");
+    for (std::size_t i = 0; i < feet->size(); ++i) {
+        const Json& item = (*feet)[i];
+        const std::string w = where + ", foot " + std::to_string(i);
+        FootGroup foot;
+        foot.name = r.string(r.member(item, "name", w), w + ", \"name\"");
+        foot.ankle = r.joint(sk, r.member(item, "ankle", w), w + ", \"ankle\"");
+        foot.toe = r.joint(sk, r.member(item, "toe", w), w + ", \"toe\"");
+        const Json& sole = r.array(r.member(item, "sole", w), w + ", \"sole\"");
+        for (std::size_t k = 0; k < sole.size(); ++k) {
+            const std::string ws = w + ", sole point " + std::to_string(k);
+            JointPoint p;
+            p.joint = r.joint(sk, r.member(sole[k], "joint", ws), ws + ", \"joint\"");
+            p.point = r.vec3(r.member(sole[k], "point", ws), ws + ", \"point\"", scale);
+            foot.sole.push_back(p);
+        }
+        rig.groups.feet.push_back(std::move(foot));
+    }
+}
+
+// --- keyframe clips ------------------------------------------------------------------------------
+
+// Monotone cubic tangent at a key from its neighbours (Fritsch–Butland weighted harmonic mean of
+// the two secants; zero at an extreme or a plateau).
+double monotone_tangent(double t0, double y0, double t1, double y1, double t2, double y2) {
+    const double h0 = t1 - t0, h1 = t2 - t1;
+    const double d0 = (y1 - y0) / h0, d1 = (y2 - y1) / h1;
+    if (d0 * d1 <= 0.0) return 0.0;
+    const double w1 = 2.0 * h1 + h0, w2 = h1 + 2.0 * h0;
+    return (w1 + w2) / (w1 / d0 + w2 / d1);
+}
+
+// Component-wise monotone tangents of a keyed sequence. Non-cyclic clips ease in and out of their
+// first and last keys (zero tangents); cyclic ones wrap, the key before the first being the one
+// before the last, displaced by -`period_offset` (the stride of a travelling cycle).
+template <class T, int N>
+std::vector<T> monotone_tangents(const std::vector<double>& times, const std::vector<T>& values, bool cyclic,
+                                 const T& period_offset, const T& zero) {
+    const std::size_t n = times.size();
+    std::vector<T> tangents(n, zero);
+    for (int c = 0; c < N; ++c) {
+        for (std::size_t k = 1; k + 1 < n; ++k)
+            tangents[k][c] = monotone_tangent(times[k - 1], values[k - 1][c], times[k], values[k][c], times[k + 1],
+                                              values[k + 1][c]);
+        if (cyclic && n >= 3) {
+            const double duration = times[n - 1] - times[0];
+            const double m = monotone_tangent(times[n - 2] - duration, values[n - 2][c] - period_offset[c], times[0],
+                                              values[0][c], times[1], values[1][c]);
+            tangents[0][c] = m;
+            tangents[n - 1][c] = m;
+        }
+    }
+    return tangents;
+}
+
+struct KeyPose {
+    double t = 0.0;
+    std::optional<glm::dvec3> root;
+    std::vector<std::pair<std::size_t, glm::dquat>> rotations;
+};
+
+glm::dquat rotation_at(const KeyPose& key, std::size_t joint, const Skeleton& skeleton) {
+    for (const auto& [j, q] : key.rotations)
+        if (j == joint) return q;
+    return skeleton.joints[joint].rest.rotation;
+}
+
+// Builds the root translation channel (joint 0) and one rotation channel per keyed joint.
+void build_channels(const std::vector<KeyPose>& keys, const Skeleton& skeleton, bool smooth, bool cyclic,
+                    const glm::dvec3& stride, KeyframeClip& clip) {
+    std::vector<double> times;
+    times.reserve(keys.size());
+    for (const KeyPose& key : keys)
+        times.push_back(key.t);
+    const Interpolation interpolation = smooth ? Interpolation::cubic_spline : Interpolation::linear;
+
+    const bool any_root = std::any_of(keys.begin(), keys.end(), [](const KeyPose& k) { return k.root.has_value(); });
+    std::vector<bool> keyed(skeleton.size(), false);
+    for (const KeyPose& key : keys)
+        for (const auto& [j, q] : key.rotations)
+            keyed[j] = true;
+
+    for (std::size_t j = 0; j < skeleton.size(); ++j) {
+        const bool root_channel = j == 0 && any_root;
+        if (!keyed[j] && !root_channel) continue;
+        RawJointTrack track;
+        track.joint = j;
+        if (root_channel) {
+            std::vector<glm::dvec3> values;
+            values.reserve(keys.size());
+            for (const KeyPose& key : keys)
+                values.push_back(key.root.value_or(skeleton.joints[0].rest.translation));
+            track.translation.interpolation = interpolation;
+            track.translation.times = times;
+            if (smooth) {
+                const std::vector<glm::dvec3> m =
+                    monotone_tangents<glm::dvec3, 3>(times, values, cyclic, stride, glm::dvec3(0.0));
+                for (std::size_t k = 0; k < values.size(); ++k)
+                    track.translation.values.insert(track.translation.values.end(), {m[k], values[k], m[k]});
+            } else {
+                track.translation.values = values;
+            }
+        }
+        if (keyed[j]) {
+            std::vector<glm::dquat> values;
+            values.reserve(keys.size());
+            for (const KeyPose& key : keys) {
+                glm::dquat q = rotation_at(key, j, skeleton);
+                // One hemisphere along the sequence, so that component-wise splines and slerp agree.
+                if (!values.empty() && glm::dot(values.back(), q) < 0.0) q = -q;
+                values.push_back(q);
+            }
+            track.rotation.interpolation = interpolation;
+            track.rotation.times = times;
+            if (smooth) {
+                std::vector<glm::dquat> m = monotone_tangents<glm::dquat, 4>(
+                    times, values, false, glm::dquat(0, 0, 0, 0), glm::dquat(0, 0, 0, 0));
+                if (cyclic && values.size() >= 3) {
+                    // Wrap: the key before the first is the one before the last, brought to the
+                    // first key's hemisphere.
+                    const std::size_t n = values.size();
+                    const double s = glm::dot(values[n - 1], values[0]) < 0.0 ? -1.0 : 1.0;
+                    const double duration = times[n - 1] - times[0];
+                    glm::dquat m0(0, 0, 0, 0);
+                    for (int c = 0; c < 4; ++c)
+                        m0[c] = monotone_tangent(times[n - 2] - duration, s * values[n - 2][c], times[0], values[0][c],
+                                                 times[1], values[1][c]);
+                    m[0] = m0;
+                    m[n - 1] = m0 * s;
+                }
+                for (std::size_t k = 0; k < values.size(); ++k)
+                    track.rotation.values.insert(track.rotation.values.end(), {m[k], values[k], m[k]});
+            } else {
+                track.rotation.values = values;
+            }
+        }
+        clip.raw.tracks.push_back(std::move(track));
+    }
+}
+
+void check_cycle(const Reader& r, const std::vector<KeyPose>& keys, const Skeleton& skeleton, const glm::dvec3& stride,
+                 const std::string& where) {
+    const KeyPose& first = keys.front();
+    const KeyPose& last = keys.back();
+    for (std::size_t j = 0; j < skeleton.size(); ++j) {
+        const double angle = angle_between(rotation_at(first, j, skeleton), rotation_at(last, j, skeleton));
+        if (angle > 1e-6)
+            r.fail(where + ", joint " + single_quoted(skeleton.joints[j].name),
+                   "a cyclic clip must end in its first pose (last key's rotation differs by " +
+                       std::to_string(angle / degree) + " degrees)");
+    }
+    const glm::dvec3 rest = skeleton.joints[0].rest.translation;
+    const glm::dvec3 gap = last.root.value_or(rest) - first.root.value_or(rest) - stride;
+    if (glm::length(gap) > 1e-6)
+        r.fail(where + ", \"root\"", "a cyclic clip's last root must be its first plus stride_m × travel (off by " +
+                                         std::to_string(glm::length(gap)) + " m)");
+}
+
+} // namespace
+
+// --- rig -----------------------------------------------------------------------------------------
+
+RigFile parse_rig(std::string_view text, const std::string& source) {
+    const Reader r(source);
+    const Json document = parse_json(text, source);
+    r.format(document, "smd-rig/1");
+    const double scale = r.unit_scale(document);
+    RigFile rig;
+    if (const Json* name = r.optional_member(document, "name", "document"))
+        rig.skeleton.name = r.string(*name, "\"name\"");
+    read_joints(r, document, scale, rig.skeleton);
+    try {
+        rig.skeleton.validate();
+    } catch (const Error& e) {
+        throw Error(Location{source, {}, {}, e.location().where}, e.message());
+    }
+    compute_inverse_bind_matrices(rig.skeleton);
+    read_capsules(r, document, scale, rig);
+    read_groups(r, document, scale, rig);
+    if (const Json* height = r.optional_member(document, "height", "document")) {
+        rig.height = r.number(*height, "\"height\"") * scale;
+        if (!(rig.height > 0.0)) r.fail("\"height\"", "height must be positive");
+    }
+    return rig;
+}
+
+RigFile read_rig(const std::string& path) { return parse_rig(read_text(path), display_name(path)); }
+
+// --- clips ---------------------------------------------------------------------------------------
+
+const char* to_string(ActionStage stage) noexcept { return stage_names[static_cast<std::size_t>(stage)]; }
+
+double KeyframeClip::stage_start(ActionStage stage) const {
+    const auto i = static_cast<std::size_t>(stage);
+    return i == 0 ? 0.0 : stage_end[i - 1];
+}
+
+KeyframeClip parse_keyframe_clip(std::string_view text, const std::string& source, const Skeleton& skeleton) {
+    const Reader r(source);
+    const Json document = parse_json(text, source);
+    r.format(document, "smd-keyframes/1");
+    if (skeleton.joints.empty()) r.fail("document", "the skeleton has no joints");
+    const double scale = r.unit_scale(document);
+
+    KeyframeClip clip;
+    clip.raw.name = r.string(r.member(document, "name", "document"), "\"name\"");
+    if (clip.raw.name.empty()) r.fail("\"name\"", "a clip needs a name");
+    const std::string where = "clip " + single_quoted(clip.raw.name);
+    clip.cyclic = r.boolean(document, "cyclic", where);
+    clip.in_place = r.boolean(document, "in_place", where);
+    clip.jumping = r.boolean(document, "jumping", where);
+    clip.duration = r.number(r.member(document, "duration", where), where + ", \"duration\"");
+    if (!(clip.duration > 0.0)) r.fail(where + ", \"duration\"", "duration must be positive");
+
+    if (const Json* stride = r.optional_member(document, "stride_m", where))
+        clip.stride_m = r.number(*stride, where + ", \"stride_m\"");
+    if (clip.stride_m < 0.0) r.fail(where + ", \"stride_m\"", "stride must not be negative");
+    if (const Json* travel = r.optional_member(document, "travel", where)) {
+        const glm::dvec3 d = r.vec3(*travel, where + ", \"travel\"");
+        if (glm::length(d) < 1e-9) r.fail(where + ", \"travel\"", "travel direction must not be zero");
+        clip.travel = glm::normalize(d);
+    }
+    if (clip.stride_m > 0.0 && glm::length(clip.travel) == 0.0)
+        r.fail(where + ", \"travel\"", "a clip with a stride needs a travel direction");
+    if (clip.in_place && clip.stride_m > 0.0) r.fail(where + ", \"stride_m\"", "an in-place clip cannot have a stride");
+    const glm::dvec3 stride = clip.travel * clip.stride_m;
+
+    bool smooth = false;
+    if (const Json* interpolation = r.optional_member(document, "interpolation", where)) {
+        const std::string name = r.string(*interpolation, where + ", \"interpolation\"");
+        if (name == "smooth")
+            smooth = true;
+        else if (name != "linear")
+            r.fail(where + ", \"interpolation\"", "expected \"linear\" or \"smooth\", found \"" + name + "\"");
+    }
+    if (const Json* euler = r.optional_member(document, "euler", where)) {
+        const std::string name = r.string(*euler, where + ", \"euler\"");
+        if (name != "zyx-degrees")
+            r.fail(where + ", \"euler\"",
+                   "only \"zyx-degrees\" (R = Rz·Ry·Rx, degrees) is supported, found \"" + name + "\"");
+    }
+
+    // Stages: every one present, non-decreasing, inside the clip, the last at the end.
+    const Json& stages = r.member(document, "stages", where);
+    for (std::size_t s = 0; s < action_stage_count; ++s) {
+        const std::string ws = where + ", stage \"" + stage_names[s] + "\"";
+        const double t = r.number(r.member(stages, stage_names[s], where + ", \"stages\""), ws);
+        if (t < 0.0 || t > clip.duration + 1e-9)
+            r.fail(ws,
+                   "end time " + std::to_string(t) + " is outside the clip [0, " + std::to_string(clip.duration) + "]");
+        if (s > 0 && t < clip.stage_end[s - 1])
+            r.fail(ws, "end time " + std::to_string(t) + " comes before the previous stage's end " +
+                           std::to_string(clip.stage_end[s - 1]));
+        clip.stage_end[s] = std::min(t, clip.duration);
+    }
+    if (std::abs(clip.stage_end.back() - clip.duration) > 1e-9)
+        r.fail(where + ", stage \"transition\"", "the last stage must end at the clip's duration");
+    clip.stage_end.back() = clip.duration;
+
+    const Json& key_items = r.array(r.member(document, "keys", where), where + ", \"keys\"");
+    if (key_items.size() < 2) r.fail(where + ", \"keys\"", "a clip needs at least two keys");
+    std::vector<KeyPose> keys;
+    for (std::size_t k = 0; k < key_items.size(); ++k) {
+        const Json& item = key_items[k];
+        const std::string wk = where + ", key " + std::to_string(k);
+        KeyPose key;
+        key.t = r.number(r.member(item, "t", wk), wk + ", \"t\"");
+        if (k == 0 && key.t != 0.0) r.fail(wk, "the first key must be at t = 0");
+        if (k > 0 && !(key.t > keys.back().t))
+            r.fail(wk, "key times must increase (" + std::to_string(key.t) + " after " + std::to_string(keys.back().t) +
+                           ")");
+        if (const Json* root = r.optional_member(item, "root", wk)) key.root = r.vec3(*root, wk + ", \"root\"", scale);
+        if (const Json* rotations = r.optional_member(item, "rotations", wk)) {
+            if (!rotations->is_object()) r.fail(wk + ", \"rotations\"", "expected an object of joint: [rx, ry, rz]");
+            for (const auto& [name, value] : rotations->items()) {
+                const std::string wj = wk + ", joint " + single_quoted(name);
+                const auto j = skeleton.find(name);
+                if (!j) r.fail(wj, "unknown joint");
+                const glm::dvec3 e = r.vec3(value, wj);
+                key.rotations.emplace_back(*j, quat_from_euler_zyx(e.x * degree, e.y * degree, e.z * degree));
+            }
+        }
+        keys.push_back(std::move(key));
+    }
+    if (std::abs(keys.back().t - clip.duration) > 1e-9)
+        r.fail(where + ", key " + std::to_string(keys.size() - 1),
+               "the last key must be at the duration (" + std::to_string(clip.duration) + ")");
+    keys.back().t = clip.duration;
+    for (const KeyPose& key : keys)
+        clip.key_times.push_back(key.t);
+
+    if (clip.cyclic) check_cycle(r, keys, skeleton, stride, where + ", last key");
+    build_channels(keys, skeleton, smooth, clip.cyclic, stride, clip);
+    try {
+        clip.raw.validate(skeleton);
+    } catch (const Error& e) {
+        throw Error(Location{source, {}, {}, e.location().where}, e.message());
+    }
+    return clip;
+}
+
+KeyframeClip read_keyframe_clip(const std::string& path, const Skeleton& skeleton) {
+    return parse_keyframe_clip(read_text(path), display_name(path), skeleton);
+}
+
+std::vector<KeyframeClip> read_keyframe_clips(const std::string& folder, const Skeleton& skeleton) {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    fs::directory_iterator it(folder, ec);
+    if (ec) throw Error(Location{folder, {}, {}, {}}, "cannot list the folder: " + ec.message());
+    std::vector<std::string> paths;
+    for (const fs::directory_entry& entry : it) {
+        const std::string name = entry.path().filename().string();
+        constexpr std::string_view suffix = ".clip.json";
+        if (name.size() > suffix.size() && name.ends_with(suffix)) paths.push_back(entry.path().string());
+    }
+    std::sort(paths.begin(), paths.end());
+    std::vector<KeyframeClip> clips;
+    std::unordered_set<std::string> names;
+    for (const std::string& path : paths) {
+        clips.push_back(read_keyframe_clip(path, skeleton));
+        if (!names.insert(clips.back().raw.name).second)
+            throw Error(Location{path, {}, {}, "\"name\""}, "clip name '" + clips.back().raw.name + "' is used twice");
+    }
+    std::sort(clips.begin(), clips.end(),
+              [](const KeyframeClip& a, const KeyframeClip& b) { return a.raw.name < b.raw.name; });
+    return clips;
+}
+
+} // namespace smd::animation
