@@ -1,0 +1,185 @@
+#pragma once
+// The five stages of an action (thesis §2.1.2, Fig. 2.2: preparation, anticipation, execution,
+// follow-through, transition) as end times over a clip; their automatic extraction from the
+// clip's motion (§5.3.2: extreme poses are simultaneous minima of speed and acceleration); the
+// Ramer–Douglas–Peucker keyframe reduction §5.3.2 names as the alternative; and the stage
+// annotation file (DESIGN §4, `*.stages.json`):
+//
+//   { "format": "smd-stages/1",
+//     "clips": [ { "clip": "Punch", "preparation": 0.1, "anticipation": 0.35, "execution": 0.5,
+//                  "follow_through": 0.8, "transition": 1.0, "source": "manual" } ] }
+//
+// Times are seconds from the clip's start, non-decreasing; a stage may be empty (its end equals
+// the previous one). "source" is "manual" (hand-given; the default when left out) or "computed".
+// No other member is allowed (a misspelt key is an error, not ignored).
+
+#include <smd/animation/clip.hpp>
+#include <smd/animation/rig.hpp> // ActionStage, action_stage_count
+#include <smd/animation/skeleton.hpp>
+#include <smd/error.hpp>
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace smd::animation {
+
+enum class StageSource : std::uint8_t { computed, manual };
+const char* to_string(StageSource source) noexcept;
+
+struct Stages {
+    // End time of each stage in ActionStage order; the same array type as operators.hpp's
+    // StageEnds, so `stages.ends` can be handed to the stage-wise operators directly.
+    std::array<double, action_stage_count> ends{};
+    StageSource source = StageSource::computed;
+
+    double duration() const { return ends.back(); }
+    double start(ActionStage stage) const;
+    double end(ActionStage stage) const { return ends[static_cast<std::size_t>(stage)]; }
+    double length(ActionStage stage) const { return end(stage) - start(stage); }
+    bool empty(ActionStage stage) const { return !(end(stage) > start(stage)); }
+    // The stage whose half-open interval [start, end) holds t; empty stages hold nothing. Times
+    // before 0 belong to the first non-empty stage, times from the duration on to the last
+    // non-empty one; when every stage is empty (a clip of one frame), execution.
+    ActionStage stage_at(double t) const;
+    // Throws smd::Error at `location`, naming the stage, for a non-finite or negative end or one
+    // before the previous stage's end.
+    void validate(const Location& location = {}) const;
+};
+
+bool operator==(const Stages& a, const Stages& b);
+
+// The hand-given stages of one of the project's keyframe clips (rig.hpp), source manual.
+Stages manual_stages(const KeyframeClip& clip);
+
+// --- Automatic extraction (§5.3.2) -------------------------------------------------------------
+
+struct StageExtractionParams {
+    // Thesis: extreme poses are slower than s = min_speed · (1 + p), "0.15 is appropriate";
+    // min_speed is over the interior frames (the first and last have one-sided differences).
+    double p = 0.15;
+    // s is raised to at least still_fraction × the clip's 90th-percentile speed and to
+    // still_floor_mps: with exact stops min_speed is ~0 and (1 + p) · 0 would only admit the one
+    // slowest pause (DESIGN §3: stillness relative to the motion, with an absolute floor).
+    double still_fraction = 0.10;
+    double still_floor_mps = 1e-3;
+    // The acceleration minimum may lie this far (at least one frame) from the speed minimum. At
+    // low rates a fast stage's extreme pose can fall between frames, too fast for s, and be missed.
+    double acceleration_tolerance_s = 1.0 / 30.0;
+    // Candidate frames at most this far apart (at least one frame) are one extreme pose, and a
+    // pose this near the first or last frame is the clip's end pose, not a stage boundary.
+    double merge_s = 0.05;
+    // Two segments change direction when the cosine of their pose-space displacements is below
+    // this (0: they point away from each other).
+    double direction_change_cos = 0.0;
+    // RDP variant: a split whose error (RMS joint distance, metres) is at most this is not a key.
+    double rdp_min_error_m = 1e-3;
+};
+
+// Per-frame motion of the clip's world joint positions, h = 1 / rate_hz: speed uses central
+// differences (p[f+1] − p[f−1]) / 2h, one-sided at the first and last frame; acceleration the
+// second difference (p[f+1] − 2p[f] + p[f−1]) / h², copied from the neighbour at the ends. Each is
+// the mean over joints of the vector's length.
+struct MotionProfile {
+    double rate_hz = 0.0;
+    std::vector<double> speed;        // m/s
+    std::vector<double> acceleration; // m/s²
+};
+
+// World (model-space) joint positions of every frame, frame-major (frame_count × joint_count).
+std::vector<glm::dvec3> world_joint_positions(const Clip& clip, const Skeleton& skeleton);
+MotionProfile motion_profile(const Clip& clip, const Skeleton& skeleton);
+
+// What the extraction saw, for tools and tests.
+struct StageExtraction {
+    Stages stages;
+    MotionProfile profile;
+    double speed_threshold = 0.0;           // s (m/s)
+    std::vector<std::size_t> extreme_poses; // every interior extreme pose found (frames, in order)
+    std::vector<std::size_t> boundaries;    // the (at most 4) chosen as stage ends (frames, in order)
+};
+
+// §5.3.2. Extreme poses: interior frames that are local minima of speed (≤ both neighbours), have
+// an acceleration local minimum within ±acceleration_tolerance_s, and are slower than s; runs of
+// such frames within merge_s are one pose, at its slowest frame (the middle one on ties: a held
+// pose ends its stage halfway through the hold). Labelling, with k extreme poses t1 < t2 < …, the
+// five stages always in order and D the duration (ends listed in ActionStage order):
+//   k ≥ 4: the 4 whose piecewise-linear reconstruction of the clip (through the first frame, the
+//          4 poses and the last frame) has the least squared error over frames and joints — Roberts
+//          et al. 2019's optimal keyframe selection, cited by §5.3.2, restricted to the extreme
+//          poses (dynamic programming; ties to the earlier) — in time order, end preparation …
+//          follow-through: [t1, t2, t3, t4, D].
+//   k = 3: anticipation, execution, follow-through [0, t1, t2, t3, D], unless the direction of
+//          motion reverses between the 2nd and 3rd segments but not between the 1st and 2nd:
+//          then preparation, anticipation, execution [t1, t2, t3, D, D].
+//   k = 2: the thesis's rule: when the direction changes between the segments ending at t1 and
+//          t2, (anticipation, execution) [0, t1, t2, D, D]; otherwise (execution, follow-through)
+//          [0, 0, t1, t2, D].
+//   k = 1: the same rule on the two segments: [0, t1, D, D, D] or [0, 0, t1, D, D].
+//   k = 0: the whole clip is execution: [0, 0, D, D, D].
+// A segment's direction is its pose-space displacement: every joint's world displacement from the
+// segment's first to its last frame, concatenated (so the joints that move most weigh most); the
+// direction changes when the cosine of two segments' displacements is below direction_change_cos
+// (a segment that does not move changes nothing). After execution the remainder is
+// follow-through, and transition is empty, whenever there are not enough poses to split it (§5.3.1
+// reads a transition as implying a follow-through).
+StageExtraction analyze_stages(const Clip& clip, const Skeleton& skeleton, const StageExtractionParams& params = {});
+Stages extract_stages(const Clip& clip, const Skeleton& skeleton, const StageExtractionParams& params = {});
+
+// Manual annotations win: returns `manual` (source manual, the last end snapped to the clip's
+// duration) when given, else extract_stages. Throws smd::Error naming the clip when the manual
+// stages are invalid or their last end is more than half a frame from the clip's duration.
+Stages resolve_stages(const Clip& clip, const Skeleton& skeleton, const std::optional<Stages>& manual,
+                      const StageExtractionParams& params = {});
+
+// --- Ramer–Douglas–Peucker keyframe reduction (§5.3.2's alternative) ---------------------------
+
+// `curve` holds n points of `dimension` coordinates, row-major, point i at time i. A point's error
+// against a segment [a, b] is its distance to the linear interpolation of points a and b at its
+// time (the synchronous distance: a keyframe reduction's reconstruction error, not the distance to
+// the chord, so a change of speed along a straight line is a key too). Returns the kept indices in
+// order, the first and last always included (an empty curve gives none, one point gives {0}).
+// Iterative (an explicit stack), so long curves cannot overflow the call stack.
+std::vector<std::size_t> rdp_keyframes(std::span<const double> curve, std::size_t dimension, double epsilon);
+// The `interior_keys` most significant splits, greedily: the segment with the largest error is
+// split first. Stops early when no point's error exceeds min_error.
+std::vector<std::size_t> rdp_top_keyframes(std::span<const double> curve, std::size_t dimension,
+                                           std::size_t interior_keys, double min_error = 0.0);
+// The clip as a curve for RDP: per frame, every joint's world position concatenated and divided by
+// √joint_count, so that distances are RMS joint distances in metres.
+std::vector<double> pose_curve(const Clip& clip, const Skeleton& skeleton);
+
+// Stages from the 4 most significant RDP keys of pose_curve (min error params.rdp_min_error_m),
+// labelled like analyze_stages. boundaries == extreme_poses: the interior keys.
+StageExtraction analyze_stages_rdp(const Clip& clip, const Skeleton& skeleton,
+                                   const StageExtractionParams& params = {});
+
+// --- smd-stages/1 ------------------------------------------------------------------------------
+
+struct ClipStages {
+    std::string clip;
+    Stages stages;
+};
+
+struct StageFile {
+    std::vector<ClipStages> clips; // clip names are unique
+    // The stages of a clip, nullptr when the file has none for it.
+    const Stages* find(std::string_view clip) const;
+};
+
+// `source` names the document in messages. Throws smd::Error naming the file (line and column for
+// JSON syntax errors), the clip and the field: bad JSON, a wrong or missing "format", unknown
+// members, missing or non-numeric stage ends, negative or decreasing ends, an unknown "source",
+// repeated clip names.
+StageFile parse_stages(std::string_view text, const std::string& source);
+StageFile read_stages(const std::string& path);
+// One clip a line. Throws smd::Error naming the clip when its stages are invalid.
+std::string format_stages(const StageFile& file);
+void write_stages(const StageFile& file, const std::string& path);
+
+} // namespace smd::animation
