@@ -18,7 +18,10 @@ smd_add_tool(smd-recognize smd::recognition)
 smd_add_tool(smd-synth smd::recognition)
 smd_add_tool(smd-check smd::recognition)
 smd_add_tool(smd-learn smd::recognition)
+smd_add_tool(smd-stylize smd::animation)
+smd_add_tool(smd-extract smd::animation)
+smd_add_tool(smd-character smd::animation)
 
 # The bundled data the tools default to (action library, examples).
-install(DIRECTORY ${PROJECT_SOURCE_DIR}/data/actions ${PROJECT_SOURCE_DIR}/data/examples
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/data/actions ${PROJECT_SOURCE_DIR}/data/examples ${PROJECT_SOURCE_DIR}/data/characters
         DESTINATION ${CMAKE_INSTALL_DATADIR}/smd)

@@ -51,15 +51,15 @@ std::size_t frame_at(const Clip& clip, double t) {
 
 } // namespace
 
-StylizedClip apply_time(const Clip& clip, const Skeleton& skeleton, const SkeletonPartition& partition,
+StylizedClip apply_time(Clip clip, const Skeleton& skeleton, const SkeletonPartition& partition,
                         const StageEnds& stages, double time, const StylizeParams& params) {
     check_effort(time, "Time", clip);
     check_stages(stages, clip);
     (void)skeleton;
-    if (time == 0.0) return {clip, stages};
-    Clip scaled = clip;
+    if (time == 0.0) return {std::move(clip), stages};
+    Clip& scaled = clip;
     const double c = 1.0 / (3.0 * std::abs(time) + 1.0);
-    const std::size_t end_anticipation = frame_at(clip, stages[kAnticipation]);
+    const std::size_t end_anticipation = frame_at(scaled, stages[kAnticipation]);
     if (end_anticipation > 0) motion_scale(scaled, partition, 0, end_anticipation, c, ScaleMode::full);
 
     StageRetiming retiming;
@@ -72,20 +72,21 @@ StylizedClip apply_time(const Clip& clip, const Skeleton& skeleton, const Skelet
     return out;
 }
 
-StylizedClip apply_weight(const Clip& clip, const Skeleton& skeleton, const SkeletonPartition& partition,
+StylizedClip apply_weight(Clip clip, const Skeleton& skeleton, const SkeletonPartition& partition,
                           const StageEnds& stages, double weight, const StylizeParams& params) {
     check_effort(weight, "Weight", clip);
     check_stages(stages, clip);
-    if (weight == 0.0) return {clip, stages};
-    // 1. Motion scale of the whole clip, feet kept on the ground.
-    Clip scaled = clip;
+    if (weight == 0.0) return {std::move(clip), stages};
+    // 1. Motion scale of the whole clip, feet kept on the ground (the clip before scaling is kept
+    // only when there are feet to put back).
+    const std::vector<FootChain> legs =
+        params.preserve_contacts ? find_legs(skeleton, partition) : std::vector<FootChain>{};
+    const Clip before = legs.empty() ? Clip{} : clip;
+    Clip& scaled = clip;
     const double c = weight < 0.0 ? 1.0 / (1.0 - weight) : 1.0 + weight;
-    if (clip.frame_count > 1) motion_scale(scaled, partition, 0, clip.frame_count - 1, c, params.weight_scale);
-    if (params.preserve_contacts) {
-        const std::vector<FootChain> legs = find_legs(skeleton, partition);
-        if (!legs.empty())
-            preserve_contacts(scaled, clip, skeleton, legs, detect_contacts(clip, skeleton, legs, params.contacts));
-    }
+    if (scaled.frame_count > 1) motion_scale(scaled, partition, 0, scaled.frame_count - 1, c, params.weight_scale);
+    if (!legs.empty())
+        preserve_contacts(scaled, before, skeleton, legs, detect_contacts(before, skeleton, legs, params.contacts));
     // 2. Arc-length retiming with speeds raised to α L_w (eq. 5.4–5.5), duration kept.
     std::vector<double> speed = mean_joint_speeds(scaled, skeleton);
     const double top = speed.empty() ? 0.0 : *std::max_element(speed.begin(), speed.end());
@@ -124,9 +125,11 @@ StylizedClip apply_weight(const Clip& clip, const Skeleton& skeleton, const Skel
 StylizedClip stylize(const Clip& clip, const Skeleton& skeleton, const SkeletonPartition& partition,
                      const StageEnds& stages, std::optional<double> time, std::optional<double> weight,
                      const StylizeParams& params) {
-    StylizedClip out{clip, stages};
-    if (time && *time != 0.0) out = apply_time(out.clip, skeleton, partition, out.stages, *time, params);
-    if (weight && *weight != 0.0) out = apply_weight(out.clip, skeleton, partition, out.stages, *weight, params);
+    const bool timed = time && *time != 0.0, weighted = weight && *weight != 0.0;
+    if (!timed)
+        return weighted ? apply_weight(clip, skeleton, partition, stages, *weight, params) : StylizedClip{clip, stages};
+    StylizedClip out = apply_time(clip, skeleton, partition, stages, *time, params);
+    if (weighted) out = apply_weight(std::move(out.clip), skeleton, partition, out.stages, *weight, params);
     return out;
 }
 

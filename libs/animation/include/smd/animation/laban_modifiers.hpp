@@ -36,14 +36,14 @@ struct StylizedClip {
 // f(t) = t / (1 − 0.5 L_t) for L_t ≥ 0, (1 + 0.5 L_t) t otherwise; execution
 // f(t) = t^(1 − 0.4 L_t) / (1 + 2 L_t) for L_t ≥ 0, (1 − 2 L_t) t^(1 − 0.4 L_t) otherwise (t in
 // seconds from the stage's start); other stages unchanged.
-StylizedClip apply_time(const Clip& clip, const Skeleton& skeleton, const SkeletonPartition& partition,
+StylizedClip apply_time(Clip clip, const Skeleton& skeleton, const SkeletonPartition& partition,
                         const StageEnds& stages, double time, const StylizeParams& params = {});
 
 // Weight modifier, L_w ∈ [−1, 1] (+1 Strong, −1 Light): motion scale of the whole clip about its
 // first frame with c = 1 / (1 − L_w) (Light) or 1 + L_w (Strong), contacts restored by IK; then the
 // arc-length retiming of eq. 5.4–5.5 with speeds raised to α L_w (duration kept); then the
 // Horizontal reshape with δθ = 0.1 L_w during execution.
-StylizedClip apply_weight(const Clip& clip, const Skeleton& skeleton, const SkeletonPartition& partition,
+StylizedClip apply_weight(Clip clip, const Skeleton& skeleton, const SkeletonPartition& partition,
                           const StageEnds& stages, double weight, const StylizeParams& params = {});
 
 // Time then Weight; an absent or zero value skips its modifier.

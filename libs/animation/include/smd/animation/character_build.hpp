@@ -1,0 +1,34 @@
+#pragma once
+// Building a character's .glb from its readable sources (data/characters/README.md): the rig's
+// skeleton with a capsule body skinned to it, and every keyframe clip sampled as an animation whose
+// extras say what the transfer needs (cyclic, in place, jumping, stride, travel, stages), plus the
+// stages file of the clips (DESIGN §4, smd-stages/1).
+
+#include <smd/animation/gltf.hpp>
+#include <smd/animation/rig.hpp>
+#include <smd/animation/stages.hpp>
+
+#include <string>
+#include <vector>
+
+namespace smd::animation {
+
+struct BuiltCharacter {
+    GltfOutput gltf;  // one character, one animation per clip (in clip order)
+    StageFile stages; // the clips' hand-given stages
+};
+
+struct CharacterBuildParams {
+    double rate_hz = 30.0;
+    glm::vec4 color{0.78f, 0.80f, 0.84f, 1.0f};
+    int segments = 16;
+    int rings = 6;
+};
+
+// The animation extras: {"cyclic","in_place","jumping","stride_m","travel":[x,y,z],"stages":[5 ends]}.
+std::string clip_extras_json(const KeyframeClip& clip);
+
+BuiltCharacter build_character(const std::string& name, const RigFile& rig, const std::vector<KeyframeClip>& clips,
+                               const CharacterBuildParams& params = {});
+
+} // namespace smd::animation

@@ -1,0 +1,134 @@
+// Animation speed (issue targets): sampling a 43-joint clip (poses per second, with and without
+// forward kinematics), and the Time + Weight Laban modifiers (§5.4.3) on a 2 s, 43-joint clip at
+// 30 fps, target < 1 ms. The skeleton is a humanoid with fingers (43 joints, Mixamo-like names so
+// that the partition finds its spine), keyed every 0.1 s with random rotations.
+#include <smd/animation/clip.hpp>
+#include <smd/animation/laban_modifiers.hpp>
+#include <smd/animation/partition.hpp>
+#include <smd/animation/pose.hpp>
+
+#include <benchmark/benchmark.h>
+#include <glm/gtc/quaternion.hpp>
+
+#include <random>
+#include <string>
+
+namespace {
+
+using namespace smd::animation;
+
+Skeleton skeleton43() {
+    Skeleton s;
+    s.name = "bench";
+    const auto add = [&](const std::string& name, int parent, glm::dvec3 t) {
+        Joint j;
+        j.name = name;
+        j.parent = parent;
+        j.rest.translation = t;
+        s.joints.push_back(j);
+        return static_cast<int>(s.joints.size() - 1);
+    };
+    const int hips = add("Hips", -1, {0, 0.95, 0});
+    const int spine = add("Spine", hips, {0, 0.1, 0});
+    const int spine1 = add("Spine1", spine, {0, 0.12, 0});
+    const int chest = add("Spine2", spine1, {0, 0.12, 0});
+    const int neck = add("Neck", chest, {0, 0.12, 0});
+    add("Head", neck, {0, 0.1, 0});
+    for (const char* side : {"Left", "Right"}) {
+        const double x = std::string(side) == "Left" ? 1.0 : -1.0;
+        const int shoulder = add(std::string(side) + "Shoulder", chest, {0.08 * x, 0.1, 0});
+        const int arm = add(std::string(side) + "Arm", shoulder, {0.12 * x, 0, 0});
+        const int fore = add(std::string(side) + "ForeArm", arm, {0.27 * x, 0, 0});
+        const int hand = add(std::string(side) + "Hand", fore, {0.25 * x, 0, 0});
+        for (int finger = 0; finger < 4; ++finger) {
+            int parent = hand;
+            for (int k = 0; k < 2; ++k)
+                parent = add(std::string(side) + "Finger" + std::to_string(finger) + "_" + std::to_string(k), parent,
+                             {0.04 * x, 0, 0.02 * (finger - 1.5)});
+        }
+        const int up = add(std::string(side) + "UpLeg", hips, {0.1 * x, -0.05, 0});
+        const int leg = add(std::string(side) + "Leg", up, {0, -0.42, 0});
+        add(std::string(side) + "Foot", leg, {0, -0.42, 0.02});
+    }
+    s.joints.resize(43, s.joints.back()); // pad to 43 with toe-like leaves of the last foot
+    for (std::size_t j = 36; j < 43; ++j) {
+        s.joints[j].name = "Extra" + std::to_string(j);
+        s.joints[j].parent = static_cast<int>(j - 1);
+        s.joints[j].rest.translation = {0, 0, 0.02};
+    }
+    s.validate();
+    return s;
+}
+
+Clip clip43(const Skeleton& s, double duration) {
+    std::mt19937_64 rng(43);
+    std::normal_distribution<double> angle(0.0, 0.3);
+    RawClip raw;
+    raw.name = "bench";
+    for (std::size_t j = 0; j < s.size(); ++j) {
+        RawJointTrack track;
+        track.joint = j;
+        for (double t = 0.0; t <= duration + 1e-9; t += 0.1) {
+            track.rotation.times.push_back(t);
+            track.rotation.values.push_back(glm::normalize(glm::dquat(1.0, angle(rng), angle(rng), angle(rng))));
+        }
+        if (j == 0) {
+            track.translation.times = track.rotation.times;
+            for (double t : track.translation.times)
+                track.translation.values.emplace_back(0.0, 0.95 - 0.05 * t, 0.3 * t);
+        }
+        raw.tracks.push_back(std::move(track));
+    }
+    return build_clip(raw, s, 30.0);
+}
+
+void BM_SamplePose43(benchmark::State& state) {
+    const Skeleton s = skeleton43();
+    const Clip clip = clip43(s, 2.0);
+    std::vector<Transform> pose(s.size());
+    double t = 0.0;
+    for (auto _ : state) {
+        sample(clip, t, pose);
+        benchmark::DoNotOptimize(pose.data());
+        t += 0.0137;
+        if (t > clip.duration()) t = 0.0;
+    }
+    state.SetItemsProcessed(state.iterations()); // poses
+    state.counters["joints"] = static_cast<double>(s.size());
+}
+BENCHMARK(BM_SamplePose43);
+
+void BM_SamplePoseAndFk43(benchmark::State& state) {
+    const Skeleton s = skeleton43();
+    const Clip clip = clip43(s, 2.0);
+    std::vector<Transform> pose(s.size());
+    std::vector<glm::dmat4> world(s.size());
+    double t = 0.0;
+    for (auto _ : state) {
+        sample(clip, t, pose);
+        forward_kinematics(s, pose, world);
+        benchmark::DoNotOptimize(world.data());
+        t += 0.0137;
+        if (t > clip.duration()) t = 0.0;
+    }
+    state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_SamplePoseAndFk43);
+
+void BM_TimeAndWeight2s43(benchmark::State& state) {
+    const Skeleton s = skeleton43();
+    const Clip clip = clip43(s, 2.0);
+    const SkeletonPartition p = partition_skeleton(s);
+    const StageEnds stages{0.3, 0.7, 1.2, 1.6, clip.duration()};
+    StylizeParams params;
+    params.preserve_contacts = state.range(0) != 0;
+    for (auto _ : state) {
+        StylizedClip out = stylize(clip, s, p, stages, 0.8, 0.7, params);
+        benchmark::DoNotOptimize(out.clip.frames.data());
+    }
+    state.counters["frames"] = static_cast<double>(clip.frame_count);
+    state.counters["out_frames"] = static_cast<double>(stylize(clip, s, p, stages, 0.8, 0.7, params).clip.frame_count);
+}
+BENCHMARK(BM_TimeAndWeight2s43)->Arg(0)->Arg(1)->ArgName("contacts")->Unit(benchmark::kMicrosecond);
+
+} // namespace
