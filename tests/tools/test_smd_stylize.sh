@@ -48,6 +48,14 @@ JSON
 [[ $(duration "$scratch/staged.glb") != $(duration "$scratch/sudden_strong.glb") ]] ||
   fail "hand-given stages should change the result"
 
+# The bundled mannequin: its stages file beside the .glb is used when --stages is not given.
+mannequin=$data/../../data/characters/mannequin
+"$stylize" "$mannequin.glb" -a Punch -t 1 -w 0.5 -o "$scratch/m1.glb" || fail "mannequin Punch failed"
+"$stylize" "$mannequin.glb" -a Punch -t 1 -w 0.5 --stages "$mannequin.stages.json" -o "$scratch/m2.glb" ||
+  fail "mannequin Punch with --stages failed"
+cmp -s "$scratch/m1.glb" "$scratch/m2.glb" || fail "the .stages.json beside the .glb was not used"
+validate "$scratch/m1.glb"
+
 # A joint's trajectory as a take.
 "$extract" "$bvh" --joint RightHand -o "$scratch/hand.smd.json" || fail "extract failed"
 jq -e '.format == "smd-take/1" and .tracks[0].id == "RightHand" and (.tracks[0].samples | length) == 40' \

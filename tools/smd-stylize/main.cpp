@@ -7,6 +7,7 @@
 #include <smd/animation/partition.hpp>
 #include <smd/animation/stages.hpp>
 
+#include <filesystem>
 #include <iostream>
 #include <sstream>
 
@@ -26,7 +27,9 @@ int main(int argc, char** argv) {
     app.add_option("-w,--weight", weight, "Laban Weight L_w in [-1, 1]")
         ->capture_default_str()
         ->check(CLI::Range(-1.0, 1.0));
-    app.add_option("--stages", stages_path, "stage annotations (smd-stages/1); default: extracted (5.3.2)");
+    app.add_option("--stages", stages_path,
+                   "stage annotations (smd-stages/1); default: INPUT's .stages.json beside it when it has the "
+                   "animation, else extracted (5.3.2)");
     app.add_option("--partition", partition_path, "spine override (smd-partition/1); default: found by name");
     app.add_flag("--full-scale", full, "Weight scales every bone, not only spine and primary ones");
     app.add_option("--character", character, "glTF character to use (default: the first)");
@@ -39,6 +42,10 @@ int main(int argc, char** argv) {
         const a::Clip neutral = smd::tools::within_file(
             file.file, [&] { return a::build_clip(a::find_clip(file, animation), file.skeleton, params.rate_hz); });
         std::optional<a::Stages> manual;
+        const std::filesystem::path beside = std::filesystem::path(input).replace_extension(".stages.json");
+        if (stages_path.empty() && std::filesystem::exists(beside)) {
+            if (const a::Stages* found = a::read_stages(beside.string()).find(animation)) manual = *found;
+        }
         if (!stages_path.empty()) {
             const a::StageFile stage_file = a::read_stages(stages_path);
             const a::Stages* found = stage_file.find(animation);
