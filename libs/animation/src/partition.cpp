@@ -21,6 +21,8 @@
 
 #include <smd/animation/partition.hpp>
 #include <smd/error.hpp>
+
+#include "json_parse.hpp"
 #include <smd/io.hpp>
 
 #include <nlohmann/json.hpp>
@@ -200,20 +202,7 @@ std::string quoted_list(std::span<const std::string_view> names) {
 
 // --- override ----------------------------------------------------------------------------------
 
-Location json_location(std::string_view text, const std::string& source, std::size_t byte) {
-    Location at{source, {}, {}, {}};
-    std::size_t line = 1;
-    std::size_t line_start = 0;
-    const std::size_t end = std::min(byte > 0 ? byte - 1 : 0, text.size());
-    for (std::size_t i = 0; i < end; ++i)
-        if (text[i] == '\n') {
-            ++line;
-            line_start = i + 1;
-        }
-    at.line = line;
-    at.column = end - line_start + 1;
-    return at;
-}
+using detail::json_location;
 
 std::string string_member(const nlohmann::json& doc, const char* key, const std::string& source) {
     const auto it = doc.find(key);

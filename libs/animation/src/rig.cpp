@@ -9,6 +9,8 @@
 #include <smd/animation/pose.hpp>
 #include <smd/animation/rig.hpp>
 #include <smd/error.hpp>
+
+#include "json_parse.hpp"
 #include <smd/io.hpp>
 #include <smd/rotation.hpp>
 #include <smd/units.hpp>
@@ -32,27 +34,7 @@ constexpr double degree = std::numbers::pi / 180.0;
 constexpr std::array<const char*, action_stage_count> stage_names{"preparation", "anticipation", "execution",
                                                                   "follow_through", "transition"};
 
-// Parses JSON text, mapping nlohmann's byte offset to a line and column of the source.
-Json parse_json(std::string_view text, const std::string& source) {
-    try {
-        return Json::parse(text.begin(), text.end());
-    } catch (const Json::parse_error& e) {
-        Location loc{source, {}, {}, {}};
-        const std::size_t offset = std::min<std::size_t>(e.byte > 0 ? e.byte - 1 : 0, text.size());
-        std::size_t line = 1, line_start = 0;
-        for (std::size_t i = 0; i < offset; ++i)
-            if (text[i] == '\n') {
-                ++line;
-                line_start = i + 1;
-            }
-        loc.line = line;
-        loc.column = offset - line_start + 1;
-        std::string message = e.what();
-        const std::size_t colon = message.rfind(": ");
-        if (colon != std::string::npos) message = message.substr(colon + 2);
-        throw Error(loc, "invalid JSON: " + message);
-    }
-}
+using detail::parse_json;
 
 // Typed access that names the element in its errors.
 class Reader {

@@ -31,6 +31,8 @@
 #include <smd/animation/pose.hpp>
 #include <smd/animation/stages.hpp>
 #include <smd/error.hpp>
+
+#include "json_parse.hpp"
 #include <smd/io.hpp>
 
 #include <nlohmann/json.hpp>
@@ -510,26 +512,7 @@ namespace {
 
 constexpr const char* kFormat = "smd-stages/1";
 
-Json parse_json(std::string_view text, const std::string& source) {
-    try {
-        return Json::parse(text.begin(), text.end());
-    } catch (const Json::parse_error& e) {
-        Location loc{source, {}, {}, {}};
-        const std::size_t offset = std::min<std::size_t>(e.byte > 0 ? e.byte - 1 : 0, text.size());
-        std::size_t line = 1, line_start = 0;
-        for (std::size_t i = 0; i < offset; ++i)
-            if (text[i] == '\n') {
-                ++line;
-                line_start = i + 1;
-            }
-        loc.line = line;
-        loc.column = offset - line_start + 1;
-        std::string message = e.what();
-        const std::size_t colon = message.rfind(": ");
-        if (colon != std::string::npos) message = message.substr(colon + 2);
-        throw Error(loc, "invalid JSON: " + message);
-    }
-}
+using detail::parse_json;
 
 [[noreturn]] void fail(const std::string& source, const std::string& where, const std::string& message) {
     throw Error(Location{source, {}, {}, where}, message);
