@@ -7,12 +7,14 @@
 #include <smd/animation/operators.hpp>
 #include <smd/animation/partition.hpp>
 #include <smd/animation/pose.hpp>
+#include <smd/animation/rig.hpp>
 #include <smd/error.hpp>
 
 #include <catch2/catch.hpp>
 #include <glm/gtc/quaternion.hpp>
 
 #include <cmath>
+#include <filesystem>
 #include <random>
 
 using namespace smd::animation;
@@ -290,4 +292,36 @@ TEST_CASE("Laban modifiers: Strong widens and Light narrows the spine and primar
     };
     const StylizedClip none{neutral, kPunchStages};
     CHECK(wind_back(apply_time(neutral, s, p, kPunchStages, 1.0)) < 0.5 * wind_back(none));
+}
+
+TEST_CASE("Laban modifiers on the mannequin: a Sudden Punch executes faster, a Strong Stomp moves more",
+          "[laban-modifiers][mannequin]") {
+    const auto path = [](const std::string& name) {
+        return (std::filesystem::path(SMD_TEST_DATA_DIR) / ".." / ".." / "data" / "characters" / "mannequin" / name)
+            .lexically_normal()
+            .string();
+    };
+    const RigFile rig = read_rig(path("rig.json"));
+    const SkeletonPartition p = partition_skeleton(rig.skeleton);
+    const KeyframeClip punch = read_keyframe_clip(path("clips/punch.clip.json"), rig.skeleton);
+    const KeyframeClip stomp = read_keyframe_clip(path("clips/stomp.clip.json"), rig.skeleton);
+    const Clip punch_clip = build_clip(punch.raw, rig.skeleton, 30.0);
+    const Clip stomp_clip = build_clip(stomp.raw, rig.skeleton, 30.0);
+    const auto execution = [](const StageEnds& e) { return e[kExecution] - e[kAnticipation]; };
+    const StylizedClip sudden = apply_time(punch_clip, rig.skeleton, p, punch.stage_end, 1.0);
+    INFO("neutral execution " << execution(punch.stage_end) << " s, sudden " << execution(sudden.stages) << " s");
+    CHECK(execution(sudden.stages) < 0.8 * execution(punch.stage_end));
+    const double neutral_range = rotation_range(stomp_clip, p);
+    const StylizedClip strong = apply_weight(stomp_clip, rig.skeleton, p, stomp.stage_end, 1.0);
+    INFO("stomp spine/primary range neutral " << neutral_range << " rad, strong " << rotation_range(strong.clip, p));
+    CHECK(rotation_range(strong.clip, p) > 1.2 * neutral_range);
+    CHECK(strong.clip.duration() == Approx(stomp_clip.duration()).margin(1e-9));
+    // Feet stay on the ground through the Strong version (contacts restored by IK).
+    const auto legs = find_legs(rig.skeleton, p);
+    REQUIRE(legs.size() == 2);
+    double lowest = 1e9;
+    for (std::size_t f = 0; f < strong.clip.frame_count; ++f)
+        for (const FootChain& leg : legs)
+            lowest = std::min(lowest, joint_positions(rig.skeleton, strong.clip.frame(f))[leg.joints[2]].y);
+    CHECK(lowest > 0.08 - 0.02); // ankles at 0.08 m standing
 }
