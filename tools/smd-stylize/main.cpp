@@ -44,7 +44,8 @@ int main(int argc, char** argv) {
         std::optional<a::Stages> manual;
         const std::filesystem::path beside = std::filesystem::path(input).replace_extension(".stages.json");
         if (stages_path.empty() && std::filesystem::exists(beside)) {
-            if (const a::Stages* found = a::read_stages(beside.string()).find(animation)) manual = *found;
+            const a::StageFile beside_file = a::read_stages(beside.string());
+            if (const a::Stages* found = beside_file.find(animation)) manual = *found;
         }
         if (!stages_path.empty()) {
             const a::StageFile stage_file = a::read_stages(stages_path);
