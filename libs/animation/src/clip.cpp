@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace smd::animation {
 
@@ -38,13 +39,15 @@ Bracket bracket(const std::vector<double>& times, double t) {
     return b;
 }
 
-template <class T> T hermite(const T& v0, const T& out0, const T& in1, const T& v1, double u, double dt) {
+template <class T>
+T hermite(const T& v0, const T& out0, const T& in1, const T& v1, double u, double dt) {
     const double u2 = u * u, u3 = u2 * u;
     return v0 * (2 * u3 - 3 * u2 + 1) + out0 * (dt * (u3 - 2 * u2 + u)) + v1 * (-2 * u3 + 3 * u2) +
            in1 * (dt * (u3 - u2));
 }
 
-template <class T, class Lerp> T evaluate_channel(const KeyChannel<T>& c, double t, Lerp lerp) {
+template <class T, class Lerp>
+T evaluate_channel(const KeyChannel<T>& c, double t, Lerp lerp) {
     const Bracket b = bracket(c.times, t);
     const bool cubic = c.interpolation == Interpolation::cubic_spline;
     auto value = [&](std::size_t k) -> const T& { return cubic ? c.values[3 * k + 1] : c.values[k]; };
@@ -67,8 +70,8 @@ void validate_channel(const KeyChannel<T>& c, const std::string& where, const ch
     for (std::size_t k = 0; k < c.times.size(); ++k) {
         if (!finite(c.times[k])) throw Error(loc, "key " + std::to_string(k) + " has a non-finite time");
         if (k > 0 && !(c.times[k] > c.times[k - 1]))
-            throw Error(loc, "key times must increase (key " + std::to_string(k) + " at " +
-                                 std::to_string(c.times[k]) + " after " + std::to_string(c.times[k - 1]) + ")");
+            throw Error(loc, "key times must increase (key " + std::to_string(k) + " at " + std::to_string(c.times[k]) +
+                                 " after " + std::to_string(c.times[k - 1]) + ")");
     }
     for (std::size_t i = 0; i < c.values.size(); ++i)
         if (!finite(c.values[i])) throw Error(loc, "value " + std::to_string(i) + " is not finite");
@@ -119,7 +122,8 @@ void RawClip::validate(const Skeleton& skeleton) const {
 }
 
 void evaluate(const RawClip& clip, const Skeleton& skeleton, double t, std::span<Transform> pose) {
-    for (std::size_t j = 0; j < skeleton.joints.size(); ++j) pose[j] = skeleton.joints[j].rest;
+    for (std::size_t j = 0; j < skeleton.joints.size(); ++j)
+        pose[j] = skeleton.joints[j].rest;
     for (const RawJointTrack& track : clip.tracks) {
         Transform& out = pose[track.joint];
         if (!track.translation.empty()) out.translation = evaluate(track.translation, t);
@@ -132,19 +136,24 @@ Clip build_clip(const RawClip& raw, const Skeleton& skeleton, double rate_hz) {
     if (!(rate_hz > 0.0) || !std::isfinite(rate_hz))
         throw Error(Location{{}, {}, {}, "animation '" + raw.name + "'"}, "sampling rate must be positive");
     raw.validate(skeleton);
-    Clip clip;
-    clip.name = raw.name;
-    clip.joint_count = skeleton.joints.size();
-    clip.weights = raw.weights;
     const double duration = raw.duration();
-    const double intervals = std::ceil(duration * rate_hz - 1e-9);
-    clip.frame_count = static_cast<std::size_t>(std::max(intervals, 0.0)) + 1;
-    clip.rate_hz = clip.frame_count > 1 ? double(clip.frame_count - 1) / duration : rate_hz;
-    clip.frames.resize(clip.frame_count * clip.joint_count);
+    Clip clip = uniform_clip(raw.name, skeleton.joints.size(), duration, rate_hz);
+    clip.weights = raw.weights;
     for (std::size_t f = 0; f < clip.frame_count; ++f) {
         const double t = f + 1 == clip.frame_count ? duration : double(f) / clip.rate_hz;
         evaluate(raw, skeleton, t, clip.frame(f));
     }
+    return clip;
+}
+
+Clip uniform_clip(std::string name, std::size_t joint_count, double duration, double rate_hz) {
+    Clip clip;
+    clip.name = std::move(name);
+    clip.joint_count = joint_count;
+    const double intervals = std::ceil(duration * rate_hz - 1e-9);
+    clip.frame_count = static_cast<std::size_t>(std::max(intervals, 0.0)) + 1;
+    clip.rate_hz = clip.frame_count > 1 ? double(clip.frame_count - 1) / duration : rate_hz;
+    clip.frames.resize(clip.frame_count * clip.joint_count);
     return clip;
 }
 
@@ -159,7 +168,8 @@ void sample(const Clip& clip, double t, std::span<Transform> pose) {
         return;
     }
     const std::span<const Transform> b = clip.frame(f + 1);
-    for (std::size_t j = 0; j < clip.joint_count; ++j) pose[j] = interpolate(a[j], b[j], u);
+    for (std::size_t j = 0; j < clip.joint_count; ++j)
+        pose[j] = interpolate(a[j], b[j], u);
 }
 
 } // namespace smd::animation

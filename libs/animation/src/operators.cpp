@@ -185,14 +185,8 @@ Clip retime(const Clip& clip, const std::function<double(double)>& source_time, 
             double rate_hz) {
     if (!(rate_hz > 0.0) || !(output_duration >= 0.0) || !std::isfinite(output_duration))
         throw Error(Location{{}, {}, {}, "animation '" + clip.name + "'"}, "retiming needs a rate and a duration");
-    Clip out;
-    out.name = clip.name;
-    out.joint_count = clip.joint_count;
+    Clip out = uniform_clip(clip.name, clip.joint_count, output_duration, rate_hz);
     out.weights = clip.weights;
-    const double intervals = std::ceil(output_duration * rate_hz - 1e-9);
-    out.frame_count = static_cast<std::size_t>(std::max(intervals, 0.0)) + 1;
-    out.rate_hz = out.frame_count > 1 ? double(out.frame_count - 1) / output_duration : rate_hz;
-    out.frames.resize(out.frame_count * out.joint_count);
     for (std::size_t f = 0; f < out.frame_count; ++f) {
         const double tau = f + 1 == out.frame_count ? output_duration : double(f) / out.rate_hz;
         sample(clip, std::clamp(source_time(tau), 0.0, clip.duration()), out.frame(f));

@@ -17,7 +17,8 @@ enum class Interpolation { linear, step, cubic_spline };
 
 // One channel. For cubic_spline, values holds three entries per key (in-tangent, value,
 // out-tangent) exactly as glTF stores them; otherwise one per key.
-template <class T> struct KeyChannel {
+template <class T>
+struct KeyChannel {
     Interpolation interpolation = Interpolation::linear;
     std::vector<double> times;
     std::vector<T> values;
@@ -25,7 +26,7 @@ template <class T> struct KeyChannel {
 };
 
 struct RawJointTrack {
-    std::size_t joint = 0;  // index into the skeleton
+    std::size_t joint = 0; // index into the skeleton
     KeyChannel<glm::dvec3> translation;
     KeyChannel<glm::dquat> rotation;
     KeyChannel<glm::dvec3> scale;
@@ -33,7 +34,7 @@ struct RawJointTrack {
 
 // Morph-target weights of one node, passed through unchanged (never stylized).
 struct RawWeightsTrack {
-    std::string node;          // node name in the source file
+    std::string node; // node name in the source file
     std::size_t target_count = 0;
     Interpolation interpolation = Interpolation::linear;
     std::vector<double> times;
@@ -64,13 +65,11 @@ struct Clip {
     double rate_hz = 30.0;
     std::size_t joint_count = 0;
     std::size_t frame_count = 0;
-    std::vector<Transform> frames;  // frame-major
+    std::vector<Transform> frames; // frame-major
     std::vector<RawWeightsTrack> weights;
 
     double duration() const { return frame_count < 2 ? 0.0 : double(frame_count - 1) / rate_hz; }
-    std::span<const Transform> frame(std::size_t f) const {
-        return {frames.data() + f * joint_count, joint_count};
-    }
+    std::span<const Transform> frame(std::size_t f) const { return {frames.data() + f * joint_count, joint_count}; }
     std::span<Transform> frame(std::size_t f) { return {frames.data() + f * joint_count, joint_count}; }
     const Transform& at(std::size_t f, std::size_t joint) const { return frames[f * joint_count + joint]; }
     Transform& at(std::size_t f, std::size_t joint) { return frames[f * joint_count + joint]; }
@@ -81,6 +80,11 @@ struct Clip {
 // whole number of frames — then the frame count is rounded up and the rate adjusted so that
 // frame_count − 1 intervals span the duration exactly). Validates first.
 Clip build_clip(const RawClip& raw, const Skeleton& skeleton, double rate_hz);
+
+// A clip shaped for uniform sampling of [0, duration] at about rate_hz, frames allocated (rest to
+// be filled by the caller): ceil(duration · rate_hz) + 1 frames and the rate adjusted so that they
+// span the duration exactly, as build_clip and the retiming operators produce.
+Clip uniform_clip(std::string name, std::size_t joint_count, double duration, double rate_hz);
 
 // The pose at time t (clamped), interpolating between the two neighbouring frames.
 void sample(const Clip& clip, double t, std::span<Transform> pose);
