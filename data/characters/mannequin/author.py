@@ -13,6 +13,7 @@ frame +X left, +Y up, +Z front. The plausibility checks are the C++ tests
 (tests/animation/test_mannequin.cpp, "[mannequin]").
 """
 
+import copy
 import json
 import math
 import os
@@ -278,8 +279,42 @@ def fmt_vec(v):
     return "[" + ", ".join(fmt_num(x) for x in v) + "]"
 
 
+# Stage ends are extreme poses (thesis §5.3.2, after Bishko 2014: speed and acceleration both
+# vanish there), and animators key them so: the pose is keyed twice, HOLD apart (3 frames at
+# 30 fps), and the smooth (monotone cubic) interpolation eases into and out of it with zero velocity
+# — keyed once, the pose is passed through at speed, since a component's tangent is zero only where
+# that component happens to turn. The hold is added to the clip (every later key moves on by HOLD,
+# so the motion between the poses keeps its timing) and its stage ends halfway through it.
+HOLD = 0.1
+
+
+def hold_stage_ends(keys, stages):
+    """Each interior stage end must be a key time (the stage's extreme pose); that key is held for
+    HOLD seconds. Returns the keys and the stage ends, both moved on by the holds before them."""
+    duration = keys[-1]["t"]
+    ends = sorted(set(t for t in stages if 0.0 < t < duration - 1e-9))
+    for end in ends:
+        if not any(abs(k["t"] - end) < 1e-9 for k in keys):
+            raise ValueError("stage end %s is not a key time" % end)
+    out, shift, held_at = [], 0.0, {}
+    for key in keys:
+        t = key["t"]
+        key = copy.deepcopy(key)
+        key["t"] = round(t + shift, 4)
+        out.append(key)
+        if any(abs(t - e) < 1e-9 for e in ends):
+            held_at[t] = round(t + shift + HOLD / 2, 4)
+            shift += HOLD
+            held = copy.deepcopy(key)
+            held["t"] = round(t + shift, 4)
+            out.append(held)
+    return out, [held_at.get(t, round(t + shift, 4) if t >= duration - 1e-9 else t) for t in stages]
+
+
 def write_clip(filename, name, keys, stages, cyclic=False, in_place=True, jumping=False, stride=0.0,
-               travel=None, interpolation="smooth", notes=""):
+               travel=None, interpolation="smooth", notes="", hold=True):
+    if hold:
+        keys, stages = hold_stage_ends(keys, stages)
     if "hips" in keys[0]:
         keys = bake(keys)
     duration = keys[-1]["t"]
@@ -406,16 +441,17 @@ def gait_clip(filename, name, stride, duration, travel_sign=1.0, keys_per_cycle=
 
 
 def main_locomotion():
+    # No holds in the travelling cycles: a walker never stops (the stage ends are gait events).
     keys = gait_clip("walk.clip.json", "Walk", 1.2, 1.0)
     write_clip("walk.clip.json", "Walk", keys, [0.1, 0.3, 0.6, 0.8, 1.0], cyclic=True, in_place=False,
-               stride=1.2, travel=[0, 0, 1],
+               hold=False, stride=1.2, travel=[0, 0, 1],
                notes="One gait cycle from the left heel strike: preparation = left loading response, "
                      "anticipation = left mid-stance, execution = left push-off up to the right heel strike and "
                      "right toe-off, follow-through = right mid-stance, transition = right push-off into the next "
                      "left heel strike.")
     keys = gait_clip("walk_back.clip.json", "Walk Back", 0.9, 1.1, travel_sign=-1.0)
-    write_clip("walk_back.clip.json", "Walk Back", keys, [0.11, 0.33, 0.66, 0.88, 1.1], cyclic=True, in_place=False,
-               stride=0.9, travel=[0, 0, -1],
+    write_clip("walk_back.clip.json", "Walk Back", keys, [0.11, 0.33, 0.66, 0.88, 1.1], cyclic=True,
+               in_place=False, hold=False, stride=0.9, travel=[0, 0, -1],
                notes="The forward cycle reversed in time (toes land first): starts at the left toe-off of the "
                      "reversed cycle; stages as for Walk, mirrored in time.")
 
@@ -558,10 +594,10 @@ def main_actions():
                   R=([0.19, -1, 0.0], [0.13, -1, 0.1])),
             stand(1.8, dy=-0.005, dx=-0.012, bend=(-1, 0, -1), head=(-1, -2, 0), L=([0.16, -1, -0.01], [0.11, -1, 0.1]),
                   R=([0.18, -1, 0.02], [0.13, -1, 0.14]))]
-    write_clip("idle.clip.json", "Idle", cycle_close(keys, 2.4), [0.3, 0.6, 1.2, 1.8, 2.4], cyclic=True,
-               notes="One breath: preparation = exhale, anticipation = weight over the left foot, execution = "
-                     "inhale (chest up), follow-through = weight over the right foot, transition = back to the "
-                     "first pose.")
+    write_clip("idle.clip.json", "Idle", cycle_close(keys, 2.4), [0.0, 0.6, 1.2, 1.8, 2.4], cyclic=True,
+               notes="One breath: no preparation (an idle has none), anticipation = exhale with the weight over "
+                     "the left foot, execution = inhale (chest up), follow-through = weight over the right foot, "
+                     "transition = back to the first pose.")
 
     # Punch: right straight from a guard; the torso winds back, then turns into the strike.
     guard = dict(L=GUARD, R=GUARD)
@@ -574,7 +610,7 @@ def main_actions():
             stand(0.95, dy=-0.04, hips=(0, 8, 0), bend=(6, 10, 0), L=GUARD,
                   R=([0.15, -0.4, 0.8], [-0.3, 0.6, 0.8]), head=(0, -8, 0)),
             stand(1.5)]
-    write_clip("punch.clip.json", "Punch", keys, [0.3, 0.55, 0.75, 0.95, 1.5],
+    write_clip("punch.clip.json", "Punch", keys, [0.3, 0.55, 0.72, 0.95, 1.5],
                notes="Guard (preparation), wind-up with the right fist drawn back (anticipation), straight "
                      "strike at shoulder height (execution), recoil to the guard (follow-through), rest.")
 
@@ -692,7 +728,7 @@ def gestures():
             stand(1.15, dx=0.05, dy=-0.02, rfoot=(-0.10, 0.0, -6, 0.05), **g),
             stand(1.25, dx=0.03, dy=-0.03, **g),
             stand(1.7)]
-    write_clip("kick.clip.json", "Kick", keys, [0.3, 0.55, 0.8, 1.2, 1.7],
+    write_clip("kick.clip.json", "Kick", keys, [0.3, 0.55, 0.75, 1.25, 1.7],
                notes="Guard with the weight on the left foot (preparation), right knee chambered (anticipation), "
                      "snap kick to the front (execution), re-chamber and put the foot down (follow-through), rest.")
 
@@ -709,7 +745,7 @@ def gestures():
             stand(1.3, dx=0.05, dy=-0.02, rfoot=(-0.10, 0.0, -6, 0.05), **g),
             stand(1.4, dx=0.03, dy=-0.03, **g),
             stand(1.8)]
-    write_clip("crescent_kick.clip.json", "Crescent Kick", keys, [0.3, 0.5, 0.9, 1.4, 1.8],
+    write_clip("crescent_kick.clip.json", "Crescent Kick", keys, [0.3, 0.5, 0.88, 1.4, 1.8],
                notes="Guard (preparation), the straight right leg swings out to the right (anticipation), "
                      "sweeps up and across to the left (execution), drops and lands (follow-through), rest.")
 
@@ -723,7 +759,7 @@ def gestures():
                   R=([-0.05, -0.35, 1], [-0.25, 1, 0.25]), head=(-8, -10, 0)),
             stand(1.0, dy=-0.03, bend=(5, 5, 0), **g),
             stand(1.5)]
-    write_clip("uppercut_jab.clip.json", "Uppercut Jab", keys, [0.25, 0.6, 0.8, 1.0, 1.5],
+    write_clip("uppercut_jab.clip.json", "Uppercut Jab", keys, [0.25, 0.6, 0.78, 1.0, 1.5],
                notes="Guard (preparation), quick left jab then a dip to the right (anticipation), rising right "
                      "uppercut (execution), back to the guard (follow-through), rest.")
 
@@ -743,7 +779,7 @@ def gestures():
     # Dodge: a quick lean out of the way to the left, back to centre.
     wide = dict(lfoot=WIDE, rfoot=WIDE_R)
     keys = [stand(0.0, **wide),
-            stand(0.2, head=(0, 8, 0), **wide),
+            stand(0.2, head=(-3, 8, 0), bend=(0, 3, 0), **wide),
             stand(0.35, dx=-0.03, dy=-0.03, bend=(3, 0, 5), **wide, **g),
             stand(0.55, dx=0.12, dy=-0.12, bend=(18, 0, -24), head=(0, 0, -10), **wide, **g),
             stand(0.85, dx=0.1, dy=-0.1, bend=(14, 0, -18), head=(0, 0, -8), **wide, **g),
@@ -809,7 +845,7 @@ def gestures():
     # Greet: raise the right hand and wave.
     wave = lambda x: ([0.8, 0.45, 0.3], [x, 1, 0.12], [x + 0.05, 1, 0.1])
     keys = [stand(0.0),
-            stand(0.3, head=(0, -8, 0)),
+            stand(0.3, head=(-2, -8, 2), bend=(0, -3, 0)),
             stand(0.5, head=(0, -10, 4), R=([0.5, -0.8, 0.3], [0.4, -0.2, 0.8])),
             stand(0.7, head=(0, -10, 6), bend=(0, 0, 3), R=wave(0.05)),
             stand(0.9, head=(0, -10, 6), bend=(0, 0, 3), R=wave(0.5)),
@@ -824,12 +860,12 @@ def gestures():
 
     # Dismiss: a backhand flick away while turning the head away.
     keys = [stand(0.0),
-            stand(0.3, head=(0, 12, 0)),
+            stand(0.3, head=(-2, 12, 0), bend=(0, 3, 0)),
             stand(0.5, head=(-4, 18, 0), bend=(0, 5, 0), R=([0.3, -0.7, 0.6], [-0.45, 0.5, 0.75])),
             stand(0.75, head=(-6, 25, 0), bend=(-3, 12, 0), R=([0.65, -0.65, 0.4], [0.95, -0.15, 0.3], [1, -0.35, 0.1])),
             stand(1.1, head=(-3, 15, 0), bend=(0, 6, 0), R=([0.35, -1, 0.05], [0.3, -1, 0.1])),
             stand(1.6)]
-    write_clip("dismiss.clip.json", "Dismiss", keys, [0.3, 0.5, 0.8, 1.1, 1.6],
+    write_clip("dismiss.clip.json", "Dismiss", keys, [0.3, 0.5, 0.75, 1.1, 1.6],
                notes="Turn the head away (preparation), right hand up in front of the chest (anticipation), "
                      "backhand flick out to the side (execution), the arm drops (follow-through), rest.")
 
@@ -878,7 +914,7 @@ def gestures():
 
     # Stop: the right arm thrusts forward, palm out.
     keys = [stand(0.0),
-            stand(0.25, head=(0, -5, 0)),
+            stand(0.25, head=(-2, -5, 0), bend=(0, -3, 0)),
             stand(0.45, dy=-0.02, bend=(2, -6, 0), R=([0.3, -0.85, 0.25], [0.0, 0.35, 1])),
             stand(0.7, bend=(-5, 8, 0), head=(-5, 0, 0), R=([-0.05, 0.05, 1], [-0.05, 0.1, 1], [0, 1, -0.15])),
             stand(1.3, bend=(-4, 6, 0), head=(-4, 0, 0), R=([-0.05, 0.05, 1], [-0.05, 0.1, 1], [0, 1, -0.15])),
@@ -917,7 +953,7 @@ def gestures():
             stand(1.3, dy=-0.04, hips=(0, 8, 0), bend=(12, 16, 0), head=(-4, -16, 0),
                   R=([0.35, -0.75, 0.55], [0.3, -0.6, 0.75])),
             stand(1.6)]
-    write_clip("throw.clip.json", "Throw", keys, [0.3, 0.65, 0.85, 1.1, 1.6],
+    write_clip("throw.clip.json", "Throw", keys, [0.3, 0.65, 0.82, 1.05, 1.6],
                notes="Aim (preparation), wind up with the arm back over the shoulder and the torso turned "
                      "(anticipation), whip the arm forward and release (execution), the arm follows through "
                      "across the body (follow-through), rest.")
@@ -929,7 +965,7 @@ def gestures():
                   L=([-0.15, -0.75, 0.65], [-0.85, -0.1, 0.55]), R=([0.45, -0.85, -0.3], [0.0, -0.1, 1])),
             stand(1.0, dy=-0.04, dz=0.04, hips=(0, 4, 0), bend=(10, 4, 0), head=(-4, -4, 0),
                   L=([-0.15, -0.05, 1], [-0.12, 0.0, 1], [0, 0.85, 0.5]), R=([-0.15, -0.05, 1], [-0.12, 0.0, 1], [0, 0.85, 0.5])),
-            stand(1.3, dy=-0.04, dz=0.04, hips=(0, 4, 0), bend=(10, 4, 0), head=(-4, -4, 0),
+            stand(1.3, dy=-0.05, dz=0.05, hips=(0, 4, 0), bend=(12, 4, 0), head=(-5, -4, 0),
                   L=([-0.15, -0.05, 1], [-0.12, 0.0, 1], [0, 0.85, 0.5]), R=([-0.15, -0.05, 1], [-0.12, 0.0, 1], [0, 0.85, 0.5])),
             stand(1.8)]
     write_clip("cast_fireball.clip.json", "Cast Fireball", keys, [0.3, 0.75, 1.0, 1.3, 1.8],
@@ -959,12 +995,12 @@ if __name__ == "__main__":
     main_locomotion()
     keys, stride = side_step_clip(1)
     write_clip("side_walk_left.clip.json", "Side Walk Left", keys, [0.1, 0.2, 0.4, 0.7, 1.0], cyclic=True,
-               in_place=False, stride=stride, travel=[1, 0, 0],
+               in_place=False, hold=False, stride=stride, travel=[1, 0, 0],
                notes="Side steps to the character's left (+X): execution = the left foot steps out, "
                      "follow-through = weight onto it, transition = the right foot closes in.")
     keys, stride = side_step_clip(-1)
     write_clip("side_walk_right.clip.json", "Side Walk Right", keys, [0.1, 0.2, 0.4, 0.7, 1.0], cyclic=True,
-               in_place=False, stride=stride, travel=[-1, 0, 0],
+               in_place=False, hold=False, stride=stride, travel=[-1, 0, 0],
                notes="Mirror of Side Walk Left: the right foot leads towards −X.")
     main_actions()
     jump_family()

@@ -15,6 +15,9 @@
 // - "Simultaneous" minima: an acceleration local minimum within ±1 frame at 30 Hz (a fixed time,
 //   so the result does not change with the rate); runs of candidates within 0.05 s are one pose;
 //   poses within 0.05 s of the clip's ends are its first / last pose, not stage boundaries.
+// - A held pose (a run of still frames, the pose keyed twice) is one extreme pose at the middle of
+//   the hold. Speed and acceleration vanish together only there: a smooth spline through a single
+//   key keeps moving (only the components that turn stop) and its acceleration peaks at the key.
 // - More than 4 poses (the thesis labels those by hand): keep the 4 that reconstruct the clip best
 //   by linear interpolation (Roberts et al. 2019's optimal keyframe selection, which §5.3.2 cites,
 //   restricted to the extreme poses), which drops hesitations inside a stage. 3 poses: preparation is the stage

@@ -107,7 +107,14 @@ struct StageExtraction {
 // §5.3.2. Extreme poses: interior frames that are local minima of speed (≤ both neighbours), have
 // an acceleration local minimum within ±acceleration_tolerance_s, and are slower than s; runs of
 // such frames within merge_s are one pose, at its slowest frame (the middle one on ties: a held
-// pose ends its stage halfway through the hold). Labelling, with k extreme poses t1 < t2 < …, the
+// pose ends its stage halfway through the hold). A hold — the pose keyed twice — is how animators
+// key an extreme pose, and how the mannequin's clips key every stage end (0.1 s): a smooth spline
+// through a single key does not stop there (a component comes to rest only where it turns, and the
+// acceleration peaks at such a key), so on clips keyed that way few stage ends are found. A clip
+// that never stops has no extreme pose in the thesis's sense: in a travelling cycle (a walk) the
+// body — or, seen from the travelling frame, the stance foot — moves at about stride / period at
+// every frame, and of its shallow speed minima only those within (1 + p) of the slowest are found.
+// Labelling, with k extreme poses t1 < t2 < …, the
 // five stages always in order and D the duration (ends listed in ActionStage order):
 //   k ≥ 4: the 4 whose piecewise-linear reconstruction of the clip (through the first frame, the
 //          4 poses and the last frame) has the least squared error over frames and joints — Roberts
