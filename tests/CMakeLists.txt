@@ -19,6 +19,8 @@ file(GLOB SMD_TOOL_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools/tes
 foreach(script IN LISTS SMD_TOOL_TESTS)
   get_filename_component(name ${script} NAME_WE)
   add_test(NAME "tools: ${name}" COMMAND bash ${script} $<TARGET_FILE_DIR:smd-info> ${CMAKE_CURRENT_SOURCE_DIR}/data)
+  # 77: the script skipped (what it needs, e.g. chromium, is not installed; it says which).
+  set_tests_properties("tools: ${name}" PROPERTIES SKIP_RETURN_CODE 77)
 endforeach()
 
 # The installed package works for a consumer: install into a scratch prefix, then configure and

@@ -21,6 +21,12 @@ smd_add_tool(smd-learn smd::recognition)
 smd_add_tool(smd-stylize smd::animation)
 smd_add_tool(smd-extract smd::animation)
 smd_add_tool(smd-character smd::animation)
+include(smd-view/assets.cmake) # three.js and the page, embedded at build time: sets SMD_VIEW_ASSETS
+if(SMD_VIEW_ASSETS)
+  smd_add_tool(smd-view nlohmann_json::nlohmann_json)
+  target_sources(smd-view PRIVATE ${SMD_VIEW_ASSETS})
+  target_include_directories(smd-view PRIVATE smd-view)
+endif()
 
 # The bundled data the tools default to (action library, examples).
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/data/actions ${PROJECT_SOURCE_DIR}/data/examples ${PROJECT_SOURCE_DIR}/data/characters
