@@ -592,7 +592,7 @@ private:
     }
 
     void plan_animation_names() {
-        const bool scene = m_output.characters.size() > 1;
+        const bool scene = m_output.characters.size() > 1 || m_output.always_scene;
         std::map<std::string, std::set<std::size_t>> users;
         std::vector<std::vector<std::string>> bases(m_plans.size());
         for (std::size_t c = 0; c < m_plans.size(); ++c)
@@ -1079,7 +1079,7 @@ private:
     }
 
     void emit_scene_animation() {
-        if (m_output.characters.size() < 2 || m_first_animation.empty()) return;
+        if ((m_output.characters.size() < 2 && !m_output.always_scene) || m_first_animation.empty()) return;
         tinygltf::Animation scene;
         scene.name = "scene";
         scene.extras = parse_extras(m_output.scene_extras_json, "animation 'scene'");

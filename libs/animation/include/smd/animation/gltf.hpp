@@ -136,6 +136,8 @@ struct GltfOutput {
     // With several characters an animation named "scene" plays every character's first animation
     // together (it reuses their samplers' data); this is its extras ("" for none).
     std::string scene_extras_json;
+    // Write "scene" with a single character too (a sequence file always has one, DESIGN §4).
+    bool always_scene = false;
     std::string generator = "smd";
 };
 

@@ -1,0 +1,59 @@
+#pragma once
+// The clips a library's actions are played with, for one character: what smd-transfer hands to the
+// sequence transfer. Each action's clip is read from the file its library entry names (relative to
+// the library's folder); its stages come from the `.stages.json` beside that file when it has the
+// clip, else are extracted (§5.3.2); its stride and travel direction are measured from the clip.
+//
+// Missing clips fall back to the nearest default of the same kind, with a warning (README,
+// "Transfer"): a travelling cyclic action plays the library's Walk clip (else any travelling cyclic
+// clip), a jump the Jump clip (else any jumping clip), anything else the Idle clip (else the first
+// clip there is). "Missing" means no clip in the library entry, an animation the file does not
+// have, or a file of another character than the one being animated.
+
+#include <smd/animation/character_file.hpp>
+#include <smd/animation/sequence_transfer.hpp>
+#include <smd/library.hpp>
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace smd::animation {
+
+struct ActionClipSet {
+    CharacterFile character;
+    SequenceCharacter rig; // skeleton, partition, placement
+    std::map<std::string, ActionClip> clips; // by action name, every action of the library
+    // Actions that play another action's clip: why, and which ("action 'Stomp' has no clip; plays
+    // 'Idle'"). Callers warn about the ones they use.
+    std::map<std::string, std::string> fallbacks;
+    std::vector<std::string> warnings; // about clips that are used as they are (e.g. a guessed stride)
+};
+
+struct ActionClipOptions {
+    double fps = 30.0;
+    // The character file to animate; empty: the file of the first action that names one.
+    std::string character_file;
+    std::string character_name; // glTF character within it ("" = the first)
+    std::string partition_file; // smd-partition/1 override ("" = found by name)
+    double scale = 1.0;         // the character's size in the scene (multiplies its placement)
+};
+
+// Throws smd::Error naming the library (and action) when no action has a clip to fall back on, or
+// the character file cannot be read.
+ActionClipSet load_action_clips(const Library& library, const std::string& library_path,
+                                const ActionClipOptions& options = {});
+
+// A cyclic clip's stride and travel direction: the root's horizontal displacement over the clip
+// when it travels (≥ 5 cm); for a clip walking in place, the distance its planted feet slide back
+// over one cycle (the ground the walk would cover), travel +Z; failing that, 1.5 × the hip height.
+struct StrideEstimate {
+    double stride_m = 0.0;
+    glm::dvec3 travel{0.0, 0.0, 1.0};
+    bool from_feet = false;
+    bool guessed = false;
+};
+StrideEstimate estimate_stride(const Clip& clip, const Skeleton& skeleton, const SkeletonPartition& partition,
+                               const Transform& placement);
+
+} // namespace smd::animation

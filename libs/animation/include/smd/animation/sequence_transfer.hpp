@@ -1,0 +1,121 @@
+#pragma once
+// Animation sequence transfer (thesis §5.3): a track's action segments become one animation of the
+// character. Per segment the action's clip is stylized by the segment's effort (Laban modifiers,
+// §5.4.3; neutral when absent) and retimed to the segment's duration; cyclic actions are cut into
+// cycles of the clip's stride along the transferred path (by the clip's duration for in-place ones
+// such as Idle), the last partial cycle motion-scaled by its fraction; consecutive segments are
+// joined by a transition at the distance map's local minimum nearest the stages' time pair
+// (§5.3.1), blended over a short window; and the clip's root motion is replaced by the transferred
+// trajectory (§5.2), the root's height kept relative to the ground.
+//
+// Choices where the thesis is silent (also in the README):
+//  - Segment k plays over [t(first_k), t(first_{k+1})) in take time (the first from the take's start,
+//    the last to its end), so the sequence covers the take without gaps.
+//  - A cycle covers C = stride of path: cycle i spans the times where the path's arc length passes
+//    i·C and (i + 1)·C, so the clip's feet follow the doodle's speed. A last partial cycle shorter
+//    than `min_cycle_fraction` is merged into the one before (a sliver of scaled motion only pops).
+//  - The blend: over 2h seconds centred on each boundary (h = transition_window / 2, at most a third of
+//    either side's piece), the outgoing clip keeps playing past its transition frame and the incoming
+//    one starts before its own, weights smoothstep; joints slerp, translations lerp. The facing is
+//    smoothed over the same window, so a change of direction between actions turns, not snaps.
+//  - Root motion: the clip's root (the partition's pelvis) keeps its deviation from the clip's own
+//    travel — its sway — turned to the facing; in-place clips keep their whole horizontal motion
+//    about their first frame; jumps drop theirs (the chord carries them). Height: ground (or chord)
+//    height + the clip's root height over its own ground (y = 0); a jump's lift above its first frame
+//    is scaled by k = apex / (the clip's own apex), k within [1, 3] for the α apex (the clip never
+//    jumps lower than authored) and within [0.5, 3] for the doodle's apex; a clip without lift gets
+//    the Hermite arc's lift added instead.
+
+#include <smd/action_list.hpp>
+#include <smd/animation/clip.hpp>
+#include <smd/animation/ground.hpp>
+#include <smd/animation/laban_modifiers.hpp>
+#include <smd/animation/operators.hpp>
+#include <smd/animation/partition.hpp>
+#include <smd/animation/skeleton.hpp>
+#include <smd/animation/trajectory_transfer.hpp>
+#include <smd/animation/transitions.hpp>
+#include <smd/track.hpp>
+
+#include <cstddef>
+#include <map>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace smd::animation {
+
+// One library action as a character plays it.
+struct ActionClip {
+    std::string action;    // the library action
+    std::string clip_name; // the animation played (may stand in for a missing one)
+    bool cyclic = false;
+    bool in_place = false;
+    bool jumping = false;
+    Clip clip;         // at the output rate, in the character's frame (faces +Z, ground y = 0)
+    StageEnds stages{}; // of `clip`
+    double stride_m = 0.0;             // root travel per clip (per cycle), 0 in place
+    glm::dvec3 travel{0.0, 0.0, 1.0}; // unit travel direction, character frame
+};
+
+// The character the sequence animates.
+struct SequenceCharacter {
+    Skeleton skeleton;
+    SkeletonPartition partition;
+    Transform placement; // of the character in the scene (the output's placement node)
+};
+
+struct SequenceParams {
+    double fps = 30.0;
+    TrajectoryParams trajectory;
+    double transition_window = 0.3; // s, the blend's full width at a boundary
+    TransitionParams transitions;
+    bool stylize = true; // apply the segments' efforts
+    StylizeParams stylize_params;
+    double min_cycle_fraction = 0.15;
+    // §5.2's "enforce doodle positioning" variant: an in-place action whose doodle moved more than
+    // `enforce_min_distance` (horizontally) ends with the `enforce_travel` action walking the
+    // character to where the doodle went, instead of the doodle being shifted back (the offset).
+    // The walk takes the time it needs at the clip's own pace, at most half the action's duration.
+    bool enforce_positioning = false;
+    std::string enforce_travel = "Walk";
+    double enforce_min_distance = 0.15;
+};
+
+struct SequenceSegment {
+    std::string action;
+    std::string clip;
+    double t0 = 0.0, t1 = 0.0; // output seconds (0 = the track's first sample)
+    std::optional<Effort> effort;
+    std::size_t cycles = 1;           // pieces the segment was cut into (cyclic actions)
+    double last_cycle_fraction = 1.0; // motion scale of the last one
+};
+
+struct SequenceTransition {
+    std::size_t segment = 0; // the transition from this segment to the next
+    Transition transition;
+};
+
+struct Sequence {
+    Clip clip;               // the character's animation, frames over [0, track duration]
+    double start_time = 0.0; // take time of output time 0
+    std::vector<SequenceSegment> segments;
+    std::vector<SequenceTransition> transitions;
+    TransferredTrajectory trajectory; // per take sample
+    std::vector<glm::dvec3> root_path; // the root's ground point per output frame (debug curve)
+    std::vector<std::string> warnings;
+};
+
+// `actions`: the track's segments (in order, within the track); every segment's action must be in
+// `clips` (keyed by action name), or smd::Error names the segment and the action. Throws for a
+// track of fewer than 2 samples, segments out of range or order, or clips of another skeleton.
+Sequence transfer_sequence(const Track& track, std::span<const ActionSegment> actions,
+                           const std::map<std::string, ActionClip>& clips, const SequenceCharacter& character,
+                           const Ground& ground, const SequenceParams& params = {});
+
+// The smd-actions/1-style `extras` of the character's animation: {"segments":[{"action","clip",
+// "t0","t1","effort"?}], "transitions":[...]} (DESIGN §4).
+std::string sequence_extras_json(const Sequence& sequence);
+
+} // namespace smd::animation

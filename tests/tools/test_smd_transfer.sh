@@ -1,0 +1,153 @@
+#!/usr/bin/env bash
+# smd-transfer as users meet it: the bundled doodle becomes a .glb the Khronos validator accepts, with
+# one character, its sequence and a "scene" animation lasting as long as the take, segments in the
+# extras; recognizing inline and from a written action list give the same file; editing the list
+# (renaming an action, moving a boundary, changing an effort) changes the output; bad input names
+# the file and leaves nothing behind. With ../shared/data present, RobotExpressive plays a library
+# that maps some actions to its own clips (the others fall back, with warnings).
+#   test_smd_transfer.sh TOOLS_DIR DATA_DIR
+set -uo pipefail
+tools=$1
+data=$2
+transfer=$tools/smd-transfer
+recognize=$tools/smd-recognize
+root=$data/../..
+validator=$data/../js/validate.mjs
+failures=0
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+scratch=$(mktemp -d)
+trap 'rm -rf "$scratch"' EXIT
+if [[ ! -d $data/../js/node_modules/gltf-validator ]]; then
+  echo "FAIL: the Khronos glTF validator is not installed; run scripts/js-deps"
+  exit 1
+fi
+validate() { node "$validator" "$1" >"$scratch/validation" 2>&1 || fail "$1 does not validate: $(tail -5 "$scratch/validation")"; }
+# The glb's JSON chunk.
+gltf_json() { node -e '
+  const fs = require("fs"); const b = fs.readFileSync(process.argv[1]);
+  process.stdout.write(b.subarray(20, 20 + b.readUInt32LE(12)).toString());' "$1"; }
+# Duration of an animation by name.
+duration_of() { gltf_json "$1" | jq --arg n "$2" '[.animations[] | select(.name == $n) | .samplers[].input] as $i
+  | [.accessors[$i[]].max[0]] | max'; }
+
+take=$root/data/examples/main.smd.json
+"$transfer" --help | grep -q -- "--ground" || fail "--help does not list --ground"
+"$transfer" >/dev/null 2>&1; rc=$?
+[[ $rc -eq 2 ]] || fail "no TAKE should be a usage error (2), got $rc"
+
+"$transfer" "$take" -o "$scratch/main.glb" 2>"$scratch/log" || fail "transfer of the bundled doodle failed: $(cat "$scratch/log")"
+validate "$scratch/main.glb"
+take_duration=$(jq '[.tracks[0].samples[-1][0] - .tracks[0].samples[0][0]] | .[0]' "$take")
+scene=$(duration_of "$scratch/main.glb" scene)
+jq -n --argjson a "$scene" --argjson b "$take_duration" '($a - $b) | fabs < 0.05' | grep -q true ||
+  fail "scene animation lasts $scene s, the take $take_duration s"
+gltf_json "$scratch/main.glb" >"$scratch/main.json"
+[[ $(jq '[.animations[] | select(.name == "scene")] | length' "$scratch/main.json") == 1 ]] || fail "no single 'scene' animation"
+[[ $(jq '[.skins[]] | length' "$scratch/main.json") -ge 1 ]] || fail "no skin"
+[[ $(jq '[.animations[] | select(.name == "scene") | .extras.segments[]] | length' "$scratch/main.json") -ge 5 ]] ||
+  fail "the scene's extras do not list the segments"
+jq -e '[.animations[] | select(.name == "scene") | .extras.segments[].action] | index("Jump") != null' \
+  "$scratch/main.json" >/dev/null || fail "the main example's Jump is not in the segments"
+
+# A real consumer: three.js's GLTFLoader in headless Chromium finds one skinned mesh for the one
+# character and the scene animation lasting as long as the take.
+three_ok=0
+if [[ -x /usr/bin/chromium || -n ${SMD_CHROMIUM:-} ]] && [[ -d $data/../js/node_modules/playwright-core ]]; then
+  three_ok=1
+  three_check() { # FILE SKINNED_MESHES_PER_CHARACTER(or 'any')
+    timeout 180 node "$data/../js/three_load.mjs" "$1" >"$scratch/three.json" 2>"$scratch/three.err" ||
+      { fail "three.js could not load $1: $(tail -3 "$scratch/three.err")"; return; }
+    [[ $(jq '.characters | length' "$scratch/three.json") == 1 ]] || fail "three.js sees $(jq '.characters | length' "$scratch/three.json") characters in $1"
+    if [[ $2 != any ]]; then
+      [[ $(jq '.characters[0].skinned_meshes' "$scratch/three.json") == "$2" ]] ||
+        fail "three.js finds $(jq '.characters[0].skinned_meshes' "$scratch/three.json") skinned meshes in $1, expected $2"
+    fi
+    jq -e --argjson d "$take_duration" '[.animations[] | select(.name == "scene") | .duration - $d | fabs < 0.05] | .[0]' \
+      "$scratch/three.json" >/dev/null || fail "three.js: no scene animation of the take's duration in $1"
+  }
+  three_check "$scratch/main.glb" 1
+else
+  echo "SKIP (part): chromium or playwright-core missing (scripts/deps, scripts/js-deps): three.js loading not checked"
+fi
+
+# Inline recognition = recognizing first and passing the list.
+"$recognize" "$take" -o "$scratch/main.actions.json" || fail "recognize failed"
+"$transfer" "$take" --actions "$scratch/main.actions.json" -o "$scratch/listed.glb" 2>/dev/null || fail "transfer with --actions failed"
+cmp -s "$scratch/main.glb" "$scratch/listed.glb" || fail "inline recognition and --actions give different files"
+
+# Edits of the action list change the output.
+edit() { jq "$1" "$scratch/main.actions.json" >"$scratch/edited.json" &&
+  "$transfer" "$take" --actions "$scratch/edited.json" -o "$scratch/edited.glb" 2>/dev/null ||
+  fail "transfer of the edited list ($1) failed"
+  cmp -s "$scratch/main.glb" "$scratch/edited.glb" && fail "editing the list ($1) did not change the output"; }
+idle=$(jq '[.tracks[0].actions[].action] | index("Idle")' "$scratch/main.actions.json")
+edit ".tracks[0].actions[$idle].action = \"Greet\""
+edit '.tracks[0].actions[1].first += 20 | .tracks[0].actions[0].last += 20'
+edit '.tracks[0].actions[1].effort = {"time": 1, "weight": 1}'
+
+# Debug curves: two more line-strip meshes.
+"$transfer" "$take" --debug-curves -o "$scratch/curves.glb" 2>/dev/null || fail "--debug-curves failed"
+validate "$scratch/curves.glb"
+[[ $(gltf_json "$scratch/curves.glb" | jq '[.meshes[].primitives[] | select(.mode == 3)] | length') == 2 ]] ||
+  fail "--debug-curves should add the doodle and the path as LINE_STRIPs"
+
+# Terrain: a ground the doodle overhangs, and one it does not (the plane, with a warning).
+"$transfer" "$take" --ground "$data/ground/tilted_quad.gltf" -o "$scratch/terrain.glb" 2>"$scratch/log" ||
+  fail "transfer on a ground mesh failed: $(cat "$scratch/log")"
+[[ -f $scratch/terrain.glb ]] && validate "$scratch/terrain.glb"
+cmp -s "$scratch/main.glb" "$scratch/terrain.glb" && fail "the ground mesh did not change the output"
+"$transfer" "$take" --ground "$data/ground/far_quad.gltf" -o "$scratch/far.glb" 2>"$scratch/log" ||
+  fail "transfer on a ground the doodle does not overhang failed: $(cat "$scratch/log")"
+grep -q "does not overhang" "$scratch/log" || fail "no warning for a ground the doodle does not overhang: $(cat "$scratch/log")"
+cmp -s "$scratch/main.glb" "$scratch/far.glb" || fail "a ground the doodle does not overhang should fall back to the plane"
+# Enforced positioning changes where in-place actions end.
+"$transfer" "$take" --enforce-positioning -o "$scratch/enforced.glb" 2>/dev/null || fail "--enforce-positioning failed"
+validate "$scratch/enforced.glb"
+
+# Bad input: clear errors naming the file, exit 1, no output.
+bad() { local name=$1; shift
+  rm -f "$scratch/bad.glb"
+  "$transfer" "$@" -o "$scratch/bad.glb" >"$scratch/out" 2>&1; rc=$?
+  [[ $rc -eq 1 ]] || fail "$name: exit $rc, expected 1 ($(cat "$scratch/out"))"
+  [[ ! -e $scratch/bad.glb ]] || fail "$name: left a partial output"
+  grep -q "$EXPECT" "$scratch/out" || fail "$name: message does not mention '$EXPECT': $(cat "$scratch/out")"; }
+jq '.tracks[0].actions[-1].last = 999999' "$scratch/main.actions.json" >"$scratch/range.json"
+EXPECT="range.json" bad "sample range out of bounds" "$take" --actions "$scratch/range.json"
+jq '.tracks[0].actions[0].action = "Moonwalk"' "$scratch/main.actions.json" >"$scratch/unknown.json"
+EXPECT="Moonwalk" bad "unknown action" "$take" --actions "$scratch/unknown.json"
+jq '.tracks[0].id = "nobody"' "$scratch/main.actions.json" >"$scratch/track.json"
+EXPECT="nobody" bad "unknown track" "$take" --actions "$scratch/track.json"
+head -c 300 "$take" >"$scratch/cut.smd.json"
+EXPECT="cut.smd.json" bad "truncated take" "$scratch/cut.smd.json"
+jq '.actions[0].clip.file = "nowhere.glb"' "$root/data/actions/default.library.json" >"$scratch/lib.json"
+EXPECT="nowhere.glb" bad "missing character file" "$take" --library "$scratch/lib.json"
+
+# A third-party character with its own clip names; actions without a clip fall back with a warning.
+robot=$data/../../../shared/data/gltf/threejs_RobotExpressive/RobotExpressive.glb
+if [[ -f $robot ]]; then
+  jq --arg f "$(cd "$(dirname "$robot")" && pwd)/RobotExpressive.glb" '
+    def clip(n): {"file": $f, "animation": n};
+    .actions |= map(
+      if .name == "Walk" then .clip = clip("Walking") elif .name == "Jump" then .clip = clip("Jump")
+      elif .name == "Punch" then .clip = clip("Punch") elif .name == "Idle" then .clip = clip("Idle")
+      elif .name == "Dance" then .clip = clip("Dance") elif .name == "Greet" then .clip = clip("Wave")
+      else del(.clip) end)' "$root/data/actions/default.library.json" >"$scratch/robot.library.json"
+  "$transfer" "$take" --library "$scratch/robot.library.json" -o "$scratch/robot.glb" 2>"$scratch/log" ||
+    fail "RobotExpressive transfer failed: $(cat "$scratch/log")"
+  grep -q "Side Walk" "$scratch/log" || fail "no fallback warning for Side Walk: $(cat "$scratch/log")"
+  if [[ -f $scratch/robot.glb ]]; then
+    validate "$scratch/robot.glb"
+    ((three_ok)) && three_check "$scratch/robot.glb" any
+    robot_scene=$(duration_of "$scratch/robot.glb" scene)
+    jq -n --argjson a "$robot_scene" --argjson b "$take_duration" '($a - $b) | fabs < 0.05' | grep -q true ||
+      fail "robot scene lasts $robot_scene s, the take $take_duration s"
+  fi
+else
+  echo "SKIP (part): RobotExpressive.glb not found beside the project (../shared/data/gltf)"
+fi
+
+if ((failures > 0)); then
+  echo "$failures failure(s)"
+  exit 1
+fi
+echo "smd-transfer: all checks passed"
