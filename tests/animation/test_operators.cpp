@@ -2,7 +2,8 @@
 // (identity at c = 1, start pose at c = 0, partial leaves secondary bones alone, cohesion keeps the
 // clip continuous), contact preservation by IK, the retiming family (inverse, order and end times),
 // gesture retiming, reshaping, and the modifiers' documented properties (neutral = identity, Weight
-// keeps the duration, Time changes it, Sudden shortens the execution, Strong widens the motion).
+// keeps the duration, Time changes it, Sudden shortens the execution, Strong widens the motion), the
+// fused modifiers being bit for bit the composition of the operators, with or without a workspace.
 #include <smd/animation/laban_modifiers.hpp>
 #include <smd/animation/operators.hpp>
 #include <smd/animation/partition.hpp>
@@ -13,9 +14,14 @@
 #include <catch2/catch.hpp>
 #include <glm/gtc/quaternion.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <optional>
 #include <random>
+#include <string>
+#include <utility>
+#include <vector>
 
 using namespace smd::animation;
 
@@ -324,4 +330,139 @@ TEST_CASE("Laban modifiers on the mannequin: a Sudden Punch executes faster, a S
         for (const FootChain& leg : legs)
             lowest = std::min(lowest, joint_positions(rig.skeleton, strong.clip.frame(f))[leg.joints[2]].y);
     CHECK(lowest > 0.08 - 0.02); // ankles at 0.08 m standing
+}
+
+namespace {
+
+// The modifiers as the composition of the public operators (their definition in §5.4.3): the fused
+// implementation must give exactly these frames.
+StylizedClip reference_time(const Clip& clip, const SkeletonPartition& p, const StageEnds& stages, double time,
+                            const StylizeParams& params) {
+    Clip scaled = clip;
+    const auto last = static_cast<std::size_t>(
+        std::clamp(std::round(stages[kAnticipation] * clip.rate_hz), 0.0, double(clip.frame_count - 1)));
+    if (last > 0) motion_scale(scaled, p, 0, last, 1.0 / (3.0 * std::abs(time) + 1.0), ScaleMode::full);
+    StageRetiming r;
+    r.source = stages;
+    r.timing[kAnticipation].a = time >= 0.0 ? 1.0 / (1.0 - 0.5 * time) : 1.0 + 0.5 * time;
+    r.timing[kExecution].a = time >= 0.0 ? 1.0 / (1.0 + 2.0 * time) : 1.0 - 2.0 * time;
+    r.timing[kExecution].b = 1.0 - 0.4 * time;
+    StylizedClip out{retime(scaled, r, params.rate_hz), r.output_ends()};
+    out.stages[kTransition] = out.clip.duration();
+    return out;
+}
+
+StylizedClip reference_weight(const Clip& clip, const Skeleton& s, const SkeletonPartition& p,
+                              const StageEnds& stages, double weight, const StylizeParams& params) {
+    const std::vector<FootChain> legs = params.preserve_contacts ? find_legs(s, p) : std::vector<FootChain>{};
+    Clip scaled = clip;
+    const double c = weight < 0.0 ? 1.0 / (1.0 - weight) : 1.0 + weight;
+    if (scaled.frame_count > 1) motion_scale(scaled, p, 0, scaled.frame_count - 1, c, params.weight_scale);
+    if (!legs.empty()) preserve_contacts(scaled, clip, s, legs, detect_contacts(clip, s, legs, params.contacts));
+    const std::vector<double> speed = mean_joint_speeds(scaled, s);
+    const double top = *std::max_element(speed.begin(), speed.end());
+    std::vector<double> gamma(scaled.frame_count, 0.0);
+    if (top > 0.0)
+        for (std::size_t i = 1; i < scaled.frame_count; ++i) {
+            double v = speed[i - 1] / top;
+            if (weight < 0.0) v = std::max(v, params.light_speed_floor);
+            gamma[i] = gamma[i - 1] + std::pow(v, params.weight_alpha * weight) / scaled.rate_hz;
+        }
+    const double length = gamma.back(), duration = scaled.duration();
+    const auto source_time = [&](double t) {
+        if (length <= 0.0 || scaled.frame_count < 2) return t;
+        const double x = std::clamp(t * scaled.rate_hz, 0.0, double(scaled.frame_count - 1));
+        const auto i = std::min(static_cast<std::size_t>(x), scaled.frame_count - 2);
+        const double w = x - double(i);
+        return ((1.0 - w) * gamma[i] + w * gamma[i + 1]) * duration / length;
+    };
+    StylizedClip out{retime(scaled, source_time, duration, params.rate_hz), {}};
+    for (std::size_t k = 0; k < 5; ++k) {
+        double lo = 0.0, hi = duration;
+        for (int it = 0; it < 60; ++it) {
+            const double mid = 0.5 * (lo + hi);
+            (source_time(mid) < stages[k] ? lo : hi) = mid;
+        }
+        out.stages[k] = k == kTransition ? out.clip.duration() : hi;
+    }
+    reshape(out.clip, p, out.stages, ReshapeFeature::horizontal, params.reshape_factor * weight);
+    return out;
+}
+
+// Bit for bit: same shape, same stage ends, every frame's every number equal.
+bool same_bits(const StylizedClip& a, const StylizedClip& b) {
+    if (a.clip.frame_count != b.clip.frame_count || a.clip.joint_count != b.clip.joint_count ||
+        a.clip.rate_hz != b.clip.rate_hz || a.stages != b.stages || a.clip.frames.size() != b.clip.frames.size())
+        return false;
+    for (std::size_t i = 0; i < a.clip.frames.size(); ++i) {
+        const Transform &x = a.clip.frames[i], &y = b.clip.frames[i];
+        if (x.translation != y.translation || x.rotation != y.rotation || x.scale != y.scale) return false;
+    }
+    return true;
+}
+
+std::string mannequin_path(const std::string& name) {
+    return (std::filesystem::path(SMD_TEST_DATA_DIR) / ".." / ".." / "data" / "characters" / "mannequin" / name)
+        .lexically_normal()
+        .string();
+}
+
+} // namespace
+
+TEST_CASE("Laban modifiers are exactly the composition of the operators", "[laban-modifiers]") {
+    const Skeleton s = humanoid();
+    const SkeletonPartition p = partition_skeleton(s);
+    for (const double rate : {30.0, 60.0}) {
+        const Clip neutral = punch(s, rate);
+        for (const bool contacts : {true, false}) {
+            StylizeParams params;
+            params.preserve_contacts = contacts;
+            params.rate_hz = contacts ? 30.0 : 48.0; // a retiming that adds frames as well
+            for (const double v : {-1.0, -0.4, 0.6, 1.0}) {
+                INFO("rate " << rate << ", contacts " << contacts << ", value " << v);
+                const StylizedClip timed = apply_time(neutral, s, p, kPunchStages, v, params);
+                CHECK(same_bits(timed, reference_time(neutral, p, kPunchStages, v, params)));
+                CHECK(same_bits(apply_weight(neutral, s, p, kPunchStages, v, params),
+                                reference_weight(neutral, s, p, kPunchStages, v, params)));
+                const StylizedClip both = reference_weight(timed.clip, s, p, timed.stages, -v, params);
+                CHECK(same_bits(stylize(neutral, s, p, kPunchStages, v, -v, params), both));
+            }
+        }
+    }
+}
+
+TEST_CASE("a StylizeWorkspace gives the plain calls' results on the mannequin clips; neutral is the identity",
+          "[laban-modifiers][mannequin]") {
+    const RigFile rig = read_rig(mannequin_path("rig.json"));
+    const SkeletonPartition p = partition_skeleton(rig.skeleton);
+    const std::vector<KeyframeClip> clips = read_keyframe_clips(mannequin_path("clips"), rig.skeleton);
+    REQUIRE(clips.size() >= 20);
+    StylizeWorkspace workspace; // one for the whole batch, clips of every length in turn
+    std::size_t checked = 0;
+    for (const KeyframeClip& k : clips) {
+        const Clip clip = build_clip(k.raw, rig.skeleton, 30.0);
+        const StageEnds& stages = k.stage_end;
+        INFO(clip.name);
+        for (const auto& [time, weight] : std::vector<std::pair<double, double>>{
+                 {1.0, 1.0}, {-1.0, -1.0}, {0.7, -0.4}, {-0.3, 0.8}, {0.5, 0.0}, {0.0, -0.6}}) {
+            INFO("time " << time << ", weight " << weight);
+            const StylizedClip plain = stylize(clip, rig.skeleton, p, stages, time, weight);
+            StylizedClip kept = stylize(clip, rig.skeleton, p, stages, time, weight, {}, workspace);
+            CHECK(same_bits(plain, kept));
+            workspace.recycle(std::move(kept.clip)); // the next output reuses these frames
+            CHECK(same_bits(apply_time(clip, rig.skeleton, p, stages, time, {}, workspace),
+                            apply_time(clip, rig.skeleton, p, stages, time)));
+            CHECK(same_bits(apply_weight(clip, rig.skeleton, p, stages, weight, {}, workspace),
+                            apply_weight(clip, rig.skeleton, p, stages, weight)));
+            ++checked;
+        }
+        const StylizedClip same = stylize(clip, rig.skeleton, p, stages, 0.0, 0.0, {}, workspace);
+        CHECK(same.clip.frame_count == clip.frame_count);
+        CHECK(max_pose_difference(same.clip, clip) < 1e-9);
+        CHECK(max_pose_difference(stylize(clip, rig.skeleton, p, stages, std::nullopt, std::nullopt).clip, clip) <
+              1e-9);
+        CHECK(max_pose_difference(apply_time(clip, rig.skeleton, p, stages, 0.0, {}, workspace).clip, clip) < 1e-9);
+        CHECK(max_pose_difference(apply_weight(clip, rig.skeleton, p, stages, 0.0, {}, workspace).clip, clip) < 1e-9);
+    }
+    CHECK(checked == 6 * clips.size());
 }

@@ -1,6 +1,6 @@
 // Animation speed (issue targets): sampling a 43-joint clip (poses per second, with and without
-// forward kinematics), and the Time + Weight Laban modifiers (§5.4.3) on a 2 s, 43-joint clip at
-// 30 fps, target < 1 ms. The skeleton is a humanoid with fingers (43 joints, Mixamo-like names so
+// forward kinematics), and the combined Time + Weight Laban modifiers (§5.4.3) on a 2 s, 43-joint
+// clip at 30 fps, target < 1 ms (BM_StylizeTimeWeight, in ms). The skeleton is a humanoid with fingers (43 joints, Mixamo-like names so
 // that the partition finds its spine), keyed every 0.1 s with random rotations.
 #include <smd/animation/clip.hpp>
 #include <smd/animation/laban_modifiers.hpp>
@@ -115,20 +115,49 @@ void BM_SamplePoseAndFk43(benchmark::State& state) {
 }
 BENCHMARK(BM_SamplePoseAndFk43);
 
-void BM_TimeAndWeight2s43(benchmark::State& state) {
+// The combined Time + Weight call (Time 0.8, Weight 0.7: the output has 62 frames), with and without
+// contact IK, through the plain stylize() (each call allocates its output) and through a
+// StylizeWorkspace that the output is handed back to, as a batch would (nothing allocated).
+void BM_StylizeTimeWeight(benchmark::State& state) {
     const Skeleton s = skeleton43();
     const Clip clip = clip43(s, 2.0);
     const SkeletonPartition p = partition_skeleton(s);
     const StageEnds stages{0.3, 0.7, 1.2, 1.6, clip.duration()};
     StylizeParams params;
     params.preserve_contacts = state.range(0) != 0;
+    const bool workspace = state.range(1) != 0;
+    StylizeWorkspace ws;
     for (auto _ : state) {
-        StylizedClip out = stylize(clip, s, p, stages, 0.8, 0.7, params);
-        benchmark::DoNotOptimize(out.clip.frames.data());
+        if (workspace) {
+            StylizedClip out = stylize(clip, s, p, stages, 0.8, 0.7, params, ws);
+            benchmark::DoNotOptimize(out.clip.frames.data());
+            ws.recycle(std::move(out.clip));
+        } else {
+            StylizedClip out = stylize(clip, s, p, stages, 0.8, 0.7, params);
+            benchmark::DoNotOptimize(out.clip.frames.data());
+        }
     }
     state.counters["frames"] = static_cast<double>(clip.frame_count);
     state.counters["out_frames"] = static_cast<double>(stylize(clip, s, p, stages, 0.8, 0.7, params).clip.frame_count);
 }
-BENCHMARK(BM_TimeAndWeight2s43)->Arg(0)->Arg(1)->ArgName("contacts")->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_StylizeTimeWeight)
+    ->ArgsProduct({{0, 1}, {0, 1}})
+    ->ArgNames({"contacts", "workspace"})
+    ->Unit(benchmark::kMillisecond);
+
+// The same through the two modifiers called one after the other (the clip passed by value).
+void BM_ApplyTimeThenWeight(benchmark::State& state) {
+    const Skeleton s = skeleton43();
+    const Clip clip = clip43(s, 2.0);
+    const SkeletonPartition p = partition_skeleton(s);
+    const StageEnds stages{0.3, 0.7, 1.2, 1.6, clip.duration()};
+    const StylizeParams params;
+    for (auto _ : state) {
+        StylizedClip timed = apply_time(clip, s, p, stages, 0.8, params);
+        StylizedClip out = apply_weight(std::move(timed.clip), s, p, timed.stages, 0.7, params);
+        benchmark::DoNotOptimize(out.clip.frames.data());
+    }
+}
+BENCHMARK(BM_ApplyTimeThenWeight)->Unit(benchmark::kMillisecond);
 
 } // namespace

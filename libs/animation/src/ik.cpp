@@ -24,6 +24,8 @@
 // needs no buffer of its own: every pass leaves each bone at its length, which is the invariant that
 // lets the next pass measure it again.
 
+#include "operators_internal.hpp"
+
 #include <smd/animation/ik.hpp>
 #include <smd/animation/pose.hpp>
 #include <smd/error.hpp>
@@ -253,6 +255,45 @@ IkResult solve_fabrik(std::span<glm::dvec3> chain_positions, const glm::dvec3& t
     return finish();
 }
 
+namespace {
+
+// Forward kinematics along the ancestor path of the chain's end only: every joint the solver reads
+// (the chain, the parents of its joints) is on it. On the stack for any ordinary skeleton.
+constexpr std::size_t kStackPath = 32;
+
+struct PathFk {
+    std::span<std::size_t> path;
+    std::span<glm::dmat4> world;
+    std::size_t at(std::size_t joint) const {
+        return static_cast<std::size_t>(std::find(path.begin(), path.end(), joint) - path.begin());
+    }
+};
+
+template <class Body>
+void with_path_fk(const Skeleton& skeleton, std::size_t end, Body&& body) {
+    std::size_t depth = 0;
+    for (int j = static_cast<int>(end); j >= 0; j = skeleton.joints[static_cast<std::size_t>(j)].parent)
+        ++depth;
+    const auto fill = [&](std::span<std::size_t> path) {
+        std::size_t k = depth;
+        for (int j = static_cast<int>(end); j >= 0; j = skeleton.joints[static_cast<std::size_t>(j)].parent)
+            path[--k] = static_cast<std::size_t>(j);
+    };
+    if (depth <= kStackPath) {
+        std::array<std::size_t, kStackPath> path;
+        std::array<glm::dmat4, kStackPath> world;
+        fill(std::span(path).first(depth));
+        body(PathFk{std::span(path).first(depth), std::span(world).first(depth)});
+    } else {
+        std::vector<std::size_t> path(depth);
+        std::vector<glm::dmat4> world(depth);
+        fill(path);
+        body(PathFk{path, world});
+    }
+}
+
+} // namespace
+
 void apply_chain_positions(const Skeleton& skeleton, std::span<Transform> local_pose,
                            std::span<const std::size_t> chain, std::span<const glm::dvec3> positions,
                            bool keep_end_orientation, const glm::dmat4& root) {
@@ -262,49 +303,59 @@ void apply_chain_positions(const Skeleton& skeleton, std::span<Transform> local_
                     std::to_string(positions.size()) + " positions for " + std::to_string(chain.size()) + " joints");
     if (chain.empty()) return;
 
-    // World rotation of a joint's parent (the root placement for a root joint).
-    std::vector<glm::dmat4> world(skeleton.size());
-    const auto parent_rotation = [&](std::size_t joint) {
-        const int parent = skeleton.joints[joint].parent;
-        return parent < 0 ? rotation_of(root) : rotation_of(world[static_cast<std::size_t>(parent)]);
-    };
-
-    forward_kinematics(skeleton, local_pose, world, root);
     const std::size_t end = chain.back();
-    const glm::dquat end_parent_before = parent_rotation(end);
-    const glm::dquat end_local_before = local_pose[end].rotation;
+    with_path_fk(skeleton, end, [&](const PathFk& fk) {
+        // World rotation of a joint's parent (the root placement for a root joint); the joint is on
+        // the path at index k, its parent at k − 1.
+        const auto parent_rotation = [&](std::size_t k) {
+            return k == 0 ? rotation_of(root) : rotation_of(fk.world[k - 1]);
+        };
+        detail::path_kinematics(fk.path, local_pose, fk.world, root);
+        const std::size_t end_at = fk.path.size() - 1;
+        const glm::dquat end_parent_before = parent_rotation(end_at);
+        const glm::dquat end_local_before = local_pose[end].rotation;
 
-    for (std::size_t k = 0; k + 1 < chain.size(); ++k) {
-        if (k > 0) forward_kinematics(skeleton, local_pose, world, root);
-        const std::size_t joint = chain[k];
-        const glm::dvec3 at(world[joint][3]);
-        const glm::dvec3 now = glm::dvec3(world[chain[k + 1]][3]) - at;
-        const glm::dvec3 wanted = positions[k + 1] - at;
-        const double now_length = glm::length(now);
-        const double wanted_length = glm::length(wanted);
-        if (!(now_length > 0.0) || !(wanted_length > 0.0) || !finite(wanted)) continue;
-        const glm::dquat turn = shortest_arc(now / now_length, wanted / wanted_length);
-        // The world-space turn, expressed in the parent's frame (exact for uniform parent scale).
-        const glm::dquat parent = parent_rotation(joint);
-        local_pose[joint].rotation = glm::normalize(glm::inverse(parent) * turn * parent * local_pose[joint].rotation);
-    }
+        for (std::size_t k = 0; k + 1 < chain.size(); ++k) {
+            const std::size_t joint = chain[k];
+            const std::size_t joint_at = fk.at(joint), next_at = fk.at(chain[k + 1]);
+            const glm::dvec3 at(fk.world[joint_at][3]);
+            const glm::dvec3 now = glm::dvec3(fk.world[next_at][3]) - at;
+            const glm::dvec3 wanted = positions[k + 1] - at;
+            const double now_length = glm::length(now);
+            const double wanted_length = glm::length(wanted);
+            if (!(now_length > 0.0) || !(wanted_length > 0.0) || !finite(wanted)) continue;
+            const glm::dquat turn = shortest_arc(now / now_length, wanted / wanted_length);
+            // The world-space turn, expressed in the parent's frame (exact for uniform parent scale).
+            const glm::dquat parent = parent_rotation(joint_at);
+            local_pose[joint].rotation =
+                glm::normalize(glm::inverse(parent) * turn * parent * local_pose[joint].rotation);
+            detail::path_kinematics(fk.path, local_pose, fk.world, root, joint_at); // below the turned joint
+        }
 
-    if (keep_end_orientation) {
-        forward_kinematics(skeleton, local_pose, world, root);
-        const glm::dquat parent_after = parent_rotation(end);
-        local_pose[end].rotation = glm::normalize(glm::inverse(parent_after) * end_parent_before * end_local_before);
-    }
+        if (keep_end_orientation) {
+            const glm::dquat parent_after = parent_rotation(end_at);
+            local_pose[end].rotation =
+                glm::normalize(glm::inverse(parent_after) * end_parent_before * end_local_before);
+        }
+    });
 }
 
 IkResult solve_chain_ik(const Skeleton& skeleton, std::span<Transform> local_pose, std::span<const std::size_t> chain,
                         const glm::dvec3& target, const ChainIkOptions& options, const glm::dmat4& root) {
     check_chain(skeleton, local_pose.size(), chain);
-    std::vector<glm::dmat4> world(skeleton.size());
-    forward_kinematics(skeleton, local_pose, world, root);
-    std::vector<glm::dvec3> positions;
-    positions.reserve(chain.size());
-    for (const std::size_t joint : chain)
-        positions.emplace_back(world[joint][3]);
+    std::array<glm::dvec3, 8> stack_positions;
+    std::vector<glm::dvec3> heap_positions;
+    std::span<glm::dvec3> positions = std::span(stack_positions).first(std::min(chain.size(), stack_positions.size()));
+    if (chain.size() > stack_positions.size()) {
+        heap_positions.resize(chain.size());
+        positions = heap_positions;
+    }
+    if (!chain.empty())
+        with_path_fk(skeleton, chain.back(), [&](const PathFk& fk) {
+            detail::path_kinematics(fk.path, local_pose, fk.world, root);
+            for (std::size_t k = 0; k < chain.size(); ++k)
+                positions[k] = glm::dvec3(fk.world[fk.at(chain[k])][3]);
+        });
     const IkResult result = solve_fabrik(positions, target, options.fabrik);
     apply_chain_positions(skeleton, local_pose, chain, positions, options.keep_end_orientation, root);
     return result;

@@ -2,6 +2,8 @@
 // preservation with FABRIK, the retiming family eq. 5.3, reshaping) and gesture-based retiming
 // §5.3.3. Every operator works on the local joint transforms of a uniformly sampled Clip.
 
+#include "operators_internal.hpp"
+
 #include <smd/animation/ik.hpp>
 #include <smd/animation/operators.hpp>
 #include <smd/animation/pose.hpp>
@@ -17,14 +19,7 @@
 
 namespace smd::animation {
 
-glm::dquat scale_rotation(const glm::dquat& q_in, double s) {
-    glm::dquat q = q_in.w < 0.0 ? -q_in : q_in; // shorter arc
-    const double sin_half = std::sqrt(q.x * q.x + q.y * q.y + q.z * q.z);
-    if (sin_half < 1e-15) return {1.0, 0.0, 0.0, 0.0};
-    const double angle = 2.0 * std::atan2(sin_half, q.w) * s;
-    const glm::dvec3 axis = glm::dvec3(q.x, q.y, q.z) / sin_half;
-    return {std::cos(angle / 2.0), axis * std::sin(angle / 2.0)};
-}
+glm::dquat scale_rotation(const glm::dquat& q, double s) { return detail::ScaledRotation(q).at(s); }
 
 namespace {
 
@@ -44,11 +39,17 @@ void check_frames(const Clip& clip, std::size_t first, std::size_t last, const c
 
 void motion_scale(Clip& clip, const SkeletonPartition& partition, std::size_t first, std::size_t last, double c,
                   ScaleMode mode) {
+    std::vector<Transform> start, old_end;
+    detail::motion_scale(clip, partition, first, last, c, mode, start, old_end);
+}
+
+void detail::motion_scale(Clip& clip, const SkeletonPartition& partition, std::size_t first, std::size_t last,
+                          double c, ScaleMode mode, std::vector<Transform>& start, std::vector<Transform>& old_end) {
     check_frames(clip, first, last, "motion scale");
     if (partition.classes.size() != clip.joint_count)
         throw Error(Location{{}, {}, {}, "animation '" + clip.name + "'"}, "the partition is of another skeleton");
-    const std::vector<Transform> start(clip.frame(first).begin(), clip.frame(first).end());
-    const std::vector<Transform> old_end(clip.frame(last).begin(), clip.frame(last).end());
+    start.assign(clip.frame(first).begin(), clip.frame(first).end());
+    old_end.assign(clip.frame(last).begin(), clip.frame(last).end());
     for (std::size_t f = first; f <= last; ++f)
         for (std::size_t j = 0; j < clip.joint_count; ++j) {
             const double s = bone_scale(partition, j, c, mode);
@@ -57,17 +58,17 @@ void motion_scale(Clip& clip, const SkeletonPartition& partition, std::size_t fi
             t.rotation = glm::normalize(glm::inverse(scale_rotation(d, s)) * start[j].rotation);
             t.translation = start[j].translation + s * (t.translation - start[j].translation);
         }
-    // Eq. 5.2: cohesion of the frames after `last`.
+    // Eq. 5.2: cohesion of the frames after `last` (the delta's angle and axis found once per joint).
     if (last + 1 >= clip.frame_count) return;
     const double t_e = double(last) / clip.rate_hz, t_n = double(clip.frame_count - 1) / clip.rate_hz;
     for (std::size_t j = 0; j < clip.joint_count; ++j) {
         const Transform& now = clip.at(last, j);
-        const glm::dquat delta = now.rotation * glm::inverse(old_end[j].rotation);
+        const ScaledRotation delta(now.rotation * glm::inverse(old_end[j].rotation));
         const glm::dvec3 shift = now.translation - old_end[j].translation;
         for (std::size_t f = last + 1; f < clip.frame_count; ++f) {
             const double w = 1.0 - (double(f) / clip.rate_hz - t_e) / (t_n - t_e);
             Transform& t = clip.at(f, j);
-            t.rotation = glm::normalize(scale_rotation(delta, w) * t.rotation);
+            t.rotation = glm::normalize(delta.at(w) * t.rotation);
             t.translation += shift * w;
         }
     }
@@ -91,9 +92,53 @@ std::vector<FootChain> find_legs(const Skeleton& skeleton, const SkeletonPartiti
     return legs;
 }
 
+bool detail::legs_are_paths(const Skeleton& skeleton, std::span<const FootChain> legs) {
+    for (const FootChain& leg : legs)
+        for (std::size_t k = 0; k < 3; ++k) {
+            if (leg.joints[k] >= skeleton.size()) return false;
+            if (k == 0) continue;
+            int up = skeleton.joints[leg.joints[k]].parent;
+            while (up >= 0 && static_cast<std::size_t>(up) != leg.joints[k - 1])
+                up = skeleton.joints[static_cast<std::size_t>(up)].parent;
+            if (up < 0) return false;
+        }
+    return true;
+}
+
+void detail::foot_positions(const Clip& clip, const Skeleton& skeleton, std::span<const FootChain> legs,
+                            std::vector<glm::dvec3>& feet, FootScratch& scratch) {
+    feet.resize(clip.frame_count * legs.size());
+    const glm::dmat4 root(1.0);
+    for (std::size_t l = 0; l < legs.size(); ++l) {
+        ancestor_path(skeleton, legs[l].joints[2], scratch.path);
+        scratch.world.resize(scratch.path.size());
+        for (std::size_t f = 0; f < clip.frame_count; ++f) {
+            path_kinematics(scratch.path, clip.frame(f), scratch.world, root);
+            feet[f * legs.size() + l] = glm::dvec3(scratch.world.back()[3]);
+        }
+    }
+}
+
+void detail::contacts_from_feet(std::span<const glm::dvec3> feet, std::size_t frame_count, std::size_t leg_count,
+                                double rate_hz, const ContactParams& params, std::vector<char>& contacts) {
+    double lowest = std::numeric_limits<double>::infinity();
+    for (const glm::dvec3& p : feet)
+        lowest = std::min(lowest, p.y);
+    contacts.assign(frame_count * leg_count, 0);
+    for (std::size_t f = 0; f < frame_count; ++f)
+        for (std::size_t l = 0; l < leg_count; ++l) {
+            const std::size_t g = f + 1 < frame_count ? f + 1 : (f > 0 ? f - 1 : f);
+            const glm::dvec3& here = feet[f * leg_count + l];
+            const double speed = glm::length(feet[g * leg_count + l] - here) * rate_hz;
+            contacts[f * leg_count + l] = here.y <= lowest + params.height && speed <= params.speed;
+        }
+}
+
 namespace {
-std::vector<std::vector<glm::dvec3>> foot_positions(const Clip& clip, const Skeleton& skeleton,
-                                                    const std::vector<FootChain>& legs) {
+
+// The general route for legs that are not ancestor paths (solve_chain_ik reports the error).
+std::vector<std::vector<glm::dvec3>> full_foot_positions(const Clip& clip, const Skeleton& skeleton,
+                                                         const std::vector<FootChain>& legs) {
     std::vector<std::vector<glm::dvec3>> out(clip.frame_count);
     std::vector<glm::dmat4> world(skeleton.size());
     for (std::size_t f = 0; f < clip.frame_count; ++f) {
@@ -103,23 +148,58 @@ std::vector<std::vector<glm::dvec3>> foot_positions(const Clip& clip, const Skel
     }
     return out;
 }
+
 } // namespace
 
 std::vector<std::vector<bool>> detect_contacts(const Clip& clip, const Skeleton& skeleton,
                                                const std::vector<FootChain>& legs, const ContactParams& params) {
-    const auto feet = foot_positions(clip, skeleton, legs);
-    double lowest = std::numeric_limits<double>::infinity();
-    for (const auto& frame : feet)
-        for (const glm::dvec3& p : frame)
-            lowest = std::min(lowest, p.y);
+    std::vector<glm::dvec3> feet;
+    if (detail::legs_are_paths(skeleton, legs)) {
+        detail::FootScratch scratch;
+        detail::foot_positions(clip, skeleton, legs, feet, scratch);
+    } else {
+        for (const auto& frame : full_foot_positions(clip, skeleton, legs))
+            feet.insert(feet.end(), frame.begin(), frame.end());
+    }
+    std::vector<char> flags;
+    detail::contacts_from_feet(feet, clip.frame_count, legs.size(), clip.rate_hz, params, flags);
     std::vector<std::vector<bool>> contacts(clip.frame_count, std::vector<bool>(legs.size(), false));
     for (std::size_t f = 0; f < clip.frame_count; ++f)
-        for (std::size_t l = 0; l < legs.size(); ++l) {
-            const std::size_t g = f + 1 < clip.frame_count ? f + 1 : (f > 0 ? f - 1 : f);
-            const double speed = glm::length(feet[g][l] - feet[f][l]) * clip.rate_hz;
-            contacts[f][l] = feet[f][l].y <= lowest + params.height && speed <= params.speed;
-        }
+        for (std::size_t l = 0; l < legs.size(); ++l)
+            contacts[f][l] = flags[f * legs.size() + l] != 0;
     return contacts;
+}
+
+std::size_t detail::preserve_contacts(Clip& clip, std::span<const glm::dvec3> old_feet, const Skeleton& skeleton,
+                                      std::span<const FootChain> legs, std::span<const char> contacts,
+                                      FootScratch& scratch) {
+    const glm::dmat4 root(1.0);
+    std::size_t corrected = 0;
+    for (std::size_t l = 0; l < legs.size(); ++l) {
+        const FootChain& leg = legs[l];
+        ancestor_path(skeleton, leg.joints[2], scratch.path);
+        scratch.world.resize(scratch.path.size());
+        const auto knee_at = static_cast<std::size_t>(
+            std::find(scratch.path.begin(), scratch.path.end(), leg.joints[1]) - scratch.path.begin());
+        const auto hip_at = static_cast<std::size_t>(
+            std::find(scratch.path.begin(), scratch.path.end(), leg.joints[0]) - scratch.path.begin());
+        for (std::size_t f = 0; f < clip.frame_count; ++f) {
+            if (contacts[f * legs.size() + l] == 0) continue;
+            // Leg by leg: IK changes only this frame's pose, and every frame still sees its legs in
+            // order, so the result is that of a frame-by-frame loop.
+            path_kinematics(scratch.path, clip.frame(f), scratch.world, root);
+            const glm::dvec3 foot(scratch.world.back()[3]);
+            const glm::dvec3 target{foot.x, old_feet[f * legs.size() + l].y, foot.z};
+            if (std::abs(foot.y - target.y) < 1e-9) continue;
+            FabrikOptions options;
+            options.pole = glm::dvec3(scratch.world[knee_at][3]);
+            std::array<glm::dvec3, 3> positions{glm::dvec3(scratch.world[hip_at][3]), *options.pole, foot};
+            solve_fabrik(positions, target, options);
+            apply_chain_positions(skeleton, clip.frame(f), leg.joints, positions, true);
+            ++corrected;
+        }
+    }
+    return corrected;
 }
 
 std::size_t preserve_contacts(Clip& clip, const Clip& before, const Skeleton& skeleton,
@@ -127,24 +207,34 @@ std::size_t preserve_contacts(Clip& clip, const Clip& before, const Skeleton& sk
     if (before.frame_count != clip.frame_count || contacts.size() != clip.frame_count)
         throw Error(Location{{}, {}, {}, "animation '" + clip.name + "'"},
                     "contact preservation needs the clip before and after the operator, frame for frame");
-    const auto old_feet = foot_positions(before, skeleton, legs);
-    std::vector<glm::dmat4> world(skeleton.size());
-    std::size_t corrected = 0;
+    if (!detail::legs_are_paths(skeleton, legs)) {
+        const auto old_feet = full_foot_positions(before, skeleton, legs);
+        std::vector<glm::dmat4> world(skeleton.size());
+        std::size_t corrected = 0;
+        for (std::size_t f = 0; f < clip.frame_count; ++f)
+            for (std::size_t l = 0; l < legs.size(); ++l) {
+                if (!contacts[f][l]) continue;
+                forward_kinematics(skeleton, clip.frame(f), world);
+                const FootChain& leg = legs[l];
+                const glm::dvec3 foot(world[leg.joints[2]][3]);
+                const glm::dvec3 target{foot.x, old_feet[f][l].y, foot.z};
+                if (std::abs(foot.y - target.y) < 1e-9) continue;
+                ChainIkOptions options;
+                options.fabrik.pole = glm::dvec3(world[leg.joints[1]][3]);
+                const std::array<std::size_t, 3> chain = leg.joints;
+                solve_chain_ik(skeleton, clip.frame(f), chain, target, options);
+                ++corrected;
+            }
+        return corrected;
+    }
+    detail::FootScratch scratch;
+    std::vector<glm::dvec3> old_feet;
+    detail::foot_positions(before, skeleton, legs, old_feet, scratch);
+    std::vector<char> flags(clip.frame_count * legs.size());
     for (std::size_t f = 0; f < clip.frame_count; ++f)
-        for (std::size_t l = 0; l < legs.size(); ++l) {
-            if (!contacts[f][l]) continue;
-            forward_kinematics(skeleton, clip.frame(f), world);
-            const FootChain& leg = legs[l];
-            const glm::dvec3 foot(world[leg.joints[2]][3]);
-            const glm::dvec3 target{foot.x, old_feet[f][l].y, foot.z};
-            if (std::abs(foot.y - target.y) < 1e-9) continue;
-            ChainIkOptions options;
-            options.fabrik.pole = glm::dvec3(world[leg.joints[1]][3]);
-            const std::array<std::size_t, 3> chain = leg.joints;
-            solve_chain_ik(skeleton, clip.frame(f), chain, target, options);
-            ++corrected;
-        }
-    return corrected;
+        for (std::size_t l = 0; l < legs.size(); ++l)
+            flags[f * legs.size() + l] = f < contacts.size() && l < contacts[f].size() && contacts[f][l] ? 1 : 0;
+    return detail::preserve_contacts(clip, old_feet, skeleton, legs, flags, scratch);
 }
 
 double StageRetiming::forward(double t) const {
@@ -181,8 +271,10 @@ StageEnds StageRetiming::output_ends() const {
     return out;
 }
 
-Clip retime(const Clip& clip, const std::function<double(double)>& source_time, double output_duration,
-            double rate_hz) {
+namespace {
+
+template <class SourceTime>
+Clip retime_with(const Clip& clip, const SourceTime& source_time, double output_duration, double rate_hz) {
     if (!(rate_hz > 0.0) || !(output_duration >= 0.0) || !std::isfinite(output_duration))
         throw Error(Location{{}, {}, {}, "animation '" + clip.name + "'"}, "retiming needs a rate and a duration");
     Clip out = uniform_clip(clip.name, clip.joint_count, output_duration, rate_hz);
@@ -194,8 +286,15 @@ Clip retime(const Clip& clip, const std::function<double(double)>& source_time, 
     return out;
 }
 
+} // namespace
+
+Clip retime(const Clip& clip, const std::function<double(double)>& source_time, double output_duration,
+            double rate_hz) {
+    return retime_with(clip, source_time, output_duration, rate_hz);
+}
+
 Clip retime(const Clip& clip, const StageRetiming& retiming, double rate_hz) {
-    return retime(
+    return retime_with(
         clip, [&](double tau) { return retiming.inverse(tau); }, retiming.forward(retiming.source[4]), rate_hz);
 }
 
@@ -239,20 +338,53 @@ void reshape(Clip& clip, const SkeletonPartition& partition, const StageEnds& st
 }
 
 std::vector<double> mean_joint_speeds(const Clip& clip, const Skeleton& skeleton) {
-    std::vector<double> out(clip.frame_count, 0.0);
-    if (clip.frame_count < 2 || skeleton.size() == 0) return out;
-    std::vector<glm::dmat4> a(skeleton.size()), b(skeleton.size());
-    forward_kinematics(skeleton, clip.frame(0), a);
+    std::vector<double> out;
+    detail::SpeedScratch scratch;
+    detail::mean_joint_speeds(clip, skeleton, out, scratch);
+    return out;
+}
+
+namespace {
+
+// World positions of a frame (root at the origin), as forward_kinematics places them.
+void world_positions(const Skeleton& skeleton, std::span<const Transform> local, std::vector<detail::Affine>& world,
+                     std::vector<glm::dvec3>& positions) {
+    for (std::size_t j = 0; j < skeleton.joints.size(); ++j) {
+        const Transform& t = local[j];
+        glm::dmat3 m = glm::mat3_cast(t.rotation);
+        m[0] *= t.scale.x;
+        m[1] *= t.scale.y;
+        m[2] *= t.scale.z;
+        const int parent = skeleton.joints[j].parent;
+        if (parent < 0) {
+            world[j] = {m, t.translation};
+        } else {
+            const detail::Affine& up = world[static_cast<std::size_t>(parent)];
+            world[j] = {up.linear * m, up.linear * t.translation + up.translation};
+        }
+        positions[j] = world[j].translation;
+    }
+}
+
+} // namespace
+
+void detail::mean_joint_speeds(const Clip& clip, const Skeleton& skeleton, std::vector<double>& out,
+                               SpeedScratch& scratch) {
+    out.assign(clip.frame_count, 0.0);
+    if (clip.frame_count < 2 || skeleton.size() == 0) return;
+    scratch.world.resize(skeleton.size());
+    scratch.before.resize(skeleton.size());
+    scratch.now.resize(skeleton.size());
+    world_positions(skeleton, clip.frame(0), scratch.world, scratch.before);
     for (std::size_t f = 0; f + 1 < clip.frame_count; ++f) {
-        forward_kinematics(skeleton, clip.frame(f + 1), b);
+        world_positions(skeleton, clip.frame(f + 1), scratch.world, scratch.now);
         double sum = 0.0;
         for (std::size_t j = 0; j < skeleton.size(); ++j)
-            sum += glm::length(glm::dvec3(b[j][3]) - glm::dvec3(a[j][3]));
+            sum += glm::length(scratch.now[j] - scratch.before[j]);
         out[f] = sum / double(skeleton.size()) * clip.rate_hz;
-        std::swap(a, b);
+        std::swap(scratch.before, scratch.now);
     }
     out.back() = out[clip.frame_count - 2];
-    return out;
 }
 
 } // namespace smd::animation

@@ -9,6 +9,7 @@
 #include <smd/animation/partition.hpp>
 #include <smd/animation/skeleton.hpp>
 
+#include <memory>
 #include <optional>
 
 namespace smd::animation {
@@ -50,5 +51,38 @@ StylizedClip apply_weight(Clip clip, const Skeleton& skeleton, const SkeletonPar
 StylizedClip stylize(const Clip& clip, const Skeleton& skeleton, const SkeletonPartition& partition,
                      const StageEnds& stages, std::optional<double> time, std::optional<double> weight,
                      const StylizeParams& params = {});
+
+// Scratch memory of the modifiers kept from one call to the next, for a batch that stylizes many
+// clips in a row: frames saved while a clip is retimed in place, foot positions and contacts,
+// forward-kinematics buffers, speeds, and optionally the frames of an output the caller is done
+// with. The results are exactly those of the calls without a workspace. Any clip size; one
+// thread at a time.
+class StylizeWorkspace {
+public:
+    StylizeWorkspace();
+    ~StylizeWorkspace();
+    StylizeWorkspace(StylizeWorkspace&&) noexcept;
+    StylizeWorkspace& operator=(StylizeWorkspace&&) noexcept;
+
+    // Hands back a clip the caller no longer needs (say, once it is written): its frame storage
+    // receives the next output, so that a steady batch allocates nothing.
+    void recycle(Clip&& finished);
+
+    struct Buffers; // laban_modifiers.cpp
+    Buffers& buffers() { return *buffers_; }
+
+private:
+    std::unique_ptr<Buffers> buffers_;
+};
+
+StylizedClip apply_time(Clip clip, const Skeleton& skeleton, const SkeletonPartition& partition,
+                        const StageEnds& stages, double time, const StylizeParams& params,
+                        StylizeWorkspace& workspace);
+StylizedClip apply_weight(Clip clip, const Skeleton& skeleton, const SkeletonPartition& partition,
+                          const StageEnds& stages, double weight, const StylizeParams& params,
+                          StylizeWorkspace& workspace);
+StylizedClip stylize(const Clip& clip, const Skeleton& skeleton, const SkeletonPartition& partition,
+                     const StageEnds& stages, std::optional<double> time, std::optional<double> weight,
+                     const StylizeParams& params, StylizeWorkspace& workspace);
 
 } // namespace smd::animation
