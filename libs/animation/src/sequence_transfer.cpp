@@ -293,13 +293,29 @@ Sequence transfer_sequence(const Track& track, std::span<const ActionSegment> gi
     }
     if (pieces.empty()) throw Error(where + ": no segment lasts any time");
 
-    // Transitions between pieces of different segments.
+    // Transitions between pieces of different segments. The same clips meet again and again in a
+    // long take (Idle between everything): their features and transitions are computed once.
     const double rate = params.fps;
+    std::map<const Clip*, FrameFeatures> features;
+    std::map<std::pair<const Clip*, const Clip*>, Transition> known;
+    auto features_of = [&](const Clip* clip) -> const FrameFeatures& {
+        auto it = features.find(clip);
+        if (it == features.end())
+            it = features.emplace(clip, frame_features(*clip, skeleton, root, params.transitions.weights)).first;
+        return it->second;
+    };
     for (std::size_t i = 0; i + 1 < pieces.size(); ++i) {
         Piece& a = pieces[i];
         Piece& b = pieces[i + 1];
         if (a.segment == b.segment) continue;
-        const Transition t = find_transition(*a.clip, a.stages, *b.clip, b.stages, skeleton, root, params.transitions);
+        auto found = known.find({a.clip, b.clip});
+        if (found == known.end())
+            found = known
+                        .emplace(std::pair{a.clip, b.clip},
+                                 find_transition(*a.clip, a.stages, features_of(a.clip), *b.clip, b.stages,
+                                                 features_of(b.clip)))
+                        .first;
+        const Transition& t = found->second;
         const double s1 = double(t.source_frame) / a.clip->rate_hz, s0 = double(t.target_frame) / b.clip->rate_hz;
         if (s1 > a.s0 + 1.0 / rate) a.s1 = std::min(s1, a.clip->duration());
         if (s0 + 1.0 / rate < b.s1) b.s0 = std::max(0.0, s0);

@@ -133,6 +133,16 @@ Transition find_transition(const Clip& source, const StageEnds& source_stages, c
                            const TransitionParams& params) {
     if (source.frame_count == 0 || target.frame_count == 0)
         throw Error("transition '" + source.name + "' → '" + target.name + "': a clip has no frames");
+    return find_transition(source, source_stages, frame_features(source, skeleton, motion_root, params.weights),
+                           target, target_stages, frame_features(target, skeleton, motion_root, params.weights));
+}
+
+Transition find_transition(const Clip& source, const StageEnds& source_stages, const FrameFeatures& fs,
+                           const Clip& target, const StageEnds& target_stages, const FrameFeatures& ft) {
+    if (source.frame_count == 0 || target.frame_count == 0)
+        throw Error("transition '" + source.name + "' → '" + target.name + "': a clip has no frames");
+    if (fs.frame_count != source.frame_count || ft.frame_count != target.frame_count)
+        throw Error("transition '" + source.name + "' → '" + target.name + "': features of other clips");
     auto frame_of = [](double t, const Clip& clip) {
         const double f = std::round(t * clip.rate_hz);
         return static_cast<std::size_t>(std::clamp(f, 0.0, double(clip.frame_count - 1)));
@@ -144,14 +154,27 @@ Transition find_transition(const Clip& source, const StageEnds& source_stages, c
     const std::size_t row0 = frame_of(source_stages[kExecution], source);
     const std::size_t col1 = frame_of(stage_start(target_stages, kExecution), target);
 
-    const FrameFeatures fs = frame_features(source, skeleton, motion_root, params.weights);
-    const FrameFeatures ft = frame_features(target, skeleton, motion_root, params.weights);
-    const DistanceMap map = distance_map(fs, ft);
-    const auto minima = local_minima(map, row0, source.frame_count - 1, 0, col1);
+    // Only the window and a ring of neighbours around it are computed: the rest of the map cannot
+    // be chosen (a long sequence joins hundreds of clips, and the whole map is most of its cost).
+    const std::size_t r0 = row0 > 0 ? row0 - 1 : 0;
+    const std::size_t c1 = std::min(col1 + 1, target.frame_count - 1);
+    auto slice = [](const FrameFeatures& f, std::size_t first, std::size_t last) {
+        FrameFeatures out;
+        out.frame_count = last - first + 1;
+        out.dimension = f.dimension;
+        out.values.assign(f.values.begin() + static_cast<std::ptrdiff_t>(first * f.dimension),
+                          f.values.begin() + static_cast<std::ptrdiff_t>((last + 1) * f.dimension));
+        return out;
+    };
+    const DistanceMap window = distance_map(slice(fs, r0, source.frame_count - 1), slice(ft, 0, c1));
+    auto distance_at = [&](std::size_t i, std::size_t j) { return window.at(i - r0, j); };
+    auto minima = local_minima(window, row0 - r0, window.rows - 1, 0, col1);
+    for (auto& [i, j] : minima)
+        i += r0;
     if (minima.empty()) {
         result.source_frame = std::max(row0, frame_of(result.policy.source, source));
         result.target_frame = std::min(col1, frame_of(result.policy.target, target));
-        result.distance = map.at(result.source_frame, result.target_frame);
+        result.distance = distance_at(result.source_frame, result.target_frame);
         result.local_minimum = false;
         return result;
     }
@@ -166,7 +189,7 @@ Transition find_transition(const Clip& source, const StageEnds& source_stages, c
             result.target_frame = j;
         }
     }
-    result.distance = map.at(result.source_frame, result.target_frame);
+    result.distance = distance_at(result.source_frame, result.target_frame);
     return result;
 }
 

@@ -74,4 +74,9 @@ Transition find_transition(const Clip& source, const StageEnds& source_stages, c
                            const StageEnds& target_stages, const Skeleton& skeleton, std::size_t motion_root,
                            const TransitionParams& params = {});
 
+// The same with the clips' features computed beforehand (frame_features with the same motion root
+// and weights), for callers that join the same clips many times.
+Transition find_transition(const Clip& source, const StageEnds& source_stages, const FrameFeatures& source_features,
+                           const Clip& target, const StageEnds& target_stages, const FrameFeatures& target_features);
+
 } // namespace smd::animation
