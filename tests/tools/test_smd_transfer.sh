@@ -66,9 +66,27 @@ if [[ -x /usr/bin/chromium || -n ${SMD_CHROMIUM:-} ]] && [[ -d $data/../js/node_
       "$scratch/three.json" >/dev/null || fail "three.js: no scene animation of the take's duration in $1"
   }
   three_check "$scratch/main.glb" 1
+  three_check_two() {
+    timeout 180 node "$data/../js/three_load.mjs" "$scratch/two.glb" >"$scratch/three2.json" 2>"$scratch/three.err" ||
+      { fail "three.js could not load two.glb: $(tail -3 "$scratch/three.err")"; return; }
+    [[ $(jq '[.characters[] | select(.skinned_meshes == 1)] | length' "$scratch/three2.json") == 2 ]] ||
+      fail "three.js should find 2 characters with one skinned mesh each: $(jq -c .characters "$scratch/three2.json")"
+  }
 else
   echo "SKIP (part): chromium or playwright-core missing (scripts/deps, scripts/js-deps): three.js loading not checked"
 fi
+
+# Two tracks: two characters (named after the tracks' characters, made unique), "scene" plays both.
+jq '.tracks += [.tracks[0] | .id = "sidekick" | .samples |= map(.[1] += 2)]' "$take" >"$scratch/two.smd.json"
+"$transfer" "$scratch/two.smd.json" -o "$scratch/two.glb" 2>/dev/null || fail "two-track transfer failed"
+validate "$scratch/two.glb"
+((three_ok)) && three_check_two
+gltf_json "$scratch/two.glb" >"$scratch/two.json"
+[[ $(jq '[.animations[] | select(.name != "scene")] | length' "$scratch/two.json") == 2 ]] ||
+  fail "two tracks should give two character animations: $(jq -c '[.animations[].name]' "$scratch/two.json")"
+[[ $(jq '[.skins[]] | length' "$scratch/two.json") == 2 ]] || fail "two tracks should give two skins"
+[[ $(jq '[.animations[] | select(.name == "scene") | .extras.segments[].character] | unique | length' "$scratch/two.json") == 2 ]] ||
+  fail "the scene's segments should name both characters"
 
 # Inline recognition = recognizing first and passing the list.
 "$recognize" "$take" -o "$scratch/main.actions.json" || fail "recognize failed"
