@@ -461,7 +461,7 @@ TEST_CASE("read_ground reads a real character", "[ground]") {
             CHECK(other.ground.triangle_count() > 100);
         } catch (const smd::Error& e) {
             // Only a Draco-compressed one (there is one) may be refused, naming the extension.
-            CHECK_THAT(e.what(), Catch::Contains("requires KHR_draco_mesh_compression"));
+            CHECK_THAT(e.what(), Catch::Contains("KHR_draco_mesh_compression"));
         }
     }
 }

@@ -8,14 +8,7 @@ tools=$1
 data=$2
 characters=$data/../../data/characters
 library=$data/../../data/actions/default.library.json
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
-scratch=$(mktemp -d)
-trap 'rm -rf "$scratch"' EXIT
-if [[ ! -d $data/../js/node_modules/gltf-validator ]]; then
-  echo "FAIL: the Khronos glTF validator is not installed; run scripts/js-deps"
-  exit 1
-fi
+source "$(dirname "${BASH_SOURCE[0]}")/glb_support.sh"
 
 "$tools/smd-character" "$characters/mannequin" -o "$scratch/mannequin.glb" --stages "$scratch/mannequin.stages.json" \
   2>/dev/null || fail "smd-character failed"

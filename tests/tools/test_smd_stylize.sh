@@ -9,16 +9,7 @@ tools=$1
 data=$2
 stylize=$tools/smd-stylize
 extract=$tools/smd-extract
-validator=$data/../js/validate.mjs
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
-scratch=$(mktemp -d)
-trap 'rm -rf "$scratch"' EXIT
-if [[ ! -d $data/../js/node_modules/gltf-validator ]]; then
-  echo "FAIL: the Khronos glTF validator is not installed; run scripts/js-deps"
-  exit 1
-fi
-validate() { node "$validator" "$1" >"$scratch/validation" 2>&1 || fail "$1 does not validate: $(tail -5 "$scratch/validation")"; }
+source "$(dirname "${BASH_SOURCE[0]}")/glb_support.sh"
 duration() { node -e '
   const fs = require("fs"); const b = fs.readFileSync(process.argv[1]);
   const json = JSON.parse(b.subarray(20, 20 + b.readUInt32LE(12)).toString());

@@ -12,20 +12,7 @@ data=$2
 transfer=$tools/smd-transfer
 recognize=$tools/smd-recognize
 root=$data/../..
-validator=$data/../js/validate.mjs
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
-scratch=$(mktemp -d)
-trap 'rm -rf "$scratch"' EXIT
-if [[ ! -d $data/../js/node_modules/gltf-validator ]]; then
-  echo "FAIL: the Khronos glTF validator is not installed; run scripts/js-deps"
-  exit 1
-fi
-validate() { node "$validator" "$1" >"$scratch/validation" 2>&1 || fail "$1 does not validate: $(tail -5 "$scratch/validation")"; }
-# The glb's JSON chunk.
-gltf_json() { node -e '
-  const fs = require("fs"); const b = fs.readFileSync(process.argv[1]);
-  process.stdout.write(b.subarray(20, 20 + b.readUInt32LE(12)).toString());' "$1"; }
+source "$(dirname "${BASH_SOURCE[0]}")/glb_support.sh"
 # Duration of an animation by name.
 duration_of() { gltf_json "$1" | jq --arg n "$2" '[.animations[] | select(.name == $n) | .samplers[].input] as $i
   | [.accessors[$i[]].max[0]] | max'; }

@@ -14,6 +14,7 @@
 
 #include <cstddef>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace smd::animation {
@@ -54,6 +55,19 @@ std::size_t component_size(int component_type);
 std::size_t component_count(int type);
 
 [[noreturn]] void fail(const std::string& file, const std::string& where, const std::string& message);
+
+// The GLB header and chunk table checked (glTF 2.0 §4.4); returns the JSON chunk. Throws smd::Error
+// naming the file.
+std::string_view glb_json_chunk(std::string_view bytes, const std::string& file);
+// JSON syntax (line and column), asset version and required extensions, before tinygltf sees it.
+void precheck_json(std::string_view text, const std::string& file, const std::string& where);
+
+// File access for tinygltf: external URIs only inside `base_dir` ("" = none; tinygltf would also try
+// the working directory), never writing.
+struct FsContext {
+    std::string base_dir;
+};
+tinygltf::FsCallbacks file_callbacks(FsContext& context);
 
 } // namespace gltf
 } // namespace smd::animation

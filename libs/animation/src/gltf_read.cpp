@@ -316,7 +316,7 @@ bool carried_extension(const std::string& name) {
 }
 
 // Syntax, asset version and required extensions, before tinygltf.
-void precheck_json(std::string_view text, const std::string& file, const std::string& where) {
+void precheck_json_impl(std::string_view text, const std::string& file, const std::string& where) {
     nlohmann::json doc;
     try {
         doc = nlohmann::json::parse(text.begin(), text.end());
@@ -351,12 +351,8 @@ void precheck_json(std::string_view text, const std::string& file, const std::st
 
 // --- tinygltf callbacks -------------------------------------------------------------------------
 
-struct FsContext {
-    std::string base_dir; // "" = external resources not allowed
-};
-
 bool fs_exists(const std::string& path, void* user) {
-    const auto* ctx = static_cast<const FsContext*>(user);
+    const auto* ctx = static_cast<const gltf::FsContext*>(user);
     if (ctx->base_dir.empty()) return false;
     const std::string prefix = ctx->base_dir.back() == '/' ? ctx->base_dir : ctx->base_dir + "/";
     if (path.rfind(prefix, 0) != 0) return false; // tinygltf also tries the working directory
@@ -384,6 +380,20 @@ bool fs_write(std::string* err, const std::string&, const std::vector<unsigned c
     if (err) *err = "the reader does not write files";
     return false;
 }
+
+} // namespace
+
+namespace gltf {
+std::string_view glb_json_chunk(std::string_view bytes, const std::string& file) { return check_glb(bytes, file); }
+void precheck_json(std::string_view text, const std::string& file, const std::string& where) {
+    precheck_json_impl(text, file, where);
+}
+tinygltf::FsCallbacks file_callbacks(FsContext& context) {
+    return tinygltf::FsCallbacks{&fs_exists, &fs_expand, &fs_read, &fs_write, &context};
+}
+} // namespace gltf
+
+namespace {
 
 // Keeps images encoded (no decoder is compiled in): bytes of data URIs and external files are
 // stored in Image::image with as_is set; images in buffer views stay there.
@@ -1030,11 +1040,11 @@ GltfFile parse_gltf(std::string_view bytes, const std::string& source, const Glt
         throw Error(Location{source, {}, {}, "GLB header"}, "truncated or corrupt GLB magic");
     if (bytes.empty()) throw Error(Location{source, {}, {}, {}}, "empty file");
     std::string_view json = binary ? check_glb(bytes, source) : bytes;
-    precheck_json(json, source, binary ? "JSON chunk" : "");
+    gltf::precheck_json(json, source, binary ? "JSON chunk" : "");
 
-    FsContext context{options.base_dir};
+    gltf::FsContext context{options.base_dir};
     tinygltf::TinyGLTF loader;
-    loader.SetFsCallbacks(tinygltf::FsCallbacks{&fs_exists, &fs_expand, &fs_read, &fs_write, &context});
+    loader.SetFsCallbacks(gltf::file_callbacks(context));
     loader.SetImageLoader(&keep_encoded_image, nullptr);
     std::string err, warn;
     bool ok = false;

@@ -27,7 +27,6 @@
 
 #include <smd/io.hpp>
 
-#include <nlohmann/json.hpp>
 
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
@@ -37,10 +36,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <limits>
 #include <utility>
 
@@ -467,68 +463,6 @@ namespace {
 
 using gltf::fail;
 
-std::uint32_t le32(std::string_view bytes, std::size_t at) {
-    std::uint32_t v = 0;
-    std::memcpy(&v, bytes.data() + at, 4);
-    return v;
-}
-
-// The GLB header and chunk lengths (glTF 2.0 §4.4), checked before tinygltf reads them; returns the
-// JSON chunk.
-std::string_view check_glb(std::string_view bytes, const std::string& file) {
-    if (bytes.size() < 12)
-        fail(file, "GLB header", "truncated: " + std::to_string(bytes.size()) + " bytes, a GLB header needs 12");
-    const std::uint32_t length = le32(bytes, 8);
-    if (le32(bytes, 4) != 2) fail(file, "GLB header", "GLB version " + std::to_string(le32(bytes, 4)) + " (only 2)");
-    if (length != bytes.size())
-        fail(file, "GLB header",
-             (length > bytes.size() ? "truncated: " : "") + std::string("the header declares ") +
-                 std::to_string(length) + " bytes but the file has " + std::to_string(bytes.size()));
-    std::size_t at = 12;
-    std::string_view json;
-    for (int index = 0; at < length; ++index) {
-        const std::string where = "GLB chunk " + std::to_string(index);
-        if (length - at < 8) fail(file, where, "truncated chunk header");
-        const std::uint32_t chunk_length = le32(bytes, at);
-        if (chunk_length > length - at - 8)
-            fail(file, where,
-                 "truncated: the chunk declares " + std::to_string(chunk_length) + " bytes but only " +
-                     std::to_string(length - at - 8) + " follow");
-        if (index == 0) json = bytes.substr(at + 8, chunk_length);
-        at += 8 + std::size_t(chunk_length);
-    }
-    if (json.empty()) fail(file, "GLB header", "no JSON chunk");
-    return json;
-}
-
-// Syntax (with a line and column) and required extensions whose data would be compressed, before
-// tinygltf, whose messages for either are vague.
-void precheck_json(std::string_view text, const std::string& file) {
-    nlohmann::json doc;
-    try {
-        doc = nlohmann::json::parse(text.begin(), text.end());
-    } catch (const nlohmann::json::parse_error& e) {
-        Location loc{file, std::size_t{1}, std::size_t{1}, {}};
-        const std::size_t end = std::min(e.byte > 0 ? e.byte - 1 : 0, text.size());
-        for (std::size_t i = 0; i < end; ++i)
-            if (text[i] == '\n') {
-                ++*loc.line;
-                loc.column = 1;
-            } else {
-                ++*loc.column;
-            }
-        throw Error(loc, "not valid JSON (truncated?)");
-    } catch (const nlohmann::json::exception& e) {
-        fail(file, "", std::string("not valid JSON: ") + e.what());
-    }
-    const auto required = doc.find("extensionsRequired");
-    if (!doc.is_object() || required == doc.end() || !required->is_array()) return;
-    for (const auto& name : *required)
-        if (name.is_string() && (name == "KHR_draco_mesh_compression" || name == "EXT_meshopt_compression"))
-            fail(file, "extensionsRequired",
-                 "requires " + name.get<std::string>() + " (compressed meshes are not supported)");
-}
-
 std::string one_line(std::string text) {
     while (!text.empty() && (text.back() == '\n' || text.back() == '\r' || text.back() == ' '))
         text.pop_back();
@@ -539,40 +473,6 @@ std::string one_line(std::string text) {
         else if (c != '\r')
             out += c;
     return out;
-}
-
-// External resources only from the file's folder (tinygltf would also try the working directory).
-struct FsContext {
-    std::string base_dir;
-};
-
-bool fs_exists(const std::string& path, void* user) {
-    const auto* ctx = static_cast<const FsContext*>(user);
-    const std::string prefix = ctx->base_dir.back() == '/' ? ctx->base_dir : ctx->base_dir + "/";
-    if (path.rfind(prefix, 0) != 0) return false;
-    std::error_code ec;
-    return std::filesystem::is_regular_file(path, ec);
-}
-
-std::string fs_expand(const std::string& path, void*) { return path; }
-
-bool fs_read(std::vector<unsigned char>* out, std::string* err, const std::string& path, void*) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) {
-        if (err) *err = "cannot open";
-        return false;
-    }
-    out->assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-    if (in.bad()) {
-        if (err) *err = "cannot read";
-        return false;
-    }
-    return true;
-}
-
-bool fs_write(std::string* err, const std::string&, const std::vector<unsigned char>&, void*) {
-    if (err) *err = "the reader does not write files";
-    return false;
 }
 
 // Images are not needed for a ground: accepted undecoded.
@@ -792,13 +692,14 @@ GroundFile read_ground(const std::string& path) {
     if (bytes.empty()) fail(path, "", "empty file");
     if (bytes.size() > std::numeric_limits<unsigned int>::max()) fail(path, "", "too large for a glTF file");
     const bool binary = bytes.size() >= 4 && std::string_view(bytes).substr(0, 4) == "glTF";
-    precheck_json(binary ? check_glb(bytes, path) : std::string_view(bytes), path);
+    gltf::precheck_json(binary ? gltf::glb_json_chunk(bytes, path) : std::string_view(bytes), path,
+                        binary ? "JSON chunk" : "");
     const std::filesystem::path folder = std::filesystem::path(path).parent_path();
-    FsContext context{folder.empty() ? std::string(".") : folder.string()};
+    gltf::FsContext context{folder.empty() ? std::string(".") : folder.string()};
 
     tinygltf::Model model;
     tinygltf::TinyGLTF loader;
-    loader.SetFsCallbacks(tinygltf::FsCallbacks{&fs_exists, &fs_expand, &fs_read, &fs_write, &context});
+    loader.SetFsCallbacks(gltf::file_callbacks(context));
     loader.SetImageLoader(&skip_image, nullptr);
     std::string err, warn;
     bool ok = false;
