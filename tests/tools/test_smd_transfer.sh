@@ -85,10 +85,27 @@ edit() { jq "$1" "$scratch/main.actions.json" >"$scratch/edited.json" &&
   "$transfer" "$take" --actions "$scratch/edited.json" -o "$scratch/edited.glb" 2>/dev/null ||
   fail "transfer of the edited list ($1) failed"
   cmp -s "$scratch/main.glb" "$scratch/edited.glb" && fail "editing the list ($1) did not change the output"; }
+scene_segments() { gltf_json "$scratch/edited.glb" | jq -c '[.animations[] | select(.name == "scene") | .extras.segments[]]'; }
 idle=$(jq '[.tracks[0].actions[].action] | index("Idle")' "$scratch/main.actions.json")
 edit ".tracks[0].actions[$idle].action = \"Greet\""
+[[ $(scene_segments | jq -r ".[$idle].action") == Greet ]] || fail "the renamed segment does not play Greet: $(scene_segments)"
 edit '.tracks[0].actions[1].first += 20 | .tracks[0].actions[0].last += 20'
+moved=$(scene_segments | jq '.[1].t0')
+original=$(gltf_json "$scratch/main.glb" | jq '[.animations[] | select(.name == "scene") | .extras.segments[1].t0][0]')
+jq -n --argjson m "$moved" --argjson o "$original" '($m - $o - 20 / 90) | fabs < 0.02' | grep -q true ||
+  fail "moving the boundary by 20 samples moved segment 1 from $original s to $moved s"
 edit '.tracks[0].actions[1].effort = {"time": 1, "weight": 1}'
+[[ $(scene_segments | jq '.[1].effort.time == 1 and .[1].effort.weight == 1') == true ]] || fail "the effort is not in the segments: $(scene_segments | jq -c '.[1]')"
+[[ $(duration_of "$scratch/edited.glb" scene) == $(duration_of "$scratch/main.glb" scene) ]] ||
+  fail "an effort must not change the scene's duration (the take's)"
+
+# The demo's page: smd-view on the transferred scene loads in Chromium without errors, not blank.
+if ((three_ok)) && [[ -x $tools/smd-view ]]; then
+  "$tools/smd-view" "$scratch/main.glb" --take "$take" --actions "$scratch/main.actions.json" -o "$scratch/main.html" ||
+    fail "smd-view on the transferred scene failed"
+  timeout 180 node "$data/../js/view_check.mjs" "$scratch/main.html" "$scratch/main.png" >"$scratch/view.json" 2>&1 ||
+    fail "the transferred scene's page: $(tail -5 "$scratch/view.json")"
+fi
 
 # Debug curves: two more line-strip meshes.
 "$transfer" "$take" --debug-curves -o "$scratch/curves.glb" 2>/dev/null || fail "--debug-curves failed"
