@@ -321,6 +321,7 @@ TEST_CASE("a generated skinned character writes, validates and reads back", "[gl
     output.characters.back().placement.translation = {1.0, 0.0, -2.0};
     output.characters.back().animations.push_back({bend_clip(s, "bend"), R"({"segments":[]})"});
     output.polylines.push_back({"doodle", {{0, 0, 0}, {0.5, 1, 0}, {1, 1.5, 0.5}}, {1, 0, 0, 1}});
+    output.surfaces.push_back({"ground", {{-2, 0, -2}, {2, 0, 2}, {2, 0, -2}, {-2, 0, -2}, {-2, 0, 2}, {2, 0, 2}}});
     const std::string out = dir + "/generated.glb";
     const WriteReport report = write_glb(output, out);
     CHECK(report.repaired_vertices == 1); // the vertex whose weights sum to 1.2
@@ -540,5 +541,9 @@ TEST_CASE("bad output is rejected before anything is written", "[gltf]") {
     output.characters.back().animations.clear();
     output.polylines.push_back({"dot", {{0, 0, 0}}, {1, 1, 1, 1}});
     CHECK_THAT(error_of([&] { write_glb(output, out); }), Catch::Contains("polyline 'dot'"));
+    CHECK(!std::filesystem::exists(out));
+    output.polylines.clear();
+    output.surfaces.push_back({"sliver", {{0, 0, 0}, {1, 0, 0}}});
+    CHECK_THAT(error_of([&] { write_glb(output, out); }), Catch::Contains("surface 'sliver'") && Catch::Contains("3 points"));
     CHECK(!std::filesystem::exists(out));
 }

@@ -118,6 +118,8 @@ validate "$scratch/curves.glb"
   fail "transfer on a ground mesh failed: $(cat "$scratch/log")"
 [[ -f $scratch/terrain.glb ]] && validate "$scratch/terrain.glb"
 cmp -s "$scratch/main.glb" "$scratch/terrain.glb" && fail "the ground mesh did not change the output"
+[[ $(gltf_json "$scratch/terrain.glb" | jq '[.meshes[] | select(.name == "ground") | .primitives[] | select(.mode == 4)] | length') == 1 ]] ||
+  fail "the terrain is not in the output as a triangle mesh named ground"
 "$transfer" "$take" --ground "$data/ground/far_quad.gltf" -o "$scratch/far.glb" 2>"$scratch/log" ||
   fail "transfer on a ground the doodle does not overhang failed: $(cat "$scratch/log")"
 grep -q "does not overhang" "$scratch/log" || fail "no warning for a ground the doodle does not overhang: $(cat "$scratch/log")"

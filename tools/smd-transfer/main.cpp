@@ -234,6 +234,14 @@ int main(int argc, char** argv) {
             ++index;
             stamp(("track '" + track.id + "' transferred").c_str());
         }
+        // The terrain the scene was transferred onto, so that viewers show what the feet stand on.
+        if (!ground.is_plane()) {
+            a::GltfSurface surface;
+            surface.name = "ground";
+            for (const a::Triangle& t : ground.triangles())
+                surface.triangle_points.insert(surface.triangle_points.end(), {t.a, t.b, t.c});
+            if (!surface.triangle_points.empty()) gltf.surfaces.push_back(std::move(surface));
+        }
         if (gltf.characters.empty())
             throw smd::Error(smd::Location{actions_file, {}, {}, {}},
                              "no track of " + smd::display_name(take_path) + " has actions to transfer");

@@ -341,6 +341,7 @@ public:
             emit_character(c);
         emit_scene_animation();
         emit_polylines();
+        emit_surfaces();
         finish();
         tinygltf::TinyGLTF writer;
         std::ostringstream os;
@@ -356,6 +357,7 @@ private:
     Bin m_bin;
     std::vector<CharacterPlan> m_plans;
     std::vector<std::string> m_polyline_names;
+    std::vector<std::string> m_surface_names;
     std::map<const GltfDocument*, DocumentCopy> m_copies;
     std::vector<int> m_scene_roots;
     std::set<std::string> m_extensions_used, m_extensions_required;
@@ -404,6 +406,16 @@ private:
             const std::string where = "polyline " + (line.name.empty() ? std::to_string(p) : in_quotes(line.name));
             if (line.points.size() < 2) fail({}, where, "needs at least 2 points");
             for (const glm::dvec3& point : line.points)
+                if (!finite3(point)) fail({}, where, "a point is not finite");
+        }
+        for (std::size_t k = 0; k < m_output.surfaces.size(); ++k) {
+            const GltfSurface& surface = m_output.surfaces[k];
+            const std::string where =
+                "surface " + (surface.name.empty() ? std::to_string(k) : in_quotes(surface.name));
+            if (surface.triangle_points.empty() || surface.triangle_points.size() % 3 != 0)
+                fail({}, where, "needs whole triangles (3 points each), has " +
+                                    std::to_string(surface.triangle_points.size()) + " points");
+            for (const glm::dvec3& point : surface.triangle_points)
                 if (!finite3(point)) fail({}, where, "a point is not finite");
         }
         parse_extras(m_output.scene_extras_json, "animation 'scene'");
@@ -510,6 +522,10 @@ private:
         for (std::size_t p = 0; p < m_output.polylines.size(); ++p) {
             const std::string& name = m_output.polylines[p].name;
             m_polyline_names.push_back(unique(name.empty() ? "polyline_" + std::to_string(p + 1) : name, taken));
+        }
+        for (std::size_t p = 0; p < m_output.surfaces.size(); ++p) {
+            const std::string& name = m_output.surfaces[p].name;
+            m_surface_names.push_back(unique(name.empty() ? "surface_" + std::to_string(p + 1) : name, taken));
         }
         int next = 0;
         for (CharacterPlan& p : m_plans) {
@@ -1094,6 +1110,45 @@ private:
         }
         m_report.channels += scene.channels.size();
         m_model.animations.push_back(std::move(scene));
+    }
+
+    void emit_surfaces() {
+        for (std::size_t k = 0; k < m_output.surfaces.size(); ++k) {
+            const GltfSurface& surface = m_output.surfaces[k];
+            std::vector<float> positions, normals;
+            positions.reserve(surface.triangle_points.size() * 3);
+            normals.reserve(surface.triangle_points.size() * 3);
+            for (std::size_t t = 0; t + 2 < surface.triangle_points.size(); t += 3) {
+                const glm::dvec3& a = surface.triangle_points[t];
+                const glm::dvec3& b = surface.triangle_points[t + 1];
+                const glm::dvec3& c = surface.triangle_points[t + 2];
+                glm::dvec3 n = glm::cross(b - a, c - a);
+                const double length = glm::length(n);
+                n = length > 0.0 ? n / length : glm::dvec3(0.0, 1.0, 0.0);
+                if (n.y < 0.0) n = -n; // a ground faces up, whichever way it was wound
+                for (const glm::dvec3* v : {&a, &b, &c}) {
+                    positions.insert(positions.end(), {float(v->x), float(v->y), float(v->z)});
+                    normals.insert(normals.end(), {float(n.x), float(n.y), float(n.z)});
+                }
+            }
+            tinygltf::Primitive prim;
+            prim.mode = TINYGLTF_MODE_TRIANGLES;
+            prim.attributes["POSITION"] =
+                add_floats(m_model, m_bin, positions, 3, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER);
+            prim.attributes["NORMAL"] =
+                add_floats(m_model, m_bin, normals, 3, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER);
+            prim.material = add_material(m_surface_names[k], surface.color, false);
+            m_model.materials.back().doubleSided = true;
+            tinygltf::Mesh mesh;
+            mesh.name = m_surface_names[k];
+            mesh.primitives.push_back(std::move(prim));
+            m_model.meshes.push_back(std::move(mesh));
+            tinygltf::Node node;
+            node.name = m_surface_names[k];
+            node.mesh = int(m_model.meshes.size()) - 1;
+            m_model.nodes.push_back(std::move(node));
+            m_scene_roots.push_back(int(m_model.nodes.size()) - 1);
+        }
     }
 
     void emit_polylines() {

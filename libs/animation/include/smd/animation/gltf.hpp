@@ -130,9 +130,18 @@ struct GltfPolyline {
     glm::vec4 color{1.0f, 0.3f, 0.1f, 1.0f}; // linear RGBA
 };
 
+// A static surface (the ground a scene was transferred onto), world space: triangles as
+// consecutive triples of points (flat-shaded: each gets its face normal).
+struct GltfSurface {
+    std::string name;
+    std::vector<glm::dvec3> triangle_points;   // 3 per triangle, at least one triangle
+    glm::vec4 color{0.45f, 0.50f, 0.42f, 1.0f}; // linear RGBA
+};
+
 struct GltfOutput {
     std::vector<GltfOutputCharacter> characters;
     std::vector<GltfPolyline> polylines;
+    std::vector<GltfSurface> surfaces;
     // With several characters an animation named "scene" plays every character's first animation
     // together (it reuses their samplers' data); this is its extras ("" for none).
     std::string scene_extras_json;
