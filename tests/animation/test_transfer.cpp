@@ -448,3 +448,62 @@ TEST_CASE("enforced positioning walks to where the doodle went after an in-place
     // The punch itself still stands at its first point.
     CHECK(std::abs(enforced.trajectory.points[100].x) < 1e-9);
 }
+
+TEST_CASE("random action sequences on the mannequin have no pops at their transitions", "[transfer]") {
+    const ActionClipSet& set = mannequin_clips();
+    std::vector<std::string> names;
+    for (const auto& [name, clip] : set.clips)
+        names.push_back(name);
+    std::mt19937_64 rng(2024);
+    std::uniform_int_distribution<std::size_t> pick(0, names.size() - 1);
+    std::uniform_int_distribution<std::size_t> length(60, 200); // samples at 90 Hz
+    const std::size_t hips = set.rig.partition.pelvis;
+    for (int trial = 0; trial < 6; ++trial) {
+        // A doodle that wanders along +Z (so travelling actions have a path), segment by segment.
+        std::vector<glm::dvec3> pts;
+        std::vector<std::pair<std::string, std::pair<std::size_t, std::size_t>>> plan;
+        for (int k = 0; k < 6; ++k) {
+            const std::size_t n = length(rng);
+            const std::size_t first = pts.size();
+            const glm::dvec3 start = pts.empty() ? glm::dvec3(0, 1, 0) : pts.back();
+            for (std::size_t i = 1; i <= n; ++i)
+                pts.push_back(start + glm::dvec3(0.2 * std::sin(0.05 * double(i)), 0.0, 0.01 * double(i)));
+            plan.push_back({names[pick(rng)], {first, pts.size() - 1}});
+        }
+        const smd::Track track = track_of(pts);
+        std::vector<smd::ActionSegment> actions;
+        for (const auto& [name, range] : plan)
+            actions.push_back(segment(name, range.first, range.second, track));
+        SequenceParams params;
+        const Sequence seq = transfer_sequence(track, actions, set.clips, set.rig, Ground::plane(), params);
+        const std::vector<std::vector<glm::dmat4>> world = world_frames(seq.clip, set.rig);
+        const double rate = seq.clip.rate_hz;
+        std::vector<double> turn(world.size(), 0.0), move(world.size(), 0.0);
+        for (std::size_t f = 1; f < world.size(); ++f) {
+            for (std::size_t j = 0; j < set.rig.skeleton.size(); ++j) {
+                const glm::dquat a = glm::normalize(glm::quat_cast(glm::dmat3(world[f - 1][j])));
+                const glm::dquat b = glm::normalize(glm::quat_cast(glm::dmat3(world[f][j])));
+                turn[f] = std::max(turn[f], 2.0 * std::acos(std::min(1.0, std::abs(glm::dot(a, b)))) * rate);
+            }
+            move[f] = glm::length(glm::dvec3(world[f][hips][3]) - glm::dvec3(world[f - 1][hips][3])) * rate;
+        }
+        for (std::size_t k = 0; k + 1 < seq.segments.size(); ++k) {
+            const double boundary = seq.segments[k].t1, half = params.transition_window / 2.0;
+            double inside_turn = 0, outside_turn = 0, inside_move = 0, outside_move = 0;
+            for (std::size_t f = 1; f < world.size(); ++f) {
+                const double t = double(f) / rate;
+                if (t < seq.segments[k].t0 || t > seq.segments[k + 1].t1) continue;
+                const bool inside = std::abs(t - boundary) <= half + 1.0 / rate;
+                double& tt = inside ? inside_turn : outside_turn;
+                double& mm = inside ? inside_move : outside_move;
+                tt = std::max(tt, turn[f]);
+                mm = std::max(mm, move[f]);
+            }
+            INFO("trial " << trial << ", " << seq.segments[k].action << " -> " << seq.segments[k + 1].action << " at "
+                          << boundary << " s: turn " << inside_turn << " rad/s inside, " << outside_turn
+                          << " around; root " << inside_move << " m/s inside, " << outside_move << " around");
+            CHECK(inside_turn <= 1.5 * outside_turn + 1.0);
+            CHECK(inside_move <= 1.5 * outside_move + 0.5);
+        }
+    }
+}
