@@ -23,6 +23,7 @@ include(SmdDependencies)
 add_subdirectory(libs/smd)
 add_subdirectory(libs/recognition)
 add_subdirectory(libs/animation)
+add_subdirectory(libs/laban)
 
 if(SMD_BUILD_TOOLS)
   add_subdirectory(tools)

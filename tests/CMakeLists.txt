@@ -14,8 +14,12 @@ target_link_libraries(smd_core_tests PRIVATE smd_test_main nlohmann_json::nlohma
 smd_target_warnings(smd_core_tests)
 catch_discover_tests(smd_core_tests TEST_PREFIX "smd: " WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 
-# Tool-level tests (exit codes, messages, no partial output): tests/tools/*.sh run by CTest.
+# Tool-level tests (exit codes, messages, no partial output): tests/tools/*.sh run by CTest, when
+# the tools are built (SMD_BUILD_TOOLS).
 file(GLOB SMD_TOOL_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_*.sh)
+if(NOT TARGET smd-info)
+  set(SMD_TOOL_TESTS "")
+endif()
 foreach(script IN LISTS SMD_TOOL_TESTS)
   get_filename_component(name ${script} NAME_WE)
   add_test(NAME "tools: ${name}" COMMAND bash ${script} $<TARGET_FILE_DIR:smd-info> ${CMAKE_CURRENT_SOURCE_DIR}/data)
@@ -46,3 +50,23 @@ add_executable(smd_animation_tests ${SMD_ANIMATION_TESTS})
 target_link_libraries(smd_animation_tests PRIVATE smd_test_main smd::animation)
 smd_target_warnings(smd_animation_tests)
 catch_discover_tests(smd_animation_tests TEST_PREFIX "animation: " WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+
+file(GLOB SMD_LABAN_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/laban/test_*.cpp)
+add_executable(smd_laban_tests ${SMD_LABAN_TESTS})
+target_link_libraries(smd_laban_tests PRIVATE smd_test_main smd::laban)
+smd_target_warnings(smd_laban_tests)
+# GHMM (Debian libghmm-dev), the independent implementation of the differential HMM test; without
+# it that test warns that it was skipped.
+# Debian's libghmm1 calls ATLAS's clapack_* entry points but links the generic liblapack.so.3, which
+# lacks them: the test supplies them over LAPACK's Fortran routines (test_hmm_ghmm.cpp).
+find_path(SMD_GHMM_INCLUDE_DIR ghmm/smodel.h)
+find_library(SMD_GHMM_LIBRARY ghmm)
+find_library(SMD_LAPACK_LIBRARY lapack)
+if(SMD_GHMM_INCLUDE_DIR AND SMD_GHMM_LIBRARY AND SMD_LAPACK_LIBRARY)
+  target_include_directories(smd_laban_tests SYSTEM PRIVATE ${SMD_GHMM_INCLUDE_DIR})
+  target_link_libraries(smd_laban_tests PRIVATE ${SMD_GHMM_LIBRARY} ${SMD_LAPACK_LIBRARY})
+  target_compile_definitions(smd_laban_tests PRIVATE SMD_HAVE_GHMM=1)
+else()
+  message(STATUS "GHMM not found (libghmm-dev): the HMM differential test will be skipped")
+endif()
+catch_discover_tests(smd_laban_tests TEST_PREFIX "laban: " WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

@@ -1,0 +1,690 @@
+// Gaussian HMMs, thesis §4.4.2: equal-length segmentation as the initialisation (the worked example
+// with the speeds SMD1–SMD3), forward / backward / Viterbi in log space, Baum–Welch over many
+// sequences (Rabiner 1989, §III-C and eq. 40, 52–53) split into e_step and m_step (DESIGN §6.5).
+//
+// The forward and backward recursions are logsumexp over predecessors, factorised: with
+// m = max_i α_{t−1}(i), log Σ_i exp(α_{t−1}(i) + log a_ij) = m + log Σ_i exp(α_{t−1}(i) − m) a_ij,
+// so a frame costs N exponentials and N logarithms instead of N², and the inner products run on
+// the transition probabilities, skipping structural zeros. The result is the same number
+// logsumexp gives (the largest term is exp(0) · a_ij, nothing that matters underflows).
+
+#include <smd/laban/hmm.hpp>
+
+#include <smd/error.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+#include <string>
+
+namespace smd::laban {
+
+namespace {
+
+constexpr double neg_inf = -std::numeric_limits<double>::infinity();
+const double log_two_pi = std::log(2.0 * std::numbers::pi);
+
+[[noreturn]] void fail(const std::string& where, const std::string& message) {
+    Location location;
+    location.where = where;
+    throw Error(location, message);
+}
+
+std::string num(double v) {
+    std::ostringstream out;
+    out.precision(17);
+    out << v;
+    return out.str();
+}
+
+// Lower Cholesky factor of a D × D symmetric matrix in place; false when not positive definite.
+bool cholesky(std::vector<double>& a, std::size_t d) {
+    for (std::size_t j = 0; j < d; ++j) {
+        double s = a[j * d + j];
+        for (std::size_t k = 0; k < j; ++k)
+            s -= a[j * d + k] * a[j * d + k];
+        if (!(s > 0.0) || !std::isfinite(s)) return false;
+        const double l = std::sqrt(s);
+        a[j * d + j] = l;
+        for (std::size_t i = j + 1; i < d; ++i) {
+            double t = a[i * d + j];
+            for (std::size_t k = 0; k < j; ++k)
+                t -= a[i * d + k] * a[j * d + k];
+            a[i * d + j] = t / l;
+        }
+        for (std::size_t k = j + 1; k < d; ++k)
+            a[j * d + k] = 0.0;
+    }
+    return true;
+}
+
+// Per-state constants of the emission densities, computed once per model.
+struct EmissionCache {
+    std::size_t states = 0, dimension = 0;
+    Covariance covariance = Covariance::diag;
+    std::vector<double> means;     // N × D
+    std::vector<double> inv_var;   // N × D (diag)
+    std::vector<double> chol;      // N × D × D lower factors (full)
+    std::vector<double> constant;  // N: −½ (D log 2π + log det Σ)
+    mutable std::vector<double> z; // D scratch (full)
+
+    explicit EmissionCache(const GaussianHmm& m)
+        : states(m.states), dimension(m.dimension), covariance(m.covariance), means(m.means), constant(m.states),
+          z(m.dimension) {
+        const std::size_t n = m.states, d = m.dimension;
+        if (covariance == Covariance::diag) {
+            inv_var.resize(n * d);
+            for (std::size_t i = 0; i < n; ++i) {
+                double log_det = 0.0;
+                for (std::size_t k = 0; k < d; ++k) {
+                    inv_var[i * d + k] = 1.0 / m.vars[i * d + k];
+                    log_det += std::log(m.vars[i * d + k]);
+                }
+                constant[i] = -0.5 * (static_cast<double>(d) * log_two_pi + log_det);
+            }
+        } else {
+            chol = m.vars;
+            for (std::size_t i = 0; i < n; ++i) {
+                std::vector<double> a(chol.begin() + static_cast<std::ptrdiff_t>(i * d * d),
+                                      chol.begin() + static_cast<std::ptrdiff_t>((i + 1) * d * d));
+                if (!cholesky(a, d)) fail("state " + std::to_string(i), "covariance is not positive definite");
+                std::copy(a.begin(), a.end(), chol.begin() + static_cast<std::ptrdiff_t>(i * d * d));
+                double log_det = 0.0;
+                for (std::size_t k = 0; k < d; ++k)
+                    log_det += 2.0 * std::log(a[k * d + k]);
+                constant[i] = -0.5 * (static_cast<double>(d) * log_two_pi + log_det);
+            }
+        }
+    }
+
+    // out[t * N + i] for t in [0, T).
+    void evaluate(const Sequence& s, double* out) const {
+        const std::size_t n = states, d = dimension;
+        for (std::size_t t = 0; t < s.frames; ++t) {
+            const double* x = s.frame(t);
+            for (std::size_t i = 0; i < n; ++i) {
+                const double* mu = means.data() + i * d;
+                double q = 0.0;
+                if (covariance == Covariance::diag) {
+                    const double* iv = inv_var.data() + i * d;
+                    for (std::size_t k = 0; k < d; ++k) {
+                        const double e = x[k] - mu[k];
+                        q += e * e * iv[k];
+                    }
+                } else {
+                    const double* l = chol.data() + i * d * d;
+                    for (std::size_t r = 0; r < d; ++r) {
+                        double v = x[r] - mu[r];
+                        for (std::size_t c = 0; c < r; ++c)
+                            v -= l[r * d + c] * z[c];
+                        z[r] = v / l[r * d + r];
+                        q += z[r] * z[r];
+                    }
+                }
+                out[t * n + i] = constant[i] - 0.5 * q;
+            }
+        }
+    }
+};
+
+// Transitions as probabilities plus, per destination, the list of predecessors with a_ij > 0.
+struct Lattice {
+    std::size_t n = 0;
+    std::vector<double> log_start;
+    std::vector<double> trans;        // N × N probabilities
+    std::vector<double> log_trans;    // N × N
+    std::vector<std::size_t> pred;    // CSR by destination j: predecessors i
+    std::vector<std::size_t> pred_at; // N + 1
+    std::vector<std::size_t> succ;    // CSR by source i: successors j
+    std::vector<std::size_t> succ_at;
+
+    Lattice(std::span<const double> start_log, std::span<const double> trans_log, std::size_t states)
+        : n(states), log_start(start_log.begin(), start_log.end()), trans(states * states),
+          log_trans(trans_log.begin(), trans_log.end()) {
+        for (std::size_t k = 0; k < n * n; ++k)
+            trans[k] = std::exp(log_trans[k]);
+        pred_at.assign(n + 1, 0);
+        succ_at.assign(n + 1, 0);
+        for (std::size_t j = 0; j < n; ++j) {
+            for (std::size_t i = 0; i < n; ++i)
+                if (trans[i * n + j] > 0.0) pred.push_back(i);
+            pred_at[j + 1] = pred.size();
+        }
+        for (std::size_t i = 0; i < n; ++i) {
+            for (std::size_t j = 0; j < n; ++j)
+                if (trans[i * n + j] > 0.0) succ.push_back(j);
+            succ_at[i + 1] = succ.size();
+        }
+    }
+
+    static Lattice of(const GaussianHmm& m) {
+        std::vector<double> ls(m.states), lt(m.states * m.states);
+        for (std::size_t i = 0; i < m.states; ++i)
+            ls[i] = std::log(m.start[i]);
+        for (std::size_t k = 0; k < lt.size(); ++k)
+            lt[k] = std::log(m.trans[k]);
+        return Lattice(ls, lt, m.states);
+    }
+
+    // Returns log P(O); alpha is T × N. scratch has N entries.
+    double forward(const double* log_b, std::size_t frames, double* alpha, double* scratch) const {
+        for (std::size_t i = 0; i < n; ++i)
+            alpha[i] = log_start[i] + log_b[i];
+        for (std::size_t t = 1; t < frames; ++t) {
+            const double* prev = alpha + (t - 1) * n;
+            double* cur = alpha + t * n;
+            const double m = *std::max_element(prev, prev + n);
+            if (m == neg_inf) {
+                std::fill(cur, cur + n, neg_inf);
+                continue;
+            }
+            for (std::size_t i = 0; i < n; ++i)
+                scratch[i] = std::exp(prev[i] - m);
+            for (std::size_t j = 0; j < n; ++j) {
+                double s = 0.0;
+                for (std::size_t k = pred_at[j]; k < pred_at[j + 1]; ++k)
+                    s += scratch[pred[k]] * trans[pred[k] * n + j];
+                cur[j] = (s > 0.0 ? m + std::log(s) : neg_inf) + log_b[t * n + j];
+            }
+        }
+        return logsumexp(std::span<const double>(alpha + (frames - 1) * n, n));
+    }
+
+    // beta is T × N; v and q are N scratch each.
+    void backward(const double* log_b, std::size_t frames, double* beta, double* v, double* q) const {
+        std::fill(beta + (frames - 1) * n, beta + frames * n, 0.0);
+        for (std::size_t t = frames - 1; t-- > 0;) {
+            const double* next = beta + (t + 1) * n;
+            double* cur = beta + t * n;
+            for (std::size_t j = 0; j < n; ++j)
+                v[j] = log_b[(t + 1) * n + j] + next[j];
+            const double m = *std::max_element(v, v + n);
+            if (m == neg_inf) {
+                std::fill(cur, cur + n, neg_inf);
+                continue;
+            }
+            for (std::size_t j = 0; j < n; ++j)
+                q[j] = std::exp(v[j] - m);
+            for (std::size_t i = 0; i < n; ++i) {
+                double s = 0.0;
+                for (std::size_t k = succ_at[i]; k < succ_at[i + 1]; ++k)
+                    s += trans[i * n + succ[k]] * q[succ[k]];
+                cur[i] = s > 0.0 ? m + std::log(s) : neg_inf;
+            }
+        }
+    }
+
+    ViterbiPath viterbi(const double* log_b, std::size_t frames) const {
+        ViterbiPath path;
+        if (frames == 0) return path;
+        std::vector<double> delta(frames * n);
+        std::vector<std::size_t> back(frames * n, 0);
+        for (std::size_t i = 0; i < n; ++i)
+            delta[i] = log_start[i] + log_b[i];
+        for (std::size_t t = 1; t < frames; ++t) {
+            for (std::size_t j = 0; j < n; ++j) {
+                double best = neg_inf;
+                std::size_t arg = 0;
+                for (std::size_t k = pred_at[j]; k < pred_at[j + 1]; ++k) {
+                    const std::size_t i = pred[k];
+                    const double c = delta[(t - 1) * n + i] + log_trans[i * n + j];
+                    if (c > best) {
+                        best = c;
+                        arg = i;
+                    }
+                }
+                delta[t * n + j] = best + log_b[t * n + j];
+                back[t * n + j] = arg;
+            }
+        }
+        const double* last = delta.data() + (frames - 1) * n;
+        std::size_t s = 0;
+        for (std::size_t i = 1; i < n; ++i)
+            if (last[i] > last[s]) s = i;
+        path.log_probability = last[s];
+        path.states.resize(frames);
+        for (std::size_t t = frames; t-- > 0;) {
+            path.states[t] = s;
+            s = back[t * n + s];
+        }
+        return path;
+    }
+};
+
+void check_lattice_sizes(std::size_t start, std::size_t trans, std::size_t emission, std::size_t states) {
+    if (states == 0) throw Error("HMM lattice: no states");
+    if (start != states || trans != states * states || emission % states != 0)
+        throw Error("HMM lattice: sizes disagree with " + std::to_string(states) + " states");
+}
+
+} // namespace
+
+void GaussianHmm::validate() const {
+    const std::size_t n = states, d = dimension;
+    if (n == 0) fail("states", "an HMM needs at least one state");
+    if (d == 0) fail("dimension", "an HMM needs at least one feature");
+    if (start.size() != n)
+        fail("start", "has " + std::to_string(start.size()) + " entries, expected " + std::to_string(n));
+    if (trans.size() != n * n)
+        fail("trans", "has " + std::to_string(trans.size()) + " entries, expected " + std::to_string(n * n));
+    if (means.size() != n * d)
+        fail("means", "has " + std::to_string(means.size()) + " entries, expected " + std::to_string(n * d));
+    const std::size_t per_state = covariance == Covariance::diag ? d : d * d;
+    if (vars.size() != n * per_state)
+        fail("vars", "has " + std::to_string(vars.size()) + " entries, expected " + std::to_string(n * per_state));
+    auto check_row = [](const double* p, std::size_t count, const std::string& where) {
+        double s = 0.0;
+        for (std::size_t k = 0; k < count; ++k) {
+            if (!std::isfinite(p[k]) || p[k] < 0.0)
+                fail(where + "[" + std::to_string(k) + "]", "is not a probability (" + num(p[k]) + ")");
+            s += p[k];
+        }
+        if (std::abs(s - 1.0) > 1e-6) fail(where, "sums to " + num(s) + ", not 1");
+    };
+    check_row(start.data(), n, "start");
+    for (std::size_t i = 0; i < n; ++i)
+        check_row(trans.data() + i * n, n, "trans[" + std::to_string(i) + "]");
+    for (std::size_t k = 0; k < means.size(); ++k)
+        if (!std::isfinite(means[k]))
+            fail("means[" + std::to_string(k / d) + "][" + std::to_string(k % d) + "]", "is not finite");
+    if (covariance == Covariance::diag) {
+        for (std::size_t k = 0; k < vars.size(); ++k)
+            if (!std::isfinite(vars[k]) || !(vars[k] > 0.0))
+                fail("vars[" + std::to_string(k / d) + "][" + std::to_string(k % d) + "]",
+                     "is not a positive variance (" + num(vars[k]) + ")");
+    } else {
+        for (std::size_t i = 0; i < n; ++i) {
+            std::vector<double> a(vars.begin() + static_cast<std::ptrdiff_t>(i * d * d),
+                                  vars.begin() + static_cast<std::ptrdiff_t>((i + 1) * d * d));
+            for (std::size_t r = 0; r < d; ++r)
+                for (std::size_t c = 0; c < d; ++c)
+                    if (!std::isfinite(a[r * d + c]) || a[r * d + c] != a[c * d + r])
+                        fail("covariances[" + std::to_string(i) + "]", "is not a finite symmetric matrix");
+            if (!cholesky(a, d)) fail("covariances[" + std::to_string(i) + "]", "is not positive definite");
+        }
+    }
+}
+
+void check_data(const std::vector<Sequence>& data, std::size_t dimension) {
+    if (data.empty()) throw Error("HMM data: no sequences");
+    for (std::size_t s = 0; s < data.size(); ++s) {
+        const Sequence& q = data[s];
+        const std::string where = "sequence " + std::to_string(s);
+        if (q.dimension != dimension)
+            fail(where, "has " + std::to_string(q.dimension) + " features, expected " + std::to_string(dimension));
+        if (q.frames == 0) fail(where, "has no frames");
+        if (q.values.size() != q.frames * q.dimension)
+            fail(where, "holds " + std::to_string(q.values.size()) +
+                            " values, not frames × features = " + std::to_string(q.frames * q.dimension));
+        for (std::size_t k = 0; k < q.values.size(); ++k)
+            if (!std::isfinite(q.values[k]))
+                fail(where + ", frame " + std::to_string(k / dimension) + ", feature " + std::to_string(k % dimension),
+                     "value is not finite (" + num(q.values[k]) + ")");
+    }
+}
+
+std::vector<std::size_t> equal_segmentation(std::size_t frames, std::size_t states) {
+    std::vector<std::size_t> labels(frames);
+    for (std::size_t t = 0; t < frames; ++t)
+        labels[t] = t * states / frames;
+    return labels;
+}
+
+GaussianHmm estimate_from_labels(const std::vector<Sequence>& data, const std::vector<std::vector<std::size_t>>& labels,
+                                 std::size_t states, Topology topology, const HmmParams& params) {
+    if (states == 0) throw Error("HMM: the number of states must be at least 1");
+    if (data.empty()) throw Error("HMM data: no sequences");
+    const std::size_t n = states, d = data[0].dimension;
+    check_data(data, d);
+    if (labels.size() != data.size()) throw Error("HMM labels: one label sequence per data sequence expected");
+    const bool full = params.covariance == Covariance::full;
+    const std::size_t per_state = full ? d * d : d;
+
+    GaussianHmm m;
+    m.states = n;
+    m.dimension = d;
+    m.covariance = params.covariance;
+    m.start.assign(n, 0.0);
+    m.trans.assign(n * n, 0.0);
+    m.means.assign(n * d, 0.0);
+    m.vars.assign(n * per_state, 0.0);
+
+    std::vector<double> count(n, 0.0), all_mean(d, 0.0);
+    double total = 0.0;
+    for (std::size_t s = 0; s < data.size(); ++s) {
+        const Sequence& q = data[s];
+        if (labels[s].size() != q.frames)
+            fail("sequence " + std::to_string(s),
+                 "has " + std::to_string(labels[s].size()) + " labels for " + std::to_string(q.frames) + " frames");
+        for (std::size_t t = 0; t < q.frames; ++t) {
+            const std::size_t a = labels[s][t];
+            if (a >= n) fail("sequence " + std::to_string(s) + ", frame " + std::to_string(t), "label out of range");
+            if (t + 1 < q.frames) {
+                const std::size_t b = labels[s][t + 1];
+                if (b >= n)
+                    fail("sequence " + std::to_string(s) + ", frame " + std::to_string(t + 1), "label out of range");
+                if (topology == Topology::left_right && b != a && b != a + 1)
+                    fail("sequence " + std::to_string(s) + ", frame " + std::to_string(t + 1),
+                         "labels jump from state " + std::to_string(a) + " to " + std::to_string(b) +
+                             " in a left-to-right model");
+                m.trans[a * n + b] += 1.0;
+            }
+            count[a] += 1.0;
+            total += 1.0;
+            for (std::size_t k = 0; k < d; ++k) {
+                m.means[a * d + k] += q.at(t, k);
+                all_mean[k] += q.at(t, k);
+            }
+        }
+        m.start[labels[s][0]] += 1.0;
+    }
+    for (std::size_t k = 0; k < d; ++k)
+        all_mean[k] /= total;
+    for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t k = 0; k < d; ++k)
+            m.means[i * d + k] = count[i] > 0.0 ? m.means[i * d + k] / count[i] : all_mean[k];
+
+    // Second pass: centred (co)variances, per state and of all data (for empty states).
+    std::vector<double> all_var(per_state, 0.0);
+    for (std::size_t s = 0; s < data.size(); ++s) {
+        const Sequence& q = data[s];
+        for (std::size_t t = 0; t < q.frames; ++t) {
+            const std::size_t a = labels[s][t];
+            const double* x = q.frame(t);
+            for (std::size_t r = 0; r < d; ++r) {
+                const double er = x[r] - m.means[a * d + r], gr = x[r] - all_mean[r];
+                if (!full) {
+                    m.vars[a * d + r] += er * er;
+                    all_var[r] += gr * gr;
+                } else {
+                    for (std::size_t c = 0; c < d; ++c) {
+                        m.vars[a * d * d + r * d + c] += er * (x[c] - m.means[a * d + c]);
+                        all_var[r * d + c] += gr * (x[c] - all_mean[c]);
+                    }
+                }
+            }
+        }
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+        for (std::size_t k = 0; k < per_state; ++k) {
+            double v = count[i] > 0.0 ? m.vars[i * per_state + k] / count[i] : all_var[k] / total;
+            m.vars[i * per_state + k] = v;
+        }
+        for (std::size_t r = 0; r < d; ++r) {
+            double& v = m.vars[i * per_state + (full ? r * d + r : r)];
+            v = std::max(v, params.min_var);
+        }
+    }
+
+    if (topology == Topology::ergodic) {
+        // Counting a segmentation only sees i→i and i→i+1; an ergodic model must not inherit those
+        // zeros (Baum–Welch would keep them), so every transition gets one pseudo-count and the start
+        // is uniform.
+        for (double& a : m.trans)
+            a += 1.0;
+        std::fill(m.start.begin(), m.start.end(), 1.0);
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+        double s = 0.0;
+        for (std::size_t j = 0; j < n; ++j)
+            s += m.trans[i * n + j];
+        if (s == 0.0) {
+            m.trans[i * n + i] = 1.0;
+            continue;
+        }
+        for (std::size_t j = 0; j < n; ++j)
+            m.trans[i * n + j] /= s;
+    }
+    double ss = 0.0;
+    for (double p : m.start)
+        ss += p;
+    for (double& p : m.start)
+        p /= ss;
+    return m;
+}
+
+GaussianHmm initialize(const std::vector<Sequence>& data, std::size_t states, Topology topology,
+                       const HmmParams& params) {
+    if (states == 0) throw Error("HMM: the number of states must be at least 1");
+    if (data.empty()) throw Error("HMM data: no sequences");
+    check_data(data, data[0].dimension);
+    std::vector<std::vector<std::size_t>> labels(data.size());
+    for (std::size_t s = 0; s < data.size(); ++s) {
+        if (topology == Topology::left_right && data[s].frames < states)
+            fail("sequence " + std::to_string(s), "has " + std::to_string(data[s].frames) + " frames, fewer than the " +
+                                                      std::to_string(states) + " states of a left-to-right model");
+        labels[s] = equal_segmentation(data[s].frames, states);
+    }
+    return estimate_from_labels(data, labels, states, topology, params);
+}
+
+double logsumexp(std::span<const double> x) {
+    if (x.empty()) return neg_inf;
+    const double m = *std::max_element(x.begin(), x.end());
+    if (m == neg_inf) return neg_inf;
+    if (m == std::numeric_limits<double>::infinity()) return m;
+    double s = 0.0;
+    for (double v : x)
+        s += std::exp(v - m);
+    return m + std::log(s);
+}
+
+void log_emissions(const GaussianHmm& model, const Sequence& sequence, std::span<double> out) {
+    if (out.size() != sequence.frames * model.states) throw Error("log_emissions: output size is not frames × states");
+    check_data({sequence}, model.dimension);
+    EmissionCache(model).evaluate(sequence, out.data());
+}
+
+double forward_log(std::span<const double> log_start, std::span<const double> log_trans,
+                   std::span<const double> log_emission, std::size_t states, std::span<double> alpha) {
+    check_lattice_sizes(log_start.size(), log_trans.size(), log_emission.size(), states);
+    if (alpha.size() != log_emission.size()) throw Error("forward_log: alpha is not frames × states");
+    const std::size_t frames = log_emission.size() / states;
+    if (frames == 0) return 0.0;
+    std::vector<double> scratch(states);
+    return Lattice(log_start, log_trans, states).forward(log_emission.data(), frames, alpha.data(), scratch.data());
+}
+
+void backward_log(std::span<const double> log_trans, std::span<const double> log_emission, std::size_t states,
+                  std::span<double> beta) {
+    std::vector<double> ls(states, 0.0);
+    check_lattice_sizes(ls.size(), log_trans.size(), log_emission.size(), states);
+    if (beta.size() != log_emission.size()) throw Error("backward_log: beta is not frames × states");
+    const std::size_t frames = log_emission.size() / states;
+    if (frames == 0) return;
+    std::vector<double> v(states), q(states);
+    Lattice(ls, log_trans, states).backward(log_emission.data(), frames, beta.data(), v.data(), q.data());
+}
+
+ViterbiPath viterbi_log(std::span<const double> log_start, std::span<const double> log_trans,
+                        std::span<const double> log_emission, std::size_t states) {
+    check_lattice_sizes(log_start.size(), log_trans.size(), log_emission.size(), states);
+    return Lattice(log_start, log_trans, states).viterbi(log_emission.data(), log_emission.size() / states);
+}
+
+double log_likelihood(const GaussianHmm& model, const Sequence& sequence) {
+    model.validate();
+    check_data({sequence}, model.dimension);
+    std::vector<double> b(sequence.frames * model.states), alpha(b.size()), scratch(model.states);
+    EmissionCache(model).evaluate(sequence, b.data());
+    return Lattice::of(model).forward(b.data(), sequence.frames, alpha.data(), scratch.data());
+}
+
+ViterbiPath viterbi(const GaussianHmm& model, const Sequence& sequence) {
+    model.validate();
+    check_data({sequence}, model.dimension);
+    std::vector<double> b(sequence.frames * model.states);
+    EmissionCache(model).evaluate(sequence, b.data());
+    return Lattice::of(model).viterbi(b.data(), sequence.frames);
+}
+
+Statistics e_step(const GaussianHmm& model, const std::vector<Sequence>& data) {
+    model.validate();
+    check_data(data, model.dimension);
+    const std::size_t n = model.states, d = model.dimension;
+    const bool full = model.covariance == Covariance::full;
+    const std::size_t per_state = full ? d * d : d;
+
+    Statistics st;
+    st.states = n;
+    st.dimension = d;
+    st.covariance = model.covariance;
+    st.start.assign(n, 0.0);
+    st.trans.assign(n * n, 0.0);
+    st.occupancy.assign(n, 0.0);
+    st.shift = model.means;
+    st.sum.assign(n * d, 0.0);
+    st.sum_square.assign(n * per_state, 0.0);
+
+    const EmissionCache emission(model);
+    const Lattice lattice = Lattice::of(model);
+    std::size_t max_frames = 0;
+    for (const Sequence& q : data)
+        max_frames = std::max(max_frames, q.frames);
+    // Buffers sized once for the longest sequence; nothing below allocates or throws.
+    std::vector<double> b(max_frames * n), alpha(b.size()), beta(b.size()), v(n), q(n), diff(d);
+
+    for (const Sequence& seq : data) {
+        const std::size_t frames = seq.frames;
+        emission.evaluate(seq, b.data());
+        const double ll = lattice.forward(b.data(), frames, alpha.data(), v.data());
+        if (ll == neg_inf) {
+            // The sequence is impossible under the model (structural zeros): it carries no
+            // statistics, and the total log-likelihood says so.
+            st.log_likelihood = neg_inf;
+            continue;
+        }
+        st.log_likelihood += ll;
+        lattice.backward(b.data(), frames, beta.data(), v.data(), q.data());
+        for (std::size_t t = 0; t < frames; ++t) {
+            const double* x = seq.frame(t);
+            const double* at = alpha.data() + t * n;
+            const double* bt = beta.data() + t * n;
+            if (t + 1 < frames) {
+                const double* b1 = b.data() + (t + 1) * n;
+                const double* beta1 = beta.data() + (t + 1) * n;
+                for (std::size_t i = 0; i < n; ++i) {
+                    if (at[i] == neg_inf) continue;
+                    for (std::size_t k = lattice.succ_at[i]; k < lattice.succ_at[i + 1]; ++k) {
+                        const std::size_t j = lattice.succ[k];
+                        st.trans[i * n + j] += std::exp(at[i] + lattice.log_trans[i * n + j] + b1[j] + beta1[j] - ll);
+                    }
+                }
+            }
+            for (std::size_t i = 0; i < n; ++i) {
+                const double g = std::exp(at[i] + bt[i] - ll);
+                if (!(g > 0.0)) continue;
+                if (t == 0) st.start[i] += g;
+                st.occupancy[i] += g;
+                const double* mu = st.shift.data() + i * d;
+                double* s1 = st.sum.data() + i * d;
+                for (std::size_t k = 0; k < d; ++k) {
+                    diff[k] = x[k] - mu[k];
+                    s1[k] += g * diff[k];
+                }
+                double* s2 = st.sum_square.data() + i * per_state;
+                if (!full) {
+                    for (std::size_t k = 0; k < d; ++k)
+                        s2[k] += g * diff[k] * diff[k];
+                } else {
+                    for (std::size_t r = 0; r < d; ++r) {
+                        const double gr = g * diff[r];
+                        for (std::size_t c = 0; c < d; ++c)
+                            s2[r * d + c] += gr * diff[c];
+                    }
+                }
+            }
+        }
+    }
+    return st;
+}
+
+GaussianHmm m_step(const GaussianHmm& model, const Statistics& st, double min_var) {
+    const std::size_t n = model.states, d = model.dimension;
+    if (st.states != n || st.dimension != d || st.covariance != model.covariance)
+        throw Error("m_step: statistics were collected for another model shape");
+    const bool full = model.covariance == Covariance::full;
+    const std::size_t per_state = full ? d * d : d;
+    GaussianHmm m = model;
+
+    double start_total = 0.0;
+    for (double s : st.start)
+        start_total += s;
+    if (start_total > 0.0)
+        for (std::size_t i = 0; i < n; ++i)
+            m.start[i] = st.start[i] / start_total;
+
+    for (std::size_t i = 0; i < n; ++i) {
+        double row = 0.0;
+        for (std::size_t j = 0; j < n; ++j)
+            row += st.trans[i * n + j];
+        if (row > 0.0)
+            for (std::size_t j = 0; j < n; ++j)
+                m.trans[i * n + j] = st.trans[i * n + j] / row;
+    }
+
+    for (std::size_t i = 0; i < n; ++i) {
+        const double occ = st.occupancy[i];
+        if (!(occ > 0.0)) continue;
+        std::vector<double> mean_shift(d);
+        for (std::size_t k = 0; k < d; ++k) {
+            mean_shift[k] = st.sum[i * d + k] / occ;
+            m.means[i * d + k] = st.shift[i * d + k] + mean_shift[k];
+        }
+        if (!full) {
+            for (std::size_t k = 0; k < d; ++k) {
+                const double v = st.sum_square[i * d + k] / occ - mean_shift[k] * mean_shift[k];
+                m.vars[i * d + k] = std::max(v, min_var);
+            }
+        } else {
+            double* c = m.vars.data() + i * per_state;
+            for (std::size_t r = 0; r < d; ++r)
+                for (std::size_t q = 0; q < d; ++q)
+                    c[r * d + q] = st.sum_square[i * per_state + r * d + q] / occ - mean_shift[r] * mean_shift[q];
+            for (std::size_t r = 0; r < d; ++r)
+                for (std::size_t q = r + 1; q < d; ++q)
+                    c[r * d + q] = c[q * d + r] = 0.5 * (c[r * d + q] + c[q * d + r]);
+            for (std::size_t r = 0; r < d; ++r)
+                c[r * d + r] = std::max(c[r * d + r], min_var);
+            std::vector<double> a(c, c + per_state);
+            if (!cholesky(a, d)) // a degenerate state: keep only the (floored) variances
+                for (std::size_t r = 0; r < d; ++r)
+                    for (std::size_t q = 0; q < d; ++q)
+                        if (r != q) c[r * d + q] = 0.0;
+        }
+    }
+    return m;
+}
+
+bool ConvergenceMonitor::report(double log_likelihood) {
+    m_history.push_back(log_likelihood);
+    if (m_history.size() > m_max_iterations) return false;
+    if (m_tolerance >= 0.0 && m_history.size() >= 2) {
+        const double gain = m_history.back() - m_history[m_history.size() - 2];
+        if (gain < m_tolerance) {
+            m_converged = true;
+            return false;
+        }
+    }
+    return true;
+}
+
+FitResult fit(GaussianHmm initial, const std::vector<Sequence>& data, const FitParams& params) {
+    initial.validate();
+    check_data(data, initial.dimension);
+    ConvergenceMonitor monitor(params.max_iterations, params.tolerance);
+    FitResult result;
+    result.model = std::move(initial);
+    for (;;) {
+        const Statistics st = e_step(result.model, data);
+        if (!monitor.report(st.log_likelihood)) break;
+        result.model = m_step(result.model, st, params.min_var);
+        ++result.iterations;
+    }
+    result.log_likelihood_history = monitor.history();
+    result.converged = monitor.converged();
+    return result;
+}
+
+} // namespace smd::laban

@@ -1,0 +1,67 @@
+// Baum–Welch speed (issue target): one iteration (e_step + m_step) on the thesis's augmented
+// training set shape — 840 sequences × 512 frames × 16 features, 6 left-to-right states, diagonal
+// covariances (§4.4.2) — in ms per iteration; and the forward log-likelihood of one 512-frame
+// segment (classification cost per HMM). Data are sampled from a random left-to-right model.
+#include <smd/laban/hmm.hpp>
+
+#include <benchmark/benchmark.h>
+
+#include <random>
+#include <vector>
+
+namespace {
+
+using namespace smd::laban;
+
+constexpr std::size_t sequences = 840, frames = 512, features = 16, states = 6;
+
+const std::vector<Sequence>& training_set() {
+    static const std::vector<Sequence> data = [] {
+        std::mt19937_64 rng(1);
+        std::normal_distribution<double> z(0.0, 1.0);
+        std::uniform_real_distribution<double> mean(-2.0, 2.0);
+        std::vector<double> means(states * features);
+        for (double& m : means)
+            m = mean(rng);
+        std::vector<Sequence> out;
+        for (std::size_t k = 0; k < sequences; ++k) {
+            Sequence s{frames, features, {}};
+            s.values.reserve(frames * features);
+            std::size_t state = 0;
+            for (std::size_t t = 0; t < frames; ++t) {
+                // Expected stay ≈ frames / states: leave with probability states / frames.
+                if (state + 1 < states && std::uniform_real_distribution<double>(0, 1)(rng) < double(states) / frames)
+                    ++state;
+                for (std::size_t d = 0; d < features; ++d)
+                    s.values.push_back(means[state * features + d] + z(rng));
+            }
+            out.push_back(std::move(s));
+        }
+        return out;
+    }();
+    return data;
+}
+
+void BM_BaumWelchIteration(benchmark::State& state) {
+    const std::vector<Sequence>& data = training_set();
+    const GaussianHmm init = initialize(data, states, Topology::left_right, {});
+    GaussianHmm model = init;
+    for (auto _ : state) {
+        const Statistics st = e_step(model, data);
+        model = m_step(model, st, 1e-6);
+        benchmark::DoNotOptimize(model.means.data());
+    }
+    const double frames_total = double(sequences * frames);
+    state.counters["frames/s"] = benchmark::Counter(frames_total, benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_BaumWelchIteration)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+void BM_ForwardOneSegment(benchmark::State& state) {
+    const std::vector<Sequence>& data = training_set();
+    const GaussianHmm model = initialize(data, states, Topology::left_right, {});
+    for (auto _ : state)
+        benchmark::DoNotOptimize(log_likelihood(model, data[0]));
+}
+BENCHMARK(BM_ForwardOneSegment)->Unit(benchmark::kMicrosecond);
+
+} // namespace
