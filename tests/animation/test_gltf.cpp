@@ -26,6 +26,7 @@
 
 using namespace smd::animation;
 using smd::test::data_path;
+using smd::test::error_of;
 using smd::test::scratch_dir;
 using smd::test::shared_data_path;
 using smd::test::slurp;
@@ -48,15 +49,6 @@ bool validates(const std::string& file, std::string* report = nullptr) {
     if (report) *report = text;
     if (status != 0) UNSCOPED_INFO(text);
     return status == 0;
-}
-
-std::string error_of(const std::function<void()>& f) {
-    try {
-        f();
-    } catch (const smd::Error& e) {
-        return e.what();
-    }
-    return "(no error)";
 }
 
 bool near(const glm::dvec3& a, const glm::dvec3& b, double tol) {

@@ -21,6 +21,7 @@
 #include <vector>
 
 using namespace smd::animation;
+using smd::test::error_of;
 
 namespace {
 
@@ -85,15 +86,6 @@ void check_ends(const Stages& stages, const std::array<double, 5>& expected, dou
         INFO("stage " << to_string(static_cast<ActionStage>(k)) << ": " << stages.ends[k] << " vs " << expected[k]);
         CHECK(std::abs(stages.ends[k] - expected[k]) <= 2.0 / rate_hz + 1e-9);
     }
-}
-
-std::string error_of(const std::function<void()>& f) {
-    try {
-        f();
-    } catch (const smd::Error& e) {
-        return e.what();
-    }
-    return "(no error)";
 }
 
 } // namespace

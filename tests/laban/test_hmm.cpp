@@ -7,6 +7,8 @@
 #include <smd/laban/hmm.hpp>
 #include <smd/laban/hmm_io.hpp>
 
+#include "test_support.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -17,6 +19,7 @@
 #include <vector>
 
 using namespace smd::laban;
+using smd::test::error_of;
 
 namespace {
 
@@ -39,16 +42,7 @@ std::vector<std::size_t> labels_of(std::size_t a, std::size_t b, std::size_t c) 
     return l;
 }
 
-std::vector<double> random_row(std::mt19937_64& rng, std::size_t n) {
-    std::uniform_real_distribution<double> u(0.05, 1.0);
-    std::vector<double> r(n);
-    double s = 0.0;
-    for (double& v : r)
-        s += v = u(rng);
-    for (double& v : r)
-        v /= s;
-    return r;
-}
+std::vector<double> random_row(std::mt19937_64& rng, std::size_t n) { return smd::test::random_probabilities(rng, n); }
 
 GaussianHmm random_model(std::mt19937_64& rng, std::size_t n, std::size_t d, bool left_right,
                          Covariance covariance = Covariance::diag) {
@@ -161,15 +155,6 @@ BruteForce brute_force(const GaussianHmm& m, const Sequence& s) {
 }
 
 double relative(double a, double b) { return std::abs(a - b) / std::max(1.0, std::abs(b)); }
-
-std::string error_of(const std::function<void()>& f) {
-    try {
-        f();
-    } catch (const smd::Error& e) {
-        return e.what();
-    }
-    return "(no error)";
-}
 
 } // namespace
 

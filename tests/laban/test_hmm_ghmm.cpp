@@ -10,6 +10,8 @@
 
 #include <smd/laban/hmm.hpp>
 
+#include "test_support.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -70,14 +72,7 @@ int clapack_dpotrf(int order, int uplo, int n, double* a, int lda) {
 namespace {
 
 std::vector<double> random_row(std::mt19937_64& rng, std::size_t n) {
-    std::uniform_real_distribution<double> u(0.1, 1.0);
-    std::vector<double> r(n);
-    double s = 0.0;
-    for (double& v : r)
-        s += v = u(rng);
-    for (double& v : r)
-        v /= s;
-    return r;
+    return smd::test::random_probabilities(rng, n, 0.1);
 }
 
 GaussianHmm random_diag_model(std::mt19937_64& rng, std::size_t n, std::size_t d, bool left_right) {

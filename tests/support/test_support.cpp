@@ -1,11 +1,33 @@
 // Helpers shared by the tests (see test_support.hpp).
 #include "test_support.hpp"
 
+#include <smd/error.hpp>
+
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
 namespace smd::test {
+
+std::vector<double> random_probabilities(std::mt19937_64& rng, std::size_t n, double floor) {
+    std::uniform_real_distribution<double> u(floor, 1.0);
+    std::vector<double> r(n);
+    double s = 0.0;
+    for (double& v : r)
+        s += v = u(rng);
+    for (double& v : r)
+        v /= s;
+    return r;
+}
+
+std::string error_of(const std::function<void()>& f) {
+    try {
+        f();
+    } catch (const smd::Error& e) {
+        return e.what();
+    }
+    return "(no error)";
+}
 
 std::string data_path(const std::string& name) { return std::string(SMD_TEST_DATA_DIR) + "/" + name; }
 

@@ -7,6 +7,7 @@
 #include <optional>
 #include <random>
 #include <string>
+#include <vector>
 
 namespace smd::test {
 
@@ -18,10 +19,15 @@ std::optional<std::string> shared_data_path(const std::string& name);
 std::string slurp(const std::string& path);
 // A fresh empty folder under the build tree for one test.
 std::string scratch_dir(const std::string& name);
+// The message of the smd::Error that `f` throws, or "(no error)".
+std::string error_of(const std::function<void()>& f);
 
 // A track sampling f(t) = (position, orientation) at n points from t0 with step dt.
 Track make_track(const std::string& id, std::size_t n, double dt,
                  const std::function<Sample(double)>& f);
+
+// A random probability vector of n entries (each drawn from [floor, 1), then normalized).
+std::vector<double> random_probabilities(std::mt19937_64& rng, std::size_t n, double floor = 0.05);
 
 // Random unit quaternion / rigid transform from a seeded generator.
 glm::dquat random_rotation(std::mt19937_64& rng);

@@ -55,8 +55,8 @@ StrideEstimate estimate_stride(const Clip& clip, const Skeleton& skeleton, const
             std::find(feet.begin(), feet.end(), j) == feet.end())
             feet.push_back(j);
     }
-    // One foot of each side is enough: keep the feet whose names differ after the first (a chain's
-    // foot and the same-named joint are one foot).
+    // Each foot counts once (a chain's foot that is also named foot is listed once); a walk cycle's
+    // stride is what both feet slide back while planted, one step each.
     double slide = 0.0;
     for (const std::size_t foot : feet) {
         double lowest = world(0, foot).y;

@@ -1139,16 +1139,21 @@ private:
                 add_floats(m_model, m_bin, normals, 3, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER);
             prim.material = add_material(m_surface_names[k], surface.color, false);
             m_model.materials.back().doubleSided = true;
-            tinygltf::Mesh mesh;
-            mesh.name = m_surface_names[k];
-            mesh.primitives.push_back(std::move(prim));
-            m_model.meshes.push_back(std::move(mesh));
-            tinygltf::Node node;
-            node.name = m_surface_names[k];
-            node.mesh = int(m_model.meshes.size()) - 1;
-            m_model.nodes.push_back(std::move(node));
-            m_scene_roots.push_back(int(m_model.nodes.size()) - 1);
+            add_static_mesh(m_surface_names[k], std::move(prim));
         }
+    }
+
+    // A mesh of one primitive on its own node at the scene root (surfaces, polylines).
+    void add_static_mesh(const std::string& name, tinygltf::Primitive prim) {
+        tinygltf::Mesh mesh;
+        mesh.name = name;
+        mesh.primitives.push_back(std::move(prim));
+        m_model.meshes.push_back(std::move(mesh));
+        tinygltf::Node node;
+        node.name = name;
+        node.mesh = int(m_model.meshes.size()) - 1;
+        m_model.nodes.push_back(std::move(node));
+        m_scene_roots.push_back(int(m_model.nodes.size()) - 1);
     }
 
     void emit_polylines() {
@@ -1162,15 +1167,7 @@ private:
             prim.attributes["POSITION"] =
                 add_floats(m_model, m_bin, positions, 3, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER);
             prim.material = add_material(m_polyline_names[k], line.color, true);
-            tinygltf::Mesh mesh;
-            mesh.name = m_polyline_names[k];
-            mesh.primitives.push_back(std::move(prim));
-            m_model.meshes.push_back(std::move(mesh));
-            tinygltf::Node node;
-            node.name = m_polyline_names[k];
-            node.mesh = int(m_model.meshes.size()) - 1;
-            m_model.nodes.push_back(std::move(node));
-            m_scene_roots.push_back(int(m_model.nodes.size()) - 1);
+            add_static_mesh(m_polyline_names[k], std::move(prim));
         }
     }
 

@@ -89,7 +89,7 @@ std::vector<std::pair<std::size_t, std::size_t>> local_minima(const DistanceMap&
     for (std::size_t i = row0; i <= row1; ++i)
         for (std::size_t j = col0; j <= col1; ++j) {
             const double d = map.at(i, j);
-            bool lowest = true, below_one = false, any_neighbour = false;
+            bool lowest = true, below_one = false;
             for (int di = -1; di <= 1 && lowest; ++di)
                 for (int dj = -1; dj <= 1; ++dj) {
                     if (di == 0 && dj == 0) continue;
@@ -97,7 +97,6 @@ std::vector<std::pair<std::size_t, std::size_t>> local_minima(const DistanceMap&
                     if (ni < 0 || nj < 0 || ni >= static_cast<std::ptrdiff_t>(map.rows) ||
                         nj >= static_cast<std::ptrdiff_t>(map.cols))
                         continue;
-                    any_neighbour = true;
                     const double e = map.at(static_cast<std::size_t>(ni), static_cast<std::size_t>(nj));
                     if (e < d) {
                         lowest = false;
@@ -105,7 +104,7 @@ std::vector<std::pair<std::size_t, std::size_t>> local_minima(const DistanceMap&
                     }
                     if (d < e) below_one = true;
                 }
-            if (lowest && below_one && any_neighbour) minima.emplace_back(i, j);
+            if (lowest && below_one) minima.emplace_back(i, j);
         }
     return minima;
 }
