@@ -1,0 +1,56 @@
+#pragma once
+// Laban Effort features of a trajectory (thesis §4.3, §4.4.1, Table 4.3): 25 per-sample signals and
+// the 50 per-segment statistics (mean and standard deviation of each signal) of the naive Bayes
+// classifier, each with a stable name.
+//
+// The signals, in order (the prop frame is +X left, +Y up, +Z front, DESIGN §3):
+//   euclidean    speed, accel, jerk: ‖V_e‖, ‖A_e‖, ‖J_e‖ of the world 6-vectors V_e = (v_e, ω),
+//                A_e = (v̇_e, ω̇), J_e = (v̈_e, ω̈) as §4.3 defines them (m/s and rad/s summed in one
+//                norm, as printed; a translation-only take reduces to the linear norms)
+//   equi_affine  equi_affine_speed V_a, equi_affine_accel A_a, curvature κ, torsion τ
+//   moving_frame local_speed_{left,up,front}, local_accel_*, local_jerk_* (v, v̇, v̈ of the prop-frame
+//                linear velocity) and local_angular_speed_*, local_angular_accel_*, local_angular_jerk_*
+//                (the same of the prop-frame angular velocity): v of §4.2.2 is the 6-vector (v, ω)
+// 3 + 4 + 18 = 25 signals, × {mean, std} = the 50 features of §4.4.1.
+#include <smd/laban/hmm.hpp>
+#include <smd/track.hpp>
+
+#include <cstddef>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace smd::laban {
+
+// Table 4.3's feature sets, as bits; the HMM classifiers use a union of them.
+enum FeatureSet : unsigned {
+    kEuclidean = 1u,
+    kEquiAffine = 2u,
+    kMovingFrame = 4u,
+    kAllFeatures = 7u,
+};
+
+// "euclidean", "euclidean+equi-affine", "euclidean+equi-affine+moving-frame" (the thesis's three),
+// or any '+'-joined union of euclidean, equi-affine, moving-frame; "all" is all three. Throws
+// smd::Error naming the text otherwise.
+unsigned parse_feature_sets(std::string_view text);
+std::string format_feature_sets(unsigned sets);
+
+// Names of the signals in `sets`, in the order above.
+std::vector<std::string> signal_names(unsigned sets = kAllFeatures);
+
+// The signals of samples [first, last] (inclusive) of a track, frames × signals (Sequence rows are
+// samples). Derivatives are taken over the whole track, then cut, so a segment's ends are not
+// one-sided. Throws smd::Error naming the track for an empty range, a range out of bounds, fewer than
+// 2 samples or non-finite samples; the values are always finite (κ and τ are 0 where undefined).
+Sequence feature_sequence(const Track& track, std::size_t first, std::size_t last, unsigned sets = kAllFeatures);
+Sequence feature_sequence(const Track& track, unsigned sets = kAllFeatures);
+
+// The 50 statistic names: for each of the 25 signals, "<signal>_mean" then "<signal>_std".
+const std::vector<std::string>& statistic_names();
+
+// The 50 statistics of samples [first, last] (population standard deviation).
+std::vector<double> segment_statistics(const Track& track, std::size_t first, std::size_t last);
+std::vector<double> segment_statistics(const Track& track);
+
+} // namespace smd::laban
