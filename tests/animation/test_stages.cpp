@@ -409,13 +409,11 @@ TEST_CASE("smd-stages/1: bad input names the file, the clip and the field", "[st
 // Extraction against the mannequin's hand-given stages (data/characters/mannequin), at 30 Hz, both
 // methods; the per-clip numbers are printed (`smd_animation_tests "[stages-mannequin]" -s`). The
 // clips key every stage end as a short hold (author.py: the extreme pose keyed twice, 0.1 s apart),
-// where speed and acceleration vanish together, as §5.3.2 expects of an extreme pose. The §5.3.2
-// extractor must agree within 2 frames on every clip except the travelling cycles (cyclic and not in
-// place: Walk, Walk Back, Side Walk Left / Right), which have no extreme pose to find: the body
-// travels at about stride / period at every instant (and, seen from the travelling frame, the stance
-// foot does), so the mean joint speed never comes near 0 — on Walk its minima are 0.95 m/s (after
-// each heel strike) and 1.37 m/s (mid-stance), and s = 1.15 · 0.95 m/s admits only the first of
-// each step; holding a pose would stop the walker. Their numbers are printed, not checked.
+// where speed and acceleration vanish together, as §5.3.2 expects of an extreme pose. The travelling
+// cycles (cyclic and not in place: Walk, Walk Back, Side Walk Left / Right) never stop and have no
+// extreme pose; they are annotated with their support changes (the gait's own toe-offs and foot
+// strikes, computed from author.py's phases) and extracted with analyze_gait_stages, which finds the
+// feet's touch-downs and lift-offs in the motion. Every clip must agree within 2 frames.
 TEST_CASE("extracted stages match the mannequin's annotations within 2 frames", "[stages][stages-mannequin]") {
     const std::filesystem::path root =
         (std::filesystem::path(SMD_TEST_DATA_DIR) / ".." / ".." / "data" / "characters" / "mannequin")
@@ -438,10 +436,12 @@ TEST_CASE("extracted stages match the mannequin's annotations within 2 frames", 
     for (const KeyframeClip& keyframes : clips) {
         const Clip clip = build_clip(keyframes.raw, rig.skeleton, rate);
         const Stages manual = manual_stages(keyframes);
-        const StageExtraction x = analyze_stages(clip, rig.skeleton);
+        const bool travelling_cycle = keyframes.cyclic && !keyframes.in_place;
+        StageExtractionParams params;
+        params.travelling_cycle = travelling_cycle;
+        const StageExtraction x = analyze_stages(clip, rig.skeleton, params);
         const StageExtraction r = analyze_stages_rdp(clip, rig.skeleton);
         const double worst = worst_frames(x.stages, manual), worst_rdp = worst_frames(r.stages, manual);
-        const bool travelling_cycle = keyframes.cyclic && !keyframes.in_place;
         travelling += travelling_cycle;
         agree += worst <= 2.0 + 1e-6;
         agree_rdp += worst_rdp <= 2.0 + 1e-6;
@@ -455,13 +455,12 @@ TEST_CASE("extracted stages match the mannequin's annotations within 2 frames", 
         for (const double e : r.stages.ends)
             table << ' ' << std::round(e * 1000.0) / 1000.0;
         table << " worst " << worst_rdp << " frames\n";
-        if (travelling_cycle) continue;
         INFO(keyframes.raw.name << ": annotated and extracted stages differ by up to " << worst << " frames");
         CHECK(worst <= 2.0 + 1e-6);
     }
     CHECK(clips.size() == 28);
     CHECK(travelling == 4);
-    CHECK(agree >= clips.size() - travelling);
+    CHECK(agree == clips.size());
     INFO(table.str() << "within 2 frames: " << agree << " of " << clips.size() << " (RDP: " << agree_rdp << ")");
     SUCCEED();
 }

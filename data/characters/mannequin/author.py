@@ -441,19 +441,28 @@ def gait_clip(filename, name, stride, duration, travel_sign=1.0, keys_per_cycle=
 
 
 def main_locomotion():
-    # No holds in the travelling cycles: a walker never stops (the stage ends are gait events).
+    # No holds in the travelling cycles: a walker never stops (the stage ends are support changes).
     keys = gait_clip("walk.clip.json", "Walk", 1.2, 1.0)
-    write_clip("walk.clip.json", "Walk", keys, [0.1, 0.3, 0.6, 0.8, 1.0], cyclic=True, in_place=False,
+    # Stage ends of a travelling cycle are its support changes (stages.hpp, analyze_gait_stages):
+    # right toe-off at phase 0.1, right heel strike at 0.5 and left toe-off at TOE_OFF = 0.6.
+    write_clip("walk.clip.json", "Walk", keys, [0.1, 0.5, TOE_OFF, 1.0, 1.0], cyclic=True, in_place=False,
                hold=False, stride=1.2, travel=[0, 0, 1],
-               notes="One gait cycle from the left heel strike: preparation = left loading response, "
-                     "anticipation = left mid-stance, execution = left push-off up to the right heel strike and "
-                     "right toe-off, follow-through = right mid-stance, transition = right push-off into the next "
-                     "left heel strike.")
+               notes="One gait cycle from the left heel strike; the stages are its support phases: preparation = "
+                     "double support (left loading response) until the right toe-off, anticipation = left single "
+                     "support, execution = double support (the weight moves onto the right foot) until the left "
+                     "toe-off, follow-through = right single support up to the next left heel strike; transition "
+                     "is empty (the next cycle follows).")
     keys = gait_clip("walk_back.clip.json", "Walk Back", 0.9, 1.1, travel_sign=-1.0)
-    write_clip("walk_back.clip.json", "Walk Back", keys, [0.11, 0.33, 0.66, 0.88, 1.1], cyclic=True,
-               in_place=False, hold=False, stride=0.9, travel=[0, 0, -1],
-               notes="The forward cycle reversed in time (toes land first): starts at the left toe-off of the "
-                     "reversed cycle; stages as for Walk, mirrored in time.")
+    # The forward cycle's support changes mirrored in time (t -> 1 - phase): the left toe lands at
+    # 1 - TOE_OFF, the right foot lifts at 0.5 (its heel strike reversed) and lands at 0.9 (its
+    # toe-off reversed); the left heel lifting at the end is the contact the loop shares.
+    write_clip("walk_back.clip.json", "Walk Back", keys, [round(1.1 * (1 - TOE_OFF), 4), 0.55, 0.99, 1.1, 1.1],
+               cyclic=True, in_place=False, hold=False, stride=0.9, travel=[0, 0, -1],
+               notes="The forward cycle reversed in time (toes land first), starting in the right single support; "
+                     "the stages are its support phases: preparation = right single support until the left toe "
+                     "lands, anticipation = double support until the right foot lifts, execution = left single "
+                     "support until the right toe lands, follow-through = double support to the end; transition "
+                     "is empty.")
 
 
 
@@ -994,12 +1003,16 @@ def gestures():
 if __name__ == "__main__":
     main_locomotion()
     keys, stride = side_step_clip(1)
-    write_clip("side_walk_left.clip.json", "Side Walk Left", keys, [0.1, 0.2, 0.4, 0.7, 1.0], cyclic=True,
+    # Support changes (side_step_clip): the leading foot lands at 0.4, the trailing foot lifts at 0.5
+    # and lands at 0.9; the leading foot lifting at the start is the contact the loop shares.
+    write_clip("side_walk_left.clip.json", "Side Walk Left", keys, [0.4, 0.5, 0.9, 1.0, 1.0], cyclic=True,
                in_place=False, hold=False, stride=stride, travel=[1, 0, 0],
-               notes="Side steps to the character's left (+X): execution = the left foot steps out, "
-                     "follow-through = weight onto it, transition = the right foot closes in.")
+               notes="Side steps to the character's left (+X); the stages are its support phases: preparation = "
+                     "the left foot steps out, anticipation = double support as the weight moves onto it, "
+                     "execution = the right foot closes in, follow-through = double support to the end; "
+                     "transition is empty.")
     keys, stride = side_step_clip(-1)
-    write_clip("side_walk_right.clip.json", "Side Walk Right", keys, [0.1, 0.2, 0.4, 0.7, 1.0], cyclic=True,
+    write_clip("side_walk_right.clip.json", "Side Walk Right", keys, [0.4, 0.5, 0.9, 1.0, 1.0], cyclic=True,
                in_place=False, hold=False, stride=stride, travel=[-1, 0, 0],
                notes="Mirror of Side Walk Left: the right foot leads towards −X.")
     main_actions()

@@ -27,10 +27,16 @@
 //   concatenated): a mean of joint displacements can cancel (two arms moving apart), the single
 //   most-moving joint ignores the rest of the body; the concatenation weighs joints by how far they
 //   move.
+// - Travelling cycles (a walk) never stop, so they have no extreme pose in the thesis's sense: the
+//   body, or seen from the travelling frame the stance foot, always moves at about stride / period.
+//   Their stages are their support phases, ended by the frames where a foot touches down or lifts
+//   off (analyze_gait_stages). This departs from §5.3.2, which does not consider cycles.
 // - RDP runs on the same positions, concatenated per frame and scaled by 1/√J (errors are RMS joint
 //   distances in metres), with the synchronous (same-time) error a keyframe reduction makes, not
 //   the distance to the chord; the stage variant takes the 4 most significant splits greedily.
 
+#include <smd/animation/operators.hpp>
+#include <smd/animation/partition.hpp>
 #include <smd/animation/pose.hpp>
 #include <smd/animation/stages.hpp>
 #include <smd/error.hpp>
@@ -294,6 +300,7 @@ MotionProfile motion_profile(const Clip& clip, const Skeleton& skeleton) {
 }
 
 StageExtraction analyze_stages(const Clip& clip, const Skeleton& skeleton, const StageExtractionParams& params) {
+    if (params.travelling_cycle) return analyze_gait_stages(clip, skeleton, params);
     const std::vector<glm::dvec3> positions = world_joint_positions(clip, skeleton);
     const std::size_t n = clip.frame_count;
     StageExtraction result;
@@ -340,6 +347,58 @@ StageExtraction analyze_stages(const Clip& clip, const Skeleton& skeleton, const
                             ? most_significant(result.extreme_poses, 4, positions, clip.joint_count, n)
                             : result.extreme_poses;
     return finish(clip, positions, std::move(result), params);
+}
+
+StageExtraction analyze_gait_stages(const Clip& clip, const Skeleton& skeleton, const StageExtractionParams& params) {
+    const SkeletonPartition partition = partition_skeleton(skeleton);
+    const std::vector<FootChain> legs = find_legs(skeleton, partition);
+    const std::size_t n = clip.frame_count, joints = clip.joint_count;
+    if (legs.size() < 2 || n < 3) {
+        StageExtractionParams plain = params;
+        plain.travelling_cycle = false;
+        return analyze_stages(clip, skeleton, plain);
+    }
+    const std::vector<glm::dvec3> positions = world_joint_positions(clip, skeleton);
+    StageExtraction result;
+    result.profile = profile_of(positions, joints, n, clip.rate_hz);
+
+    // Per frame, the set of planted feet as bits.
+    std::vector<unsigned> planted(n, 0u);
+    for (std::size_t l = 0; l < legs.size() && l < 32; ++l) {
+        const std::size_t ankle = legs[l].joints[2];
+        std::vector<std::size_t> sole{ankle};
+        for (std::size_t j = 0; j < skeleton.joints.size(); ++j)
+            if (skeleton.joints[j].parent == static_cast<int>(ankle)) {
+                sole.push_back(j);
+                break;
+            }
+        for (const std::size_t j : sole) {
+            double lowest = std::numeric_limits<double>::infinity();
+            for (std::size_t f = 0; f < n; ++f) lowest = std::min(lowest, positions[f * joints + j].y);
+            for (std::size_t f = 0; f < n; ++f) {
+                const std::size_t a = f == 0 ? 0 : f - 1, b = f + 1 < n ? f + 1 : f;
+                const glm::dvec3 d = (positions[b * joints + j] - positions[a * joints + j]) *
+                                     (clip.rate_hz / static_cast<double>(b - a));
+                if (positions[f * joints + j].y - lowest <= params.contact_height_m &&
+                    glm::length(d) < params.contact_speed_mps)
+                    planted[f] |= 1u << l;
+            }
+        }
+    }
+    const double margin = params.merge_s * clip.rate_hz + 1e-9;
+    for (std::size_t f = 1; f < n; ++f)
+        if (planted[f] != planted[f - 1] && static_cast<double>(f) > margin &&
+            static_cast<double>(n - 1 - f) > margin)
+            result.extreme_poses.push_back(f);
+    result.boundaries.assign(result.extreme_poses.begin(),
+                             result.extreme_poses.begin() +
+                                 static_cast<std::ptrdiff_t>(std::min<std::size_t>(4, result.extreme_poses.size())));
+    const double duration = clip.duration();
+    result.stages.ends.fill(duration);
+    for (std::size_t i = 0; i < result.boundaries.size(); ++i)
+        result.stages.ends[i] = std::min(static_cast<double>(result.boundaries[i]) / clip.rate_hz, duration);
+    result.stages.source = StageSource::computed;
+    return result;
 }
 
 Stages extract_stages(const Clip& clip, const Skeleton& skeleton, const StageExtractionParams& params) {

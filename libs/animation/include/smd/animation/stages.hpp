@@ -79,6 +79,14 @@ struct StageExtractionParams {
     double direction_change_cos = 0.0;
     // RDP variant: a split whose error (RMS joint distance, metres) is at most this is not a key.
     double rdp_min_error_m = 1e-3;
+    // Travelling cycles (analyze_gait_stages). A foot is planted while its ankle or its toe joint is
+    // within contact_height_m of that joint's lowest height in the clip and moves slower than
+    // contact_speed_mps (3-D speed: a foot coming down onto the ground is not planted yet). A
+    // support change within merge_s of the clip's first or last frame is the contact the loop shares
+    // with the next cycle, not a stage end.
+    bool travelling_cycle = false; // analyze_stages / extract_stages / resolve_stages dispatch on it
+    double contact_height_m = 0.03;
+    double contact_speed_mps = 0.3;
 };
 
 // Per-frame motion of the clip's world joint positions, h = 1 / rate_hz: speed uses central
@@ -135,7 +143,21 @@ struct StageExtraction {
 // (a segment that does not move changes nothing). After execution the remainder is
 // follow-through, and transition is empty, whenever there are not enough poses to split it (§5.3.1
 // reads a transition as implying a follow-through).
+// With params.travelling_cycle, analyze_gait_stages.
 StageExtraction analyze_stages(const Clip& clip, const Skeleton& skeleton, const StageExtractionParams& params = {});
+
+// Travelling cycles (a cyclic action that is not in place: walks, side steps). A steady cycle never
+// stops, so §5.3.2's extreme poses do not exist in it; its stages are its support phases instead.
+// The events are the frames where the set of planted feet changes (a foot touches down or lifts
+// off; legs from partition_skeleton + find_legs, the toe joint is the ankle's first child), except
+// within merge_s of the clip's ends. The first four events t1 < … < tk are the stage ends
+// in order, [t1, …, tk, D, …]: for a walk from the left heel strike, preparation is the double
+// support until the right toe-off, anticipation the left single support, execution the double
+// support of the weight transfer, follow-through the right single support, and transition is empty
+// (the next cycle follows). boundaries == extreme_poses: the event frames. A skeleton without two
+// legs falls back to the §5.3.2 extraction.
+StageExtraction analyze_gait_stages(const Clip& clip, const Skeleton& skeleton,
+                                    const StageExtractionParams& params = {});
 Stages extract_stages(const Clip& clip, const Skeleton& skeleton, const StageExtractionParams& params = {});
 
 // Manual annotations win: returns `manual` (source manual, the last end snapped to the clip's
