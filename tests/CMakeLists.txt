@@ -69,4 +69,9 @@ if(SMD_GHMM_INCLUDE_DIR AND SMD_GHMM_LIBRARY AND SMD_LAPACK_LIBRARY)
 else()
   message(STATUS "GHMM not found (libghmm-dev): the HMM differential test will be skipped")
 endif()
+# The naive Bayes tests read the private naive_bayes_json.hpp, and run tests/laban/sklearn_gnb.py
+# (scikit-learn's GaussianNB, Debian python3-sklearn) as the oracle of their differential test.
+target_include_directories(smd_laban_tests PRIVATE ${PROJECT_SOURCE_DIR}/libs/laban/src)
+target_link_libraries(smd_laban_tests PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(smd_laban_tests PRIVATE SMD_LABAN_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}/laban")
 catch_discover_tests(smd_laban_tests TEST_PREFIX "laban: " WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

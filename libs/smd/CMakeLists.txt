@@ -17,6 +17,7 @@ add_library(smd_smd STATIC
   src/arc_length.cpp
   src/moving_frame.cpp
   src/kinematics.cpp
+  src/effort_profile.cpp
   src/summary.cpp
 )
 add_library(smd::smd ALIAS smd_smd)

@@ -1,8 +1,24 @@
 # Benchmarks (Google Benchmark): one binary per tests/bench/bench_*.cpp, run by scripts/bench.
 file(GLOB SMD_BENCHES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
+# bench_hmm_ghmm.cpp times GHMM as well: built only when GHMM is found (below).
+list(FILTER SMD_BENCHES EXCLUDE REGEX "bench_hmm_ghmm\\.cpp$")
 foreach(source IN LISTS SMD_BENCHES)
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE smd::smd smd::recognition smd::animation smd::laban benchmark::benchmark benchmark::benchmark_main)
   target_compile_definitions(${name} PRIVATE SMD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
+
+# Baum–Welch against GHMM (Debian libghmm-dev), with the clapack_* shim of tests/laban/test_hmm_ghmm.cpp
+# (the same find logic as tests/CMakeLists.txt). Its own main prints the ratios after the runs.
+find_path(SMD_GHMM_INCLUDE_DIR ghmm/smodel.h)
+find_library(SMD_GHMM_LIBRARY ghmm)
+find_library(SMD_LAPACK_LIBRARY lapack)
+if(SMD_GHMM_INCLUDE_DIR AND SMD_GHMM_LIBRARY AND SMD_LAPACK_LIBRARY)
+  add_executable(bench_hmm_ghmm bench_hmm_ghmm.cpp)
+  target_include_directories(bench_hmm_ghmm SYSTEM PRIVATE ${SMD_GHMM_INCLUDE_DIR})
+  target_link_libraries(bench_hmm_ghmm PRIVATE smd::laban benchmark::benchmark ${SMD_GHMM_LIBRARY} ${SMD_LAPACK_LIBRARY})
+else()
+  message(STATUS "GHMM not found (libghmm-dev): bench_hmm_ghmm is not built")
+endif()
+

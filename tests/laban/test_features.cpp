@@ -118,6 +118,27 @@ TEST_CASE("a prop moving along its own front axis has only a local front speed",
     CHECK(stats[index_of(names, "torsion_std")] == Approx(0.0).margin(1e-9));
 }
 
+TEST_CASE("curvature and torsion are 0 where the prop is still, not its tremor's", "[features]") {
+    // Still, a curved stroke, still again, with a 0.1 mm tremor throughout.
+    const Track track = test::make_track("prop", 300, 0.01, [](double t) {
+        const double u = std::clamp((t - 1.0) / 1.0, 0.0, 1.0);
+        const double s = u * u * (3.0 - 2.0 * u);
+        Sample x;
+        x.p = {0.3 * std::sin(2.0 * s), 0.3 * (1.0 - std::cos(2.0 * s)), 0.05 * s};
+        x.p += 1e-4 * glm::dvec3(std::sin(41.0 * t), std::cos(37.0 * t), std::sin(53.0 * t + 1.0));
+        return x;
+    });
+    const Sequence seq = feature_sequence(track, kAllFeatures);
+    const auto names = signal_names(kAllFeatures);
+    const std::size_t kappa = index_of(names, "curvature"), tau = index_of(names, "torsion");
+    for (std::size_t t : {20u, 60u, 250u, 290u}) {
+        CHECK(seq.at(t, kappa) == 0.0);
+        CHECK(seq.at(t, tau) == 0.0);
+    }
+    // Mid-stroke the path's own curvature, 1 / 0.3 m about.
+    CHECK(seq.at(150, kappa) == Approx(1.0 / 0.3).epsilon(0.1));
+}
+
 TEST_CASE("features do not change when the whole take is moved rigidly", "[features]") {
     std::mt19937_64 rng(5);
     const Track track = test::make_track("prop", 300, 1.0 / 90.0, [](double t) {

@@ -265,6 +265,66 @@ TEST_CASE("forward log-likelihood and Viterbi equal brute force over every state
     }
 }
 
+// States whose emissions differ by thousands of nats: a frame's maximum can lie > 745 above every
+// predecessor of some state, where a sum factorised by that one maximum underflows to 0. The
+// lattice must still give every state its finite log-probability (the naive N² logsumexp's).
+TEST_CASE("forward and backward stay exact when a state's terms underflow the frame's maximum", "[hmm]") {
+    GaussianHmm m;
+    m.states = 3;
+    m.dimension = 1;
+    m.start = {1.0, 0.0, 0.0};
+    m.trans = {0.9, 0.1, 0.0, 0.0, 0.9, 0.1, 0.0, 0.0, 1.0};
+    m.means = {0.0, 10.0, 20.0};
+    m.vars = {0.01, 0.01, 0.01};
+    std::vector<double> x;
+    for (int t = 0; t < 6; ++t) x.push_back(0.0);
+    for (int t = 0; t < 6; ++t) x.push_back(10.0);
+    for (int t = 0; t < 6; ++t) x.push_back(20.0);
+    const Sequence s = make_sequence(x);
+    const std::size_t n = 3, frames = x.size();
+    std::vector<double> log_b(frames * n), log_trans(n * n), log_start(n), alpha(frames * n), beta(frames * n);
+    log_emissions(m, s, log_b);
+    for (std::size_t k = 0; k < n * n; ++k) log_trans[k] = std::log(m.trans[k]);
+    for (std::size_t i = 0; i < n; ++i) log_start[i] = std::log(m.start[i]);
+    const double ll = forward_log(log_start, log_trans, log_b, n, alpha);
+    backward_log(log_trans, log_b, n, beta);
+    // The naive recursions.
+    std::vector<double> a(frames * n), b(frames * n, 0.0), terms(n);
+    for (std::size_t i = 0; i < n; ++i) a[i] = log_start[i] + log_b[i];
+    for (std::size_t t = 1; t < frames; ++t)
+        for (std::size_t j = 0; j < n; ++j) {
+            for (std::size_t i = 0; i < n; ++i) terms[i] = a[(t - 1) * n + i] + log_trans[i * n + j];
+            a[t * n + j] = logsumexp(terms) + log_b[t * n + j];
+        }
+    for (std::size_t t = frames - 1; t-- > 0;)
+        for (std::size_t i = 0; i < n; ++i) {
+            for (std::size_t j = 0; j < n; ++j) terms[j] = log_trans[i * n + j] + log_b[(t + 1) * n + j] + b[(t + 1) * n + j];
+            b[t * n + i] = logsumexp(terms);
+        }
+    std::size_t underflowing = 0;
+    for (std::size_t t = 1; t < frames; ++t) {
+        const double top = std::max({a[t * n], a[t * n + 1], a[t * n + 2]});
+        for (std::size_t j = 0; j < n; ++j) {
+            INFO("frame " << t << ", state " << j);
+            if (a[t * n + j] == neg_inf) {
+                CHECK(alpha[t * n + j] == neg_inf);
+                continue;
+            }
+            underflowing += a[t * n + j] - log_b[t * n + j] < top - 800.0;
+            CHECK(std::isfinite(alpha[t * n + j]));
+            CHECK(relative(alpha[t * n + j], a[t * n + j]) < 1e-12);
+        }
+        for (std::size_t i = 0; i < n; ++i)
+            if (std::isfinite(b[t * n + i])) CHECK(relative(beta[t * n + i], b[t * n + i]) < 1e-12);
+    }
+    CHECK(underflowing > 0); // the case is the one that needs the recomputation
+    CHECK(relative(ll, logsumexp(std::span<const double>(a.data() + (frames - 1) * n, n))) < 1e-12);
+    // Baum–Welch from here stays a valid model.
+    FitParams fp;
+    fp.max_iterations = 3;
+    CHECK_NOTHROW(fit(m, {s}, fp).model.validate());
+}
+
 TEST_CASE("Baum–Welch never decreases the log-likelihood and keeps zeros, floor and topology", "[hmm]") {
     std::mt19937_64 rng(11);
     for (int trial = 0; trial < 8; ++trial) {

@@ -3,10 +3,12 @@
 #include "tool_support.hpp"
 
 #include <smd/io.hpp>
+#include <smd/laban/model.hpp>
 #include <smd/recognition/calibration.hpp>
 #include <smd/recognition/recognize.hpp>
 
 #include <cmath>
+#include <optional>
 #include <iostream>
 
 int main(int argc, char** argv) {
@@ -14,13 +16,16 @@ int main(int argc, char** argv) {
                  "them as an action list (smd-actions/1). Exit 0 ok, 1 bad input, 2 usage.",
                  "smd-recognize"};
     smd::tools::add_common_flags(app, SMD_VERSION);
-    std::string take_path, library_path, profile_path, output = "-";
+    std::string take_path, library_path, profile_path, laban_path, output = "-";
     bool tokens = false, smooth = false;
     smd::recognition::RecognizeOptions options;
     app.add_option("TAKE", take_path, "take or stream to recognize; - reads standard input");
     app.add_option("-l,--library", library_path, "action library (default: the bundled default library)");
     app.add_option("-p,--profile", profile_path, "calibration profile (smd-profile/1) from 'calibrate'");
     app.add_option("-o,--output", output, "action list to write; - is standard output")->capture_default_str();
+    app.add_option("--laban", laban_path,
+                   "also classify each segment's Laban Effort with this model (smd-laban/1); "
+                   "'default' is the bundled data/laban/default.laban.json");
     app.add_flag("--tokens", tokens, "also write each track's token stream");
     app.add_flag("--smooth", smooth, "Laplacian-smooth positions before tokenizing");
     app.add_option("--max-distance", options.matcher.max_distance, "edit distance allowed for approximate matches")
@@ -66,7 +71,15 @@ int main(int argc, char** argv) {
         }
         options.segmenter.smooth = smooth;
         options.record_tokens = tokens;
+        // Read the model before the work, so a bad one fails fast.
+        std::optional<smd::laban::LabanModel> laban;
+        if (!laban_path.empty())
+            laban = smd::laban::read_laban_model(
+                laban_path == "default" ? smd::tools::bundled_data("laban/default.laban.json") : laban_path);
         smd::ActionList actions = smd::recognition::recognize(take, library, options);
+        if (laban)
+            smd::tools::within_file(smd::display_name(take_path),
+                                    [&] { return smd::laban::classify_actions(*laban, take, actions); });
         actions.take = smd::display_name(take_path);
         actions.library = library_path;
         smd::write_actions(actions, output);

@@ -1,12 +1,18 @@
-// smd-synth: a story script (smd-script/1: per track, actions with durations and optional targets)
-// in, a take that performs it out (thesis §6.4) — for drafting scenes and for testing recognition.
+// smd-synth: a story script (smd-script/1: per track, actions with durations, optional targets and
+// Efforts) in, a take that performs it out (thesis §6.4) — for drafting scenes and for testing
+// recognition. `dataset` writes labelled gestures of simulated users for few-shot evaluation;
+// `--effort DIR` writes an Effort-labelled gesture set for the Laban classifiers (thesis §4.4.2).
 #include "tool_support.hpp"
 
 #include <smd/io.hpp>
+#include <smd/laban/effort_synth.hpp>
 #include <smd/recognition/dataset.hpp>
 #include <smd/recognition/synth.hpp>
 
+#include <unistd.h>
+
 #include <filesystem>
+#include <functional>
 #include <iostream>
 
 int main(int argc, char** argv) {
@@ -22,11 +28,29 @@ int main(int argc, char** argv) {
                    "action library (default: the script's \"library\", else the bundled default library)");
     app.add_option("-o,--output", output, "take to write; - is standard output")->capture_default_str();
     app.add_flag("--human", params.human, "add what a hand does: speed bells, blended corners, tremor, pauses");
-    app.add_option("--seed", params.seed, "seed of the --human variations")->capture_default_str();
+    app.add_option("--seed", params.seed, "seed of the --human variations (and of --effort's gestures)")
+        ->capture_default_str();
     app.add_option("--speed", params.speed, "translation speed, m/s")->capture_default_str()->check(CLI::PositiveNumber);
     app.add_option("--angular-speed", params.angular_speed, "rotation speed, rad/s")
         ->capture_default_str()->check(CLI::PositiveNumber);
     app.add_flag("--stream", stream, "write a capture stream (smd-stream/1) instead of a take");
+
+    std::string effort_dir;
+    smd::laban::EffortDatasetParams effort;
+    bool quiet = false;
+    app.add_option("--effort", effort_dir,
+                   "write an Effort-labelled gesture dataset into DIR (DIR/<performer>/<shape>-<drive>-<k>.smd.json "
+                   "and DIR/dataset.json) instead of synthesizing a script")
+        ->type_name("DIR");
+    app.add_option("--performers", effort.performers, "--effort: simulated performers")
+        ->capture_default_str()->check(CLI::Range(1, 100));
+    app.add_option("--repetitions", effort.repetitions, "--effort: repetitions per performer, pattern and Drive")
+        ->capture_default_str()->check(CLI::Range(0, 1000));
+    app.add_option("--free", effort.free_curves, "--effort: free curves per performer and Drive")
+        ->capture_default_str()->check(CLI::Range(0, 1000));
+    app.add_option("--rate", effort.gesture.rate_hz, "--effort: sampling rate, Hz")
+        ->capture_default_str()->check(CLI::Range(1.0, 10000.0));
+    app.add_flag("-q,--quiet", quiet, "no progress on stderr");
 
     smd::recognition::DatasetParams data;
     std::string dir;
@@ -39,6 +63,25 @@ int main(int argc, char** argv) {
     dataset->add_option("-l,--library", library_path, "action library (default: the bundled default library)");
 
     return smd::tools::run(app, argc, argv, [&] {
+        if (!effort_dir.empty()) {
+            if (!script_path.empty() || dataset->parsed()) {
+                std::cerr << "smd-synth: error: --effort writes a dataset: give no SCRIPT and no subcommand\n";
+                return smd::tools::kExitUsage;
+            }
+            if (effort.repetitions == 0 && effort.free_curves == 0) {
+                std::cerr << "smd-synth: error: --repetitions and --free are both 0: nothing to write\n";
+                return smd::tools::kExitUsage;
+            }
+            effort.seed = params.seed;
+            std::function<void(std::size_t, std::size_t)> progress;
+            if (!quiet && isatty(STDERR_FILENO) != 0)
+                progress = [](std::size_t i, std::size_t n) {
+                    std::cerr << "\rsmd-synth: wrote " << i << " of " << n << " gestures" << (i == n ? "\n" : "")
+                              << std::flush;
+                };
+            smd::laban::write_effort_dataset(effort_dir, effort, progress);
+            return smd::tools::kExitOk;
+        }
         if (dataset->parsed()) {
             if (library_path.empty()) library_path = smd::tools::bundled_data("actions/default.library.json");
             const smd::Library library = smd::read_library(library_path);

@@ -10,6 +10,7 @@
 
 #include <glm/geometric.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <string>
@@ -119,6 +120,17 @@ Sequence feature_sequence(const Track& track, std::size_t first, std::size_t las
     const std::vector<glm::dvec3> local_angular_accel = differentiate(k.t, k.local_angular_velocity);
     const std::vector<glm::dvec3> local_angular_jerk = differentiate(k.t, local_angular_accel);
 
+    // κ and τ divide by powers of the speed: where the prop is (nearly) still they are the tremor's,
+    // thousands of times the motion's, and would swamp the segment's statistics and the HMMs'
+    // Gaussians. They are taken as 0 below kStillFraction of the segment's 90th-percentile speed.
+    std::vector<double> speeds;
+    speeds.reserve(last - first + 1);
+    for (std::size_t i = first; i <= last; ++i) speeds.push_back(glm::length(k.velocity[i]));
+    std::vector<double> sorted = speeds;
+    const std::size_t p90 = std::min(sorted.size() - 1, static_cast<std::size_t>(0.9 * static_cast<double>(sorted.size())));
+    std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(p90), sorted.end());
+    const double still = std::max(kStillFloorMps, kStillFraction * sorted[p90]);
+
     Sequence out;
     out.dimension = signal_count(sets);
     out.frames = last - first + 1;
@@ -138,8 +150,9 @@ Sequence feature_sequence(const Track& track, std::size_t first, std::size_t las
         if (sets & kEquiAffine) {
             push(k.equi_affine_speed[i]);
             push(k.equi_affine_acceleration[i]);
-            push(k.curvature[i]);
-            push(k.torsion[i]);
+            const bool moving = speeds[i - first] >= still;
+            push(moving ? k.curvature[i] : 0.0);
+            push(moving ? k.torsion[i] : 0.0);
         }
         if (sets & kMovingFrame) {
             push3(k.local_velocity[i]);

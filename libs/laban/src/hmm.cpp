@@ -5,8 +5,12 @@
 // The forward and backward recursions are logsumexp over predecessors, factorised: with
 // m = max_i α_{t−1}(i), log Σ_i exp(α_{t−1}(i) + log a_ij) = m + log Σ_i exp(α_{t−1}(i) − m) a_ij,
 // so a frame costs N exponentials and N logarithms instead of N², and the inner products run on
-// the transition probabilities, skipping structural zeros. The result is the same number
-// logsumexp gives (the largest term is exp(0) · a_ij, nothing that matters underflows).
+// the transition probabilities, skipping structural zeros. That is the number logsumexp gives as
+// long as some term of each destination survives exp(α_{t−1}(i) − m); when all of a destination's
+// terms underflow (its predecessors all lie > ~650 below the frame's maximum, as with long 25-D
+// curves whose states separate sharply) the entry is recomputed with its own maximum, otherwise it
+// would be −inf and γ = exp(α + β − log P) would blow up. Exponentials of arguments below the
+// smallest subnormal are 0 without calling exp (glibc's underflow path is slow).
 
 #include <smd/laban/hmm.hpp>
 
@@ -24,6 +28,10 @@ namespace {
 
 constexpr double neg_inf = -std::numeric_limits<double>::infinity();
 const double log_two_pi = std::log(2.0 * std::numbers::pi);
+
+// exp(x), with 0 for x below the smallest subnormal's logarithm: glibc takes a slow path (errno,
+// underflow flag) for those, and the lattice meets them on most states of most frames.
+inline double exp_or_zero(double x) { return x < -745.2 ? 0.0 : std::exp(x); }
 
 [[noreturn]] void fail(const std::string& where, const std::string& message) {
     Location location;
@@ -167,6 +175,33 @@ struct Lattice {
         return Lattice(ls, lt, m.states);
     }
 
+    // Below this a factorised sum may have lost its terms to underflow (exp(x − m) < 2^-1074 for
+    // x < m − 745) or their precision (subnormals): the entry is recomputed with its own maximum.
+    static constexpr double kTiny = 1e-280;
+
+    // log Σ_i exp(prev_i + log a_ij) over j's predecessors, with j's own maximum.
+    double exact_into(const double* prev, std::size_t j) const {
+        double m = neg_inf;
+        for (std::size_t k = pred_at[j]; k < pred_at[j + 1]; ++k)
+            m = std::max(m, prev[pred[k]] + log_trans[pred[k] * n + j]);
+        if (m == neg_inf) return neg_inf;
+        double s = 0.0;
+        for (std::size_t k = pred_at[j]; k < pred_at[j + 1]; ++k)
+            s += exp_or_zero(prev[pred[k]] + log_trans[pred[k] * n + j] - m);
+        return m + std::log(s);
+    }
+    // log Σ_j exp(log a_ij + v_j) over i's successors, with i's own maximum.
+    double exact_from(const double* v, std::size_t i) const {
+        double m = neg_inf;
+        for (std::size_t k = succ_at[i]; k < succ_at[i + 1]; ++k)
+            m = std::max(m, log_trans[i * n + succ[k]] + v[succ[k]]);
+        if (m == neg_inf) return neg_inf;
+        double s = 0.0;
+        for (std::size_t k = succ_at[i]; k < succ_at[i + 1]; ++k)
+            s += exp_or_zero(log_trans[i * n + succ[k]] + v[succ[k]] - m);
+        return m + std::log(s);
+    }
+
     // Returns log P(O); alpha is T × N. scratch has N entries.
     double forward(const double* log_b, std::size_t frames, double* alpha, double* scratch) const {
         for (std::size_t i = 0; i < n; ++i)
@@ -180,12 +215,14 @@ struct Lattice {
                 continue;
             }
             for (std::size_t i = 0; i < n; ++i)
-                scratch[i] = std::exp(prev[i] - m);
+                scratch[i] = exp_or_zero(prev[i] - m);
             for (std::size_t j = 0; j < n; ++j) {
                 double s = 0.0;
                 for (std::size_t k = pred_at[j]; k < pred_at[j + 1]; ++k)
                     s += scratch[pred[k]] * trans[pred[k] * n + j];
-                cur[j] = (s > 0.0 ? m + std::log(s) : neg_inf) + log_b[t * n + j];
+                // Every term of j underflowed against the frame's maximum (j's predecessors are
+                // all > ~650 below it): take j's own maximum instead, so j stays finite.
+                cur[j] = (s > kTiny ? m + std::log(s) : exact_into(prev, j)) + log_b[t * n + j];
             }
         }
         return logsumexp(std::span<const double>(alpha + (frames - 1) * n, n));
@@ -205,12 +242,12 @@ struct Lattice {
                 continue;
             }
             for (std::size_t j = 0; j < n; ++j)
-                q[j] = std::exp(v[j] - m);
+                q[j] = exp_or_zero(v[j] - m);
             for (std::size_t i = 0; i < n; ++i) {
                 double s = 0.0;
                 for (std::size_t k = succ_at[i]; k < succ_at[i + 1]; ++k)
                     s += trans[i * n + succ[k]] * q[succ[k]];
-                cur[i] = s > 0.0 ? m + std::log(s) : neg_inf;
+                cur[i] = s > kTiny ? m + std::log(s) : exact_from(v, i);
             }
         }
     }
@@ -306,22 +343,29 @@ void GaussianHmm::validate() const {
     }
 }
 
+namespace {
+
+// One sequence of check_data, checked in place (the single-sequence calls must not copy it).
+void check_sequence(const Sequence& q, std::size_t s, std::size_t dimension) {
+    const std::string where = "sequence " + std::to_string(s);
+    if (q.dimension != dimension)
+        fail(where, "has " + std::to_string(q.dimension) + " features, expected " + std::to_string(dimension));
+    if (q.frames == 0) fail(where, "has no frames");
+    if (q.values.size() != q.frames * q.dimension)
+        fail(where, "holds " + std::to_string(q.values.size()) +
+                        " values, not frames × features = " + std::to_string(q.frames * q.dimension));
+    for (std::size_t k = 0; k < q.values.size(); ++k)
+        if (!std::isfinite(q.values[k]))
+            fail(where + ", frame " + std::to_string(k / dimension) + ", feature " + std::to_string(k % dimension),
+                 "value is not finite (" + num(q.values[k]) + ")");
+}
+
+} // namespace
+
 void check_data(const std::vector<Sequence>& data, std::size_t dimension) {
     if (data.empty()) throw Error("HMM data: no sequences");
-    for (std::size_t s = 0; s < data.size(); ++s) {
-        const Sequence& q = data[s];
-        const std::string where = "sequence " + std::to_string(s);
-        if (q.dimension != dimension)
-            fail(where, "has " + std::to_string(q.dimension) + " features, expected " + std::to_string(dimension));
-        if (q.frames == 0) fail(where, "has no frames");
-        if (q.values.size() != q.frames * q.dimension)
-            fail(where, "holds " + std::to_string(q.values.size()) +
-                            " values, not frames × features = " + std::to_string(q.frames * q.dimension));
-        for (std::size_t k = 0; k < q.values.size(); ++k)
-            if (!std::isfinite(q.values[k]))
-                fail(where + ", frame " + std::to_string(k / dimension) + ", feature " + std::to_string(k % dimension),
-                     "value is not finite (" + num(q.values[k]) + ")");
-    }
+    for (std::size_t s = 0; s < data.size(); ++s)
+        check_sequence(data[s], s, dimension);
 }
 
 std::vector<std::size_t> equal_segmentation(std::size_t frames, std::size_t states) {
@@ -472,7 +516,7 @@ double logsumexp(std::span<const double> x) {
 
 void log_emissions(const GaussianHmm& model, const Sequence& sequence, std::span<double> out) {
     if (out.size() != sequence.frames * model.states) throw Error("log_emissions: output size is not frames × states");
-    check_data({sequence}, model.dimension);
+    check_sequence(sequence, 0, model.dimension);
     EmissionCache(model).evaluate(sequence, out.data());
 }
 
@@ -505,7 +549,7 @@ ViterbiPath viterbi_log(std::span<const double> log_start, std::span<const doubl
 
 double log_likelihood(const GaussianHmm& model, const Sequence& sequence) {
     model.validate();
-    check_data({sequence}, model.dimension);
+    check_sequence(sequence, 0, model.dimension);
     std::vector<double> b(sequence.frames * model.states), alpha(b.size()), scratch(model.states);
     EmissionCache(model).evaluate(sequence, b.data());
     return Lattice::of(model).forward(b.data(), sequence.frames, alpha.data(), scratch.data());
@@ -513,7 +557,7 @@ double log_likelihood(const GaussianHmm& model, const Sequence& sequence) {
 
 ViterbiPath viterbi(const GaussianHmm& model, const Sequence& sequence) {
     model.validate();
-    check_data({sequence}, model.dimension);
+    check_sequence(sequence, 0, model.dimension);
     std::vector<double> b(sequence.frames * model.states);
     EmissionCache(model).evaluate(sequence, b.data());
     return Lattice::of(model).viterbi(b.data(), sequence.frames);
@@ -568,12 +612,13 @@ Statistics e_step(const GaussianHmm& model, const std::vector<Sequence>& data) {
                     if (at[i] == neg_inf) continue;
                     for (std::size_t k = lattice.succ_at[i]; k < lattice.succ_at[i + 1]; ++k) {
                         const std::size_t j = lattice.succ[k];
-                        st.trans[i * n + j] += std::exp(at[i] + lattice.log_trans[i * n + j] + b1[j] + beta1[j] - ll);
+                        st.trans[i * n + j] +=
+                            exp_or_zero(at[i] + lattice.log_trans[i * n + j] + b1[j] + beta1[j] - ll);
                     }
                 }
             }
             for (std::size_t i = 0; i < n; ++i) {
-                const double g = std::exp(at[i] + bt[i] - ll);
+                const double g = exp_or_zero(at[i] + bt[i] - ll);
                 if (!(g > 0.0)) continue;
                 if (t == 0) st.start[i] += g;
                 st.occupancy[i] += g;
@@ -678,6 +723,7 @@ FitResult fit(GaussianHmm initial, const std::vector<Sequence>& data, const FitP
     result.model = std::move(initial);
     for (;;) {
         const Statistics st = e_step(result.model, data);
+        if (params.progress) params.progress(result.iterations, st.log_likelihood);
         if (!monitor.report(st.log_likelihood)) break;
         result.model = m_step(result.model, st, params.min_var);
         ++result.iterations;

@@ -6,9 +6,12 @@
 // the orientation smoothing of eq. 6.9, solved in closed form on the fraction of the target rotation
 // each sample carries. The `human` additions (raised minimum-jerk speed bells, corner blends and
 // pauses, band-limited tremor) are bounded sample by sample against the Segmenter's thresholds, so
-// they never change a planned token. Also the smd-script/1 parser and the script synthesizer.
+// they never change a planned token. Laban Efforts on an action (smd/effort_profile.hpp's law,
+// thesis §4.3) reshape the speeds along its strokes, never their sample counts or directions, so the
+// tokens stay the plan's. Also the smd-script/1 parser and the script synthesizer.
 #include <smd/recognition/synth.hpp>
 
+#include <smd/effort_profile.hpp>
 #include <smd/rotation.hpp>
 
 #include <algorithm>
@@ -310,8 +313,42 @@ double bin_margin(Token token, double axis_cos) {
     return std::max(0.0, std::min(to_nonzero, to_zero));
 }
 
+// Per-sample progress of the Time warp `time` over n samples, raised by a floor: mean 1.
+std::vector<double> warped_speeds(double time, std::size_t n, double floor) {
+    std::vector<double> out(n, 1.0);
+    const double count = static_cast<double>(n);
+    for (std::size_t j = 0; j < n; ++j) {
+        const double ds = time_progress(time, (static_cast<double>(j) + 1.0) / count) -
+                          time_progress(time, static_cast<double>(j) / count);
+        out[j] = floor + (1.0 - floor) * count * ds;
+    }
+    return out;
+}
+
+// The speed profile of one Effort-rendered stroke of n samples emitting `emissions` tokens (synth.hpp,
+// "Effort"). Sustained … neutral: the Time warp over the whole stroke, floor 0.6 … 0.4, one smooth
+// bell. Neutral … Sudden: blended with a front-loaded impulse at every token's window (floor 0.35):
+// a sudden hand moves in quick beats, whatever the stroke's length. Then × the action's Weight
+// factors, clamped to [kEffortMinSpeed, 4].
+std::vector<double> effort_stroke_profile(const EffortRendering& r, std::size_t n, std::size_t emissions,
+                                          double amplitude, const std::vector<double>& bursts, std::size_t offset) {
+    std::vector<double> out = warped_speeds(std::min(r.time, 0.0), n, 0.4 - 0.2 * std::min(r.time, 0.0));
+    if (r.time > 0.0) {
+        const std::size_t beats = std::max<std::size_t>(1, std::min(emissions, n));
+        std::size_t start = 0;
+        for (std::size_t b = 0; b < beats; ++b) {
+            const std::size_t end = n * (b + 1) / beats;
+            const std::vector<double> beat = warped_speeds(1.0, end - start, 0.35);
+            for (std::size_t j = start; j < end; ++j) out[j] = (1.0 - r.time) * out[j] + r.time * beat[j - start];
+            start = end;
+        }
+    }
+    for (std::size_t j = 0; j < n; ++j) out[j] = std::clamp(out[j] * amplitude * bursts[offset + j], kEffortMinSpeed, 4.0);
+    return out;
+}
+
 std::vector<Increment> generate(const ActionPlan& plan, const SynthParams& params, TrackState& state,
-                                std::size_t first_index) {
+                                std::size_t first_index, const Effort& effort = {}) {
     const double dt = 1.0 / params.rate_hz;
     const double step = params.speed * dt;
     const double angular_step = params.angular_speed * dt;
@@ -326,6 +363,20 @@ std::vector<Increment> generate(const ActionPlan& plan, const SynthParams& param
     };
     std::vector<Limits> limits;  // human only: tremor bounds per sample
 
+    // Effort: Weight's factors over the whole action (bursts about every 0.5 s), Time's per stroke.
+    const bool rendered = !effort.neutral();
+    const EffortRendering rendering = effort_rendering(effort);
+    const double amplitude = std::sqrt(rendering.amplitude_scale);
+    std::vector<double> bursts(plan.samples, 1.0);
+    if (rendered && rendering.speed_nonuniformity > 0.0 && plan.samples > 0) {
+        const double n = static_cast<double>(plan.samples);
+        const double k = std::max(1.0, std::round(n * dt / 0.5));
+        for (std::size_t i = 0; i < plan.samples; ++i)
+            bursts[i] = 1.0 - 0.5 * rendering.speed_nonuniformity *
+                                  std::cos(2.0 * std::numbers::pi * k * (static_cast<double>(i) + 0.5) / n);
+    }
+    std::size_t offset = 0;  // the stroke's first sample in the action
+
     std::uniform_real_distribution<double> unit(-1.0, 1.0), coin(0.0, 1.0);
     for (std::size_t s = 0; s < plan.strokes.size(); ++s) {
         const Stroke& stroke = plan.strokes[s];
@@ -334,7 +385,9 @@ std::vector<Increment> generate(const ActionPlan& plan, const SynthParams& param
         const double factor = params.human ? 1.0 + h.speed_jitter * unit(state.rng) : 1.0;
         // Raised minimum-jerk bell, mean 1 over the stroke (same length as the constant-speed stroke).
         std::vector<double> profile(stroke.samples, 1.0);
-        if (params.human && stroke.samples > 0) {
+        if (rendered && stroke.samples > 0) {
+            profile = effort_stroke_profile(rendering, stroke.samples, stroke.emissions, amplitude, bursts, offset);
+        } else if (params.human && stroke.samples > 0) {
             double sum = 0.0;
             for (std::size_t j = 0; j < stroke.samples; ++j) {
                 const double tau = (static_cast<double>(j) + 0.5) / static_cast<double>(stroke.samples);
@@ -360,6 +413,7 @@ std::vector<Increment> generate(const ActionPlan& plan, const SynthParams& param
             out.push_back(inc);
             limits.push_back(lim);
         }
+        offset += stroke.samples + stroke.corner;
         if (stroke.corner > 0 && s + 1 < plan.strokes.size()) {
             const Stroke& next = plan.strokes[s + 1];
             const bool pause = coin(state.rng) < h.pause_probability;
@@ -374,8 +428,9 @@ std::vector<Increment> generate(const ActionPlan& plan, const SynthParams& param
                     const double w = (static_cast<double>(j) + 1.0) / (static_cast<double>(stroke.corner) + 1.0);
                     const glm::dvec3 dv = (at ? (1.0 - w) * a : glm::dvec3{0.0}) + (bt ? w * b : glm::dvec3{0.0});
                     const glm::dvec3 dw = (ar ? (1.0 - w) * a : glm::dvec3{0.0}) + (br ? w * b : glm::dvec3{0.0});
-                    inc.d = h.speed_floor * step * factor * dv;
-                    inc.theta = h.speed_floor * angular_step * factor * dw;
+                    const double scale = h.speed_floor * factor * (rendered ? amplitude : 1.0);
+                    inc.d = scale * step * dv;
+                    inc.theta = scale * angular_step * dw;
                 }
                 out.push_back(inc);
                 limits.push_back({0.5 * h.still_floor_speed * dt, 0.5 * h.still_floor_angular * dt});
@@ -588,7 +643,7 @@ Track synthesize_action(const Pattern& pattern, const ActionRequest& request, co
                         const Pose& start) {
     const ActionPlan plan = plan_action(pattern, request, params);
     TrackState state = start_track(params, params.seed, start);
-    append(state, generate(plan, params, state, 0), request.target, params, action_where(request.name));
+    append(state, generate(plan, params, state, 0, request.effort), request.target, params, action_where(request.name));
     return std::move(state.track);
 }
 
@@ -638,6 +693,25 @@ std::string read_string(const json& object, const char* key, const Location& at,
     }
     if (!it->is_string()) throw Error(at, std::string("'") + key + "' must be a string");
     return it->get<std::string>();
+}
+
+// "effort": {"space", "time", "weight", "flow"}, each optional, a number in [-1, 1].
+Effort read_effort(const json& value, const Location& at) {
+    if (!value.is_object()) throw Error(at, "'effort' must be an object with \"space\", \"time\", \"weight\" or \"flow\"");
+    Effort effort;
+    for (auto it = value.begin(); it != value.end(); ++it) {
+        std::optional<double>* slot = it.key() == "space"    ? &effort.space
+                                      : it.key() == "time"   ? &effort.time
+                                      : it.key() == "weight" ? &effort.weight
+                                      : it.key() == "flow"   ? &effort.flow
+                                                             : nullptr;
+        if (slot == nullptr)
+            throw Error(at, "'effort' has an unknown member '" + it.key() + "' (space, time, weight or flow)");
+        if (!it->is_number() || !std::isfinite(it->get<double>()) || it->get<double>() < -1.0 || it->get<double>() > 1.0)
+            throw Error(at, "effort '" + it.key() + "' must be a number in [-1, 1] (got " + it->dump() + ")");
+        *slot = it->get<double>();
+    }
+    return effort;
 }
 
 } // namespace
@@ -706,6 +780,7 @@ Script parse_script(std::string_view text, const std::string& source) {
             if (!(action.duration > 0.0))
                 throw Error(aat, "'duration' must be positive (got " + std::to_string(action.duration) + ")");
             if (ja.contains("target")) action.target = read_vec3(ja["target"], aat, "'target'");
+            if (const auto effort = ja.find("effort"); effort != ja.end()) action.effort = read_effort(*effort, aat);
             if (const auto repeat = ja.find("repeat"); repeat != ja.end()) {
                 if (!repeat->is_number_integer() || repeat->get<long long>() < 1)
                     throw Error(aat, "'repeat' must be a positive integer");
@@ -755,6 +830,7 @@ Take synthesize_script(const Script& script, const Library& library, const Synth
             request.target = sa.target;
             request.repeat = sa.repeat;
             request.cyclic = r.spec->cyclic;
+            request.effort = sa.effort;
             PlanContext context;
             context.share_left = ai > 0 && resolved[ai - 1].word.back() == r.word.front();
             context.share_right = ai + 1 < resolved.size() && resolved[ai + 1].word.front() == r.word.back();
@@ -766,12 +842,12 @@ Take synthesize_script(const Script& script, const Library& library, const Synth
             }
             const std::size_t first = state.track.samples.size();
             try {
-                append(state, generate(plan, params, state, first), request.target, params, where);
+                append(state, generate(plan, params, state, first, request.effort), request.target, params, where);
             } catch (const Error& e) {
                 throw Error(Location{{}, {}, {}, where}, e.message());
             }
             if (placed != nullptr)
-                placed->push_back({ti, sa.action, first, state.track.samples.size() - 1, plan.emissions});
+                placed->push_back({ti, sa.action, first, state.track.samples.size() - 1, plan.emissions, sa.effort});
         }
         state.track.id = st.id;
         state.track.character = st.character;

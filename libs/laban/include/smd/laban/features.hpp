@@ -12,6 +12,11 @@
 //                linear velocity) and local_angular_speed_*, local_angular_accel_*, local_angular_jerk_*
 //                (the same of the prop-frame angular velocity): v of §4.2.2 is the 6-vector (v, ω)
 // 3 + 4 + 18 = 25 signals, × {mean, std} = the 50 features of §4.4.1.
+//
+// κ and τ divide by powers of the speed, so where the prop is (nearly) still they measure its tremor,
+// thousands of times larger than on the motion, and would swamp every statistic and Gaussian they
+// enter. They are 0 where the linear speed is below kStillFraction × the segment's 90th-percentile
+// speed (at least kStillFloorMps): a still prop has no path to bend.
 #include <smd/laban/hmm.hpp>
 #include <smd/track.hpp>
 
@@ -21,6 +26,9 @@
 #include <vector>
 
 namespace smd::laban {
+
+inline constexpr double kStillFraction = 0.05;
+inline constexpr double kStillFloorMps = 1e-3;
 
 // Table 4.3's feature sets, as bits; the HMM classifiers use a union of them.
 enum FeatureSet : unsigned {

@@ -4,6 +4,7 @@
 // sequences as init → e_step → m_step → ConvergenceMonitor (DESIGN §6.5).
 
 #include <cstddef>
+#include <functional>
 #include <limits>
 #include <span>
 #include <vector>
@@ -129,6 +130,8 @@ struct FitParams {
     std::size_t max_iterations = 100;
     double tolerance = 1e-4; // on the total log-likelihood; negative: run every iteration
     double min_var = 1e-6;
+    // Called after each E-step with (updates so far, total log-likelihood of the current model).
+    std::function<void(std::size_t, double)> progress;
 };
 
 struct FitResult {

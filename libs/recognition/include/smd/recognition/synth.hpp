@@ -18,10 +18,32 @@
 //   { "format": "smd-script/1", "rate_hz": 90, "library": "optional/path.library.json",
 //     "tracks": [ { "id": "hero", "character": "knight",
 //                   "start": { "p": [x, y, z], "yaw": radians },
-//                   "actions": [ { "action": "Walk", "duration": 2.0, "target": [x, y, z], "repeat": 3 },
+//                   "actions": [ { "action": "Walk", "duration": 2.0, "target": [x, y, z], "repeat": 3,
+//                                  "effort": { "time": 1, "weight": -0.5 } },
 //                                { "action": "Idle", "duration": 0.5 } ] } ] }
 // Consecutive actions follow each other directly: nothing is inserted unless the script says Idle.
+//
+// Effort (optional, each of "space", "time", "weight", "flow" a number in [-1, 1], absent = neutral;
+// DESIGN §3 signs) renders the action with smd/effort_profile.hpp's law, within what keeps the
+// Segmenter's tokens — and so the recognized actions — exactly those of the plain doodle (the stroke
+// sample counts and directions are fixed by the plan; only speeds along a stroke change, never below
+// kEffortMinSpeed of the nominal speed, far above the still threshold):
+//  - Time: speeds along a stroke follow the Time warp, raised by a floor so no sample nears
+//    stillness. Sustained: one smooth symmetric bell over the stroke (floor 0.6 of the mean speed:
+//    gentle, slower at the corners); neutral: minimum jerk over the stroke (floor 0.4); Sudden: a
+//    front-loaded impulse in every token's window of α + 1 samples (floor 0.35), so that a sudden
+//    hand moves in quick beats however long the stroke; values in between blend. The duration stays
+//    the script's: the duration factor is not applied.
+//  - Weight: the square root of the amplitude scale (× 0.84 Light … × 1.16 Strong) on every stroke's
+//    speed, and for Strong bursts of half the law's depth (speed × 1 ± 0.3) across the action, one
+//    burst per ~0.5 s. With a target the end still lands on it (the target fixes the translation's
+//    size).
+//  - Space and Flow: not rendered. Detours would turn into other tokens (thesis §4.4.3: varying an
+//    action's Space "changes the output motion token sequence"); the label is carried to the action
+//    list only.
+// An action without "effort" is synthesized exactly as before (same samples).
 
+#include <smd/effort.hpp>
 #include <smd/error.hpp>
 #include <smd/library.hpp>
 #include <smd/recognition/pattern.hpp>
@@ -97,7 +119,12 @@ struct ActionRequest {
     std::optional<std::size_t> repeat;      // passes of the word (cyclic actions); default: chosen
     bool cyclic = false;                    // may repeat the whole word to fill the duration
     std::string name;                       // for error messages
+    Effort effort{};                        // neutral: the plain doodle (see the script format above)
 };
+
+// Slowest translation or rotation sample of an Effort-rendered stroke, × the nominal speed (before
+// --human's per-stroke speed jitter).
+inline constexpr double kEffortMinSpeed = 0.4;
 
 // A run of one class: `emissions` tokens from `samples` samples (+ `corner` transition samples after it).
 struct Stroke {
@@ -133,6 +160,7 @@ struct ScriptAction {
     double duration = 0.0;
     std::optional<glm::dvec3> target;
     std::optional<std::size_t> repeat;
+    Effort effort{};  // absent members stay absent
 };
 struct ScriptTrack {
     std::string id;
@@ -156,6 +184,7 @@ struct SynthesizedAction {
     std::size_t first = 0;  // sample indices, inclusive
     std::size_t last = 0;
     std::vector<Token> emissions;
+    Effort effort{};  // the script's, as given: what an Effort classifier should report
 };
 
 // Every track of the script, actions resolved against `library` (unknown action → smd::Error naming

@@ -1,0 +1,37 @@
+// JSON helpers of libs/laban (json_support.hpp): located parse errors.
+#include "json_support.hpp"
+
+#include <algorithm>
+
+namespace smd::laban::detail {
+
+Location at(const std::string& source, const std::string& where) {
+    Location l;
+    l.file = source;
+    l.where = where;
+    return l;
+}
+
+nlohmann::json parse_json(std::string_view text, const std::string& source) {
+    try {
+        return nlohmann::json::parse(text.begin(), text.end());
+    } catch (const nlohmann::json::parse_error& e) {
+        std::string message = e.what();
+        const std::size_t colon = message.rfind(": ");
+        if (colon != std::string::npos) message = message.substr(colon + 2);
+        Location l;
+        l.file = source;
+        std::size_t line = 1, start = 0;
+        const std::size_t end = std::min(e.byte > 0 ? e.byte - 1 : 0, text.size());
+        for (std::size_t i = 0; i < end; ++i)
+            if (text[i] == '\n') {
+                ++line;
+                start = i + 1;
+            }
+        l.line = line;
+        l.column = end - start + 1;
+        throw Error(l, "invalid JSON: " + message);
+    }
+}
+
+} // namespace smd::laban::detail

@@ -1,0 +1,303 @@
+// Laban model files (smd-laban/1, model.hpp) and classification with them: an action segment's
+// Effort by naive Bayes over its segment statistics (thesis §4.4.1) or by the HMM classifiers over its
+// resampled feature curve (§4.4.2), and every segment of an action list (§5.5: each recognized action
+// gets a motion quality that the animation stage turns into style).
+#include <smd/laban/model.hpp>
+
+#include <smd/error.hpp>
+#include <smd/io.hpp>
+
+#include "hmm_classifier_json.hpp"
+#include "json_support.hpp"
+#include "naive_bayes_json.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace smd::laban {
+
+namespace {
+
+using nlohmann::json;
+using detail::at;
+
+constexpr const char* kFormat = "smd-laban/1";
+
+Effort to_effort(const EffortLabel& label) {
+    Effort e;
+    if (label.space != 0) e.space = label.space;
+    if (label.time != 0) e.time = label.time;
+    if (label.weight != 0) e.weight = label.weight;
+    return e;
+}
+
+const json& member(const json& j, const char* name, const std::string& source) {
+    const auto it = j.find(name);
+    if (it == j.end()) throw Error(at(source, name), "missing member");
+    return *it;
+}
+
+} // namespace
+
+const char* to_string(LabanMethod method) {
+    switch (method) {
+    case LabanMethod::naive_bayes: return "nb";
+    case LabanMethod::hmm_drive: return "hmm-drive";
+    case LabanMethod::hmm_element: return "hmm-element";
+    }
+    return "nb";
+}
+
+LabanMethod parse_laban_method(std::string_view text) {
+    if (text == "nb") return LabanMethod::naive_bayes;
+    if (text == "hmm-drive") return LabanMethod::hmm_drive;
+    if (text == "hmm-element") return LabanMethod::hmm_element;
+    throw Error("Laban method '" + std::string(text) + "': use nb, hmm-drive or hmm-element");
+}
+
+std::vector<std::string> statistic_names(unsigned sets) {
+    std::vector<std::string> out;
+    for (const std::string& s : signal_names(sets)) {
+        out.push_back(s + "_mean");
+        out.push_back(s + "_std");
+    }
+    return out;
+}
+
+std::vector<double> segment_statistics(const Track& track, std::size_t first, std::size_t last, unsigned sets) {
+    const std::vector<double> all = segment_statistics(track, first, last);
+    if (sets == kAllFeatures) return all;
+    const std::vector<std::string>& all_names = statistic_names();
+    std::vector<double> out;
+    for (const std::string& name : statistic_names(sets)) {
+        const auto it = std::find(all_names.begin(), all_names.end(), name);
+        out.push_back(all[static_cast<std::size_t>(it - all_names.begin())]);
+    }
+    return out;
+}
+
+void LabanModel::validate() const {
+    if (method == LabanMethod::naive_bayes) {
+        const auto* nb = std::get_if<DriveNaiveBayes>(&classifier);
+        if (!nb) throw Error("Laban model: method nb holds an HMM classifier");
+        nb->validate();
+        if (nb->feature_names != statistic_names(feature_sets))
+            throw Error("Laban model: the naive Bayes features are not the statistics of '" +
+                        format_feature_sets(feature_sets) + "'");
+        return;
+    }
+    const auto* hmm = std::get_if<HmmClassifier>(&classifier);
+    if (!hmm) throw Error(std::string("Laban model: method ") + to_string(method) + " holds a naive Bayes classifier");
+    hmm->validate();
+    const HmmMethod expected = method == LabanMethod::hmm_drive ? HmmMethod::drive : HmmMethod::element;
+    if (hmm->method != expected)
+        throw Error(std::string("Laban model: method ") + to_string(method) + " holds a " +
+                    laban::to_string(hmm->method) + " classifier");
+    if (hmm->feature_sets != feature_sets)
+        throw Error("Laban model: the HMMs use '" + format_feature_sets(hmm->feature_sets) + "', the model says '" +
+                    format_feature_sets(feature_sets) + "'");
+}
+
+Effort classify_segment(const LabanModel& model, const Track& track, std::size_t first, std::size_t last) {
+    if (const auto* nb = std::get_if<DriveNaiveBayes>(&model.classifier))
+        return classify(*nb, segment_statistics(track, first, last, model.feature_sets));
+    const auto& hmm = std::get<HmmClassifier>(model.classifier);
+    return to_effort(classify(hmm, track, first, last).effort);
+}
+
+ClassifyReport classify_actions(const LabanModel& model, const Take& take, ActionList& actions,
+                                const ClassifyOptions& options) {
+    ClassifyReport report;
+    for (TrackActions& ta : actions.tracks) {
+        const auto it = std::find_if(take.tracks.begin(), take.tracks.end(),
+                                     [&](const Track& t) { return t.id == ta.id; });
+        if (it == take.tracks.end())
+            throw Error(Location{{}, {}, {}, "track '" + ta.id + "'"}, "the take has no such track");
+        for (std::size_t k = 0; k < ta.actions.size(); ++k) {
+            ActionSegment& s = ta.actions[k];
+            const bool skip = options.skip_actions.count(s.action) > 0 ||
+                              (options.skip_unknown && s.match == MatchKind::Unknown) ||
+                              (!options.overwrite && s.effort.has_value()) || s.last <= s.first;
+            if (skip) {
+                ++report.skipped;
+                continue;
+            }
+            if (s.last >= it->size())
+                throw Error(Location{{}, {}, {}, "track '" + ta.id + "', segment " + std::to_string(k + 1) + " ('" +
+                                                     s.action + "')"},
+                            "samples [" + std::to_string(s.first) + ", " + std::to_string(s.last) +
+                                "] are outside the track's " + std::to_string(it->size()));
+            s.effort = classify_segment(model, *it, s.first, s.last);
+            ++report.classified;
+        }
+    }
+    return report;
+}
+
+namespace {
+
+// Runs f, naming example k of the manifest in any error it throws.
+template <class F>
+auto for_example(const LabanDataset& dataset, std::size_t k, const std::string& source, F&& f) {
+    try {
+        return f();
+    } catch (const Error& e) {
+        const LabelledExample& x = dataset.examples[k];
+        Location location = e.location();
+        location.file = source;
+        location.where = "example " + std::to_string(k + 1) + (x.take.empty() ? "" : " ('" + x.take + "')") +
+                         (location.where.empty() ? "" : ", " + location.where);
+        throw Error(location, e.message());
+    }
+}
+
+} // namespace
+
+LabanModel train_laban_model(const LabanDataset& dataset, const std::string& source, const LabanTrainParams& params) {
+    LabanModel model;
+    model.method = params.method;
+    model.feature_sets = params.feature_sets;
+    json provenance;
+    provenance["trained_by"] = "smd-laban train";
+    provenance["dataset"] = params.dataset_name.empty() ? source : params.dataset_name;
+    if (params.method == LabanMethod::naive_bayes) {
+        DriveExamples data;
+        data.feature_names = statistic_names(params.feature_sets);
+        std::size_t unlabelled = 0;
+        for (std::size_t k = 0; k < dataset.examples.size(); ++k) {
+            const LabelledExample& x = dataset.examples[k];
+            if (x.space == 0 || x.time == 0 || x.weight == 0) {
+                ++unlabelled;
+                continue;
+            }
+            const std::vector<double> stats = for_example(dataset, k, source, [&] {
+                const ExampleTrack e = load_example(dataset, k, source);
+                return segment_statistics(e.track, e.first, e.last, params.feature_sets);
+            });
+            data.values.insert(data.values.end(), stats.begin(), stats.end());
+            data.space.push_back(x.space);
+            data.time.push_back(x.time);
+            data.weight.push_back(x.weight);
+        }
+        if (data.space.empty())
+            throw Error(at(source, ""), "naive Bayes needs examples with Space, Time and Weight all labelled; none has");
+        const DriveNaiveBayes nb = [&] {
+            try {
+                return train_drive_naive_bayes(data, params.naive_bayes);
+            } catch (const Error& e) {
+                throw Error(at(source, e.location().where), e.message());
+            }
+        }();
+        provenance["examples"] = data.space.size();
+        provenance["examples_skipped_unlabelled"] = unlabelled;
+        provenance["folds"] = params.naive_bayes.folds;
+        provenance["seed"] = params.naive_bayes.seed;
+        json kept;
+        kept["space"] = kept_feature_names(nb.space, nb.feature_names);
+        kept["time"] = kept_feature_names(nb.time, nb.feature_names);
+        kept["weight"] = kept_feature_names(nb.weight, nb.feature_names);
+        provenance["kept_features"] = kept;
+        model.classifier = nb;
+    } else {
+        HmmClassifierParams hp = params.hmm;
+        hp.method = params.method == LabanMethod::hmm_drive ? HmmMethod::drive : HmmMethod::element;
+        hp.feature_sets = params.feature_sets;
+        const std::vector<LabelledCurve> curves = load_labelled_curves(dataset, source, params.feature_sets);
+        model.classifier = [&] {
+            try {
+                return train_hmm_classifier(curves, hp);
+            } catch (const Error& e) {
+                throw Error(at(source, e.location().where), e.message());
+            }
+        }();
+        provenance["examples"] = curves.size();
+        provenance["states"] = hp.states;
+        provenance["variants"] = hp.augment.variants;
+        provenance["keep_fraction"] = hp.augment.keep_fraction;
+        provenance["frames"] = hp.augment.frames;
+        provenance["seed"] = hp.seed;
+        provenance["max_iterations"] = hp.max_iterations;
+        provenance["tolerance"] = hp.tolerance;
+        provenance["min_var"] = hp.min_var;
+    }
+    model.provenance_json = provenance.dump();
+    model.validate();
+    return model;
+}
+
+LabanEvaluation evaluate_laban_model(const LabanModel& model, const LabanDataset& dataset, const std::string& source) {
+    LabanEvaluation out;
+    for (std::size_t k = 0; k < dataset.examples.size(); ++k) {
+        const LabelledExample& x = dataset.examples[k];
+        const Effort e = for_example(dataset, k, source, [&] {
+            const ExampleTrack ex = load_example(dataset, k, source);
+            return classify_segment(model, ex.track, ex.first, ex.last);
+        });
+        out.truths.push_back({x.space, x.time, x.weight});
+        auto sign = [](const std::optional<double>& v) { return !v ? 0 : (*v > 0.0 ? 1 : (*v < 0.0 ? -1 : 0)); };
+        out.predictions.push_back({sign(e.space), sign(e.time), sign(e.weight)});
+    }
+    out.evaluation = evaluate(out.truths, out.predictions);
+    return out;
+}
+
+LabanModel parse_laban_model(std::string_view text, const std::string& source) {
+    const json j = detail::parse_json(text, source);
+    if (!j.is_object()) throw Error(at(source, ""), "a Laban model is a JSON object");
+    const json& format = member(j, "format", source);
+    if (!format.is_string() || format.get<std::string>() != kFormat)
+        throw Error(at(source, "format"), std::string("expected \"") + kFormat + "\" (a Laban model file)" +
+                                              (format.is_string() ? ", got \"" + format.get<std::string>() + "\"" : ""));
+    LabanModel m;
+    const json& method = member(j, "method", source);
+    if (!method.is_string()) throw Error(at(source, "method"), "expected \"nb\", \"hmm-drive\" or \"hmm-element\"");
+    try {
+        m.method = parse_laban_method(method.get<std::string>());
+    } catch (const Error& e) {
+        throw Error(at(source, "method"), e.message());
+    }
+    const json& features = member(j, "features", source);
+    if (!features.is_string()) throw Error(at(source, "features"), "expected a feature-set name");
+    try {
+        m.feature_sets = parse_feature_sets(features.get<std::string>());
+    } catch (const Error& e) {
+        throw Error(at(source, "features"), e.message());
+    }
+    const json& classifier = member(j, "classifier", source);
+    if (m.method == LabanMethod::naive_bayes)
+        m.classifier = drive_nb_from_json(classifier, source);
+    else
+        m.classifier = hmm_classifier_from_json(classifier, source);
+    if (const auto p = j.find("provenance"); p != j.end()) {
+        if (!p->is_object()) throw Error(at(source, "provenance"), "expected an object");
+        m.provenance_json = p->dump();
+    }
+    try {
+        m.validate();
+    } catch (const Error& e) {
+        throw Error(at(source, "classifier"), e.message());
+    }
+    return m;
+}
+
+LabanModel read_laban_model(const std::string& path) { return parse_laban_model(read_text(path), display_name(path)); }
+
+std::string format_laban_model(const LabanModel& model) {
+    model.validate();
+    json j;
+    j["format"] = kFormat;
+    j["method"] = to_string(model.method);
+    j["features"] = format_feature_sets(model.feature_sets);
+    if (const auto* nb = std::get_if<DriveNaiveBayes>(&model.classifier))
+        j["classifier"] = to_json(*nb);
+    else
+        j["classifier"] = to_json(std::get<HmmClassifier>(model.classifier));
+    if (!model.provenance_json.empty()) j["provenance"] = json::parse(model.provenance_json);
+    return j.dump(1) + "\n";
+}
+
+void write_laban_model(const LabanModel& model, const std::string& path) {
+    write_text_atomic(path, format_laban_model(model));
+}
+
+} // namespace smd::laban

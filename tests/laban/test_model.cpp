@@ -1,0 +1,183 @@
+// Laban model files (smd-laban/1) and classification with them: both kinds of classifier survive a
+// write → read round trip with identical results, an action list gets its efforts (Idle and unknown
+// segments skipped), and bad files and inputs are located errors.
+#include "test_support.hpp"
+
+#include <smd/error.hpp>
+#include <smd/laban/effort_synth.hpp>
+#include <smd/laban/model.hpp>
+
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <string>
+
+using namespace smd;
+using namespace smd::laban;
+
+namespace {
+
+// A small labelled set from the generator: 2 performers × 8 Drives × 2 shapes × 2 repetitions.
+const std::vector<Gesture>& gestures() {
+    static const std::vector<Gesture> all = [] {
+        std::vector<Gesture> out;
+        for (std::size_t p = 0; p < 2; ++p) {
+            const Performer performer = make_performer(p, 11);
+            for (const Drive& d : all_drives())
+                for (GestureShape shape : {GestureShape::Line, GestureShape::Circle})
+                    for (std::uint64_t k = 0; k < 2; ++k)
+                        out.push_back(render_gesture(performer, shape, to_effort(d),
+                                                     1000 * p + 100 * static_cast<std::uint64_t>(shape) + k));
+        }
+        return out;
+    }();
+    return all;
+}
+
+LabanModel naive_bayes_model(unsigned sets) {
+    DriveExamples data;
+    data.feature_names = statistic_names(sets);
+    for (const Gesture& g : gestures()) {
+        const auto stats = segment_statistics(g.track, g.first, g.last, sets);
+        data.values.insert(data.values.end(), stats.begin(), stats.end());
+        data.space.push_back(static_cast<int>(*g.effort.space));
+        data.time.push_back(static_cast<int>(*g.effort.time));
+        data.weight.push_back(static_cast<int>(*g.effort.weight));
+    }
+    LabanModel m;
+    m.method = LabanMethod::naive_bayes;
+    m.feature_sets = sets;
+    m.classifier = train_drive_naive_bayes(data);
+    m.provenance_json = R"({"dataset":"test","examples":64})";
+    return m;
+}
+
+LabanModel hmm_model(HmmMethod method) {
+    std::vector<LabelledCurve> curves;
+    for (const Gesture& g : gestures()) {
+        LabelledCurve c;
+        c.name = gesture_stem(g);
+        c.curve = track_curve(g.track, g.first, g.last, kEuclidean | kEquiAffine);
+        c.effort = {static_cast<int>(*g.effort.space), static_cast<int>(*g.effort.time),
+                    static_cast<int>(*g.effort.weight)};
+        curves.push_back(std::move(c));
+    }
+    HmmClassifierParams params;
+    params.method = method;
+    params.feature_sets = kEuclidean | kEquiAffine;
+    params.augment.variants = 2;
+    params.augment.frames = 64;
+    params.max_iterations = 3;
+    LabanModel m;
+    m.method = method == HmmMethod::drive ? LabanMethod::hmm_drive : LabanMethod::hmm_element;
+    m.feature_sets = params.feature_sets;
+    m.classifier = train_hmm_classifier(curves, params);
+    return m;
+}
+
+void check_round_trip(const LabanModel& model) {
+    const std::string text = format_laban_model(model);
+    const LabanModel back = parse_laban_model(text, "model.laban.json");
+    CHECK(format_laban_model(back) == text);
+    CHECK(back.method == model.method);
+    CHECK(back.feature_sets == model.feature_sets);
+    for (std::size_t i = 0; i < gestures().size(); i += 5) {
+        const Gesture& g = gestures()[i];
+        CHECK(classify_segment(back, g.track, g.first, g.last) == classify_segment(model, g.track, g.first, g.last));
+    }
+}
+
+double time_accuracy(const LabanModel& model) {
+    std::size_t right = 0;
+    for (const Gesture& g : gestures())
+        right += classify_segment(model, g.track, g.first, g.last).time == g.effort.time;
+    return static_cast<double>(right) / static_cast<double>(gestures().size());
+}
+
+} // namespace
+
+TEST_CASE("the statistics of a feature set are the named columns of the 50", "[laban-model]") {
+    const Gesture& g = gestures().front();
+    const auto all = segment_statistics(g.track, g.first, g.last);
+    const auto names = laban::statistic_names(kEquiAffine);
+    REQUIRE(names.size() == 8);
+    CHECK(names.front() == "equi_affine_speed_mean");
+    const auto part = segment_statistics(g.track, g.first, g.last, kEquiAffine);
+    const auto& all_names = laban::statistic_names();
+    for (std::size_t i = 0; i < names.size(); ++i) {
+        const auto at = std::find(all_names.begin(), all_names.end(), names[i]) - all_names.begin();
+        CHECK(part[i] == all[static_cast<std::size_t>(at)]);
+    }
+    CHECK(segment_statistics(g.track, g.first, g.last, kAllFeatures) == all);
+}
+
+TEST_CASE("a naive Bayes model file round-trips and classifies", "[laban-model]") {
+    const LabanModel model = naive_bayes_model(kAllFeatures);
+    check_round_trip(model);
+    CHECK_THAT(format_laban_model(model), Catch::Contains("\"provenance\"") && Catch::Contains("\"method\": \"nb\""));
+    // The generator's Time is what §4.3 says it is (duration and an initial jerk impulse): even on
+    // its training data, a model that ignored it would be at chance.
+    CHECK(time_accuracy(model) >= 0.9);
+}
+
+TEST_CASE("HMM model files round-trip and classify", "[laban-model]") {
+    for (HmmMethod method : {HmmMethod::drive, HmmMethod::element}) {
+        const LabanModel model = hmm_model(method);
+        check_round_trip(model);
+        CHECK(time_accuracy(model) >= 0.8);
+    }
+}
+
+TEST_CASE("an action list gets an effort on every segment but Idle and unknown ones", "[laban-model]") {
+    const LabanModel model = naive_bayes_model(kEuclidean | kEquiAffine);
+    const Gesture& g = gestures()[3];
+    Take take;
+    take.tracks.push_back(g.track);
+    ActionList list;
+    TrackActions ta;
+    ta.id = g.track.id;
+    ta.actions.push_back({"Idle", 0, g.first, 0.0, 0.0, MatchKind::Exact, 0, std::nullopt, ""});
+    ta.actions.push_back({"Punch", g.first, g.last, 0.0, 0.0, MatchKind::Exact, 0, std::nullopt, ""});
+    ta.actions.push_back({"?", g.last, g.track.size() - 1, 0.0, 0.0, MatchKind::Unknown, 0, std::nullopt, ""});
+    list.tracks.push_back(ta);
+    const ClassifyReport report = classify_actions(model, take, list);
+    CHECK(report.classified == 1);
+    CHECK(report.skipped == 2);
+    CHECK_FALSE(list.tracks[0].actions[0].effort);
+    REQUIRE(list.tracks[0].actions[1].effort);
+    CHECK(*list.tracks[0].actions[1].effort == classify_segment(model, g.track, g.first, g.last));
+    CHECK_FALSE(list.tracks[0].actions[2].effort);
+
+    ActionList missing = list;
+    missing.tracks[0].id = "nobody";
+    CHECK_THAT(test::error_of([&] { classify_actions(model, take, missing); }),
+               Catch::Contains("track 'nobody'") && Catch::Contains("no such track"));
+    ActionList outside = list;
+    outside.tracks[0].actions[1].last = g.track.size() + 5;
+    CHECK_THAT(test::error_of([&] { classify_actions(model, take, outside); }),
+               Catch::Contains("segment 2 ('Punch')") && Catch::Contains("outside"));
+}
+
+TEST_CASE("bad Laban model files are located errors", "[laban-model]") {
+    const std::string good = format_laban_model(naive_bayes_model(kEuclidean));
+    auto replaced = [&](const std::string& from, const std::string& to) {
+        std::string s = good;
+        const std::size_t at = s.find(from);
+        REQUIRE(at != std::string::npos);
+        return s.replace(at, from.size(), to);
+    };
+    CHECK_THAT(test::error_of([&] { parse_laban_model(replaced("smd-laban/1", "smd-hmm/1"), "m.json"); }),
+               Catch::Contains("m.json") && Catch::Contains("format") && Catch::Contains("smd-hmm/1"));
+    CHECK_THAT(test::error_of([&] { parse_laban_model(replaced("\"method\": \"nb\"", "\"method\": \"svm\""), "m.json"); }),
+               Catch::Contains("method") && Catch::Contains("'svm'"));
+    CHECK_THAT(test::error_of([&] { parse_laban_model(replaced("\"method\": \"nb\"", "\"method\": \"hmm-drive\""), "m.json"); }),
+               Catch::Contains("m.json"));
+    CHECK_THAT(test::error_of([&] {
+                   parse_laban_model(replaced("\"features\": \"euclidean\"", "\"features\": \"equi-affine\""), "m.json");
+               }),
+               Catch::Contains("classifier") && Catch::Contains("equi-affine"));
+    CHECK_THAT(test::error_of([&] { parse_laban_model(good.substr(0, good.size() / 2), "m.json"); }),
+               Catch::Contains("m.json: line") && Catch::Contains("invalid JSON"));
+    CHECK_THAT(test::error_of([] { read_laban_model(test::data_path("laban/no-such.laban.json")); }),
+               Catch::Contains("no-such.laban.json"));
+}

@@ -1,0 +1,198 @@
+#!/usr/bin/env bash
+# smd-laban as a user meets it. fit-hmm: the library's result (tests/data/laban/fit_hmm_expected.json,
+# which test_hmm_classifier.cpp checks against fit()), --init with 0 iterations returns the given
+# parameters, training resumed from a written model continues exactly, the log-likelihood history
+# never decreases, --tol -1 runs every iteration, --init disagreeing with --states / --topology /
+# --covariance is a usage error, bad data names the file, and no failed run leaves its output.
+# features: per-sample signals and the 50 statistics of a take segment. train / eval: the Drive and
+# Element HMM classifiers on rendered Effort gestures (smd-synth --effort), one performer trains and
+# the other tests; a class without examples is named; the model file is checked when read.
+#   test_smd_laban.sh TOOLS_DIR DATA_DIR
+set -uo pipefail
+tools=$1
+data=$2
+laban=$tools/smd-laban
+failures=0
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+scratch=$(mktemp -d)
+trap 'rm -rf "$scratch"' EXIT
+seqs=$data/laban/fit_hmm_data.json
+expected=$data/laban/fit_hmm_expected.json
+
+"$laban" --help | grep -q "fit-hmm" || fail "--help does not list fit-hmm"
+"$laban" fit-hmm --help | grep -q -- "--topology" || fail "fit-hmm --help does not list --topology"
+"$laban" --version | grep -qE '^smd-laban [0-9]+\.' || fail "--version"
+"$laban" >/dev/null 2>&1; rc=$?
+[[ $rc -eq 2 ]] || fail "no subcommand should be a usage error (2), got $rc"
+
+# Close enough: every number of two JSON documents within 1e-9 (relative), same shape.
+same_numbers() {
+  jq -n --slurpfile a "$1" --slurpfile b "$2" '
+    [$a[0], $b[0]] | map([paths(numbers) as $p | {p: $p, v: getpath($p)}]) as [$x, $y]
+    | ($x | length) == ($y | length) and
+      ([range($x | length)] | all(. as $i | $x[$i].p == $y[$i].p and
+        (($x[$i].v - $y[$i].v) | fabs) <= 1e-9 * ([1, ($y[$i].v | fabs)] | max)))' | grep -q true
+}
+nondecreasing() {
+  jq -e '.log_likelihood_history | . as $h |
+         all(range(1; length); $h[.] >= $h[. - 1] - 1e-9 * ($h[. - 1] | fabs))' "$1" >/dev/null
+}
+
+# The library's result.
+"$laban" fit-hmm "$seqs" --states 3 --topology ergodic --iterations 8 --tol -1 -o "$scratch/fit.json" ||
+  fail "fit-hmm failed"
+same_numbers "$scratch/fit.json" "$expected" || fail "fit-hmm differs from the library's fit (fit_hmm_expected.json)"
+jq -e '.format == "smd-hmm/1" and .covariance == "diag" and (.log_likelihood_history | length) == 9' \
+  "$scratch/fit.json" >/dev/null || fail "--tol -1 should run all 8 iterations (9 history entries)"
+nondecreasing "$scratch/fit.json" || fail "log-likelihood decreased: $(jq -c .log_likelihood_history "$scratch/fit.json")"
+# A positive tolerance stops early on this easy data.
+"$laban" fit-hmm "$seqs" --states 3 --topology ergodic --iterations 50 --tol 1e-3 -o "$scratch/tol.json" ||
+  fail "fit-hmm --tol failed"
+jq -e '(.log_likelihood_history | length) < 51' "$scratch/tol.json" >/dev/null || fail "--tol 1e-3 did not stop early"
+
+# --init with 0 iterations: the same parameters, and one history entry.
+"$laban" fit-hmm "$seqs" --init "$scratch/fit.json" --iterations 0 -o "$scratch/same.json" || fail "--init K=0 failed"
+[[ "$(jq -cS 'del(.log_likelihood_history)' "$scratch/same.json")" == \
+   "$(jq -cS 'del(.log_likelihood_history)' "$scratch/fit.json")" ]] || fail "--init with 0 iterations changed the model"
+jq -e '(.log_likelihood_history | length) == 1' "$scratch/same.json" >/dev/null || fail "K=0 history length"
+# 3 iterations, then 5 more from the written model, equal 8 at once (training starts exactly there).
+"$laban" fit-hmm "$seqs" --states 3 --topology ergodic --iterations 3 --tol -1 -o "$scratch/three.json" -q &&
+  "$laban" fit-hmm "$seqs" --init "$scratch/three.json" --states 3 --topology ergodic --iterations 5 --tol -1 \
+    -o "$scratch/resumed.json" || fail "resumed training failed"
+[[ "$(jq -c 'del(.log_likelihood_history)' "$scratch/resumed.json")" == \
+   "$(jq -c 'del(.log_likelihood_history)' "$scratch/fit.json")" ]] || fail "3 + 5 iterations differ from 8"
+# Left-to-right and full covariance.
+"$laban" fit-hmm "$seqs" --states 3 --topology left-right --covariance full --iterations 10 -o "$scratch/lr.json" ||
+  fail "left-right full fit failed"
+jq -e '.covariance == "full" and .start == [1, 0, 0] and .trans[0][2] == 0 and .trans[2] == [0, 0, 1]' \
+  "$scratch/lr.json" >/dev/null || fail "left-to-right structure lost: $(jq -c '{start, trans}' "$scratch/lr.json")"
+nondecreasing "$scratch/lr.json" || fail "full-covariance log-likelihood decreased"
+
+# Usage errors (2), nothing written.
+for args in "--states 3 --topology ergodic -o $scratch/u.json" \
+            "--states 3 --iterations 2 -o $scratch/u.json" \
+            "--states 3 --topology ergodic --iterations 2" \
+            "--states 3 --topology sideways --iterations 2 -o $scratch/u.json" \
+            "--init $scratch/fit.json --states 4 --iterations 2 -o $scratch/u.json" \
+            "--init $scratch/fit.json --topology left-right --iterations 2 -o $scratch/u.json" \
+            "--init $scratch/lr.json --covariance diag --iterations 2 -o $scratch/u.json"; do
+  # shellcheck disable=SC2086
+  "$laban" fit-hmm "$seqs" $args >/dev/null 2>"$scratch/err"; rc=$?
+  [[ $rc -eq 2 ]] || fail "fit-hmm $args: expected usage error 2, got $rc"
+done
+"$laban" fit-hmm "$seqs" --init "$scratch/fit.json" --states 4 --iterations 2 -o "$scratch/u.json" 2>"$scratch/err"
+grep -q "states 4 disagrees with .*fit.json, which has 3 states; omit --states with --init" "$scratch/err" ||
+  fail "--states mismatch message: $(cat "$scratch/err")"
+"$laban" fit-hmm "$seqs" --init "$scratch/fit.json" --topology left-right --iterations 2 -o "$scratch/u.json" \
+  2>"$scratch/err"
+grep -q "topology left-right disagrees with .*fit.json, whose transitions are ergodic" "$scratch/err" ||
+  fail "--topology mismatch message: $(cat "$scratch/err")"
+[[ -e "$scratch/u.json" ]] && fail "a usage error left its output"
+
+# Bad input (1), the file named, nothing written.
+printf '{"sequences": [[[1, 2], [3, 4]], [[5, 6], [7]]]}' >"$scratch/ragged.json"
+"$laban" fit-hmm "$scratch/ragged.json" --states 1 --topology ergodic --iterations 2 -o "$scratch/out.json" \
+  2>"$scratch/err"; rc=$?
+[[ $rc -eq 1 ]] || fail "ragged data should exit 1, got $rc"
+grep -q "ragged.json: sequences\[1\]\[1\]: has 1 entries, expected 2" "$scratch/err" || fail "ragged: $(cat "$scratch/err")"
+printf '{"sequences": [[[1, 2], [3, 4' >"$scratch/cut.json"
+"$laban" fit-hmm "$scratch/cut.json" --states 1 --topology ergodic --iterations 2 -o "$scratch/out.json" \
+  2>"$scratch/err"; rc=$?
+[[ $rc -eq 1 ]] && grep -q "cut.json" "$scratch/err" || fail "truncated data: $rc $(cat "$scratch/err")"
+printf '{"sequences": [[[1], [2], [3]], [[4], [5]]]}' >"$scratch/short.json"
+"$laban" fit-hmm "$scratch/short.json" --states 3 --topology left-right --iterations 2 -o "$scratch/out.json" \
+  2>"$scratch/err"; rc=$?
+[[ $rc -eq 1 ]] && grep -q "short.json: sequence 1: has 2 frames, fewer than the 3 states" "$scratch/err" ||
+  fail "short sequence: $rc $(cat "$scratch/err")"
+printf '{"sequences": [[[1], [2], [3]]]}' >"$scratch/one_d.json"
+"$laban" fit-hmm "$scratch/one_d.json" --init "$scratch/fit.json" --iterations 2 -o "$scratch/out.json" \
+  2>"$scratch/err"; rc=$?
+[[ $rc -eq 1 ]] && grep -q "one_d.json: sequence 0: has 1 features, expected 2" "$scratch/err" ||
+  fail "dimension mismatch: $rc $(cat "$scratch/err")"
+jq '.trans[0][0] = 2' "$scratch/fit.json" >"$scratch/badmodel.json"
+"$laban" fit-hmm "$seqs" --init "$scratch/badmodel.json" --iterations 2 -o "$scratch/out.json" 2>"$scratch/err"; rc=$?
+[[ $rc -eq 1 ]] && grep -q "badmodel.json: trans\[0\]" "$scratch/err" || fail "bad model: $rc $(cat "$scratch/err")"
+"$laban" fit-hmm "$scratch/missing.json" --states 2 --topology ergodic --iterations 2 -o "$scratch/out.json" \
+  2>"$scratch/err"; rc=$?
+[[ $rc -eq 1 ]] && grep -q "missing.json" "$scratch/err" || fail "missing data file: $rc $(cat "$scratch/err")"
+[[ -e "$scratch/out.json" ]] && fail "a failed run left its output"
+# Standard input.
+"$laban" fit-hmm - --states 2 --topology ergodic --iterations 1 -o - <"$seqs" | jq -e '.format == "smd-hmm/1"' \
+  >/dev/null || fail "fit-hmm from standard input"
+
+# features: per-sample signals of a segment, in fit-hmm's data format, and the statistics.
+take=$data/../../data/examples/main.smd.json
+"$laban" features "$take" --first 2 --last 9 -o "$scratch/f.json" || fail "features failed"
+jq -e '(.names | length) == 25 and (.sequences | length) == 1 and (.sequences[0] | length) == 8 and
+       (.sequences[0][0] | length) == 25 and .first == 2 and .last == 9' "$scratch/f.json" >/dev/null ||
+  fail "features: $(jq -c '{names: (.names | length), first, last}' "$scratch/f.json")"
+"$laban" features "$take" --sets euclidean+equi-affine -o "$scratch/f2.json" || fail "features --sets failed"
+jq -e '.names[0] == "speed" and (.names | length) == 7 and .sets == "euclidean+equi-affine"' "$scratch/f2.json" \
+  >/dev/null || fail "features --sets: $(jq -c .names "$scratch/f2.json")"
+"$laban" fit-hmm "$scratch/f2.json" --states 2 --topology left-right --iterations 3 -q -o "$scratch/f2.hmm.json" ||
+  fail "fit-hmm does not read the features output"
+"$laban" features "$take" --stats -o "$scratch/s.json" || fail "features --stats failed"
+jq -e '(.names | length) == 50 and (.statistics | length) == 50 and .names[0] == "speed_mean"' "$scratch/s.json" \
+  >/dev/null || fail "features --stats: $(jq -c '.names[0:2]' "$scratch/s.json")"
+"$laban" features "$take" --first 2 -o "$scratch/x.json" >/dev/null 2>&1; rc=$?
+[[ $rc -eq 2 ]] || fail "--first without --last should be a usage error, got $rc"
+"$laban" features "$take" --first 2 --last 100000 -o "$scratch/x.json" 2>"$scratch/err"; rc=$?
+[[ $rc -eq 1 ]] && grep -q "main.smd.json.*not inside" "$scratch/err" || fail "range out of the track: $rc $(cat "$scratch/err")"
+"$laban" features "$take" --sets sideways -o "$scratch/x.json" 2>"$scratch/err"; rc=$?
+[[ $rc -eq 1 ]] || fail "unknown feature set should exit 1, got $rc"
+"$laban" features "$data/golden/take.smd.json" -o "$scratch/x.json" 2>"$scratch/err"; rc=$?
+[[ $rc -eq 1 ]] && grep -q "take.smd.json: has 2 tracks ('left', 'right'); name one with --track" "$scratch/err" ||
+  fail "two tracks without --track: $rc $(cat "$scratch/err")"
+"$laban" features "$data/golden/take.smd.json" --track right -o "$scratch/r.json" || fail "features --track right"
+jq -e '.track == "right" and (.sequences[0] | length) == 3' "$scratch/r.json" >/dev/null || fail "--track right"
+[[ -e "$scratch/x.json" ]] && fail "a failed features run left its output"
+
+# train / eval on rendered Effort gestures: p1 trains, p2 tests.
+"$tools/smd-synth" --effort "$scratch/effort" --performers 2 --repetitions 1 --free 0 --seed 5 -q ||
+  fail "smd-synth --effort failed"
+manifest=$scratch/effort/dataset.json
+for p in p1 p2; do
+  jq --arg p "$p" '.examples |= map(select(.performer == $p))' "$manifest" >"$scratch/effort/$p.json"
+done
+"$laban" train --method hmm-drive --features euclidean+equi-affine --variants 4 --iterations 5 -q \
+  "$scratch/effort/p1.json" -o "$scratch/drive.laban.json" || fail "train hmm-drive failed"
+jq -e '.format == "smd-laban/1" and .method == "hmm-drive" and .features == "euclidean+equi-affine" and
+       .classifier.classifier == "hmm-drive" and
+       (.classifier.models | length) == 8 and .classifier.models[0].class == "Punch" and
+       .classifier.models[0].format == "smd-hmm/1" and (.classifier.models[0].start | length) == 6 and
+       (.classifier.standardization.names | length) == 7 and
+       .provenance.examples == 88 and .provenance.variants == 4' "$scratch/drive.laban.json" >/dev/null ||
+  fail "drive model: $(jq -c '{format, method, features, provenance}' "$scratch/drive.laban.json")"
+"$laban" eval --model "$scratch/drive.laban.json" "$scratch/effort/p2.json" --json -o "$scratch/eval.json" ||
+  fail "eval failed"
+jq -e '.examples == 88 and .time.accuracy >= 0.8 and .drive.accuracy >= 0.3 and .drive.total == 88 and
+       (.drive.columns | length) == 9 and (.state.confusion | length) == 4' "$scratch/eval.json" >/dev/null ||
+  fail "drive eval: $(jq -c '{examples, time: .time.accuracy, drive: .drive.accuracy}' "$scratch/eval.json")"
+"$laban" eval --model "$scratch/drive.laban.json" "$scratch/effort/p2.json" >"$scratch/eval.txt" || fail "eval (text)"
+grep -q "^hmm-drive (euclidean+equi-affine) on .*p2.json" "$scratch/eval.txt" && grep -q "Drive confusion" "$scratch/eval.txt" ||
+  fail "eval text: $(head -3 "$scratch/eval.txt")"
+"$laban" train --method hmm-element --features euclidean --variants 2 --iterations 3 -q "$scratch/effort/p1.json" \
+  -o "$scratch/element.laban.json" || fail "train hmm-element failed"
+jq -e '.method == "hmm-element" and ([.classifier.models[].class] == ["Direct", "Indirect", "Sudden", "Sustained",
+       "Strong", "Light"])' "$scratch/element.laban.json" >/dev/null || fail "element model classes"
+"$laban" eval --model "$scratch/element.laban.json" "$scratch/effort/p2.json" --json | jq -e '.time.accuracy >= 0.8' \
+  >/dev/null || fail "element eval"
+# No Punch example: the class is named, nothing is written.
+jq '.examples |= map(select(.take | test("-punch-") | not))' "$scratch/effort/p1.json" \
+  >"$scratch/effort/no_punch.json"
+"$laban" train --method hmm-drive "$scratch/effort/no_punch.json" -o "$scratch/never.json" -q 2>"$scratch/err"; rc=$?
+[[ $rc -eq 1 ]] && grep -q "no_punch.json: Drive Punch (Direct/Sudden/Strong) has 0 examples; need at least 2" \
+  "$scratch/err" || fail "no Punch: $rc $(cat "$scratch/err")"
+"$laban" train --method hmm-tree "$scratch/effort/p1.json" -o "$scratch/never.json" >/dev/null 2>&1; rc=$?
+[[ $rc -eq 2 ]] || fail "unknown --method should be a usage error, got $rc"
+"$laban" train "$scratch/effort/p1.json" -o "$scratch/never.json" >/dev/null 2>&1; rc=$?
+[[ $rc -eq 2 ]] || fail "train without --method should be a usage error, got $rc"
+jq '.classifier.models[2].trans[0] = [0.5]' "$scratch/drive.laban.json" >"$scratch/broken.laban.json"
+"$laban" eval --model "$scratch/broken.laban.json" "$scratch/effort/p2.json" -o "$scratch/never.json" \
+  2>"$scratch/err"; rc=$?
+[[ $rc -eq 1 ]] && grep -q "broken.laban.json: models\[2\].trans\[0\]: has 1 entries, expected 6" "$scratch/err" ||
+  fail "broken model: $rc $(cat "$scratch/err")"
+[[ -e "$scratch/never.json" ]] && fail "a failed train or eval left its output"
+
+echo "smd-laban: $failures failure(s)"
+[[ $failures -eq 0 ]]
