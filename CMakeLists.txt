@@ -24,6 +24,7 @@ add_subdirectory(libs/smd)
 add_subdirectory(libs/recognition)
 add_subdirectory(libs/animation)
 add_subdirectory(libs/laban)
+add_subdirectory(libs/devices)
 
 if(SMD_BUILD_TOOLS)
   add_subdirectory(tools)

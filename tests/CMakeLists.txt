@@ -75,3 +75,9 @@ target_include_directories(smd_laban_tests PRIVATE ${PROJECT_SOURCE_DIR}/libs/la
 target_link_libraries(smd_laban_tests PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(smd_laban_tests PRIVATE SMD_LABAN_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}/laban")
 catch_discover_tests(smd_laban_tests TEST_PREFIX "laban: " WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+
+file(GLOB SMD_DEVICES_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/devices/test_*.cpp)
+add_executable(smd_devices_tests ${SMD_DEVICES_TESTS})
+target_link_libraries(smd_devices_tests PRIVATE smd_test_main smd::devices nlohmann_json::nlohmann_json)
+smd_target_warnings(smd_devices_tests)
+catch_discover_tests(smd_devices_tests TEST_PREFIX "devices: " WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

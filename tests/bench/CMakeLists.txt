@@ -2,6 +2,7 @@
 file(GLOB SMD_BENCHES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
 # bench_hmm_ghmm.cpp times GHMM as well: built only when GHMM is found (below).
 list(FILTER SMD_BENCHES EXCLUDE REGEX "bench_hmm_ghmm\\.cpp$")
+list(FILTER SMD_BENCHES EXCLUDE REGEX "bench_devices\\.cpp$") # its own link line (below)
 foreach(source IN LISTS SMD_BENCHES)
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
@@ -22,3 +23,8 @@ else()
   message(STATUS "GHMM not found (libghmm-dev): bench_hmm_ghmm is not built")
 endif()
 
+# The recorder's ingestion and latency: only smd::devices (and a thread for its UDP sender).
+find_package(Threads REQUIRED)
+add_executable(bench_devices bench_devices.cpp)
+target_link_libraries(bench_devices PRIVATE smd::devices Threads::Threads benchmark::benchmark benchmark::benchmark_main)
+smd_target_warnings(bench_devices)

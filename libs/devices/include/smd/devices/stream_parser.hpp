@@ -1,0 +1,70 @@
+#pragma once
+// Incremental parser of smd-stream/1 JSON Lines (DESIGN §4), the wire format of the stdin and udp
+// devices and of replayed captures. A streaming state machine (DESIGN §6.3): push() bytes as they
+// come (lines may span pushes), finish() at the end of the input (or of a datagram), reset().
+//
+// Line format, one JSON object a line ('\n' ends a line, a '\r' before it is ignored):
+//   header (optional, any time):  {"format":"smd-stream/1","rate_hz":90,"units":"m",
+//                                  "tracks":[{"id":"left","character":"knight"}]}
+//   record:                       {"track":"left","t":0.011,"p":[x,y,z],"q":[w,x,y,z]}
+// t is the sender's time stamp in seconds; p is the position in the header's units (metres unless
+// "units" says "cm" or "mm"), world frame +Y up; q is the unit quaternion prop → world in the order
+// w, x, y, z (scalar first, as in the take files; not the x, y, z, w order of some engines). Other
+// members are ignored. A record's track needs no header entry: a new id adds a track.
+//
+// A line that is not such a header or record (bad JSON, a missing member, a non-finite number, a
+// quaternion whose norm is not within kQuaternionNormTolerance of 1) is counted and skipped, with a
+// located warning; in strict mode (replayed files) it throws smd::Error instead.
+
+#include <smd/devices/device.hpp>
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace smd::devices {
+
+class StreamParser {
+public:
+    // `source` names the input in warnings and errors ("<stdin>", "udp 127.0.0.1:9000", a path).
+    explicit StreamParser(std::string source, bool strict = false);
+
+    // Parses the complete lines of `bytes` (the rest waits for the next push), appending records as
+    // samples stamped `arrival`, with DeviceSample::track indexing tracks().
+    void push(std::string_view bytes, Clock::time_point arrival, std::vector<DeviceSample>& out);
+    // Parses a pending unterminated line (end of input, end of a datagram).
+    void finish(Clock::time_point arrival, std::vector<DeviceSample>& out);
+    void reset();
+
+    const std::vector<TrackInfo>& tracks() const noexcept { return m_tracks; }
+    double rate_hz() const noexcept { return m_rate_hz; }           // the last header's, 0 before any
+    const std::string& device() const noexcept { return m_device; } // the last header's "device"
+    std::uint64_t headers() const noexcept { return m_headers; }    // header lines seen
+    std::uint64_t lines() const noexcept { return m_line; }
+    std::uint64_t records() const noexcept { return m_records; }
+    std::uint64_t malformed() const noexcept { return m_malformed; }
+    const std::vector<std::string>& warnings() const noexcept { return m_warnings; }
+
+private:
+    void parse_line(std::string_view line, Clock::time_point arrival, std::vector<DeviceSample>& out);
+    void add_record(std::string_view id, double t, const double* p, const double* q, Clock::time_point arrival,
+                    std::vector<DeviceSample>& out);
+    void reject(const std::string& message);
+    std::uint32_t track_index(std::string_view id);
+
+    std::string m_source;
+    bool m_strict;
+    std::string m_pending; // an incomplete line carried to the next push
+    std::vector<TrackInfo> m_tracks;
+    double m_rate_hz = 0.0;
+    std::string m_device;
+    double m_units_per_metre = 1.0;
+    std::uint64_t m_line = 0;
+    std::uint64_t m_headers = 0;
+    std::uint64_t m_records = 0;
+    std::uint64_t m_malformed = 0;
+    std::vector<std::string> m_warnings;
+};
+
+} // namespace smd::devices

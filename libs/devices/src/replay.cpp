@@ -1,0 +1,169 @@
+// The replay driver (replay:FILE): a take (smd-take/1, read whole at open) or a capture
+// (smd-stream/1, read incrementally as it plays, so that long captures start at once and a bad line
+// deep in a file ends the replay there, with what came before delivered). The sample stamped t is
+// due at origin + t / speed; speed 0 delivers as fast as the reader takes them.
+#include "drivers.hpp"
+
+#include <smd/devices/stream_parser.hpp>
+#include <smd/io.hpp>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <utility>
+
+#include <fcntl.h>
+#include <unistd.h>
+
+namespace smd::devices::detail {
+
+namespace {
+
+constexpr std::size_t kChunk = 1 << 16;
+constexpr std::size_t kFastBatch = 4096; // at speed 0, per read(), so the recorder stays responsive
+
+class ReplayDevice final : public Device {
+public:
+    ReplayDevice(const DeviceSpec& spec, const OpenOptions& options)
+        : Device(spec.text), m_path(spec.path), m_speed(options.speed), m_parser(spec.path, /*strict=*/true) {
+        if (!(m_speed >= 0.0)) throw SpecError("device '" + spec.text + "': the replay speed must be >= 0");
+        do {
+            m_fd = ::open(m_path.c_str(), O_RDONLY | O_CLOEXEC);
+        } while (m_fd < 0 && errno == EINTR);
+        if (m_fd < 0) throw Error(Location{m_path, {}, {}, {}}, std::string("cannot open: ") + std::strerror(errno));
+        // A capture declares its format on its first line; anything else is read as a take.
+        std::string head;
+        while (head.find('\n') == std::string::npos && !m_eof)
+            read_chunk(head);
+        const std::string first_line = head.substr(0, head.find('\n'));
+        if (detect_format(first_line) == Format::Stream) {
+            m_parser.push(head, Clock::time_point{}, m_queue); // may throw: a bad file fails to open
+            if (m_eof) {
+                m_parser.finish(Clock::time_point{}, m_queue);
+                close_file();
+            }
+            sync_tracks();
+            if (!m_parser.device().empty()) m_description = m_parser.device();
+            return;
+        }
+        close_file();
+        Take take = read_any_take(m_path); // throws Error naming the file and the place
+        m_description = take.device.empty() ? "replay of " + m_path : take.device;
+        m_nominal_rate_hz = take.rate_hz;
+        std::vector<std::size_t> next(take.tracks.size(), 0);
+        for (const Track& track : take.tracks)
+            m_tracks.push_back({track.id, track.character, track.extra_json});
+        // Merge the tracks by time (ties to the earlier track), as format_stream orders a capture.
+        for (;;) {
+            std::size_t best = take.tracks.size();
+            for (std::size_t i = 0; i < take.tracks.size(); ++i) {
+                if (next[i] >= take.tracks[i].samples.size()) continue;
+                if (best == take.tracks.size() ||
+                    take.tracks[i].samples[next[i]].t < take.tracks[best].samples[next[best]].t)
+                    best = i;
+            }
+            if (best == take.tracks.size()) break;
+            DeviceSample s;
+            s.track = static_cast<std::uint32_t>(best);
+            s.sample = take.tracks[best].samples[next[best]++];
+            m_queue.push_back(s);
+        }
+        m_eof = true;
+    }
+    ~ReplayDevice() override { close_file(); }
+
+    std::string describe() const override { return m_description; }
+
+    Clock::time_point next_due() const noexcept override {
+        if (m_next < m_queue.size()) return due(m_queue[m_next].sample.t);
+        return m_origin; // more to read, an error to report, or the end: due now
+    }
+
+protected:
+    void on_start(Clock::time_point origin) override { m_origin = origin; }
+
+    bool on_read(std::vector<DeviceSample>& out, Clock::time_point now) override {
+        std::size_t delivered = 0;
+        for (;;) {
+            if (m_next == m_queue.size()) {
+                if (!m_error.empty()) throw Error(m_error);
+                if (m_eof) return false;
+                refill();
+                continue;
+            }
+            if (m_speed == 0.0 ? delivered == kFastBatch : due(m_queue[m_next].sample.t) > now) return true;
+            DeviceSample s = m_queue[m_next++];
+            s.arrival = now;
+            out.push_back(s);
+            ++delivered;
+        }
+    }
+
+    void on_stop() override { close_file(); }
+
+private:
+    Clock::time_point due(double t) const noexcept {
+        if (m_speed == 0.0) return m_origin;
+        const auto offset = std::chrono::duration<double>(std::max(t, 0.0) / m_speed);
+        return m_origin + std::chrono::duration_cast<Clock::duration>(offset);
+    }
+
+    void read_chunk(std::string& into) {
+        char buffer[kChunk];
+        for (;;) {
+            const ssize_t got = ::read(m_fd, buffer, sizeof buffer);
+            if (got < 0 && errno == EINTR) continue;
+            if (got < 0) throw Error(Location{m_path, {}, {}, {}}, std::string("cannot read: ") + std::strerror(errno));
+            if (got == 0) m_eof = true;
+            into.append(buffer, static_cast<std::size_t>(got));
+            return;
+        }
+    }
+
+    // Parses the next chunk of a capture; a bad line is remembered and reported once the samples
+    // before it have been delivered.
+    void refill() {
+        m_queue.clear();
+        m_next = 0;
+        try {
+            std::string chunk;
+            read_chunk(chunk);
+            m_parser.push(chunk, Clock::time_point{}, m_queue);
+            if (m_eof) m_parser.finish(Clock::time_point{}, m_queue);
+        } catch (const Error& e) {
+            m_error = e.what();
+            m_eof = true;
+        }
+        sync_tracks();
+        if (m_eof) close_file();
+    }
+
+    void sync_tracks() {
+        m_tracks = m_parser.tracks();
+        m_nominal_rate_hz = m_parser.rate_hz();
+        m_counters.malformed_lines = m_parser.malformed();
+    }
+
+    void close_file() noexcept {
+        if (m_fd >= 0) ::close(std::exchange(m_fd, -1));
+    }
+
+    std::string m_path;
+    double m_speed;
+    StreamParser m_parser;
+    int m_fd = -1;
+    bool m_eof = false;
+    std::string m_description = "replay of " + m_path;
+    std::vector<DeviceSample> m_queue;
+    std::size_t m_next = 0;
+    std::string m_error;
+    Clock::time_point m_origin{};
+};
+
+} // namespace
+
+std::unique_ptr<Device> open_replay(const DeviceSpec& spec, const OpenOptions& options) {
+    return std::make_unique<ReplayDevice>(spec, options);
+}
+
+} // namespace smd::devices::detail

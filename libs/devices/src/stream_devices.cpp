@@ -1,0 +1,186 @@
+// The stream drivers: smd-stream/1 JSON Lines (stream_parser.hpp) on standard input (`stdin`) or in
+// UDP datagrams (`udp:HOST:PORT`, one or more whole lines a datagram; a line never spans two).
+// Both are read only when poll(2) says so, so one thread serves any number of devices. UDP binds the
+// loopback address unless told otherwise: accepting poses from the network is a deliberate choice.
+#include "drivers.hpp"
+
+#include <smd/devices/stream_parser.hpp>
+
+#include <cerrno>
+#include <cstring>
+#include <utility>
+#include <vector>
+
+#include <arpa/inet.h>
+#include <fcntl.h>
+#include <netdb.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <sys/uio.h>
+#include <unistd.h>
+
+namespace smd::devices::detail {
+
+namespace {
+
+constexpr std::size_t kBuffer = 1 << 16; // the largest UDP payload
+
+// What stdin and udp share: the parser as track table and counters.
+class StreamDevice : public Device {
+public:
+    std::string describe() const override { return m_name; }
+
+protected:
+    StreamDevice(std::string spec, std::string name)
+        : Device(std::move(spec)), m_name(name), m_parser(std::move(name)) {}
+
+    // Copies what the parser learnt, only when it changed (new track, header, malformed line).
+    void sync() {
+        if (m_tracks.size() != m_parser.tracks().size() || m_headers != m_parser.headers()) {
+            m_tracks = m_parser.tracks();
+            m_nominal_rate_hz = m_parser.rate_hz();
+            m_headers = m_parser.headers();
+        }
+        if (m_counters.malformed_lines != m_parser.malformed()) {
+            m_counters.malformed_lines = m_parser.malformed();
+            m_counters.warnings = m_parser.warnings();
+        }
+    }
+
+    [[noreturn]] void fail(const std::string& what, int error) const {
+        throw Error(Location{m_name, {}, {}, {}}, what + ": " + std::strerror(error));
+    }
+
+    std::string m_name;
+    StreamParser m_parser;
+    std::uint64_t m_headers = 0;
+};
+
+class StdinDevice final : public StreamDevice {
+public:
+    explicit StdinDevice(const DeviceSpec& spec) : StreamDevice(spec.text, "<stdin>") {}
+    int wait_fd() const noexcept override { return STDIN_FILENO; }
+
+protected:
+    void on_start(Clock::time_point) override {}
+
+    bool on_read(std::vector<DeviceSample>& out, Clock::time_point now) override {
+        char buffer[kBuffer];
+        ssize_t got = 0;
+        do {
+            got = ::read(STDIN_FILENO, buffer, sizeof buffer);
+        } while (got < 0 && errno == EINTR);
+        if (got < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) return true;
+        if (got < 0) fail("cannot read", errno);
+        if (got == 0) {
+            m_parser.finish(now, out);
+            sync();
+            return false;
+        }
+        m_parser.push(std::string_view(buffer, static_cast<std::size_t>(got)), now, out);
+        sync();
+        return true;
+    }
+};
+
+class UdpDevice final : public StreamDevice {
+public:
+    explicit UdpDevice(const DeviceSpec& spec)
+        : StreamDevice(spec.text, "udp " + spec.host + ":" + std::to_string(spec.port)) {
+        addrinfo hints{};
+        hints.ai_family = AF_UNSPEC;
+        hints.ai_socktype = SOCK_DGRAM;
+        hints.ai_flags = AI_PASSIVE | AI_NUMERICSERV;
+        addrinfo* found = nullptr;
+        const std::string port = std::to_string(spec.port);
+        if (const int rc = ::getaddrinfo(spec.host.c_str(), port.c_str(), &hints, &found); rc != 0)
+            throw Error(Location{m_name, {}, {}, {}}, std::string("cannot resolve the host: ") + ::gai_strerror(rc));
+        int error = 0;
+        for (const addrinfo* a = found; a != nullptr && m_fd < 0; a = a->ai_next) {
+            const int fd = ::socket(a->ai_family, a->ai_socktype | SOCK_NONBLOCK | SOCK_CLOEXEC, a->ai_protocol);
+            if (fd < 0) {
+                error = errno;
+                continue;
+            }
+            if (::bind(fd, a->ai_addr, a->ai_addrlen) != 0) {
+                error = errno;
+                ::close(fd);
+                continue;
+            }
+            m_fd = fd;
+        }
+        ::freeaddrinfo(found);
+        if (m_fd < 0) fail("cannot bind", error);
+        // Room for bursts while the recorder writes: 1 MiB (the kernel caps it at rmem_max).
+        const int size = 1 << 20;
+        ::setsockopt(m_fd, SOL_SOCKET, SO_RCVBUF, &size, sizeof size);
+        sockaddr_storage bound{};
+        socklen_t length = sizeof bound;
+        if (::getsockname(m_fd, reinterpret_cast<sockaddr*>(&bound), &length) == 0) {
+            if (bound.ss_family == AF_INET) m_port = ntohs(reinterpret_cast<const sockaddr_in*>(&bound)->sin_port);
+            if (bound.ss_family == AF_INET6) m_port = ntohs(reinterpret_cast<const sockaddr_in6*>(&bound)->sin6_port);
+        }
+        m_name = "udp " + spec.host + ":" + std::to_string(m_port);
+        m_parser = StreamParser(m_name);
+        for (unsigned i = 0; i < kBatch; ++i) {
+            m_vectors[i] = {m_buffers.data() + i * kBuffer, kBuffer};
+            m_headers_mm[i] = {};
+            m_headers_mm[i].msg_hdr.msg_iov = &m_vectors[i];
+            m_headers_mm[i].msg_hdr.msg_iovlen = 1;
+        }
+    }
+    ~UdpDevice() override {
+        if (m_fd >= 0) ::close(m_fd);
+    }
+    int wait_fd() const noexcept override { return m_fd; }
+    std::uint16_t port() const noexcept { return m_port; }
+
+protected:
+    void on_start(Clock::time_point) override {}
+
+    bool on_read(std::vector<DeviceSample>& out, Clock::time_point) override {
+        // recvmmsg: every queued datagram (up to kBatch) in one call. Bounded, so that other devices
+        // are served too; poll() says when more is there.
+        for (int round = 0; round < 32; ++round) {
+            int got = 0;
+            do {
+                got = ::recvmmsg(m_fd, m_headers_mm.data(), kBatch, MSG_DONTWAIT, nullptr);
+            } while (got < 0 && errno == EINTR);
+            if (got < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) break;
+            if (got < 0) fail("cannot receive", errno);
+            const Clock::time_point arrival = Clock::now();
+            for (int i = 0; i < got; ++i) {
+                const std::size_t n = m_headers_mm[i].msg_len;
+                m_parser.push(std::string_view(m_buffers.data() + i * kBuffer, n), arrival, out);
+                m_parser.finish(arrival, out);
+            }
+            if (got < static_cast<int>(kBatch)) break;
+        }
+        sync();
+        return true;
+    }
+
+    void on_stop() override {
+        if (m_fd >= 0) ::close(std::exchange(m_fd, -1));
+    }
+
+private:
+    static constexpr unsigned kBatch = 16;
+    int m_fd = -1;
+    std::uint16_t m_port = 0;
+    std::vector<char> m_buffers = std::vector<char>(kBatch * kBuffer);
+    std::vector<iovec> m_vectors = std::vector<iovec>(kBatch);
+    std::vector<mmsghdr> m_headers_mm = std::vector<mmsghdr>(kBatch);
+};
+
+} // namespace
+
+std::unique_ptr<Device> open_stdin(const DeviceSpec& spec) { return std::make_unique<StdinDevice>(spec); }
+std::unique_ptr<Device> open_udp(const DeviceSpec& spec) { return std::make_unique<UdpDevice>(spec); }
+
+std::uint16_t udp_port(const Device& device) noexcept {
+    const auto* udp = dynamic_cast<const UdpDevice*>(&device);
+    return udp != nullptr ? udp->port() : 0;
+}
+
+} // namespace smd::devices::detail

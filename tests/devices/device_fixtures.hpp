@@ -1,0 +1,102 @@
+#pragma once
+// Shared by the device tests: random takes whose numbers use all 17 digits, exact comparison of
+// samples, and a scripted device for the recorder's rules.
+#include <smd/devices/device.hpp>
+#include <smd/take.hpp>
+
+#include "test_support.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cstring>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace smd::devices::test {
+
+// `tracks` tracks of `n` samples at `rate_hz`, times k / rate (+ a jitter), random poses.
+inline Take random_take(std::uint64_t seed, std::size_t tracks, std::size_t n, double rate_hz) {
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> pos(-2.0, 2.0), jitter(0.0, 0.2 / rate_hz);
+    Take take;
+    take.rate_hz = rate_hz;
+    take.device = "test-device";
+    for (std::size_t k = 0; k < tracks; ++k) {
+        Track track;
+        track.id = "prop-" + std::to_string(k);
+        track.character = k == 0 ? "knight" : "";
+        for (std::size_t i = 0; i < n; ++i) {
+            Sample s;
+            s.t = static_cast<double>(i) / rate_hz + jitter(rng);
+            s.p = {pos(rng), pos(rng), pos(rng)};
+            s.q = smd::test::random_rotation(rng);
+            track.samples.push_back(s);
+        }
+        take.tracks.push_back(std::move(track));
+    }
+    return take;
+}
+
+inline bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+inline bool same_sample(const Sample& a, const Sample& b) {
+    return same_bits(a.t, b.t) && same_bits(a.p.x, b.p.x) && same_bits(a.p.y, b.p.y) && same_bits(a.p.z, b.p.z) &&
+           same_bits(a.q.w, b.q.w) && same_bits(a.q.x, b.q.x) && same_bits(a.q.y, b.q.y) && same_bits(a.q.z, b.q.z);
+}
+
+// Every track of `expected` is in `got` with the same id and bit-identical samples.
+inline void require_same_samples(const Take& got, const Take& expected) {
+    REQUIRE(got.tracks.size() == expected.tracks.size());
+    for (const Track& e : expected.tracks) {
+        const Track* g = got.find(e.id);
+        INFO("track " << e.id);
+        REQUIRE(g != nullptr);
+        REQUIRE(g->samples.size() == e.samples.size());
+        for (std::size_t i = 0; i < e.samples.size(); ++i) {
+            INFO("sample " << i);
+            REQUIRE(same_sample(g->samples[i], e.samples[i]));
+        }
+    }
+}
+
+// A device that delivers a script of samples, one batch per read, then ends (or fails).
+class ScriptedDevice final : public Device {
+public:
+    ScriptedDevice(std::vector<TrackInfo> tracks, std::vector<std::vector<DeviceSample>> batches, double rate_hz = 0.0,
+                   std::string failure = {})
+        : Device("scripted"), m_batches(std::move(batches)), m_failure(std::move(failure)) {
+        m_tracks = std::move(tracks);
+        m_nominal_rate_hz = rate_hz;
+    }
+    std::string describe() const override { return "scripted"; }
+    Clock::time_point next_due() const noexcept override { return Clock::time_point::min(); }
+
+protected:
+    void on_start(Clock::time_point) override {}
+    bool on_read(std::vector<DeviceSample>& out, Clock::time_point now) override {
+        if (m_next == m_batches.size()) {
+            if (!m_failure.empty()) throw Error(m_failure);
+            return false;
+        }
+        for (DeviceSample s : m_batches[m_next++]) {
+            s.arrival = now;
+            out.push_back(s);
+        }
+        return true;
+    }
+
+private:
+    std::vector<std::vector<DeviceSample>> m_batches;
+    std::size_t m_next = 0;
+    std::string m_failure;
+};
+
+inline DeviceSample at(std::uint32_t track, double t) {
+    DeviceSample s;
+    s.track = track;
+    s.sample.t = t;
+    return s;
+}
+
+} // namespace smd::devices::test
