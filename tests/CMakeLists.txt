@@ -58,12 +58,13 @@ smd_target_warnings(smd_laban_tests)
 # GHMM (Debian libghmm-dev), the independent implementation of the differential HMM test; without
 # it that test warns that it was skipped.
 # Debian's libghmm1 calls ATLAS's clapack_* entry points but links the generic liblapack.so.3, which
-# lacks them: the test supplies them over LAPACK's Fortran routines (test_hmm_ghmm.cpp).
+# lacks them: support/ghmm_clapack.cpp supplies them over LAPACK's Fortran routines.
 find_path(SMD_GHMM_INCLUDE_DIR ghmm/smodel.h)
 find_library(SMD_GHMM_LIBRARY ghmm)
 find_library(SMD_LAPACK_LIBRARY lapack)
 if(SMD_GHMM_INCLUDE_DIR AND SMD_GHMM_LIBRARY AND SMD_LAPACK_LIBRARY)
   target_include_directories(smd_laban_tests SYSTEM PRIVATE ${SMD_GHMM_INCLUDE_DIR})
+  target_sources(smd_laban_tests PRIVATE support/ghmm_clapack.cpp)
   target_link_libraries(smd_laban_tests PRIVATE ${SMD_GHMM_LIBRARY} ${SMD_LAPACK_LIBRARY})
   target_compile_definitions(smd_laban_tests PRIVATE SMD_HAVE_GHMM=1)
 else()

@@ -10,13 +10,13 @@ foreach(source IN LISTS SMD_BENCHES)
   target_compile_definitions(${name} PRIVATE SMD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
 
-# Baum–Welch against GHMM (Debian libghmm-dev), with the clapack_* shim of tests/laban/test_hmm_ghmm.cpp
+# Baum–Welch against GHMM (Debian libghmm-dev), with the clapack_* shim of tests/support/ghmm_clapack.cpp
 # (the same find logic as tests/CMakeLists.txt). Its own main prints the ratios after the runs.
 find_path(SMD_GHMM_INCLUDE_DIR ghmm/smodel.h)
 find_library(SMD_GHMM_LIBRARY ghmm)
 find_library(SMD_LAPACK_LIBRARY lapack)
 if(SMD_GHMM_INCLUDE_DIR AND SMD_GHMM_LIBRARY AND SMD_LAPACK_LIBRARY)
-  add_executable(bench_hmm_ghmm bench_hmm_ghmm.cpp)
+  add_executable(bench_hmm_ghmm bench_hmm_ghmm.cpp ${CMAKE_CURRENT_SOURCE_DIR}/../support/ghmm_clapack.cpp)
   target_include_directories(bench_hmm_ghmm SYSTEM PRIVATE ${SMD_GHMM_INCLUDE_DIR})
   target_link_libraries(bench_hmm_ghmm PRIVATE smd::laban benchmark::benchmark ${SMD_GHMM_LIBRARY} ${SMD_LAPACK_LIBRARY})
 else()

@@ -2,6 +2,7 @@
 #include "json_support.hpp"
 
 #include <algorithm>
+#include <sstream>
 
 namespace smd::laban::detail {
 
@@ -32,6 +33,19 @@ nlohmann::json parse_json(std::string_view text, const std::string& source) {
         l.column = end - start + 1;
         throw Error(l, "invalid JSON: " + message);
     }
+}
+
+void fail(const std::string& where, const std::string& message) {
+    Location location;
+    location.where = where;
+    throw Error(location, message);
+}
+
+std::string num(double v) {
+    std::ostringstream out;
+    out.precision(17);
+    out << v;
+    return out.str();
 }
 
 } // namespace smd::laban::detail
