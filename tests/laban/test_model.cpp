@@ -145,8 +145,16 @@ TEST_CASE("an action list gets an effort on every segment but Idle and unknown o
     CHECK(report.skipped == 2);
     CHECK_FALSE(list.tracks[0].actions[0].effort);
     REQUIRE(list.tracks[0].actions[1].effort);
-    CHECK(*list.tracks[0].actions[1].effort == classify_segment(model, g.track, g.first, g.last));
+    Effort expected = classify_segment(model, g.track, g.first, g.last);
+    REQUIRE(expected.space);
+    expected.space.reset(); // §4.4.3: not read from action segments unless asked
+    CHECK(*list.tracks[0].actions[1].effort == expected);
     CHECK_FALSE(list.tracks[0].actions[2].effort);
+    ClassifyOptions with_space;
+    with_space.space = true;
+    ActionList spaced = list;
+    classify_actions(model, take, spaced, with_space);
+    CHECK(*spaced.tracks[0].actions[1].effort == classify_segment(model, g.track, g.first, g.last));
 
     ActionList missing = list;
     missing.tracks[0].id = "nobody";

@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <regex>
 #include <string>
 #include <vector>
 
@@ -30,9 +31,14 @@ const smd::Library& library() {
     return value;
 }
 
+// The bundled example without the efforts it is performed with (its "effort" members removed from
+// the text, so the parsed script never had them).
 Script main_script() {
     const std::string path = kRepoRoot + "/data/examples/main.script.json";
-    return parse_script(smd::read_text(path), path);
+    const std::string text = std::regex_replace(smd::read_text(path), std::regex(R"(, "effort": \{[^}]*\})"), "");
+    const Script s = parse_script(text, path);
+    for (const auto& a : s.tracks.at(0).actions) REQUIRE(a.effort == smd::Effort{});
+    return s;
 }
 
 smd::Effort effort(double space, double time, double weight) {

@@ -194,5 +194,47 @@ jq '.classifier.models[2].trans[0] = [0.5]' "$scratch/drive.laban.json" >"$scrat
   fail "broken model: $rc $(cat "$scratch/err")"
 [[ -e "$scratch/never.json" ]] && fail "a failed train or eval left its output"
 
+# Naive Bayes: train prints the kept features, eval reports, and the model classifies an action list.
+"$laban" train --method nb --features euclidean+equi-affine --folds 3 "$scratch/effort/p1.json" \
+  -o "$scratch/nb.laban.json" 2>"$scratch/nb.err" || fail "train nb failed: $(cat "$scratch/nb.err")"
+jq -e '.method == "nb" and .classifier.classifier == "naive-bayes" and (.classifier.feature_names | length) == 14 and
+       (.classifier.time.features | length) >= 1 and .provenance.examples == 88 and
+       (.provenance.kept_features.time | length) >= 1' "$scratch/nb.laban.json" >/dev/null ||
+  fail "nb model: $(jq -c '{method, provenance}' "$scratch/nb.laban.json")"
+grep -q "^smd-laban: time: [0-9]* features kept: " "$scratch/nb.err" || fail "train nb should list the kept features"
+"$laban" eval --json --model "$scratch/nb.laban.json" "$scratch/effort/p2.json" >"$scratch/nb.eval.json" ||
+  fail "eval nb failed"
+jq -e '.examples == 88 and .time.accuracy >= 0.75' "$scratch/nb.eval.json" >/dev/null ||
+  fail "nb eval: $(jq -c '{examples, time: .time.accuracy}' "$scratch/nb.eval.json")"
+# classify: every non-Idle segment of the bundled doodle gets Time and Weight (not Space), with the
+# given model or the bundled default one; --space adds Space.
+"$tools/smd-recognize" "$take" -o "$scratch/main.actions.json" || fail "recognize failed"
+"$laban" classify "$take" --actions "$scratch/main.actions.json" --model "$scratch/nb.laban.json" -q \
+  -o "$scratch/classified.json" || fail "classify failed"
+jq -e '[.tracks[0].actions[] | select(.action != "Idle") | .effort | (.time | fabs) == 1 and (.weight | fabs) == 1
+        and .space == null] | length > 0 and all' "$scratch/classified.json" >/dev/null ||
+  fail "classified segments: $(jq -c '[.tracks[0].actions[] | [.action, .effort]]' "$scratch/classified.json")"
+jq -e '[.tracks[0].actions[] | select(.action == "Idle") | .effort] | all(. == null)' "$scratch/classified.json" \
+  >/dev/null || fail "Idle segments should stay neutral"
+"$laban" classify "$take" --actions "$scratch/main.actions.json" --space -q -o "$scratch/spaced.json" ||
+  fail "classify with the default model failed"
+jq -e '[.tracks[0].actions[] | select(.action != "Idle") | .effort.space | fabs == 1] | all' "$scratch/spaced.json" \
+  >/dev/null || fail "--space should write Space"
+# smd-recognize --laban does both in one run.
+"$tools/smd-recognize" "$take" --laban "$scratch/nb.laban.json" -o "$scratch/both.json" || fail "recognize --laban"
+jq -e --slurpfile c "$scratch/classified.json" '.tracks == $c[0].tracks' "$scratch/both.json" >/dev/null ||
+  fail "smd-recognize --laban and smd-laban classify disagree"
+# The bundled default model reads the demo doodle's Jump (performed Sudden and Light) as such.
+"$tools/smd-recognize" "$take" --laban default -o "$scratch/default.json" || fail "recognize --laban default"
+jq -e '[.tracks[0].actions[] | select(.action == "Jump") | .effort] | .[0].time == 1 and .[0].weight == -1' \
+  "$scratch/default.json" >/dev/null ||
+  fail "default model on the Jump: $(jq -c '[.tracks[0].actions[] | select(.action == "Jump") | .effort]' "$scratch/default.json")"
+"$laban" classify "$take" --actions "$scratch/main.actions.json" --model "$scratch/missing.laban.json" \
+  -o "$scratch/never.json" 2>"$scratch/err"; rc=$?
+[[ $rc -eq 1 ]] && grep -q "missing.laban.json" "$scratch/err" || fail "missing model: $rc $(cat "$scratch/err")"
+"$laban" classify "$take" --actions "$seqs" -o "$scratch/never.json" 2>"$scratch/err"; rc=$?
+[[ $rc -eq 1 ]] || fail "classify with a non-action-list should exit 1, got $rc"
+[[ -e "$scratch/never.json" ]] && fail "a failed classify left its output"
+
 echo "smd-laban: $failures failure(s)"
 [[ $failures -eq 0 ]]

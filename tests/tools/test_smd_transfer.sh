@@ -75,10 +75,18 @@ gltf_json "$scratch/two.glb" >"$scratch/two.json"
 [[ $(jq '[.animations[] | select(.name == "scene") | .extras.segments[].character] | unique | length' "$scratch/two.json") == 2 ]] ||
   fail "the scene's segments should name both characters"
 
-# Inline recognition = recognizing first and passing the list.
-"$recognize" "$take" -o "$scratch/main.actions.json" || fail "recognize failed"
+# Inline recognition = recognizing first (with the default Laban model) and passing the list; with
+# --laban none the segments stay neutral, as a list recognized without --laban.
+"$recognize" "$take" --laban default -o "$scratch/main.actions.json" || fail "recognize failed"
 "$transfer" "$take" --actions "$scratch/main.actions.json" -o "$scratch/listed.glb" 2>/dev/null || fail "transfer with --actions failed"
 cmp -s "$scratch/main.glb" "$scratch/listed.glb" || fail "inline recognition and --actions give different files"
+[[ $(jq '[.tracks[].actions[] | select(.effort != null)] | length' "$scratch/main.actions.json") -gt 0 ]] ||
+  fail "the default Laban model gave no segment an effort"
+"$recognize" "$take" -o "$scratch/neutral.actions.json" || fail "recognize (no Laban) failed"
+"$transfer" "$take" --laban none -o "$scratch/neutral.glb" 2>/dev/null || fail "transfer --laban none failed"
+"$transfer" "$take" --actions "$scratch/neutral.actions.json" -o "$scratch/neutral-listed.glb" 2>/dev/null ||
+  fail "transfer of the neutral list failed"
+cmp -s "$scratch/neutral.glb" "$scratch/neutral-listed.glb" || fail "--laban none and a neutral list give different files"
 
 # Edits of the action list change the output.
 edit() { jq "$1" "$scratch/main.actions.json" >"$scratch/edited.json" &&

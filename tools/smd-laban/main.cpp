@@ -181,7 +181,7 @@ int eval(const EvalOptions& o) {
 
 struct ClassifyCommand {
     std::string model, take, actions, output = "-";
-    bool keep = false, quiet = false;
+    bool keep = false, quiet = false, space = false;
 };
 
 int classify_take(const ClassifyCommand& o) {
@@ -191,6 +191,7 @@ int classify_take(const ClassifyCommand& o) {
     smd::ActionList actions = smd::read_actions(o.actions);
     smd::laban::ClassifyOptions options;
     options.overwrite = !o.keep;
+    options.space = o.space;
     const ClassifyReport report = smd::tools::within_file(smd::display_name(o.actions), [&] {
         return classify_actions(model, take, actions, options);
     });
@@ -260,6 +261,7 @@ int main(int argc, char** argv) {
     train_cmd->add_option("--seed", tr.params.hmm.seed, "seed of the sub-sampling (HMMs) and of the folds (nb)")
         ->capture_default_str()
         ->each([&](const std::string&) { tr.params.naive_bayes.seed = tr.params.hmm.seed; });
+    train_cmd->add_option("--note", tr.params.note, "a line on where the data came from, kept in the model's provenance");
     train_cmd->add_option("-o,--output", tr.output, "model to write; - is standard output")->required();
     train_cmd->add_flag("-q,--quiet", tr.quiet, "no progress output");
 
@@ -277,6 +279,9 @@ int main(int argc, char** argv) {
     classify_cmd->add_option("--actions", cl.actions, "action list (smd-recognize's output); - reads stdin")->required();
     classify_cmd->add_option("--model", cl.model, "Laban model (default: the bundled data/laban/default.laban.json)");
     classify_cmd->add_flag("--keep", cl.keep, "keep efforts already in the list");
+    classify_cmd->add_flag("--space", cl.space,
+                           "also write Space (left out by default: §4.4.3, drawing an action Direct or Indirect "
+                           "changes its tokens)");
     classify_cmd->add_option("-o,--output", cl.output, "action list to write; - is standard output")->capture_default_str();
     classify_cmd->add_flag("-q,--quiet", cl.quiet, "no summary on stderr");
 

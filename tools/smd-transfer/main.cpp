@@ -6,6 +6,7 @@
 #include <smd/animation/ground.hpp>
 #include <smd/animation/sequence_transfer.hpp>
 #include <smd/io.hpp>
+#include <smd/laban/model.hpp>
 #include <smd/recognition/matcher.hpp>
 #include <smd/recognition/recognize.hpp>
 
@@ -82,6 +83,7 @@ int main(int argc, char** argv) {
                  "smd-transfer"};
     smd::tools::add_common_flags(app, SMD_VERSION);
     std::string take_path, actions_path, library_path, ground_path, output, facing = "path", apex = "alpha";
+    std::string laban_path = "default";
     std::string character_path, character_name, partition_path;
     bool debug_curves = false, neutral = false, quiet = false;
     double clip_scale = 1.0;
@@ -108,6 +110,10 @@ int main(int argc, char** argv) {
     app.add_flag("--enforce-positioning", params.enforce_positioning,
                  "in-place actions end with a walk to where the doodle went (5.2), instead of shifting the rest back");
     app.add_flag("--neutral", neutral, "ignore the efforts (no Laban stylization)");
+    app.add_option("--laban", laban_path,
+                   "without --actions: the Laban model that reads each recognized segment's Effort (smd-laban/1); "
+                   "'default' is the bundled data/laban/default.laban.json, 'none' leaves the segments neutral")
+        ->capture_default_str();
     app.add_option("--character", character_path, "character file to animate (default: the library's clips' file)");
     app.add_option("--character-name", character_name, "glTF character within it (default: the first)");
     app.add_option("--partition", partition_path, "spine override (smd-partition/1)");
@@ -141,6 +147,13 @@ int main(int argc, char** argv) {
             actions = smd::recognition::recognize(take, library);
             actions_file = "(recognized from " + smd::display_name(take_path) + ")";
             stamp("recognized");
+            if (laban_path != "none" && !neutral) {
+                const smd::laban::LabanModel model = smd::laban::read_laban_model(
+                    laban_path == "default" ? smd::tools::bundled_data("laban/default.laban.json") : laban_path);
+                smd::tools::within_file(smd::display_name(take_path),
+                                        [&] { return smd::laban::classify_actions(model, take, actions); });
+                stamp("classified efforts");
+            }
         } else {
             actions = smd::read_actions(actions_path);
         }

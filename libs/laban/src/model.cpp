@@ -127,7 +127,9 @@ ClassifyReport classify_actions(const LabanModel& model, const Take& take, Actio
                                                      s.action + "')"},
                             "samples [" + std::to_string(s.first) + ", " + std::to_string(s.last) +
                                 "] are outside the track's " + std::to_string(it->size()));
-            s.effort = classify_segment(model, *it, s.first, s.last);
+            Effort e = classify_segment(model, *it, s.first, s.last);
+            if (!options.space) e.space.reset();
+            s.effort = e;
             ++report.classified;
         }
     }
@@ -160,6 +162,7 @@ LabanModel train_laban_model(const LabanDataset& dataset, const std::string& sou
     json provenance;
     provenance["trained_by"] = "smd-laban train";
     provenance["dataset"] = params.dataset_name.empty() ? source : params.dataset_name;
+    if (!params.note.empty()) provenance["note"] = params.note;
     if (params.method == LabanMethod::naive_bayes) {
         DriveExamples data;
         data.feature_names = statistic_names(params.feature_sets);

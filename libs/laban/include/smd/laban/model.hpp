@@ -60,6 +60,10 @@ struct ClassifyOptions {
     std::set<std::string> skip_actions{"Idle"}; // stillness has no motion quality to read
     bool skip_unknown = true;                   // segments recognition could not name
     bool overwrite = true;                      // replace an effort already in the list
+    // §4.4.3: Space is not read from action segments. Drawing an action Direct or Indirect changes
+    // its motion tokens, so recognition and Space conflict, and the thesis classifies States (Time ×
+    // Weight) there. Set it to also write the model's Space.
+    bool space = false;
 };
 struct ClassifyReport {
     std::size_t classified = 0, skipped = 0;
@@ -78,6 +82,7 @@ struct LabanTrainParams {
     HmmClassifierParams hmm;     // method and feature_sets are taken from above
     SelectionParams naive_bayes; // feature selection (folds, seed) of the three axes
     std::string dataset_name;    // recorded in the provenance
+    std::string note;            // recorded in the provenance when not empty (e.g. how the data was made)
 };
 // Trains a model of any method on the examples of a dataset (load_example; `source` names the
 // manifest in errors). Naive Bayes trains on the examples with all three Factors labelled (it needs
