@@ -92,7 +92,7 @@ double neutral_duration(GestureShape shape) {
     case GestureShape::Square: return 2.4;
     case GestureShape::Triangle: return 2.1;
     case GestureShape::Helix: return 2.7;
-    case GestureShape::Loop: return 2.4;
+    case GestureShape::Loop:
     case GestureShape::Free: return 2.4;
     }
     return 2.0;

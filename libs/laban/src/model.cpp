@@ -65,7 +65,7 @@ std::vector<std::string> statistic_names(unsigned sets) {
 }
 
 std::vector<double> segment_statistics(const Track& track, std::size_t first, std::size_t last, unsigned sets) {
-    const std::vector<double> all = segment_statistics(track, first, last);
+    std::vector<double> all = segment_statistics(track, first, last);
     if (sets == kAllFeatures) return all;
     const std::vector<std::string>& all_names = statistic_names();
     std::vector<double> out;
