@@ -84,13 +84,7 @@ Measures measure(const Gesture& g) {
     return m;
 }
 
-smd::Effort effort(double space, double time, double weight) {
-    smd::Effort e;
-    e.space = space;
-    e.time = time;
-    e.weight = weight;
-    return e;
-}
+using smd::test::effort;
 
 std::vector<GestureShape> all_shapes() {
     std::vector<GestureShape> shapes(pattern_shapes().begin(), pattern_shapes().end());
@@ -381,7 +375,11 @@ TEST_CASE("laban dataset: bad manifests and examples are located errors", "[effo
           "m.json: format must be \"smd-laban-dataset/1\"");
     CHECK(smd::test::error_of([&] { parse(R"({"format": "smd-laban-dataset/1", "examples": [{"time": 1}]})"); }) ==
           "m.json: example 1: 'take' must be a non-empty string (the take's path)");
-    CHECK(smd::test::error_of([&] { parse("{\"format\": "); }).find("m.json: not valid JSON") == 0);
+    {
+        const std::string message = smd::test::error_of([&] { parse("{\"format\": "); });
+        CHECK(message.find("m.json: line 1, column ") == 0);
+        CHECK(message.find("invalid JSON") != std::string::npos);
+    }
     CHECK(parse(entry("")).examples[1].path == "/nowhere/b.smd.json");
 
     // Loading: a missing take, a range past the end, a track that is not there.

@@ -13,6 +13,7 @@
 #include <limits>
 #include <random>
 #include <set>
+#include <utility>
 
 using namespace smd;
 using namespace smd::laban;
@@ -175,6 +176,26 @@ TEST_CASE("a feature set's sequence is its columns of the full sequence", "[feat
             const std::size_t col = index_of(all_names, names[d]);
             for (std::size_t t = 0; t < part.frames; t += 7) CHECK(part.at(t, d) == all.at(t, col));
         }
+    }
+}
+
+TEST_CASE("a segment's features are the whole track's, cut", "[features]") {
+    // Computed on the segment and a margin, they equal the whole track's derivatives cut to the
+    // segment (κ and τ excluded: their stillness threshold is the segment's own).
+    const Track track = test::make_track("prop", 400, 1.0 / 90.0, [](double t) {
+        Sample s;
+        s.p = {0.4 * std::sin(1.3 * t), 0.2 * std::cos(2.1 * t) + 0.1 * t, 0.3 * std::sin(0.7 * t + 1.0)};
+        s.q = glm::angleAxis(0.9 * t, glm::normalize(glm::dvec3(0.2, 1, 0.4)));
+        return s;
+    });
+    const unsigned sets = kEuclidean | kMovingFrame;
+    const Sequence whole = feature_sequence(track, sets);
+    for (const auto& [a, b] : {std::pair<std::size_t, std::size_t>{0, 20}, {3, 50}, {100, 180}, {390, 399}, {200, 200}}) {
+        const Sequence part = feature_sequence(track, a, b, sets);
+        REQUIRE(part.frames == b - a + 1);
+        for (std::size_t t = 0; t < part.frames; ++t)
+            for (std::size_t d = 0; d < part.dimension; ++d)
+                CHECK(part.at(t, d) == Approx(whole.at(a + t, d)).epsilon(1e-12).margin(1e-12));
     }
 }
 

@@ -41,13 +41,7 @@ Script main_script() {
     return s;
 }
 
-smd::Effort effort(double space, double time, double weight) {
-    smd::Effort e;
-    e.space = space;
-    e.time = time;
-    e.weight = weight;
-    return e;
-}
+using smd::test::effort;
 
 // Every non-Idle action gets `make(k)` for its index k among them.
 template <class Make>

@@ -1,6 +1,8 @@
 // The Effort rendering law (effort_profile.hpp): s(u) is a monotone progress with s(0) = 0 and
 // s(1) = 1 for any Effort; Sudden is front-loaded with an onset impulse, Sustained a symmetric bell
 // with none; the Weight and Space numbers move the way thesis §4.3 says and interpolate.
+#include "test_support.hpp"
+
 #include <smd/effort_profile.hpp>
 
 #include <catch2/catch.hpp>
@@ -10,13 +12,7 @@
 
 namespace {
 
-smd::Effort effort(double space, double time, double weight) {
-    smd::Effort e;
-    e.space = space;
-    e.time = time;
-    e.weight = weight;
-    return e;
-}
+using smd::test::effort;
 
 } // namespace
 

@@ -84,4 +84,12 @@ Track transformed(const Track& track, const Rigid& rigid) {
     return out;
 }
 
+Effort effort(double space, double time, double weight) {
+    Effort e;
+    e.space = space;
+    e.time = time;
+    e.weight = weight;
+    return e;
+}
+
 } // namespace smd::test

@@ -1,6 +1,7 @@
 #pragma once
 // Helpers shared by the tests: paths to test data, random rigid motions, synthetic tracks.
 
+#include <smd/effort.hpp>
 #include <smd/take.hpp>
 
 #include <functional>
@@ -25,6 +26,9 @@ std::string error_of(const std::function<void()>& f);
 // A track sampling f(t) = (position, orientation) at n points from t0 with step dt.
 Track make_track(const std::string& id, std::size_t n, double dt,
                  const std::function<Sample(double)>& f);
+
+// An Effort with Space, Time and Weight set (Flow absent).
+Effort effort(double space, double time, double weight);
 
 // A random probability vector of n entries (each drawn from [floor, 1), then normalized).
 std::vector<double> random_probabilities(std::mt19937_64& rng, std::size_t n, double floor = 0.05);

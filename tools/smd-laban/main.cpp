@@ -109,8 +109,9 @@ int features(const FeatureOptions& o) {
     j["last"] = last;
     if (o.stats) {
         const std::vector<double> values =
-            smd::tools::within_file(name, [&] { return segment_statistics(track, first, last); });
-        j["names"] = statistic_names();
+            smd::tools::within_file(name, [&] { return segment_statistics(track, first, last, sets); });
+        j["sets"] = format_feature_sets(sets);
+        j["names"] = statistic_names(sets);
         j["statistics"] = values;
     } else {
         const Sequence s = smd::tools::within_file(name, [&] { return feature_sequence(track, first, last, sets); });
@@ -236,7 +237,7 @@ int main(int argc, char** argv) {
     feat_cmd->add_option("--last", feat.last, "last sample of the segment (inclusive)");
     feat_cmd->add_option("--sets", feat.sets, "feature sets: euclidean, equi-affine, moving-frame joined by +, or all")
         ->capture_default_str();
-    feat_cmd->add_flag("--stats", feat.stats, "write the 50 segment statistics instead");
+    feat_cmd->add_flag("--stats", feat.stats, "write the segment statistics (mean, std) of the --sets signals instead (50 with all)");
     feat_cmd->add_option("-o,--output", feat.output, "file to write; - is standard output")->capture_default_str();
 
     TrainOptions tr;

@@ -2,23 +2,11 @@
 
 #include "json_parse.hpp"
 
-#include <algorithm>
 
 namespace smd::animation::detail {
 
 Location json_location(std::string_view text, const std::string& source, std::size_t byte) {
-    Location at{source, {}, {}, {}};
-    std::size_t line = 1;
-    std::size_t line_start = 0;
-    const std::size_t end = std::min(byte > 0 ? byte - 1 : 0, text.size());
-    for (std::size_t i = 0; i < end; ++i)
-        if (text[i] == '\n') {
-            ++line;
-            line_start = i + 1;
-        }
-    at.line = line;
-    at.column = end - line_start + 1;
-    return at;
+    return text_location(source, text, byte > 0 ? byte - 1 : 0);
 }
 
 nlohmann::json parse_json(std::string_view text, const std::string& source) {

@@ -50,22 +50,13 @@ public:
         Take take = read_any_take(m_path); // throws Error naming the file and the place
         m_description = take.device.empty() ? "replay of " + m_path : take.device;
         m_nominal_rate_hz = take.rate_hz;
-        std::vector<std::size_t> next(take.tracks.size(), 0);
         for (const Track& track : take.tracks)
             m_tracks.push_back({track.id, track.character, track.extra_json});
-        // Merge the tracks by time (ties to the earlier track), as format_stream orders a capture.
-        for (;;) {
-            std::size_t best = take.tracks.size();
-            for (std::size_t i = 0; i < take.tracks.size(); ++i) {
-                if (next[i] >= take.tracks[i].samples.size()) continue;
-                if (best == take.tracks.size() ||
-                    take.tracks[i].samples[next[i]].t < take.tracks[best].samples[next[best]].t)
-                    best = i;
-            }
-            if (best == take.tracks.size()) break;
+        // In capture order: merged by time, ties to the earlier track.
+        for (const SampleRef& r : time_order(take)) {
             DeviceSample s;
-            s.track = static_cast<std::uint32_t>(best);
-            s.sample = take.tracks[best].samples[next[best]++];
+            s.track = static_cast<std::uint32_t>(r.track);
+            s.sample = take.tracks[r.track].samples[r.sample];
             m_queue.push_back(s);
         }
         m_eof = true;

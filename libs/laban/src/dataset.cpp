@@ -8,6 +8,8 @@
 
 #include <filesystem>
 
+#include "json_support.hpp"
+
 #include <nlohmann/json.hpp>
 
 namespace smd::laban {
@@ -63,12 +65,7 @@ Effort LabelledExample::effort() const {
 
 LabanDataset parse_laban_dataset(std::string_view text, const std::string& source, const std::string& base_dir) {
     const Location top{source, {}, {}, {}};
-    json doc;
-    try {
-        doc = json::parse(text.begin(), text.end());
-    } catch (const json::parse_error& e) {
-        throw Error(top, std::string("not valid JSON (") + e.what() + ")");
-    }
+    const json doc = detail::parse_json(text, source);
     if (!doc.is_object()) throw Error(top, "a dataset manifest must be a JSON object");
     const auto format = doc.find("format");
     if (format == doc.end() || !format->is_string() || format->get<std::string>() != kFormat)

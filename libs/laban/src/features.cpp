@@ -108,15 +108,28 @@ Sequence feature_sequence(const Track& track, std::size_t first, std::size_t las
         throw Error(Location{"", {}, {}, where}, "sample range [" + std::to_string(first) + ", " +
                                                      std::to_string(last) + "] is not inside the track's " +
                                                      std::to_string(track.size()) + " samples");
-    for (std::size_t i = 0; i < track.size(); ++i) {
+    // Derivatives of the segment and a margin: each level of differences reaches one sample further,
+    // and the deepest signal (A_a, the derivative of V_a, which needs the jerk) is four levels down,
+    // so beyond kDerivativeMargin the track cannot change the segment's values.
+    const std::size_t w0 = first > kDerivativeMargin ? first - kDerivativeMargin : 0;
+    const std::size_t w1 = std::min(track.size() - 1, last + kDerivativeMargin);
+    for (std::size_t i = w0; i <= w1; ++i) {
         const Sample& s = track.samples[i];
         const bool finite = std::isfinite(s.t) && std::isfinite(s.p.x) && std::isfinite(s.p.y) &&
                             std::isfinite(s.p.z) && std::isfinite(s.q.w) && std::isfinite(s.q.x) &&
                             std::isfinite(s.q.y) && std::isfinite(s.q.z);
-        if (!finite)
-            throw Error(Location{"", {}, {}, where + ", sample " + std::to_string(i)}, "a value is not finite");
+        const bool increasing = i == w0 || s.t > track.samples[i - 1].t;
+        if (!finite || !increasing)
+            throw Error(Location{"", {}, {}, where + ", sample " + std::to_string(i)},
+                        finite ? "time does not increase" : "a value is not finite");
     }
-    const Kinematics k = compute_kinematics(track);
+    Track window;
+    window.id = track.id;
+    window.samples.assign(track.samples.begin() + static_cast<std::ptrdiff_t>(w0),
+                          track.samples.begin() + static_cast<std::ptrdiff_t>(w1) + 1);
+    const Kinematics k = compute_kinematics(window);
+    first -= w0;
+    last -= w0;
     const std::vector<glm::dvec3> local_angular_accel = differentiate(k.t, k.local_angular_velocity);
     const std::vector<glm::dvec3> local_angular_jerk = differentiate(k.t, local_angular_accel);
 
@@ -172,20 +185,22 @@ Sequence feature_sequence(const Track& track, unsigned sets) {
     return feature_sequence(track, 0, track.size() - 1, sets);
 }
 
+std::vector<std::string> statistic_names(unsigned sets) {
+    std::vector<std::string> out;
+    for (const std::string& s : signal_names(sets)) {
+        out.push_back(s + "_mean");
+        out.push_back(s + "_std");
+    }
+    return out;
+}
+
 const std::vector<std::string>& statistic_names() {
-    static const std::vector<std::string> names = [] {
-        std::vector<std::string> out;
-        for (const std::string& s : signal_names(kAllFeatures)) {
-            out.push_back(s + "_mean");
-            out.push_back(s + "_std");
-        }
-        return out;
-    }();
+    static const std::vector<std::string> names = statistic_names(kAllFeatures);
     return names;
 }
 
-std::vector<double> segment_statistics(const Track& track, std::size_t first, std::size_t last) {
-    const Sequence seq = feature_sequence(track, first, last, kAllFeatures);
+std::vector<double> segment_statistics(const Track& track, std::size_t first, std::size_t last, unsigned sets) {
+    const Sequence seq = feature_sequence(track, first, last, sets);
     std::vector<double> stats;
     stats.reserve(2 * seq.dimension);
     const double n = static_cast<double>(seq.frames);

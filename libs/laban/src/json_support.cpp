@@ -20,17 +20,7 @@ nlohmann::json parse_json(std::string_view text, const std::string& source) {
         std::string message = e.what();
         const std::size_t colon = message.rfind(": ");
         if (colon != std::string::npos) message = message.substr(colon + 2);
-        Location l;
-        l.file = source;
-        std::size_t line = 1, start = 0;
-        const std::size_t end = std::min(e.byte > 0 ? e.byte - 1 : 0, text.size());
-        for (std::size_t i = 0; i < end; ++i)
-            if (text[i] == '\n') {
-                ++line;
-                start = i + 1;
-            }
-        l.line = line;
-        l.column = end - start + 1;
+        const Location l = text_location(source, text, e.byte > 0 ? e.byte - 1 : 0);
         throw Error(l, "invalid JSON: " + message);
     }
 }

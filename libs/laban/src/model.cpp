@@ -55,27 +55,6 @@ LabanMethod parse_laban_method(std::string_view text) {
     throw Error("Laban method '" + std::string(text) + "': use nb, hmm-drive or hmm-element");
 }
 
-std::vector<std::string> statistic_names(unsigned sets) {
-    std::vector<std::string> out;
-    for (const std::string& s : signal_names(sets)) {
-        out.push_back(s + "_mean");
-        out.push_back(s + "_std");
-    }
-    return out;
-}
-
-std::vector<double> segment_statistics(const Track& track, std::size_t first, std::size_t last, unsigned sets) {
-    std::vector<double> all = segment_statistics(track, first, last);
-    if (sets == kAllFeatures) return all;
-    const std::vector<std::string>& all_names = statistic_names();
-    std::vector<double> out;
-    for (const std::string& name : statistic_names(sets)) {
-        const auto it = std::find(all_names.begin(), all_names.end(), name);
-        out.push_back(all[static_cast<std::size_t>(it - all_names.begin())]);
-    }
-    return out;
-}
-
 void LabanModel::validate() const {
     if (method == LabanMethod::naive_bayes) {
         const auto* nb = std::get_if<DriveNaiveBayes>(&classifier);

@@ -69,4 +69,24 @@ const char* to_string(MatchKind kind) noexcept {
     return "?";
 }
 
+std::vector<SampleRef> time_order(const Take& take) {
+    std::size_t total = 0;
+    for (const Track& t : take.tracks) total += t.samples.size();
+    std::vector<SampleRef> out;
+    out.reserve(total);
+    std::vector<std::size_t> next(take.tracks.size(), 0);
+    for (;;) {
+        std::size_t best = take.tracks.size();
+        for (std::size_t i = 0; i < take.tracks.size(); ++i) {
+            if (next[i] >= take.tracks[i].samples.size()) continue;
+            if (best == take.tracks.size() ||
+                take.tracks[i].samples[next[i]].t < take.tracks[best].samples[next[best]].t)
+                best = i;
+        }
+        if (best == take.tracks.size()) break;
+        out.push_back({best, next[best]++});
+    }
+    return out;
+}
+
 } // namespace smd

@@ -217,21 +217,9 @@ std::string format_stream_record(const std::string& track_id, const Sample& samp
 }
 
 std::string format_stream(const Take& take) {
-    // Merge by time; ties go to the earlier track. A merge (not a sort) needs no strict weak order,
-    // so even a take with NaN times is written without undefined behaviour.
     std::string out = format_stream_header(take);
-    std::vector<std::size_t> next(take.tracks.size(), 0);
-    for (;;) {
-        std::size_t best = take.tracks.size();
-        for (std::size_t i = 0; i < take.tracks.size(); ++i) {
-            if (next[i] >= take.tracks[i].samples.size()) continue;
-            if (best == take.tracks.size() ||
-                take.tracks[i].samples[next[i]].t < take.tracks[best].samples[next[best]].t)
-                best = i;
-        }
-        if (best == take.tracks.size()) break;
-        out += format_stream_record(take.tracks[best].id, take.tracks[best].samples[next[best]++]);
-    }
+    for (const SampleRef& r : time_order(take))
+        out += format_stream_record(take.tracks[r.track].id, take.tracks[r.track].samples[r.sample]);
     return out;
 }
 

@@ -5,6 +5,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace smd {
 
@@ -33,5 +34,9 @@ private:
 
 // "file: line 3, column 7: where: " (only the parts that are set), used by Error::what().
 std::string format_location(const Location& location);
+
+// The Location of byte `offset` (0-based; clamped to the text) of `text`: 1-based line and column
+// in `source`. For the JSON readers' syntax errors.
+Location text_location(const std::string& source, std::string_view text, std::size_t offset);
 
 } // namespace smd

@@ -3,6 +3,7 @@
 
 #include <smd/track.hpp>
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -22,5 +23,14 @@ struct Take {
 // Throws smd::Error located at `source` (the take's file) when there is no such track, or when the
 // take has several and none is named (the message lists their ids).
 const Track& select_track(const Take& take, const std::string& id, const std::string& source);
+
+// Every sample of the take as (track index, sample index), merged by time, ties to the earlier
+// track: the order of a capture stream (format_stream, replay). A merge, not a sort, so it needs no
+// strict weak order and even NaN times are safe.
+struct SampleRef {
+    std::size_t track = 0;
+    std::size_t sample = 0;
+};
+std::vector<SampleRef> time_order(const Take& take);
 
 } // namespace smd

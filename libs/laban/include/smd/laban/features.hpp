@@ -27,6 +27,7 @@
 
 namespace smd::laban {
 
+inline constexpr std::size_t kDerivativeMargin = 8;
 inline constexpr double kStillFraction = 0.05;
 inline constexpr double kStillFloorMps = 1e-3;
 
@@ -48,17 +49,21 @@ std::string format_feature_sets(unsigned sets);
 std::vector<std::string> signal_names(unsigned sets = kAllFeatures);
 
 // The signals of samples [first, last] (inclusive) of a track, frames × signals (Sequence rows are
-// samples). Derivatives are taken over the whole track, then cut, so a segment's ends are not
-// one-sided. Throws smd::Error naming the track for an empty range, a range out of bounds, fewer than
+// samples). Derivatives are taken over the segment and kDerivativeMargin samples either side (as
+// far as the track goes), then cut: the values are those of the whole track's derivatives, and a
+// segment's ends are not one-sided, while a segment of a long take costs its own length. Throws smd::Error naming the track for an empty range, a range out of bounds, fewer than
 // 2 samples or non-finite samples; the values are always finite (κ and τ are 0 where undefined).
 Sequence feature_sequence(const Track& track, std::size_t first, std::size_t last, unsigned sets = kAllFeatures);
 Sequence feature_sequence(const Track& track, unsigned sets = kAllFeatures);
 
-// The 50 statistic names: for each of the 25 signals, "<signal>_mean" then "<signal>_std".
+// The statistic names of the signals in `sets`: for each, "<signal>_mean" then "<signal>_std" (the
+// naive Bayes features). statistic_names() are the 50 of all sets.
+std::vector<std::string> statistic_names(unsigned sets);
 const std::vector<std::string>& statistic_names();
 
-// The 50 statistics of samples [first, last] (population standard deviation).
-std::vector<double> segment_statistics(const Track& track, std::size_t first, std::size_t last);
+// Those statistics of samples [first, last] (population standard deviation); without `sets`, the 50.
+std::vector<double> segment_statistics(const Track& track, std::size_t first, std::size_t last,
+                                       unsigned sets = kAllFeatures);
 std::vector<double> segment_statistics(const Track& track);
 
 } // namespace smd::laban

@@ -46,12 +46,6 @@ struct LabanModel {
     void validate() const;
 };
 
-// The naive Bayes feature names of a feature set: "<signal>_mean", "<signal>_std" for each signal of
-// signal_names(sets), in statistic_names() order.
-std::vector<std::string> statistic_names(unsigned sets);
-// Those statistics of samples [first, last] of a track.
-std::vector<double> segment_statistics(const Track& track, std::size_t first, std::size_t last, unsigned sets);
-
 // The Effort of samples [first, last] (space, time and weight each −1 or +1, flow absent). Throws
 // smd::Error naming the track for a range out of bounds or fewer than 2 samples.
 Effort classify_segment(const LabanModel& model, const Track& track, std::size_t first, std::size_t last);
