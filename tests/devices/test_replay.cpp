@@ -145,7 +145,15 @@ TEST_CASE("specs: the forms parse, bad ones are SpecErrors that say what is expe
     const DeviceSpec v = parse_spec("udp:0.0.0.0:1234");
     CHECK((v.host == "0.0.0.0" && v.port == 1234));
     CHECK(parse_spec("udp:[::1]:5").host == "::1");
-    for (const char* bad : {"", "replay:", "udp:", "udp:70000", "udp:host:x", "udp::5", "usb:1", "stdinx"}) {
+    const DeviceSpec o = parse_spec("osc:9001");
+    CHECK((o.kind == DeviceKind::osc && o.host == "127.0.0.1" && o.port == 9001));
+    CHECK(parse_spec("osc:0.0.0.0:7").host == "0.0.0.0");
+    CHECK((parse_spec("spacemouse").kind == DeviceKind::spacemouse && parse_spec("spacemouse").index == 0));
+    CHECK(parse_spec("spacemouse:2").index == 2);
+    const DeviceSpec s = parse_spec("survive-rec:vive.rec.gz");
+    CHECK((s.kind == DeviceKind::survive_rec && s.path == "vive.rec.gz"));
+    for (const char* bad : {"", "replay:", "udp:", "udp:70000", "udp:host:x", "udp::5", "usb:1", "stdinx", "osc:",
+                            "osc:x", "spacemouse:", "spacemouse:-1", "spacemouse:a", "survive-rec:"}) {
         INFO(bad);
         CHECK_THROWS_AS(parse_spec(bad), SpecError);
         CHECK_THAT(smd::test::error_of([&] { parse_spec(bad); }), Contains("expected replay:FILE"));
@@ -156,7 +164,7 @@ TEST_CASE("specs: the forms parse, bad ones are SpecErrors that say what is expe
         INFO(bad);
         CHECK_THROWS_AS(parse_track_spec(bad), SpecError);
     }
-    CHECK(enumerate().size() == 3);
+    CHECK(enumerate().size() == 6);
     CHECK_THAT(smd::test::error_of([] { open_device("replay:/no/such/file.smd.json"); }),
                Contains("/no/such/file.smd.json") && Contains("cannot open"));
     CHECK_THROWS_AS(open_device("replay:x", {-1.0}), SpecError);

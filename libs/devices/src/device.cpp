@@ -13,7 +13,7 @@ namespace smd::devices {
 namespace {
 
 [[noreturn]] void bad_spec(const std::string& spec, const std::string& why) {
-    throw SpecError("device '" + spec + "': " + why + " (expected replay:FILE, stdin, udp:PORT or udp:HOST:PORT)");
+    throw SpecError("device '" + spec + "': " + why + " (expected replay:FILE, stdin, udp:[HOST:]PORT, osc:[HOST:]PORT, spacemouse[:N] or survive-rec:FILE)");
 }
 
 std::uint16_t parse_port(const std::string& spec, std::string_view text) {
@@ -42,9 +42,9 @@ DeviceSpec parse_spec(const std::string& spec) {
         out.path = rest;
         return out;
     }
-    if (kind == "udp") {
-        out.kind = DeviceKind::udp;
-        if (rest.empty()) bad_spec(spec, "udp needs a port");
+    if (kind == "udp" || kind == "osc") {
+        out.kind = kind == "udp" ? DeviceKind::udp : DeviceKind::osc;
+        if (rest.empty()) bad_spec(spec, kind + " needs a port");
         const std::size_t last = rest.rfind(':');
         if (last == std::string::npos) {
             out.host = "127.0.0.1";
@@ -56,6 +56,22 @@ DeviceSpec parse_spec(const std::string& spec) {
             out.host = out.host.substr(1, out.host.size() - 2);
         if (out.host.empty()) bad_spec(spec, "empty host");
         out.port = parse_port(spec, std::string_view(rest).substr(last + 1));
+        return out;
+    }
+    if (kind == "spacemouse") {
+        out.kind = DeviceKind::spacemouse;
+        if (colon == std::string::npos) return out;
+        std::size_t value = 0;
+        const auto [end, ec] = std::from_chars(rest.data(), rest.data() + rest.size(), value);
+        if (rest.empty() || ec != std::errc() || end != rest.data() + rest.size())
+            bad_spec(spec, "spacemouse index '" + rest + "' is not a number (0 = the first connected)");
+        out.index = value;
+        return out;
+    }
+    if (kind == "survive-rec") {
+        if (rest.empty()) bad_spec(spec, "survive-rec needs a file");
+        out.kind = DeviceKind::survive_rec;
+        out.path = rest;
         return out;
     }
     bad_spec(spec, spec.empty() ? "empty spec" : "unknown device kind '" + kind + "'");
@@ -73,6 +89,9 @@ std::vector<DeviceEntry> enumerate() {
         {"replay:FILE", "a take (smd-take/1) or capture (smd-stream/1) played back at --speed"},
         {"stdin", "smd-stream/1 JSON Lines on standard input"},
         {"udp:HOST:PORT", "smd-stream/1 JSON Lines in UDP datagrams bound to HOST (udp:PORT: 127.0.0.1)"},
+        {"osc:HOST:PORT", "OSC trackers (/tracking/trackers/N/position, /rotation) over UDP (osc:PORT: 127.0.0.1)"},
+        {"spacemouse[:N]", "a 3Dconnexion SpaceMouse over USB (libusb), integrated into a pose"},
+        {"survive-rec:FILE", "a libsurvive recording (POSE lines, plain or gzip) played back at --speed"},
     };
 }
 
@@ -82,11 +101,17 @@ std::unique_ptr<Device> open_device(const std::string& spec, const OpenOptions& 
     case DeviceKind::replay: return detail::open_replay(parsed, options);
     case DeviceKind::stdin_stream: return detail::open_stdin(parsed);
     case DeviceKind::udp: return detail::open_udp(parsed);
+    case DeviceKind::osc: return detail::open_osc(parsed);
+    case DeviceKind::spacemouse: return detail::open_spacemouse(parsed);
+    case DeviceKind::survive_rec: return detail::open_survive_rec(parsed, options);
     }
     bad_spec(spec, "unknown device kind");
 }
 
-std::uint16_t bound_port(const Device& device) noexcept { return detail::udp_port(device); }
+std::uint16_t bound_port(const Device& device) noexcept {
+    const std::uint16_t udp = detail::udp_port(device);
+    return udp != 0 ? udp : detail::osc_port(device);
+}
 
 Device::~Device() = default;
 

@@ -11,8 +11,11 @@
 //   stdin             JSON Lines of smd-stream/1 records on standard input (stream_parser.hpp)
 //   udp:HOST:PORT     the same lines in UDP datagrams (one or more lines a datagram), bound to HOST
 //   udp:PORT          the same, bound to the loopback address 127.0.0.1
-// Further kinds (OSC, USB devices, imports) fit the same interface: a parse rule in parse_spec and a
-// Device subclass.
+//   osc:HOST:PORT     OSC over UDP, the tracker layout of VR applications (/tracking/trackers/N/...)
+//   osc:PORT          the same, bound to 127.0.0.1
+//   spacemouse[:N]    the N-th connected 3Dconnexion SpaceMouse (0 = the first), through libusb
+//   survive-rec:FILE  a libsurvive recording (plain or gzip) imported and played back; OpenOptions::speed
+// A new kind is a parse rule in parse_spec and a Device subclass.
 
 #include <smd/error.hpp>
 #include <smd/sample.hpp>
@@ -35,15 +38,16 @@ public:
     using Error::Error;
 };
 
-enum class DeviceKind { replay, stdin_stream, udp };
+enum class DeviceKind { replay, stdin_stream, udp, osc, spacemouse, survive_rec };
 
 // A spec split into its parts. parse_spec throws SpecError saying what is wrong and what is expected.
 struct DeviceSpec {
     DeviceKind kind = DeviceKind::replay;
     std::string text;       // the spec as given
-    std::string path;       // replay
-    std::string host;       // udp: address to bind (default 127.0.0.1)
-    std::uint16_t port = 0; // udp: 0 binds an ephemeral port (Device::describe names it)
+    std::string path;       // replay, survive_rec
+    std::string host;       // udp, osc: address to bind (default 127.0.0.1)
+    std::uint16_t port = 0; // udp, osc: 0 binds an ephemeral port (Device::describe names it)
+    std::size_t index = 0;  // spacemouse: which of the connected ones, 0 = the first
 };
 DeviceSpec parse_spec(const std::string& spec);
 
@@ -140,7 +144,7 @@ private:
 // be opened (missing or invalid replay file, an address that cannot be bound).
 std::unique_ptr<Device> open_device(const std::string& spec, const OpenOptions& options = {});
 
-// The port a udp device is bound to (after an ephemeral bind), 0 for other devices.
+// The port a udp or osc device is bound to (after an ephemeral bind), 0 for other devices.
 std::uint16_t bound_port(const Device& device) noexcept;
 
 } // namespace smd::devices
