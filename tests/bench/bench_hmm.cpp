@@ -53,11 +53,16 @@ void BM_BaumWelchIteration(benchmark::State& state) {
     const std::vector<Sequence>& data = training_set();
     const GaussianHmm init = initialize(data, states, Topology::left_right, {});
     GaussianHmm model = init;
+    std::size_t scaled = 0, total = 0;
     for (auto _ : state) {
         const Statistics st = e_step(model, data);
         model = m_step(model, st, 1e-6);
         benchmark::DoNotOptimize(model.means.data());
+        scaled += st.scaled_sequences;
+        total += data.size();
     }
+    // The share of sequences the scaled recursions served (the others took the log lattice).
+    state.counters["scaled"] = total > 0 ? double(scaled) / double(total) : 0.0;
     const double frames_total = double(sequences * frames);
     state.counters["frames/s"] = benchmark::Counter(frames_total, benchmark::Counter::kIsIterationInvariantRate);
 }

@@ -8,15 +8,16 @@
 // figures, ns per frame·state and the ratios are printed.
 //
 // Cost model of our diagonal iteration, per frame and state (D features, N states, P predecessors
-// of a state: 2 left-to-right, N ergodic):
-//   emission    D × (sub, mul, mul-add)                          3D flops
-//   forward     1 exp (α_{t−1} − max), P mul-adds, 1 log           2P flops + 2 transcendental
-//   backward    the same                                           2P flops + 2 transcendental
-//   γ and ξ     1 exp for γ, P exps for ξ (one per successor)      P + 1 transcendental
+// of a state: 2 left-to-right, N ergodic), with the scaled recursions e_step runs (hmm.cpp):
+//   emission    D × (sub, mul, mul-add), then exp(log b − frame max)   3D + 1 flops + 1 exp
+//   forward     P mul-adds, × b, the frame's sum, × 1/s               2P + 3 flops
+//   backward    w = b β / s (2 mul), P mul-adds for β                 2P + 2 flops
+//   γ and ξ     α β (1 mul), α a w per successor (P mul-adds)         2P + 1 flops
 //   statistics  D × (sub, mul-add, mul, mul-add) for Σγ(x−μ), Σγ(x−μ)²   5D flops
-// ≈ 8D + 4P flops and P + 5 exp/log: D = 16, P = 2 → ~136 flops and 7 exp/log per frame·state. The
-// transcendentals (~15–25 ns each in glibc on scalar doubles at ~2 GHz) are most of the time:
-// ergodic models pay N + 5 of them, so left-to-right is cheaper by more than the P ratio suggests.
+// ≈ 8D + 6P + 7 flops and 1 exp: D = 16, P = 2 → ~147 flops and 1 exp per frame·state (the log of
+// the frame's scale is per frame, not per state). In log space (the fallback for sequences the
+// scaling cannot serve) the same iteration pays P + 5 exp/log per frame·state instead of 1 — at
+// ~15–25 ns each in glibc on scalar doubles, most of its time.
 // With full covariances the emission is a triangular solve (D² / 2 mul-adds) and the statistics a
 // D × D outer product (D² mul-adds): ~1.5 D² flops. Peak here is taken as the baseline x86-64 build
 // (SSE2, no FMA: one 2-wide add and one 2-wide mul per cycle, 4 flops/cycle), which the project
@@ -100,7 +101,6 @@ const std::vector<Sequence>& data1() {
     static const std::vector<Sequence> d = make_data(kSequences, 1);
     return d;
 }
-
 
 // Thread CPU time: the machine is shared, and wall time would count other processes' turns.
 double cpu_seconds() {
@@ -206,15 +206,18 @@ void summary() {
     };
     ratio("ghmm full D=16", "ours full D=16");
     ratio("ghmm D=1", "ours D=1");
+    // The target: our diagonal iteration (the classifiers') against GHMM's on the same data,
+    // which is its full-covariance one, since GHMM has no diagonal multivariate emission.
+    ratio("ghmm full D=16", "ours diag D=16");
     if (f.count("ours diag D=16") && ghz > 0.0) {
-        constexpr double flops = 8.0 * 16 + 4.0 * 2; // the cost model above, D = 16, P = 2
+        constexpr double flops = 8.0 * 16 + 6.0 * 2 + 7.0; // the cost model above, D = 16, P = 2
         const double ns = f["ours diag D=16"].seconds * 1e9 / frame_states;
-        std::printf("  ours diag D=16: ~%.0f flops + 7 exp/log per frame·state in %.1f ns = %.0f cycles at %.2f GHz;\n"
+        std::printf("  ours diag D=16: ~%.0f flops + 1 exp per frame·state in %.1f ns = %.0f cycles at %.2f GHz;\n"
                     "    the flops alone would take %.0f cycles at a 4 flops/cycle peak (%.0f%% of the time)\n",
                     flops, ns, ns * ghz, ghz, flops / 4.0, 100.0 * flops / 4.0 / (ns * ghz));
         if (f.count("ours D=1") && f["ours D=1"].seconds < f["ours diag D=16"].seconds) { // else too noisy to split
             const double ns1 = f["ours D=1"].seconds * 1e9 / frame_states;
-            std::printf("    D = 1 costs %.1f ns: the lattice (exp/log, forward, backward, γ, ξ) is most of it, the\n"
+            std::printf("    D = 1 costs %.1f ns: the lattice (exp, forward, backward, γ, ξ) is most of it, the\n"
                         "    15 further features' emission and statistics %.1f ns\n",
                         ns1, ns - ns1);
         }

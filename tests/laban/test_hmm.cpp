@@ -1,12 +1,13 @@
 // Gaussian HMM (hmm.hpp, hmm_io.hpp): the thesis's worked example (§4.4.2, SMD1–SMD3, Fig. 4.21),
 // forward and Viterbi against brute force over every state path, Baum–Welch properties (the
 // log-likelihood never decreases, structural zeros and the variance floor hold), recovery of known
-// parameters, bad input, and the smd-hmm/1 format.
+// parameters, the scaled E-step against the log-space one, bad input, and the smd-hmm/1 format.
 
 #include <smd/error.hpp>
 #include <smd/laban/hmm.hpp>
 #include <smd/laban/hmm_io.hpp>
 
+#include "hmm_detail.hpp"
 #include "test_support.hpp"
 
 #include <catch2/catch.hpp>
@@ -277,28 +278,36 @@ TEST_CASE("forward and backward stay exact when a state's terms underflow the fr
     m.means = {0.0, 10.0, 20.0};
     m.vars = {0.01, 0.01, 0.01};
     std::vector<double> x;
-    for (int t = 0; t < 6; ++t) x.push_back(0.0);
-    for (int t = 0; t < 6; ++t) x.push_back(10.0);
-    for (int t = 0; t < 6; ++t) x.push_back(20.0);
+    for (int t = 0; t < 6; ++t)
+        x.push_back(0.0);
+    for (int t = 0; t < 6; ++t)
+        x.push_back(10.0);
+    for (int t = 0; t < 6; ++t)
+        x.push_back(20.0);
     const Sequence s = make_sequence(x);
     const std::size_t n = 3, frames = x.size();
     std::vector<double> log_b(frames * n), log_trans(n * n), log_start(n), alpha(frames * n), beta(frames * n);
     log_emissions(m, s, log_b);
-    for (std::size_t k = 0; k < n * n; ++k) log_trans[k] = std::log(m.trans[k]);
-    for (std::size_t i = 0; i < n; ++i) log_start[i] = std::log(m.start[i]);
+    for (std::size_t k = 0; k < n * n; ++k)
+        log_trans[k] = std::log(m.trans[k]);
+    for (std::size_t i = 0; i < n; ++i)
+        log_start[i] = std::log(m.start[i]);
     const double ll = forward_log(log_start, log_trans, log_b, n, alpha);
     backward_log(log_trans, log_b, n, beta);
     // The naive recursions.
     std::vector<double> a(frames * n), b(frames * n, 0.0), terms(n);
-    for (std::size_t i = 0; i < n; ++i) a[i] = log_start[i] + log_b[i];
+    for (std::size_t i = 0; i < n; ++i)
+        a[i] = log_start[i] + log_b[i];
     for (std::size_t t = 1; t < frames; ++t)
         for (std::size_t j = 0; j < n; ++j) {
-            for (std::size_t i = 0; i < n; ++i) terms[i] = a[(t - 1) * n + i] + log_trans[i * n + j];
+            for (std::size_t i = 0; i < n; ++i)
+                terms[i] = a[(t - 1) * n + i] + log_trans[i * n + j];
             a[t * n + j] = logsumexp(terms) + log_b[t * n + j];
         }
     for (std::size_t t = frames - 1; t-- > 0;)
         for (std::size_t i = 0; i < n; ++i) {
-            for (std::size_t j = 0; j < n; ++j) terms[j] = log_trans[i * n + j] + log_b[(t + 1) * n + j] + b[(t + 1) * n + j];
+            for (std::size_t j = 0; j < n; ++j)
+                terms[j] = log_trans[i * n + j] + log_b[(t + 1) * n + j] + b[(t + 1) * n + j];
             b[t * n + i] = logsumexp(terms);
         }
     std::size_t underflowing = 0;
@@ -323,6 +332,66 @@ TEST_CASE("forward and backward stay exact when a state's terms underflow the fr
     FitParams fp;
     fp.max_iterations = 3;
     CHECK_NOTHROW(fit(m, {s}, fp).model.validate());
+}
+
+// Every statistic of the scaled E-step (e_step) against the log-space lattice's: relative 1e-9, or
+// both below 1e-290 (one path's underflow is the other's subnormal).
+void check_same_statistics(const Statistics& a, const Statistics& b) {
+    auto same = [](const std::vector<double>& x, const std::vector<double>& y, const char* what) {
+        REQUIRE(x.size() == y.size());
+        for (std::size_t k = 0; k < x.size(); ++k) {
+            INFO(what << "[" << k << "]: " << x[k] << " vs " << y[k]);
+            CHECK(std::abs(x[k] - y[k]) <= 1e-9 * std::abs(y[k]) + 1e-290);
+        }
+    };
+    CHECK(std::abs(a.log_likelihood - b.log_likelihood) <= 1e-12 * std::abs(b.log_likelihood));
+    same(a.start, b.start, "start");
+    same(a.trans, b.trans, "trans");
+    same(a.occupancy, b.occupancy, "occupancy");
+    same(a.sum, b.sum, "sum");
+    same(a.sum_square, b.sum_square, "sum_square");
+}
+
+TEST_CASE("the scaled E-step gives the log-space statistics, and hands over what it cannot scale", "[hmm]") {
+    using smd::laban::detail::e_step_with;
+    using smd::laban::detail::EStepMethod;
+    std::mt19937_64 rng(29);
+    for (int trial = 0; trial < 24; ++trial) {
+        const bool left_right = trial % 2 == 0;
+        const Covariance cov = trial % 3 == 2 ? Covariance::full : Covariance::diag;
+        const std::size_t n = 2 + static_cast<std::size_t>(trial % 5), d = 1 + static_cast<std::size_t>(trial % 4);
+        const GaussianHmm m = random_model(rng, n, d, left_right, cov);
+        std::vector<Sequence> data;
+        for (int k = 0; k < 6; ++k)
+            data.push_back(k % 2 == 0 && cov == Covariance::diag // sample() draws diagonal models
+                               ? sample(m, 30 + 17 * static_cast<std::size_t>(k), rng)
+                               : random_sequence(rng, 25 + static_cast<std::size_t>(k), d));
+        INFO("trial " << trial << ": " << n << " states, " << d << " features");
+        const Statistics scaled = e_step(m, data);
+        CHECK(scaled.scaled_sequences == data.size());
+        check_same_statistics(scaled, e_step_with(m, data, EStepMethod::log_space));
+    }
+    // States 5000 nats apart. Within reach of each other the scaled pass still serves (the states it
+    // drops are e^-5000 behind); a jump from state 0's values to state 2's, which the left-to-right
+    // chain cannot make in one frame, leaves the frame no mass at that scale: the log lattice takes it.
+    GaussianHmm sharp;
+    sharp.states = 3;
+    sharp.dimension = 1;
+    sharp.start = {1.0, 0.0, 0.0};
+    sharp.trans = {0.9, 0.1, 0.0, 0.0, 0.9, 0.1, 0.0, 0.0, 1.0};
+    sharp.means = {0.0, 10.0, 20.0};
+    sharp.vars = {0.01, 0.01, 0.01};
+    std::vector<double> steps, jump;
+    for (int t = 0; t < 18; ++t)
+        steps.push_back(10.0 * (t / 6));
+    for (int t = 0; t < 12; ++t)
+        jump.push_back(t < 6 ? 0.0 : 20.0);
+    const std::vector<Sequence> data = {make_sequence(steps), make_sequence(jump)};
+    const Statistics scaled = e_step(sharp, data);
+    CHECK(scaled.scaled_sequences == 1);
+    check_same_statistics(scaled, e_step_with(sharp, data, EStepMethod::log_space));
+    CHECK(std::isfinite(scaled.log_likelihood));
+    CHECK(scaled.trans[1 * 3 + 2] > 0.5); // the jump's sequence did reach state 2, through state 1
 }
 
 TEST_CASE("Baum–Welch never decreases the log-likelihood and keeps zeros, floor and topology", "[hmm]") {

@@ -2,7 +2,14 @@
 // with the speeds SMD1–SMD3), forward / backward / Viterbi in log space, Baum–Welch over many
 // sequences (Rabiner 1989, §III-C and eq. 40, 52–53) split into e_step and m_step (DESIGN §6.5).
 //
-// The forward and backward recursions are logsumexp over predecessors, factorised: with
+// The E-step runs Rabiner's scaled recursions (§V-A): per frame, emissions relative to the frame's
+// likeliest and forward probabilities normalised to sum 1, so a frame and state costs one
+// exponential and a few multiply-adds. Where that scaling would lose precision (a frame whose mass
+// at that scale is below 1e-250, a backward value above 1e250: near-impossible sequences, states
+// hundreds of nats apart) the sequence is redone in log space, so the statistics are the log-space
+// ones to rounding in every case. forward_log / backward_log / log_likelihood are log space.
+//
+// The log-space recursions are logsumexp over predecessors, factorised: with
 // m = max_i α_{t−1}(i), log Σ_i exp(α_{t−1}(i) + log a_ij) = m + log Σ_i exp(α_{t−1}(i) − m) a_ij,
 // so a frame costs N exponentials and N logarithms instead of N², and the inner products run on
 // the transition probabilities, skipping structural zeros. That is the number logsumexp gives as
@@ -16,6 +23,7 @@
 
 #include <smd/error.hpp>
 
+#include "hmm_detail.hpp"
 #include "json_support.hpp"
 
 #include <algorithm>
@@ -242,6 +250,117 @@ struct Lattice {
                 cur[i] = s > kTiny ? m + std::log(s) : exact_from(v, i);
             }
         }
+    }
+
+    // The posteriors of one sequence in log space: γ_t(i) into alpha (T × N, which first holds
+    // α), Σ_t ξ_t(i, j) added into xi (N × N); returns log P(O). beta is T × N; v, q: N scratch.
+    double log_posteriors(const double* log_b, std::size_t frames, double* alpha, double* beta, double* v, double* q,
+                          double* xi) const {
+        const double ll = forward(log_b, frames, alpha, v);
+        if (ll == neg_inf) return ll;
+        backward(log_b, frames, beta, v, q);
+        for (std::size_t t = 0; t < frames; ++t) {
+            double* at = alpha + t * n;
+            const double* bt = beta + t * n;
+            if (t + 1 < frames) {
+                const double* b1 = log_b + (t + 1) * n;
+                const double* beta1 = beta + (t + 1) * n;
+                for (std::size_t i = 0; i < n; ++i) {
+                    if (at[i] == neg_inf) continue;
+                    for (std::size_t k = succ_at[i]; k < succ_at[i + 1]; ++k) {
+                        const std::size_t j = succ[k];
+                        xi[i * n + j] += exp_or_zero(at[i] + log_trans[i * n + j] + b1[j] + beta1[j] - ll);
+                    }
+                }
+            }
+            for (std::size_t i = 0; i < n; ++i)
+                at[i] = exp_or_zero(at[i] + bt[i] - ll);
+        }
+        return ll;
+    }
+
+    // Below this a frame's probability mass, relative to its likeliest emission, leaves too few
+    // significant digits in the scaled pass; above kMaxScaledBeta a backward value could multiply
+    // a forward value that has lost its precision to underflow (or overflow itself).
+    static constexpr double kMinScale = 1e-250;
+    static constexpr double kMaxScaledBeta = 1e250;
+
+    // The same posteriors by Rabiner's scaled recursions (1989, §V-A): each frame's emissions
+    // relative to its likeliest, exp(log b_t(i) − max_k log b_t(k)), forward probabilities
+    // normalised to sum 1 per frame (the scale s_t), backward ones divided by the same scales, so
+    // that γ_t(i) = α̂_t(i) β̂_t(i) and ξ_t(i, j) = α̂_t(i) a_ij b̂_{t+1}(j) β̂_{t+1}(j) / s_{t+1}, and
+    // log P(O) = Σ_t (log s_t + max_k log b_t(k)). One exponential per frame and state and one
+    // logarithm per frame, instead of the log lattice's seven per frame and state. log_b is
+    // overwritten, and xi is added to. Returns false (xi then holds partial sums) when a scale falls below kMinScale or
+    // a backward value exceeds kMaxScaledBeta (the sequence is near-impossible under the model, or its states separate
+    // by hundreds of nats): the caller then takes the log lattice.
+    bool scaled_posteriors(double* log_b, std::size_t frames, double* alpha, double* scale, double* beta, double* w,
+                           double* xi, double& ll) const {
+        if (frames == 0) return false;
+        double log_p = 0.0;
+        for (std::size_t t = 0; t < frames; ++t) {
+            double* b = log_b + t * n;
+            const double c = *std::max_element(b, b + n);
+            if (c == neg_inf) return false;
+            log_p += c;
+            for (std::size_t i = 0; i < n; ++i)
+                b[i] = exp_or_zero(b[i] - c);
+        }
+        const double* pb = log_b;
+        for (std::size_t t = 0; t < frames; ++t) {
+            double* cur = alpha + t * n;
+            const double* bt = pb + t * n;
+            if (t == 0) {
+                for (std::size_t i = 0; i < n; ++i)
+                    cur[i] = std::exp(log_start[i]) * bt[i];
+            } else {
+                const double* prev = alpha + (t - 1) * n;
+                for (std::size_t j = 0; j < n; ++j) {
+                    double a = 0.0;
+                    for (std::size_t k = pred_at[j]; k < pred_at[j + 1]; ++k)
+                        a += prev[pred[k]] * trans[pred[k] * n + j];
+                    cur[j] = a * bt[j];
+                }
+            }
+            double s = 0.0;
+            for (std::size_t i = 0; i < n; ++i)
+                s += cur[i];
+            if (!(s >= kMinScale)) return false;
+            const double inv = 1.0 / s;
+            for (std::size_t i = 0; i < n; ++i)
+                cur[i] *= inv;
+            scale[t] = s;
+            log_p += std::log(s);
+        }
+        // Backward, from β̂_{T−1} = 1: w = b̂_{t+1} β̂_{t+1} / s_{t+1}, β̂_t(i) = Σ_j a_ij w_j; ξ_t needs α̂_t
+        // and w, then α̂_t becomes γ_t.
+        std::fill(beta, beta + n, 1.0);
+        for (std::size_t i = 0; i < n; ++i)
+            alpha[(frames - 1) * n + i] *= beta[i];
+        for (std::size_t t = frames - 1; t-- > 0;) {
+            const double* b1 = pb + (t + 1) * n;
+            const double inv = 1.0 / scale[t + 1];
+            for (std::size_t j = 0; j < n; ++j)
+                w[j] = b1[j] * beta[j] * inv;
+            double top = 0.0;
+            double* at = alpha + t * n;
+            for (std::size_t i = 0; i < n; ++i) {
+                double sum = 0.0;
+                for (std::size_t k = succ_at[i]; k < succ_at[i + 1]; ++k) {
+                    const std::size_t j = succ[k];
+                    const double term = trans[i * n + j] * w[j];
+                    xi[i * n + j] += at[i] * term;
+                    sum += term;
+                }
+                beta[i] = sum;
+                top = std::max(top, sum);
+            }
+            if (!(top <= kMaxScaledBeta)) return false;
+            for (std::size_t i = 0; i < n; ++i)
+                at[i] *= beta[i];
+        }
+        ll = log_p;
+        return true;
     }
 
     ViterbiPath viterbi(const double* log_b, std::size_t frames) const {
@@ -556,6 +675,10 @@ ViterbiPath viterbi(const GaussianHmm& model, const Sequence& sequence) {
 }
 
 Statistics e_step(const GaussianHmm& model, const std::vector<Sequence>& data) {
+    return detail::e_step_with(model, data, detail::EStepMethod::scaled);
+}
+
+Statistics detail::e_step_with(const GaussianHmm& model, const std::vector<Sequence>& data, EStepMethod method) {
     model.validate();
     check_data(data, model.dimension);
     const std::size_t n = model.states, d = model.dimension;
@@ -579,12 +702,26 @@ Statistics e_step(const GaussianHmm& model, const std::vector<Sequence>& data) {
     for (const Sequence& q : data)
         max_frames = std::max(max_frames, q.frames);
     // Buffers sized once for the longest sequence; nothing below allocates or throws.
-    std::vector<double> b(max_frames * n), alpha(b.size()), beta(b.size()), v(n), q(n), diff(d);
+    std::vector<double> b(max_frames * n), alpha(b.size()), beta(b.size()), scale(max_frames), v(n), q(n), diff(d),
+        xi(n * n);
 
     for (const Sequence& seq : data) {
         const std::size_t frames = seq.frames;
         emission.evaluate(seq, b.data());
-        const double ll = lattice.forward(b.data(), frames, alpha.data(), v.data());
+        // γ replaces α in `alpha`, ξ is summed into `xi`, both by the scaled pass or, when its
+        // scaling cannot be trusted for this sequence, by the log-space lattice.
+        std::fill(xi.begin(), xi.end(), 0.0);
+        double ll = 0.0;
+        if (method == EStepMethod::scaled && lattice.scaled_posteriors(b.data(), frames, alpha.data(), scale.data(),
+                                                                       v.data(), q.data(), xi.data(), ll)) {
+            ++st.scaled_sequences;
+        } else {
+            if (method == EStepMethod::scaled) { // the scaled pass overwrote b and began xi
+                emission.evaluate(seq, b.data());
+                std::fill(xi.begin(), xi.end(), 0.0);
+            }
+            ll = lattice.log_posteriors(b.data(), frames, alpha.data(), beta.data(), v.data(), q.data(), xi.data());
+        }
         if (ll == neg_inf) {
             // The sequence is impossible under the model (structural zeros): it carries no
             // statistics, and the total log-likelihood says so.
@@ -592,25 +729,13 @@ Statistics e_step(const GaussianHmm& model, const std::vector<Sequence>& data) {
             continue;
         }
         st.log_likelihood += ll;
-        lattice.backward(b.data(), frames, beta.data(), v.data(), q.data());
+        for (std::size_t k = 0; k < n * n; ++k)
+            st.trans[k] += xi[k];
         for (std::size_t t = 0; t < frames; ++t) {
             const double* x = seq.frame(t);
-            const double* at = alpha.data() + t * n;
-            const double* bt = beta.data() + t * n;
-            if (t + 1 < frames) {
-                const double* b1 = b.data() + (t + 1) * n;
-                const double* beta1 = beta.data() + (t + 1) * n;
-                for (std::size_t i = 0; i < n; ++i) {
-                    if (at[i] == neg_inf) continue;
-                    for (std::size_t k = lattice.succ_at[i]; k < lattice.succ_at[i + 1]; ++k) {
-                        const std::size_t j = lattice.succ[k];
-                        st.trans[i * n + j] +=
-                            exp_or_zero(at[i] + lattice.log_trans[i * n + j] + b1[j] + beta1[j] - ll);
-                    }
-                }
-            }
+            const double* gt = alpha.data() + t * n;
             for (std::size_t i = 0; i < n; ++i) {
-                const double g = exp_or_zero(at[i] + bt[i] - ll);
+                const double g = gt[i];
                 if (!(g > 0.0)) continue;
                 if (t == 0) st.start[i] += g;
                 st.occupancy[i] += g;

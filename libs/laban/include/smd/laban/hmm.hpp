@@ -100,8 +100,14 @@ struct Statistics {
     std::vector<double> shift;      // N × D: the means the sums below are centred on
     std::vector<double> sum;        // N × D: Σ γ_t(i) (x_t − shift_i)
     std::vector<double> sum_square; // N × D: Σ γ_t(i) (x_t − shift_i)² (diag) or N × D × D products (full)
+    // How many sequences the scaled recursions served; the others (near-impossible under the model,
+    // or with states hundreds of nats apart) went through the log-space lattice.
+    std::size_t scaled_sequences = 0;
 };
 
+// Posteriors by Rabiner's scaled recursions, one exponential per frame and state; a sequence whose
+// scaling would lose precision is recomputed in log space (DESIGN §6.5), so the statistics are the
+// log-space ones to rounding either way.
 Statistics e_step(const GaussianHmm& model, const std::vector<Sequence>& data);
 // New parameters from the statistics: structural zeros of start and trans stay zero (they collect
 // no mass), variances are floored at min_var; a state with no occupancy keeps its emission and a
