@@ -514,6 +514,38 @@ TEST_CASE("end to end: 60, 90, 120 and 250 Hz versions of a doodle agree", "[e2e
     }
 }
 
+TEST_CASE("end to end: tracks of one take at different rates each use their own measured rate", "[e2e]") {
+    // Two devices in one recording (smd-record writes the mean rate for the take and each track's own
+    // measured_rate_hz): each track's sensitivity α must follow its own rate, not the take's mean.
+    std::vector<std::pair<std::string, double>> steps;
+    for (const char* n : {"Idle", "Kick", "Idle", "Punch", "Walk", "Idle"})
+        steps.emplace_back(n, duration_for(n, 60.0, 2.0));
+    smd::Take take;
+    std::vector<std::vector<SynthesizedAction>> placed(2);
+    for (const double rate : {60.0, 250.0}) {
+        const std::size_t k = take.tracks.size();
+        std::vector<SynthesizedAction> where;
+        smd::Take one = synthesize_script(one_track(rate, steps), library(), {}, &where);
+        smd::Track track = std::move(one.tracks.front());
+        track.id = "prop-" + std::to_string(k);
+        track.extra_json = "{\"measured_rate_hz\":" + std::to_string(rate) + "}";
+        take.tracks.push_back(std::move(track));
+        for (SynthesizedAction& a : where)
+            a.track = k;
+        placed[k] = std::move(where);
+    }
+    take.rate_hz = (60.0 + 250.0) / 2.0;
+    CHECK(smd::track_rate_hz(take, take.tracks[0]) == 60.0);
+    CHECK(smd::track_rate_hz(take, take.tracks[1]) == 250.0);
+    const smd::ActionList list = recognize(take, library());
+    check_recognized(list.tracks[0], expected_of(placed[0], 0), 60.0);
+    check_recognized(list.tracks[1], expected_of(placed[1], 1), 250.0);
+    // At the take's mean rate instead, the 250 Hz track's α is too small by 0.62× and its tokens
+    // split: the recognized actions differ from what was performed.
+    take.tracks[1].extra_json.clear();
+    CHECK(signature(recognize(take, library()).tracks[1]) != signature(list.tracks[1]));
+}
+
 TEST_CASE("end to end: the thesis's main example (Fig. 4.7) is recognized in order", "[e2e]") {
     // tests/data/scripts/story.script.json, track "hero": Idle, Side Walk (Left), Idle, Walk, Idle, Jump,
     // Idle, Walk, Idle, Stomp — the sequence of Fig. 4.7. Track "witch" adds two Idles in a row (one

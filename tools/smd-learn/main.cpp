@@ -79,8 +79,8 @@ int main(int argc, char** argv) {
         std::vector<smd::recognition::Example> learned_from;
         for (const std::string& path : examples) {
             const smd::Take take = smd::read_any_take(path);
-            learned_from.push_back({smd::display_name(path), smd::select_track(take, track_id, smd::display_name(path)),
-                                    take.rate_hz, spec.name});
+            const smd::Track& track = smd::select_track(take, track_id, smd::display_name(path));
+            learned_from.push_back({smd::display_name(path), track, smd::track_rate_hz(take, track), spec.name});
         }
         if (library_path.empty()) library_path = smd::tools::bundled_data("actions/default.library.json");
         const smd::Library library = smd::read_library(library_path);

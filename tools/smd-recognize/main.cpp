@@ -8,8 +8,8 @@
 #include <smd/recognition/recognize.hpp>
 
 #include <cmath>
-#include <optional>
 #include <iostream>
+#include <optional>
 
 int main(int argc, char** argv) {
     CLI::App app{"Recognize the actions of each track of a take (smd-take/1 or smd-stream/1) and write\n"
@@ -29,8 +29,10 @@ int main(int argc, char** argv) {
     app.add_flag("--tokens", tokens, "also write each track's token stream");
     app.add_flag("--smooth", smooth, "Laplacian-smooth positions before tokenizing");
     app.add_option("--max-distance", options.matcher.max_distance, "edit distance allowed for approximate matches")
-        ->capture_default_str()->check(CLI::Range(0, 8));
-    app.add_option("--rho", options.segmenter.rho, "translation/rotation ratio, m per rad")->capture_default_str()
+        ->capture_default_str()
+        ->check(CLI::Range(0, 8));
+    app.add_option("--rho", options.segmenter.rho, "translation/rotation ratio, m per rad")
+        ->capture_default_str()
         ->check(CLI::PositiveNumber);
 
     std::string translation, rotation, slow, track_id, user;
@@ -48,9 +50,10 @@ int main(int argc, char** argv) {
                             s = smd::read_any_take(slow);
             smd::recognition::CalibrationOptions calibration;
             calibration.user = user;
-            const auto profile = smd::recognition::calibrate(smd::select_track(t, track_id, translation),
-                                                             smd::select_track(r, track_id, rotation),
-                                                             smd::select_track(s, track_id, slow), t.rate_hz, calibration);
+            const smd::Track& moving = smd::select_track(t, track_id, translation);
+            const auto profile = smd::recognition::calibrate(moving, smd::select_track(r, track_id, rotation),
+                                                             smd::select_track(s, track_id, slow),
+                                                             smd::track_rate_hz(t, moving), calibration);
             smd::recognition::write_profile(profile, output);
             return smd::tools::kExitOk;
         }

@@ -12,7 +12,8 @@ TrackActions recognize_with(const Track& track, double rate_hz, Matcher& matcher
     out.id = track.id;
     const std::vector<TokenEvent> tokens = segment(track, rate_hz, options.segmenter);
     matcher.reset();
-    for (const TokenEvent& event : tokens) matcher.push(event);
+    for (const TokenEvent& event : tokens)
+        matcher.push(event);
     matcher.finish();
     for (MatchedSegment& matched : matcher.take_segments()) {
         matched.segment.tokens = format_tokens(matched.tokens);
@@ -38,7 +39,8 @@ ActionList recognize(const Take& take, const Library& library, const RecognizeOp
     ActionList list;
     Matcher matcher(library, options.matcher, options.limits);
     list.tracks.reserve(take.tracks.size());
-    for (const Track& track : take.tracks) list.tracks.push_back(recognize_with(track, take.rate_hz, matcher, options));
+    for (const Track& track : take.tracks)
+        list.tracks.push_back(recognize_with(track, track_rate_hz(take, track), matcher, options));
     return list;
 }
 

@@ -1,10 +1,14 @@
-// Small lookups and names of the data model (take.hpp, library.hpp, action_list.hpp).
-#include <smd/error.hpp>
+// Small lookups and names of the data model (take.hpp, library.hpp, action_list.hpp), and a track's
+// sampling rate.
 #include <smd/action_list.hpp>
+#include <smd/error.hpp>
 #include <smd/library.hpp>
 #include <smd/take.hpp>
 
+#include "json_util.hpp"
+
 #include <algorithm>
+#include <cmath>
 
 namespace smd {
 
@@ -27,9 +31,20 @@ const Track& select_track(const Take& take, const std::string& id, const std::st
     if (take.tracks.size() == 1) return take.tracks.front();
     if (take.tracks.empty()) throw Error(Location{source, {}, {}, {}}, "has no track");
     std::string ids;
-    for (const Track& track : take.tracks) ids += (ids.empty() ? "'" : ", '") + track.id + "'";
+    for (const Track& track : take.tracks)
+        ids += (ids.empty() ? "'" : ", '") + track.id + "'";
     throw Error(Location{source, {}, {}, {}},
                 "has " + std::to_string(take.tracks.size()) + " tracks (" + ids + "); name one with --track");
+}
+
+double track_rate_hz(const Take& take, const Track& track) {
+    if (track.extra_json.empty()) return take.rate_hz;
+    const nlohmann::json extras = nlohmann::json::parse(track.extra_json, nullptr, /*allow_exceptions=*/false);
+    if (!extras.is_object()) return take.rate_hz;
+    const auto it = extras.find("measured_rate_hz");
+    if (it == extras.end() || !it->is_number()) return take.rate_hz;
+    const double rate = it->get<double>();
+    return std::isfinite(rate) && rate > 0.0 ? rate : take.rate_hz;
 }
 
 const ActionSpec* Library::find_action(const std::string& name) const noexcept {
@@ -71,7 +86,8 @@ const char* to_string(MatchKind kind) noexcept {
 
 std::vector<SampleRef> time_order(const Take& take) {
     std::size_t total = 0;
-    for (const Track& t : take.tracks) total += t.samples.size();
+    for (const Track& t : take.tracks)
+        total += t.samples.size();
     std::vector<SampleRef> out;
     out.reserve(total);
     std::vector<std::size_t> next(take.tracks.size(), 0);

@@ -24,6 +24,11 @@ struct Take {
 // take has several and none is named (the message lists their ids).
 const Track& select_track(const Take& take, const std::string& id, const std::string& source);
 
+// The rate a track was sampled at: its own "measured_rate_hz" member when it has a positive one
+// (smd-record writes it per track, since the devices of one take may run at different rates), else
+// the take's rate_hz. What sample-counting algorithms (the segmenter's sensitivity) should use.
+double track_rate_hz(const Take& take, const Track& track);
+
 // Every sample of the take as (track index, sample index), merged by time, ties to the earlier
 // track: the order of a capture stream (format_stream, replay). A merge, not a sort, so it needs no
 // strict weak order and even NaN times are safe.
