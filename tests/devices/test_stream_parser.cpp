@@ -9,6 +9,8 @@
 #include <nlohmann/json.hpp>
 
 using Catch::Matchers::Contains;
+using Catch::Matchers::EndsWith;
+using Catch::Matchers::StartsWith;
 using namespace smd::devices;
 using smd::devices::test::random_take;
 using smd::devices::test::require_same_samples;
@@ -75,7 +77,7 @@ TEST_CASE("stream parser: malformed lines are counted, located and skipped") {
     CHECK(out.size() == 3);
     CHECK(parser.malformed() == 6);
     REQUIRE(parser.warnings().size() == 6);
-    CHECK_THAT(parser.warnings()[0], Contains("<stdin>: line 3") && Contains("not JSON"));
+    CHECK_THAT(parser.warnings()[0], StartsWith("<stdin>: line 3: not JSON") && EndsWith("(line skipped)"));
     CHECK_THAT(parser.warnings()[1], Contains("line 4") && Contains("[x, y, z]"));
     CHECK_THAT(parser.warnings()[2], Contains("line 5") && Contains("quaternion norm"));
     CHECK_THAT(parser.warnings()[3], Contains("line 6") && Contains("track"));

@@ -162,7 +162,7 @@ void StreamParser::reject(const std::string& message) {
     if (m_strict) throw Error(Location{m_source, m_line, {}, {}}, message);
     ++m_malformed;
     if (m_warnings.size() < DeviceCounters::kMaxWarnings)
-        m_warnings.push_back(format_location(Location{m_source, m_line, {}, {}}) + message + " (line skipped)");
+        m_warnings.push_back(format_location(Location{m_source, m_line, {}, {}}) + ": " + message + " (line skipped)");
 }
 
 std::uint32_t StreamParser::track_index(std::string_view id) {
