@@ -1,7 +1,8 @@
 // The replay driver (replay:FILE): a take (smd-take/1, read whole at open) or a capture
 // (smd-stream/1, read incrementally as it plays, so that long captures start at once and a bad line
 // deep in a file ends the replay there, with what came before delivered). The sample stamped t is
-// due at origin + t / speed; speed 0 delivers as fast as the reader takes them.
+// due at origin + t / speed; speed 0 delivers as fast as the reader takes them. The same player
+// plays a take held in memory (play_take): imports such as survive-rec: convert, then play here.
 #include "drivers.hpp"
 
 #include <smd/devices/stream_parser.hpp>
@@ -22,11 +23,16 @@ namespace {
 constexpr std::size_t kChunk = 1 << 16;
 constexpr std::size_t kFastBatch = 4096; // at speed 0, per read(), so the recorder stays responsive
 
+double checked_speed(const std::string& spec_text, double speed) {
+    if (!(speed >= 0.0)) throw SpecError("device '" + spec_text + "': the replay speed must be >= 0");
+    return speed;
+}
+
 class ReplayDevice final : public Device {
 public:
     ReplayDevice(const DeviceSpec& spec, const OpenOptions& options)
-        : Device(spec.text), m_path(spec.path), m_speed(options.speed), m_parser(spec.path, /*strict=*/true) {
-        if (!(m_speed >= 0.0)) throw SpecError("device '" + spec.text + "': the replay speed must be >= 0");
+        : Device(spec.text), m_path(spec.path), m_speed(checked_speed(spec.text, options.speed)),
+          m_parser(spec.path, /*strict=*/true) {
         do {
             m_fd = ::open(m_path.c_str(), O_RDONLY | O_CLOEXEC);
         } while (m_fd < 0 && errno == EINTR);
@@ -47,19 +53,18 @@ public:
             return;
         }
         close_file();
-        Take take = read_any_take(m_path); // throws Error naming the file and the place
+        const Take take = read_any_take(m_path); // throws Error naming the file and the place
         m_description = take.device.empty() ? "replay of " + m_path : take.device;
         m_nominal_rate_hz = take.rate_hz;
-        for (const Track& track : take.tracks)
-            m_tracks.push_back({track.id, track.character, track.extra_json});
-        // In capture order: merged by time, ties to the earlier track.
-        for (const SampleRef& r : time_order(take)) {
-            DeviceSample s;
-            s.track = static_cast<std::uint32_t>(r.track);
-            s.sample = take.tracks[r.track].samples[r.sample];
-            m_queue.push_back(s);
-        }
-        m_eof = true;
+        queue(take);
+    }
+    // A take already in memory (an import): nothing is read, nothing can fail later.
+    ReplayDevice(const std::string& spec_text, const Take& take, TakeSource source, const OpenOptions& options)
+        : Device(spec_text), m_path(source.description), m_speed(checked_speed(spec_text, options.speed)),
+          m_parser(source.description, /*strict=*/true), m_description(std::move(source.description)) {
+        m_nominal_rate_hz = source.nominal_rate_hz;
+        m_counters = std::move(source.counters);
+        queue(take);
     }
     ~ReplayDevice() override { close_file(); }
 
@@ -93,6 +98,19 @@ protected:
     void on_stop() override { close_file(); }
 
 private:
+    // Queues every sample of `take` in capture order: merged by time, ties to the earlier track.
+    void queue(const Take& take) {
+        for (const Track& track : take.tracks)
+            m_tracks.push_back({track.id, track.character, track.extra_json});
+        for (const SampleRef& r : time_order(take)) {
+            DeviceSample s;
+            s.track = static_cast<std::uint32_t>(r.track);
+            s.sample = take.tracks[r.track].samples[r.sample];
+            m_queue.push_back(s);
+        }
+        m_eof = true;
+    }
+
     Clock::time_point due(double t) const noexcept {
         if (m_speed == 0.0) return m_origin;
         const auto offset = std::chrono::duration<double>(std::max(t, 0.0) / m_speed);
@@ -155,6 +173,11 @@ private:
 
 std::unique_ptr<Device> open_replay(const DeviceSpec& spec, const OpenOptions& options) {
     return std::make_unique<ReplayDevice>(spec, options);
+}
+
+std::unique_ptr<Device> play_take(const std::string& spec_text, const Take& take, TakeSource source,
+                                  const OpenOptions& options) {
+    return std::make_unique<ReplayDevice>(spec_text, take, std::move(source), options);
 }
 
 } // namespace smd::devices::detail
