@@ -82,3 +82,24 @@ add_executable(smd_devices_tests ${SMD_DEVICES_TESTS})
 target_link_libraries(smd_devices_tests PRIVATE smd_test_main smd::devices nlohmann_json::nlohmann_json)
 smd_target_warnings(smd_devices_tests)
 catch_discover_tests(smd_devices_tests TEST_PREFIX "devices: " WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+
+# The SpaceMouse through the real libusb code path, under umockdev (Debian libumockdev-dev and
+# umockdev): emulated USB devices and a scripted usbfs. The tests run under umockdev-wrapper, which
+# preloads the library that redirects /sys and /dev to the testbed.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(UMOCKDEV IMPORTED_TARGET umockdev-1.0)
+find_program(SMD_UMOCKDEV_WRAPPER umockdev-wrapper)
+if(UMOCKDEV_FOUND AND SMD_UMOCKDEV_WRAPPER)
+  file(GLOB SMD_USB_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/devices/usb/test_*.cpp)
+  add_executable(smd_spacemouse_tests ${SMD_USB_TESTS})
+  target_link_libraries(smd_spacemouse_tests PRIVATE smd_test_main smd::devices PkgConfig::UMOCKDEV)
+  smd_target_warnings(smd_spacemouse_tests)
+  set_target_properties(smd_spacemouse_tests PROPERTIES CROSSCOMPILING_EMULATOR ${SMD_UMOCKDEV_WRAPPER})
+  if(TARGET smd-record) # smd-record under the same testbed, when the tools are built
+    target_compile_definitions(smd_spacemouse_tests PRIVATE SMD_RECORD_EXE="$<TARGET_FILE:smd-record>")
+    add_dependencies(smd_spacemouse_tests smd-record)
+  endif()
+  catch_discover_tests(smd_spacemouse_tests TEST_PREFIX "devices-usb: " WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+else()
+  message(STATUS "umockdev not found (libumockdev-dev, umockdev): the SpaceMouse USB tests will be skipped")
+endif()

@@ -152,8 +152,8 @@ TEST_CASE("specs: the forms parse, bad ones are SpecErrors that say what is expe
     CHECK(parse_spec("spacemouse:2").index == 2);
     const DeviceSpec s = parse_spec("survive-rec:vive.rec.gz");
     CHECK((s.kind == DeviceKind::survive_rec && s.path == "vive.rec.gz"));
-    for (const char* bad : {"", "replay:", "udp:", "udp:70000", "udp:host:x", "udp::5", "usb:1", "stdinx", "osc:",
-                            "osc:x", "spacemouse:", "spacemouse:-1", "spacemouse:a", "survive-rec:"}) {
+    for (const char* bad : {"", "replay:", "udp:", "udp:70000", "udp:host:x", "udp::5", "usb:1", "stdinx",
+                            "osc:", "osc:x", "spacemouse:", "spacemouse:-1", "spacemouse:a", "survive-rec:"}) {
         INFO(bad);
         CHECK_THROWS_AS(parse_spec(bad), SpecError);
         CHECK_THAT(smd::test::error_of([&] { parse_spec(bad); }), Contains("expected replay:FILE"));

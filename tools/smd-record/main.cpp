@@ -4,10 +4,12 @@
 #include "tool_support.hpp"
 
 #include <smd/devices/recorder.hpp>
+#include <smd/devices/spacemouse.hpp>
 #include <smd/io.hpp>
 
 #include <atomic>
 #include <csignal>
+#include <cstdio>
 #include <iostream>
 
 #include <fcntl.h>
@@ -50,7 +52,7 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember({"device", "host"}));
     app.add_option("-o,--output", output, "take to write (its journal: the same name + l, TAKE.smd.jsonl)");
     app.add_option("--recover", recover, "rebuild the take from this journal (default -o: its name without the l)");
-    app.add_flag("--list-devices", list, "list the kinds of device and their specs");
+    app.add_flag("--list-devices", list, "list the kinds of device and their specs, and the connected SpaceMice");
     app.add_flag("-q,--quiet", quiet, "no status line and no summary");
 
     const auto usage = [](const std::string& message) {
@@ -61,6 +63,19 @@ int main(int argc, char** argv) {
         if (list) {
             for (const dev::DeviceEntry& entry : dev::enumerate())
                 std::cout << entry.spec << "\t" << entry.description << "\n";
+            // The devices of the kinds that can be enumerated: connected SpaceMice, by their spec.
+            try {
+                const std::vector<dev::spacemouse::Connected> mice = dev::spacemouse::connected();
+                std::cout << "\nconnected: " << mice.size() << " SpaceMouse device(s)\n";
+                for (std::size_t i = 0; i < mice.size(); ++i) {
+                    char ids[16];
+                    std::snprintf(ids, sizeof ids, "%04x:%04x", mice[i].vendor, mice[i].product);
+                    std::cout << "spacemouse:" << i << "\t" << mice[i].name << " (" << ids << ", bus "
+                              << int(mice[i].bus) << " device " << int(mice[i].address) << ")\n";
+                }
+            } catch (const smd::Error& e) {
+                std::cout << "\nconnected: cannot list USB devices (" << e.what() << ")\n";
+            }
             return smd::tools::kExitOk;
         }
         if (!recover.empty()) {

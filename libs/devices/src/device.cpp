@@ -13,7 +13,9 @@ namespace smd::devices {
 namespace {
 
 [[noreturn]] void bad_spec(const std::string& spec, const std::string& why) {
-    throw SpecError("device '" + spec + "': " + why + " (expected replay:FILE, stdin, udp:[HOST:]PORT, osc:[HOST:]PORT, spacemouse[:N] or survive-rec:FILE)");
+    throw SpecError(
+        "device '" + spec + "': " + why +
+        " (expected replay:FILE, stdin, udp:[HOST:]PORT, osc:[HOST:]PORT, spacemouse[:N] or survive-rec:FILE)");
 }
 
 std::uint16_t parse_port(const std::string& spec, std::string_view text) {
