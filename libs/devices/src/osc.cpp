@@ -28,6 +28,7 @@
 // bundle, an unknown address, type tags other than three floats or doubles, a non-finite value) is
 // counted as malformed and skipped with a located warning (the first 20), never fatal.
 #include "drivers.hpp"
+#include "udp_socket.hpp"
 
 #include <lo/lo.h>
 
@@ -44,9 +45,6 @@
 #include <utility>
 #include <vector>
 
-#include <arpa/inet.h>
-#include <netdb.h>
-#include <netinet/in.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -82,38 +80,9 @@ class OscDevice final : public Device {
 public:
     explicit OscDevice(const DeviceSpec& spec)
         : Device(spec.text), m_name("osc " + spec.host + ":" + std::to_string(spec.port)) {
-        addrinfo hints{};
-        hints.ai_family = AF_UNSPEC;
-        hints.ai_socktype = SOCK_DGRAM;
-        hints.ai_flags = AI_PASSIVE | AI_NUMERICSERV;
-        addrinfo* found = nullptr;
-        const std::string port = std::to_string(spec.port);
-        if (const int rc = ::getaddrinfo(spec.host.c_str(), port.c_str(), &hints, &found); rc != 0)
-            throw Error(Location{m_name, {}, {}, {}}, std::string("cannot resolve the host: ") + ::gai_strerror(rc));
-        int error = 0;
-        for (const addrinfo* a = found; a != nullptr && m_fd < 0; a = a->ai_next) {
-            const int fd = ::socket(a->ai_family, a->ai_socktype | SOCK_NONBLOCK | SOCK_CLOEXEC, a->ai_protocol);
-            if (fd < 0) {
-                error = errno;
-                continue;
-            }
-            if (::bind(fd, a->ai_addr, a->ai_addrlen) != 0) {
-                error = errno;
-                ::close(fd);
-                continue;
-            }
-            m_fd = fd;
-        }
-        ::freeaddrinfo(found);
-        if (m_fd < 0) fail("cannot bind", error);
-        const int size = 1 << 20; // room for bursts while the recorder writes (capped at rmem_max)
-        ::setsockopt(m_fd, SOL_SOCKET, SO_RCVBUF, &size, sizeof size);
-        sockaddr_storage bound{};
-        socklen_t length = sizeof bound;
-        if (::getsockname(m_fd, reinterpret_cast<sockaddr*>(&bound), &length) == 0) {
-            if (bound.ss_family == AF_INET) m_port = ntohs(reinterpret_cast<const sockaddr_in*>(&bound)->sin_port);
-            if (bound.ss_family == AF_INET6) m_port = ntohs(reinterpret_cast<const sockaddr_in6*>(&bound)->sin6_port);
-        }
+        const UdpSocket socket = bind_udp(spec.host, spec.port, m_name);
+        m_fd = socket.fd;
+        m_port = socket.port;
         m_name = "osc " + spec.host + ":" + std::to_string(m_port);
     }
     ~OscDevice() override {

@@ -3,6 +3,7 @@
 // Both are read only when poll(2) says so, so one thread serves any number of devices. UDP binds the
 // loopback address unless told otherwise: accepting poses from the network is a deliberate choice.
 #include "drivers.hpp"
+#include "udp_socket.hpp"
 
 #include <smd/devices/stream_parser.hpp>
 
@@ -11,10 +12,7 @@
 #include <utility>
 #include <vector>
 
-#include <arpa/inet.h>
 #include <fcntl.h>
-#include <netdb.h>
-#include <netinet/in.h>
 #include <sys/socket.h>
 #include <sys/uio.h>
 #include <unistd.h>
@@ -87,39 +85,9 @@ class UdpDevice final : public StreamDevice {
 public:
     explicit UdpDevice(const DeviceSpec& spec)
         : StreamDevice(spec.text, "udp " + spec.host + ":" + std::to_string(spec.port)) {
-        addrinfo hints{};
-        hints.ai_family = AF_UNSPEC;
-        hints.ai_socktype = SOCK_DGRAM;
-        hints.ai_flags = AI_PASSIVE | AI_NUMERICSERV;
-        addrinfo* found = nullptr;
-        const std::string port = std::to_string(spec.port);
-        if (const int rc = ::getaddrinfo(spec.host.c_str(), port.c_str(), &hints, &found); rc != 0)
-            throw Error(Location{m_name, {}, {}, {}}, std::string("cannot resolve the host: ") + ::gai_strerror(rc));
-        int error = 0;
-        for (const addrinfo* a = found; a != nullptr && m_fd < 0; a = a->ai_next) {
-            const int fd = ::socket(a->ai_family, a->ai_socktype | SOCK_NONBLOCK | SOCK_CLOEXEC, a->ai_protocol);
-            if (fd < 0) {
-                error = errno;
-                continue;
-            }
-            if (::bind(fd, a->ai_addr, a->ai_addrlen) != 0) {
-                error = errno;
-                ::close(fd);
-                continue;
-            }
-            m_fd = fd;
-        }
-        ::freeaddrinfo(found);
-        if (m_fd < 0) fail("cannot bind", error);
-        // Room for bursts while the recorder writes: 1 MiB (the kernel caps it at rmem_max).
-        const int size = 1 << 20;
-        ::setsockopt(m_fd, SOL_SOCKET, SO_RCVBUF, &size, sizeof size);
-        sockaddr_storage bound{};
-        socklen_t length = sizeof bound;
-        if (::getsockname(m_fd, reinterpret_cast<sockaddr*>(&bound), &length) == 0) {
-            if (bound.ss_family == AF_INET) m_port = ntohs(reinterpret_cast<const sockaddr_in*>(&bound)->sin_port);
-            if (bound.ss_family == AF_INET6) m_port = ntohs(reinterpret_cast<const sockaddr_in6*>(&bound)->sin6_port);
-        }
+        const UdpSocket socket = bind_udp(spec.host, spec.port, m_name);
+        m_fd = socket.fd;
+        m_port = socket.port;
         m_name = "udp " + spec.host + ":" + std::to_string(m_port);
         m_parser = StreamParser(m_name);
         for (unsigned i = 0; i < kBatch; ++i) {
