@@ -269,7 +269,8 @@ TEST_CASE("forward log-likelihood and Viterbi equal brute force over every state
 // States whose emissions differ by thousands of nats: a frame's maximum can lie > 745 above every
 // predecessor of some state, where a sum factorised by that one maximum underflows to 0. The
 // lattice must still give every state its finite log-probability (the naive N² logsumexp's).
-TEST_CASE("forward and backward stay exact when a state's terms underflow the frame's maximum", "[hmm]") {
+// Three left-to-right states at 0, 10 and 20 with variance 0.01: 5000 nats apart.
+GaussianHmm sharp_model() {
     GaussianHmm m;
     m.states = 3;
     m.dimension = 1;
@@ -277,6 +278,11 @@ TEST_CASE("forward and backward stay exact when a state's terms underflow the fr
     m.trans = {0.9, 0.1, 0.0, 0.0, 0.9, 0.1, 0.0, 0.0, 1.0};
     m.means = {0.0, 10.0, 20.0};
     m.vars = {0.01, 0.01, 0.01};
+    return m;
+}
+
+TEST_CASE("forward and backward stay exact when a state's terms underflow the frame's maximum", "[hmm]") {
+    const GaussianHmm m = sharp_model();
     std::vector<double> x;
     for (int t = 0; t < 6; ++t)
         x.push_back(0.0);
@@ -374,13 +380,7 @@ TEST_CASE("the scaled E-step gives the log-space statistics, and hands over what
     // States 5000 nats apart. Within reach of each other the scaled pass still serves (the states it
     // drops are e^-5000 behind); a jump from state 0's values to state 2's, which the left-to-right
     // chain cannot make in one frame, leaves the frame no mass at that scale: the log lattice takes it.
-    GaussianHmm sharp;
-    sharp.states = 3;
-    sharp.dimension = 1;
-    sharp.start = {1.0, 0.0, 0.0};
-    sharp.trans = {0.9, 0.1, 0.0, 0.0, 0.9, 0.1, 0.0, 0.0, 1.0};
-    sharp.means = {0.0, 10.0, 20.0};
-    sharp.vars = {0.01, 0.01, 0.01};
+    const GaussianHmm sharp = sharp_model();
     std::vector<double> steps, jump;
     for (int t = 0; t < 18; ++t)
         steps.push_back(10.0 * (t / 6));
