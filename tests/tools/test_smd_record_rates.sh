@@ -51,9 +51,12 @@ for rate in 90 200; do
 done
 [[ "$actions_90" == "$actions_200" ]] || fail "90 Hz and 200 Hz disagree: [$actions_90] / [$actions_200]"
 
-# The sensitivity follows the take's rate_hz: the 200 Hz take labelled 90 Hz runs α over 5 samples
-# (25 ms) instead of 11 (55 ms), and segments into more tokens (about twice as many).
-jq '.rate_hz = 90' "$scratch/rec-200.smd.json" >"$scratch/mislabelled.smd.json"
+# The sensitivity follows the recorded rate (the track's measured_rate_hz, else the take's rate_hz):
+# the 200 Hz take labelled 90 Hz runs α over 5 samples (25 ms) instead of 11 (55 ms), and segments
+# into more tokens (about twice as many).
+jq -e '.tracks[0].measured_rate_hz == 200' "$scratch/rec-200.smd.json" >/dev/null ||
+  fail "the 200 Hz track does not record its measured rate"
+jq '.rate_hz = 90 | .tracks[].measured_rate_hz = 90' "$scratch/rec-200.smd.json" >"$scratch/mislabelled.smd.json"
 "$recognize" "$scratch/mislabelled.smd.json" --tokens -o "$scratch/mislabelled.actions.json" 2>/dev/null
 "$recognize" "$scratch/rec-200.smd.json" --tokens -o "$scratch/rec-200.tokens.json" 2>/dev/null ||
   fail "recognizing with --tokens failed"
