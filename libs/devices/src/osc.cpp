@@ -194,7 +194,15 @@ private:
         lo_arg** argv = lo_message_get_argv(m.get());
         double v[3];
         for (std::size_t i = 0; i < 3; ++i) {
-            v[i] = tags[i] == 'f' ? static_cast<double>(argv[i]->f) : argv[i]->d;
+            // liblo's arguments point into the message, 4-byte aligned: copied out, not read through
+            // lo_arg (a union of 8-byte alignment).
+            if (tags[i] == 'f') {
+                float f = 0.0f;
+                std::memcpy(&f, argv[i], sizeof f);
+                v[i] = static_cast<double>(f);
+            } else {
+                std::memcpy(&v[i], argv[i], sizeof v[i]);
+            }
             if (!std::isfinite(v[i])) return reject("'" + address + "': a value is not a finite number");
         }
         Tracker& tracker = tracker_of(name);
