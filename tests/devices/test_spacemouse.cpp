@@ -1,11 +1,13 @@
 // The SpaceMouse's pure parts (spacemouse.hpp), without a device: the id table, both report layouts
 // and their sign conventions, the gains and the dead zone, the device → world axis mapping, and the
 // integrator (a constant deflection held for a known time gives the expected displacement and
-// rotation). The libusb path is tested under umockdev (tests/devices/usb).
+// rotation; a deflection moves the pose only until max_hold after its report, however finely it is
+// sampled). The libusb path is tested under umockdev (tests/devices/usb).
 #include <smd/devices/spacemouse.hpp>
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -152,7 +154,8 @@ TEST_CASE("spacemouse: a constant deflection integrated over a known time", "[sp
     integrator.apply(rotation(0, 0, -350));
     CHECK(integrator.angular_velocity().y == Approx(kPi));
     integrator.advance(1.45);
-    integrator.advance(1.7); // two steps: each within max_hold
+    integrator.apply(rotation(0, 0, -350)); // still held: the device reports again, within max_hold
+    integrator.advance(1.7);
     const auto r = integrator.sample();
     CHECK(r.p.x == Approx(0.1).margin(1e-12)); // no translation while only twisting
     const glm::dvec3 turned = r.q * glm::dvec3(1, 0, 0);
@@ -168,9 +171,11 @@ TEST_CASE("spacemouse: rotations compose in the world frame", "[spacemouse]") {
     integrator.advance(0.0);
     integrator.apply(rotation(0, 0, -350)); // about world +Y
     integrator.advance(0.25);
-    integrator.advance(0.5);               // a quarter turn about +Y
-    integrator.apply(rotation(350, 0, 0)); // now about world +X, not the prop's own x
+    integrator.apply(rotation(0, 0, -350)); // the device keeps reporting while the cap is held
+    integrator.advance(0.5);                // a quarter turn about +Y
+    integrator.apply(rotation(350, 0, 0));  // now about world +X, not the prop's own x
     integrator.advance(0.75);
+    integrator.apply(rotation(350, 0, 0));
     integrator.advance(1.0); // a quarter turn about +X
     const glm::dquat expected =
         glm::angleAxis(kPi / 2, glm::dvec3(1, 0, 0)) * glm::angleAxis(kPi / 2, glm::dvec3(0, 1, 0));
@@ -178,27 +183,71 @@ TEST_CASE("spacemouse: rotations compose in the world frame", "[spacemouse]") {
     CHECK(std::abs(glm::dot(q, expected)) == Approx(1.0).margin(1e-12));
 }
 
-TEST_CASE("spacemouse: the dead zone holds still, and a stale deflection is held at most max_hold", "[spacemouse]") {
+TEST_CASE("spacemouse: the dead zone holds still", "[spacemouse]") {
     Integrator integrator;
     integrator.advance(0.0);
     integrator.apply(translation(16, -16, 10));
     integrator.apply(rotation(-5, 16, 0));
     CHECK(integrator.at_rest() == false);
+    integrator.advance(0.1);
     integrator.advance(10.0);
     CHECK(integrator.sample().p == glm::dvec3(0.0));
     CHECK(integrator.sample().q == glm::dquat(1, 0, 0, 0));
+    integrator.apply(translation(0, 0, 0));
+    integrator.apply(rotation(0, 0, 0));
+    CHECK(integrator.at_rest());
+}
 
+TEST_CASE("spacemouse: a deflection moves the pose for at most max_hold after its report", "[spacemouse]") {
+    Integrator integrator;
+    integrator.advance(0.0);
+    integrator.apply(translation(-350, 0, 0)); // full left, -0.5 m/s, at t = 0
+    integrator.apply(rotation(0, 0, -350));    // and twisting about +Y at pi rad/s
+    // Sampled every 10 ms for a second, no report after: only the first 0.25 s move the pose.
+    for (int k = 1; k <= 100; ++k) {
+        integrator.advance(k / 100.0);
+        const double moving = std::min(k / 100.0, 0.25);
+        CHECK(integrator.sample().p.x == Approx(-0.5 * moving).margin(1e-12));
+    }
+    CHECK(integrator.sample().t == 1.0);
+    CHECK(integrator.sample().p.x == Approx(-0.5 * 0.25).margin(1e-12));
+    CHECK(glm::angle(integrator.sample().q) == Approx(kPi * 0.25).margin(1e-12));
+    CHECK_FALSE(integrator.at_rest()); // the deflection is kept: only its motion has ended
+
+    // A time that does not increase changes nothing.
+    integrator.advance(1.0);
+    integrator.advance(0.5);
+    CHECK(integrator.sample().t == 1.0);
+    CHECK(integrator.sample().p.x == Approx(-0.125).margin(1e-12));
+
+    // A report renews the hold from the time it is applied (not retroactively): one at t = 1 s
+    // moves the pose from 1 s to 1.25 s, one step across the hold's end moves only up to it.
     integrator.apply(translation(-350, 0, 0));
     integrator.apply(rotation(0, 0, 0));
-    integrator.advance(15.0); // five seconds without a report: only max_hold (0.25 s) counts
-    CHECK(integrator.sample().p.x == Approx(-0.5 * 0.25));
-    integrator.advance(15.0); // a time that does not increase changes nothing
-    integrator.advance(14.0);
-    CHECK(integrator.sample().t == 15.0);
-    CHECK(integrator.sample().p.x == Approx(-0.5 * 0.25));
+    integrator.advance(1.1);
+    CHECK(integrator.sample().p.x == Approx(-0.5 * 0.35).margin(1e-12));
+    integrator.advance(3.0);
+    CHECK(integrator.sample().t == 3.0);
+    CHECK(integrator.sample().p.x == Approx(-0.5 * 0.5).margin(1e-12));
+    CHECK(glm::angle(integrator.sample().q) == Approx(kPi * 0.25).margin(1e-12));
 
-    integrator.apply(translation(0, 0, 0));
-    CHECK(integrator.at_rest());
+    // Reports every 10 ms keep it moving for as long as they come.
+    for (int k = 1; k <= 100; ++k) {
+        integrator.apply(translation(-350, 0, 0));
+        integrator.advance(3.0 + k / 100.0);
+    }
+    CHECK(integrator.sample().p.x == Approx(-0.5 * 1.5).margin(1e-12));
+}
+
+TEST_CASE("spacemouse: a report applied before the first advance counts from it", "[spacemouse]") {
+    Integrator integrator;
+    integrator.apply(translation(350, 0, 0));
+    integrator.advance(2.0); // sets the time: the hold ends at 2.25
+    CHECK(integrator.sample().p == glm::dvec3(0.0));
+    integrator.advance(2.1);
+    CHECK(integrator.sample().p.x == Approx(0.05).margin(1e-12));
+    integrator.advance(5.0);
+    CHECK(integrator.sample().p.x == Approx(0.125).margin(1e-12));
 }
 
 TEST_CASE("spacemouse: custom gains", "[spacemouse]") {

@@ -12,16 +12,19 @@
 // kPollPeriod and each on_read lets libusb handle what completed, with a zero timeout: it never
 // blocks. A report's arrival time is therefore known to within kPollPeriod.
 //
-// Samples: one a read in which reports arrived (not one a report: the translation and rotation
-// reports of older models often complete together, and two samples at one arrival time would not
-// increase), stamped with the host's arrival time since the recording's origin (the device has no
-// clock). While the cap is deflected the device reports continuously, so samples flow at its report
-// rate (tens of reports a second, depending on the model); released, it sends one zero report and
-// then nothing: the pose holds and the track has no samples until the cap is touched again.
+// Samples: on a fixed grid, t_k = k / kRateHz seconds since the recording's origin (k = 0, 1, ...),
+// whether the cap moves or not: the action recognizer counts its sensitivity in samples of the
+// track's rate and reads pauses from still samples, and a velocity controller's pose exists at all
+// times (released, the device sends one zero report and then nothing, and the pose holds). Each
+// on_read first collects the reports that completed, then emits every grid time up to now not yet
+// emitted (the integrator advanced to it; several when the recorder was late), then applies the
+// reports at now, the time we learnt of them (the device has no clock): a report moves the pose from
+// the read that saw it, within kPollPeriod of its arrival, and never before an emitted sample. A
+// sample's arrival is the read's time; its t is the grid time, exactly.
 //
 // Unplugged mid-take (a transfer completing with LIBUSB_TRANSFER_NO_DEVICE, or a resubmission
-// failing with LIBUSB_ERROR_NO_DEVICE): on_read appends what arrived before and throws, so the
-// recording ends with everything captured kept.
+// failing with LIBUSB_ERROR_NO_DEVICE), or libusb failing: on_read appends the grid samples up to
+// now and throws, so the recording ends with everything captured kept.
 #include "drivers.hpp"
 
 #include <smd/devices/spacemouse.hpp>
@@ -129,11 +132,14 @@ void Integrator::advance(double t) noexcept {
     if (!m_started) {
         m_started = true;
         m_sample.t = t;
+        m_hold_until = t + m_gains.max_hold; // a report applied before the first call counts from it
         return;
     }
     if (!(t > m_sample.t)) return;
-    const double dt = std::min(t - m_sample.t, m_gains.max_hold);
+    // The deflection moves the pose up to the hold's end: a step past it moves only its part before.
+    const double dt = std::min(t, m_hold_until) - m_sample.t;
     m_sample.t = t;
+    if (!(dt > 0.0)) return;
     m_sample.p += linear_velocity() * dt;
     // A constant world-frame angular velocity ω over dt: the rotation exp(ω dt) applied on the left.
     const glm::dvec3 omega = angular_velocity();
@@ -147,6 +153,7 @@ void Integrator::advance(double t) noexcept {
 void Integrator::apply(const Report& report) noexcept {
     if (report.has_translation) m_translation = report.translation;
     if (report.has_rotation) m_rotation = report.rotation;
+    if (m_started) m_hold_until = m_sample.t + m_gains.max_hold;
 }
 
 namespace {
@@ -222,7 +229,9 @@ namespace {
 
 using namespace spacemouse;
 
+// How often on_read runs: within the grid's period, so that each grid time is emitted within a poll.
 constexpr auto kPollPeriod = std::chrono::milliseconds(2);
+static_assert(std::chrono::duration<double>(kPollPeriod).count() <= 1.0 / kRateHz);
 // Consecutive failed transfers (not an unplug: a stall, a CRC error) before the device fails.
 constexpr int kMaxTransferErrors = 10;
 // How long stop() waits for the cancelled transfer to come back.
@@ -264,6 +273,7 @@ public:
             throw;
         }
         m_tracks.push_back({spec.index == 0 ? "spacemouse" : "spacemouse-" + std::to_string(spec.index), "", ""});
+        m_nominal_rate_hz = kRateHz; // the grid's: the recorder judges dropouts by it
     }
     ~SpaceMouseDevice() override { close(); }
     SpaceMouseDevice(const SpaceMouseDevice&) = delete;
@@ -282,6 +292,8 @@ protected:
         submit();
         if (m_unplugged) fail("the SpaceMouse was unplugged: " + m_name);
         if (!m_failure.empty()) fail(m_failure);
+        m_integrator.advance(0.0); // the pose starts at the origin's time: t_0 is the start pose
+        m_next_k = 0;
         m_next_poll = Clock::now();
     }
 
@@ -292,21 +304,24 @@ protected:
             rc != 0 && rc != LIBUSB_ERROR_INTERRUPTED) {
             if (rc == LIBUSB_ERROR_NO_DEVICE)
                 m_unplugged = true;
-            else
-                fail(std::string("cannot handle USB events: ") + libusb_strerror(rc));
+            else if (m_failure.empty()) // thrown below, after the samples up to now
+                m_failure = std::string("cannot handle USB events: ") + libusb_strerror(rc);
         }
-        if (!m_pending.empty()) {
-            const double t = std::chrono::duration<double>(now - m_origin).count();
+        // The grid up to now, with the deflection as it was before this read's reports.
+        const double t_now = std::chrono::duration<double>(now - m_origin).count();
+        for (;;) {
+            const double t = static_cast<double>(m_next_k) / kRateHz;
+            if (t > t_now) break;
             m_integrator.advance(t);
+            out.push_back({0, 0, m_integrator.sample(), now});
+            ++m_next_k;
+        }
+        // This read's reports take effect from now (after the last emitted grid time).
+        if (!m_pending.empty()) {
+            m_integrator.advance(t_now);
             for (const Report& report : m_pending)
                 m_integrator.apply(report);
             m_pending.clear();
-            const Sample sample = m_integrator.sample();
-            if (!m_emitted || sample.t > m_last_t) {
-                out.push_back({0, 0, sample, now});
-                m_last_t = sample.t;
-                m_emitted = true;
-            }
         }
         if (m_unplugged) fail("the SpaceMouse was unplugged: " + m_name);
         if (!m_failure.empty()) fail(m_failure);
@@ -451,8 +466,7 @@ private:
     Clock::time_point m_origin{};
     Clock::time_point m_next_poll = Clock::time_point::max();
     Integrator m_integrator;
-    bool m_emitted = false;
-    double m_last_t = 0.0;
+    std::uint64_t m_next_k = 0; // the next grid time to emit: m_next_k / kRateHz
 };
 
 } // namespace

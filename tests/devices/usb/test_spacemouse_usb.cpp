@@ -1,9 +1,11 @@
 // The SpaceMouse driver through the real libusb code path, under umockdev: a testbed holds emulated
 // USB devices (sysfs attributes and descriptors, as the kernel shows them) and an ioctl handler plays
 // the kernel's usbfs for their device nodes — URBs submitted, reaped, discarded, the interface's
-// kernel driver bound or not, and unplugging. Interrupt reports are scripted from the test; the poses
-// must be what they imply at the times they arrived. Must run under umockdev-wrapper (LD_PRELOAD);
-// every wait is bounded.
+// kernel driver bound or not, and unplugging. Interrupt reports are scripted from the test. The
+// samples must lie on the driver's fixed 100 Hz grid from the origin, without gaps, also at rest, and
+// the poses must be what the reports imply from the read that took them (the test bounds that read's
+// time by the clock before and after it). Must run under umockdev-wrapper (LD_PRELOAD); every wait
+// is bounded.
 #include <smd/devices/device.hpp>
 #include <smd/devices/device_set.hpp>
 #include <smd/devices/recorder.hpp>
@@ -45,6 +47,7 @@ using namespace smd::devices;
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+constexpr auto kPoll = std::chrono::milliseconds(2); // the driver's poll period
 
 // One emulated usbfs device node: the state the kernel would keep, and what the client asked for.
 class UsbfsMock {
@@ -346,17 +349,62 @@ std::vector<std::uint8_t> report(std::uint8_t id, std::initializer_list<int> axe
     return bytes;
 }
 
-// Reads until `count` samples more have arrived (or the device stopped running), for at most 3 s.
-void read_until(Device& device, std::vector<DeviceSample>& out, std::size_t count) {
-    const std::size_t want = out.size() + count;
-    const auto until = Clock::now() + std::chrono::seconds(3);
-    while (out.size() < want && device.state() == DeviceState::running && Clock::now() < until) {
-        std::this_thread::sleep_until(std::max(Clock::now(), std::min(device.next_due(), until)));
-        device.read(out);
-    }
+double seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
+
+constexpr double kGrid = 1.0 / spacemouse::kRateHz; // s between two samples
+constexpr double kSpeed = 0.5;                      // m/s at full deflection (the default gains)
+constexpr double kTurnRate = kPi;                   // rad/s at full deflection
+
+// One read of a device alone, at its next due time: false once it no longer runs.
+bool read_once(Device& device, std::vector<DeviceSample>& out) {
+    if (device.state() != DeviceState::running) return false;
+    std::this_thread::sleep_until(std::max(Clock::now(), std::min(device.next_due(), Clock::now() + kPoll)));
+    device.read(out);
+    return device.state() == DeviceState::running;
 }
 
-double seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
+// Reads a device alone at its pace for `duration` (at least once).
+void read_for(Device& device, std::vector<DeviceSample>& out, Clock::duration duration) {
+    const Clock::time_point until = Clock::now() + duration;
+    do
+        read_once(device, out);
+    while (Clock::now() < until && device.state() == DeviceState::running);
+}
+
+// The read that took the scripted reports: it ran within [from, to] (seconds since the origin), so
+// they move the pose from a time in there; out[index] is the first sample emitted after it.
+struct Taken {
+    double from = 0.0;
+    double to = 0.0;
+    std::size_t index = 0;
+};
+
+// Reads, one bounded `step` at a time, until the mock has handed out every scripted report (for at
+// most 3 s). The mock hands a report out only when libusb reaps, which it does in a read.
+template <typename Step>
+Taken until_taken(Step step, const std::vector<DeviceSample>& out, const UsbfsMock& mock, Clock::time_point origin) {
+    const auto until = Clock::now() + std::chrono::seconds(3);
+    while (Clock::now() < until) {
+        const Clock::time_point before = Clock::now();
+        const bool running = step();
+        const Clock::time_point after = Clock::now();
+        if (mock.reports_left() == 0) return {seconds(before - origin), seconds(after - origin), out.size()};
+        if (!running) break;
+    }
+    FAIL("the scripted reports were not read within 3 s");
+    return {};
+}
+
+// The samples lie on the fixed grid from the origin: out[i].t is i / kRateHz exactly (no gap), none
+// emitted before its time.
+void check_grid(const std::vector<DeviceSample>& out, Clock::time_point origin) {
+    for (std::size_t i = 0; i < out.size(); ++i) {
+        CHECK(out[i].sample.t == static_cast<double>(i) / spacemouse::kRateHz);
+        CHECK(seconds(out[i].arrival - origin) >= out[i].sample.t);
+        CHECK(out[i].track == 0);
+        if (i > 0) CHECK(out[i].sample.t - out[i - 1].sample.t == Approx(kGrid).margin(1e-12));
+    }
+}
 
 void check_pose(const smd::Sample& s, glm::dvec3 p, glm::dquat q) {
     CHECK(s.p.x == Approx(p.x).margin(1e-12));
@@ -365,8 +413,30 @@ void check_pose(const smd::Sample& s, glm::dvec3 p, glm::dquat q) {
     CHECK(std::abs(glm::dot(s.q, q)) == Approx(1.0).margin(1e-12));
 }
 
-// The time a held deflection counts between two samples (Gains::max_hold caps it).
-double held(const DeviceSample& a, const DeviceSample& b) { return std::min(b.sample.t - a.sample.t, 0.25); }
+// lo <= value <= hi, to rounding.
+void check_within(double value, double lo, double hi) {
+    CHECK(value >= lo - 1e-12);
+    CHECK(value <= hi + 1e-12);
+}
+
+// The angle of a rotation (precise also when small).
+double angle_of(const glm::dquat& q) { return 2.0 * std::atan2(glm::length(glm::dvec3(q.x, q.y, q.z)), std::abs(q.w)); }
+
+// From out[from] to out[to - 1] the pose moves at constant world velocities, v m/s and ω rad/s:
+// each step is exactly what its time difference implies.
+void check_steady(const std::vector<DeviceSample>& out, std::size_t from, std::size_t to, glm::dvec3 v,
+                  glm::dvec3 omega) {
+    REQUIRE(from <= to);
+    REQUIRE(to <= out.size());
+    const double rate = glm::length(omega);
+    for (std::size_t i = from + 1; i < to; ++i) {
+        const smd::Sample& a = out[i - 1].sample;
+        const smd::Sample& b = out[i].sample;
+        const double dt = b.t - a.t;
+        const glm::dquat step = rate > 0.0 ? glm::angleAxis(rate * dt, omega / rate) : glm::dquat(1, 0, 0, 0);
+        check_pose(b, a.p + v * dt, step * a.q);
+    }
+}
 
 } // namespace
 
@@ -381,6 +451,7 @@ TEST_CASE("spacemouse: a SpaceNavigator, translation and rotation in reports 1 a
         CHECK_THAT(device->describe(), Contains("SpaceNavigator") && Contains("046d:c626"));
         REQUIRE(device->tracks().size() == 1);
         CHECK(device->tracks()[0].id == "spacemouse");
+        CHECK(device->nominal_rate_hz() == spacemouse::kRateHz);
         // The kernel's driver was bound: detached politely before claiming.
         CHECK(mock.log() == std::vector<std::string>{"getdriver", "getdriver", "disconnect", "claim"});
         CHECK_FALSE(mock.driver_bound());
@@ -389,44 +460,56 @@ TEST_CASE("spacemouse: a SpaceNavigator, translation and rotation in reports 1 a
         device->start(origin);
         REQUIRE(device->state() == DeviceState::running);
         CHECK(device->next_due() <= Clock::now());
+        const auto step = [&] { return read_once(*device, out); };
+
+        // Untouched: samples from t = 0, all the start pose.
+        read_for(*device, out, std::chrono::milliseconds(30));
+        REQUIRE(out.size() >= 3);
+        const std::size_t untouched = out.size();
 
         mock.send(report(1, {350, 0, 0})); // full right
-        read_until(*device, out, 1);
-        REQUIRE(out.size() == 1);
-        check_pose(out[0].sample, {0, 0, 0}, {1, 0, 0, 0}); // the first sample: the start pose
-        CHECK(out[0].sample.t == Approx(seconds(out[0].arrival - origin)).margin(1e-12));
-        CHECK(out[0].track == 0);
-
-        std::this_thread::sleep_for(std::chrono::milliseconds(40));
-        mock.send(report(2, {0, 0, -350})); // twisted: about world +Y, pi rad/s
-        read_until(*device, out, 1);
-        REQUIRE(out.size() == 2);
-        const double dt1 = held(out[0], out[1]);
-        check_pose(out[1].sample, {0.5 * dt1, 0, 0}, {1, 0, 0, 0});
-
-        std::this_thread::sleep_for(std::chrono::milliseconds(40));
+        const Taken right = until_taken(step, out, mock, origin);
+        read_for(*device, out, std::chrono::milliseconds(40));
+        mock.send(report(2, {0, 0, -350})); // twisted as well: about world +Y, pi rad/s
+        const Taken twist = until_taken(step, out, mock, origin);
+        read_for(*device, out, std::chrono::milliseconds(40));
         mock.send(report(1, {0, 0, 0})); // released: a zero report of each kind
+        const Taken stop = until_taken(step, out, mock, origin);
+        read_for(*device, out, std::chrono::milliseconds(20));
         mock.send(report(2, {0, 0, 0}));
-        read_until(*device, out, 1);
-        // Both zero reports may arrive in one read or two: the pose at the first is what counts.
-        REQUIRE(out.size() >= 3);
-        const double dt2 = held(out[1], out[2]);
-        check_pose(out[2].sample, {0.5 * dt1 + 0.5 * dt2, 0, 0}, glm::angleAxis(kPi * dt2, glm::dvec3(0, 1, 0)));
-        const auto until = Clock::now() + std::chrono::seconds(2);
-        while (mock.reports_left() > 0 && Clock::now() < until) {
-            std::this_thread::sleep_for(std::chrono::milliseconds(2));
-            device->read(out);
-        }
-        device->read(out);
-        const smd::Sample rest = out.back().sample;
-
-        // At rest nothing more comes; times increase strictly.
-        std::this_thread::sleep_for(std::chrono::milliseconds(30));
-        device->read(out);
-        CHECK(out.back().sample.t == rest.t);
-        for (std::size_t i = 1; i < out.size(); ++i)
-            CHECK(out[i].sample.t > out[i - 1].sample.t);
+        const Taken still = until_taken(step, out, mock, origin);
+        read_for(*device, out, std::chrono::milliseconds(30));
         CHECK(device->state() == DeviceState::running);
+
+        check_grid(out, origin);
+        // Each stretch lasted at least its reading time: three grid times or more.
+        REQUIRE(right.index >= untouched);
+        REQUIRE(twist.index >= right.index + 3);
+        REQUIRE(stop.index >= twist.index + 3);
+        REQUIRE(still.index >= stop.index + 1);
+        REQUIRE(out.size() >= still.index + 2); // at rest, samples keep coming
+
+        // Until the read that took the push: the start pose.
+        for (std::size_t i = 0; i < right.index; ++i)
+            check_pose(out[i].sample, {0, 0, 0}, {1, 0, 0, 0});
+        // Then right at 0.5 m/s, from that read's time.
+        const smd::Sample& moved = out[right.index].sample;
+        check_within(moved.p.x, kSpeed * (moved.t - right.to), kSpeed * (moved.t - right.from));
+        check_steady(out, right.index, twist.index, {kSpeed, 0, 0}, {0, 0, 0});
+        // Twisting too, from the read that took report 2; the translation goes on unbroken.
+        CHECK(out[twist.index].sample.p.x == Approx(out[twist.index - 1].sample.p.x + kSpeed * kGrid).margin(1e-12));
+        const smd::Sample& twisted = out[twist.index].sample;
+        check_within(angle_of(twisted.q), kTurnRate * (twisted.t - twist.to), kTurnRate * (twisted.t - twist.from));
+        check_steady(out, twist.index, stop.index, {kSpeed, 0, 0}, {0, kTurnRate, 0});
+        // The translation stops at the read that took the zero report 1, the twist at report 2's.
+        const double pushed = out[stop.index].sample.p.x;
+        check_within(pushed, kSpeed * (stop.from - right.to), kSpeed * (stop.to - right.from));
+        check_steady(out, stop.index, still.index, {0, 0, 0}, {0, kTurnRate, 0});
+        const double turned = angle_of(out[still.index].sample.q);
+        check_within(turned, kTurnRate * (still.from - twist.to), kTurnRate * (still.to - twist.from));
+        // At rest the pose holds, sample after sample.
+        check_steady(out, still.index, out.size(), {0, 0, 0}, {0, 0, 0});
+        check_pose(out.back().sample, {pushed, 0, 0}, glm::angleAxis(turned, glm::dvec3(0, 1, 0)));
 
         device->stop();
         CHECK(mock.urbs_in_flight() == 0); // the transfer was cancelled and reaped
@@ -449,30 +532,48 @@ TEST_CASE("spacemouse: a SpaceMouse Wireless, six axes in a 13-byte report 1, th
     const Clock::time_point origin = Clock::now();
     set.start(origin);
     std::vector<DeviceSample> out;
-    const auto wait_for = [&](std::size_t count) {
-        const std::size_t want = out.size() + count;
-        const auto until = Clock::now() + std::chrono::seconds(3);
-        while (out.size() < want && Clock::now() < until)
-            set.wait(out, std::min(until, Clock::now() + std::chrono::milliseconds(50)));
+    const auto step = [&] {
+        set.wait(out, Clock::now() + std::chrono::milliseconds(50));
+        return device.state() == DeviceState::running;
     };
+    const auto run_for = [&](Clock::duration duration) {
+        const Clock::time_point until = Clock::now() + duration;
+        do
+            set.wait(out, until);
+        while (Clock::now() < until && device.state() == DeviceState::running);
+    };
+    run_for(std::chrono::milliseconds(20));
     // Toward the user (world +Z) and tilted about device x (world +X), both full deflection.
     mock.send(report(1, {0, 350, 0, 350, 0, 0}));
-    wait_for(1);
-    REQUIRE(out.size() == 1);
-    check_pose(out[0].sample, {0, 0, 0}, {1, 0, 0, 0});
-    std::this_thread::sleep_for(std::chrono::milliseconds(40));
+    const Taken push = until_taken(step, out, mock, origin);
+    run_for(std::chrono::milliseconds(40));
     mock.send(report(1, {0, 350, 0, 350, 0, 0})); // still held: the device keeps reporting
-    wait_for(1);
-    REQUIRE(out.size() == 2);
-    const double dt = held(out[0], out[1]);
-    check_pose(out[1].sample, {0, 0, 0.5 * dt}, glm::angleAxis(kPi * dt, glm::dvec3(1, 0, 0)));
+    until_taken(step, out, mock, origin);
+    run_for(std::chrono::milliseconds(20));
     mock.send(report(3, {1})); // buttons: ignored
     mock.send(report(1, {0, 0, 0, 0, 0, 0}));
-    wait_for(1);
-    REQUIRE(out.size() == 3);
-    const double dt2 = held(out[1], out[2]);
-    check_pose(out[2].sample, {0, 0, 0.5 * (dt + dt2)}, glm::angleAxis(kPi * (dt + dt2), glm::dvec3(1, 0, 0)));
-    CHECK(out[2].device == 0);
+    const Taken release = until_taken(step, out, mock, origin);
+    run_for(std::chrono::milliseconds(30));
+    CHECK(device.state() == DeviceState::running);
+
+    check_grid(out, origin);
+    REQUIRE(release.index >= push.index + 5);
+    REQUIRE(out.size() >= release.index + 3);
+    for (const DeviceSample& s : out)
+        CHECK(s.device == 0);
+    for (std::size_t i = 0; i < push.index; ++i)
+        check_pose(out[i].sample, {0, 0, 0}, {1, 0, 0, 0});
+    // Both at once, from the read that took the report, through the second report unbroken.
+    const smd::Sample& moved = out[push.index].sample;
+    check_within(moved.p.z, kSpeed * (moved.t - push.to), kSpeed * (moved.t - push.from));
+    check_within(angle_of(moved.q), kTurnRate * (moved.t - push.to), kTurnRate * (moved.t - push.from));
+    check_steady(out, push.index, release.index, {0, 0, kSpeed}, {kTurnRate, 0, 0});
+    // Released (the buttons' report changes nothing): still from the read that took the zero report.
+    const smd::Sample& last = out[release.index].sample;
+    check_within(last.p.z, kSpeed * (release.from - push.to), kSpeed * (release.to - push.from));
+    check_within(angle_of(last.q), kTurnRate * (release.from - push.to), kTurnRate * (release.to - push.from));
+    check_pose(last, {0, 0, last.p.z}, glm::angleAxis(angle_of(last.q), glm::dvec3(1, 0, 0)));
+    check_steady(out, release.index, out.size(), {0, 0, 0}, {0, 0, 0});
     set.stop();
     const auto log = mock.log();
     CHECK(std::find(log.begin(), log.end(), "disconnect") == log.end());
@@ -521,39 +622,42 @@ TEST_CASE("spacemouse: unplugged mid-take, the device fails and keeps what it re
     UsbfsMock mock(true);
     bed.add(0x046d, 0xc626, 2, 7, &mock);
     const auto device = open_device("spacemouse");
-    device->start(Clock::now());
+    const Clock::time_point origin = Clock::now();
+    device->start(origin);
     std::vector<DeviceSample> out;
+    const auto step = [&] { return read_once(*device, out); };
     mock.send(report(1, {0, 0, -350})); // lifted: world +Y
-    read_until(*device, out, 1);
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    mock.send(report(1, {0, 0, -350}));
-    read_until(*device, out, 1);
-    REQUIRE(out.size() == 2);
-    const std::vector<DeviceSample> before = out;
+    const Taken lift = until_taken(step, out, mock, origin);
+    read_for(*device, out, std::chrono::milliseconds(20));
+    mock.send(report(1, {0, 0, -350})); // still lifted
+    until_taken(step, out, mock, origin);
+    read_for(*device, out, std::chrono::milliseconds(10));
+    const std::size_t before = out.size();
 
-    std::size_t kept = 2;
     SECTION("a transfer in flight completes with -ESHUTDOWN") { mock.unplug(); }
     SECTION("a report arrives, then resubmitting fails with ENODEV") {
         mock.unplug_after_next_report();
         mock.send(report(1, {0, 0, -350}));
-        kept = 3; // the last report's sample is appended before the failure
     }
+    double failing = 0.0; // when the last read began, s since the origin
     const auto until = Clock::now() + std::chrono::seconds(3);
     while (device->state() == DeviceState::running && Clock::now() < until) {
-        std::this_thread::sleep_for(std::chrono::milliseconds(2));
+        std::this_thread::sleep_for(kPoll);
+        failing = seconds(Clock::now() - origin);
         device->read(out);
     }
     REQUIRE(device->state() == DeviceState::failed);
     CHECK_THAT(device->error(),
                Contains("spacemouse") && Contains("the SpaceMouse was unplugged") && Contains("SpaceNavigator"));
-    REQUIRE(out.size() == kept);
-    for (std::size_t i = 0; i < before.size(); ++i) {
-        CHECK(out[i].sample.t == before[i].sample.t);
-        CHECK(out[i].sample.p == before[i].sample.p);
-    }
-    CHECK(out[1].sample.p.y == Approx(0.5 * held(out[0], out[1])).margin(1e-12));
-    if (kept == 3)
-        CHECK(out[2].sample.p.y == Approx(0.5 * (held(out[0], out[1]) + held(out[1], out[2]))).margin(1e-12));
+    // Everything up to the failing read was kept: the grid is complete up to its time.
+    check_grid(out, origin);
+    REQUIRE(out.size() >= before);
+    CHECK(out.back().sample.t > failing - kGrid);
+    CHECK(out.back().sample.t <= seconds(out.back().arrival - origin));
+    // Lifted from the read that took the first report to the end, unbroken.
+    const smd::Sample& moved = out[lift.index].sample;
+    check_within(moved.p.y, kSpeed * (moved.t - lift.to), kSpeed * (moved.t - lift.from));
+    check_steady(out, lift.index, out.size(), {0, kSpeed, 0}, {0, 0, 0});
     device->stop(); // nothing to give back to: no hang, no crash
     CHECK(device->state() == DeviceState::failed);
 }
@@ -586,12 +690,23 @@ TEST_CASE("spacemouse: recorded until unplugged, the take keeps what was capture
     const smd::Take take = recorder.finish(set);
     REQUIRE(take.tracks.size() == 1);
     CHECK(take.tracks[0].id == "spacemouse");
+    CHECK(take.rate_hz == spacemouse::kRateHz); // measured on the grid, to 1 mHz
+    REQUIRE(recorder.stats().size() == 1);
+    CHECK(recorder.stats()[0].dropouts == 0);
+    CHECK(recorder.stats()[0].out_of_order == 0);
     const auto& samples = take.tracks[0].samples;
-    REQUIRE(samples.size() >= 2);
-    CHECK(samples.size() <= 10);
+    REQUIRE(samples.size() >= 10); // the reports alone took 0.1 s
     CHECK(samples.front().p == glm::dvec3(0.0));
-    CHECK(samples.back().p.x > 0.0); // moved right
-    CHECK(samples.back().p.x <= 0.5 * (samples.back().t - samples.front().t) + 1e-12);
+    for (std::size_t i = 0; i < samples.size(); ++i) {
+        CHECK(samples[i].t == static_cast<double>(i) / spacemouse::kRateHz);
+        CHECK(samples[i].p.y == 0.0);
+        CHECK(samples[i].p.z == 0.0);
+        if (i > 0) { // to the right, never faster than a full deflection
+            const double dx = samples[i].p.x - samples[i - 1].p.x;
+            check_within(dx, 0.0, kSpeed * (samples[i].t - samples[i - 1].t));
+        }
+    }
+    CHECK(samples.back().p.x > 0.0);     // moved right
     CHECK(mock.driver_bound() == false); // gone with the device: nothing to give back to
 }
 
@@ -662,12 +777,19 @@ TEST_CASE("spacemouse: smd-record --device spacemouse keeps a take, and gives th
         pull = true;
         expected_exit = 1;
     }
-    // The hand on the cap: pushed right, reported every 10 ms for 0.3 s (then released, or unplugged).
-    std::thread hand([&mock, pull] {
+    // The hand on the cap, once smd-record reads (its transfer submitted): pushed right, reported every
+    // 10 ms for 0.3 s, then released, or unplugged.
+    double held_s = 0.0; // from the first report sent to the release sent, as the hand measures it
+    std::thread hand([&mock, pull, &held_s] {
+        const auto until = Clock::now() + std::chrono::seconds(5);
+        while (mock.urbs_in_flight() == 0 && Clock::now() < until)
+            std::this_thread::sleep_for(std::chrono::milliseconds(1));
+        const Clock::time_point first = Clock::now();
         for (int i = 0; i < 30; ++i) {
             mock.send(report(1, {350, 0, 0}));
             std::this_thread::sleep_for(std::chrono::milliseconds(10));
         }
+        held_s = seconds(Clock::now() - first);
         if (pull)
             mock.unplug();
         else
@@ -686,10 +808,39 @@ TEST_CASE("spacemouse: smd-record --device spacemouse keeps a take, and gives th
     REQUIRE(take.tracks.size() == 1);
     CHECK(take.tracks[0].id == "spacemouse");
     CHECK_THAT(take.device, Contains("SpaceNavigator"));
+    CHECK(take.rate_hz == spacemouse::kRateHz); // measured on the grid, to 1 mHz
     const auto& samples = take.tracks[0].samples;
-    REQUIRE(samples.size() >= 2);
-    CHECK(samples.back().p.x > 0.0);
-    CHECK(samples.back().p.y == 0.0);
+    REQUIRE(samples.size() >= 25); // 0.3 s of reports at least
+    // On the grid from t = 0, no gaps; to the end of --duration when not unplugged.
+    for (std::size_t i = 0; i < samples.size(); ++i) {
+        CHECK(samples[i].t == static_cast<double>(i) / spacemouse::kRateHz);
+        CHECK(samples[i].p.y == 0.0);
+        CHECK(samples[i].p.z == 0.0);
+    }
+    if (!pull) CHECK(samples.back().t >= 0.95);
+    // At rest until the read that took the first report, then right at exactly 0.5 m/s, then (released)
+    // still to the end.
+    std::size_t moving = 0;
+    while (moving < samples.size() && samples[moving].p.x == 0.0)
+        ++moving;
+    REQUIRE(moving > 0);
+    REQUIRE(moving < samples.size());
+    CHECK(samples[moving].p.x <= kSpeed * kGrid + 1e-12);
+    std::size_t released = samples.size();
+    for (std::size_t i = moving + 1; i < samples.size() && released == samples.size(); ++i)
+        if (std::abs(samples[i].p.x - samples[i - 1].p.x - kSpeed * kGrid) > 1e-12) released = i;
+    if (pull) {
+        CHECK(released == samples.size()); // moving until the device went
+    } else {
+        REQUIRE(released < samples.size());
+        check_within(samples[released].p.x - samples[released - 1].p.x, 0.0, kSpeed * kGrid);
+        for (std::size_t i = released + 1; i < samples.size(); ++i)
+            CHECK(samples[i].p.x == samples[i - 1].p.x);
+        // Pushed for as long as the hand held it, to within a grid period and a poll (the reports
+        // take effect at the reads that saw them, 2 ms apart; the first shows at the next grid time).
+        const double slack = kGrid + seconds(kPoll);
+        check_within(samples.back().p.x, kSpeed * (held_s - slack), kSpeed * (held_s + slack));
+    }
     const auto log = mock.log();
     CHECK(std::find(log.begin(), log.end(), "disconnect") != log.end());
     if (!pull) CHECK(log.back() == "connect"); // the kernel's driver attached again at the end

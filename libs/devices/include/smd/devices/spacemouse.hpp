@@ -20,8 +20,12 @@
 // to a speed that reaches the maximum at full deflection (clamped beyond it); the velocities are in
 // the world frame (pushing right moves the prop to the right whatever its orientation; twisting
 // turns it about the world's vertical). The deflection is held between reports (zero-order hold),
-// but never for longer than Gains::max_hold: a device that stops reporting stops the motion.
+// but it moves the pose only until Gains::max_hold after the last report (the last apply()): a
+// device that stops reporting stops the motion, however often the pose is sampled meanwhile.
 // The pose starts at the origin with the identity orientation.
+//
+// Sampling: the driver emits the pose on a fixed grid of kRateHz, t_k = k / kRateHz seconds since
+// the recording's origin, whether the cap moves or not (docs/devices.md, "Timing").
 
 #include <smd/sample.hpp>
 
@@ -33,6 +37,12 @@
 #include <vector>
 
 namespace smd::devices::spacemouse {
+
+// The driver's fixed sample rate (Hz): the action recognizer counts its sensitivity in samples of
+// the track's rate and reads pauses from still samples, so the pose is sampled continuously, also
+// at rest. Its period (10 ms) is five of the driver's 2 ms polls, so each sample is emitted within
+// a poll of its time.
+inline constexpr double kRateHz = 100.0;
 
 struct Model {
     std::uint16_t vendor;
@@ -60,7 +70,7 @@ struct Gains {
     int dead_zone = 16;                          // counts: |axis| <= dead_zone reads as 0
     double max_speed = 0.5;                      // m/s at full deflection
     double max_angular_speed = 3.14159265358979; // rad/s at full deflection (half a turn a second)
-    double max_hold = 0.25;                      // s: the longest a deflection is held without a report
+    double max_hold = 0.25;                      // s: how long after the last report a deflection moves the pose
 };
 
 // The speed of one axis, as a fraction of the maximum: 0 inside the dead zone, then linear to ±1 at
@@ -72,9 +82,12 @@ public:
     explicit Integrator(Gains gains = {}) : m_gains(gains) {}
 
     // Moves the pose on to time t (seconds), holding the current deflection since the last call
-    // (the first call only sets the time). A t that does not increase changes nothing.
+    // but only until max_hold after the last apply() (the first call only sets the time). A t that
+    // does not increase changes nothing.
     void advance(double t) noexcept;
-    // Takes the deflection a report carries (its parts; the others stay).
+    // Takes the deflection a report carries (its parts; the others stay), from the integrator's
+    // time (the last advance(); before the first, from the first): it moves the pose until that
+    // time + max_hold, or until the next report.
     void apply(const Report& report) noexcept;
 
     // The pose at the last advance() (t is that time).
@@ -91,6 +104,7 @@ private:
     Gains m_gains;
     Sample m_sample;
     bool m_started = false;
+    double m_hold_until = 0.0; // the last report's time + max_hold: the deflection moves nothing after
     std::array<int, 3> m_translation{};
     std::array<int, 3> m_rotation{};
 };
