@@ -94,7 +94,17 @@ if(UMOCKDEV_FOUND AND SMD_UMOCKDEV_WRAPPER)
   add_executable(smd_spacemouse_tests ${SMD_USB_TESTS})
   target_link_libraries(smd_spacemouse_tests PRIVATE smd_test_main smd::devices PkgConfig::UMOCKDEV)
   smd_target_warnings(smd_spacemouse_tests)
-  set_target_properties(smd_spacemouse_tests PROPERTIES CROSSCOMPILING_EMULATOR ${SMD_UMOCKDEV_WRAPPER})
+  # Under AddressSanitizer its runtime must be the first library loaded, ahead of umockdev's
+  # preload (otherwise ASan refuses to start): preload both, in that order, instead of the wrapper.
+  set(SMD_USB_EMULATOR ${SMD_UMOCKDEV_WRAPPER})
+  if(SMD_SANITIZE)
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
+                    OUTPUT_VARIABLE SMD_LIBASAN OUTPUT_STRIP_TRAILING_WHITESPACE)
+    if(IS_ABSOLUTE "${SMD_LIBASAN}" AND EXISTS "${SMD_LIBASAN}")
+      set(SMD_USB_EMULATOR env "LD_PRELOAD=${SMD_LIBASAN}:libumockdev-preload.so.0")
+    endif()
+  endif()
+  set_target_properties(smd_spacemouse_tests PROPERTIES CROSSCOMPILING_EMULATOR "${SMD_USB_EMULATOR}")
   if(TARGET smd-record) # smd-record under the same testbed, when the tools are built
     target_compile_definitions(smd_spacemouse_tests PRIVATE SMD_RECORD_EXE="$<TARGET_FILE:smd-record>")
     add_dependencies(smd_spacemouse_tests smd-record)
