@@ -85,25 +85,6 @@ void check_options(double rate_hz, const CalibrationOptions& options) {
 
 // --- profile reading ----------------------------------------------------------------------------
 
-struct LineColumn {
-    std::size_t line = 1;
-    std::size_t column = 1;
-};
-
-// nlohmann's byte is the 1-based offset of the last character read.
-LineColumn line_column(std::string_view text, std::size_t byte) {
-    const std::size_t offset = std::min(byte == 0 ? 0 : byte - 1, text.size());
-    LineColumn at;
-    std::size_t line_start = 0;
-    for (std::size_t i = 0; i < offset; ++i)
-        if (text[i] == '\n') {
-            ++at.line;
-            line_start = i + 1;
-        }
-    at.column = offset - line_start + 1;
-    return at;
-}
-
 std::string short_message(std::string message) {
     if (const auto bracket = message.find("] "); message.rfind("[json.exception.", 0) == 0 && bracket != std::string::npos)
         message.erase(0, bracket + 2);
@@ -183,8 +164,8 @@ Profile parse_profile(std::string_view text, const std::string& source) {
             return true;
         });
     } catch (const Json::parse_error& e) {
-        const LineColumn at = line_column(text, e.byte);
-        throw Error(Location{source, at.line, at.column, {}}, short_message(e.what()));
+        // nlohmann's byte is the 1-based offset of the last character read.
+        throw Error(text_location(source, text, e.byte > 0 ? e.byte - 1 : 0), short_message(e.what()));
     } catch (const Json::exception& e) {
         throw Error(Location{source, {}, {}, {}}, short_message(e.what()));
     } catch (const TooDeep&) {

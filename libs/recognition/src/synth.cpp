@@ -721,18 +721,8 @@ Script parse_script(std::string_view text, const std::string& source) {
     try {
         doc = json::parse(text.begin(), text.end());
     } catch (const json::parse_error& e) {
-        Location at{source, {}, {}, {}};
-        std::size_t line = 1, column = 1;
-        for (std::size_t i = 0; i + 1 < e.byte && i < text.size(); ++i) {
-            if (text[i] == '\n') {
-                ++line;
-                column = 1;
-            } else {
-                ++column;
-            }
-        }
-        at.line = line;
-        at.column = column;
+        // nlohmann's byte is the 1-based offset of the last character read.
+        const Location at = text_location(source, text, e.byte > 0 ? e.byte - 1 : 0);
         throw Error(at, "not valid JSON");
     }
     const Location top{source, {}, {}, {}};
