@@ -5,6 +5,8 @@
 // sampled). The libusb path is tested under umockdev (tests/devices/usb).
 #include <smd/devices/spacemouse.hpp>
 
+#include "spacemouse_fixtures.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -13,19 +15,11 @@
 
 using namespace smd::devices::spacemouse;
 
+using smd::devices::test::hid_report;
+
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-
-std::vector<std::uint8_t> le16(std::uint8_t id, std::initializer_list<int> axes) {
-    std::vector<std::uint8_t> bytes{id};
-    for (const int v : axes) {
-        const auto u = static_cast<std::uint16_t>(static_cast<std::int16_t>(v));
-        bytes.push_back(static_cast<std::uint8_t>(u & 0xff));
-        bytes.push_back(static_cast<std::uint8_t>(u >> 8));
-    }
-    return bytes;
-}
 
 Report translation(int x, int y, int z) {
     Report r;
@@ -56,14 +50,14 @@ TEST_CASE("spacemouse: the 3Dconnexion ids, and nothing else", "[spacemouse]") {
 }
 
 TEST_CASE("spacemouse: the older layout, translation and rotation in reports 1 and 2", "[spacemouse]") {
-    const auto t = le16(1, {350, -2, -350});
+    const auto t = hid_report(1, {350, -2, -350});
     const auto report1 = decode_report(t.data(), t.size());
     REQUIRE(report1);
     CHECK(report1->has_translation);
     CHECK_FALSE(report1->has_rotation);
     CHECK(report1->translation == std::array<int, 3>{350, -2, -350});
 
-    const auto r = le16(2, {-32768, 32767, 1});
+    const auto r = hid_report(2, {-32768, 32767, 1});
     const auto report2 = decode_report(r.data(), r.size());
     REQUIRE(report2);
     CHECK_FALSE(report2->has_translation);
@@ -78,7 +72,7 @@ TEST_CASE("spacemouse: the older layout, translation and rotation in reports 1 a
 }
 
 TEST_CASE("spacemouse: the Wireless layout, six axes in a 13-byte report 1", "[spacemouse]") {
-    const auto bytes = le16(1, {10, 20, 30, -40, -50, -60});
+    const auto bytes = hid_report(1, {10, 20, 30, -40, -50, -60});
     REQUIRE(bytes.size() == 13);
     const auto report = decode_report(bytes.data(), bytes.size());
     REQUIRE(report);
@@ -101,7 +95,7 @@ TEST_CASE("spacemouse: other reports and short ones carry no axes", "[spacemouse
     CHECK_FALSE(decode_report(short1, sizeof short1));
     CHECK_FALSE(decode_report(nullptr, 0));
     // 7 to 12 bytes of report 1: translation only.
-    const auto eleven = le16(1, {1, 2, 3, 4, 5});
+    const auto eleven = hid_report(1, {1, 2, 3, 4, 5});
     const auto partial = decode_report(eleven.data(), eleven.size());
     REQUIRE(partial);
     CHECK(partial->has_translation);

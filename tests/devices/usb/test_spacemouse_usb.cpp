@@ -12,6 +12,7 @@
 #include <smd/devices/spacemouse.hpp>
 #include <smd/io.hpp>
 
+#include "../spacemouse_fixtures.hpp"
 #include "test_support.hpp"
 
 #include <catch2/catch.hpp>
@@ -43,6 +44,7 @@ extern char** environ;
 
 using Catch::Matchers::Contains;
 using namespace smd::devices;
+using smd::devices::test::hid_report;
 
 namespace {
 
@@ -339,16 +341,6 @@ private:
     std::vector<UMockdevIoctlBase*> m_handlers;
 };
 
-std::vector<std::uint8_t> report(std::uint8_t id, std::initializer_list<int> axes) {
-    std::vector<std::uint8_t> bytes{id};
-    for (const int v : axes) {
-        const auto u = static_cast<std::uint16_t>(static_cast<std::int16_t>(v));
-        bytes.push_back(static_cast<std::uint8_t>(u & 0xff));
-        bytes.push_back(static_cast<std::uint8_t>(u >> 8));
-    }
-    return bytes;
-}
-
 double seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
 
 constexpr double kGrid = 1.0 / spacemouse::kRateHz; // s between two samples
@@ -467,16 +459,16 @@ TEST_CASE("spacemouse: a SpaceNavigator, translation and rotation in reports 1 a
         REQUIRE(out.size() >= 3);
         const std::size_t untouched = out.size();
 
-        mock.send(report(1, {350, 0, 0})); // full right
+        mock.send(hid_report(1, {350, 0, 0})); // full right
         const Taken right = until_taken(step, out, mock, origin);
         read_for(*device, out, std::chrono::milliseconds(40));
-        mock.send(report(2, {0, 0, -350})); // twisted as well: about world +Y, pi rad/s
+        mock.send(hid_report(2, {0, 0, -350})); // twisted as well: about world +Y, pi rad/s
         const Taken twist = until_taken(step, out, mock, origin);
         read_for(*device, out, std::chrono::milliseconds(40));
-        mock.send(report(1, {0, 0, 0})); // released: a zero report of each kind
+        mock.send(hid_report(1, {0, 0, 0})); // released: a zero report of each kind
         const Taken stop = until_taken(step, out, mock, origin);
         read_for(*device, out, std::chrono::milliseconds(20));
-        mock.send(report(2, {0, 0, 0}));
+        mock.send(hid_report(2, {0, 0, 0}));
         const Taken still = until_taken(step, out, mock, origin);
         read_for(*device, out, std::chrono::milliseconds(30));
         CHECK(device->state() == DeviceState::running);
@@ -544,14 +536,14 @@ TEST_CASE("spacemouse: a SpaceMouse Wireless, six axes in a 13-byte report 1, th
     };
     run_for(std::chrono::milliseconds(20));
     // Toward the user (world +Z) and tilted about device x (world +X), both full deflection.
-    mock.send(report(1, {0, 350, 0, 350, 0, 0}));
+    mock.send(hid_report(1, {0, 350, 0, 350, 0, 0}));
     const Taken push = until_taken(step, out, mock, origin);
     run_for(std::chrono::milliseconds(40));
-    mock.send(report(1, {0, 350, 0, 350, 0, 0})); // still held: the device keeps reporting
+    mock.send(hid_report(1, {0, 350, 0, 350, 0, 0})); // still held: the device keeps reporting
     until_taken(step, out, mock, origin);
     run_for(std::chrono::milliseconds(20));
-    mock.send(report(3, {1})); // buttons: ignored
-    mock.send(report(1, {0, 0, 0, 0, 0, 0}));
+    mock.send(hid_report(3, {1})); // buttons: ignored
+    mock.send(hid_report(1, {0, 0, 0, 0, 0, 0}));
     const Taken release = until_taken(step, out, mock, origin);
     run_for(std::chrono::milliseconds(30));
     CHECK(device.state() == DeviceState::running);
@@ -626,10 +618,10 @@ TEST_CASE("spacemouse: unplugged mid-take, the device fails and keeps what it re
     device->start(origin);
     std::vector<DeviceSample> out;
     const auto step = [&] { return read_once(*device, out); };
-    mock.send(report(1, {0, 0, -350})); // lifted: world +Y
+    mock.send(hid_report(1, {0, 0, -350})); // lifted: world +Y
     const Taken lift = until_taken(step, out, mock, origin);
     read_for(*device, out, std::chrono::milliseconds(20));
-    mock.send(report(1, {0, 0, -350})); // still lifted
+    mock.send(hid_report(1, {0, 0, -350})); // still lifted
     until_taken(step, out, mock, origin);
     read_for(*device, out, std::chrono::milliseconds(10));
     const std::size_t before = out.size();
@@ -637,7 +629,7 @@ TEST_CASE("spacemouse: unplugged mid-take, the device fails and keeps what it re
     SECTION("a transfer in flight completes with -ESHUTDOWN") { mock.unplug(); }
     SECTION("a report arrives, then resubmitting fails with ENODEV") {
         mock.unplug_after_next_report();
-        mock.send(report(1, {0, 0, -350}));
+        mock.send(hid_report(1, {0, 0, -350}));
     }
     double failing = 0.0; // when the last read began, s since the origin
     const auto until = Clock::now() + std::chrono::seconds(3);
@@ -672,7 +664,7 @@ TEST_CASE("spacemouse: recorded until unplugged, the take keeps what was capture
     // The hand on the cap: ten reports 10 ms apart, then the cable is pulled.
     std::thread hand([&mock] {
         for (int i = 0; i < 10; ++i) {
-            mock.send(report(1, {350, 0, 0, 0, 0, 0}));
+            mock.send(hid_report(1, {350, 0, 0, 0, 0, 0}));
             std::this_thread::sleep_for(std::chrono::milliseconds(10));
         }
         const auto until = Clock::now() + std::chrono::seconds(2);
@@ -786,14 +778,14 @@ TEST_CASE("spacemouse: smd-record --device spacemouse keeps a take, and gives th
             std::this_thread::sleep_for(std::chrono::milliseconds(1));
         const Clock::time_point first = Clock::now();
         for (int i = 0; i < 30; ++i) {
-            mock.send(report(1, {350, 0, 0}));
+            mock.send(hid_report(1, {350, 0, 0}));
             std::this_thread::sleep_for(std::chrono::milliseconds(10));
         }
         held_s = seconds(Clock::now() - first);
         if (pull)
             mock.unplug();
         else
-            mock.send(report(1, {0, 0, 0}));
+            mock.send(hid_report(1, {0, 0, 0}));
     });
     const std::string errors = dir + "/stderr.txt";
     const int exit_status =
