@@ -9,7 +9,6 @@
 
 #include <atomic>
 #include <csignal>
-#include <cstdio>
 #include <iostream>
 
 #include <fcntl.h>
@@ -67,12 +66,8 @@ int main(int argc, char** argv) {
             try {
                 const std::vector<dev::spacemouse::Connected> mice = dev::spacemouse::connected();
                 std::cout << "\nconnected: " << mice.size() << " SpaceMouse device(s)\n";
-                for (std::size_t i = 0; i < mice.size(); ++i) {
-                    char ids[16];
-                    std::snprintf(ids, sizeof ids, "%04x:%04x", mice[i].vendor, mice[i].product);
-                    std::cout << "spacemouse:" << i << "\t" << mice[i].name << " (" << ids << ", bus "
-                              << int(mice[i].bus) << " device " << int(mice[i].address) << ")\n";
-                }
+                for (std::size_t i = 0; i < mice.size(); ++i)
+                    std::cout << "spacemouse:" << i << "\t" << dev::spacemouse::label(mice[i]) << "\n";
             } catch (const smd::Error& e) {
                 std::cout << "\nconnected: cannot list USB devices (" << e.what() << ")\n";
             }

@@ -110,11 +110,6 @@ std::unique_ptr<Device> open_device(const std::string& spec, const OpenOptions& 
     bad_spec(spec, "unknown device kind");
 }
 
-std::uint16_t bound_port(const Device& device) noexcept {
-    const std::uint16_t udp = detail::udp_port(device);
-    return udp != 0 ? udp : detail::osc_port(device);
-}
-
 Device::~Device() = default;
 
 void Device::start(Clock::time_point origin) {

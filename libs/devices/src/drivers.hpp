@@ -23,10 +23,8 @@ std::unique_ptr<Device> play_take(const std::string& spec_text, const Take& take
                                   const OpenOptions& options);
 std::unique_ptr<Device> open_stdin(const DeviceSpec& spec);
 std::unique_ptr<Device> open_udp(const DeviceSpec& spec);
-std::uint16_t udp_port(const Device& device) noexcept; // 0 when not a udp device
-std::unique_ptr<Device> open_osc(const DeviceSpec& spec);                                 // osc.cpp
-std::uint16_t osc_port(const Device& device) noexcept;                                    // 0 when not osc
-std::unique_ptr<Device> open_spacemouse(const DeviceSpec& spec);                          // spacemouse.cpp
+std::unique_ptr<Device> open_osc(const DeviceSpec& spec);                                     // osc.cpp
+std::unique_ptr<Device> open_spacemouse(const DeviceSpec& spec);                              // spacemouse.cpp
 std::unique_ptr<Device> open_survive_rec(const DeviceSpec& spec, const OpenOptions& options); // survive.cpp
 
 } // namespace smd::devices::detail

@@ -91,7 +91,7 @@ public:
 
     std::string describe() const override { return m_name; }
     int wait_fd() const noexcept override { return m_fd; }
-    std::uint16_t port() const noexcept { return m_port; }
+    std::uint16_t port() const noexcept override { return m_port; }
 
 protected:
     void on_start(Clock::time_point origin) override { m_origin = origin; }
@@ -167,13 +167,13 @@ private:
     }
 
     void message(unsigned char* data, std::size_t size, std::vector<DeviceSample>& out) {
-        const std::string not_osc = "not an OSC message or bundle (" + std::to_string(size) + " bytes)";
+        const auto not_osc = [size] { return "not an OSC message or bundle (" + std::to_string(size) + " bytes)"; };
         const char* path = lo_get_path(data, static_cast<ssize_t>(size));
-        if (path == nullptr) return reject(not_osc);
+        if (path == nullptr) return reject(not_osc());
         const std::string address(path);
         int result = 0;
         const Message m(lo_message_deserialise(data, size, &result));
-        if (!m) return reject(not_osc);
+        if (!m) return reject(not_osc());
         const std::string_view view(address);
         // /tracking/trackers/NAME/KIND
         const std::size_t slash =
@@ -262,10 +262,5 @@ private:
 } // namespace
 
 std::unique_ptr<Device> open_osc(const DeviceSpec& spec) { return std::make_unique<OscDevice>(spec); }
-
-std::uint16_t osc_port(const Device& device) noexcept {
-    const auto* osc = dynamic_cast<const OscDevice*>(&device);
-    return osc != nullptr ? osc->port() : 0;
-}
 
 } // namespace smd::devices::detail

@@ -211,13 +211,27 @@ private:
 
 } // namespace
 
+namespace {
+
+Connected connected_of(libusb_device* device, const Model& model) {
+    return {libusb_get_bus_number(device), libusb_get_device_address(device), model.vendor, model.product, model.name};
+}
+
+} // namespace
+
+std::string label(const Connected& mouse) {
+    char ids[16];
+    std::snprintf(ids, sizeof ids, "%04x:%04x", unsigned{mouse.vendor}, unsigned{mouse.product});
+    return mouse.name + " (" + ids + ", bus " + std::to_string(mouse.bus) + " device " + std::to_string(mouse.address) +
+           ")";
+}
+
 std::vector<Connected> connected() {
     const Context context("spacemouse");
     const DeviceList list(context.get(), "spacemouse");
     std::vector<Connected> out;
     for (const auto& [device, model] : list.spacemice())
-        out.push_back({libusb_get_bus_number(device), libusb_get_device_address(device), model->vendor, model->product,
-                       model->name});
+        out.push_back(connected_of(device, *model));
     return out;
 }
 
@@ -254,9 +268,7 @@ public:
                  " (0 = the first): " + std::to_string(found.size()) + " connected");
         libusb_device* device = found[spec.index].first;
         const Model& model = *found[spec.index].second;
-        m_name = std::string(model.name) + " (" + hex4(model.vendor) + ":" + hex4(model.product) + ", bus " +
-                 std::to_string(libusb_get_bus_number(device)) + " device " +
-                 std::to_string(libusb_get_device_address(device)) + ")";
+        m_name = label(connected_of(device, model));
 
         if (const int rc = libusb_open(device, &m_handle); rc != 0) {
             m_handle = nullptr;

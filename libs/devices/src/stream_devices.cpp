@@ -101,7 +101,7 @@ public:
         if (m_fd >= 0) ::close(m_fd);
     }
     int wait_fd() const noexcept override { return m_fd; }
-    std::uint16_t port() const noexcept { return m_port; }
+    std::uint16_t port() const noexcept override { return m_port; }
 
 protected:
     void on_start(Clock::time_point) override {}
@@ -145,10 +145,5 @@ private:
 
 std::unique_ptr<Device> open_stdin(const DeviceSpec& spec) { return std::make_unique<StdinDevice>(spec); }
 std::unique_ptr<Device> open_udp(const DeviceSpec& spec) { return std::make_unique<UdpDevice>(spec); }
-
-std::uint16_t udp_port(const Device& device) noexcept {
-    const auto* udp = dynamic_cast<const UdpDevice*>(&device);
-    return udp != nullptr ? udp->port() : 0;
-}
 
 } // namespace smd::devices::detail

@@ -140,6 +140,7 @@ struct EmissionCache {
 struct Lattice {
     std::size_t n = 0;
     std::vector<double> log_start;
+    std::vector<double> start;        // N probabilities
     std::vector<double> trans;        // N × N probabilities
     std::vector<double> log_trans;    // N × N
     std::vector<std::size_t> pred;    // CSR by destination j: predecessors i
@@ -148,8 +149,10 @@ struct Lattice {
     std::vector<std::size_t> succ_at;
 
     Lattice(std::span<const double> start_log, std::span<const double> trans_log, std::size_t states)
-        : n(states), log_start(start_log.begin(), start_log.end()), trans(states * states),
+        : n(states), log_start(start_log.begin(), start_log.end()), start(states), trans(states * states),
           log_trans(trans_log.begin(), trans_log.end()) {
+        for (std::size_t i = 0; i < n; ++i)
+            start[i] = std::exp(log_start[i]);
         for (std::size_t k = 0; k < n * n; ++k)
             trans[k] = std::exp(log_trans[k]);
         pred_at.assign(n + 1, 0);
@@ -312,7 +315,7 @@ struct Lattice {
             const double* bt = pb + t * n;
             if (t == 0) {
                 for (std::size_t i = 0; i < n; ++i)
-                    cur[i] = std::exp(log_start[i]) * bt[i];
+                    cur[i] = start[i] * bt[i];
             } else {
                 const double* prev = alpha + (t - 1) * n;
                 for (std::size_t j = 0; j < n; ++j) {

@@ -118,6 +118,8 @@ public:
     // (Clock::time_point::max(): never). Meaningful while running.
     virtual int wait_fd() const noexcept { return -1; }
     virtual Clock::time_point next_due() const noexcept { return Clock::time_point::max(); }
+    // The local port a network device is bound to (after an ephemeral bind), 0 for other devices.
+    virtual std::uint16_t port() const noexcept { return 0; }
     // Appends what has arrived (never blocks, never throws: a failure moves the state to failed) and
     // returns how many samples were appended.
     std::size_t read(std::vector<DeviceSample>& out);
@@ -145,6 +147,6 @@ private:
 std::unique_ptr<Device> open_device(const std::string& spec, const OpenOptions& options = {});
 
 // The port a udp or osc device is bound to (after an ephemeral bind), 0 for other devices.
-std::uint16_t bound_port(const Device& device) noexcept;
+inline std::uint16_t bound_port(const Device& device) noexcept { return device.port(); }
 
 } // namespace smd::devices

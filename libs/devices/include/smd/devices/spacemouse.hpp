@@ -123,5 +123,8 @@ struct Connected {
 // The SpaceMice connected now, in libusb's enumeration order (the order spacemouse:N counts in).
 // Throws Error when libusb cannot be initialised.
 std::vector<Connected> connected();
+// How a connected SpaceMouse is named (the device's description, smd-record --list-devices):
+// "3Dconnexion SpaceNavigator (046d:c626, bus 2 device 7)".
+std::string label(const Connected& mouse);
 
 } // namespace smd::devices::spacemouse
