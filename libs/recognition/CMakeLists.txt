@@ -11,6 +11,7 @@ add_library(smd_recognition STATIC
   src/calibration.cpp
   src/matcher.cpp
   src/approximate.cpp
+  src/parser.cpp
   src/synth.cpp
   src/recognize.cpp
   src/learn.cpp

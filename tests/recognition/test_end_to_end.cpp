@@ -34,6 +34,24 @@ using namespace smd::recognition;
 
 namespace {
 
+// The synthesizer sizes its strokes for the thesis's per-sample Segmenter (synth.hpp); its doodles
+// are read with that tokenizer (velocity window 0) and the default parse.
+smd::recognition::RecognizeOptions per_sample_tokens() {
+    smd::recognition::RecognizeOptions options;
+    options.segmenter.velocity_window_seconds = 0.0;
+    return options;
+}
+
+// The thesis's longest match (MatchMode::Greedy), for the tests that pin down its documented reading of
+// back-to-back actions. The global parse reads the synthesizer's one-token strokes differently: a
+// stroke of α + 1 samples at 45° from its neighbour costs less as a drift of that neighbour (0.29)
+// than as an action of its own (0.4); human-like doodles are scored in test_doodle_set.cpp.
+smd::recognition::RecognizeOptions longest_match() {
+    smd::recognition::RecognizeOptions options = per_sample_tokens();
+    options.matcher.mode = smd::recognition::MatchMode::Greedy;
+    return options;
+}
+
 const std::string kRepoRoot = SMD_TEST_DATA_DIR "/../..";
 const std::string kLibraryPath = kRepoRoot + "/data/actions/default.library.json";
 const std::vector<double> kRates{60.0, 90.0, 120.0, 250.0};
@@ -236,7 +254,7 @@ TEST_CASE("end to end: every library action, plain and human, is recognized as i
                         std::vector<SynthesizedAction> placed;
                         const smd::Take take =
                             synthesize_script(one_track(rate, {{spec.name, duration}}), library(), params, &placed);
-                        const smd::ActionList got = recognize(take, library());
+                        const smd::ActionList got = recognize(take, library(), per_sample_tokens());
                         REQUIRE(got.tracks.size() == 1);
                         check_recognized(got.tracks[0], expected_of(placed, 0), rate);
                     }
@@ -246,7 +264,7 @@ TEST_CASE("end to end: every library action, plain and human, is recognized as i
                         const smd::Take take = synthesize_script(
                             one_track(rate, {{"Idle", pause}, {spec.name, duration}, {"Idle", pause}}), library(),
                             params, &placed);
-                        const smd::ActionList got = recognize(take, library());
+                        const smd::ActionList got = recognize(take, library(), per_sample_tokens());
                         REQUIRE(got.tracks.size() == 1);
                         check_recognized(got.tracks[0], expected_of(placed, 0), rate);
                     }
@@ -274,7 +292,7 @@ TEST_CASE("end to end: a sequence of every action separated by pauses", "[e2e]")
         params.seed = 5;
         std::vector<SynthesizedAction> placed;
         const smd::Take take = synthesize_script(one_track(rate, steps_of(names, rate)), library(), params, &placed);
-        const smd::ActionList got = recognize(take, library());
+        const smd::ActionList got = recognize(take, library(), per_sample_tokens());
         REQUIRE(got.tracks.size() == 1);
         check_recognized(got.tracks[0], expected_of(placed, 0), rate);
     }
@@ -316,7 +334,7 @@ TEST_CASE("end to end: sequences without pauses", "[e2e]") {
                     stream.insert(stream.end(), a.emissions.begin(), a.emissions.end());
                 INFO("planned tokens " << format_tokens(stream));
                 REQUIRE(names_of(greedy(stream)) == names_of(chain)); // the chain is unambiguous
-                const smd::ActionList got = recognize(take, library());
+                const smd::ActionList got = recognize(take, library(), longest_match());
                 check_recognized(got.tracks[0], expected_of(placed, 0), rate);
             }
         }
@@ -351,7 +369,7 @@ TEST_CASE("end to end: the documented prefix overlaps, with and without a pause"
             { // without pauses: read as the longer action(s)
                 const smd::Take take =
                     synthesize_script(one_track(rate, steps_of(c.performed, rate)), library(), params);
-                const smd::ActionList got = recognize(take, library());
+                const smd::ActionList got = recognize(take, library(), longest_match());
                 INFO("recognized:" << describe(got.tracks[0]));
                 CHECK(names_of(got.tracks[0]) == names_of(c.read));
                 for (const smd::ActionSegment& s : got.tracks[0].actions)
@@ -367,7 +385,7 @@ TEST_CASE("end to end: the documented prefix overlaps, with and without a pause"
                 std::vector<SynthesizedAction> placed;
                 const smd::Take take =
                     synthesize_script(one_track(rate, steps_of(paused, rate)), library(), params, &placed);
-                const smd::ActionList got = recognize(take, library());
+                const smd::ActionList got = recognize(take, library(), longest_match());
                 check_recognized(got.tracks[0], expected_of(placed, 0), rate);
             }
         }
@@ -410,7 +428,7 @@ TEST_CASE("end to end: rigid motions and scaling 0.25-4x do not change the actio
                 params.human = human;
                 params.seed = seed;
                 const smd::Take take = synthesize_script(*script, library(), params);
-                const smd::ActionList reference = recognize(take, library());
+                const smd::ActionList reference = recognize(take, library(), per_sample_tokens());
                 for (std::size_t t = 0; t < take.tracks.size(); ++t) {
                     const smd::Track& track = take.tracks[t];
                     INFO("track " << track.id << ", human " << human << ", seed " << seed
@@ -419,7 +437,7 @@ TEST_CASE("end to end: rigid motions and scaling 0.25-4x do not change the actio
                     for (std::size_t k = 0; k < 4; ++k) {
                         const smd::test::Rigid rigid = smd::test::random_rigid(rng);
                         const smd::TrackActions moved =
-                            recognize_track(smd::test::transformed(track, rigid), take.rate_hz, library());
+                            recognize_track(smd::test::transformed(track, rigid), take.rate_hz, library(), per_sample_tokens());
                         INFO("rigid q = (" << rigid.rotation.w << ", " << rigid.rotation.x << ", " << rigid.rotation.y
                                            << ", " << rigid.rotation.z << ")" << describe(moved));
                         CHECK(signature(moved) == signature(reference.tracks[t]));
@@ -436,12 +454,12 @@ TEST_CASE("end to end: rigid motions and scaling 0.25-4x do not change the actio
                     const bool narrowed = human && s > 1.0; // see NARROWED above
                     if (narrowed) same_hand.human_params.still_floor_speed /= s;
                     const smd::Take base = narrowed ? synthesize_script(*script, library(), same_hand) : take;
-                    const smd::ActionList expected = recognize(base, library());
+                    const smd::ActionList expected = recognize(base, library(), per_sample_tokens());
                     for (std::size_t t = 0; t < base.tracks.size(); ++t) {
                         // A random rigid motion too, so scale and rotation are tested together.
                         const smd::test::Rigid rigid = smd::test::random_rigid(rng);
                         const smd::TrackActions got = recognize_track(
-                            smd::test::transformed(scaled(base.tracks[t], s), rigid), base.rate_hz, library());
+                            smd::test::transformed(scaled(base.tracks[t], s), rigid), base.rate_hz, library(), per_sample_tokens());
                         INFO("track " << base.tracks[t].id << ", human " << human << ", seed " << seed << ", scale "
                                       << s << "; unscaled:" << describe(expected.tracks[t])
                                       << "\nscaled:" << describe(got));
@@ -488,7 +506,7 @@ TEST_CASE("end to end: 60, 90, 120 and 250 Hz versions of a doodle agree", "[e2e
                 params.seed = 4;
                 std::vector<SynthesizedAction> placed;
                 const smd::Take take = synthesize_script(script, library(), params, &placed);
-                lists.push_back(recognize(take, library()));
+                lists.push_back(recognize(take, library(), per_sample_tokens()));
                 for (std::size_t t = 0; t < take.tracks.size(); ++t) {
                     INFO("track " << t << " at " << rate << " Hz, human " << human);
                     check_recognized(lists.back().tracks[t], expected_of(placed, t), rate);
@@ -537,13 +555,16 @@ TEST_CASE("end to end: tracks of one take at different rates each use their own 
     take.rate_hz = (60.0 + 250.0) / 2.0;
     CHECK(smd::track_rate_hz(take, take.tracks[0]) == 60.0);
     CHECK(smd::track_rate_hz(take, take.tracks[1]) == 250.0);
-    const smd::ActionList list = recognize(take, library());
+    const smd::ActionList list = recognize(take, library(), per_sample_tokens());
     check_recognized(list.tracks[0], expected_of(placed[0], 0), 60.0);
     check_recognized(list.tracks[1], expected_of(placed[1], 1), 250.0);
-    // At the take's mean rate instead, the 250 Hz track's α is too small by 0.62× and its tokens
-    // split: the recognized actions differ from what was performed.
+    // At the take's mean rate instead, the 250 Hz track's α is too small by 0.62× and its strokes
+    // split into more tokens (the global parse may still read the same actions from them).
+    smd::recognition::RecognizeOptions with_tokens = per_sample_tokens();
+    with_tokens.record_tokens = true;
+    const std::size_t own = recognize(take, library(), with_tokens).tracks[1].token_stream.size();
     take.tracks[1].extra_json.clear();
-    CHECK(signature(recognize(take, library()).tracks[1]) != signature(list.tracks[1]));
+    CHECK(recognize(take, library(), with_tokens).tracks[1].token_stream.size() > own);
 }
 
 TEST_CASE("end to end: the thesis's main example (Fig. 4.7) is recognized in order", "[e2e]") {
@@ -562,7 +583,7 @@ TEST_CASE("end to end: the thesis's main example (Fig. 4.7) is recognized in ord
             params.seed = seed;
             std::vector<SynthesizedAction> placed;
             const smd::Take take = synthesize_script(story, library(), params, &placed);
-            const smd::ActionList got = recognize(take, library());
+            const smd::ActionList got = recognize(take, library(), per_sample_tokens());
             REQUIRE(got.tracks.size() == 2);
             CHECK(got.tracks[0].id == "hero");
             CHECK(names_of(got.tracks[0]) == names_of(fig_4_7));

@@ -17,6 +17,18 @@ using smd::MatchKind;
 
 namespace {
 
+// These tests pin down the thesis's Algorithm 1 (MatchMode::Greedy); the global parse (the default)
+// is tested in test_parser.cpp.
+MatcherParams greedy(MatcherParams params = {}) {
+    params.mode = MatchMode::Greedy;
+    return params;
+}
+
+std::vector<MatchedSegment> match_greedy(const smd::Library& library, std::span<const TokenEvent> events,
+                                         const MatcherParams& params = {}) {
+    return match(library, events, greedy(params));
+}
+
 smd::ActionSpec act(std::string name, std::string pattern, bool cyclic = false) {
     smd::ActionSpec spec;
     spec.name = std::move(name);
@@ -102,7 +114,7 @@ TEST_CASE("the longest match wins over a shorter one", "[matcher]") {
     for (const bool long_first : {false, true}) {
         std::vector<smd::ActionSpec> actions{act("Short", "T_X"), act("Long", "T_X T_Y")};
         if (long_first) std::swap(actions[0], actions[1]);
-        const auto segments = match(library_of(actions), events_of("T_X T_Y"));
+        const auto segments = match_greedy(library_of(actions), events_of("T_X T_Y"));
         REQUIRE(segments.size() == 1);
         CHECK(segments[0].segment.action == "Long");
         CHECK(segments[0].segment.match == MatchKind::Exact);
@@ -112,17 +124,17 @@ TEST_CASE("the longest match wins over a shorter one", "[matcher]") {
 
 TEST_CASE("equal-length matches go to the earlier action of the library", "[matcher]") {
     const auto events = events_of("T_X T_X T_X");
-    CHECK(names(match(library_of({act("A", "T_X+"), act("B", "(T_X)+")}), events)) == Names{"A"});
-    CHECK(names(match(library_of({act("B", "(T_X)+"), act("A", "T_X+")}), events)) == Names{"B"});
+    CHECK(names(match_greedy(library_of({act("A", "T_X+"), act("B", "(T_X)+")}), events)) == Names{"A"});
+    CHECK(names(match_greedy(library_of({act("B", "(T_X)+"), act("A", "T_X+")}), events)) == Names{"B"});
     // A longer match of a later action still beats an earlier shorter one.
-    CHECK(names(match(library_of({act("A", "T_X T_X"), act("B", "T_X+")}), events)) == Names{"B"});
+    CHECK(names(match_greedy(library_of({act("A", "T_X T_X"), act("B", "T_X+")}), events)) == Names{"B"});
 }
 
 TEST_CASE("matching resumes right after the match, re-reading the lookahead", "[matcher]") {
     const auto library = library_of({act("A", "T_X T_Y (T_Z T_Z)?"), act("B", "T_Z")});
     // After "T_X T_Y" the DFA of A reads T_Z then dies on T_X: the T_Z is re-read as B.
     const auto events = events_of("T_X T_Y T_Z T_X T_Y T_Z T_Z T_Z");
-    const auto segments = match(library, events);
+    const auto segments = match_greedy(library, events);
     CHECK(names(segments) == Names{"A", "B", "A", "B"});
     CHECK(segments[0].tokens == parse_tokens("T_X T_Y"));
     CHECK(segments[2].tokens == parse_tokens("T_X T_Y T_Z T_Z"));
@@ -134,7 +146,7 @@ TEST_CASE("a cyclic action extends over many cycles and keeps its unfinished las
     const std::string cycles = repeat("T_Z T_X_Z T_N_X_Z", 50);
     SECTION("complete cycles") {
         const auto events = events_of(cycles);
-        const auto segments = match(library_of({act("Walk", walk, true)}), events);
+        const auto segments = match_greedy(library_of({act("Walk", walk, true)}), events);
         REQUIRE(segments.size() == 1);
         CHECK(segments[0].segment.first == 0);
         CHECK(segments[0].segment.last == events.back().last);
@@ -143,7 +155,7 @@ TEST_CASE("a cyclic action extends over many cycles and keeps its unfinished las
     SECTION("unfinished last cycle, then stills") {
         const auto events = events_of(cycles + "T_Z T_X_Z T_STILL T_STILL");
         const auto library = library_of({act("Walk", walk, true), act("Idle", "(T_STILL)+", true)});
-        const auto segments = match(library, events);
+        const auto segments = match_greedy(library, events);
         REQUIRE(names(segments) == Names{"Walk", "Idle"});
         CHECK(segments[0].tokens.size() == 152);
         CHECK(segments[0].segment.match == MatchKind::Exact);
@@ -151,13 +163,13 @@ TEST_CASE("a cyclic action extends over many cycles and keeps its unfinished las
     }
     SECTION("unfinished last cycle at the end of the take") {
         const auto events = events_of(cycles + "T_Z");
-        const auto segments = match(library_of({act("Walk", walk, true)}), events);
+        const auto segments = match_greedy(library_of({act("Walk", walk, true)}), events);
         REQUIRE(segments.size() == 1);
         CHECK(segments[0].segment.last == events.back().last);
     }
     SECTION("a non-cyclic action does not keep the tail") {
         const auto events = events_of(cycles + "T_Z T_X_Z");
-        const auto segments = match(library_of({act("Walk", walk, false)}), events);
+        const auto segments = match_greedy(library_of({act("Walk", walk, false)}), events);
         REQUIRE(names(segments) == Names{"Walk", "Walk"});
         CHECK(segments[0].tokens.size() == 150);
         CHECK(segments[1].segment.match == MatchKind::Approximate);
@@ -165,7 +177,7 @@ TEST_CASE("a cyclic action extends over many cycles and keeps its unfinished las
     }
     SECTION("an exact match right after the last full cycle beats the extension") {
         const auto events = events_of(cycles + "T_Z T_X_Z");
-        const auto segments = match(library_of({act("Walk", walk, true), act("Step", "T_Z T_X_Z")}), events);
+        const auto segments = match_greedy(library_of({act("Walk", walk, true), act("Step", "T_Z T_X_Z")}), events);
         REQUIRE(names(segments) == Names{"Walk", "Step"});
         CHECK(segments[0].tokens.size() == 150);
     }
@@ -175,20 +187,20 @@ TEST_CASE("runs of T_STILL become Idle when the library has it, else separate an
     const auto events = events_of("T_STILL T_STILL T_STILL T_X T_X T_STILL T_X T_STILL T_STILL");
     SECTION("with Idle = (T_STILL)+") {
         const auto segments =
-            match(library_of({act("Side Walk Left", "(T_X)+", true), act("Idle", "(T_STILL)+", true)}), events);
+            match_greedy(library_of({act("Side Walk Left", "(T_X)+", true), act("Idle", "(T_STILL)+", true)}), events);
         CHECK(names(segments) == Names{"Idle", "Side Walk Left", "Idle", "Side Walk Left", "Idle"});
         check_well_formed(segments, events, false);
         CHECK(segments[0].tokens.size() == 3);
         CHECK(segments[4].tokens.size() == 2);
     }
     SECTION("without Idle") {
-        const auto segments = match(library_of({act("Side Walk Left", "(T_X)+", true)}), events);
+        const auto segments = match_greedy(library_of({act("Side Walk Left", "(T_X)+", true)}), events);
         CHECK(names(segments) == Names{"Side Walk Left", "Side Walk Left"});
         check_well_formed(segments, events, true);
     }
     SECTION("with an Idle whose pattern does not cover still runs") {
         const auto segments =
-            match(library_of({act("Idle", "T_STILL T_Y"), act("Side Walk Left", "(T_X)+", true)}), events);
+            match_greedy(library_of({act("Idle", "T_STILL T_Y"), act("Side Walk Left", "(T_X)+", true)}), events);
         CHECK(names(segments) == Names{"Idle", "Side Walk Left", "Idle", "Side Walk Left", "Idle"});
         CHECK(segments[0].action_index == 0u);
         CHECK(segments[0].segment.match == MatchKind::Exact);
@@ -198,7 +210,7 @@ TEST_CASE("runs of T_STILL become Idle when the library has it, else separate an
         MatcherParams params;
         params.idle_action = "Rest";
         const auto segments =
-            match(library_of({act("Rest", "T_Y"), act("Side Walk Left", "(T_X)+", true)}), events, params);
+            match_greedy(library_of({act("Rest", "T_Y"), act("Side Walk Left", "(T_X)+", true)}), events, params);
         CHECK(names(segments) == Names{"Rest", "Side Walk Left", "Rest", "Side Walk Left", "Rest"});
     }
 }
@@ -214,7 +226,7 @@ TEST_CASE("a sequence of actions yields exactly the expected segments, ranges an
     };
     auto check = [&](const std::string& text, const std::vector<Expected>& expected) {
         const auto events = events_of(text);
-        const auto segments = match(library, events);
+        const auto segments = match_greedy(library, events);
         REQUIRE(segments.size() == expected.size());
         for (std::size_t i = 0; i < expected.size(); ++i) {
             const auto& s = segments[i].segment;
@@ -253,7 +265,7 @@ TEST_CASE("approximate matching within the edit distance, exact first, otherwise
         library_of({act("Idle", "(T_STILL)+", true), act("Jump", "(T_Y|T_Y_Z)+ T_Z+ (T_N_Y|T_N_Y_Z)+"),
                     act("Punch", "((T_X_Z)*)(T_N_Z)+(T_Z)+(T_N_Z)+"), act("Side Walk Left", "(T_X)+", true)});
     auto one = [&](const std::string& text, const MatcherParams& params = {}) {
-        auto segments = match(library, events_of("T_STILL " + text + " T_STILL"), params);
+        auto segments = match_greedy(library, events_of("T_STILL " + text + " T_STILL"), params);
         REQUIRE(segments.size() == 3);
         CHECK(segments[0].segment.action == "Idle");
         CHECK(segments[2].segment.action == "Idle");
@@ -283,7 +295,7 @@ TEST_CASE("approximate matching within the edit distance, exact first, otherwise
     }
     SECTION("a pattern without + loops matches runs only after collapsing: distance 0") {
         const auto segments =
-            match(library_of({act("Walk", "(T_Z T_X_Z T_N_X_Z)+", true)}), events_of("T_Z T_Z T_X_Z T_N_X_Z T_N_X_Z"));
+            match_greedy(library_of({act("Walk", "(T_Z T_X_Z T_N_X_Z)+", true)}), events_of("T_Z T_Z T_X_Z T_N_X_Z T_N_X_Z"));
         REQUIRE(segments.size() == 1);
         CHECK(segments[0].segment.match == MatchKind::Approximate);
         CHECK(segments[0].segment.distance == 0);
@@ -291,7 +303,7 @@ TEST_CASE("approximate matching within the edit distance, exact first, otherwise
         MatcherParams zero;
         zero.max_distance = 0;
         CHECK(
-            match(library_of({act("Walk", "(T_Z T_X_Z T_N_X_Z)+", true)}), events_of("T_Z T_Z T_X_Z T_N_X_Z"), zero)[0]
+            match_greedy(library_of({act("Walk", "(T_Z T_X_Z T_N_X_Z)+", true)}), events_of("T_Z T_Z T_X_Z T_N_X_Z"), zero)[0]
                 .segment.distance == 0);
     }
     SECTION("beyond the distance: unknown") {
@@ -312,7 +324,7 @@ TEST_CASE("approximate matching within the edit distance, exact first, otherwise
         CHECK(s.segment.action == "Punch");
         CHECK(s.segment.match == MatchKind::Exact);
         // Stray tokens before an exact match stay unknown rather than bend the match.
-        const auto segments = match(library, events_of("T_N_Y_Z T_N_Z T_Z T_N_Z"));
+        const auto segments = match_greedy(library, events_of("T_N_Y_Z T_N_Z T_Z T_N_Z"));
         CHECK(names(segments) == Names{"unknown", "Punch"});
         CHECK(segments[1].segment.match == MatchKind::Exact);
     }
@@ -321,7 +333,7 @@ TEST_CASE("approximate matching within the edit distance, exact first, otherwise
         CHECK(one("T_Y").segment.match == MatchKind::Unknown);
     }
     SECTION("an erroneous action directly followed by an exact one") {
-        const auto segments = match(library, events_of("T_Y T_N_X T_N_Y T_N_Z T_Z T_N_Z"));
+        const auto segments = match_greedy(library, events_of("T_Y T_N_X T_N_Y T_N_Z T_Z T_N_Z"));
         REQUIRE(names(segments) == Names{"Jump", "Punch"});
         CHECK(segments[0].segment.match == MatchKind::Approximate);
         CHECK(segments[0].segment.distance == 1);
@@ -347,7 +359,7 @@ TEST_CASE("streaming one event at a time equals batch on random token streams", 
     small.max_lookahead_tokens = 6;
     for (const MatcherParams& params : {MatcherParams{}, small})
         for (int round = 0; round < 60; ++round) {
-            Matcher streaming(library, params);
+            Matcher streaming(library, greedy(params));
             std::vector<Token> tokens(std::uniform_int_distribution<std::size_t>(0, 200)(rng));
             for (Token& t : tokens)
                 t = letters[std::uniform_int_distribution<std::size_t>(0, letters.size() - 1)(rng)];
@@ -355,7 +367,7 @@ TEST_CASE("streaming one event at a time equals batch on random token streams", 
             for (const Token t : tokens)
                 with_runs.insert(with_runs.end(), std::uniform_int_distribution<std::size_t>(1, 3)(rng), t);
             const auto events = events_of(with_runs);
-            const auto batch = match(library, events, params);
+            const auto batch = match_greedy(library, events, params);
             check_well_formed(batch, events, false);
 
             if (round % 2 == 0) { // a used Matcher after reset() behaves as a new one
@@ -379,7 +391,7 @@ TEST_CASE("streaming one event at a time equals batch on random token streams", 
 
 TEST_CASE("reset() forgets buffered events and untaken segments", "[matcher]") {
     const auto library = library_of({act("Walk", "(T_Z T_X_Z T_N_X_Z)+", true), act("Idle", "(T_STILL)+", true)});
-    Matcher matcher(library);
+    Matcher matcher(library, greedy());
     for (const auto& e : events_of("T_STILL T_Z T_X_Z T_N_X_Z T_Z"))
         matcher.push(e);
     CHECK(matcher.buffered_events() > 0);
@@ -392,13 +404,13 @@ TEST_CASE("reset() forgets buffered events and untaken segments", "[matcher]") {
     for (const auto& e : events)
         matcher.push(e);
     matcher.finish();
-    CHECK(matcher.take_segments() == match(library, events));
+    CHECK(matcher.take_segments() == match_greedy(library, events));
 }
 
 TEST_CASE("streaming buffers only the undecided segment", "[matcher]") {
     const auto library = library_of({act("Walk", "(T_Z T_X_Z T_N_X_Z)+", true), act("Idle", "(T_STILL)+", true),
                                      act("Jump", "(T_Y|T_Y_Z)+ T_Z+ (T_N_Y|T_N_Y_Z)+")});
-    Matcher matcher(library);
+    Matcher matcher(library, greedy());
     const auto one_round = events_of("T_Z T_X_Z T_N_X_Z T_Z T_X_Z T_N_X_Z T_STILL T_Y T_Z T_N_Y T_STILL");
     std::size_t most = 0;
     std::size_t segments = 0;
@@ -469,7 +481,7 @@ TEST_CASE("random action sequences of a non-overlapping library are recovered", 
         auto actions = kept;
         if (with_idle) actions.push_back(act("Idle", "(T_STILL)+", true));
         const auto library = library_of(actions);
-        Matcher matcher(library);
+        Matcher matcher(library, greedy());
         for (int take = 0; take < 30; ++take) {
             std::vector<Token> tokens;
             std::vector<std::string> expected;
@@ -504,7 +516,7 @@ TEST_CASE("the lookahead past the last accepted end is bounded, long cyclic matc
         MatcherParams params;
         params.max_lookahead_tokens = 64;
         params.max_gap_tokens = 16;
-        Matcher matcher(library, params);
+        Matcher matcher(library, greedy(params));
         std::vector<Token> tokens(1000, parse_tokens("T_X")[0]);
         tokens.push_back(parse_tokens("T_Y")[0]);
         std::size_t most = 0;
@@ -525,7 +537,7 @@ TEST_CASE("the lookahead past the last accepted end is bounded, long cyclic matc
         MatcherParams params;
         params.max_lookahead_tokens = 4;
         const auto events = events_of(repeat("T_Z T_X_Z T_N_X_Z", 1000));
-        const auto segments = match(library_of({act("Walk", "(T_Z T_X_Z T_N_X_Z)+", true)}), events, params);
+        const auto segments = match_greedy(library_of({act("Walk", "(T_Z T_X_Z T_N_X_Z)+", true)}), events, params);
         REQUIRE(segments.size() == 1);
         CHECK(segments[0].tokens.size() == 3000);
     }
@@ -536,20 +548,21 @@ TEST_CASE("matcher: a looping action is recognized from any cyclic shift (4.5)",
     smd::Library plain = library_of({circle, act("Idle", "(T_STILL)+", true)});
     smd::Library looping = plain;
     looping.actions[0].loop = true;
-    const MatcherParams exact_only{.max_distance = -1};
+    MatcherParams exact_only = greedy();
+    exact_only.max_distance = -1;
     for (const char* shifted : {"T_X T_Y T_N_X T_N_Y", "T_Y T_N_X T_N_Y T_X", "T_N_X T_N_Y T_X T_Y",
                                 "T_N_Y T_X T_Y T_N_X"}) {
         INFO(shifted);
         const auto events = events_of(std::string(shifted) + " T_STILL");
-        const auto with_loop = match(looping, events, exact_only);
+        const auto with_loop = match_greedy(looping, events, exact_only);
         REQUIRE(names(with_loop) == std::vector<std::string>{"Circle", "Idle"});
         CHECK(with_loop[0].segment.match == MatchKind::Exact);
         CHECK(with_loop[0].tokens.size() == 4);
     }
     // Without "loop" only the written start works.
-    CHECK(names(match(plain, events_of("T_Y T_N_X T_N_Y T_X T_STILL"), exact_only)) ==
+    CHECK(names(match_greedy(plain, events_of("T_Y T_N_X T_N_Y T_X T_STILL"), exact_only)) ==
           std::vector<std::string>{"unknown", "Idle"});
     // A shift is not a reordering: a word that is no rotation stays unmatched.
-    CHECK(names(match(looping, events_of("T_Y T_X T_N_X T_N_Y T_STILL"), exact_only)) ==
+    CHECK(names(match_greedy(looping, events_of("T_Y T_X T_N_X T_N_Y T_STILL"), exact_only)) ==
           std::vector<std::string>{"unknown", "Idle"});
 }

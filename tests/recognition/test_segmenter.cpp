@@ -7,6 +7,7 @@
 #include <smd/error.hpp>
 #include <smd/moving_frame.hpp>
 #include <smd/smoothing.hpp>
+#include <smd/rotation.hpp>
 
 #include "test_support.hpp"
 
@@ -297,7 +298,9 @@ TEST_CASE("alpha rule: alpha samples emit nothing, alpha+1 one, 3 alpha + 3 thre
     add(RX, 17); // 59..75: 3α + 2, two tokens, 5 left over
     add(S, 6);   // 76..81
     const Track track = track_of_classes(steps, rate);
-    const std::vector<TokenEvent> got = segment(track, rate);
+    SegmenterParams per_sample;  // the thesis's rule: per-sample velocities
+    per_sample.velocity_window_seconds = 0.0;
+    const std::vector<TokenEvent> got = segment(track, rate, per_sample);
 
     auto ev = [&](Token t, std::size_t a, std::size_t b) {
         return TokenEvent{t, a, b, track.samples[a].t, track.samples[b].t};
@@ -321,7 +324,9 @@ TEST_CASE("alpha rule on random class sequences matches the run-length formulati
             std::vector<Token> classes = steps;
             classes.insert(classes.begin(), steps.front());
             INFO("rate " << rate << ", trial " << trial);
-            CHECK(segment(track, rate) == reference_rule(classes, track, sensitivity_samples(rate)));
+            SegmenterParams per_sample;
+            per_sample.velocity_window_seconds = 0.0;
+            CHECK(segment(track, rate, per_sample) == reference_rule(classes, track, sensitivity_samples(rate)));
         }
     }
 }
@@ -333,6 +338,7 @@ TEST_CASE("per-sample classes are classify() of moving_frame's local velocities"
     SegmenterParams params;
     params.reference_speed = 0.8;
     params.reference_angular = 4.0;
+    params.velocity_window_seconds = 0.0;
     const Thresholds th{params.rho, 0.08, 0.4, params.axis_cos};
     const auto v = smd::local_linear_velocity(track);
     const auto w = smd::local_angular_velocity(track);
@@ -341,6 +347,54 @@ TEST_CASE("per-sample classes are classify() of moving_frame's local velocities"
     const auto got = segment(track, 90.0, params);
     CHECK(got.size() > 100);
     CHECK(got == reference_rule(classes, track, 5));
+}
+
+TEST_CASE("windowed classes are classify() of the velocities across each sample's window") {
+    // The default tokenizer measures v_i and ω_i across samples [i − h, i + h] (clamped to the track),
+    // in sample i's frame; recomputed here from the definition.
+    const Track track = noisy(standard_doodle().sample(90.0), 5, 0.0006, 0.002);
+    SegmenterParams params;
+    params.reference_speed = 0.8;
+    params.reference_angular = 4.0;
+    const std::size_t h = velocity_half_window(90.0, params.velocity_window_seconds);
+    REQUIRE(h == 3);
+    CHECK(velocity_half_window(60.0, 0.07) == 2);
+    CHECK(velocity_half_window(250.0, 0.07) == 9);
+    const Thresholds th{params.rho, 0.08, 0.4, params.axis_cos};
+    std::vector<Token> classes;
+    const std::size_t n = track.size();
+    for (std::size_t i = 0; i < n; ++i) {
+        const Sample& a = track.samples[i >= h ? i - h : 0];
+        const Sample& b = track.samples[std::min(n - 1, i + h)];
+        const Sample& c = track.samples[i];
+        const double dt = b.t - a.t;
+        const glm::dvec3 v = glm::inverse(c.q) * (b.p - a.p) / dt;
+        const glm::dvec3 w = (glm::inverse(c.q) * a.q) * smd::rotation_vector(glm::inverse(a.q) * b.q) / dt;
+        classes.push_back(classify(v, w, th));
+    }
+    const auto got = segment(track, 90.0, params);
+    CHECK(got.size() > 100);
+    CHECK(got == reference_rule(classes, track, 5));
+}
+
+TEST_CASE("0.6 mm / 0.1 degree tracker jitter leaves still phases still and strokes whole") {
+    // What real optical and lighthouse trackers measure, per sample: per-sample differences turn it
+    // into 0.07 m/s of speed noise at 90 Hz (above the still floor); the window does not.
+    const Doodle doodle = standard_doodle();
+    const Track clean = doodle.sample(90.0);
+    std::mt19937_64 rng(99);
+    std::normal_distribution<double> position(0.0, 0.0006);
+    std::normal_distribution<double> angle(0.0, 0.1 * 3.141592653589793 / 180.0);
+    Track jittered = clean;
+    for (Sample& s : jittered.samples) {
+        s.p += glm::dvec3(position(rng), position(rng), position(rng));
+        const glm::dvec3 axis = glm::normalize(glm::dvec3(angle(rng), angle(rng), angle(rng)) + glm::dvec3(1e-12));
+        s.q = glm::normalize(s.q * glm::angleAxis(std::abs(angle(rng)) * std::sqrt(3.0), axis));
+    }
+    CHECK(names(collapsed(segment(jittered, 90.0))) == names(doodle.expected()));
+    SegmenterParams per_sample;
+    per_sample.velocity_window_seconds = 0.0;
+    CHECK(names(collapsed(segment(jittered, 90.0, per_sample))) != names(doodle.expected()));
 }
 
 TEST_CASE("the standard doodle is recognized as drawn") {
@@ -361,7 +415,8 @@ TEST_CASE("streaming equals batch, with and without Laplacian pre-smoothing") {
             params.smoothing.lambda = 0.5;
             INFO("smooth " << smooth << ", iterations " << iterations);
             Segmenter segmenter(90.0, params);
-            CHECK(segmenter.delay() == (smooth ? static_cast<std::size_t>(iterations) : 0));
+            CHECK(segmenter.delay() ==
+                  (smooth ? static_cast<std::size_t>(iterations) : 0) + velocity_half_window(90.0));
             // Tokens leave no later than `delay` samples after their last sample was pushed.
             std::vector<TokenEvent> streamed;
             for (std::size_t i = 0; i < track.size(); ++i) {

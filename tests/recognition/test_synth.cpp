@@ -29,7 +29,9 @@ glm::dvec3 unit(Token token) {
 
 std::vector<Token> segment_tokens(const smd::Track& track, double rate) {
     std::vector<Token> out;
-    for (const TokenEvent& e : segment(track, rate)) out.push_back(e.token);
+    SegmenterParams per_sample;  // the synthesizer plans for the thesis's per-sample velocities
+    per_sample.velocity_window_seconds = 0.0;
+    for (const TokenEvent& e : segment(track, rate, per_sample)) out.push_back(e.token);
     return out;
 }
 

@@ -24,6 +24,14 @@ using namespace smd::recognition;
 
 namespace {
 
+// The synthesizer sizes its strokes for the thesis's per-sample Segmenter (synth.hpp); its doodles
+// are read with that tokenizer (velocity window 0) and the default parse.
+smd::recognition::RecognizeOptions per_sample_tokens() {
+    smd::recognition::RecognizeOptions options;
+    options.segmenter.velocity_window_seconds = 0.0;
+    return options;
+}
+
 const std::string kRepoRoot = SMD_TEST_DATA_DIR "/../..";
 
 const smd::Library& library() {
@@ -141,10 +149,10 @@ TEST_CASE("synth effort: efforts never change the recognized actions of the main
                 SynthParams params;
                 params.human = human;
                 params.seed = seed;
-                const smd::ActionList reference = recognize(synthesize_script(plain, library(), params), library());
+                const smd::ActionList reference = recognize(synthesize_script(plain, library(), params), library(), per_sample_tokens());
                 std::vector<SynthesizedAction> placed;
                 const smd::Take take = synthesize_script(marked, library(), params, &placed);
-                const smd::ActionList got = recognize(take, library());
+                const smd::ActionList got = recognize(take, library(), per_sample_tokens());
                 INFO("shift " << shift << ", human " << human << ", seed " << seed);
                 const std::vector<Segment> a = segments(reference, 0), b = segments(got, 0);
                 REQUIRE(a.size() == b.size());

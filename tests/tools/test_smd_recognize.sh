@@ -30,8 +30,15 @@ got=$(jq -r '.tracks[0].actions | map(.action) | join(",")' "$scratch/story.acti
 want=$(jq -r '.tracks[0].actions | map(.action) | join(",")' "$script")
 [[ "$got" == "$want" ]] || fail "story recognized as [$got], scripted [$want]"
 jq -e '.tracks[0].tokens | length > 10' "$scratch/story.actions.json" >/dev/null || fail "--tokens wrote no token stream"
-jq -e '[.tracks[0].actions[].match] | all(. == "exact")' "$scratch/story.actions.json" >/dev/null ||
+# smd-synth sizes its strokes for the thesis's per-sample velocities: read that way, every match is exact.
+"$synth" "$script" | "$recognize" - --velocity-window 0 >"$scratch/story0.actions.json" 2>"$scratch/err" ||
+  fail "synth | recognize --velocity-window 0 failed: $(cat "$scratch/err")"
+jq -e '[.tracks[0].actions[].match] | all(. == "exact")' "$scratch/story0.actions.json" >/dev/null ||
   fail "plain synthesized story has non-exact matches"
+"$synth" "$script" | "$recognize" - --matcher greedy --velocity-window 0 >"$scratch/greedy.actions.json" 2>"$scratch/err" ||
+  fail "synth | recognize --matcher greedy failed: $(cat "$scratch/err")"
+got=$(jq -r '.tracks[0].actions | map(.action) | join(",")' "$scratch/greedy.actions.json")
+[[ "$got" == "$want" ]] || fail "story recognized by the greedy matcher as [$got], scripted [$want]"
 
 # --human doodles of the same story are recognized the same way, for several seeds.
 for seed in 1 2 3; do

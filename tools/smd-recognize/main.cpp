@@ -28,7 +28,18 @@ int main(int argc, char** argv) {
                    "'default' is the bundled data/laban/default.laban.json");
     app.add_flag("--tokens", tokens, "also write each track's token stream");
     app.add_flag("--smooth", smooth, "Laplacian-smooth positions before tokenizing");
-    app.add_option("--max-distance", options.matcher.max_distance, "edit distance allowed for approximate matches")
+    std::string mode = "global";
+    app.add_option("--matcher", mode,
+                   "global: the whole token stream parsed at once (weighted edits); greedy: the thesis's "
+                   "Algorithm 1 (longest exact match first)")
+        ->capture_default_str()
+        ->check(CLI::IsMember({"global", "greedy"}));
+    app.add_option("--velocity-window", options.segmenter.velocity_window_seconds,
+                   "seconds over which token velocities are measured (0: per sample, as the thesis)")
+        ->capture_default_str()
+        ->check(CLI::Range(0.0, 10.0));
+    app.add_option("--max-distance", options.matcher.max_distance,
+                   "greedy matcher: edit distance allowed for approximate matches")
         ->capture_default_str()
         ->check(CLI::Range(0, 8));
     app.add_option("--rho", options.segmenter.rho, "translation/rotation ratio, m per rad")
@@ -73,6 +84,8 @@ int main(int argc, char** argv) {
             options.segmenter = smd::recognition::params_from(profile, options.segmenter);
         }
         options.segmenter.smooth = smooth;
+        options.matcher.mode =
+            mode == "greedy" ? smd::recognition::MatchMode::Greedy : smd::recognition::MatchMode::Global;
         options.record_tokens = tokens;
         // Read the model before the work, so a bad one fails fast.
         std::optional<smd::laban::LabanModel> laban;

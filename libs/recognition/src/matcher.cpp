@@ -11,6 +11,7 @@
 // token of a segment. Events are buffered from the current start while some DFA is live, as any
 // maximal-munch lexer must; after a match the tokens read past its end are read again.
 #include "approximate.hpp"
+#include "parser.hpp"
 
 #include <smd/error.hpp>
 #include <smd/recognition/matcher.hpp>
@@ -379,28 +380,41 @@ void Matcher::Impl::clear_stream() {
     out.clear();
 }
 
-Matcher::Matcher(const Library& library, MatcherParams params, PatternLimits limits)
-    : m_impl(std::make_unique<Impl>(library, std::move(params), limits)) {}
+Matcher::Matcher(const Library& library, MatcherParams params, PatternLimits limits) {
+    if (params.mode == MatchMode::Global)
+        m_parser = std::make_unique<detail::GlobalParser>(library, params, limits);
+    else
+        m_impl = std::make_unique<Impl>(library, std::move(params), limits);
+}
 Matcher::~Matcher() = default;
 Matcher::Matcher(Matcher&&) noexcept = default;
 Matcher& Matcher::operator=(Matcher&&) noexcept = default;
 
 void Matcher::push(const TokenEvent& event) {
+    if (m_parser) return m_parser->push(event);
     m_impl->events.push_back(event);
     m_impl->pump(false);
 }
 
-void Matcher::finish() { m_impl->pump(true); }
+void Matcher::finish() {
+    if (m_parser) return m_parser->finish();
+    m_impl->pump(true);
+}
 
-void Matcher::reset() { m_impl->clear_stream(); }
+void Matcher::reset() {
+    if (m_parser) return m_parser->reset();
+    m_impl->clear_stream();
+}
 
 std::vector<MatchedSegment> Matcher::take_segments() {
+    if (m_parser) return m_parser->take_segments();
     std::vector<MatchedSegment> taken;
     taken.swap(m_impl->out);
     return taken;
 }
 
 std::size_t Matcher::buffered_events() const noexcept {
+    if (m_parser) return m_parser->buffered_events();
     const Impl& impl = *m_impl;
     const std::size_t keep_from = impl.pending ? impl.pending->first : impl.head;
     return impl.events.size() - keep_from;

@@ -117,6 +117,10 @@ void SegmenterParams::validate() const {
     if (!(axis_cos > 0.0 && axis_cos <= 1.0)) bad_param("axis_cos", axis_cos, "in (0, 1]");
     if (!(std::isfinite(alpha_seconds) && alpha_seconds > 0.0))
         bad_param("alpha_seconds", alpha_seconds, "a positive duration (s)");
+    if (!(std::isfinite(leading_floor_factor) && leading_floor_factor >= 1.0 && leading_floor_factor <= 100.0))
+        bad_param("leading_floor_factor", leading_floor_factor, "in [1, 100]");
+    if (!(std::isfinite(velocity_window_seconds) && velocity_window_seconds >= 0.0 && velocity_window_seconds <= 10.0))
+        bad_param("velocity_window_seconds", velocity_window_seconds, "a duration in [0, 10] s");
     if (smooth) {
         if (smoothing.iterations < 0 || smoothing.iterations > kMaxSmoothingIterations)
             bad_param("smoothing.iterations", smoothing.iterations,
@@ -137,6 +141,13 @@ std::size_t sensitivity_samples(double rate_hz, double alpha_seconds) {
     const double samples = std::round(alpha_seconds * rate_hz);
     if (samples > 1e9) bad_param("alpha_seconds", alpha_seconds, "a duration of at most 1e9 samples");
     return std::max<std::size_t>(1, static_cast<std::size_t>(samples));
+}
+
+std::size_t velocity_half_window(double rate_hz, double window_seconds) {
+    if (!(std::isfinite(rate_hz) && rate_hz > 0.0)) bad_param("rate_hz", rate_hz, "a positive rate (Hz)");
+    if (!(std::isfinite(window_seconds) && window_seconds >= 0.0 && window_seconds <= 10.0))
+        bad_param("velocity_window_seconds", window_seconds, "a duration in [0, 10] s");
+    return static_cast<std::size_t>(std::lround(0.5 * window_seconds * rate_hz));
 }
 
 // --- SpeedQuantile ------------------------------------------------------------------------------
@@ -174,6 +185,9 @@ Segmenter::Segmenter(double rate_hz, const SegmenterParams& params)
     : m_params(params), m_rate_hz(rate_hz), m_alpha(sensitivity_samples(rate_hz, params.alpha_seconds)),
       m_speed(params.reference_quantile), m_angular(params.reference_quantile) {
     m_params.validate();
+    m_half_window = velocity_half_window(rate_hz, m_params.velocity_window_seconds);
+    m_leading_samples = static_cast<std::uint64_t>(std::ceil(kLeadingSeconds * rate_hz));
+    if (m_half_window > 0) m_window.resize(2 * m_half_window + 1);
     if (m_params.smooth && m_params.smoothing.iterations > 0) {
         m_stages.resize(static_cast<std::size_t>(m_params.smoothing.iterations));
         m_delayed.resize(m_stages.size() + 1);
@@ -201,7 +215,11 @@ std::vector<TokenEvent> Segmenter::take_tokens() {
 Thresholds Segmenter::thresholds() const noexcept {
     const double sv = m_params.reference_speed > 0.0 ? m_params.reference_speed : m_speed.value();
     const double sw = m_params.reference_angular > 0.0 ? m_params.reference_angular : m_angular.value();
-    return Thresholds{m_params.rho, std::max(m_params.still_floor_speed, m_params.still_relative * sv),
+    // Until the take has shown its speed, only sensor noise is known: a leading pause is judged
+    // against a floor above the noise's peaks rather than its typical level.
+    const bool leading = m_params.reference_speed <= 0.0 && m_speed.count() < m_leading_samples;
+    const double floor = m_params.still_floor_speed * (leading ? m_params.leading_floor_factor : 1.0);
+    return Thresholds{m_params.rho, std::max(floor, m_params.still_relative * sv),
                       std::max(m_params.still_floor_angular, m_params.still_relative * sw), m_params.axis_cos};
 }
 
@@ -227,6 +245,12 @@ void Segmenter::finish() {
         SmoothingStage& stage = m_stages[level];
         // The last sample is an end point: it stays fixed at every level.
         if (stage.count >= 2) feed(level + 1, stage.previous);
+    }
+    // The last h samples: their windows end at the take's last sample.
+    if (m_half_window > 0 && m_consumed > 0) {
+        const std::size_t last = m_consumed - 1;
+        const std::size_t from = m_consumed > m_half_window ? m_consumed - m_half_window : 0;
+        for (std::size_t i = from; i <= last; ++i) windowed_step(i, last);
     }
 }
 
@@ -263,6 +287,11 @@ void Segmenter::feed(std::size_t level, glm::dvec3 position) {
 
 void Segmenter::consume(const Sample& sample) {
     const std::size_t index = m_consumed++;
+    if (m_half_window > 0) {
+        m_window[index % m_window.size()] = sample;
+        if (index >= m_half_window) windowed_step(index - m_half_window, index);
+        return;
+    }
     if (index > 0) {
         const double dt = sample.t - m_previous.t;
         const glm::dvec3 v = (glm::inverse(sample.q) * (sample.p - m_previous.p)) / dt;
@@ -271,6 +300,24 @@ void Segmenter::consume(const Sample& sample) {
         step(index, sample.t, v, w);
     }
     m_previous = sample;
+}
+
+// Velocities of sample i over the samples [i − h, last] ∩ [0, ∞), h = m_half_window: the displacement
+// and rotation across the window in sample i's frame, divided by the window's duration. Sensor jitter
+// of σ per sample becomes σ√2 / (2h Δt) — independent of the rate, since h follows it — and tremor
+// faster than the window averages out, where per-sample differences multiply jitter by the rate.
+void Segmenter::windowed_step(std::size_t index, std::size_t last) {
+    const std::size_t first = index >= m_half_window ? index - m_half_window : 0;
+    if (last == first) return;  // a single sample has no velocity
+    const std::size_t n = m_window.size();
+    const Sample& a = m_window[first % n];
+    const Sample& b = m_window[last % n];
+    const Sample& c = m_window[index % n];
+    const double dt = b.t - a.t;
+    const glm::dquat to_c = glm::inverse(c.q);
+    const glm::dvec3 v = (to_c * (b.p - a.p)) / dt;
+    const glm::dvec3 w = ((to_c * a.q) * rotation_vector(glm::inverse(a.q) * b.q)) / dt;
+    step(index, c.t, v, w);
 }
 
 void Segmenter::step(std::size_t index, double t, const glm::dvec3& v, const glm::dvec3& w) {

@@ -56,8 +56,11 @@ ActionSegment read_segment(const Json& value, const std::string& at, const json:
     else
         ctx.fail(json::member_where(named, "match"),
                  "unknown match kind '" + match + "' (expected exact, approximate or unknown)");
-    if (const Json* distance = json::find(value, "distance"))
-        segment.distance = json::get_small_int(*distance, ctx, json::member_where(named, "distance"));
+    if (const Json* distance = json::find(value, "distance")) {
+        const std::string where = json::member_where(named, "distance");
+        segment.distance = json::get_finite(*distance, ctx, where);
+        if (segment.distance < 0.0) ctx.fail(where, "an edit distance cannot be negative");
+    }
     if (const Json* effort = json::find(value, "effort")) {
         const std::string effort_at = json::member_where(named, "effort");
         json::expect_object(*effort, ctx, effort_at);

@@ -20,7 +20,7 @@ struct ActionSegment {
     double t0 = 0.0;         // seconds
     double t1 = 0.0;
     MatchKind match = MatchKind::Exact;
-    int distance = 0;        // edit distance of an approximate match
+    double distance = 0.0;   // edit cost of an approximate match (weighted edits, ParseCosts)
     std::optional<Effort> effort;  // absent = neutral
     std::string tokens;            // the motion tokens it covered, space-separated ("" = not recorded)
 };

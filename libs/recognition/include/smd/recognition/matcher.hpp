@@ -1,5 +1,7 @@
 #pragma once
-// The Matcher (thesis §4.2.3, Algorithm 1): turns a track's token stream into action segments.
+// The Matcher (thesis §4.2.3): turns a track's token stream into action segments. By default it
+// parses the whole stream (MatchMode::Global, ParseCosts below); MatchMode::Greedy is the thesis's
+// Algorithm 1:
 //
 // Every action of the library is matched in parallel from the current start token, as a lexer does
 // (maximal munch): the longest accepted prefix over all actions wins, ties go to the earlier action
@@ -27,8 +29,66 @@
 
 namespace smd::recognition {
 
+namespace detail {
+class GlobalParser;
+}
+
+// How a track's tokens are read.
+//  - Global (default): the whole stream as the cheapest sequence of action segments (parse costs
+//    below), by a Viterbi search with a bounded lag; see ParseCosts.
+//  - Greedy: the thesis's Algorithm 1, longest exact match first, approximate matching of the gaps
+//    (the rules documented on Matcher). Kept for comparison and for libraries tuned to it.
+enum class MatchMode { Global, Greedy };
+
+// The costs of the global parse, in edits (one edit = one unit-cost Levenshtein operation). A track's
+// token stream is read as runs (maximal repeats of one token: a stroke); the parse chooses segments
+// (an action, or unknown) covering every run, each action segment reading its runs through the
+// action's run-collapsed language with these edits, and minimizes the total:
+//   Σ segments (action or unknown_segment) + Σ edits + Σ unknown runs.
+// Edits, each on one run:
+//  - match: the run's token is the pattern's next token: 0.
+//  - substitution of pattern token u by run token t, both translations or both rotations:
+//    direction · (1 − cos θ(t, u)) with θ the angle between their axis-sign directions: 0.29 for 45°
+//    neighbours (T_X ↔ T_X_Y), 0.42 for 54.7° (T_X ↔ T_X_Y_Z), 1 for 90°, 2 for opposites
+//    (T_X ↔ T_N_X, as costly as deleting one and inserting the other); translation ↔ rotation costs
+//    `kind`. The thesis asks for "a token distance which is more relevant of their spatial
+//    representation" (§4.2.7); (1 − cos θ) is half the squared chord between the unit directions.
+//  - insertion of a run the pattern does not have: `insertion` × min(1, events / full_run_events),
+//    so a short run costs a fraction of a stroke; `corner` instead of `insertion` when its direction
+//    lies between the runs before and after it (within 10° of the shorter arc joining them): the
+//    blend of a rounded corner.
+//  - deletion of a pattern token absent from the input: `deletion`, at most max_deletions in a row.
+// T_STILL runs are never edited: only an action whose pattern reads T_STILL (the library's Idle)
+// takes them, otherwise they separate segments, so a pause is a hard boundary. An unknown segment
+// costs unknown_segment plus unknown_run × min(1, events / full_run_events) per run: an action is
+// read only where its edits cost less than calling the stretch unknown.
+// Decisions are fixed as soon as every hypothesis still within `beam` of the best agrees on them (at
+// every pause at the latest), and forced after max_lag_runs runs on the best hypothesis; with no
+// forced decision the result is the exact optimum of the costs, and the batch and streaming results
+// are the same by construction (match() is the streaming class fed everything).
+struct ParseCosts {
+    double action = 0.4;             // chosen on the development doodles: 0.15–0.5 score the same
+    double unknown_segment = 1.5;
+    double insertion = 1.0;
+    double unknown_run = 0.5;
+    double corner = 0.35;
+    double deletion = 1.0;
+    double direction = 1.0;
+    double kind = 1.0;
+    std::size_t full_run_events = 1;
+    int max_deletions = 3;
+    double beam = 6.0;               // hypotheses costlier than the best by more are dropped
+    std::size_t max_lag_runs = 256;  // bounds memory and latency on pause-free takes
+    std::size_t max_hypotheses = 8192;
+
+    // Throws smd::Error naming the first bad field.
+    void validate() const;
+};
+
 struct MatcherParams {
-    // Largest edit distance (insertions, deletions, substitutions of tokens) of an approximate
+    MatchMode mode = MatchMode::Global;
+    ParseCosts costs;
+    // Greedy mode: largest edit distance (insertions, deletions, substitutions of tokens) of an approximate
     // match, the thesis's leven_threshold = 2. With 0 only run collapsing is forgiven ("T_Z T_Z T_X_Z"
     // for "T_Z T_X_Z"); a negative value disables approximate matching.
     int max_distance = 2;
@@ -102,6 +162,7 @@ public:
 private:
     struct Impl;
     std::unique_ptr<Impl> m_impl;
+    std::unique_ptr<detail::GlobalParser> m_parser; // MatchMode::Global
 };
 
 // Batch form: a Matcher fed every event, then finished.

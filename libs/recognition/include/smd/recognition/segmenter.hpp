@@ -54,12 +54,15 @@
 namespace smd::recognition {
 
 inline constexpr double kDefaultRho = 0.3;                 // m per rad (thesis θ = 300 mm/rad)
-inline constexpr double kDefaultStillFloorSpeed = 0.02;    // m/s: above tracker jitter (≈ 0.2 mm/sample)
+inline constexpr double kDefaultStillFloorSpeed = 0.01;    // m/s: above windowed tracker jitter (0.6 mm/sample → 8.5 mm/s)
 inline constexpr double kDefaultStillFloorAngular = 0.15;  // rad/s (8.6°/s): the thesis's ε = 0.02 on ‖(v, ω)‖² is 0.14
 inline constexpr double kDefaultStillRelative = 0.1;       // fraction of the take's moving speed
 inline constexpr double kDefaultReferenceQuantile = 0.75;  // of the moving samples' speeds
 inline constexpr double kDefaultAxisCos = 0.5;             // cos(π/3), thesis §4.2.2
 inline constexpr double kDefaultAlphaSeconds = 5.0 / 90.0; // α = 5 samples on the 90 Hz HTC Vive
+inline constexpr double kDefaultVelocityWindow = 0.07;      // s: velocities over ±35 ms (0 = per sample)
+inline constexpr double kDefaultLeadingFloorFactor = 3.0;  // the speed floor before the take's speed is known
+inline constexpr double kLeadingSeconds = 0.2;             // of translation samples that make it known
 inline constexpr int kMaxSmoothingIterations = 4096;       // streaming keeps one stage per iteration
 
 struct SegmenterParams {
@@ -72,6 +75,8 @@ struct SegmenterParams {
     double reference_angular = 0.0; // rad/s; > 0 fixes S_ω
     double axis_cos = kDefaultAxisCos;
     double alpha_seconds = kDefaultAlphaSeconds;
+    double velocity_window_seconds = kDefaultVelocityWindow;
+    double leading_floor_factor = kDefaultLeadingFloorFactor;
     bool smooth = false;            // Laplacian pre-smoothing of positions
     LaplacianParams smoothing;
 
@@ -93,6 +98,9 @@ Token classify(const glm::dvec3& v, const glm::dvec3& w, const Thresholds& thres
 // α in samples for a device rate: max(1, round(alpha_seconds · rate_hz)). Throws smd::Error when
 // either is not positive and finite.
 std::size_t sensitivity_samples(double rate_hz, double alpha_seconds = kDefaultAlphaSeconds);
+// Half-width h of the velocity window in samples: round(window_seconds · rate_hz / 2) (5 at 90 Hz for
+// 0.1 s, 3 at 60, 13 at 250); 0 means per-sample differences. Throws smd::Error for a bad rate or window.
+std::size_t velocity_half_window(double rate_hz, double window_seconds = kDefaultVelocityWindow);
 
 class Segmenter {
 public:
@@ -116,7 +124,7 @@ public:
     const SegmenterParams& params() const noexcept { return m_params; }
     std::size_t alpha() const noexcept { return m_alpha; }
     // Samples of look-ahead before a pushed sample is classified (the smoothing iterations).
-    std::size_t delay() const noexcept { return m_stages.size(); }
+    std::size_t delay() const noexcept { return m_stages.size() + m_half_window; }
     // Samples accepted by push() so far.
     std::size_t samples() const noexcept { return m_pushed; }
     // The thresholds the next classified sample would use (after the statistics seen so far).
@@ -153,6 +161,7 @@ private:
 
     void feed(std::size_t level, glm::dvec3 position);
     void consume(const Sample& sample);
+    void windowed_step(std::size_t index, std::size_t last);
     void step(std::size_t index, double t, const glm::dvec3& v, const glm::dvec3& w);
 
     SegmenterParams m_params;
@@ -167,6 +176,9 @@ private:
     bool m_finished = false;
 
     // Velocity stage (after smoothing).
+    std::size_t m_half_window = 0;
+    std::uint64_t m_leading_samples = 0;
+    std::vector<Sample> m_window;  // ring of the last 2h + 1 samples (windowed velocities only)
     Sample m_previous;
     std::size_t m_consumed = 0;
 

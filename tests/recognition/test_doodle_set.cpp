@@ -1,0 +1,86 @@
+// The development set of human-like doodles (../shared/data/doodles: drawn by a generator written
+// independently of the project, with truth.json per set) scored with the default tokenizer, parse
+// and library: action accuracy 1 − edit distance / length over the action sequence (Idle left out),
+// averaged over the doodles, each clamped at 0. A regression guard at the levels reached, not the
+// acceptance (which uses other doodles of the same kind); skipped when the data is absent.
+#include <smd/io.hpp>
+#include <smd/recognition/recognize.hpp>
+
+#include "test_support.hpp"
+
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+std::size_t edit_distance(const std::vector<std::string>& a, const std::vector<std::string>& b) {
+    std::vector<std::size_t> d(b.size() + 1);
+    for (std::size_t j = 0; j <= b.size(); ++j) d[j] = j;
+    for (std::size_t i = 1; i <= a.size(); ++i) {
+        std::size_t diagonal = d[0];
+        d[0] = i;
+        for (std::size_t j = 1; j <= b.size(); ++j) {
+            const std::size_t up = d[j];
+            d[j] = std::min({d[j] + 1, d[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+            diagonal = up;
+        }
+    }
+    return d[b.size()];
+}
+
+double score(const std::string& dir, const smd::Library& library, const smd::recognition::RecognizeOptions& options) {
+    std::ifstream in(dir + "/truth.json");
+    const nlohmann::json truth = nlohmann::json::parse(in);
+    double total = 0.0;
+    std::size_t count = 0;
+    for (const auto& entry : truth.at("truth")) {
+        std::vector<std::string> want;
+        for (const auto& a : entry.at("actions")) want.push_back(a.get<std::string>());
+        const smd::Take take = smd::read_take(dir + "/" + entry.at("file").get<std::string>());
+        std::vector<std::string> got;
+        const smd::ActionList list = smd::recognition::recognize(take, library, options);
+        for (const smd::ActionSegment& s : list.tracks.at(0).actions)
+            if (s.action != "Idle") got.push_back(s.action);
+        const double e = static_cast<double>(edit_distance(want, got));
+        total += std::max(0.0, 1.0 - e / static_cast<double>(want.size()));
+        ++count;
+    }
+    REQUIRE(count > 0);
+    return total / static_cast<double>(count);
+}
+
+} // namespace
+
+TEST_CASE("doodle set: human-like doodles are read at the accuracy reached", "[doodles]") {
+    const smd::Library library = smd::read_library(SMD_TEST_DATA_DIR "/../../data/actions/default.library.json");
+    struct Set {
+        const char* name;
+        double at_least;  // reached: 1.00, 0.95, 1.00 (greedy, per sample: 0.55, 0.19, 0.27)
+    };
+    for (const Set& set : {Set{"pauses", 0.98}, Set{"no-pauses", 0.93}, Set{"tracker-noise", 0.98}}) {
+        const auto dir = smd::test::shared_data_path(std::string("doodles/") + set.name);
+        if (!dir || !std::filesystem::exists(*dir + "/truth.json")) {
+            WARN("skipped: ../shared/data/doodles/" << set.name << " is not present");
+            continue;
+        }
+        const double accuracy = score(*dir, library, {});
+        WARN("doodles/" << set.name << ": action accuracy " << accuracy);
+        CHECK(accuracy >= set.at_least);
+        if (std::string(set.name) == "tracker-noise") {
+            // The thesis's reading (longest match, per-sample velocities) on the same doodles, for
+            // comparison: far below.
+            smd::recognition::RecognizeOptions thesis;
+            thesis.matcher.mode = smd::recognition::MatchMode::Greedy;
+            thesis.segmenter.velocity_window_seconds = 0.0;
+            const double greedy = score(*dir, library, thesis);
+            WARN("doodles/" << set.name << ": the thesis's reading " << greedy);
+            CHECK(greedy < accuracy);
+        }
+    }
+}
