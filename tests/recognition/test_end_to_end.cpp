@@ -397,17 +397,10 @@ TEST_CASE("end to end: rigid motions and scaling 0.25-4x do not change the actio
     // any rotation, not only about up — gives the same tokens; its still threshold is relative to the
     // take's own speed, so a doodle drawn smaller or larger is cut the same way (segmenter.hpp).
     //
-    // NARROWED (human doodles scaled up): before a take's first motion the Segmenter's reference speed
-    // S_v is 0, so a leading pause is judged by the absolute floor alone (still_floor_speed = 0.02 m/s,
-    // the one part of the rule that is not scale invariant, segmenter.hpp). --human bounds the tremor of
-    // still samples by half that floor (HumanParams::still_floor_speed; 0.006 m/s peak in practice);
-    // scaled 4× it exceeds the floor (0.025 m/s), the leading pause flickers between translation
-    // classes (no run reaches α + 1 samples) and the leading Idle vanishes or is cut short (story, hero,
-    // seed 6, 4×, 90 Hz: "Side Walk Left | Idle | ..." instead of "Idle | Side Walk Left | ..."; about
-    // 1 track in 30 at 4×, at 90, 120 and 250 Hz). Later pauses are fine (0.1 · S_v = 0.2 m/s there).
-    // So for scales s > 1 the human doodle is synthesized against a still floor of 0.02 / s m/s: after
-    // scaling its pauses are as still as an unscaled doodle's, everything else (strokes, speed
-    // profile, corners, stroke tremor) is scaled as is. Plain doodles are scaled as they are.
+    // Human doodles scaled up used to need a narrowing here: before a take's first motion the
+    // reference speed S_v is 0, and the leading pause's tremor scaled 4× exceeds the absolute floor.
+    // The Segmenter's warm-up now holds the first samples until the take shows its speed, so the
+    // doodles are scaled as they are (with warmup_seconds = 0 this test fails on 3 tracks).
     const Script story = parse_script(smd::read_text(SMD_TEST_DATA_DIR "/scripts/story.script.json"), "story");
     std::vector<std::string> paused;
     for (const char* n : {"Walk", "Jump", "Greet", "Dodge", "Walk Back", "Stomp"}) {
@@ -450,10 +443,7 @@ TEST_CASE("end to end: rigid motions and scaling 0.25-4x do not change the actio
                     }
                 }
                 for (const double s : scales) {
-                    SynthParams same_hand = params;
-                    const bool narrowed = human && s > 1.0; // see NARROWED above
-                    if (narrowed) same_hand.human_params.still_floor_speed /= s;
-                    const smd::Take base = narrowed ? synthesize_script(*script, library(), same_hand) : take;
+                    const smd::Take& base = take;
                     const smd::ActionList expected = recognize(base, library(), per_sample_tokens());
                     for (std::size_t t = 0; t < base.tracks.size(); ++t) {
                         // A random rigid motion too, so scale and rotation are tested together.

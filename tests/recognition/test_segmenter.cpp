@@ -596,3 +596,35 @@ TEST_CASE("with tracker jitter and pre-smoothing the doodle is still recognized 
         CHECK(names(collapsed(segment(track, 90.0, params))) == names(doodle.expected()));
     }
 }
+
+TEST_CASE("warm-up: a pause before the first stroke is still at every scale, and streaming = batch") {
+    // The standard doodle starts with 0.4 s of rest. With 0.6 mm jitter scaled 4× (2.4 mm, windowed
+    // ~0.05 m/s: above the 0.01 m/s floor), only the take's own speed tells rest from motion; the
+    // warm-up holds the first samples until the take shows it.
+    const Track base = noisy(standard_doodle().sample(90.0), 21, 0.0006, 0.001);
+    for (const double s : {0.25, 1.0, 4.0}) {
+        Track track = base;
+        for (Sample& sample : track.samples) sample.p *= s;
+        INFO("scale " << s);
+        const auto events = segment(track, 90.0);
+        REQUIRE(!events.empty());
+        CHECK(events.front().token == kStill);
+        CHECK(events.front().first == 0);
+        SegmenterParams no_warmup;
+        no_warmup.warmup_seconds = 0.0;
+        if (s == 4.0) CHECK(segment(track, 90.0, no_warmup).front().token != kStill);
+        // Streaming gives the same tokens; the held samples are classified once the take moves.
+        Segmenter segmenter(90.0);
+        std::vector<TokenEvent> streamed;
+        for (const Sample& sample : track.samples) {
+            segmenter.push(sample);
+            for (const TokenEvent& e : segmenter.take_tokens()) streamed.push_back(e);
+        }
+        segmenter.finish();
+        for (const TokenEvent& e : segmenter.take_tokens()) streamed.push_back(e);
+        CHECK(streamed == events);
+    }
+    SegmenterParams bad;
+    bad.warmup_seconds = -1.0;
+    CHECK_THROWS_WITH(Segmenter(90.0, bad), Catch::Contains("warmup_seconds"));
+}

@@ -37,7 +37,7 @@ int main(int argc, char** argv) {
     app.add_option("--velocity-window", options.segmenter.velocity_window_seconds,
                    "seconds over which token velocities are measured (0: per sample, as the thesis)")
         ->capture_default_str()
-        ->check(CLI::Range(0.0, 10.0));
+        ->check(CLI::Range(0.0, smd::recognition::kMaxVelocityWindow));
     app.add_option("--max-distance", options.matcher.max_distance,
                    "greedy matcher: edit distance allowed for approximate matches")
         ->capture_default_str()

@@ -216,7 +216,6 @@ SegmenterParams params_from(const Profile& profile, SegmenterParams base) {
     base.still_floor_speed = profile.still_floor_speed;
     base.still_floor_angular = profile.still_floor_angular;
     base.still_relative = profile.still_relative;
-    base.leading_floor_factor = 1.0;  // the user's measured floor holds from the first sample
     return base;
 }
 

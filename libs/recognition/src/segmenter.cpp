@@ -83,6 +83,12 @@ Token classify_with_norms(const glm::dvec3& v, const glm::dvec3& w, double sv, d
 
 bool finite_at_least(double value, double low) { return std::isfinite(value) && value >= low; }
 
+bool valid_window(double seconds) { return finite_at_least(seconds, 0.0) && seconds <= kMaxVelocityWindow; }
+
+[[noreturn]] void bad_window(double seconds) {
+    bad_param("velocity_window_seconds", seconds, "a duration in [0, " + std::to_string(kMaxVelocityWindow) + "] s");
+}
+
 // Bits of a positive double: sign (0), 11 exponent bits, then the mantissa's top 4 bits select one of
 // 16 linear sub-bins of the octave. Speeds outside [2^-20, 2^12) (and NaN) go to the end bins.
 constexpr std::uint64_t kMinKey = std::uint64_t{1023 - 20} << 4;
@@ -117,10 +123,9 @@ void SegmenterParams::validate() const {
     if (!(axis_cos > 0.0 && axis_cos <= 1.0)) bad_param("axis_cos", axis_cos, "in (0, 1]");
     if (!(std::isfinite(alpha_seconds) && alpha_seconds > 0.0))
         bad_param("alpha_seconds", alpha_seconds, "a positive duration (s)");
-    if (!(std::isfinite(leading_floor_factor) && leading_floor_factor >= 1.0 && leading_floor_factor <= 100.0))
-        bad_param("leading_floor_factor", leading_floor_factor, "in [1, 100]");
-    if (!(std::isfinite(velocity_window_seconds) && velocity_window_seconds >= 0.0 && velocity_window_seconds <= 10.0))
-        bad_param("velocity_window_seconds", velocity_window_seconds, "a duration in [0, 10] s");
+    if (!(finite_at_least(warmup_seconds, 0.0) && warmup_seconds <= 3600.0))
+        bad_param("warmup_seconds", warmup_seconds, "a duration in [0, 3600] s");
+    if (!valid_window(velocity_window_seconds)) bad_window(velocity_window_seconds);
     if (smooth) {
         if (smoothing.iterations < 0 || smoothing.iterations > kMaxSmoothingIterations)
             bad_param("smoothing.iterations", smoothing.iterations,
@@ -145,8 +150,7 @@ std::size_t sensitivity_samples(double rate_hz, double alpha_seconds) {
 
 std::size_t velocity_half_window(double rate_hz, double window_seconds) {
     if (!(std::isfinite(rate_hz) && rate_hz > 0.0)) bad_param("rate_hz", rate_hz, "a positive rate (Hz)");
-    if (!(std::isfinite(window_seconds) && window_seconds >= 0.0 && window_seconds <= 10.0))
-        bad_param("velocity_window_seconds", window_seconds, "a duration in [0, 10] s");
+    if (!valid_window(window_seconds)) bad_window(window_seconds);
     return static_cast<std::size_t>(std::lround(0.5 * window_seconds * rate_hz));
 }
 
@@ -186,8 +190,10 @@ Segmenter::Segmenter(double rate_hz, const SegmenterParams& params)
       m_speed(params.reference_quantile), m_angular(params.reference_quantile) {
     m_params.validate();
     m_half_window = velocity_half_window(rate_hz, m_params.velocity_window_seconds);
-    m_leading_samples = static_cast<std::uint64_t>(std::ceil(kLeadingSeconds * rate_hz));
-    if (m_half_window > 0) m_window.resize(2 * m_half_window + 1);
+    m_warmup_min = static_cast<std::size_t>(std::ceil(kWarmupMinSeconds * rate_hz));
+    m_warmup_max = static_cast<std::size_t>(std::ceil(m_params.warmup_seconds * rate_hz));
+    m_warming = m_warmup_max > 0 && m_params.reference_speed <= 0.0;
+    if (m_half_window > 0) m_window.resize(std::bit_ceil(2 * m_half_window + 1));  // a mask indexes it
     if (m_params.smooth && m_params.smoothing.iterations > 0) {
         m_stages.resize(static_cast<std::size_t>(m_params.smoothing.iterations));
         m_delayed.resize(m_stages.size() + 1);
@@ -204,6 +210,8 @@ void Segmenter::reset() noexcept {
     m_angular.clear();
     m_run_count = 0;
     m_tokens.clear();
+    m_held.clear();
+    m_warming = m_warmup_max > 0 && m_params.reference_speed <= 0.0;
 }
 
 std::vector<TokenEvent> Segmenter::take_tokens() {
@@ -215,11 +223,7 @@ std::vector<TokenEvent> Segmenter::take_tokens() {
 Thresholds Segmenter::thresholds() const noexcept {
     const double sv = m_params.reference_speed > 0.0 ? m_params.reference_speed : m_speed.value();
     const double sw = m_params.reference_angular > 0.0 ? m_params.reference_angular : m_angular.value();
-    // Until the take has shown its speed, only sensor noise is known: a leading pause is judged
-    // against a floor above the noise's peaks rather than its typical level.
-    const bool leading = m_params.reference_speed <= 0.0 && m_speed.count() < m_leading_samples;
-    const double floor = m_params.still_floor_speed * (leading ? m_params.leading_floor_factor : 1.0);
-    return Thresholds{m_params.rho, std::max(floor, m_params.still_relative * sv),
+    return Thresholds{m_params.rho, std::max(m_params.still_floor_speed, m_params.still_relative * sv),
                       std::max(m_params.still_floor_angular, m_params.still_relative * sw), m_params.axis_cos};
 }
 
@@ -252,6 +256,7 @@ void Segmenter::finish() {
         const std::size_t from = m_consumed > m_half_window ? m_consumed - m_half_window : 0;
         for (std::size_t i = from; i <= last; ++i) windowed_step(i, last);
     }
+    if (m_warming) end_warmup(m_params.still_floor_speed);  // too short or too uniform to show its speed
 }
 
 // Pushes a position into smoothing stage `level` and on down the cascade. A stage's output for input
@@ -288,7 +293,10 @@ void Segmenter::feed(std::size_t level, glm::dvec3 position) {
 void Segmenter::consume(const Sample& sample) {
     const std::size_t index = m_consumed++;
     if (m_half_window > 0) {
-        m_window[index % m_window.size()] = sample;
+        // Unit quaternions in the ring: the window's rotations then invert by conjugation.
+        Sample& slot = m_window[index & (m_window.size() - 1)];
+        slot = sample;
+        slot.q = glm::normalize(sample.q);
         if (index >= m_half_window) windowed_step(index - m_half_window, index);
         return;
     }
@@ -309,21 +317,63 @@ void Segmenter::consume(const Sample& sample) {
 void Segmenter::windowed_step(std::size_t index, std::size_t last) {
     const std::size_t first = index >= m_half_window ? index - m_half_window : 0;
     if (last == first) return;  // a single sample has no velocity
-    const std::size_t n = m_window.size();
-    const Sample& a = m_window[first % n];
-    const Sample& b = m_window[last % n];
-    const Sample& c = m_window[index % n];
-    const double dt = b.t - a.t;
-    const glm::dquat to_c = glm::inverse(c.q);
-    const glm::dvec3 v = (to_c * (b.p - a.p)) / dt;
-    const glm::dvec3 w = ((to_c * a.q) * rotation_vector(glm::inverse(a.q) * b.q)) / dt;
+    const std::size_t mask = m_window.size() - 1;
+    const Sample& a = m_window[first & mask];
+    const Sample& b = m_window[last & mask];
+    const Sample& c = m_window[index & mask];
+    const double rate = 1.0 / (b.t - a.t);
+    const glm::dquat to_c = glm::conjugate(c.q);
+    const glm::dvec3 v = (to_c * (b.p - a.p)) * rate;
+    const glm::dvec3 w = ((to_c * a.q) * rotation_vector(glm::conjugate(a.q) * b.q)) * rate;
     step(index, c.t, v, w);
 }
 
 void Segmenter::step(std::size_t index, double t, const glm::dvec3& v, const glm::dvec3& w) {
     const double sv = glm::length(v);
     const double sw = glm::length(w);
-    const Token token = classify_with_norms(v, w, sv, sw, thresholds());
+    if (!m_warming) return classify_sample(index, t, v, w, sv, sw, thresholds());
+    m_held.push_back(Held{index, t, v, w, sv, sw});
+    const std::size_t n = m_held.size();
+    if (n >= m_warmup_max) return end_warmup(m_params.still_floor_speed);
+    if (n < m_warmup_min || n % 8 != 0) return;  // the contrast test every 8 samples
+    // Motion against rest: kWarmupMinSeconds of samples kWarmupContrast times faster than the held
+    // samples' 10th percentile (the rest's noise and tremor), and than the floor.
+    m_held_speeds.clear();
+    for (const Held& h : m_held) m_held_speeds.push_back(h.sv);
+    const auto k = static_cast<std::ptrdiff_t>(0.1 * static_cast<double>(n - 1));
+    std::nth_element(m_held_speeds.begin(), m_held_speeds.begin() + k, m_held_speeds.end());
+    const double moving = std::max(m_params.still_floor_speed, kWarmupContrast * m_held_speeds[static_cast<std::size_t>(k)]);
+    const auto count = static_cast<std::size_t>(
+        std::count_if(m_held.begin(), m_held.end(), [&](const Held& h) { return h.sv >= moving; }));
+    if (count >= m_warmup_min) end_warmup(moving);
+}
+
+// The held samples, classified in order with S_v at least the reference quantile of the held speeds
+// at or above `moving` (the motion, not the rest before it).
+void Segmenter::end_warmup(double moving) {
+    m_warming = false;
+    if (m_held.empty()) return;
+    m_held_speeds.clear();
+    for (const Held& h : m_held)
+        if (h.sv >= moving) m_held_speeds.push_back(h.sv);
+    double seed = 0.0;
+    if (!m_held_speeds.empty()) {
+        const auto k = static_cast<std::ptrdiff_t>(m_params.reference_quantile *
+                                                   static_cast<double>(m_held_speeds.size() - 1));
+        std::nth_element(m_held_speeds.begin(), m_held_speeds.begin() + k, m_held_speeds.end());
+        seed = m_held_speeds[static_cast<std::size_t>(k)];
+    }
+    for (const Held& h : m_held) {
+        Thresholds th = thresholds();
+        th.still_speed = std::max(th.still_speed, m_params.still_relative * seed);
+        classify_sample(h.index, h.t, h.v, h.w, h.sv, h.sw, th);
+    }
+    m_held.clear();
+}
+
+void Segmenter::classify_sample(std::size_t index, double t, const glm::dvec3& v, const glm::dvec3& w, double sv,
+                                double sw, const Thresholds& th) {
+    const Token token = classify_with_norms(v, w, sv, sw, th);
     // Only motion feeds the statistics, each kind its own: still-phase sensor noise would otherwise
     // drag the take's "moving speed" towards the noise, and translation strokes say nothing about how
     // fast this user rotates.

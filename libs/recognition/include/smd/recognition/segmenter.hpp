@@ -5,20 +5,34 @@
 // run of more than α identical classes (the thesis's stack of sensitivity α).
 //
 // Rules (DESIGN §3: thresholds are physical, converted per sample):
-//  - velocities: v_i = q_i⁻¹ (p_i − p_{i−1}) / Δt, ω_i = rotvec(q_{i−1}⁻¹ q_i) / Δt (moving_frame.hpp);
-//    sample 0 takes the velocities of sample 1, as local_linear_velocity does.
+//  - velocities across a window of velocity_window_seconds centred on the sample (default 70 ms):
+//    with a = max(0, i − h), b = min(n − 1, i + h), h = velocity_half_window(rate),
+//    v_i = q_i⁻¹ (p_b − p_a) / (t_b − t_a), ω_i = (q_i⁻¹ q_a) rotvec(q_a⁻¹ q_b) / (t_b − t_a), both in
+//    sample i's frame. Tracker jitter σ per sample becomes σ√2 / (t_b − t_a), the same at any rate
+//    (differences of consecutive samples multiply it by the rate: 0.6 mm at 90 Hz is 0.07 m/s), and
+//    tremor faster than the window averages out. A classification waits h samples for its window.
+//    With a window of 0 (the thesis's eq. 4.1): v_i = q_i⁻¹ (p_i − p_{i−1}) / Δt,
+//    ω_i = rotvec(q_{i−1}⁻¹ q_i) / Δt (moving_frame.hpp), sample 0 taking the velocities of sample 1.
 //  - still when |v| ≤ max(still_floor_speed, still_relative · S_v) and
 //              |ω| ≤ max(still_floor_angular, still_relative · S_ω),
 //    where S_v (S_ω) is the `reference_quantile` quantile of |v| (|ω|) over the samples before this one
 //    that were classified as translations (rotations) — the take's own moving speed, so a doodle drawn
 //    at a quarter of the size (a quarter of the speed) is cut the same way, and still-phase noise does
-//    not dilute it. Before the first motion of a kind its S is 0 and the floor alone decides. The
+//    not dilute it. The start of a take is judged once its speed is known (warm-up): samples are held,
+//    unclassified, until they show motion against rest — kWarmupMinSeconds of samples at least
+//    kWarmupContrast times faster than the held samples' 10th percentile (and than the floor): the
+//    motion has lasted long enough to show its speed — or warmup_seconds have passed (or the take
+//    ends); the held samples are then classified in order with S_v at least the reference quantile
+//    of those motion samples' speeds. So a pause before
+//    the first action is cut like every later pause, at any scale, where the floor alone (S = 0)
+//    would read a doodle drawn 4× larger as moving from its first sample. Before the first motion
+//    of a kind its S is otherwise 0 and the floor alone decides. The
 //    estimate is causal (constant-memory log histogram, 1/16-octave bins), so the batch function and
 //    the streaming class are one computation. `reference_speed` / `reference_angular` > 0 replace
 //    the estimates (live use with a known speed, tests). The floors are there for sensor noise: the
 //    angular one can be generous (scaling a doodle does not change its rotation rates), the linear one
 //    is the only part of the rule that is not scale invariant — it should stay below the slowest
-//    intended motion at the smallest scale one draws (0.02 m/s is 16 % of the peak of a 0.25× stroke
+//    intended motion at the smallest scale one draws (0.01 m/s is 8 % of the peak of a 0.25× stroke
 //    of 0.5 m/s).
 //  - otherwise translation when |v| ≥ ρ |ω| (ρ = 0.3 m/rad, the thesis's θ = 300 read as mm per rad),
 //    else rotation; the chosen vector's axis signs are +1 where its normalized component is
@@ -61,8 +75,10 @@ inline constexpr double kDefaultReferenceQuantile = 0.75;  // of the moving samp
 inline constexpr double kDefaultAxisCos = 0.5;             // cos(π/3), thesis §4.2.2
 inline constexpr double kDefaultAlphaSeconds = 5.0 / 90.0; // α = 5 samples on the 90 Hz HTC Vive
 inline constexpr double kDefaultVelocityWindow = 0.07;      // s: velocities over ±35 ms (0 = per sample)
-inline constexpr double kDefaultLeadingFloorFactor = 3.0;  // the speed floor before the take's speed is known
-inline constexpr double kLeadingSeconds = 0.2;             // of translation samples that make it known
+inline constexpr double kMaxVelocityWindow = 10.0;         // s
+inline constexpr double kDefaultWarmupSeconds = 5.0;       // longest hold at a take's start (0 = none)
+inline constexpr double kWarmupMinSeconds = 0.3;           // of motion that shows the take's speed
+inline constexpr double kWarmupContrast = 4.0;             // motion's speed over the rest's (held p10)
 inline constexpr int kMaxSmoothingIterations = 4096;       // streaming keeps one stage per iteration
 
 struct SegmenterParams {
@@ -76,7 +92,7 @@ struct SegmenterParams {
     double axis_cos = kDefaultAxisCos;
     double alpha_seconds = kDefaultAlphaSeconds;
     double velocity_window_seconds = kDefaultVelocityWindow;
-    double leading_floor_factor = kDefaultLeadingFloorFactor;
+    double warmup_seconds = kDefaultWarmupSeconds;
     bool smooth = false;            // Laplacian pre-smoothing of positions
     LaplacianParams smoothing;
 
@@ -98,8 +114,9 @@ Token classify(const glm::dvec3& v, const glm::dvec3& w, const Thresholds& thres
 // α in samples for a device rate: max(1, round(alpha_seconds · rate_hz)). Throws smd::Error when
 // either is not positive and finite.
 std::size_t sensitivity_samples(double rate_hz, double alpha_seconds = kDefaultAlphaSeconds);
-// Half-width h of the velocity window in samples: round(window_seconds · rate_hz / 2) (5 at 90 Hz for
-// 0.1 s, 3 at 60, 13 at 250); 0 means per-sample differences. Throws smd::Error for a bad rate or window.
+// Half-width h of the velocity window in samples: round(window_seconds · rate_hz / 2) (for the default
+// 0.07 s: 3 at 90 Hz, 2 at 60, 9 at 250); 0 means per-sample differences. Throws smd::Error for a bad
+// rate or a window outside [0, kMaxVelocityWindow].
 std::size_t velocity_half_window(double rate_hz, double window_seconds = kDefaultVelocityWindow);
 
 class Segmenter {
@@ -123,7 +140,8 @@ public:
     double rate_hz() const noexcept { return m_rate_hz; }
     const SegmenterParams& params() const noexcept { return m_params; }
     std::size_t alpha() const noexcept { return m_alpha; }
-    // Samples of look-ahead before a pushed sample is classified (the smoothing iterations).
+    // Samples of look-ahead before a pushed sample is classified (the smoothing iterations and the
+    // velocity window's half-width), after the warm-up.
     std::size_t delay() const noexcept { return m_stages.size() + m_half_window; }
     // Samples accepted by push() so far.
     std::size_t samples() const noexcept { return m_pushed; }
@@ -163,6 +181,9 @@ private:
     void consume(const Sample& sample);
     void windowed_step(std::size_t index, std::size_t last);
     void step(std::size_t index, double t, const glm::dvec3& v, const glm::dvec3& w);
+    void classify_sample(std::size_t index, double t, const glm::dvec3& v, const glm::dvec3& w, double sv,
+                         double sw, const Thresholds& thresholds);
+    void end_warmup(double moving);
 
     SegmenterParams m_params;
     double m_rate_hz;
@@ -177,8 +198,21 @@ private:
 
     // Velocity stage (after smoothing).
     std::size_t m_half_window = 0;
-    std::uint64_t m_leading_samples = 0;
-    std::vector<Sample> m_window;  // ring of the last 2h + 1 samples (windowed velocities only)
+    // Warm-up: samples held until the take's speed is known.
+    struct Held {
+        std::size_t index;
+        double t;
+        glm::dvec3 v;
+        glm::dvec3 w;
+        double sv;
+        double sw;
+    };
+    bool m_warming = false;
+    std::size_t m_warmup_min = 0;
+    std::size_t m_warmup_max = 0;
+    std::vector<Held> m_held;
+    std::vector<double> m_held_speeds;  // scratch of the contrast test
+    std::vector<Sample> m_window;  // ring holding the last 2h + 1 samples (windowed velocities only)
     Sample m_previous;
     std::size_t m_consumed = 0;
 
