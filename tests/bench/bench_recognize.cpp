@@ -1,5 +1,5 @@
 // smd-recognize's work split in two: reading the take (JSON) and recognizing it (Segmenter +
-// Matcher with the bundled default library), on the thesis's main example repeated to about
+// Matcher with the bundled default library; target ≥ 5 M samples/s on one core for the streaming path), on the thesis's main example repeated to about
 // 17 minutes at 90 Hz. Recognition should cost a small fraction of reading.
 #include <smd/io.hpp>
 #include <smd/recognition/recognize.hpp>
@@ -7,7 +7,9 @@
 
 #include <benchmark/benchmark.h>
 
+#include <exception>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -51,31 +53,74 @@ void BM_RecognizeLongTake(benchmark::State& state) {
 BENCHMARK(BM_RecognizeLongTake)->Unit(benchmark::kMillisecond);
 
 // The streaming path a live device takes: each sample pushed into the Segmenter, each token it
-// emits pushed into the Matcher (no output formatting).
+// emits pushed into the Matcher (no output formatting). Arg 0: the global parse (the default);
+// 1: the thesis's longest match.
+std::size_t stream_track(smd::recognition::Segmenter& segmenter, smd::recognition::Matcher& matcher,
+                         const smd::Track& track) {
+    std::size_t segments = 0;
+    segmenter.reset();
+    matcher.reset();
+    for (const smd::Sample& sample : track.samples) {
+        segmenter.push(sample);
+        if (!segmenter.tokens().empty()) {
+            for (const auto& event : segmenter.take_tokens()) matcher.push(event);
+            segments += matcher.take_segments().size();
+        }
+    }
+    segmenter.finish();
+    for (const auto& event : segmenter.take_tokens()) matcher.push(event);
+    matcher.finish();
+    return segments + matcher.take_segments().size();
+}
+
+smd::recognition::MatcherParams mode_of(const benchmark::State& state) {
+    smd::recognition::MatcherParams params;
+    params.mode = state.range(0) == 0 ? smd::recognition::MatchMode::Global : smd::recognition::MatchMode::Greedy;
+    return params;
+}
+
 void BM_SegmenterMatcherStream(benchmark::State& state) {
     const Fixture& f = fixture();
     const smd::Track& track = f.take.tracks[0];
     smd::recognition::Segmenter segmenter(f.take.rate_hz);
-    smd::recognition::Matcher matcher(f.library);
+    smd::recognition::Matcher matcher(f.library, mode_of(state));
     std::size_t segments = 0;
-    for (auto _ : state) {
-        segmenter.reset();
-        matcher.reset();
-        for (const smd::Sample& sample : track.samples) {
-            segmenter.push(sample);
-            if (!segmenter.tokens().empty()) {
-                for (const auto& event : segmenter.take_tokens()) matcher.push(event);
-                segments += matcher.take_segments().size();
-            }
-        }
-        segmenter.finish();
-        for (const auto& event : segmenter.take_tokens()) matcher.push(event);
-        matcher.finish();
-        segments += matcher.take_segments().size();
-    }
+    for (auto _ : state) segments += stream_track(segmenter, matcher, track);
     benchmark::DoNotOptimize(segments);
     state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(track.size()));
 }
-BENCHMARK(BM_SegmenterMatcherStream)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SegmenterMatcherStream)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// The same on the 30 human-like doodles without pauses of ../shared/data/doodles/no-pauses (the
+// parse's hardest case: decisions wait for agreement, not for a pause), when present.
+void BM_SegmenterMatcherDoodles(benchmark::State& state) {
+    const Fixture& f = fixture();
+    std::vector<smd::Take> takes;
+    for (int k = 0; k < 30; ++k) {
+        const std::string path = kRoot + "/../shared/data/doodles/no-pauses/doodle_" + (k < 10 ? "00" : "0") +
+                                 std::to_string(k) + ".smd.json";
+        try {
+            takes.push_back(smd::read_take(path));
+        } catch (const std::exception&) {
+            break;
+        }
+    }
+    if (takes.empty()) {
+        state.SkipWithError("../shared/data/doodles/no-pauses is not present");
+        return;
+    }
+    smd::recognition::Segmenter segmenter(takes.front().rate_hz);
+    smd::recognition::Matcher matcher(f.library, mode_of(state));
+    std::size_t segments = 0, samples = 0;
+    for (auto _ : state)
+        for (const smd::Take& take : takes) {
+            segments += stream_track(segmenter, matcher, take.tracks[0]);
+            samples += take.tracks[0].size();
+        }
+    benchmark::DoNotOptimize(segments);
+    state.SetItemsProcessed(static_cast<std::int64_t>(samples));
+}
+BENCHMARK(BM_SegmenterMatcherDoodles)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
 
 } // namespace

@@ -9,6 +9,8 @@
 #include <smd/recognition/pattern.hpp>
 #include <smd/recognition/recognize.hpp>
 
+#include "test_support.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <map>
@@ -18,17 +20,8 @@
 using namespace smd::recognition;
 
 namespace {
-smd::ActionSpec act(std::string name, std::string pattern) {
-    smd::ActionSpec spec;
-    spec.name = std::move(name);
-    spec.pattern = std::move(pattern);
-    return spec;
-}
-smd::Library library_of(std::vector<smd::ActionSpec> actions) {
-    smd::Library library;
-    library.actions = std::move(actions);
-    return library;
-}
+using smd::test::act;
+using smd::test::library_of;
 } // namespace
 
 TEST_CASE("authoring: an action is shadowed when earlier actions accept all its words", "[authoring]") {

@@ -4,6 +4,7 @@
 // averaged over the doodles, each clamped at 0. A regression guard at the levels reached, not the
 // acceptance (which uses other doodles of the same kind); skipped when the data is absent.
 #include <smd/io.hpp>
+#include <smd/resample.hpp>
 #include <smd/recognition/recognize.hpp>
 
 #include "test_support.hpp"
@@ -14,6 +15,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -81,6 +83,65 @@ TEST_CASE("doodle set: human-like doodles are read at the accuracy reached", "[d
             const double greedy = score(*dir, library, thesis);
             WARN("doodles/" << set.name << ": the thesis's reading " << greedy);
             CHECK(greedy < accuracy);
+        }
+    }
+}
+
+namespace {
+
+std::vector<std::string> action_names(const smd::TrackActions& track) {
+    std::vector<std::string> out;
+    for (const smd::ActionSegment& s : track.actions) out.push_back(s.action);
+    return out;
+}
+
+smd::Track scaled_by(smd::Track track, double s) {
+    for (smd::Sample& sample : track.samples) sample.p *= s;
+    return track;
+}
+
+// The default tokenizer and parse keep a doodle's actions (Idle included) under a random rigid
+// motion, scales 0.25× and 4×, and resampling to 60 and 250 Hz.
+void check_invariant(const smd::Track& track, double rate, const smd::Library& library, std::mt19937_64& rng) {
+    const auto reference = action_names(smd::recognition::recognize_track(track, rate, library));
+    REQUIRE(reference.size() >= 2);
+    const smd::test::Rigid rigid = smd::test::random_rigid(rng);
+    CHECK(action_names(smd::recognition::recognize_track(smd::test::transformed(track, rigid), rate, library)) ==
+          reference);
+    for (const double s : {0.25, 4.0}) {
+        INFO("scale " << s);
+        CHECK(action_names(smd::recognition::recognize_track(scaled_by(track, s), rate, library)) == reference);
+    }
+    for (const double r : {60.0, 250.0}) {
+        INFO("rate " << r);
+        CHECK(action_names(smd::recognition::recognize_track(smd::resample_rate(track, r), r, library)) == reference);
+    }
+}
+
+} // namespace
+
+TEST_CASE("doodle set: rigid motion, scale and rate keep every action list", "[doodles]") {
+    const smd::Library library = smd::read_library(SMD_TEST_DATA_DIR "/../../data/actions/default.library.json");
+    std::mt19937_64 rng(15);
+    {
+        // Always present: the bundled example, performed with --human.
+        const smd::Take take = smd::read_take(SMD_TEST_DATA_DIR "/../../data/examples/main.smd.json");
+        INFO("data/examples/main.smd.json");
+        check_invariant(take.tracks.at(0), take.rate_hz, library, rng);
+    }
+    for (const char* set : {"pauses", "no-pauses", "tracker-noise"}) {
+        const auto dir = smd::test::shared_data_path(std::string("doodles/") + set);
+        if (!dir) {
+            WARN("skipped: ../shared/data/doodles/" << set << " is not present");
+            continue;
+        }
+        // Every third doodle keeps the suite's time reasonable; the README's figure covers all 90.
+        for (int k = 0; k < 30; k += 3) {
+            const std::string file = *dir + "/doodle_" + (k < 10 ? "00" : "0") + std::to_string(k) + ".smd.json";
+            if (!std::filesystem::exists(file)) continue;
+            INFO(file);
+            const smd::Take take = smd::read_take(file);
+            check_invariant(take.tracks.at(0), take.rate_hz, library, rng);
         }
     }
 }

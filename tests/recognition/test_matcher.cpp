@@ -6,6 +6,8 @@
 #include <smd/recognition/matcher.hpp>
 #include <smd/recognition/pattern.hpp>
 
+#include "test_support.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <random>
@@ -29,19 +31,8 @@ std::vector<MatchedSegment> match_greedy(const smd::Library& library, std::span<
     return match(library, events, greedy(params));
 }
 
-smd::ActionSpec act(std::string name, std::string pattern, bool cyclic = false) {
-    smd::ActionSpec spec;
-    spec.name = std::move(name);
-    spec.pattern = std::move(pattern);
-    spec.cyclic = cyclic;
-    return spec;
-}
-
-smd::Library library_of(std::vector<smd::ActionSpec> actions) {
-    smd::Library library;
-    library.actions = std::move(actions);
-    return library;
-}
+using smd::test::act;
+using smd::test::library_of;
 
 // Token i covers 4 + i % 3 samples, back to back from sample 0, at 90 Hz.
 std::vector<TokenEvent> events_of(const std::vector<Token>& tokens) {

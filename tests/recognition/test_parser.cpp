@@ -6,6 +6,8 @@
 #include <smd/recognition/matcher.hpp>
 #include <smd/recognition/pattern.hpp>
 
+#include "test_support.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -23,19 +25,8 @@ using smd::MatchKind;
 
 namespace {
 
-smd::ActionSpec act(std::string name, std::string pattern, bool cyclic = false) {
-    smd::ActionSpec spec;
-    spec.name = std::move(name);
-    spec.pattern = std::move(pattern);
-    spec.cyclic = cyclic;
-    return spec;
-}
-
-smd::Library library_of(std::vector<smd::ActionSpec> actions) {
-    smd::Library library;
-    library.actions = std::move(actions);
-    return library;
-}
+using smd::test::act;
+using smd::test::library_of;
 
 struct RunSpec {
     Token token;
@@ -97,7 +88,7 @@ double insertion(const std::vector<RunSpec>& runs, std::size_t j, const ParseCos
         kind_of(after) == kind_of(t) &&
         angle(before, t) + angle(t, after) <= angle(before, after) + 10.0 * 3.141592653589793 / 180.0)
         base = std::min(base, c.corner);
-    return base * std::min(1.0, static_cast<double>(runs[j].events) / static_cast<double>(c.full_run_events));
+    return base;
 }
 
 // Words of the run-collapsed language: collapsed words of length ≤ max_length of the raw words up to
@@ -147,7 +138,8 @@ double edit_distance(const std::vector<RunSpec>& runs, std::size_t a, std::size_
         for (std::size_t k = 0; k <= m; ++k) {
             if (i == 0 && k == 0) continue;
             double best = inf;
-            if (i > 0 && motion && runs[a + i - 1].token != kStill)
+            // A segment's first run is read by the pattern; later runs may be inserted.
+            if (i > 1 && motion && runs[a + i - 1].token != kStill)
                 best = std::min(best, d[i - 1][k] + insertion(runs, a + i - 1, c));
             if (k > 0 && word[k - 1] != kStill) best = std::min(best, d[i][k - 1] + c.deletion);
             if (i > 0 && k > 0) {
@@ -186,7 +178,7 @@ double reference_optimum(const smd::Library& library, const std::vector<RunSpec>
             double unknown = c.unknown_segment;
             for (std::size_t r = i; r < j; ++r) {
                 all_motion = all_motion && runs[r].token != kStill;
-                unknown += c.unknown_run * std::min(1.0, static_cast<double>(runs[r].events) / static_cast<double>(c.full_run_events));
+                unknown += c.unknown_run;
             }
             if (all_motion) best[j] = std::min(best[j], best[i] + unknown);
             for (const Lang& l : langs)
@@ -203,15 +195,7 @@ double parse_cost(const std::vector<MatchedSegment>& segments, const ParseCosts&
     double total = 0;
     for (const MatchedSegment& s : segments) {
         if (s.segment.match == MatchKind::Unknown) {
-            const std::vector<Token> runs = collapse_runs(s.tokens);
-            total += c.unknown_segment;
-            // Unknown runs here are single events or longer; each costs insertion × min(1, n / full).
-            std::size_t k = 0;
-            for (std::size_t i = 0; i < s.tokens.size(); i = k) {
-                k = i;
-                while (k < s.tokens.size() && s.tokens[k] == s.tokens[i]) ++k;
-                total += c.unknown_run * std::min(1.0, static_cast<double>(k - i) / static_cast<double>(c.full_run_events));
-            }
+            total += c.unknown_segment + c.unknown_run * static_cast<double>(collapse_runs(s.tokens).size());
             continue;
         }
         bool motion = false;

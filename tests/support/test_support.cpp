@@ -92,4 +92,18 @@ Effort effort(double space, double time, double weight) {
     return e;
 }
 
+ActionSpec act(std::string name, std::string pattern, bool cyclic) {
+    ActionSpec spec;
+    spec.name = std::move(name);
+    spec.pattern = std::move(pattern);
+    spec.cyclic = cyclic;
+    return spec;
+}
+
+Library library_of(std::vector<ActionSpec> actions) {
+    Library library;
+    library.actions = std::move(actions);
+    return library;
+}
+
 } // namespace smd::test

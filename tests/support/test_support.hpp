@@ -2,6 +2,7 @@
 // Helpers shared by the tests: paths to test data, random rigid motions, synthetic tracks.
 
 #include <smd/effort.hpp>
+#include <smd/library.hpp>
 #include <smd/take.hpp>
 
 #include <functional>
@@ -42,5 +43,9 @@ struct Rigid {
 Rigid random_rigid(std::mt19937_64& rng, double max_translation = 10.0);
 // Applies world ← rigid ∘ world to every sample (p' = R p + t, q' = R q).
 Track transformed(const Track& track, const Rigid& rigid);
+
+// An action of `pattern` (a library entry with no clip) and a library of such actions.
+ActionSpec act(std::string name, std::string pattern, bool cyclic = false);
+Library library_of(std::vector<ActionSpec> actions);
 
 } // namespace smd::test

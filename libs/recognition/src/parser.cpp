@@ -19,9 +19,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <map>
 #include <numbers>
+#include <optional>
 
 namespace smd::recognition {
 
@@ -41,7 +41,6 @@ void ParseCosts::validate() const {
     check(direction, "direction", 0.0, 100.0);
     check(kind, "kind", 0.0, 100.0);
     check(beam, "beam", 0.0, 1000.0);
-    check(static_cast<double>(full_run_events), "full_run_events", 1.0, 1e6);
     check(static_cast<double>(max_deletions), "max_deletions", 0.0, 64.0);
     check(static_cast<double>(max_lag_runs), "max_lag_runs", 1.0, 1e9);
     check(static_cast<double>(max_hypotheses), "max_hypotheses", 1.0, 1e9);
@@ -130,37 +129,34 @@ Dfa collapse_language(const Dfa& dfa, std::size_t max_states) {
 CostTable::CostTable(const ParseCosts& c)
     : action(milli(c.action)), unknown_segment(milli(c.unknown_segment)), deletion(milli(c.deletion)),
       insertion(milli(c.insertion)), unknown_run_cost(milli(c.unknown_run)), corner_insertion(milli(c.corner)), kind_substitution(milli(c.kind)),
-      max_deletions(c.max_deletions), beam(milli(c.beam)), full_run_events(c.full_run_events),
-      max_lag_runs(c.max_lag_runs), max_hypotheses(c.max_hypotheses),
-      max_segment_cost(std::numeric_limits<std::int32_t>::max()) {
+      max_deletions(c.max_deletions), beam(milli(c.beam)),
+      max_lag_runs(c.max_lag_runs), max_hypotheses(c.max_hypotheses) {
     c.validate();
     substitution.assign(static_cast<std::size_t>(kTokenCount) * kTokenCount, -1);
+    angle.assign(static_cast<std::size_t>(kTokenCount) * kTokenCount, 0.0);
     for (int a = 0; a < kTokenCount; ++a)
         for (int b = 0; b < kTokenCount; ++b) {
             const auto ta = static_cast<Token>(a);
             const auto tb = static_cast<Token>(b);
-            if (!is_motion(ta) || !is_motion(tb) || a == b) continue;
-            std::int32_t cost = kind_substitution;
-            if (kind_of(ta) == kind_of(tb)) cost = milli(c.direction * (1.0 - std::cos(angle_between(ta, tb))));
-            substitution[static_cast<std::size_t>(a) * kTokenCount + static_cast<std::size_t>(b)] = cost;
+            if (!is_motion(ta) || !is_motion(tb)) continue;
+            const std::size_t k = static_cast<std::size_t>(a) * kTokenCount + static_cast<std::size_t>(b);
+            angle[k] = angle_between(ta, tb);
+            if (a == b) continue;
+            substitution[k] =
+                kind_of(ta) == kind_of(tb) ? milli(c.direction * (1.0 - std::cos(angle[k]))) : kind_substitution;
         }
 }
 
-std::int32_t CostTable::insert(Token t, std::size_t events, Token previous, Token next) const noexcept {
-    std::int32_t base = insertion;
-    if (is_motion(previous) && is_motion(next) && kind_of(previous) == kind_of(t) && kind_of(next) == kind_of(t) &&
-        previous != next) {
-        constexpr double kSlack = 10.0 * std::numbers::pi / 180.0;
-        if (angle_between(previous, t) + angle_between(t, next) <= angle_between(previous, next) + kSlack)
-            base = std::min(base, corner_insertion);
-    }
-    const double fraction = std::min(1.0, static_cast<double>(events) / static_cast<double>(full_run_events));
-    return static_cast<std::int32_t>(std::lround(base * fraction));
-}
-
-std::int32_t CostTable::unknown_run(std::size_t events) const noexcept {
-    const double fraction = std::min(1.0, static_cast<double>(events) / static_cast<double>(full_run_events));
-    return static_cast<std::int32_t>(std::lround(unknown_run_cost * fraction));
+std::int32_t CostTable::insert(Token t, Token previous, Token next) const noexcept {
+    if (!is_motion(previous) || !is_motion(next) || previous == next || kind_of(previous) != kind_of(t) ||
+        kind_of(next) != kind_of(t))
+        return insertion;
+    constexpr double kSlack = 10.0 * std::numbers::pi / 180.0;
+    const auto between = [&](Token a, Token b) {
+        return angle[static_cast<std::size_t>(a) * kTokenCount + static_cast<std::size_t>(b)];
+    };
+    const bool corner = between(previous, t) + between(t, next) <= between(previous, next) + kSlack;
+    return corner ? std::min(insertion, corner_insertion) : insertion;
 }
 
 GlobalParser::GlobalParser(const Library& library, const MatcherParams& params, const PatternLimits& limits)
@@ -236,6 +232,63 @@ GlobalParser::GlobalParser(const Library& library, const MatcherParams& params, 
     }
     m_closure_begin[states] = static_cast<std::uint32_t>(m_closure.size());
     m_slot.assign(states, kNone);
+
+    // Every reading of a motion run in every state (deletions, then a match or a substitution),
+    // tabulated once with the cheapest cost per target state: the hot loop walks one list per
+    // hypothesis. A new segment's first run does not depend on what came before, so its readings by
+    // every action are one more list per token.
+    std::vector<std::uint32_t> motion_starts;  // of the actions that read motion
+    for (const Action& a : m_actions)
+        if (a.motion) motion_starts.push_back(a.start);
+    std::vector<std::int32_t> best(states, kInfinity);
+    std::vector<std::uint32_t> touched;
+    const auto offer_readings = [&](std::uint32_t g, Token token) {
+        for (std::uint32_t k = m_closure_begin[g]; k < m_closure_begin[g + 1]; ++k) {
+            const Closure c = m_closure[k];
+            const auto offer = [&](std::uint32_t target, std::int32_t cost) {
+                if (best[target] == kInfinity) touched.push_back(target);
+                best[target] = std::min(best[target], cost);
+            };
+            const std::uint32_t matched = m_next[at(c.state, token)];
+            if (matched != kDead) offer(matched, c.cost);
+            for (std::uint32_t e = m_edge_begin[c.state]; e < m_edge_begin[c.state + 1]; ++e) {
+                const Edge edge = m_edges[e];
+                if (edge.token == token) continue;
+                const std::int32_t sub =
+                    m_costs.substitution[static_cast<std::size_t>(token) * kTokenCount + edge.token];
+                if (sub >= 0) offer(edge.target, c.cost + sub);
+            }
+        }
+    };
+    // Cheapest first (state breaking ties): the hot loop stops at the first reading past its bound.
+    const auto flush = [&](std::vector<Closure>& into) {
+        const std::size_t from = into.size();
+        for (const std::uint32_t target : touched) {
+            into.push_back(Closure{target, best[target]});
+            best[target] = kInfinity;
+        }
+        std::sort(into.begin() + static_cast<std::ptrdiff_t>(from), into.end(), [](const Closure& x, const Closure& y) {
+            return x.cost != y.cost ? x.cost < y.cost : x.state < y.state;
+        });
+        touched.clear();
+    };
+    m_read_begin.assign(states * kTokenCount + 1, 0);
+    for (std::uint32_t g = 0; g < states; ++g)
+        for (int t = 0; t < kTokenCount; ++t) {
+            m_read_begin[at(g, static_cast<Token>(t))] = static_cast<std::uint32_t>(m_read.size());
+            if (g == kDead || g == m_unknown_state || !is_motion(static_cast<Token>(t))) continue;
+            offer_readings(g, static_cast<Token>(t));
+            flush(m_read);
+        }
+    m_read_begin[states * kTokenCount] = static_cast<std::uint32_t>(m_read.size());
+    m_start_begin.assign(kTokenCount + 1, 0);
+    for (int t = 0; t < kTokenCount; ++t) {
+        m_start_begin[static_cast<std::size_t>(t)] = static_cast<std::uint32_t>(m_start.size());
+        if (!is_motion(static_cast<Token>(t))) continue;
+        for (const std::uint32_t start : motion_starts) offer_readings(start, static_cast<Token>(t));
+        flush(m_start);
+    }
+    m_start_begin[kTokenCount] = static_cast<std::uint32_t>(m_start.size());
     reset();
 }
 
@@ -269,14 +322,12 @@ void GlobalParser::reset() {
     m_event_base = 0;
     m_runs.clear();
     m_run_base = 0;
-    m_processed_runs = 0;
     m_boundaries.clear();
     m_boundaries.push_back(Boundary{0, 0, kNone, 0});
     m_boundary_base = 0;
     m_committed = 0;
     m_column.clear();
     m_finished = false;
-    m_last_token = kStill;
     m_out.clear();
 }
 
@@ -288,9 +339,10 @@ void GlobalParser::push(const TokenEvent& event) {
         ++m_runs.back().events;
         return;
     }
-    const Token previous = m_runs.empty() ? m_last_token : m_runs.back().token;
+    // The newest run is never decided before a later one starts, so only the take's first run has
+    // no run before it.
+    const Token previous = m_runs.empty() ? kStill : m_runs.back().token;
     m_runs.push_back(Run{event.token, index, 1, previous});
-    m_last_token = event.token;
     // The run before the new one is complete, and its successor's token is known.
     const std::size_t count = m_run_base + m_runs.size();
     if (count >= 2) {
@@ -301,8 +353,10 @@ void GlobalParser::push(const TokenEvent& event) {
 
 void GlobalParser::finish() {
     if (m_finished) return;
+    // Boundary k follows run k − 1: the runs folded into the lattice so far.
+    const std::size_t processed = m_boundary_base + m_boundaries.size() - 1;
     const std::size_t count = m_run_base + m_runs.size();
-    if (count > m_processed_runs) process_run(count - 1, kStill);
+    if (count > processed) process_run(count - 1, kStill);
     m_finished = true;
     commit(true);
 }
@@ -325,27 +379,14 @@ void GlobalParser::process_run(std::size_t index, Token next_token) {
     column.clear();
     const Boundary& from = boundary_at(index);
 
-    // Every way to read run `index` in state g: deletions first, then a match or a substitution.
-    const auto expand = [&](std::uint32_t g, std::int32_t cost, std::int32_t start_cost, std::size_t origin) {
-        for (std::uint32_t k = m_closure_begin[g]; k < m_closure_begin[g + 1]; ++k) {
-            const Closure c = m_closure[k];
-            const std::int32_t base = cost + c.cost;
-            const std::uint32_t matched = m_next[at(c.state, t)];
-            if (matched != kDead) relax(column, matched, base, start_cost, origin);
-            if (!is_motion(t)) continue;
-            for (std::uint32_t e = m_edge_begin[c.state]; e < m_edge_begin[c.state + 1]; ++e) {
-                const Edge edge = m_edges[e];
-                if (edge.token == t) continue;
-                const std::int32_t s =
-                    m_costs.substitution[static_cast<std::size_t>(t) * kTokenCount + edge.token];
-                if (s >= 0) relax(column, edge.target, base + s, start_cost, origin);
-            }
-        }
-    };
-
     if (is_motion(t)) {
-        const std::int32_t insert = m_costs.insert(t, run.events, run.previous, next_token);
-        const std::int32_t unknown = m_costs.unknown_run(run.events);
+        const std::int32_t insert = m_costs.insert(t, run.previous, next_token);
+        const std::int32_t unknown = m_costs.unknown_run_cost;
+        // The column's best is at most the previous best plus this insertion: readings costlier than
+        // that plus the beam would be dropped below anyway.
+        std::int32_t previous_best = from.cost;
+        for (const Hyp& h : m_column) previous_best = std::min(previous_best, h.cost);
+        const std::int64_t limit = static_cast<std::int64_t>(previous_best) + insert + m_costs.beam;
         for (const Hyp& h : m_column) {
             if (h.state == m_unknown_state) {
                 relax(column, m_unknown_state, h.cost + unknown, h.start_cost, h.origin);
@@ -353,17 +394,21 @@ void GlobalParser::process_run(std::size_t index, Token next_token) {
             }
             if (!m_actions[m_action_of[h.state]].motion) continue;
             relax(column, h.state, h.cost + insert, h.start_cost, h.origin);
-            expand(h.state, h.cost, h.start_cost, h.origin);
+            const std::size_t k = at(h.state, t);
+            for (std::uint32_t r = m_read_begin[k]; r < m_read_begin[k + 1]; ++r) {
+                const std::int32_t cost = h.cost + m_read[r].cost;
+                if (cost > limit) break;
+                relax(column, m_read[r].state, cost, h.start_cost, h.origin);
+            }
         }
         if (from.cost < kInfinity) {
-            for (const Action& a : m_actions) {
-                if (!a.motion) continue;
-                const std::int32_t c = from.cost + m_costs.action;
-                relax(column, a.start, c + insert, c, index);
-                expand(a.start, c, c, index);
+            const std::int32_t c = from.cost + m_costs.action;
+            for (std::uint32_t k = m_start_begin[t]; k < m_start_begin[static_cast<std::size_t>(t) + 1]; ++k) {
+                if (c + m_start[k].cost > limit) break;
+                relax(column, m_start[k].state, c + m_start[k].cost, c, index);
             }
-            const std::int32_t c = from.cost + m_costs.unknown_segment;
-            relax(column, m_unknown_state, c + unknown, c, index);
+            const std::int32_t u = from.cost + m_costs.unknown_segment;
+            relax(column, m_unknown_state, u + unknown, u, index);
         }
     } else {
         // Stills are read exactly, by the actions whose patterns read them.
@@ -385,8 +430,8 @@ void GlobalParser::process_run(std::size_t index, Token next_token) {
     // Beam, then the hypothesis budget (cheapest first, state id breaking ties).
     std::int32_t best = kInfinity;
     for (const Hyp& h : column) best = std::min(best, h.cost);
-    const std::int64_t limit = static_cast<std::int64_t>(best) + m_costs.beam;
-    std::erase_if(column, [&](const Hyp& h) { return h.cost > limit; });
+    const std::int64_t keep = static_cast<std::int64_t>(best) + m_costs.beam;
+    std::erase_if(column, [&](const Hyp& h) { return h.cost > keep; });
     if (column.size() > m_costs.max_hypotheses) {
         std::sort(column.begin(), column.end(), [](const Hyp& a, const Hyp& b) {
             return a.cost != b.cost ? a.cost < b.cost : a.state < b.state;
@@ -394,7 +439,6 @@ void GlobalParser::process_run(std::size_t index, Token next_token) {
         column.resize(m_costs.max_hypotheses);
     }
     m_column.swap(column);
-    ++m_processed_runs;
 
     m_boundaries.push_back(best_end());
 }
@@ -436,23 +480,21 @@ void GlobalParser::commit(bool final) {
     }
     // The common ancestor of every live origin and of the newest boundary.
     const auto parent = [&](std::size_t b) { return boundary_at(b).previous; };
-    std::size_t common = boundary_at(last).cost < kInfinity ? last : kNone;
+    std::optional<std::size_t> found;
+    if (boundary_at(last).cost < kInfinity) found = last;
     for (const Hyp& h : m_column) {
         std::size_t a = h.origin;
-        if (common == kNone) {
-            common = a;
-            continue;
-        }
-        std::size_t b = common;
+        std::size_t b = found.value_or(a);
         while (a != b) {
             if (a > b)
                 a = parent(a);
             else
                 b = parent(b);
         }
-        common = a;
+        found = a;
     }
-    if (common == kNone) return;
+    if (!found) return;
+    std::size_t common = *found;
     if (last - common > m_costs.max_lag_runs) {
         // Forced: follow the best hypothesis; the others must share its origin.
         const Hyp* best = nullptr;

@@ -32,18 +32,18 @@ struct CostTable {
     std::int32_t kind_substitution = 0;
     std::int32_t max_deletions = 0;
     std::int32_t beam = 0;
-    std::size_t full_run_events = 1;
     std::size_t max_lag_runs = 0;
     std::size_t max_hypotheses = 0;
-    std::int32_t max_segment_cost = 0;
     // substitution[a * kTokenCount + b]: replacing pattern token b by input token a; < 0 = not allowed.
     std::vector<std::int32_t> substitution;
 
     explicit CostTable(const ParseCosts& costs);
-    // Cost of inserting a run of `events` events of token t between runs `previous` and `next`
-    // (kStill when there is none). Motion tokens only.
-    std::int32_t insert(Token t, std::size_t events, Token previous, Token next) const noexcept;
-    std::int32_t unknown_run(std::size_t events) const noexcept;
+    // angle[a * kTokenCount + b]: between the axis-sign directions of two motion tokens (radians).
+    std::vector<double> angle;
+
+    // Cost of inserting a run of motion token t between runs of `previous` and `next` (kStill when
+    // there is none).
+    std::int32_t insert(Token t, Token previous, Token next) const noexcept;
 };
 
 class GlobalParser {
@@ -115,6 +115,14 @@ private:
     std::vector<std::int32_t> m_end_cost;    // deletions to acceptance; kInfinity = none
     std::vector<std::uint32_t> m_closure_begin;
     std::vector<Closure> m_closure;          // states reachable by deletions, the state itself first
+    // Readings of motion token t in state g: m_read[m_read_begin[g * kTokenCount + t] ..], the
+    // cheapest cost per target state (deletions + match or substitution).
+    std::vector<std::uint32_t> m_read_begin;
+    std::vector<Closure> m_read;
+    // Reading motion token t as the first run of a new segment, over every action: the cheapest
+    // cost per target state (deletions + match or substitution), without the segment's own cost.
+    std::vector<std::uint32_t> m_start_begin;
+    std::vector<Closure> m_start;
     std::vector<std::uint32_t> m_edge_begin;
     std::vector<Edge> m_edges;               // live motion successors
     std::uint32_t m_unknown_state = 0;       // pseudo-state of unknown segments
@@ -124,7 +132,6 @@ private:
     std::size_t m_event_base = 0;
     std::deque<Run> m_runs;                  // from m_run_base on; the last may still grow
     std::size_t m_run_base = 0;
-    std::size_t m_processed_runs = 0;        // runs folded into the lattice
     std::deque<Boundary> m_boundaries;       // from m_boundary_base on
     std::size_t m_boundary_base = 0;
     std::size_t m_committed = 0;             // boundary up to which segments were emitted
@@ -132,7 +139,6 @@ private:
     std::vector<Hyp> m_scratch;
     std::vector<std::uint32_t> m_slot;       // per state: index in the column being built, or kNone
     bool m_finished = false;
-    Token m_last_token = kStill;
     std::vector<MatchedSegment> m_out;
 };
 

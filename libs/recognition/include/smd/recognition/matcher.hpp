@@ -53,15 +53,17 @@ enum class MatchMode { Global, Greedy };
 //    (T_X ↔ T_N_X, as costly as deleting one and inserting the other); translation ↔ rotation costs
 //    `kind`. The thesis asks for "a token distance which is more relevant of their spatial
 //    representation" (§4.2.7); (1 − cos θ) is half the squared chord between the unit directions.
-//  - insertion of a run the pattern does not have: `insertion` × min(1, events / full_run_events),
-//    so a short run costs a fraction of a stroke; `corner` instead of `insertion` when its direction
-//    lies between the runs before and after it (within 10° of the shorter arc joining them): the
-//    blend of a rounded corner.
+//  - insertion of a run the pattern does not have: `insertion`, or `corner` when its direction lies
+//    between the runs before and after it (within 10° of the shorter arc joining them): the blend of
+//    a rounded corner. (Weighing insertions by run length, so short runs cost less, scored the same
+//    on the development doodles and let one-token actions vanish into their neighbours.)
 //  - deletion of a pattern token absent from the input: `deletion`, at most max_deletions in a row.
+// A segment's first run is read by the pattern (a match or a substitution, after deletions): a stray
+// run between two segments is the earlier one's insertion, so every boundary has one place.
 // T_STILL runs are never edited: only an action whose pattern reads T_STILL (the library's Idle)
 // takes them, otherwise they separate segments, so a pause is a hard boundary. An unknown segment
-// costs unknown_segment plus unknown_run × min(1, events / full_run_events) per run: an action is
-// read only where its edits cost less than calling the stretch unknown.
+// costs unknown_segment plus unknown_run per run: an action is read only where its edits cost less
+// than calling the stretch unknown.
 // Decisions are fixed as soon as every hypothesis still within `beam` of the best agrees on them (at
 // every pause at the latest), and forced after max_lag_runs runs on the best hypothesis; with no
 // forced decision the result is the exact optimum of the costs, and the batch and streaming results
@@ -75,9 +77,8 @@ struct ParseCosts {
     double deletion = 1.0;
     double direction = 1.0;
     double kind = 1.0;
-    std::size_t full_run_events = 1;
     int max_deletions = 3;
-    double beam = 6.0;               // hypotheses costlier than the best by more are dropped
+    double beam = 1.5;               // hypotheses costlier than the best by more are dropped
     std::size_t max_lag_runs = 256;  // bounds memory and latency on pause-free takes
     std::size_t max_hypotheses = 8192;
 
@@ -88,7 +89,8 @@ struct ParseCosts {
 struct MatcherParams {
     MatchMode mode = MatchMode::Global;
     ParseCosts costs;
-    // Greedy mode: largest edit distance (insertions, deletions, substitutions of tokens) of an approximate
+    // The rest is MatchMode::Greedy's, except idle_action, which both modes use.
+    // Largest edit distance (insertions, deletions, substitutions of tokens) of an approximate
     // match, the thesis's leven_threshold = 2. With 0 only run collapsing is forgiven ("T_Z T_Z T_X_Z"
     // for "T_Z T_X_Z"); a negative value disables approximate matching.
     int max_distance = 2;
