@@ -105,6 +105,9 @@ smd::Track scaled_by(smd::Track track, double s) {
 void check_invariant(const smd::Track& track, double rate, const smd::Library& library, std::mt19937_64& rng) {
     const auto reference = action_names(smd::recognition::recognize_track(track, rate, library));
     REQUIRE(reference.size() >= 2);
+    // Every doodle here starts at rest: the pause before the first action is read (issue: with
+    // tracker noise it used to be lost).
+    CHECK(reference.front() == "Idle");
     const smd::test::Rigid rigid = smd::test::random_rigid(rng);
     CHECK(action_names(smd::recognition::recognize_track(smd::test::transformed(track, rigid), rate, library)) ==
           reference);
@@ -135,8 +138,7 @@ TEST_CASE("doodle set: rigid motion, scale and rate keep every action list", "[d
             WARN("skipped: ../shared/data/doodles/" << set << " is not present");
             continue;
         }
-        // Every third doodle keeps the suite's time reasonable; the README's figure covers all 90.
-        for (int k = 0; k < 30; k += 3) {
+        for (int k = 0; k < 30; ++k) {
             const std::string file = *dir + "/doodle_" + (k < 10 ? "00" : "0") + std::to_string(k) + ".smd.json";
             if (!std::filesystem::exists(file)) continue;
             INFO(file);

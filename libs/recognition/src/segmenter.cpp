@@ -356,16 +356,28 @@ void Segmenter::end_warmup(double moving) {
     m_held_speeds.clear();
     for (const Held& h : m_held)
         if (h.sv >= moving) m_held_speeds.push_back(h.sv);
-    double seed = 0.0;
-    if (!m_held_speeds.empty()) {
-        const auto k = static_cast<std::ptrdiff_t>(m_params.reference_quantile *
-                                                   static_cast<double>(m_held_speeds.size() - 1));
+    const auto quantile = [&](double q) {
+        if (m_held_speeds.empty()) return 0.0;
+        const auto k = static_cast<std::ptrdiff_t>(q * static_cast<double>(m_held_speeds.size() - 1));
         std::nth_element(m_held_speeds.begin(), m_held_speeds.begin() + k, m_held_speeds.end());
-        seed = m_held_speeds[static_cast<std::size_t>(k)];
+        return m_held_speeds[static_cast<std::size_t>(k)];
+    };
+    const double seed = quantile(m_params.reference_quantile);
+    // A rest before the first motion (at least kWarmupMinSeconds: a pause, not a stroke's ramp) is
+    // measured too (its median speed:
+    // tracker noise and tremor), and the held samples are split between the two at their geometric
+    // mean when that is higher: a noisy rest before a slow first stroke sits above a tenth of the
+    // stroke's speed. A take that starts moving has no such rest (its slow corners are not one).
+    m_held_speeds.clear();
+    for (const Held& h : m_held) {
+        if (h.sv >= moving) break;
+        m_held_speeds.push_back(h.sv);
     }
+    const double rest = m_held_speeds.size() >= m_warmup_min ? quantile(0.5) : 0.0;
+    const double split = std::max(m_params.still_relative * seed, std::sqrt(rest * seed));
     for (const Held& h : m_held) {
         Thresholds th = thresholds();
-        th.still_speed = std::max(th.still_speed, m_params.still_relative * seed);
+        th.still_speed = std::max(th.still_speed, split);
         classify_sample(h.index, h.t, h.v, h.w, h.sv, h.sw, th);
     }
     m_held.clear();

@@ -23,7 +23,9 @@
 //    kWarmupContrast times faster than the held samples' 10th percentile (and than the floor): the
 //    motion has lasted long enough to show its speed — or warmup_seconds have passed (or the take
 //    ends); the held samples are then classified in order with S_v at least the reference quantile
-//    of those motion samples' speeds. So a pause before
+//    of those motion samples' speeds, and a still speed at least the geometric mean of that and the
+//    median speed of the rest before the first motion, when the take starts with one (a noisy rest
+//    before a slow first stroke). So a pause before
 //    the first action is cut like every later pause, at any scale, where the floor alone (S = 0)
 //    would read a doodle drawn 4× larger as moving from its first sample. Before the first motion
 //    of a kind its S is otherwise 0 and the floor alone decides. The
