@@ -105,8 +105,11 @@ std::vector<TokenEvent> bench_stream(double noise) {
     return events;
 }
 
+// Arg 0: the global parse (the default); 1: the thesis's longest match.
 void run(benchmark::State& state, const std::vector<TokenEvent>& events) {
-    Matcher matcher(bench_library());
+    MatcherParams params;
+    params.mode = state.range(0) == 0 ? MatchMode::Global : MatchMode::Greedy;
+    Matcher matcher(bench_library(), params);
     std::size_t approximate = 0;
     for (auto _ : state) {
         matcher.reset();
@@ -132,12 +135,12 @@ void BM_MatcherClean(benchmark::State& state) {
     static const std::vector<TokenEvent> events = bench_stream(0.0);
     run(state, events);
 }
-BENCHMARK(BM_MatcherClean)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MatcherClean)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 void BM_MatcherNoisy(benchmark::State& state) {
     static const std::vector<TokenEvent> events = bench_stream(0.02);
     run(state, events);
 }
-BENCHMARK(BM_MatcherNoisy)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MatcherNoisy)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 } // namespace
