@@ -63,9 +63,9 @@ TEST_CASE("doodle set: human-like doodles are read at the accuracy reached", "[d
     const smd::Library library = smd::read_library(SMD_TEST_DATA_DIR "/../../data/actions/default.library.json");
     struct Set {
         const char* name;
-        double at_least;  // reached: 1.00, 0.95, 1.00 (greedy, per sample: 0.55, 0.19, 0.27)
+        double at_least;  // reached: 1.00, 0.97, 1.00 (greedy, per sample: 0.55, 0.19, 0.27)
     };
-    for (const Set& set : {Set{"pauses", 0.98}, Set{"no-pauses", 0.93}, Set{"tracker-noise", 0.98}}) {
+    for (const Set& set : {Set{"pauses", 0.98}, Set{"no-pauses", 0.95}, Set{"tracker-noise", 0.98}}) {
         const auto dir = smd::test::shared_data_path(std::string("doodles/") + set.name);
         if (!dir || !std::filesystem::exists(*dir + "/truth.json")) {
             WARN("skipped: ../shared/data/doodles/" << set.name << " is not present");

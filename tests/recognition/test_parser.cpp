@@ -211,6 +211,7 @@ MatcherParams exhaustive() {
     p.costs.max_deletions = 8;
     p.costs.max_lag_runs = 1000000;
     p.costs.max_hypotheses = 1000000;
+    p.costs.generality = 0.0;  // the reference counts edits and segments only
     return p;
 }
 
@@ -410,4 +411,25 @@ TEST_CASE("parse: bad costs are refused with the field's name", "[parser]") {
     params = {};
     params.costs.beam = std::nan("");
     CHECK_THROWS_WITH(Matcher(library_of({act("A", "T_X")}), params), Catch::Contains("beam"));
+}
+
+TEST_CASE("parse: of two actions that read a segment equally well, the more specific one wins", "[parser]") {
+    // A learned pattern of unions and optional runs accepts a word of a plain action exactly too;
+    // the generality cost (log2 of the words of up to 8 runs, 0.005 edits a bit) gives the segment
+    // to the plain one, whichever comes first in the library.
+    const auto general = act("Loose", "(T_Y|T_X)+ (T_N_Y|T_Y)+ (T_Y|T_N_Y)* (T_X|T_N_Y)*");
+    const auto plain = act("Lift", "(T_Y)+ (T_N_Y)+");
+    const auto events = events_of("T_STILL T_Y T_N_Y T_STILL");
+    for (const auto& library : {library_of({general, plain, act("Idle", "(T_STILL)+", true)}),
+                                library_of({plain, general, act("Idle", "(T_STILL)+", true)})}) {
+        const auto segments = match(library, events);
+        REQUIRE(names(segments) == Names{"Idle", "Lift", "Idle"});
+        CHECK(segments[1].segment.match == MatchKind::Exact);
+        CHECK(segments[1].segment.distance == 0.0);
+    }
+    // Without it the tie goes to library order.
+    MatcherParams flat;
+    flat.costs.generality = 0.0;
+    CHECK(names(match(library_of({general, plain, act("Idle", "(T_STILL)+", true)}), events, flat)) ==
+          Names{"Idle", "Loose", "Idle"});
 }

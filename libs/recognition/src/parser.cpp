@@ -40,6 +40,7 @@ void ParseCosts::validate() const {
     check(deletion, "deletion", 0.01, 100.0);
     check(direction, "direction", 0.0, 100.0);
     check(kind, "kind", 0.0, 100.0);
+    check(generality, "generality", 0.0, 1.0);
     check(beam, "beam", 0.0, 1000.0);
     check(static_cast<double>(max_deletions), "max_deletions", 0.0, 64.0);
     check(static_cast<double>(max_lag_runs), "max_lag_runs", 1.0, 1e9);
@@ -128,7 +129,7 @@ Dfa collapse_language(const Dfa& dfa, std::size_t max_states) {
 
 CostTable::CostTable(const ParseCosts& c)
     : action(milli(c.action)), unknown_segment(milli(c.unknown_segment)), deletion(milli(c.deletion)),
-      insertion(milli(c.insertion)), unknown_run_cost(milli(c.unknown_run)), corner_insertion(milli(c.corner)), kind_substitution(milli(c.kind)),
+      insertion(milli(c.insertion)), unknown_run_cost(milli(c.unknown_run)), corner_insertion(milli(c.corner)), kind_substitution(milli(c.kind)), generality_per_bit(c.generality),
       max_deletions(c.max_deletions), beam(milli(c.beam)),
       max_lag_runs(c.max_lag_runs), max_hypotheses(c.max_hypotheses) {
     c.validate();
@@ -286,6 +287,7 @@ GlobalParser::GlobalParser(const Library& library, const MatcherParams& params, 
         m_start_begin[static_cast<std::size_t>(t)] = static_cast<std::uint32_t>(m_start.size());
         if (!is_motion(static_cast<Token>(t))) continue;
         for (const std::uint32_t start : motion_starts) offer_readings(start, static_cast<Token>(t));
+        for (const std::uint32_t target : touched) best[target] += m_actions[m_action_of[target]].cost;
         flush(m_start);
     }
     m_start_begin[kTokenCount] = static_cast<std::uint32_t>(m_start.size());
@@ -314,6 +316,25 @@ void GlobalParser::add_action(const Dfa& dfa, Action action) {
         }
     }
     action.start = global[dfa.start()];
+    // Generality: the words of up to 8 runs the language accepts (counted in doubles: they can be
+    // astronomically many), in bits.
+    std::vector<double> paths(count, 0.0), next(count, 0.0);
+    paths[dfa.start()] = 1.0;
+    double words = 0.0;
+    for (int length = 1; length <= 8; ++length) {
+        std::fill(next.begin(), next.end(), 0.0);
+        for (std::size_t q = 0; q < count; ++q) {
+            if (paths[q] == 0.0) continue;
+            for (int t = 0; t < kTokenCount; ++t) {
+                const Dfa::State to = dfa.next(static_cast<Dfa::State>(q), static_cast<Token>(t));
+                if (dfa.live(to)) next[to] += paths[q];
+            }
+        }
+        paths.swap(next);
+        for (std::size_t q = 0; q < count; ++q)
+            if (dfa.accepting(static_cast<Dfa::State>(q))) words += paths[q];
+    }
+    action.cost = (action.motion ? m_costs.action : 0) + milli(m_costs.generality_per_bit * std::log2(1.0 + words));
     m_actions.push_back(std::move(action));
 }
 
@@ -402,10 +423,11 @@ void GlobalParser::process_run(std::size_t index, Token next_token) {
             }
         }
         if (from.cost < kInfinity) {
-            const std::int32_t c = from.cost + m_costs.action;
+            // The start readings include their action's segment cost (sorted with it).
             for (std::uint32_t k = m_start_begin[t]; k < m_start_begin[static_cast<std::size_t>(t) + 1]; ++k) {
-                if (c + m_start[k].cost > limit) break;
-                relax(column, m_start[k].state, c + m_start[k].cost, c, index);
+                const Closure s = m_start[k];
+                if (from.cost + s.cost > limit) break;
+                relax(column, s.state, from.cost + s.cost, from.cost + m_actions[m_action_of[s.state]].cost, index);
             }
             const std::int32_t u = from.cost + m_costs.unknown_segment;
             relax(column, m_unknown_state, u + unknown, u, index);
@@ -421,8 +443,7 @@ void GlobalParser::process_run(std::size_t index, Token next_token) {
             for (const Action& a : m_actions) {
                 const std::uint32_t next = m_next[at(a.start, t)];
                 if (next == kDead) continue;
-                const std::int32_t c = from.cost + (a.motion ? m_costs.action : 0);
-                relax(column, next, c, c, index);
+                relax(column, next, from.cost + a.cost, from.cost + a.cost, index);
             }
     }
     for (const Hyp& h : column) m_slot[h.state] = kNone;

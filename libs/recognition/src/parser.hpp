@@ -30,6 +30,7 @@ struct CostTable {
     std::int32_t unknown_run_cost = 0;
     std::int32_t corner_insertion = 0;
     std::int32_t kind_substitution = 0;
+    double generality_per_bit = 0.0;
     std::int32_t max_deletions = 0;
     std::int32_t beam = 0;
     std::size_t max_lag_runs = 0;
@@ -66,6 +67,7 @@ private:
         std::uint32_t start = 0;                  // global state
         bool motion = false;                      // reads some motion token (takes edits)
         bool emitted = true;
+        std::int32_t cost = 0;                    // of a segment: ParseCosts::action + generality
     };
     struct Closure {
         std::uint32_t state;

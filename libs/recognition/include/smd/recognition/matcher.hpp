@@ -77,6 +77,11 @@ struct ParseCosts {
     double deletion = 1.0;
     double direction = 1.0;
     double kind = 1.0;
+    // Per bit of an action's generality: log2 of the number of words of up to 8 runs its
+    // run-collapsed language holds. A segment that two actions read equally well goes to the more
+    // specific one (a learned pattern full of unions and optional runs would otherwise swallow the
+    // gestures of the actions it contains); small enough never to outweigh an edit.
+    double generality = 0.005;
     int max_deletions = 3;
     double beam = 1.5;               // hypotheses costlier than the best by more are dropped
     std::size_t max_lag_runs = 256;  // bounds memory and latency on pause-free takes
