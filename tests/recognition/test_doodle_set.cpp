@@ -101,23 +101,31 @@ smd::Track scaled_by(smd::Track track, double s) {
 }
 
 // The default tokenizer and parse keep a doodle's actions (Idle included) under a random rigid
-// motion, scales 0.25× and 4×, and resampling to 60 and 250 Hz.
+// motion, scales 0.25× and 4×, and resampling to 60 and 250 Hz: the variants are tracks of one take
+// (each resampled one with its own measured rate), so the library compiles once per doodle.
 void check_invariant(const smd::Track& track, double rate, const smd::Library& library, std::mt19937_64& rng) {
-    const auto reference = action_names(smd::recognition::recognize_track(track, rate, library));
+    smd::Take take;
+    take.rate_hz = rate;
+    const auto add = [&](smd::Track variant, const std::string& id, double variant_rate) {
+        variant.id = id;
+        variant.extra_json = "{\"measured_rate_hz\":" + std::to_string(variant_rate) + "}";
+        take.tracks.push_back(std::move(variant));
+    };
+    add(track, "as drawn", rate);
+    add(smd::test::transformed(track, smd::test::random_rigid(rng)), "rigid motion", rate);
+    add(scaled_by(track, 0.25), "scale 0.25", rate);
+    add(scaled_by(track, 4.0), "scale 4", rate);
+    add(smd::resample_rate(track, 60.0), "60 Hz", 60.0);
+    add(smd::resample_rate(track, 250.0), "250 Hz", 250.0);
+    const smd::ActionList list = smd::recognition::recognize(take, library);
+    const auto reference = action_names(list.tracks.at(0));
     REQUIRE(reference.size() >= 2);
     // Every doodle here starts at rest: the pause before the first action is read (issue: with
     // tracker noise it used to be lost).
     CHECK(reference.front() == "Idle");
-    const smd::test::Rigid rigid = smd::test::random_rigid(rng);
-    CHECK(action_names(smd::recognition::recognize_track(smd::test::transformed(track, rigid), rate, library)) ==
-          reference);
-    for (const double s : {0.25, 4.0}) {
-        INFO("scale " << s);
-        CHECK(action_names(smd::recognition::recognize_track(scaled_by(track, s), rate, library)) == reference);
-    }
-    for (const double r : {60.0, 250.0}) {
-        INFO("rate " << r);
-        CHECK(action_names(smd::recognition::recognize_track(smd::resample_rate(track, r), r, library)) == reference);
+    for (std::size_t k = 1; k < list.tracks.size(); ++k) {
+        INFO(list.tracks[k].id);
+        CHECK(action_names(list.tracks[k]) == reference);
     }
 }
 
