@@ -243,10 +243,15 @@ GlobalParser::GlobalParser(const Library& library, const MatcherParams& params, 
         if (a.motion) motion_starts.push_back(a.start);
     std::vector<std::int32_t> best(states, kInfinity);
     std::vector<std::uint32_t> touched;
+    const std::int32_t reading_bound = std::max(m_costs.insertion, m_costs.corner_insertion) + m_costs.beam;
     const auto offer_readings = [&](std::uint32_t g, Token token) {
         for (std::uint32_t k = m_closure_begin[g]; k < m_closure_begin[g + 1]; ++k) {
             const Closure c = m_closure[k];
             const auto offer = [&](std::uint32_t target, std::int32_t cost) {
+                // A reading dearer than an insertion plus the beam can never survive (a hypothesis
+                // is at least the previous best, and the column's best at most that plus an
+                // insertion): leaving it out bounds the tables, whatever the library.
+                if (cost > reading_bound) return;
                 if (best[target] == kInfinity) touched.push_back(target);
                 best[target] = std::min(best[target], cost);
             };

@@ -65,9 +65,11 @@ enum class MatchMode { Global, Greedy };
 // costs unknown_segment plus unknown_run per run: an action is read only where its edits cost less
 // than calling the stretch unknown.
 // Decisions are fixed as soon as every hypothesis still within `beam` of the best agrees on them (at
-// every pause at the latest), and forced after max_lag_runs runs on the best hypothesis; with no
-// forced decision the result is the exact optimum of the costs, and the batch and streaming results
-// are the same by construction (match() is the streaming class fed everything).
+// every pause at the latest), and forced after max_lag_runs runs on the best hypothesis. With a beam
+// wide enough and no forced decision the result is the exact optimum of the costs (the tests check
+// it against a brute-force search with beam 1000); the default beam keeps the development doodles'
+// readings for a tenth of the work. Batch and streaming results are the same by construction
+// (match() is the streaming class fed everything).
 struct ParseCosts {
     double action = 0.4;             // chosen on the development doodles: 0.15–0.5 score the same
     double unknown_segment = 1.5;
