@@ -9,7 +9,6 @@
 
 #include <catch2/catch.hpp>
 
-#include <chrono>
 #include <cstddef>
 #include <random>
 #include <set>
@@ -257,11 +256,9 @@ TEST_CASE("overlap: to_regex round-trips random languages", "[overlap]") {
 TEST_CASE("overlap: the default library has only the documented prefix relations", "[overlap]") {
     const smd::Library lib = smd::read_library(SMD_TEST_DATA_DIR "/../../data/actions/default.library.json");
     REQUIRE(lib.actions.size() == 28);
-    const auto start = std::chrono::steady_clock::now();
+    // Its speed is measured by BM_CheckAllPairs30 (tests/bench/bench_learn.cpp), not here: a wall-clock
+    // bound fails under the sanitizers and on a loaded machine.
     const std::vector<Finding> findings = check_library(lib);
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    WARN("check_library, all pairs of the 28-action default library: " << seconds << " s");
-    CHECK(seconds < 1.0);
 
     std::set<std::tuple<std::string, std::string, std::string>> got;
     for (const Finding& f : findings) {
