@@ -163,18 +163,41 @@ std::vector<std::string> names(const std::vector<Token>& tokens) {
 
 // The α rule stated independently: every maximal run [a, b] of one class emits
 // floor((b − a + 1) / (α + 1)) tokens, the k-th covering a + k(α+1) … a + (k+1)(α+1) − 1.
-std::vector<TokenEvent> reference_rule(const std::vector<Token>& classes, const Track& track, std::size_t alpha) {
-    std::vector<TokenEvent> out;
+// The token rule as a run-length formulation: runs of identical classes, each emitting a token per
+// α + 1 samples from its start. With `absorb`, a run of at most α samples between two runs of one
+// class joins them first (left to right, so a merged run can absorb the next flicker too).
+std::vector<TokenEvent> reference_rule(const std::vector<Token>& classes, const Track& track, std::size_t alpha,
+                                       bool absorb = true) {
+    struct Run {
+        Token token;
+        std::size_t first, length;
+    };
+    std::vector<Run> runs;
     for (std::size_t a = 0; a < classes.size();) {
         std::size_t b = a;
         while (b + 1 < classes.size() && classes[b + 1] == classes[a]) ++b;
-        const std::size_t len = b - a + 1;
-        for (std::size_t k = 0; k < len / (alpha + 1); ++k) {
-            const std::size_t first = a + k * (alpha + 1), last = first + alpha;
-            out.push_back(TokenEvent{classes[a], first, last, track.samples[first].t, track.samples[last].t});
-        }
+        runs.push_back(Run{classes[a], a, b - a + 1});
         a = b + 1;
     }
+    if (absorb) {
+        std::vector<Run> merged;
+        for (std::size_t i = 0; i < runs.size(); ++i) {
+            if (!merged.empty() && runs[i].length <= alpha && i + 1 < runs.size() &&
+                runs[i + 1].token == merged.back().token) {
+                merged.back().length += runs[i].length + runs[i + 1].length;
+                ++i;
+                continue;
+            }
+            merged.push_back(runs[i]);
+        }
+        runs = merged;
+    }
+    std::vector<TokenEvent> out;
+    for (const Run& run : runs)
+        for (std::size_t k = 0; k < run.length / (alpha + 1); ++k) {
+            const std::size_t first = run.first + k * (alpha + 1), last = first + alpha;
+            out.push_back(TokenEvent{run.token, first, last, track.samples[first].t, track.samples[last].t});
+        }
     return out;
 }
 
@@ -298,8 +321,9 @@ TEST_CASE("alpha rule: alpha samples emit nothing, alpha+1 one, 3 alpha + 3 thre
     add(RX, 17); // 59..75: 3α + 2, two tokens, 5 left over
     add(S, 6);   // 76..81
     const Track track = track_of_classes(steps, rate);
-    SegmenterParams per_sample;  // the thesis's rule: per-sample velocities
+    SegmenterParams per_sample;  // the thesis's rule: per-sample velocities, short runs dropped
     per_sample.velocity_window_seconds = 0.0;
+    per_sample.absorb_flicker = false;
     const std::vector<TokenEvent> got = segment(track, rate, per_sample);
 
     auto ev = [&](Token t, std::size_t a, std::size_t b) {
@@ -309,6 +333,32 @@ TEST_CASE("alpha rule: alpha samples emit nothing, alpha+1 one, 3 alpha + 3 thre
                                           ev(NY, 41, 46), ev(NY, 47, 52), ev(NY, 53, 58), ev(RX, 59, 64),
                                           ev(RX, 65, 70), ev(S, 76, 81)};
     CHECK(got == want);
+}
+
+TEST_CASE("alpha rule: a short run between two runs of one class joins them (flicker), elsewhere it is dropped") {
+    const double rate = 90.0;  // α = 5
+    const Token S = kStill, X = T(1, 0, 0), XY = T(1, 1, 0), Z = T(0, 0, 1);
+    std::vector<Token> steps;
+    auto add = [&](Token c, std::size_t n) { steps.insert(steps.end(), n, c); };
+    add(S, 9);   // 0..9
+    add(X, 4);   // 10..13
+    add(XY, 2);  // 14..15: flicker inside the X stroke
+    add(X, 4);   // 16..19: X runs 10..19 (10 samples: one token, 4 left over)
+    add(XY, 3);  // 20..22: another flicker
+    add(X, 3);   // 23..25: 16 samples from 10: two tokens, 10..15 and 16..21
+    add(Z, 3);   // 26..28: short, between X and S: dropped
+    add(S, 12);  // 29..40
+    const Track track = track_of_classes(steps, rate);
+    SegmenterParams per_sample;
+    per_sample.velocity_window_seconds = 0.0;
+    auto ev = [&](Token t, std::size_t a, std::size_t b) {
+        return TokenEvent{t, a, b, track.samples[a].t, track.samples[b].t};
+    };
+    CHECK(segment(track, rate, per_sample) ==
+          std::vector<TokenEvent>{ev(S, 0, 5), ev(X, 10, 15), ev(X, 16, 21), ev(S, 29, 34), ev(S, 35, 40)});
+    // Without absorption (the thesis's rule) the stroke breaks into runs of 4, 2, 4, 3, 3: no token.
+    per_sample.absorb_flicker = false;
+    CHECK(segment(track, rate, per_sample) == std::vector<TokenEvent>{ev(S, 0, 5), ev(S, 29, 34), ev(S, 35, 40)});
 }
 
 TEST_CASE("alpha rule on random class sequences matches the run-length formulation") {
@@ -327,6 +377,9 @@ TEST_CASE("alpha rule on random class sequences matches the run-length formulati
             SegmenterParams per_sample;
             per_sample.velocity_window_seconds = 0.0;
             CHECK(segment(track, rate, per_sample) == reference_rule(classes, track, sensitivity_samples(rate)));
+            per_sample.absorb_flicker = false;
+            CHECK(segment(track, rate, per_sample) ==
+                  reference_rule(classes, track, sensitivity_samples(rate), false));
         }
     }
 }

@@ -126,6 +126,8 @@ void SegmenterParams::validate() const {
     if (!(finite_at_least(warmup_seconds, 0.0) && warmup_seconds <= 3600.0))
         bad_param("warmup_seconds", warmup_seconds, "a duration in [0, 3600] s");
     if (!valid_window(velocity_window_seconds)) bad_window(velocity_window_seconds);
+    if (!(direction_hysteresis >= 0.0 && direction_hysteresis < axis_cos))
+        bad_param("direction_hysteresis", direction_hysteresis, "in [0, axis_cos)");
     if (smooth) {
         if (smoothing.iterations < 0 || smoothing.iterations > kMaxSmoothingIterations)
             bad_param("smoothing.iterations", smoothing.iterations,
@@ -194,6 +196,7 @@ Segmenter::Segmenter(double rate_hz, const SegmenterParams& params)
     m_warmup_max = static_cast<std::size_t>(std::ceil(m_params.warmup_seconds * rate_hz));
     m_warming = m_warmup_max > 0 && m_params.reference_speed <= 0.0;
     if (m_half_window > 0) m_window.resize(std::bit_ceil(2 * m_half_window + 1));  // a mask indexes it
+    m_times.resize(std::bit_ceil(2 * m_alpha + 2));  // the classified samples of a run and its flicker
     if (m_params.smooth && m_params.smoothing.iterations > 0) {
         m_stages.resize(static_cast<std::size_t>(m_params.smoothing.iterations));
         m_delayed.resize(m_stages.size() + 1);
@@ -209,6 +212,9 @@ void Segmenter::reset() noexcept {
     m_speed.clear();
     m_angular.clear();
     m_run_count = 0;
+    m_run_emitted = false;
+    m_interrupted.valid = false;
+    m_last_class = kStill;
     m_tokens.clear();
     m_held.clear();
     m_warming = m_warmup_max > 0 && m_params.reference_speed <= 0.0;
@@ -385,7 +391,28 @@ void Segmenter::end_warmup(double moving) {
 
 void Segmenter::classify_sample(std::size_t index, double t, const glm::dvec3& v, const glm::dvec3& w, double sv,
                                 double sw, const Thresholds& th) {
-    const Token token = classify_with_norms(v, w, sv, sw, th);
+    m_times[index & (m_times.size() - 1)] = t;
+    Token token = classify_with_norms(v, w, sv, sw, th);
+    if (token != m_last_class && token != kStill && m_last_class != kStill && m_params.direction_hysteresis > 0.0 &&
+        kind_of(token) == kind_of(m_last_class)) {
+        const bool translation = kind_of(token) == TokenKind::Translation;
+        const glm::dvec3& u = translation ? v : w;
+        const double norm = translation ? sv : sw;
+        const std::array<int, 3> signs = signs_of(m_last_class);
+        const double inside = (th.axis_cos - m_params.direction_hysteresis) * norm;
+        // Outside a class's axes the bound moves less: no further than 90 % of the way to 1/√3, so a
+        // three-axis diagonal (components 0.577) never fits a two-axis class.
+        const double reach = std::max(0.0, 0.9 * (1.0 / std::sqrt(3.0) - th.axis_cos));
+        const double outside = (th.axis_cos + std::min(m_params.direction_hysteresis, reach)) * norm;
+        bool fits = true;
+        for (int k = 0; k < 3; ++k) {
+            const double c = u[k];
+            fits = fits && (signs[static_cast<std::size_t>(k)] != 0 ? c * signs[static_cast<std::size_t>(k)] >= inside
+                                                                      : std::abs(c) < outside);
+        }
+        if (fits) token = m_last_class;
+    }
+    m_last_class = token;
     // Only motion feeds the statistics, each kind its own: still-phase sensor noise would otherwise
     // drag the take's "moving speed" towards the noise, and translation strokes say nothing about how
     // fast this user rotates.
@@ -397,14 +424,39 @@ void Segmenter::classify_sample(std::size_t index, double t, const glm::dvec3& v
     }
 
     if (m_run_count == 0 || token != m_run_token) {
+        if (m_params.absorb_flicker && m_interrupted.valid && token == m_interrupted.token && token != m_run_token) {
+            // Back to the class a short run interrupted: that run's samples join this one.
+            m_run_count += m_interrupted.count;
+            m_run_first = m_interrupted.first;
+            m_run_t0 = m_interrupted.t0;
+            m_interrupted.valid = false;
+            if (m_run_count > m_alpha) {  // the joined samples already make a token (both runs ≤ α)
+                const std::size_t last = m_run_first + m_alpha;
+                const std::size_t mask = m_times.size() - 1;
+                m_tokens.push_back(TokenEvent{token, m_run_first, last, m_run_t0, m_times[last & mask]});
+                m_run_count -= m_alpha + 1;
+                m_run_first = last + 1;
+                m_run_t0 = m_times[m_run_first & mask];
+            }
+        } else {
+            if (token != m_run_token && (m_run_count > 0 || m_run_emitted)) {
+                m_interrupted = Interrupted{m_run_token, m_run_count, m_run_count > 0 ? m_run_first : index,
+                                            m_run_count > 0 ? m_run_t0 : t, true};
+            } else {
+                m_interrupted.valid = false;
+            }
+            m_run_count = 0;
+            m_run_first = index;
+            m_run_t0 = t;
+        }
         m_run_token = token;
-        m_run_first = index;
-        m_run_t0 = t;
-        m_run_count = 0;
     }
+    m_run_emitted = false;
     if (++m_run_count > m_alpha) {
         m_tokens.push_back(TokenEvent{token, m_run_first, index, m_run_t0, t});
         m_run_count = 0;
+        m_run_emitted = true;
+        m_interrupted.valid = false;
     }
 }
 
