@@ -7,6 +7,7 @@
 
 #include "json_util.hpp"
 
+#include <cmath>
 #include <map>
 
 namespace smd {
@@ -30,6 +31,36 @@ std::map<std::string, bool> read_state(const Json& object, std::string_view key,
         state[name] = json::get_bool(flag, ctx, json::member_where(at, name));
     }
     return state;
+}
+
+// "templates": [[[x, y, z, rx, ry, rz], ...], ...]: at most kMaxTemplates of 2 to kMaxTemplatePoints
+// finite points.
+std::vector<std::vector<std::array<double, 6>>> read_templates(const Json& object, const json::Context& ctx,
+                                                               const std::string& where) {
+    std::vector<std::vector<std::array<double, 6>>> out;
+    const Json* value = json::find(object, "templates");
+    if (!value) return out;
+    const std::string at = json::member_where(where, "templates");
+    json::expect_array(*value, ctx, at);
+    if (value->size() > kMaxTemplates)
+        ctx.fail(at, "more than " + std::to_string(kMaxTemplates) + " templates (" + std::to_string(value->size()) + ")");
+    for (std::size_t t = 0; t < value->size(); ++t) {
+        const std::string t_at = at + "[" + std::to_string(t) + "]";
+        const Json& points = json::expect_array((*value)[t], ctx, t_at);
+        if (points.size() < 2 || points.size() > kMaxTemplatePoints)
+            ctx.fail(t_at, "a template has 2 to " + std::to_string(kMaxTemplatePoints) + " points, got " +
+                               std::to_string(points.size()));
+        std::vector<std::array<double, 6>> path(points.size());
+        for (std::size_t k = 0; k < points.size(); ++k) {
+            const std::string p_at = t_at + "[" + std::to_string(k) + "]";
+            const Json& point = json::expect_array(points[k], ctx, p_at);
+            if (point.size() != 6) ctx.fail(p_at, "a template point has 6 numbers, got " + std::to_string(point.size()));
+            for (std::size_t c = 0; c < 6; ++c)
+                path[k][c] = json::get_finite(point[c], ctx, p_at + "[" + std::to_string(c) + "]");
+        }
+        out.push_back(std::move(path));
+    }
+    return out;
 }
 
 ActionSpec read_action(const Json& value, std::size_t index, const json::Context& ctx) {
@@ -56,8 +87,9 @@ ActionSpec read_action(const Json& value, std::size_t index, const json::Context
     }
     action.requires_state = read_state(value, "requires", ctx, named);
     action.sets_state = read_state(value, "sets", ctx, named);
+    action.templates = read_templates(value, ctx, named);
     action.extra_json = json::collect_extras(
-        value, {"name", "pattern", "cyclic", "in_place", "jumping", "loop", "clip", "requires", "sets"});
+        value, {"name", "pattern", "cyclic", "in_place", "jumping", "loop", "clip", "requires", "sets", "templates"});
     return action;
 }
 
@@ -256,6 +288,19 @@ std::string format_library(const Library& library) {
         }
         if (!action.requires_state.empty()) a["requires"] = state_json(action.requires_state);
         if (!action.sets_state.empty()) a["sets"] = state_json(action.sets_state);
+        if (!action.templates.empty()) {
+            Json templates = Json::array();
+            for (const auto& path : action.templates) {
+                Json points = Json::array();
+                for (const auto& point : path) {
+                    Json p = Json::array();
+                    for (const double c : point) p.push_back(std::round(c * 1e5) / 1e5);
+                    points.push_back(std::move(p));
+                }
+                templates.push_back(std::move(points));
+            }
+            a["templates"] = std::move(templates);
+        }
         json::merge_extras(a, action.extra_json, "action '" + action.name + "' extra_json");
         actions.push_back(std::move(a));
     }

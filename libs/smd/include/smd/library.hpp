@@ -2,6 +2,7 @@
 // The action library model (DESIGN §4, format smd-library/1): what can be recognized and how it is
 // animated. Thesis §4.1.2 (action types), §6.2.1 (interactions), §6.3 (constraints).
 
+#include <array>
 #include <map>
 #include <optional>
 #include <string>
@@ -25,8 +26,15 @@ struct ActionSpec {
     std::optional<ClipRef> clip;
     std::map<std::string, bool> requires_state;  // §6.3.3 pre-conditions ("requires")
     std::map<std::string, bool> sets_state;      // §6.3.3 post-conditions ("sets")
+    // Example paths of a learned action, for the template check that ranks the actions a segment
+    // may be (libs/recognition templates.hpp defines the points: 6 numbers each, position and
+    // rotation in the gesture's own frame and size). Empty for hand-written actions.
+    std::vector<std::vector<std::array<double, 6>>> templates;
     std::string extra_json;  // unknown members, kept verbatim ("" = none)
 };
+
+inline constexpr std::size_t kMaxTemplates = 64;         // per action
+inline constexpr std::size_t kMaxTemplatePoints = 1024;  // per template
 
 // Hall's proxemic zones (§6.3.1): thresholds are multiples of r_i + r_j (1, 2, 4, 8).
 enum class Zone { Intimate, Personal, Social, Public };
