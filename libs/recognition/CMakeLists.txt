@@ -14,6 +14,7 @@ add_library(smd_recognition STATIC
   src/parser.cpp
   src/synth.cpp
   src/recognize.cpp
+  src/templates.cpp
   src/learn.cpp
   src/overlap.cpp
   src/authoring.cpp

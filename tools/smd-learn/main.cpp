@@ -25,7 +25,7 @@ int main(int argc, char** argv) {
     smd::ActionSpec spec;
     std::vector<std::string> examples;
     std::string track_id, library_path, profile_path, output = "-";
-    bool force = false, quiet = false;
+    bool force = false, quiet = false, no_templates = false;
     app.add_option("EXAMPLE", examples, "example takes of the gesture (two or more; - reads standard input)");
     app.add_option("-n,--name", spec.name, "name of the action to add or replace");
     app.add_flag("--cyclic", spec.cyclic, "the action repeats (walk cycles)");
@@ -37,6 +37,8 @@ int main(int argc, char** argv) {
     app.add_option("-p,--profile", profile_path, "calibration profile (smd-profile/1)");
     app.add_option("-o,--output", output, "library to write; - is standard output")->capture_default_str();
     app.add_flag("--force", force, "write the library even when an action becomes unrecognizable");
+    app.add_flag("--no-templates", no_templates,
+                 "keep only the pattern, not the examples' paths (the template check of smd-recognize)");
 
     std::string dir;
     std::size_t shots = 3;
@@ -49,6 +51,7 @@ int main(int argc, char** argv) {
     eval->add_option("--track", track_id, "track of the gesture in each take (default: the only one)");
     eval->add_option("-p,--profile", profile_path, "calibration profile (smd-profile/1)");
     eval->add_flag("--json", json, "write the result as JSON");
+    eval->add_flag("--no-templates", no_templates, "recognize by the learned patterns alone (no template check)");
     eval->add_flag("-q,--quiet", quiet, "no progress output");
     eval->add_option("-o,--output", output, "report to write; - is standard output")->capture_default_str();
 
@@ -60,6 +63,7 @@ int main(int argc, char** argv) {
             smd::recognition::FewShotOptions options;
             options.shots = shots;
             options.recognize.segmenter = segmenter;
+            options.recognize.templates.enabled = !no_templates;
             if (!quiet && isatty(STDERR_FILENO) != 0)
                 options.progress = [](std::size_t i, std::size_t n) {
                     std::cerr << "\rsmd-learn: learned " << i << " of " << n << " actions" << (i == n ? "\n" : "")
@@ -85,7 +89,9 @@ int main(int argc, char** argv) {
         if (library_path.empty()) library_path = smd::tools::bundled_data("actions/default.library.json");
         const smd::Library library = smd::read_library(library_path);
         std::vector<std::string> warnings;
-        spec.pattern = smd::recognition::learn_examples(learned_from, segmenter, &warnings).pattern;
+        const auto learned = smd::recognition::learn_examples(learned_from, segmenter, &warnings);
+        spec.pattern = learned.pattern;
+        if (!no_templates) spec.templates = learned.templates;
         for (const std::string& w : warnings)
             std::cerr << "smd-learn: warning: " << w << "\n";
         const auto result = smd::tools::within_file(smd::display_name(library_path),

@@ -17,7 +17,7 @@ int main(int argc, char** argv) {
                  "smd-recognize"};
     smd::tools::add_common_flags(app, SMD_VERSION);
     std::string take_path, library_path, profile_path, laban_path, output = "-";
-    bool tokens = false, smooth = false;
+    bool tokens = false, smooth = false, no_templates = false;
     smd::recognition::RecognizeOptions options;
     app.add_option("TAKE", take_path, "take or stream to recognize; - reads standard input");
     app.add_option("-l,--library", library_path, "action library (default: the bundled default library)");
@@ -42,6 +42,14 @@ int main(int argc, char** argv) {
                    "greedy matcher: edit distance allowed for approximate matches")
         ->capture_default_str()
         ->check(CLI::Range(0, 8));
+    app.add_option("--direction-hysteresis", options.segmenter.direction_hysteresis,
+                   "how far (in a unit vector's components) a stroke may cross a direction boundary before "
+                   "its token changes (0: none)")
+        ->capture_default_str()
+        ->check(CLI::Range(0.0, 0.45));
+    app.add_flag("--no-templates", no_templates,
+                 "read learned actions by their patterns alone, without comparing segments with the "
+                 "examples' paths they keep");
     app.add_option("--rho", options.segmenter.rho, "translation/rotation ratio, m per rad")
         ->capture_default_str()
         ->check(CLI::PositiveNumber);
@@ -84,6 +92,7 @@ int main(int argc, char** argv) {
             options.segmenter = smd::recognition::params_from(profile, options.segmenter);
         }
         options.segmenter.smooth = smooth;
+        options.templates.enabled = !no_templates;
         options.matcher.mode =
             mode == "greedy" ? smd::recognition::MatchMode::Greedy : smd::recognition::MatchMode::Global;
         options.record_tokens = tokens;

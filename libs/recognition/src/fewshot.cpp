@@ -93,10 +93,12 @@ FewShotResult evaluate_few_shot(const std::vector<LabelledTake>& takes, const Fe
         std::vector<Example> examples;
         for (std::size_t k = 0; k < options.shots; ++k)
             examples.push_back(*list[k]);
-        const LearnedAction learned = learn_examples(examples, options.recognize.segmenter);
+        const LearnedAction learned = learn_examples(examples, options.recognize.segmenter, nullptr, 2.0,
+                                                     options.recognize.templates);
         ActionSpec spec;
         spec.name = label;
         spec.pattern = learned.pattern;
+        if (options.recognize.templates.enabled) spec.templates = learned.templates;
         library.actions.push_back(spec);
         result.patterns.push_back(learned.pattern);
         if (options.progress) options.progress(i + 1, result.labels.size());

@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
+#include <iterator>
 #include <sstream>
 #include <limits>
 #include <string>
@@ -201,7 +202,7 @@ Track mean_doodle(const std::vector<Track>& tracks, std::size_t count) {
 }
 
 LearnedAction learn_action(const std::vector<Track>& examples, double rate_hz, const SegmenterParams& params,
-                           const std::vector<std::string>& sources) {
+                           const std::vector<std::string>& sources, const TemplateParams& templates) {
     if (examples.size() < 2)
         throw Error("learning an action needs at least two examples, got " + std::to_string(examples.size()));
     if (!(rate_hz > 0.0) || !std::isfinite(rate_hz)) throw Error("learning an action needs a positive rate");
@@ -210,20 +211,28 @@ LearnedAction learn_action(const std::vector<Track>& examples, double rate_hz, c
         return located(k < examples.size() ? "example " + std::to_string(k + 1) : "mean doodle");
     };
     LearnedAction out;
-    const auto tokens_of = [&](const Track& track, std::size_t k) {
+    // The tokens of the gesture and the samples they cover: the stillness before and after the
+    // gesture is where the user held the prop, not the gesture.
+    const auto tokens_of = [&](const Track& track, std::size_t k, std::size_t* first_sample = nullptr,
+                               std::size_t* last_sample = nullptr) {
         if (track.size() < 2) throw Error(where(k), "no motion: fewer than two samples");
+        const std::vector<TokenEvent> events = segment(track, rate_hz, params);
+        const auto moving = [](const TokenEvent& e) { return e.token != kStill; };
+        const auto first = std::find_if(events.begin(), events.end(), moving);
+        if (first == events.end()) throw Error(where(k), "no motion: the segmenter found no motion token");
+        const auto last = std::find_if(events.rbegin(), events.rend(), moving).base();
+        if (first_sample) *first_sample = first->first;
+        if (last_sample) *last_sample = std::prev(last)->last;
         std::vector<Token> tokens;
-        for (const TokenEvent& e : segment(track, rate_hz, params)) tokens.push_back(e.token);
-        // The stillness before and after the gesture is where the user held the prop, not the gesture.
-        const auto first = std::find_if(tokens.begin(), tokens.end(), [](Token t) { return t != kStill; });
-        if (first == tokens.end()) throw Error(where(k), "no motion: the segmenter found no motion token");
-        const auto last = std::find_if(tokens.rbegin(), tokens.rend(), [](Token t) { return t != kStill; }).base();
-        return std::vector<Token>(first, last);
+        for (auto e = first; e != last; ++e) tokens.push_back(e->token);
+        return tokens;
     };
     double duration = 0.0;
     for (std::size_t k = 0; k < examples.size(); ++k) {
-        out.sequences.push_back(tokens_of(examples[k], k));
+        std::size_t first = 0, last = 0;
+        out.sequences.push_back(tokens_of(examples[k], k, &first, &last));
         duration += examples[k].duration();
+        if (auto path = template_path(examples[k], first, last, templates)) out.templates.push_back(std::move(*path));
     }
     const double count = std::round(duration / static_cast<double>(examples.size()) * rate_hz) + 1.0;
     out.mean = mean_doodle(examples, static_cast<std::size_t>(std::max(2.0, count)));
@@ -233,7 +242,8 @@ LearnedAction learn_action(const std::vector<Track>& examples, double rate_hz, c
 }
 
 LearnedAction learn_examples(const std::vector<Example>& examples, const SegmenterParams& params,
-                             std::vector<std::string>* warnings, double max_duration_ratio) {
+                             std::vector<std::string>* warnings, double max_duration_ratio,
+                             const TemplateParams& templates) {
     if (examples.size() < 2)
         throw Error("learning an action needs at least two examples, got " + std::to_string(examples.size()));
     const double rate = examples.front().rate_hz;
@@ -255,7 +265,7 @@ LearnedAction learn_examples(const std::vector<Example>& examples, const Segment
           << " only " << lo << " s; examples of very different lengths make a loose pattern";
         warnings->push_back(w.str());
     }
-    return learn_action(tracks, rate, params, sources);
+    return learn_action(tracks, rate, params, sources, templates);
 }
 
 } // namespace smd::recognition

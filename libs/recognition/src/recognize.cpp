@@ -7,7 +7,8 @@ namespace smd::recognition {
 
 namespace {
 
-TrackActions recognize_with(const Track& track, double rate_hz, Matcher& matcher, const RecognizeOptions& options) {
+TrackActions recognize_with(const Track& track, double rate_hz, const Library& library, Matcher& matcher,
+                            const RecognizeOptions& options) {
     TrackActions out;
     out.id = track.id;
     const std::vector<TokenEvent> tokens = segment(track, rate_hz, options.segmenter);
@@ -19,6 +20,7 @@ TrackActions recognize_with(const Track& track, double rate_hz, Matcher& matcher
         matched.segment.tokens = format_tokens(matched.tokens);
         out.actions.push_back(std::move(matched.segment));
     }
+    apply_templates(track, library, out.actions, options.templates, options.matcher.idle_action);
     if (options.record_tokens) {
         out.token_stream.reserve(tokens.size());
         for (const TokenEvent& event : tokens)
@@ -32,7 +34,7 @@ TrackActions recognize_with(const Track& track, double rate_hz, Matcher& matcher
 TrackActions recognize_track(const Track& track, double rate_hz, const Library& library,
                              const RecognizeOptions& options) {
     Matcher matcher(library, options.matcher, options.limits);
-    return recognize_with(track, rate_hz, matcher, options);
+    return recognize_with(track, rate_hz, library, matcher, options);
 }
 
 ActionList recognize(const Take& take, const Library& library, const RecognizeOptions& options) {
@@ -40,7 +42,7 @@ ActionList recognize(const Take& take, const Library& library, const RecognizeOp
     Matcher matcher(library, options.matcher, options.limits);
     list.tracks.reserve(take.tracks.size());
     for (const Track& track : take.tracks)
-        list.tracks.push_back(recognize_with(track, track_rate_hz(take, track), matcher, options));
+        list.tracks.push_back(recognize_with(track, track_rate_hz(take, track), library, matcher, options));
     return list;
 }
 

@@ -25,6 +25,7 @@
 // and the pattern also accepts the empty word.
 
 #include <smd/recognition/segmenter.hpp>
+#include <smd/recognition/templates.hpp>
 #include <smd/recognition/token.hpp>
 #include <smd/track.hpp>
 
@@ -53,6 +54,9 @@ struct LearnedAction {
     std::string pattern;                      // learn_pattern(sequences)
     std::vector<std::vector<Token>> sequences; // the n examples' tokens, then the mean's (as segmented)
     Track mean;                               // the mean doodle (id "mean")
+    // The examples' template paths (templates.hpp) over the samples of their motion tokens, for
+    // ActionSpec::templates; an example whose motion has no extent gives none.
+    std::vector<TemplatePath> templates;
 };
 
 // §4.2.5 end to end. The mean doodle gets round(mean duration · rate_hz) + 1 samples so that it is
@@ -62,7 +66,7 @@ struct LearnedAction {
 // without any motion token (only T_STILL or none), or a motionless mean; `sources` (one name per
 // example, e.g. its file) locates those errors, else they say "example k".
 LearnedAction learn_action(const std::vector<Track>& examples, double rate_hz, const SegmenterParams& params = {},
-                           const std::vector<std::string>& sources = {});
+                           const std::vector<std::string>& sources = {}, const TemplateParams& templates = {});
 
 // An example gesture as read from a file.
 struct Example {
@@ -77,6 +81,7 @@ struct Example {
 // longest example lasts more than `max_duration_ratio` times the shortest (a slip of the recorder, or
 // two different gestures).
 LearnedAction learn_examples(const std::vector<Example>& examples, const SegmenterParams& params = {},
-                             std::vector<std::string>* warnings = nullptr, double max_duration_ratio = 2.0);
+                             std::vector<std::string>* warnings = nullptr, double max_duration_ratio = 2.0,
+                             const TemplateParams& templates = {});
 
 } // namespace smd::recognition

@@ -6,6 +6,7 @@
 #include <smd/library.hpp>
 #include <smd/recognition/matcher.hpp>
 #include <smd/recognition/segmenter.hpp>
+#include <smd/recognition/templates.hpp>
 #include <smd/take.hpp>
 
 #include <string>
@@ -17,10 +18,12 @@ struct RecognizeOptions {
     SegmenterParams segmenter;
     MatcherParams matcher;
     PatternLimits limits;
+    TemplateParams templates;    // the check of learned actions' templates (templates.hpp)
     bool record_tokens = false;  // also fill each track's token stream (smd-recognize --tokens)
 };
 
-// One entry per track, in take order. Segments carry the tokens they covered. A track too short to
+// One entry per track, in take order. Segments carry the tokens they covered; when the library's
+// actions have templates, the template check (templates.hpp) re-reads the segments it applies to. A track too short to
 // hold a token gives an empty action list. Throws smd::Error for a pattern that does not compile
 // (naming the action) or a track whose times do not increase.
 ActionList recognize(const Take& take, const Library& library, const RecognizeOptions& options = {});
