@@ -4,9 +4,11 @@
 #include <smd/io.hpp>
 #include <smd/recognition/recognize.hpp>
 #include <smd/recognition/synth.hpp>
+#include <smd/recognition/templates.hpp>
 
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <exception>
 #include <string>
 #include <vector>
@@ -124,3 +126,26 @@ BENCHMARK(BM_SegmenterMatcherDoodles)->Arg(0)->Arg(1)->Unit(benchmark::kMillisec
 
 
 } // namespace
+
+// The template check's unit of work: one segment's path against one template (32 points, DTW in a
+// 20 % band, the bounded rotation alignment and a second DTW). A segment of a library of 26 learned
+// actions with 3 templates each costs 78 of these.
+void BM_TemplateDistance(benchmark::State& state) {
+    smd::Track a, b;
+    for (int i = 0; i < 200; ++i) {
+        const double t = i / 90.0, u = 6.0 * t;
+        a.samples.push_back(smd::Sample{t, glm::dvec3(std::cos(u), std::sin(2.0 * u), 0.1 * u), glm::dquat(1, 0, 0, 0)});
+        b.samples.push_back(
+            smd::Sample{t, glm::dvec3(std::cos(u + 0.3), std::sin(2.0 * u), 0.12 * u), glm::dquat(1, 0, 0, 0)});
+    }
+    const auto pa = smd::recognition::template_path(a, 0, a.size() - 1);
+    const auto pb = smd::recognition::template_path(b, 0, b.size() - 1);
+    double d = 0.0;
+    for (auto _ : state) {
+        d = smd::recognition::template_distance(*pa, *pb);
+        benchmark::DoNotOptimize(d);
+    }
+    state.counters["distance"] = d;
+    state.counters["pairs/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_TemplateDistance)->Unit(benchmark::kMicrosecond);
