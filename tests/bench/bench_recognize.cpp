@@ -128,7 +128,7 @@ BENCHMARK(BM_SegmenterMatcherDoodles)->Arg(0)->Arg(1)->Unit(benchmark::kMillisec
 } // namespace
 
 // The template check's unit of work: one segment's path against one template (32 points, DTW in a
-// 20 % band, the bounded rotation alignment and a second DTW). A segment of a library of 26 learned
+// 20 % band, then up to 4 rounds of bounded rotation alignment and DTW). A segment of a library of 26 learned
 // actions with 3 templates each costs 78 of these.
 void BM_TemplateDistance(benchmark::State& state) {
     smd::Track a, b;

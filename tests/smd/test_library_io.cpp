@@ -6,8 +6,12 @@
 
 #include <catch2/catch.hpp>
 
+#include <array>
+#include <cmath>
 #include <fstream>
+#include <random>
 #include <sstream>
+#include <vector>
 
 using Catch::Matchers::Contains;
 
@@ -232,4 +236,75 @@ TEST_CASE("bad library: constraints") {
         Contains("r.json: interactions[0] 'X', member 'roles': an interaction needs at least one role"));
     CHECK_THROWS_WITH(smd::parse_library(R"({"format": "smd-library/2"})", "v.json"),
                       Contains("v.json: unknown format version 'smd-library/2' (this build reads smd-library/1)"));
+}
+
+// Templates are written rounded to 5 decimals (a learned library stays readable and diffable), so
+// they come back within 5e-6; a bad template is refused with its place in the file.
+TEST_CASE("library templates: round trip to 5 decimals, and bad templates are located") {
+    std::mt19937_64 rng(41);
+    std::uniform_real_distribution<double> u(-3.0, 3.0);
+    smd::Library library;
+    smd::ActionSpec learned;
+    learned.name = "Circle";
+    learned.pattern = "T_X+ T_Y+";
+    for (const std::size_t points : {std::size_t{2}, std::size_t{5}, std::size_t{32}}) {
+        std::vector<std::array<double, 6>> path(points);
+        for (auto& p : path)
+            for (double& c : p) c = u(rng);
+        learned.templates.push_back(path);
+    }
+    learned.templates[0][0] = {0.123456789, -0.987654321, 1e-7, -2.5, 0.0, 1.0};
+    library.actions.push_back(learned);
+    smd::ActionSpec written;
+    written.name = "Wave";
+    written.pattern = "(R_Z R_N_Z)+";
+    library.actions.push_back(written);
+
+    const std::string text = smd::format_library(library);
+    CHECK_THAT(text, Contains("0.12346") && Contains("-0.98765"));
+    CHECK_THAT(text, !Contains("0.123456789"));
+    const smd::Library back = smd::parse_library(text, "t.library.json");
+    require_same_library(library, back);
+    REQUIRE(back.actions[0].templates.size() == 3);
+    for (std::size_t t = 0; t < 3; ++t) {
+        REQUIRE(back.actions[0].templates[t].size() == learned.templates[t].size());
+        for (std::size_t k = 0; k < learned.templates[t].size(); ++k)
+            for (std::size_t c = 0; c < 6; ++c)
+                CHECK(std::abs(back.actions[0].templates[t][k][c] - learned.templates[t][k][c]) <= 5.0001e-6);
+    }
+    CHECK(back.actions[0].templates[0][0][2] == 0.0);
+    CHECK(back.actions[1].templates.empty());
+    // The action without templates has no "templates" member, and a second round changes nothing.
+    CHECK(text.find("templates") == text.rfind("templates"));
+    CHECK(smd::format_library(back) == text);
+
+    const auto with = [](const std::string& templates) {
+        return R"({"format": "smd-library/1", "actions": [{"name": "A", "pattern": "T_Z", "templates": )" +
+               templates + "}]}";
+    };
+    const std::string point = "[0, 1, 2, 3, 4, 5]";
+    CHECK(smd::parse_library(with("[[" + point + ", " + point + "]]"), "ok.json").actions[0].templates.size() == 1);
+    CHECK(smd::parse_library(with("[]"), "ok.json").actions[0].templates.empty());
+    CHECK_THROWS_WITH(smd::parse_library(with("[[" + point + ", [0, 1, 2, 3, 4]]]"), "p.json"),
+                      Contains("p.json: actions[0] 'A', member 'templates'[0][1]: a template point has 6 numbers, got 5"));
+    CHECK_THROWS_WITH(smd::parse_library(with("[[" + point + ", " + point + "], [" + point + ", [0, 1, \"2\", 3, 4, 5]]]"), "s.json"),
+                      Contains("s.json: actions[0] 'A', member 'templates'[1][1][2]: expected a number"));
+    CHECK_THROWS_WITH(smd::parse_library(with("[[" + point + ", [0, 1, 1e999, 3, 4, 5]]]"), "f.json"),
+                      Contains("f.json: line 1, column") && Contains("non-finite number '1e999'"));
+    CHECK_THROWS_WITH(smd::parse_library(with("[[" + point + "]]"), "o.json"),
+                      Contains("o.json: actions[0] 'A', member 'templates'[0]: a template has 2 to 1024 points, got 1"));
+    CHECK_THROWS_WITH(smd::parse_library(with("[[" + point + ", " + point + "], []]"), "e.json"),
+                      Contains("e.json: actions[0] 'A', member 'templates'[1]: a template has 2 to 1024 points, got 0"));
+    CHECK_THROWS_WITH(smd::parse_library(with("[" + point + "]"), "n.json"),
+                      Contains("n.json: actions[0] 'A', member 'templates'[0][0]"));
+    CHECK_THROWS_WITH(smd::parse_library(with("{}"), "a.json"), Contains("a.json: actions[0] 'A', member 'templates'"));
+    const auto templates = [&](std::size_t count) {
+        std::string out = "[";
+        for (std::size_t t = 0; t < count; ++t) out += (t ? ", [" : "[") + point + ", " + point + "]";
+        return out + "]";
+    };
+    const std::string most = templates(smd::kMaxTemplates), many = templates(smd::kMaxTemplates + 1);
+    CHECK(smd::parse_library(with(most), "m.json").actions[0].templates.size() == smd::kMaxTemplates);
+    CHECK_THROWS_WITH(smd::parse_library(with(many), "m.json"),
+                      Contains("m.json: actions[0] 'A', member 'templates': more than 64 templates (65)"));
 }

@@ -18,6 +18,7 @@ namespace smd::recognition {
 namespace {
 
 constexpr double kNoExtent = 1e-9;
+constexpr int kAlignmentRounds = 4;  // rotation fits after the first matching, at most
 
 bool finite_positive(double v) { return std::isfinite(v) && v > 0.0; }
 
@@ -55,8 +56,8 @@ bool normalize(TemplatePath& path) {
 } // namespace
 
 void TemplateParams::validate() const {
-    if (points < 2 || points > kMaxTemplatePoints)
-        throw Error("template points must be 2 to " + std::to_string(kMaxTemplatePoints) + ", got " +
+    if (points < 3 || points > kMaxTemplatePoints)
+        throw Error("template points must be 3 to " + std::to_string(kMaxTemplatePoints) + ", got " +
                     std::to_string(points));
     if (!(std::isfinite(rotation_weight) && rotation_weight >= 0.0))
         throw Error("template rotation_weight must be a finite number ≥ 0");
@@ -73,7 +74,11 @@ std::optional<TemplatePath> template_path(const Track& track, std::size_t first,
     if (first > last || last >= track.size())
         throw Error("template path: samples " + std::to_string(first) + " to " + std::to_string(last) +
                     " are not inside the track's " + std::to_string(track.size()));
-    if (params.points < 2) throw Error("template path: at least 2 points");
+    if (params.points < 3 || params.points > kMaxTemplatePoints)
+        throw Error("template path: 3 to " + std::to_string(kMaxTemplatePoints) + " points, got " +
+                    std::to_string(params.points));
+    if (!(std::isfinite(params.rotation_weight) && params.rotation_weight >= 0.0))
+        throw Error("template path: rotation_weight must be a finite number >= 0");
     const std::size_t n = last - first + 1;
     if (n < 2) return std::nullopt;
 
@@ -222,14 +227,27 @@ TemplatePath rotated(const TemplatePath& path, const glm::dquat& rotation) {
 
 double template_distance(const TemplatePath& a, const TemplatePath& b, double band, double max_rotation) {
     if (a.empty() || b.empty()) throw Error("template distance: empty path");
+    if (!(band > 0.0 && band <= 1.0)) throw Error("template distance: band must be in (0, 1]");
+    if (!(std::isfinite(max_rotation) && max_rotation >= 0.0)) throw Error("template distance: bad max_rotation");
     std::vector<std::pair<std::size_t, std::size_t>> pairs;
-    const double plain = dtw(a, b, band, max_rotation > 0.0 ? &pairs : nullptr);
-    if (!(max_rotation > 0.0)) return plain;
-    glm::dquat rotation = best_rotation(a, b, pairs);
-    if (rotation.w < 0.0) rotation = -rotation;
-    const double angle = 2.0 * std::acos(std::clamp(rotation.w, -1.0, 1.0));
-    if (angle > max_rotation) rotation = glm::slerp(glm::dquat{1.0, 0.0, 0.0, 0.0}, rotation, max_rotation / angle);
-    return std::min(plain, dtw(rotated(a, rotation), b, band, nullptr));
+    double best = dtw(a, b, band, max_rotation > 0.0 ? &pairs : nullptr);
+    if (!(max_rotation > 0.0)) return best;
+    // Match, rotate, match again: the first matching already bends to make up for part of a turn,
+    // so one rotation fitted to it finds only part of the turn; a few rounds reach it.
+    glm::dquat total{1.0, 0.0, 0.0, 0.0};
+    for (int round = 0; round < kAlignmentRounds; ++round) {
+        glm::dquat next = best_rotation(rotated(a, total), b, pairs) * total;
+        if (next.w < 0.0) next = -next;
+        const double angle = 2.0 * std::acos(std::clamp(next.w, -1.0, 1.0));
+        if (angle > max_rotation) next = glm::slerp(glm::dquat{1.0, 0.0, 0.0, 0.0}, next, max_rotation / angle);
+        std::vector<std::pair<std::size_t, std::size_t>> next_pairs;
+        const double d = dtw(rotated(a, next), b, band, &next_pairs);
+        if (!(d < best - 1e-12)) break;
+        best = d;
+        total = next;
+        pairs.swap(next_pairs);
+    }
+    return best;
 }
 
 double nearest_template(const TemplatePath& path, const ActionSpec& action, const TemplateParams& params) {
@@ -241,8 +259,8 @@ double nearest_template(const TemplatePath& path, const ActionSpec& action, cons
 
 void apply_templates(const Track& track, const Library& library, std::vector<ActionSegment>& segments,
                      const TemplateParams& params, const std::string& idle_action) {
-    if (!params.enabled || segments.empty()) return;
     params.validate();
+    if (!params.enabled || segments.empty()) return;
     std::vector<const ActionSpec*> templated;
     for (const ActionSpec& a : library.actions)
         if (!a.templates.empty()) templated.push_back(&a);
@@ -253,7 +271,6 @@ void apply_templates(const Track& track, const Library& library, std::vector<Act
 
     // Nearest templated action of samples [first, last] and its distance (none without a path).
     const auto nearest = [&](std::size_t first, std::size_t last) -> std::pair<const ActionSpec*, double> {
-        if (last >= track.size()) return {nullptr, 0.0};
         const auto path = template_path(track, first, last, params);
         if (!path) return {nullptr, 0.0};
         const ActionSpec* best = nullptr;
@@ -290,7 +307,9 @@ void apply_templates(const Track& track, const Library& library, std::vector<Act
             const ActionSegment& s = segments[i];
             if (s.match == MatchKind::Unknown) continue;
             any_known = true;
-            if (!has_templates(s.action)) all_templated = false;
+            if (has_templates(s.action)) continue;
+            if (s.match == MatchKind::Exact) return false;  // an exact hand-written action stays
+            all_templated = false;
         }
         return d <= (all_templated && any_known ? params.accept : params.strict);
     };

@@ -21,15 +21,17 @@
 // distance of matched points, in units of the gestures' size (0 = identical shape; two examples of one
 // letter by different people measure 0.2–0.45, different letters 0.25–0.6). Then rotation
 // normalization, bounded: the rotation that best maps the DTW-matched points of one path onto the
-// other (Horn's quaternion method) is applied, limited to `max_rotation` (45°), and the DTW repeated;
-// the smaller distance counts. Bounded, because direction is meaning: a letter slanted 30° by one
+// other (Horn's quaternion method) is applied, limited to `max_rotation` (45°), and the DTW repeated
+// — up to 4 rounds while the distance falls, since the first matching already bends to absorb part
+// of a turn; the smallest distance counts. Bounded, because direction is meaning: a letter slanted 30° by one
 // person and −10° by another is one letter, a swipe left rotated by 180° is a swipe right.
 //
 // The check (apply_templates), per run of consecutive non-Idle segments between Idle segments
 // (a span), when the library has templates:
 //  - B = the templated action nearest to the span (least distance over its templates);
-//  - a span that is one exact match of an action without templates is kept (exact stays exact);
-//    one exact match of a templated action A is re-read as B only when d_B < exact_margin · d_A;
+//  - a span holding an exact match of an action without templates is kept whole (exact stays
+//    exact); a span that is one exact match of a templated action A is re-read as B only when
+//    d_B ≤ accept and d_B < exact_margin · d_A;
 //  - a span read, approximately or in pieces, by templated actions (or unknown) is re-read as one
 //    segment of B when d_B ≤ accept;
 //  - a span read by an action without templates (approximately), or only as unknown, is re-read
@@ -58,7 +60,7 @@ inline constexpr std::size_t kDefaultTemplatePoints = 32;
 
 struct TemplateParams {
     bool enabled = true;
-    std::size_t points = kDefaultTemplatePoints; // 2 ≤ points ≤ kMaxTemplatePoints
+    std::size_t points = kDefaultTemplatePoints; // 3 ≤ points ≤ kMaxTemplatePoints
     double rotation_weight = 1.0;  // per radian, against the path's unit size
     double band = 0.2;             // Sakoe–Chiba half-width, fraction of the longer path (0 < band ≤ 1)
     double max_rotation = 0.7854;  // radians (45°) a path may turn to meet a template; 0 = none
@@ -71,7 +73,7 @@ struct TemplateParams {
 };
 
 // The template path of samples [first, last] of `track` (rules above), or nothing when they have no
-// extent. Throws smd::Error for first > last, last outside the track, or points < 2.
+// extent. Throws smd::Error for first > last, last outside the track, or bad params.
 std::optional<TemplatePath> template_path(const Track& track, std::size_t first, std::size_t last,
                                           const TemplateParams& params = {});
 
