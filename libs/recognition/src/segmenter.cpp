@@ -104,6 +104,20 @@ double bin_centre(std::size_t bin) noexcept {
     return std::bit_cast<double>((key << 48) | (std::uint64_t{1} << 47));
 }
 
+// rotation_vector (rotation.hpp) with the arctangent's series where the angle is small, as it is
+// across a 70 ms window: 2 atan2(s, w) / s = (2 / w)(1 − x²/3 + x⁴/5 − x⁶/7 + …), x = s / w; below
+// x = 0.03 the first dropped term (x⁸/9) is under 1e-13, below the quaternion's own rounding after
+// normalization. Saves the atan2 call, a tenth of the Segmenter's time.
+glm::dvec3 small_rotation_vector(const glm::dquat& q) {
+    const double sign = q.w < 0.0 ? -1.0 : 1.0;
+    const glm::dvec3 v = sign * glm::dvec3(q.x, q.y, q.z);
+    const double w = sign * q.w;
+    const double s2 = glm::dot(v, v);
+    if (!(s2 < 9e-4 * w * w)) return rotation_vector(q);
+    const double x2 = s2 / (w * w);
+    return v * ((2.0 / w) * (1.0 - x2 * (1.0 / 3.0 - x2 * (1.0 / 5.0 - x2 / 7.0))));
+}
+
 } // namespace
 
 void SegmenterParams::validate() const {
@@ -330,7 +344,7 @@ void Segmenter::windowed_step(std::size_t index, std::size_t last) {
     const double rate = 1.0 / (b.t - a.t);
     const glm::dquat to_c = glm::conjugate(c.q);
     const glm::dvec3 v = (to_c * (b.p - a.p)) * rate;
-    const glm::dvec3 w = ((to_c * a.q) * rotation_vector(glm::conjugate(a.q) * b.q)) * rate;
+    const glm::dvec3 w = ((to_c * a.q) * small_rotation_vector(glm::conjugate(a.q) * b.q)) * rate;
     step(index, c.t, v, w);
 }
 
