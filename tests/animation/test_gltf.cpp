@@ -268,6 +268,67 @@ TEST_CASE("textures from data URIs and external files are embedded in the .glb",
     CHECK(bytes.find("pixel.png") == std::string::npos);
 }
 
+// A downloaded asset must not make the tools copy other files into the .glb they write: resource
+// URIs that leave the asset's folder (.., absolute paths, schemes, a symbolic link out of the
+// folder) are refused with the URI's place, and nothing of the outside file is read.
+TEST_CASE("resource URIs that leave the asset's folder are refused, and their files are never read", "[gltf]") {
+    const std::string root = scratch_dir("gltf_escape");
+    const std::string dir = root + "/asset";
+    std::filesystem::create_directories(dir + "/textures");
+    const std::string png = slurp(data_path("gltf/pixel.png"));  // a real PNG, so it would embed
+    std::ofstream(root + "/secret.png", std::ios::binary) << png;
+    std::ofstream(dir + "/textures/pixel.png", std::ios::binary) << png;
+    const std::string original = slurp(data_path("gltf/arm_textured.gltf"));
+    const std::size_t at = original.find("\"pixel.png\"");
+    REQUIRE(at != std::string::npos);
+    const auto with_uri = [&](const std::string& name, const std::string& json_uri) {
+        std::string text = original;
+        text.replace(at, std::string("\"pixel.png\"").size(), "\"" + json_uri + "\"");
+        const std::string path = dir + "/" + name;
+        std::ofstream(path) << text;
+        return path;
+    };
+    const auto pngs_in = [](const std::string& bytes) {
+        std::size_t n = 0;
+        for (std::size_t k = bytes.find("\x89PNG"); k != std::string::npos; k = bytes.find("\x89PNG", k + 1)) ++n;
+        return n;
+    };
+    for (const std::string& uri : {std::string("../secret.png"), root + "/secret.png", "file://" + root + "/secret.png",
+                                   std::string("textures/../../secret.png"), std::string("..\\\\secret.png")}) {
+        INFO(uri);
+        try {
+            (void)read_gltf(with_uri("escape.gltf", uri));
+            FAIL("read");
+        } catch (const smd::Error& e) {
+            const std::string what = e.what();
+            CHECK(what.find("escape.gltf") != std::string::npos);
+            CHECK(what.find("images[1].uri") != std::string::npos);
+            CHECK(what.find("inside the asset's folder") != std::string::npos);
+        }
+    }
+    // Inside the folder is fine, in a subfolder too: both PNGs are embedded.
+    {
+        const GltfFile file = read_gltf(with_uri("fine.gltf", "textures/pixel.png"));
+        REQUIRE(file.characters.size() == 1);
+        GltfOutput output;
+        output.characters.push_back(output_character(file.characters[0]));
+        (void)write_glb(output, root + "/fine.glb");
+        CHECK(pngs_in(slurp(root + "/fine.glb")) == 2);
+    }
+    // A harmless URI naming a symbolic link out of the folder: the linked file is not read.
+    std::error_code ec;
+    std::filesystem::create_symlink(root + "/secret.png", dir + "/link.png", ec);
+    if (!ec) {
+        const GltfFile file = read_gltf(with_uri("link.gltf", "link.png"));
+        REQUIRE(file.characters.size() == 1);
+        GltfOutput output;
+        output.characters.push_back(output_character(file.characters[0]));
+        const WriteReport report = write_glb(output, root + "/link.glb");
+        CHECK(pngs_in(slurp(root + "/link.glb")) == 1);  // the data: URI's, not the linked file
+        CHECK(!report.warnings.empty());
+    }
+}
+
 TEST_CASE("normalized integer rotations are dequantized", "[gltf]") {
     const GltfFile file = read_gltf(data_path("gltf/arm_quantized.gltf"));
     REQUIRE(file.characters.size() == 1);

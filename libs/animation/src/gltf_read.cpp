@@ -315,7 +315,41 @@ bool carried_extension(const std::string& name) {
     return carried.count(name) > 0 || (name.rfind("KHR_materials_", 0) == 0 && name != "KHR_materials_variants");
 }
 
-// Syntax, asset version and required extensions, before tinygltf.
+// A resource URI of an asset (buffers[].uri, images[].uri) must name a file inside the asset's
+// folder: a relative path without ".." components, not absolute, no scheme except data:. A file
+// downloaded with a model could otherwise make the tools copy any file they can read ("../../.ssh/
+// id_rsa", "/etc/passwd", "file:///...") into the .glb they write.
+void check_resource_uri(const nlohmann::json& doc, const char* array, const std::string& file) {
+    const auto list = doc.find(array);
+    if (list == doc.end() || !list->is_array()) return;
+    for (std::size_t i = 0; i < list->size(); ++i) {
+        const nlohmann::json& item = (*list)[i];
+        if (!item.is_object()) continue;
+        const auto uri = item.find("uri");
+        if (uri == item.end() || !uri->is_string()) continue;
+        const std::string text = uri->get<std::string>();
+        if (text.rfind("data:", 0) == 0) continue;
+        const std::string where = std::string(array) + "[" + std::to_string(i) + "].uri";
+        const auto refuse = [&](const std::string& why) {
+            throw Error(Location{file, {}, {}, where},
+                        "'" + text + "' " + why + "; resources must be files inside the asset's folder");
+        };
+        if (text.empty()) refuse("is empty");
+        if (text.front() == '/' || text.front() == '\\') refuse("is an absolute path");
+        const auto colon = text.find(':');
+        if (colon != std::string::npos && text.find_first_of("/\\") > colon) refuse("has a URI scheme");
+        std::size_t begin = 0;
+        while (begin <= text.size()) {
+            const std::size_t end = std::min(text.find_first_of("/\\", begin), text.size());
+            const std::string part = text.substr(begin, end - begin);
+            if (part == ".." || part == "%2e%2e" || part == "%2E%2E" || part == ".%2e" || part == "%2e.")
+                refuse("leaves the asset's folder");
+            begin = end + 1;
+        }
+    }
+}
+
+// Syntax, asset version, required extensions and resource URIs, before tinygltf.
 void precheck_json_impl(std::string_view text, const std::string& file, const std::string& where) {
     nlohmann::json doc;
     try {
@@ -347,22 +381,47 @@ void precheck_json_impl(std::string_view text, const std::string& file, const st
                 throw Error(Location{file, {}, {}, "extensionsRequired"}, "requires the unsupported extension " + ext);
         }
     }
+    check_resource_uri(doc, "buffers", file);
+    check_resource_uri(doc, "images", file);
 }
 
 // --- tinygltf callbacks -------------------------------------------------------------------------
+
+// Whether `path` resolves (symbolic links and "..") to a file inside `base_dir`: the second guard
+// behind check_resource_uri (a link inside the folder may still point out of it).
+bool inside(const std::string& base_dir, const std::string& path) {
+    std::error_code ec;
+    const std::filesystem::path base = std::filesystem::weakly_canonical(base_dir, ec);
+    if (ec) return false;
+    const std::filesystem::path target = std::filesystem::weakly_canonical(path, ec);
+    if (ec) return false;
+    auto t = target.begin();
+    for (const std::filesystem::path& part : base) {
+        if (part.empty()) break;  // a trailing separator
+        if (t == target.end() || part != *t) return false;
+        ++t;
+    }
+    return t != target.end();
+}
 
 bool fs_exists(const std::string& path, void* user) {
     const auto* ctx = static_cast<const gltf::FsContext*>(user);
     if (ctx->base_dir.empty()) return false;
     const std::string prefix = ctx->base_dir.back() == '/' ? ctx->base_dir : ctx->base_dir + "/";
     if (path.rfind(prefix, 0) != 0) return false; // tinygltf also tries the working directory
+    if (!inside(ctx->base_dir, path)) return false;
     std::error_code ec;
     return std::filesystem::is_regular_file(path, ec);
 }
 
 std::string fs_expand(const std::string& path, void*) { return path; }
 
-bool fs_read(std::vector<unsigned char>* out, std::string* err, const std::string& path, void*) {
+bool fs_read(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user) {
+    const auto* ctx = static_cast<const gltf::FsContext*>(user);
+    if (ctx == nullptr || ctx->base_dir.empty() || !inside(ctx->base_dir, path)) {
+        if (err) *err = "outside the asset's folder";
+        return false;
+    }
     std::ifstream in(path, std::ios::binary);
     if (!in) {
         if (err) *err = "cannot open";
