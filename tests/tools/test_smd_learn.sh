@@ -97,5 +97,18 @@ grep -q "Confusion matrix" "$scratch/eval.txt" || fail "eval text lacks the matr
 "$learn" eval "$scratch/data/user2" --shots 4 2>"$scratch/err"; rc=$?
 [[ $rc -eq 1 ]] && grep -q "no action has more than 4 takes" "$scratch/err" || fail "too many shots: $rc $(cat "$scratch/err")"
 
+# An action whose name is a path must not make `smd-synth dataset` write outside its folder.
+mkdir -p "$scratch/escape/inside"
+cat >"$scratch/escape/evil.library.json" <<'JSON'
+{"format": "smd-library/1", "actions": [
+  {"name": "Stomp", "pattern": "(T_Y)+ (T_N_Y)+"},
+  {"name": "../../escaped", "pattern": "(T_X)+"}]}
+JSON
+"$tools/smd-synth" dataset --users 1 --examples 1 --library "$scratch/escape/evil.library.json" \
+  -o "$scratch/escape/inside/data" 2>"$scratch/err"; rc=$?
+[[ $rc -eq 1 ]] && grep -q "action '../../escaped'" "$scratch/err" ||
+  fail "a path as an action name should be refused (1, naming it): $rc $(cat "$scratch/err")"
+[[ -z $(find "$scratch/escape" -name '*.smd.json') ]] || fail "takes were written: $(find "$scratch/escape" -name '*.smd.json')"
+
 echo "smd-learn: $failures failure(s)"
 [[ $failures -eq 0 ]]

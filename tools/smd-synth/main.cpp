@@ -85,6 +85,15 @@ int main(int argc, char** argv) {
         if (dataset->parsed()) {
             if (library_path.empty()) library_path = smd::tools::bundled_data("actions/default.library.json");
             const smd::Library library = smd::read_library(library_path);
+            // Action names become folder names: one that is not a plain name (a path, "..", hidden)
+            // would write outside DIR or be skipped by the reader; all are checked before writing.
+            for (const smd::ActionSpec& action : library.actions) {
+                const std::string& n = action.name;
+                if (n.empty() || n == "." || n == ".." || n.front() == '.' ||
+                    n.find_first_of(std::string("/\\\0", 3)) != std::string::npos)
+                    throw smd::Error(smd::Location{smd::display_name(library_path), {}, {}, "action '" + n + "'"},
+                                     "its name cannot be a folder of the data set (no '/', '\\', leading '.')");
+            }
             const auto takes = smd::tools::within_file(smd::display_name(library_path), [&] {
                 return smd::recognition::synthesize_dataset(library, data);
             });
