@@ -7,6 +7,8 @@
 // the exact reading and why every training sequence matches the result.
 #include <smd/recognition/learn.hpp>
 
+#include "dtw.hpp"
+
 #include <smd/error.hpp>
 #include <smd/recognition/pattern.hpp>
 #include <smd/resample.hpp>
@@ -94,29 +96,11 @@ glm::dvec3 relative(const Track& track, std::size_t k) { return track.samples[k]
 
 // DTW of `b` against `a` (l2 on relative positions): for each sample of `a`, the samples of `b` matched to it.
 std::vector<std::vector<std::size_t>> dtw_matches(const Track& a, const Track& b) {
-    const std::size_t n = a.size(), m = b.size();
-    const double inf = std::numeric_limits<double>::infinity();
-    std::vector<double> cost((n + 1) * (m + 1), inf);
-    const auto at = [&](std::size_t i, std::size_t j) -> double& { return cost[i * (m + 1) + j]; };
-    at(0, 0) = 0.0;
-    for (std::size_t i = 1; i <= n; ++i)
-        for (std::size_t j = 1; j <= m; ++j)
-            at(i, j) = glm::distance(relative(a, i - 1), relative(b, j - 1)) +
-                       std::min({at(i - 1, j - 1), at(i - 1, j), at(i, j - 1)});
-    std::vector<std::vector<std::size_t>> matches(n);
-    std::size_t i = n, j = m;
-    while (i > 0 && j > 0) {
-        matches[i - 1].push_back(j - 1);
-        const double diagonal = at(i - 1, j - 1), up = at(i - 1, j), left = at(i, j - 1);
-        if (diagonal <= up && diagonal <= left) {
-            --i;
-            --j;
-        } else if (up <= left) {
-            --i;
-        } else {
-            --j;
-        }
-    }
+    const detail::DtwTable table =
+        detail::dtw_table(a.size(), b.size(), std::numeric_limits<double>::infinity(),
+                          [&](std::size_t i, std::size_t j) { return glm::distance(relative(a, i), relative(b, j)); });
+    std::vector<std::vector<std::size_t>> matches(a.size());
+    table.backtrack([&](std::size_t i, std::size_t j) { matches[i].push_back(j); });
     return matches;
 }
 

@@ -4,6 +4,8 @@
 // point so that people who slow down at different places still align.
 #include <smd/recognition/templates.hpp>
 
+#include "dtw.hpp"
+
 #include <smd/error.hpp>
 #include <smd/rotation.hpp>
 
@@ -142,36 +144,13 @@ double dtw(const TemplatePath& a, const TemplatePath& b, double band,
     // The band is measured along the diagonal, so paths of different lengths still meet at the end.
     const double w = std::max(1.0, band * static_cast<double>(longer)) +
                      std::abs(static_cast<double>(n) - static_cast<double>(m));
-    constexpr double kInf = std::numeric_limits<double>::infinity();
-    std::vector<double> cost((n + 1) * (m + 1), kInf);
-    const auto at = [&](std::size_t i, std::size_t j) -> double& { return cost[i * (m + 1) + j]; };
-    at(0, 0) = 0.0;
-    for (std::size_t i = 1; i <= n; ++i) {
-        const double centre = static_cast<double>(i) * static_cast<double>(m) / static_cast<double>(n);
-        const auto lo = static_cast<std::size_t>(std::max(1.0, std::floor(centre - w)));
-        const auto hi = static_cast<std::size_t>(std::min(static_cast<double>(m), std::ceil(centre + w)));
-        for (std::size_t j = lo; j <= hi; ++j) {
-            const double best = std::min({at(i - 1, j), at(i, j - 1), at(i - 1, j - 1)});
-            if (best < kInf) at(i, j) = best + point_distance(a[i - 1], b[j - 1]);
-        }
-    }
+    const detail::DtwTable table =
+        detail::dtw_table(n, m, w, [&](std::size_t i, std::size_t j) { return point_distance(a[i], b[j]); });
     if (pairs) {
         pairs->clear();
-        std::size_t i = n, j = m;
-        while (i > 0 && j > 0) {
-            pairs->emplace_back(i - 1, j - 1);
-            const double diagonal = at(i - 1, j - 1), up = at(i - 1, j), left = at(i, j - 1);
-            if (diagonal <= up && diagonal <= left) {
-                --i;
-                --j;
-            } else if (up <= left) {
-                --i;
-            } else {
-                --j;
-            }
-        }
+        table.backtrack([&](std::size_t i, std::size_t j) { pairs->emplace_back(i, j); });
     }
-    return at(n, m) / static_cast<double>(longer);
+    return table.total() / static_cast<double>(longer);
 }
 
 // The rotation R (a unit quaternion) that minimizes Σ |R a_i − b_j|² over the matched pairs, both
