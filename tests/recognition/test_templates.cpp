@@ -567,6 +567,41 @@ TEST_CASE("templates: idle segments separate the spans and stay as they were", "
     CHECK(out[3].distance == Approx(distance_to("Zigzag", z.first, z.last)).margin(1e-12));
 }
 
+// A slow start or a hesitation inside a gesture reads as a brief pause: the motion across Idle
+// segments shorter than bridge_seconds is tried whole, and a gesture cut by one is one segment again.
+// A longer pause is not bridged.
+TEST_CASE("templates: a brief Idle inside a gesture is bridged, a long one is not", "[templates]") {
+    const Scene& s = scene();
+    const Piece c = s.circle;
+    const std::size_t a = c.first + (c.last - c.first) / 3, b = a + 12;  // 12 samples: 0.13 s
+    const std::vector<ActionSegment> before = {
+        idle(s.rest0),
+        seg("Circle", c.first, a - 1, MatchKind::Approximate, 1.0, "T_X"),
+        seg("Idle", a, b, MatchKind::Exact, 0.0, "T_STILL"),
+        seg("unknown", b + 1, c.last, MatchKind::Unknown, 0.0, "T_N_X T_N_Y"),
+        idle(s.rest1)};
+    const std::vector<ActionSegment> out = checked(before);
+    INFO(describe(out));
+    REQUIRE(out.size() == 3);
+    CHECK(out[1].action == "Circle");
+    CHECK(out[1].first == c.first);
+    CHECK(out[1].last == c.last);
+    CHECK(out[1].match == MatchKind::Approximate);
+    CHECK(out[1].tokens == "T_X T_STILL T_N_X T_N_Y");
+    CHECK(out[1].distance == Approx(distance_to("Circle", c.first, c.last)).margin(1e-12));
+    CHECK(describe({out[0], out[2]}) == describe({before[0], before[4]}));
+
+    TemplateParams strict_pauses;
+    strict_pauses.bridge_seconds = 0.1;  // the 0.13 s Idle now separates two spans
+    const std::vector<ActionSegment> kept = checked(before, strict_pauses);
+    INFO(describe(kept));
+    REQUIRE(kept.size() == 5);
+    CHECK(kept[2].action == "Idle");
+    CHECK(kept[2].first == a);
+    strict_pauses.bridge_seconds = -1.0;
+    CHECK_THROWS_AS(strict_pauses.validate(), smd::Error);
+}
+
 TEST_CASE("templates: a motion unlike every template stays unknown", "[templates]") {
     const Scene& s = scene();
     const Piece w = s.swipe;

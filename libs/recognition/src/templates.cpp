@@ -69,6 +69,7 @@ void TemplateParams::validate() const {
     if (!finite_positive(accept)) throw Error("template accept distance must be positive");
     if (!finite_positive(strict)) throw Error("template strict distance must be positive");
     if (!(finite_positive(exact_margin) && exact_margin <= 1.0)) throw Error("template exact_margin must be in (0, 1]");
+    if (!(std::isfinite(bridge_seconds) && bridge_seconds >= 0.0)) throw Error("template bridge_seconds must be >= 0");
 }
 
 std::optional<TemplatePath> template_path(const Track& track, std::size_t first, std::size_t last,
@@ -284,7 +285,7 @@ void apply_templates(const Track& track, const Library& library, std::vector<Act
         bool all_templated = true, any_known = false;
         for (std::size_t i = begin; i < end; ++i) {
             const ActionSegment& s = segments[i];
-            if (s.match == MatchKind::Unknown) continue;
+            if (s.match == MatchKind::Unknown || s.action == idle_action) continue;
             any_known = true;
             if (has_templates(s.action)) continue;
             if (s.match == MatchKind::Exact) return false;  // an exact hand-written action stays
@@ -305,31 +306,65 @@ void apply_templates(const Track& track, const Library& library, std::vector<Act
         return out;
     };
 
+    // A span between Idle segments: the whole, else each of its non-exact segments alone.
+    const auto check_span = [&](std::size_t i, std::size_t end, std::vector<ActionSegment>& out) {
+        const auto [best, d] = nearest(segments[i].first, segments[end - 1].last);
+        if (rereads(i, end, best, d)) {
+            out.push_back(merged(i, end, *best, d));
+            return;
+        }
+        for (std::size_t k = i; k < end; ++k) {
+            const ActionSegment& s = segments[k];
+            if (end - i > 1 && s.match != MatchKind::Exact) {
+                const auto [one, e] = nearest(s.first, s.last);
+                if (rereads(k, k + 1, one, e)) {
+                    out.push_back(merged(k, k + 1, *one, e));
+                    continue;
+                }
+            }
+            out.push_back(s);
+        }
+    };
+    const auto idle = [&](std::size_t k) { return segments[k].action == idle_action; };
+    const auto brief = [&](std::size_t k) { return segments[k].t1 - segments[k].t0 < params.bridge_seconds; };
+
     std::vector<ActionSegment> out;
     out.reserve(segments.size());
     std::size_t i = 0;
     while (i < segments.size()) {
-        if (segments[i].action == idle_action) {
+        if (idle(i)) {
             out.push_back(segments[i++]);
             continue;
         }
-        std::size_t end = i;
-        while (end < segments.size() && segments[end].action != idle_action) ++end;
-        const auto [best, d] = nearest(segments[i].first, segments[end - 1].last);
-        if (rereads(i, end, best, d)) {
-            out.push_back(merged(i, end, *best, d));
-        } else {
-            for (std::size_t k = i; k < end; ++k) {
-                const ActionSegment& s = segments[k];
-                if (end - i > 1 && s.match != MatchKind::Exact) {
-                    const auto [one, e] = nearest(s.first, s.last);
-                    if (rereads(k, k + 1, one, e)) {
-                        out.push_back(merged(k, k + 1, *one, e));
-                        continue;
-                    }
-                }
-                out.push_back(s);
+        // The motion from here across brief Idle segments (a hesitation inside one gesture), to the
+        // last non-Idle segment before a long one.
+        std::size_t end = i, reach = i;
+        while (end < segments.size() && (!idle(end) || brief(end))) {
+            if (!idle(end)) reach = end + 1;
+            ++end;
+        }
+        end = reach;
+        bool bridged = false;
+        for (std::size_t k = i; k < end && !bridged; ++k) bridged = idle(k);
+        if (bridged) {
+            const auto [best, d] = nearest(segments[i].first, segments[end - 1].last);
+            if (rereads(i, end, best, d)) {
+                out.push_back(merged(i, end, *best, d));
+                i = end;
+                continue;
             }
+        }
+        // Otherwise span by span, Idle segments kept.
+        std::size_t k = i;
+        while (k < end) {
+            if (idle(k)) {
+                out.push_back(segments[k++]);
+                continue;
+            }
+            std::size_t stop = k;
+            while (stop < end && !idle(stop)) ++stop;
+            check_span(k, stop, out);
+            k = stop;
         }
         i = end;
     }

@@ -37,7 +37,11 @@
 //  - a span read by an action without templates (approximately), or only as unknown, is re-read
 //    only when d_B ≤ strict: a template takes a segment from a hand-written pattern, or from
 //    "unknown", only when it is clearly that gesture;
-//  - a span that stays as it was has each of its non-exact segments checked alone by the same rules.
+//  - a span that stays as it was has each of its non-exact segments checked alone by the same rules;
+//  - first of all, motion interrupted only by Idle segments shorter than bridge_seconds (0.5 s: a
+//    hesitation, a slow start where the finger barely moves) is tried as one span, Idle included,
+//    by the same rules (its Idle segments count as neither templated nor hand-written); if it is
+//    not re-read, its spans are checked one by one as above.
 // A re-read segment has match = approximate and distance = d_B (its template distance, not an edit
 // count), and covers the tokens of the segments it replaces.
 
@@ -67,6 +71,7 @@ struct TemplateParams {
     double accept = 0.6;           // re-read a span read by templated actions (or in pieces)
     double strict = 0.35;          // re-read a span read by a hand-written action, or unknown
     double exact_margin = 0.75;    // re-read an exact match of a templated action
+    double bridge_seconds = 0.5;   // Idle segments shorter than this may lie inside one gesture
 
     // Throws smd::Error naming the first bad field.
     void validate() const;
