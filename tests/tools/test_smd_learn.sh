@@ -38,6 +38,13 @@ for f in "${zigzag[@]}" "${stomp[@]}"; do [[ -s $f ]] || fail "dataset lacks $f"
 grep -q "^Added Zigzag: T_" "$scratch/report" || fail "report lacks the learned pattern: $(head -3 "$scratch/report")"
 jq -e '.actions | length == 29 and .[-1].name == "Zigzag" and .[-1].in_place == true' \
   "$scratch/mine.library.json" >/dev/null || fail "library should end with Zigzag (in place)"
+# It keeps one template path per example (32 points of 6 numbers), none with --no-templates.
+jq -e '.actions[-1].templates | length == 3 and all(length == 32 and all(length == 6))' \
+  "$scratch/mine.library.json" >/dev/null || fail "Zigzag should keep 3 templates of 32 points"
+"$learn" --name Zigzag --no-templates "${zigzag[@]}" --library "$library" -o "$scratch/plain.library.json" 2>/dev/null ||
+  fail "learning with --no-templates failed"
+jq -e '.actions[-1] | has("templates") | not' "$scratch/plain.library.json" >/dev/null ||
+  fail "--no-templates should write no templates"
 # The fourth, unseen example is recognized as the learned action.
 "$tools/smd-recognize" "$scratch/data/user1/Zigzag/4.smd.json" --library "$scratch/mine.library.json" |
   jq -e '[.tracks[0].actions[].action] | index("Zigzag") != null' >/dev/null ||
