@@ -42,11 +42,6 @@ int main(int argc, char** argv) {
                    "greedy matcher: edit distance allowed for approximate matches")
         ->capture_default_str()
         ->check(CLI::Range(0, 8));
-    app.add_option("--direction-hysteresis", options.segmenter.direction_hysteresis,
-                   "how far (in a unit vector's components) a stroke may cross a direction boundary before "
-                   "its token changes (0: none)")
-        ->capture_default_str()
-        ->check(CLI::Range(0.0, 0.45));
     app.add_flag("--no-templates", no_templates,
                  "read learned actions by their patterns alone, without comparing segments with the "
                  "examples' paths they keep");

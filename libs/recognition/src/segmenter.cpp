@@ -140,8 +140,6 @@ void SegmenterParams::validate() const {
     if (!(finite_at_least(warmup_seconds, 0.0) && warmup_seconds <= 3600.0))
         bad_param("warmup_seconds", warmup_seconds, "a duration in [0, 3600] s");
     if (!valid_window(velocity_window_seconds)) bad_window(velocity_window_seconds);
-    if (!(direction_hysteresis >= 0.0 && direction_hysteresis < axis_cos))
-        bad_param("direction_hysteresis", direction_hysteresis, "in [0, axis_cos)");
     if (smooth) {
         if (smoothing.iterations < 0 || smoothing.iterations > kMaxSmoothingIterations)
             bad_param("smoothing.iterations", smoothing.iterations,
@@ -228,7 +226,6 @@ void Segmenter::reset() noexcept {
     m_run_count = 0;
     m_run_emitted = false;
     m_interrupted.valid = false;
-    m_last_class = kStill;
     m_tokens.clear();
     m_held.clear();
     m_warming = m_warmup_max > 0 && m_params.reference_speed <= 0.0;
@@ -406,27 +403,7 @@ void Segmenter::end_warmup(double moving) {
 void Segmenter::classify_sample(std::size_t index, double t, const glm::dvec3& v, const glm::dvec3& w, double sv,
                                 double sw, const Thresholds& th) {
     m_times[index & (m_times.size() - 1)] = t;
-    Token token = classify_with_norms(v, w, sv, sw, th);
-    if (token != m_last_class && token != kStill && m_last_class != kStill && m_params.direction_hysteresis > 0.0 &&
-        kind_of(token) == kind_of(m_last_class)) {
-        const bool translation = kind_of(token) == TokenKind::Translation;
-        const glm::dvec3& u = translation ? v : w;
-        const double norm = translation ? sv : sw;
-        const std::array<int, 3> signs = signs_of(m_last_class);
-        const double inside = (th.axis_cos - m_params.direction_hysteresis) * norm;
-        // Outside a class's axes the bound moves less: no further than 90 % of the way to 1/√3, so a
-        // three-axis diagonal (components 0.577) never fits a two-axis class.
-        const double reach = std::max(0.0, 0.9 * (1.0 / std::sqrt(3.0) - th.axis_cos));
-        const double outside = (th.axis_cos + std::min(m_params.direction_hysteresis, reach)) * norm;
-        bool fits = true;
-        for (int k = 0; k < 3; ++k) {
-            const double c = u[k];
-            fits = fits && (signs[static_cast<std::size_t>(k)] != 0 ? c * signs[static_cast<std::size_t>(k)] >= inside
-                                                                      : std::abs(c) < outside);
-        }
-        if (fits) token = m_last_class;
-    }
-    m_last_class = token;
+    const Token token = classify_with_norms(v, w, sv, sw, th);
     // Only motion feeds the statistics, each kind its own: still-phase sensor noise would otherwise
     // drag the take's "moving speed" towards the noise, and translation strokes say nothing about how
     // fast this user rotates.

@@ -41,14 +41,9 @@
 //    ≥ axis_cos (cos π/3), −1 where ≤ −axis_cos, else 0. With axis_cos ≤ 1/√3 some axis always
 //    qualifies (a unit vector's largest component is ≥ 1/√3 ≈ 0.577); above that, the largest
 //    component alone is taken.
-//  - direction hysteresis (off by default): a moving sample whose class differs from the previous
-//    sample's, of the same kind, keeps the previous class while its unit vector n still fits it with
-//    the bounds moved by δ = direction_hysteresis: n_k s_k ≥ axis_cos − δ on the previous class's
-//    axes (s_k ≠ 0) and |n_k| < axis_cos + min(δ, 0.9 (1/√3 − axis_cos)) on the others (so that a
-//    three-axis diagonal, components 1/√3, never fits a two-axis class). Measured: δ = 0.05 lifts
-//    noisy 3-D letters (1.5 mm jitter) from 92 % to 98 %, but it lengthens the first class of every
-//    turn at the next one's expense, and a synthesized walk's short T_X_Z runs vanish (Walk read as
-//    Dismiss); the flicker rule below gets the letters to 98 % without that bias.
+//  - direction hysteresis was measured and not kept: keeping a class while the vector stays within
+//    0.05 of its bounds did as well as the flicker rule below on noisy 3-D letters, but lengthened
+//    the first class of every turn at the next one's expense (a synthesized walk lost its T_X_Z runs).
 //  - α = max(1, round(alpha_seconds · rate_hz)) samples (5 at 90 Hz, 3 at 60, 7 at 120, 14 at 250).
 //    A run of identical classes emits its token when it reaches α + 1 samples, covering exactly those
 //    samples, and starts counting again, so a stroke of k(α+1) samples emits k tokens (long strokes
@@ -93,7 +88,6 @@ inline constexpr double kDefaultAxisCos = 0.5;             // cos(π/3), thesis 
 inline constexpr double kDefaultAlphaSeconds = 5.0 / 90.0; // α = 5 samples on the 90 Hz HTC Vive
 inline constexpr double kDefaultVelocityWindow = 0.07;      // s: velocities over ±35 ms (0 = per sample)
 inline constexpr double kMaxVelocityWindow = 10.0;         // s
-inline constexpr double kDefaultDirectionHysteresis = 0.0; // of a unit vector's components (0.05 ≈ ±3° at 60°)
 inline constexpr double kDefaultWarmupSeconds = 5.0;       // longest hold at a take's start (0 = none)
 inline constexpr double kWarmupMinSeconds = 0.3;           // of motion that shows the take's speed
 inline constexpr double kWarmupContrast = 4.0;             // motion's speed over the rest's (held p10)
@@ -111,7 +105,6 @@ struct SegmenterParams {
     double alpha_seconds = kDefaultAlphaSeconds;
     double velocity_window_seconds = kDefaultVelocityWindow;
     double warmup_seconds = kDefaultWarmupSeconds;
-    double direction_hysteresis = kDefaultDirectionHysteresis; // in [0, axis_cos); 0 = none
     bool absorb_flicker = true;     // a run of ≤ α samples between two of one class joins them
     bool smooth = false;            // Laplacian pre-smoothing of positions
     LaplacianParams smoothing;
@@ -239,8 +232,7 @@ private:
     SpeedQuantile m_speed;
     SpeedQuantile m_angular;
 
-    // The current run, and the last sample's class (direction hysteresis).
-    Token m_last_class = kStill;
+    // The current run.
     Token m_run_token = kStill;
     bool m_run_emitted = false;  // the last sample ended a token of m_run_token
     struct Interrupted {
