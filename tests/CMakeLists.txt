@@ -10,7 +10,7 @@ target_compile_definitions(smd_test_main PUBLIC
 
 file(GLOB SMD_CORE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/smd/test_*.cpp)
 add_executable(smd_core_tests ${SMD_CORE_TESTS})
-target_link_libraries(smd_core_tests PRIVATE smd_test_main nlohmann_json::nlohmann_json)
+target_link_libraries(smd_core_tests PRIVATE smd_test_main smd::internal)
 smd_target_warnings(smd_core_tests)
 catch_discover_tests(smd_core_tests TEST_PREFIX "smd: " WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 

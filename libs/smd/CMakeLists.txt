@@ -6,7 +6,8 @@ add_library(smd_smd STATIC
   src/units.cpp
   src/rotation.cpp
   src/validate.cpp
-  src/json_util.cpp
+  src/json.cpp
+  src/json_reader.cpp
   src/file_io.cpp
   src/take_io.cpp
   src/stream_io.cpp
@@ -26,6 +27,14 @@ target_include_directories(smd_smd PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(smd_smd PUBLIC glm::glm PRIVATE nlohmann_json::nlohmann_json)
+target_include_directories(smd_smd PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/internal)
+
+# smd::internal — the reading layer (json_reader.hpp, json.hpp) for the other libraries' sources:
+# linked privately, never installed, so no public header exposes the parser (docs/reading.md).
+add_library(smd_internal INTERFACE)
+add_library(smd::internal ALIAS smd_internal)
+target_include_directories(smd_internal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/internal)
+target_link_libraries(smd_internal INTERFACE smd_smd nlohmann_json::nlohmann_json)
 # GLM's quaternion/extension headers need this; consumers include them through our headers.
 target_compile_definitions(smd_smd PUBLIC GLM_ENABLE_EXPERIMENTAL)
 smd_target_warnings(smd_smd)

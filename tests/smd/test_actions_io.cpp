@@ -160,19 +160,19 @@ TEST_CASE("bad action list: ranges, effort, members") {
         smd::parse_actions(one_segment(R"({"action": "W", "first": 0, "last": 1, "t0": 2, "t1": 1})"), "t.json"),
         Contains("t.json: tracks[0] 'left', actions[0] 'W': t0 2.0 is after t1 1.0"));
     CHECK_THROWS_WITH(smd::parse_actions(one_segment(R"({"action": "W", "first": 0, "last": 1, "t0": 0})"), "m.json"),
-                      Contains("m.json: tracks[0] 'left', actions[0] 'W': missing member 't1'"));
+                      Contains("m.json: line 1, column 67: tracks[0] 'left', actions[0] 'W': missing member 't1'"));
     CHECK_THROWS_WITH(
         smd::parse_actions(one_segment(R"({"action": "W", "first": 0.5, "last": 1, "t0": 0, "t1": 1})"), "f.json"),
-        Contains("f.json: tracks[0] 'left', actions[0] 'W', member 'first': expected a non-negative integer"));
+        Contains("f.json: line 1, column 92: tracks[0] 'left', actions[0] 'W', member 'first': expected a non-negative integer"));
     CHECK_THROWS_WITH(
         smd::parse_actions(one_segment(R"({"action": "W", "first": 0, "last": 1, "t0": 0, "t1": 1, "efort": {}})"),
                            "u.json"),
-        Contains("u.json: tracks[0] 'left', actions[0] 'W': unknown member 'efort'"));
+        Contains("u.json: line 1, column 133: tracks[0] 'left', actions[0] 'W': unknown member 'efort'"));
     CHECK_THROWS_WITH(
         smd::parse_actions(
             one_segment(R"({"action": "W", "first": 0, "last": 1, "t0": 0, "t1": 1, "effort": {"speed": 1}})"),
             "e.json"),
-        Contains("e.json: tracks[0] 'left', actions[0] 'W', member 'effort': unknown member 'speed'"));
+        Contains("e.json: line 1, column 144: tracks[0] 'left', actions[0] 'W', member 'effort': unknown member 'speed'"));
     CHECK_THROWS_WITH(
         smd::parse_actions(
             one_segment(R"({"action": "W", "first": 0, "last": 1, "t0": 0, "t1": 1, "effort": {"flow": "free"}})"),
@@ -197,5 +197,5 @@ TEST_CASE("bad action list: ranges, effort, members") {
             "k.json"),
         Contains("k.json: interactions[0] 'K', member 'tracks'[1]: expected a string"));
     CHECK_THROWS_WITH(smd::parse_actions(R"({"format": "smd-actions/1"})", "n.json"),
-                      Contains("n.json: missing member 'tracks'"));
+                      Contains("n.json: line 1, column 1: missing member 'tracks'"));
 }

@@ -182,7 +182,7 @@ TEST_CASE("bad library: role index out of range names interaction and constraint
     CHECK_THROWS_WITH(
         smd::parse_library(library_with_interaction(R"({"type": "mutual_view", "a": -1, "b": 0, "max_dot": 0})"),
                            "m.json"),
-        Contains("m.json: interactions[0] 'Hug', constraints[0], member 'a': expected a non-negative integer"));
+        Contains("m.json: line 1, column 192: interactions[0] 'Hug', constraints[0], member 'a': expected a non-negative integer"));
 }
 
 TEST_CASE("bad library: duplicate and missing names, missing or empty pattern") {
@@ -190,16 +190,16 @@ TEST_CASE("bad library: duplicate and missing names, missing or empty pattern") 
         smd::read_library(smd::test::data_path("bad/duplicate_action.library.json")),
         Contains("duplicate_action.library.json: actions[2] 'Walk': duplicate action name 'Walk' (also actions[0])"));
     CHECK_THROWS_WITH(smd::read_library(smd::test::data_path("bad/missing_pattern.library.json")),
-                      Contains("missing_pattern.library.json: actions[1] 'Jump': missing member 'pattern'"));
+                      Contains("missing_pattern.library.json: line 5, column 5: actions[1] 'Jump': missing member 'pattern'"));
     CHECK_THROWS_WITH(
         smd::parse_library(R"({"format": "smd-library/1", "actions": [{"name": "A", "pattern": ""}]})", "p.json"),
-        Contains("p.json: actions[0] 'A', member 'pattern': must not be empty"));
+        Contains("p.json: line 1, column 66: actions[0] 'A', member 'pattern': must not be empty"));
     CHECK_THROWS_WITH(smd::parse_library(R"({"format": "smd-library/1", "actions": [{"pattern": "T_Z"}]})", "n.json"),
-                      Contains("n.json: actions[0]: missing member 'name'"));
+                      Contains("n.json: line 1, column 41: actions[0]: missing member 'name'"));
     CHECK_THROWS_WITH(
         smd::parse_library(R"({"format": "smd-library/1", "actions": [{"name": "A", "pattern": "T_Z", "cyclic": 1}]})",
                            "b.json"),
-        Contains("b.json: actions[0] 'A', member 'cyclic': expected true or false"));
+        Contains("b.json: line 1, column 83: actions[0] 'A', member 'cyclic': expected true or false"));
     const std::string twice = R"({"format": "smd-library/1", "interactions": [)"
                               R"({"name": "X", "roles": [{"action": "A", "pattern": "T_Z"}]},)"
                               R"({"name": "X", "roles": [{"action": "A", "pattern": "T_Z"}]}]})";
@@ -222,7 +222,7 @@ TEST_CASE("bad library: constraints") {
         smd::parse_library(library_with_interaction(R"({"type": "distance", "a": 0, "b": 1, "max": -2})"), "z.json"),
         Contains("constraints[0], member 'max': distance must be positive"));
     CHECK_THROWS_WITH(smd::parse_library(library_with_interaction(R"({"type": "view", "from": 0, "to": 1})"), "v.json"),
-                      Contains("v.json: interactions[0] 'Hug', constraints[0]: missing member 'min_dot'"));
+                      Contains("v.json: line 1, column 163: interactions[0] 'Hug', constraints[0]: missing member 'min_dot'"));
     CHECK_THROWS_WITH(
         smd::parse_library(library_with_interaction(R"({"type": "view", "from": 0, "to": 1, "min-dot": 1})"), "v.json"),
         Contains("constraints[0]: unknown member 'min-dot'"));
@@ -235,7 +235,7 @@ TEST_CASE("bad library: constraints") {
         smd::parse_library(R"({"format": "smd-library/1", "interactions": [{"name": "X", "roles": []}]})", "r.json"),
         Contains("r.json: interactions[0] 'X', member 'roles': an interaction needs at least one role"));
     CHECK_THROWS_WITH(smd::parse_library(R"({"format": "smd-library/2"})", "v.json"),
-                      Contains("v.json: unknown format version 'smd-library/2' (this build reads smd-library/1)"));
+                      Contains("v.json: line 1, column 12: unknown format version 'smd-library/2' (this build reads smd-library/1)"));
 }
 
 // Templates are written rounded to 5 decimals (a learned library stays readable and diffable), so
@@ -288,7 +288,7 @@ TEST_CASE("library templates: round trip to 5 decimals, and bad templates are lo
     CHECK_THROWS_WITH(smd::parse_library(with("[[" + point + ", [0, 1, 2, 3, 4]]]"), "p.json"),
                       Contains("p.json: actions[0] 'A', member 'templates'[0][1]: a template point has 6 numbers, got 5"));
     CHECK_THROWS_WITH(smd::parse_library(with("[[" + point + ", " + point + "], [" + point + ", [0, 1, \"2\", 3, 4, 5]]]"), "s.json"),
-                      Contains("s.json: actions[0] 'A', member 'templates'[1][1][2]: expected a number"));
+                      Contains("s.json: line 1, column 157: actions[0] 'A', member 'templates'[1][1][2]: expected a number"));
     CHECK_THROWS_WITH(smd::parse_library(with("[[" + point + ", [0, 1, 1e999, 3, 4, 5]]]"), "f.json"),
                       Contains("f.json: line 1, column") && Contains("non-finite number '1e999'"));
     CHECK_THROWS_WITH(smd::parse_library(with("[[" + point + "]]"), "o.json"),
@@ -296,8 +296,8 @@ TEST_CASE("library templates: round trip to 5 decimals, and bad templates are lo
     CHECK_THROWS_WITH(smd::parse_library(with("[[" + point + ", " + point + "], []]"), "e.json"),
                       Contains("e.json: actions[0] 'A', member 'templates'[1]: a template has 2 to 1024 points, got 0"));
     CHECK_THROWS_WITH(smd::parse_library(with("[" + point + "]"), "n.json"),
-                      Contains("n.json: actions[0] 'A', member 'templates'[0][0]"));
-    CHECK_THROWS_WITH(smd::parse_library(with("{}"), "a.json"), Contains("a.json: actions[0] 'A', member 'templates'"));
+                      Contains("n.json: line 1, column 88: actions[0] 'A', member 'templates'[0][0]"));
+    CHECK_THROWS_WITH(smd::parse_library(with("{}"), "a.json"), Contains("a.json: line 1, column 86: actions[0] 'A', member 'templates'"));
     const auto templates = [&](std::size_t count) {
         std::string out = "[";
         for (std::size_t t = 0; t < count; ++t) out += (t ? ", [" : "[") + point + ", " + point + "]";

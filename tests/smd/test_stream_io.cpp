@@ -181,21 +181,21 @@ TEST_CASE("bad records name their line and member") {
     CHECK_THROWS_WITH(smd::parse_stream(kHeader + R"({"t":0,"p":[0,0,0],"q":[1,0,0,0]})"
                                                   "\n",
                                         "s.jsonl"),
-                      Contains("s.jsonl: line 2: missing member 'track'"));
+                      Contains("s.jsonl: line 2, column 1: missing member 'track'"));
     CHECK_THROWS_WITH(smd::parse_stream(kHeader + R"({"track":"a","t":0,"p":[0,0],"q":[1,0,0,0]})"
                                                   "\n",
                                         "s.jsonl"),
-                      Contains("s.jsonl: line 2: member 'p': expected an array of 3 numbers"));
+                      Contains("s.jsonl: line 2, column 24: member 'p': expected an array of 3 numbers"));
     CHECK_THROWS_WITH(smd::parse_stream(kHeader + R"({"track":"a","t":0,"p":[0,0,0],"q":[1,0,"0",0]})"
                                                   "\n",
                                         "s.jsonl"),
-                      Contains("s.jsonl: line 2: member 'q': entry 2 is not a number"));
+                      Contains("s.jsonl: line 2, column 41: member 'q': entry 2 is not a number"));
     CHECK_THROWS_WITH(smd::parse_stream(kHeader + R"({"track":"a","t":"0","p":[0,0,0],"q":[1,0,0,0]})"
                                                   "\n",
                                         "s.jsonl"),
-                      Contains("s.jsonl: line 2: member 't': expected a number"));
+                      Contains("s.jsonl: line 2, column 18: member 't': expected a number"));
     CHECK_THROWS_WITH(smd::parse_stream(kHeader + "[1]\n", "s.jsonl"),
-                      Contains("s.jsonl: line 2: record: expected an object"));
+                      Contains("s.jsonl: line 2, column 1: record: expected an object"));
 }
 
 TEST_CASE("validation of a stream names the record's line") {
@@ -213,17 +213,17 @@ TEST_CASE("stream headers: missing, wrong format, missing rate, empty") {
     CHECK_THROWS_WITH(smd::parse_stream("", "e.jsonl"), Contains("e.jsonl: empty stream"));
     CHECK_THROWS_WITH(smd::parse_stream("\n\n", "e.jsonl"), Contains("e.jsonl: empty stream"));
     CHECK_THROWS_WITH(smd::parse_stream(record("a", 0.0), "h.jsonl"),
-                      Contains("h.jsonl: line 1: missing member 'format'"));
+                      Contains("h.jsonl: line 1, column 1: missing member 'format'"));
     CHECK_THROWS_WITH(
         smd::parse_stream(R"({"format":"smd-stream/9","rate_hz":90})"
                           "\n",
                           "v.jsonl"),
-        Contains("v.jsonl: line 1: unknown format version 'smd-stream/9' (this build reads smd-stream/1)"));
+        Contains("v.jsonl: line 1, column 11: unknown format version 'smd-stream/9' (this build reads smd-stream/1)"));
     CHECK_THROWS_WITH(smd::parse_stream(R"({"format":"smd-stream/1"})"
                                         "\n" +
                                             record("a", 0),
                                         "r.jsonl"),
-                      Contains("r.jsonl: line 1: missing member 'rate_hz'"));
+                      Contains("r.jsonl: line 1, column 1: missing member 'rate_hz'"));
     CHECK_THROWS_WITH(smd::parse_stream(R"({"format":"smd-stream/1","rate_hz":90)", "cut.jsonl"),
                       Contains("cut.jsonl: line 1, column"));
     // A header alone declares no track.

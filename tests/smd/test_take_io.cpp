@@ -155,15 +155,15 @@ TEST_CASE("format member: missing, other version, other format") {
                       Contains("a.smd.json: missing member 'format'"));
     CHECK_THROWS_WITH(
         smd::read_take(smd::test::data_path("bad/unknown_version.smd.json")),
-        Contains("unknown_version.smd.json: unknown format version 'smd-take/2' (this build reads smd-take/1)"));
+        Contains("unknown_version.smd.json: line 2, column 13: unknown format version 'smd-take/2' (this build reads smd-take/1)"));
     CHECK_THROWS_WITH(smd::parse_take(R"({"format": "smd-library/1"})", "lib.json"),
-                      Contains("lib.json: format is 'smd-library/1', expected smd-take/1"));
-    CHECK_THROWS_WITH(smd::parse_take("[1, 2]", "arr.json"), Contains("arr.json: expected a JSON object"));
+                      Contains("lib.json: line 1, column 12: format is 'smd-library/1', expected smd-take/1"));
+    CHECK_THROWS_WITH(smd::parse_take("[1, 2]", "arr.json"), Contains("arr.json: line 1, column 1: expected a JSON object"));
 }
 
 TEST_CASE("bad input: non-finite values (1e999 in a file)") {
     CHECK_THROWS_WITH(smd::read_take(smd::test::data_path("bad/nan_value.smd.json")),
-                      Contains("nan_value.smd.json: line 7, column 18: non-finite number '1e999'"));
+                      Contains("nan_value.smd.json: line 7, column 18: /tracks/0/samples/1/2: non-finite number '1e999'"));
     try {
         smd::parse_take(minimal_take(R"({"id": "a", "samples": [[0, 0, 0, -1E+400, 1, 0, 0, 0]]})"), "inf.json");
         FAIL("no error");
@@ -220,52 +220,52 @@ TEST_CASE("bad input: missing fields") {
     CHECK_THROWS_WITH(smd::read_take(smd::test::data_path("bad/missing_rate.smd.json")),
                       Contains("missing_rate.smd.json: missing member 'rate_hz'"));
     CHECK_THROWS_WITH(smd::read_take(smd::test::data_path("bad/missing_samples.smd.json")),
-                      Contains("missing_samples.smd.json: track 'left': missing member 'samples'"));
+                      Contains("missing_samples.smd.json: line 5, column 5: track 'left': missing member 'samples'"));
     CHECK_THROWS_WITH(smd::read_take(smd::test::data_path("bad/missing_id.smd.json")),
-                      Contains("missing_id.smd.json: tracks[1]: missing member 'id'"));
+                      Contains("missing_id.smd.json: line 6, column 5: tracks[1]: missing member 'id'"));
     CHECK_THROWS_WITH(smd::parse_take(R"({"format": "smd-take/1", "rate_hz": 90})", "nt.json"),
                       Contains("nt.json: missing member 'tracks'"));
     CHECK_THROWS_WITH(smd::read_take(smd::test::data_path("bad/zero_rate.smd.json")),
                       Contains("zero_rate.smd.json: member 'rate_hz': rate must be a positive finite number"));
     CHECK_THROWS_WITH(smd::parse_take(R"({"format": "smd-take/1", "rate_hz": "90", "tracks": []})", "r.json"),
-                      Contains("r.json: member 'rate_hz': expected a number, got a string"));
+                      Contains("r.json: line 1, column 37: member 'rate_hz': expected a number, got a string"));
 }
 
 TEST_CASE("bad input: wrong row length and non-number entries") {
     CHECK_THROWS_WITH(smd::read_take(smd::test::data_path("bad/wrong_row_length.smd.json")),
-                      Contains("wrong_row_length.smd.json: track 'left', sample 1: expected a row of 8 numbers") &&
+                      Contains("wrong_row_length.smd.json: line 7, column 7: track 'left', sample 1: expected a row of 8 numbers") &&
                           Contains("got 7 values"));
     CHECK_THROWS_WITH(
         smd::parse_take(
             minimal_take(R"({"id": "e", "orientation": "euler-zyx", "samples": [[0, 0, 0, 0, 1, 0, 0, 0]]})"),
             "e.json"),
-        Contains("e.json: track 'e', sample 0: expected a row of 7 numbers [t, x, y, z, theta, phi, gamma], got 8"));
+        Contains("e.json: line 1, column 104: track 'e', sample 0: expected a row of 7 numbers [t, x, y, z, theta, phi, gamma], got 8"));
     CHECK_THROWS_WITH(smd::parse_take(minimal_take(R"({"id": "a", "samples": [7]})"), "n.json"),
-                      Contains("n.json: track 'a', sample 0: expected a row of 8 numbers"));
+                      Contains("n.json: line 1, column 76: track 'a', sample 0: expected a row of numbers"));
     CHECK_THROWS_WITH(smd::read_take(smd::test::data_path("bad/non_number.smd.json")),
-                      Contains("non_number.smd.json: track 'left', sample 0: entry 2 is not a number"));
+                      Contains("non_number.smd.json: line 6, column 18: track 'left', sample 0: entry 2 is not a number"));
     CHECK_THROWS_WITH(
         smd::parse_take(minimal_take(R"({"id": "a", "samples": [[0, 0, 0, null, 1, 0, 0, 0]]})"), "n.json"),
-        Contains("n.json: track 'a', sample 0: entry 3 is not a number (null)"));
+        Contains("n.json: line 1, column 86: track 'a', sample 0: entry 3 is not a number (null)"));
     CHECK_THROWS_WITH(smd::parse_take(minimal_take(R"({"id": "a", "orientation": "xyz", "samples": []})"), "o.json"),
-                      Contains("o.json: track 'a', member 'orientation': unknown orientation 'xyz'"));
+                      Contains("o.json: line 1, column 79: track 'a', member 'orientation': unknown orientation 'xyz'"));
 }
 
 TEST_CASE("bad input: malformed JSON is located by line and column") {
     CHECK_THROWS_WITH(smd::read_take(smd::test::data_path("bad/malformed.smd.json")),
-                      Contains("malformed.smd.json: line 5, column 27: syntax error"));
+                      Contains("malformed.smd.json: line 5, column 19: syntax error: expected ',' or '}'"));
     try {
         smd::parse_take("{\n  \"format\": \"smd-take/1\",\n  \"rate_hz\": tru\n}", "m.json");
         FAIL("no error");
     } catch (const smd::Error& e) {
         CHECK(e.location().file == "m.json");
         CHECK(e.location().line == 3u);
-        CHECK(e.location().column == 17u);
+        CHECK(e.location().column == 14u);
         CHECK_THAT(e.message(), Contains("invalid literal"));
     }
     CHECK_THROWS_WITH(smd::parse_take("", "empty.json"), Contains("empty.json: line 1, column 1: syntax error"));
     CHECK_THROWS_WITH(smd::parse_take("{\"a\": 1} x", "trailing.json"), Contains("trailing.json: line 1, column 10"));
-    CHECK_THROWS_WITH(smd::parse_take(std::string(1000, '['), "deep.json"), Contains("deep.json: nesting deeper than"));
+    CHECK_THROWS_WITH(smd::parse_take("{\"a\": " + std::string(1000, '['), "deep.json"), Contains("deep.json: line 1, column 134: nesting deeper than 128 levels"));
 }
 
 TEST_CASE("unknown members are kept and written back") {
@@ -361,9 +361,9 @@ TEST_CASE("read_any_take reads takes and streams, and names what else it found")
     CHECK_THROWS_WITH(smd::read_any_take(smd::test::data_path("golden/library.library.json")),
                       Contains("library.library.json: not a take: its format is 'smd-library/1'"));
     CHECK_THROWS_WITH(smd::read_any_take(smd::test::data_path("bad/unknown_version.smd.json")),
-                      Contains("unknown_version.smd.json: unknown format version 'smd-take/2'"));
+                      Contains("unknown_version.smd.json: line 2, column 13: unknown format version 'smd-take/2'"));
     CHECK_THROWS_WITH(smd::read_any_take(smd::test::data_path("bad/malformed.smd.json")),
-                      Contains("malformed.smd.json: line 5, column 27"));
+                      Contains("malformed.smd.json: line 5, column 19"));
 }
 
 TEST_CASE("every file in tests/data/bad fails with the message its README promises") {

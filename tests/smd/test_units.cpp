@@ -56,10 +56,10 @@ TEST_CASE("streams in mm load in metres") {
 
 TEST_CASE("an unknown unit in a file is an error naming the file and the member") {
     CHECK_THROWS_WITH(smd::read_take(smd::test::data_path("bad/unknown_units.smd.json")),
-                      Contains("unknown_units.smd.json: member 'units': unknown length unit 'ft'"));
+                      Contains("unknown_units.smd.json: line 4, column 12: member 'units': unknown length unit 'ft'"));
     CHECK_THROWS_WITH(smd::parse_stream("{\"format\":\"smd-stream/1\",\"rate_hz\":90,\"units\":\"inch\"}\n", "s.jsonl"),
                       Contains("s.jsonl: line 1: member 'units': unknown length unit 'inch'"));
     CHECK_THROWS_WITH(
         smd::parse_take("{\"format\": \"smd-take/1\", \"rate_hz\": 90, \"units\": 5, \"tracks\": []}", "t.json"),
-        Contains("t.json: member 'units': expected a string, got a number"));
+        Contains("t.json: line 1, column 50: member 'units': expected a string, got a number"));
 }

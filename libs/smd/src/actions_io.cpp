@@ -5,7 +5,7 @@
 #include <smd/error.hpp>
 #include <smd/io.hpp>
 
-#include "json_util.hpp"
+#include <smd/internal/json.hpp>
 
 #include <cmath>
 #include <map>
@@ -138,8 +138,9 @@ Json segment_json(const ActionSegment& segment) {
 } // namespace
 
 ActionList parse_actions(std::string_view text, const std::string& source) {
-    const json::Context ctx(source);
-    const Json doc = json::parse_document(text, source);
+    const json::Document document = json::parse_located(text, source);
+    const json::Context ctx(document);
+    const Json& doc = document.root;
     json::check_format(doc, ctx, kActionsFormat);
     json::reject_unknown(doc, {"format", "take", "library", "tracks", "interactions"}, ctx, "");
     ActionList list;

@@ -4,8 +4,9 @@
 #include <smd/error.hpp>
 #include <smd/io.hpp>
 
-#include "json_util.hpp"
+#include <smd/internal/json.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <cstdio>
@@ -93,17 +94,30 @@ std::string read_text(const std::string& path) {
     if (::fstat(fd, &info) != 0) fail_errno(path, "cannot read", errno);
     if (S_ISDIR(info.st_mode)) fail_errno(path, "cannot read", EISDIR);
     std::string text;
-    if (S_ISREG(info.st_mode) && info.st_size > 0) text.reserve(static_cast<std::size_t>(info.st_size));
-    char buffer[1 << 16];
+    std::size_t size = 0;
+    // A regular file is read straight into its final buffer (one copy); a pipe or device in chunks.
+    if (S_ISREG(info.st_mode) && info.st_size > 0) text.resize(static_cast<std::size_t>(info.st_size));
+    char probe[1 << 16];
     for (;;) {
-        const ssize_t got = ::read(fd, buffer, sizeof buffer);
+        // Reading into the spare buffer first tells the end of a file of the size it had from a pipe
+        // or a file that grew, without growing the string for nothing.
+        const bool full = size == text.size();
+        char* into = full ? probe : text.data() + size;
+        const std::size_t room = full ? sizeof probe : text.size() - size;
+        const ssize_t got = ::read(fd, into, room);
         if (got < 0) {
             if (errno == EINTR) continue;
             fail_errno(path, "cannot read", errno);
         }
         if (got == 0) break;
-        text.append(buffer, static_cast<std::size_t>(got));
+        if (full) {
+            text.resize(size);
+            text.append(probe, static_cast<std::size_t>(got));
+            text.resize(std::max(text.size(), std::min(text.size() * 2, text.size() + (std::size_t{64} << 20))));
+        }
+        size += static_cast<std::size_t>(got);
     }
+    text.resize(size);
     return text;
 }
 

@@ -5,7 +5,7 @@
 #include <smd/error.hpp>
 #include <smd/io.hpp>
 
-#include "json_util.hpp"
+#include <smd/internal/json.hpp>
 
 #include <cmath>
 #include <map>
@@ -231,8 +231,9 @@ Json constraint_json(const Constraint& c) {
 } // namespace
 
 Library parse_library(std::string_view text, const std::string& source) {
-    const json::Context ctx(source);
-    const Json doc = json::parse_document(text, source);
+    const json::Document document = json::parse_located(text, source);
+    const json::Context ctx(document);
+    const Json& doc = document.root;
     json::check_format(doc, ctx, kLibraryFormat);
     Library library;
     if (const Json* actions = json::find(doc, "actions")) {

@@ -5,7 +5,7 @@
 #include <smd/library.hpp>
 #include <smd/take.hpp>
 
-#include "json_util.hpp"
+#include <smd/internal/json.hpp>
 
 #include <algorithm>
 #include <cmath>

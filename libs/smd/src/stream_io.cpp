@@ -6,7 +6,7 @@
 #include <smd/io.hpp>
 #include <smd/units.hpp>
 
-#include "json_util.hpp"
+#include <smd/internal/json.hpp>
 
 #include <algorithm>
 #include <charconv>
@@ -48,17 +48,76 @@ std::vector<Line> non_blank_lines(std::string_view text) {
     return lines;
 }
 
-void read_vector(const Json& record, std::string_view key, double* out, std::size_t n, const json::Context& ctx,
-                 const char* shape) {
-    const Json& value = json::require(record, key, ctx, "");
+// One record line read straight into a sample (no document tree): {"track","t","p","q"}; other
+// members are skipped (records carry nothing a take keeps).
+struct Record {
+    std::string_view track;
+    Sample sample;
+};
+
+void read_vector(json::Reader& reader, std::string_view key, double* out, std::size_t n, const char* shape) {
     const std::string where = json::member_where("", key);
-    if (!value.is_array() || value.size() != n)
-        ctx.fail(where, "expected an array of " + std::to_string(n) + " numbers " + shape);
-    for (std::size_t i = 0; i < n; ++i) {
-        if (!value[i].is_number())
-            ctx.fail(where, "entry " + std::to_string(i) + " is not a number (" + json::compact(value[i]) + ")");
-        out[i] = value[i].get<double>();
+    const std::size_t at = reader.offset();
+    if (reader.peek() != json::Kind::Array)
+        reader.fail("expected an array of " + std::to_string(n) + " numbers " + shape, where);
+    reader.begin_array();
+    std::size_t k = 0;
+    while (reader.next_element()) {
+        if (reader.peek() != json::Kind::Number) {
+            const std::size_t entry_at = reader.offset();
+            const std::string_view raw = reader.skip();
+            reader.fail_at(entry_at,
+                           "entry " + std::to_string(k) + " is not a number (" + std::string(raw.substr(0, 40)) + ")",
+                           where);
+        }
+        const double value = reader.number();
+        if (k < n) out[k] = value;
+        ++k;
     }
+    if (k != n) reader.fail_at(at, "expected an array of " + std::to_string(n) + " numbers " + shape, where);
+}
+
+Record read_record(json::Reader& reader, std::string& track_buffer) {
+    Record record;
+    if (reader.peek() != json::Kind::Object)
+        reader.fail(std::string("expected an object, got ") + json::kind_name(reader.peek()), "record");
+    const std::size_t start = reader.offset();
+    reader.begin_object();
+    bool has_track = false;
+    bool has_t = false;
+    bool has_p = false;
+    bool has_q = false;
+    double p[3] = {};
+    double q[4] = {};
+    std::string_view key;
+    while (reader.next_member(key)) {
+        if (key == "track") {
+            if (reader.peek() != json::Kind::String)
+                reader.fail(std::string("expected a string, got ") + json::kind_name(reader.peek()), "member 'track'");
+            track_buffer.assign(reader.string());
+            has_track = true;
+        } else if (key == "t") {
+            if (reader.peek() != json::Kind::Number)
+                reader.fail(std::string("expected a number, got ") + json::kind_name(reader.peek()), "member 't'");
+            record.sample.t = reader.number();
+            has_t = true;
+        } else if (key == "p") {
+            read_vector(reader, "p", p, 3, "[x, y, z]");
+            has_p = true;
+        } else if (key == "q") {
+            read_vector(reader, "q", q, 4, "[w, x, y, z]");
+            has_q = true;
+        } else {
+            reader.skip();
+        }
+    }
+    reader.finish();
+    for (const auto& [present, name] : {std::pair{has_track, "track"}, {has_t, "t"}, {has_p, "p"}, {has_q, "q"}})
+        if (!present) reader.fail_at(start, std::string("missing member '") + name + "'", "");
+    record.track = track_buffer;
+    record.sample.p = glm::dvec3(p[0], p[1], p[2]);
+    record.sample.q = glm::dquat(q[0], q[1], q[2], q[3]);
+    return record;
 }
 
 // validate_take names "track 'id', sample i"; in a capture the line of that record is what a person
@@ -104,8 +163,9 @@ StreamReadResult parse_stream(std::string_view text, const std::string& source, 
     StreamReadResult result;
     Take& take = result.take;
     const Line& header_line = lines.front();
-    const json::Context header_ctx(source, header_line.number);
-    const Json header = json::parse_document(header_line.text, source, header_line.number);
+    const json::Document header_document = json::parse_located(header_line.text, source, header_line.number);
+    const json::Context header_ctx(header_document);
+    const Json& header = header_document.root;
     json::check_format(header, header_ctx, kStreamFormat);
     take.rate_hz = json::get_number(json::require(header, "rate_hz", header_ctx, ""), header_ctx, "member 'rate_hz'");
     take.device = json::optional_string(header, "device", header_ctx, "");
@@ -118,7 +178,7 @@ StreamReadResult parse_stream(std::string_view text, const std::string& source, 
             header_ctx.fail("member 'units'", e.message());
         }
     }
-    std::map<std::string, std::size_t> index; // track id → position in take.tracks
+    std::map<std::string, std::size_t, std::less<>> index; // track id → position in take.tracks
     if (const Json* tracks = json::find(header, "tracks")) {
         json::expect_array(*tracks, header_ctx, "member 'tracks'");
         for (std::size_t i = 0; i < tracks->size(); ++i) {
@@ -137,36 +197,30 @@ StreamReadResult parse_stream(std::string_view text, const std::string& source, 
     take.extra_json = json::collect_extras(header, {"format", "rate_hz", "device", "units", "tracks"});
 
     std::vector<std::vector<std::size_t>> sample_lines; // per track, the line of each sample
+    std::string track_buffer;
     for (std::size_t n = 1; n < lines.size(); ++n) {
         const Line& line = lines[n];
-        const json::Context ctx(source, line.number);
-        Json record;
-        if (auto failure = json::try_parse(line.text, record)) {
-            if (n + 1 == lines.size() && !line.terminated) {
+        json::Reader reader(line.text, source, line.number, json::Limits{json::kMaxDepth});
+        Record record;
+        try {
+            record = read_record(reader, track_buffer);
+        } catch (const Error& e) {
+            const bool syntax = e.message().rfind("syntax error", 0) == 0;
+            if (syntax && n + 1 == lines.size() && !line.terminated) {
                 result.truncated_last_line = true;
                 result.warnings.push_back(format_location(Location{source, line.number, {}, {}}) +
                                           ": truncated last record ignored");
                 break;
             }
-            Location location{source, line.number, {}, {}};
-            if (failure->positioned) location.column = failure->column;
-            throw Error(std::move(location), failure->message);
+            throw;
         }
-        json::expect_object(record, ctx, "record");
-        const std::string id = json::get_string(json::require(record, "track", ctx, ""), ctx, "member 'track'");
-        Sample s;
-        s.t = json::get_number(json::require(record, "t", ctx, ""), ctx, "member 't'");
-        double p[3];
-        double q[4];
-        read_vector(record, "p", p, 3, ctx, "[x, y, z]");
-        read_vector(record, "q", q, 4, ctx, "[w, x, y, z]");
-        s.p = glm::dvec3(p[0], p[1], p[2]);
+        Sample& s = record.sample;
         if (per_metre != 1.0) s.p /= per_metre;
-        s.q = glm::dquat(q[0], q[1], q[2], q[3]);
-        auto [it, added] = index.emplace(id, take.tracks.size());
-        if (added) {
+        auto it = index.find(record.track);
+        if (it == index.end()) {
+            it = index.emplace(std::string(record.track), take.tracks.size()).first;
             Track track;
-            track.id = id;
+            track.id = std::string(record.track);
             take.tracks.push_back(std::move(track));
         }
         take.tracks[it->second].samples.push_back(s);

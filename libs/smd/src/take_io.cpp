@@ -7,10 +7,11 @@
 #include <smd/rotation.hpp>
 #include <smd/units.hpp>
 
-#include "json_util.hpp"
+#include <smd/internal/json.hpp>
 
 #include <algorithm>
 #include <iterator>
+#include <optional>
 
 namespace smd {
 
@@ -23,75 +24,195 @@ constexpr std::string_view kTakeFormat = "smd-take/1";
 
 // Positions are divided by units-per-metre (exactly 100 or 1000) rather than multiplied by 0.01:
 // the division is correctly rounded, so "10" cm is exactly 0.1 m.
-double units_per_metre(const Json& doc, const json::Context& ctx) {
-    const Json* units = json::find(doc, "units");
-    if (!units) return 1.0;
-    const std::string where = "member 'units'";
-    const std::string unit = json::get_string(*units, ctx, where);
+double units_per_metre(std::string_view unit, const json::Reader& reader, std::size_t at) {
     try {
-        return 1.0 / metres_per_unit(unit);
+        return 1.0 / metres_per_unit(std::string(unit));
     } catch (const Error& e) {
-        ctx.fail(where, e.message());
+        reader.fail_at(at, e.message(), "member 'units'");
     }
 }
 
-Track read_track(const Json& value, std::size_t index, double per_metre, const json::Context& ctx) {
-    const std::string at = json::indexed("tracks", index);
-    json::expect_object(value, ctx, at);
-    Track track;
-    track.id = json::get_string(json::require(value, "id", ctx, at), ctx, json::member_where(at, "id"));
-    const std::string name = track.id.empty() ? at : "track '" + track.id + "'";
-    track.character = json::optional_string(value, "character", ctx, name);
-    const std::string orientation = json::optional_string(value, "orientation", ctx, name, "quaternion");
-    const bool euler = orientation == "euler-zyx";
-    if (!euler && orientation != "quaternion")
-        ctx.fail(json::member_where(name, "orientation"),
-                 "unknown orientation '" + orientation + "' (expected quaternion or euler-zyx)");
-    const std::size_t row_length = euler ? 7 : 8;
-    const char* row_shape = euler ? "[t, x, y, z, theta, phi, gamma]" : "[t, x, y, z, qw, qx, qy, qz]";
+std::string read_string(json::Reader& reader, const std::string& where) {
+    if (reader.peek() != json::Kind::String)
+        reader.fail(std::string("expected a string, got ") + json::kind_name(reader.peek()), where);
+    return std::string(reader.string());
+}
 
-    const Json& samples = json::require(value, "samples", ctx, name);
-    json::expect_array(samples, ctx, json::member_where(name, "samples"));
-    track.samples.reserve(samples.size());
+// Rows are streamed straight into the track's samples (no document tree). The orientation member
+// may come after the samples, so a row is stored as read — q holds [qw, qx, qy, qz] or
+// [θ, φ, γ, 0] — and converted when the track is complete; the first row of each length that the
+// orientation could refuse is remembered with its place.
+struct RowShapes {
+    std::optional<std::size_t> first_not_8; // sample index
+    std::size_t not_8_offset = 0;
+    std::size_t not_8_length = 0;
+    std::optional<std::size_t> first_not_7;
+    std::size_t not_7_offset = 0;
+    std::size_t not_7_length = 0;
+};
+
+void read_samples(json::Reader& reader, Track& track, const std::string& name, RowShapes& shapes) {
+    if (reader.peek() != json::Kind::Array)
+        reader.fail(std::string("expected an array, got ") + json::kind_name(reader.peek()),
+                    json::member_where(name, "samples"));
+    const std::size_t array_start = reader.offset();
+    reader.begin_array();
     double row[8] = {};
-    for (std::size_t i = 0; i < samples.size(); ++i) {
-        const Json& item = samples[i];
-        const std::string where = name + ", sample " + std::to_string(i);
-        if (!item.is_array() || item.size() != row_length)
-            ctx.fail(where, "expected a row of " + std::to_string(row_length) + " numbers " + row_shape + ", got " +
-                                (item.is_array() ? std::to_string(item.size()) + " values" : "no array"));
-        for (std::size_t k = 0; k < row_length; ++k) {
-            if (!item[k].is_number())
-                ctx.fail(where, "entry " + std::to_string(k) + " is not a number (" + json::compact(item[k]) + ")");
-            row[k] = item[k].get<double>();
+    std::size_t i = 0;
+    for (; reader.next_element(); ++i) {
+        if (i == 64) {
+            // Reserve from the size of the first rows and what is left of the text: one allocation
+            // for a single-track take instead of doubling (the peak of the growth is 1.5 times the
+            // samples); a take with several tracks gives the spare capacity back below.
+            const double per_row = static_cast<double>(reader.offset() - array_start) / 64.0;
+            const double left = static_cast<double>(reader.text().size() - reader.offset());
+            track.samples.reserve(64 + static_cast<std::size_t>(left / std::max(per_row, 17.0) * 1.02));
         }
-        Sample s;
+        const std::size_t row_start = reader.offset();
+        if (reader.peek() != json::Kind::Array)
+            reader.fail(std::string("expected a row of numbers [t, x, y, z, qw, qx, qy, qz], got no array"),
+                        name + ", sample " + std::to_string(i));
+        const json::Reader::RowResult read = reader.number_row(row, 8);
+        if (read.bad_entry) {
+            const std::string_view raw = reader.skip();
+            reader.fail_at(read.bad_offset,
+                           "entry " + std::to_string(*read.bad_entry) + " is not a number (" +
+                               std::string(raw.substr(0, 40)) + (raw.size() > 40 ? "…" : "") + ")",
+                           name + ", sample " + std::to_string(i));
+        }
+        const std::size_t k = read.count;
+        if (k != 8 && !shapes.first_not_8) {
+            shapes.first_not_8 = i;
+            shapes.not_8_offset = row_start;
+            shapes.not_8_length = k;
+        }
+        if (k != 7 && !shapes.first_not_7) {
+            shapes.first_not_7 = i;
+            shapes.not_7_offset = row_start;
+            shapes.not_7_length = k;
+        }
+        Sample& s = track.samples.emplace_back();
         s.t = row[0];
         s.p = glm::dvec3(row[1], row[2], row[3]);
-        if (per_metre != 1.0) s.p /= per_metre;
-        s.q = euler ? quat_from_euler_zyx(row[4], row[5], row[6]) : glm::dquat(row[4], row[5], row[6], row[7]);
-        track.samples.push_back(s);
+        s.q = glm::dquat(row[4], row[5], row[6], k >= 8 ? row[7] : 0.0);
     }
-    track.extra_json = json::collect_extras(value, {"id", "character", "orientation", "samples"});
+    if (track.samples.capacity() > track.samples.size() + track.samples.size() / 4 + 1024)
+        track.samples.shrink_to_fit();
+}
+
+Track read_track(json::Reader& reader, std::size_t index) {
+    const std::string at = json::indexed("tracks", index);
+    if (reader.peek() != json::Kind::Object)
+        reader.fail(std::string("expected an object, got ") + json::kind_name(reader.peek()), at);
+    const std::size_t track_start = reader.offset();
+    reader.begin_object();
+    Track track;
+    bool has_id = false;
+    bool has_samples = false;
+    std::string orientation = "quaternion";
+    std::size_t orientation_at = 0;
+    RowShapes shapes;
+    Json extras = Json::object();
+    std::string_view key;
+    auto name = [&] { return track.id.empty() ? at : "track '" + track.id + "'"; };
+    while (reader.next_member(key)) {
+        if (key == "id") {
+            track.id = read_string(reader, json::member_where(at, "id"));
+            has_id = true;
+        } else if (key == "character") {
+            track.character = read_string(reader, json::member_where(name(), "character"));
+        } else if (key == "orientation") {
+            orientation_at = reader.offset();
+            orientation = read_string(reader, json::member_where(name(), "orientation"));
+        } else if (key == "samples") {
+            has_samples = true;
+            read_samples(reader, track, name(), shapes);
+        } else {
+            std::string member(key);
+            extras[member] = json::build<Json>(reader);
+        }
+    }
+    if (!has_id) reader.fail_at(track_start, "missing member 'id'", at);
+    const bool euler = orientation == "euler-zyx";
+    if (!euler && orientation != "quaternion")
+        reader.fail_at(orientation_at, "unknown orientation '" + orientation + "' (expected quaternion or euler-zyx)",
+                       json::member_where(name(), "orientation"));
+    if (!has_samples) reader.fail_at(track_start, "missing member 'samples'", name());
+    const auto& bad = euler ? shapes.first_not_7 : shapes.first_not_8;
+    if (bad) {
+        const std::size_t length = euler ? shapes.not_7_length : shapes.not_8_length;
+        reader.fail_at(euler ? shapes.not_7_offset : shapes.not_8_offset,
+                       std::string("expected a row of ") + (euler ? "7" : "8") + " numbers " +
+                           (euler ? "[t, x, y, z, theta, phi, gamma]" : "[t, x, y, z, qw, qx, qy, qz]") + ", got " +
+                           std::to_string(length) + " values",
+                       name() + ", sample " + std::to_string(*bad));
+    }
+    if (euler)
+        for (Sample& s : track.samples)
+            s.q = quat_from_euler_zyx(s.q.w, s.q.x, s.q.y);
+    if (!extras.empty()) track.extra_json = json::compact(extras);
     return track;
 }
 
 } // namespace
 
 Take parse_take(std::string_view text, const std::string& source, const ValidateOptions& options) {
-    const json::Context ctx(source);
-    const Json doc = json::parse_document(text, source);
-    json::check_format(doc, ctx, kTakeFormat);
+    json::Reader reader(text, source, {}, json::Limits{json::kMaxDepth});
+    if (reader.peek() != json::Kind::Object)
+        reader.fail("expected a JSON object with \"format\": \"" + std::string(kTakeFormat) + "\", got " +
+                        json::kind_name(reader.peek()),
+                    "");
+    reader.begin_object();
     Take take;
-    take.rate_hz = json::get_number(json::require(doc, "rate_hz", ctx, ""), ctx, "member 'rate_hz'");
-    const double per_metre = units_per_metre(doc, ctx);
-    take.device = json::optional_string(doc, "device", ctx, "");
-    const Json& tracks = json::require(doc, "tracks", ctx, "");
-    json::expect_array(tracks, ctx, "member 'tracks'");
-    take.tracks.reserve(tracks.size());
-    for (std::size_t i = 0; i < tracks.size(); ++i)
-        take.tracks.push_back(read_track(tracks[i], i, per_metre, ctx));
-    take.extra_json = json::collect_extras(doc, {"format", "rate_hz", "units", "device", "tracks"});
+    bool has_format = false;
+    bool has_rate = false;
+    bool has_tracks = false;
+    double per_metre = 1.0;
+    Json extras = Json::object();
+    std::string_view key;
+    while (reader.next_member(key)) {
+        if (key == "format") {
+            const std::size_t at = reader.offset();
+            const std::string declared = read_string(reader, "member 'format'");
+            if (declared != kTakeFormat) {
+                if (declared.rfind("smd-take/", 0) == 0)
+                    reader.fail_at(at, "unknown format version '" + declared + "' (this build reads " +
+                                           std::string(kTakeFormat) + ")", "");
+                reader.fail_at(at, "format is '" + declared + "', expected " + std::string(kTakeFormat), "");
+            }
+            has_format = true;
+        } else if (key == "rate_hz") {
+            if (reader.peek() != json::Kind::Number)
+                reader.fail(std::string("expected a number, got ") + json::kind_name(reader.peek()), "member 'rate_hz'");
+            take.rate_hz = reader.number();
+            has_rate = true;
+        } else if (key == "units") {
+            const std::size_t at = reader.offset();
+            per_metre = units_per_metre(read_string(reader, "member 'units'"), reader, at);
+        } else if (key == "device") {
+            take.device = read_string(reader, "member 'device'");
+        } else if (key == "tracks") {
+            if (reader.peek() != json::Kind::Array)
+                reader.fail(std::string("expected an array, got ") + json::kind_name(reader.peek()), "member 'tracks'");
+            reader.begin_array();
+            has_tracks = true;
+            for (std::size_t i = 0; reader.next_element(); ++i)
+                take.tracks.push_back(read_track(reader, i));
+        } else {
+            std::string member(key);
+            extras[member] = json::build<Json>(reader);
+        }
+    }
+    reader.finish();
+    const Location top{source, {}, {}, {}};
+    if (!has_format) throw Error(top, "missing member 'format'");
+    if (!has_rate) throw Error(top, "missing member 'rate_hz'");
+    if (!has_tracks) throw Error(top, "missing member 'tracks'");
+    if (per_metre != 1.0)
+        for (Track& track : take.tracks)
+            for (Sample& s : track.samples)
+                s.p /= per_metre;
+    if (!extras.empty()) take.extra_json = json::compact(extras);
     validate_take(take, source, options);
     return take;
 }

@@ -4,7 +4,7 @@
 #include <smd/error.hpp>
 #include <smd/validate.hpp>
 
-#include "json_util.hpp"
+#include <smd/internal/json.hpp>
 
 #include <cmath>
 #include <map>

@@ -16,6 +16,8 @@ struct Location {
     std::optional<std::size_t> line;   // 1-based line (JSON parse errors, JSON Lines records)
     std::optional<std::size_t> column; // 1-based column
     std::string where;                 // a path inside the document: "track 'left', sample 12"
+    std::string pointer = {};          // JSON pointer of the value when known: "/tracks/0/samples/12"
+                                       // (shown only when `where` is empty)
 };
 
 class Error : public std::runtime_error {

@@ -1,8 +1,10 @@
 #pragma once
-// Private helpers shared by the JSON readers and writers of libs/smd (take, stream, library, action
-// list). nlohmann-json stays behind this header: nothing public includes it (DESIGN §2).
+// The reading layer's documents (docs/reading.md): JSON texts built into nlohmann values by the one
+// lexer (json_reader.hpp), typed access that names the place, and the writers' number and layout
+// rules. Internal to the libraries (smd::internal): nothing public includes it (DESIGN §2).
 
 #include <smd/error.hpp>
+#include <smd/internal/json_reader.hpp>
 
 #include <nlohmann/json.hpp>
 
@@ -11,6 +13,8 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <unordered_map>
+#include <vector>
 
 namespace smd::json {
 
@@ -28,6 +32,114 @@ struct ParseFailure {
     bool positioned = true; // false when no position is known (nesting too deep)
 };
 
+// Where each value of a built document starts in its text, by the address of its node (final
+// once the document is built: nodes live in their containers' heap storage, which moving the root
+// does not move). The root is not in the map: its offset is `root`.
+struct Offsets {
+    std::unordered_map<const void*, std::size_t> of;
+    std::size_t root = 0;
+};
+
+// Builds the value the reader is at (any kind) into a J (nlohmann::json or ordered_json), without
+// recursion; numbers keep nlohmann's kinds (unsigned, integer, float), a repeated key keeps its last
+// value. Errors are the reader's (located, bounded by its Limits). With `offsets`, records where
+// every value starts.
+template <class J>
+J build(Reader& reader, Offsets* offsets = nullptr) {
+    struct Open {
+        J* node;
+        std::vector<std::size_t> offsets; // of the children, in reading order (with `offsets`)
+        std::vector<std::string> keys;    // objects: the children's keys, in reading order
+    };
+    J root;
+    std::vector<Open> open; // containers not yet closed, innermost last
+    auto read_into = [&](J& slot) {
+        switch (reader.peek()) {
+        case Kind::Object:
+            reader.begin_object();
+            slot = J::object();
+            open.push_back(Open{&slot, {}, {}});
+            break;
+        case Kind::Array:
+            reader.begin_array();
+            slot = J::array();
+            open.push_back(Open{&slot, {}, {}});
+            break;
+        case Kind::String: slot = std::string(reader.string()); break;
+        case Kind::Number: {
+            const NumberToken token = reader.number_token();
+            if (token.integral && token.is_uint64)
+                slot = token.uint64;
+            else if (token.integral && token.is_int64)
+                slot = token.int64;
+            else
+                slot = token.value;
+            break;
+        }
+        case Kind::Bool: slot = reader.boolean(); break;
+        case Kind::Null:
+            reader.null();
+            slot = nullptr;
+            break;
+        }
+    };
+    // A container's children have their final addresses once it is closed.
+    auto close = [&] {
+        Open& done = open.back();
+        if (offsets) {
+            J& node = *done.node;
+            if (node.is_array()) {
+                for (std::size_t i = 0; i < done.offsets.size(); ++i)
+                    offsets->of[&node[i]] = done.offsets[i];
+            } else {
+                for (std::size_t i = 0; i < done.offsets.size(); ++i)
+                    offsets->of[&*node.find(done.keys[i])] = done.offsets[i]; // a repeated key: the last
+            }
+        }
+        open.pop_back();
+    };
+    if (offsets) offsets->root = reader.offset();
+    read_into(root);
+    if (offsets && !root.is_structured()) offsets->root = reader.offset();
+    std::string_view key;
+    while (!open.empty()) {
+        Open& frame = open.back();
+        J& container = *frame.node;
+        if (container.is_array()) {
+            if (!reader.next_element()) {
+                close();
+                continue;
+            }
+            if (offsets) frame.offsets.push_back(reader.offset());
+            container.push_back(J());
+            read_into(container.back());
+        } else {
+            if (!reader.next_member(key)) {
+                close();
+                continue;
+            }
+            std::string name(key);
+            if (offsets) {
+                frame.offsets.push_back(reader.offset());
+                frame.keys.push_back(name);
+            }
+            read_into(container[std::move(name)]);
+        }
+    }
+    return root;
+}
+
+// A document with the place of each of its values, for readers whose type and range errors name
+// the line and column (Context below). `text` must outlive it.
+struct Document {
+    Json root;
+    Offsets offsets;
+    std::string_view text;
+    std::string source;
+    std::optional<std::size_t> line; // JSON Lines: the file line that `text` is
+};
+Document parse_located(std::string_view text, const std::string& source, std::optional<std::size_t> line = {});
+
 // Parses one JSON document. On failure returns where and why; never throws.
 std::optional<ParseFailure> try_parse(std::string_view text, Json& out);
 
@@ -40,16 +152,23 @@ Json parse_document(std::string_view text, const std::string& source, std::optio
 std::optional<std::string> declared_format(std::string_view text);
 
 // Names one document (and possibly one line of it) in errors.
+// With a Document, errors about a value of it (fail_at, and every typed getter below) also carry its
+// line and column.
 class Context {
 public:
     explicit Context(std::string source, std::optional<std::size_t> line = {})
         : m_source(std::move(source)), m_line(line) {}
+    explicit Context(const Document& document)
+        : m_source(document.source), m_line(document.line), m_document(&document) {}
     [[noreturn]] void fail(const std::string& where, const std::string& message) const;
+    // Located at `value` when it is a value of the Context's document.
+    [[noreturn]] void fail_at(const Json& value, const std::string& where, const std::string& message) const;
     const std::string& source() const noexcept { return m_source; }
 
 private:
     std::string m_source;
     std::optional<std::size_t> m_line;
+    const Document* m_document = nullptr;
 };
 
 // "member 'key'" inside `where` ("" → top level).

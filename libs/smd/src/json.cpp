@@ -1,7 +1,7 @@
-// JSON plumbing shared by the readers and writers of DESIGN §4's formats: parsing with located
-// errors (line and column from nlohmann's byte offset), typed member access that names the place,
+// JSON plumbing shared by the readers and writers of DESIGN §4's formats: documents built by the
+// one lexer (json_reader.hpp) with located errors, typed member access that names the place,
 // unknown members kept verbatim, and the writers' number and layout rules.
-#include "json_util.hpp"
+#include <smd/internal/json.hpp>
 
 #include <algorithm>
 #include <charconv>
@@ -19,147 +19,6 @@ struct LineColumn {
     std::size_t column = 1;
 };
 
-// nlohmann reports the number of characters read, i.e. the 1-based offset of the last one.
-LineColumn line_column(std::string_view text, std::size_t chars_read) {
-    const std::size_t offset = std::min(chars_read == 0 ? 0 : chars_read - 1, text.size());
-    LineColumn at;
-    std::size_t line_start = 0;
-    for (std::size_t i = 0; i < offset; ++i) {
-        if (text[i] == '\n') {
-            ++at.line;
-            line_start = i + 1;
-        }
-    }
-    at.column = offset - line_start + 1;
-    return at;
-}
-
-// "[json.exception.parse_error.101] parse error at line 1, column 10: syntax error while parsing
-// value - invalid literal; last read: '...'" → "syntax error while parsing value - invalid literal".
-std::string short_message(const std::string& what) {
-    std::string message = what;
-    if (const auto bracket = message.find("] ");
-        message.rfind("[json.exception.", 0) == 0 && bracket != std::string::npos)
-        message.erase(0, bracket + 2);
-    if (message.rfind("parse error", 0) == 0) {
-        if (const auto colon = message.find(": "); colon != std::string::npos) message.erase(0, colon + 2);
-    }
-    if (const auto last_read = message.find("; last read:"); last_read != std::string::npos) message.erase(last_read);
-    return message;
-}
-
-// Builds the document through nlohmann's own DOM builder, but keeps the position of a failure, which
-// the plain parse() loses for number overflow (out_of_range.406), and bounds the nesting depth.
-class LocatingSax {
-public:
-    explicit LocatingSax(Json& root) : m_dom(root, false) {}
-
-    bool null() { return m_dom.null(); }
-    bool boolean(bool value) { return m_dom.boolean(value); }
-    bool number_integer(Json::number_integer_t value) { return m_dom.number_integer(value); }
-    bool number_unsigned(Json::number_unsigned_t value) { return m_dom.number_unsigned(value); }
-    bool number_float(Json::number_float_t value, const std::string& text) { return m_dom.number_float(value, text); }
-    bool string(std::string& value) { return m_dom.string(value); }
-    bool binary(Json::binary_t& value) { return m_dom.binary(value); }
-    bool start_object(std::size_t size) { return enter() && m_dom.start_object(size); }
-    bool key(std::string& value) { return m_dom.key(value); }
-    bool end_object() { return leave() && m_dom.end_object(); }
-    bool start_array(std::size_t size) { return enter() && m_dom.start_array(size); }
-    bool end_array() { return leave() && m_dom.end_array(); }
-
-    template <class Exception>
-    bool parse_error(std::size_t position, const std::string& token, const Exception& exception) {
-        m_failed = true;
-        m_position = position;
-        if (exception.id == 406) { // number overflow: the token is the number
-            m_message = "non-finite number '" + token + "'";
-            m_token_length = token.size();
-        } else {
-            m_message = short_message(exception.what());
-        }
-        return false;
-    }
-
-    bool failed() const noexcept { return m_failed; }
-    bool too_deep() const noexcept { return m_too_deep; }
-    std::size_t position() const noexcept { return m_position; }
-    std::size_t token_length() const noexcept { return m_token_length; }
-    const std::string& message() const noexcept { return m_message; }
-
-private:
-    bool enter() {
-        if (++m_depth <= kMaxDepth) return true;
-        m_too_deep = true;
-        return false;
-    }
-    bool leave() {
-        --m_depth;
-        return true;
-    }
-
-    nlohmann::detail::json_sax_dom_parser<Json> m_dom;
-    std::size_t m_depth = 0;
-    bool m_failed = false;
-    bool m_too_deep = false;
-    std::size_t m_position = 0;
-    std::size_t m_token_length = 0;
-    std::string m_message;
-};
-
-// Stops at the top-level "format" string.
-class FormatSax {
-public:
-    bool null() { return scalar(); }
-    bool boolean(bool) { return scalar(); }
-    bool number_integer(Json::number_integer_t) { return scalar(); }
-    bool number_unsigned(Json::number_unsigned_t) { return scalar(); }
-    bool number_float(Json::number_float_t, const std::string&) { return scalar(); }
-    bool string(std::string& value) {
-        if (m_depth == 1 && m_at_format) {
-            m_format = value;
-            return false;
-        }
-        return scalar();
-    }
-    bool binary(Json::binary_t&) { return scalar(); }
-    bool start_object(std::size_t) {
-        m_at_format = false;
-        return ++m_depth <= kMaxDepth;
-    }
-    bool key(std::string& value) {
-        if (m_depth == 1) m_at_format = value == "format";
-        return true;
-    }
-    bool end_object() { return leave(); }
-    bool start_array(std::size_t) {
-        if (m_depth == 0) return false; // a top-level array declares nothing
-        m_at_format = false;
-        return ++m_depth <= kMaxDepth;
-    }
-    bool end_array() { return leave(); }
-    template <class Exception>
-    bool parse_error(std::size_t, const std::string&, const Exception&) {
-        return false;
-    }
-
-    const std::optional<std::string>& format() const noexcept { return m_format; }
-
-private:
-    bool scalar() {
-        m_at_format = false;
-        return m_depth > 0;
-    }
-    bool leave() {
-        --m_depth;
-        m_at_format = false;
-        return m_depth > 0; // the first value is over
-    }
-
-    std::size_t m_depth = 0;
-    bool m_at_format = false;
-    std::optional<std::string> m_format;
-};
-
 std::string type_name(const Json& value) {
     if (value.is_null()) return "null";
     if (value.is_boolean()) return "a boolean";
@@ -171,7 +30,7 @@ std::string type_name(const Json& value) {
 }
 
 [[noreturn]] void wrong_type(const Json& value, const Context& ctx, const std::string& where, const char* expected) {
-    ctx.fail(where, std::string("expected ") + expected + ", got " + type_name(value));
+    ctx.fail_at(value, where, std::string("expected ") + expected + ", got " + type_name(value));
 }
 
 bool contains(std::initializer_list<std::string_view> list, std::string_view key) {
@@ -222,47 +81,74 @@ constexpr std::size_t kLineWidth = 100;
 } // namespace
 
 std::optional<ParseFailure> try_parse(std::string_view text, Json& out) {
-    out = Json();
-    LocatingSax sax(out);
-    const bool ok = Json::sax_parse(text.data(), text.data() + text.size(), &sax);
-    if (ok && !sax.failed() && !sax.too_deep()) return std::nullopt;
-    ParseFailure failure;
-    if (sax.too_deep()) {
-        failure.message = "nesting deeper than " + std::to_string(kMaxDepth) + " levels";
-        failure.positioned = false;
+    try {
+        out = parse_document(text, std::string());
+        return std::nullopt;
+    } catch (const Error& e) {
         out = Json();
+        ParseFailure failure;
+        failure.line = e.location().line.value_or(1);
+        failure.column = e.location().column.value_or(1);
+        failure.message = e.message();
         return failure;
     }
-    const LineColumn at = line_column(text, sax.position());
-    failure.line = at.line;
-    failure.column = at.column;
-    if (sax.token_length() > 0 && at.column > sax.token_length()) failure.column = at.column - sax.token_length() + 1;
-    failure.message = sax.message();
-    out = Json();
-    return failure;
 }
 
 Json parse_document(std::string_view text, const std::string& source, std::optional<std::size_t> line) {
-    Json doc;
-    if (auto failure = try_parse(text, doc)) {
-        Location location{source, line, {}, {}};
-        if (failure->positioned) {
-            if (!line) location.line = failure->line;
-            location.column = failure->column;
-        }
-        throw Error(std::move(location), failure->message);
-    }
+    Reader reader(text, source, line, Limits{kMaxDepth});
+    Json doc = build<Json>(reader);
+    reader.finish();
     return doc;
 }
 
+Document parse_located(std::string_view text, const std::string& source, std::optional<std::size_t> line) {
+    Reader reader(text, source, line, Limits{kMaxDepth});
+    Document document;
+    document.root = build<Json>(reader, &document.offsets);
+    reader.finish();
+    document.text = text;
+    document.source = source;
+    document.line = line;
+    return document;
+}
+
 std::optional<std::string> declared_format(std::string_view text) {
-    FormatSax sax;
-    Json::sax_parse(text.data(), text.data() + text.size(), &sax, nlohmann::detail::input_format_t::json, false);
-    return sax.format();
+    try {
+        Reader reader(text, std::string(), {}, Limits{kMaxDepth});
+        reader.begin_object();
+        std::string_view key;
+        while (reader.next_member(key)) {
+            if (key == "format") {
+                if (reader.peek() != Kind::String) return std::nullopt;
+                return std::string(reader.string());
+            }
+            reader.skip();
+        }
+    } catch (const Error&) {
+    }
+    return std::nullopt;
 }
 
 void Context::fail(const std::string& where, const std::string& message) const {
     throw Error(Location{m_source, m_line, {}, where}, message);
+}
+
+void Context::fail_at(const Json& value, const std::string& where, const std::string& message) const {
+    if (m_document) {
+        std::optional<std::size_t> offset;
+        if (&value == &m_document->root) {
+            offset = m_document->offsets.root;
+        } else if (const auto it = m_document->offsets.of.find(&value); it != m_document->offsets.of.end()) {
+            offset = it->second;
+        }
+        if (offset) {
+            Location at = text_location(m_source, m_document->text, *offset);
+            if (m_line) at.line = *m_line + (*at.line - 1);
+            at.where = where;
+            throw Error(std::move(at), message);
+        }
+    }
+    fail(where, message);
 }
 
 std::string member_where(const std::string& where, std::string_view key) {
@@ -283,17 +169,17 @@ std::string indexed(std::string_view array, std::size_t index, const std::string
 
 void check_format(const Json& doc, const Context& ctx, std::string_view expected) {
     if (!doc.is_object())
-        ctx.fail("",
-                 "expected a JSON object with \"format\": \"" + std::string(expected) + "\", got " + type_name(doc));
+        ctx.fail_at(doc, "",
+                    "expected a JSON object with \"format\": \"" + std::string(expected) + "\", got " + type_name(doc));
     const Json* format = find(doc, "format");
-    if (!format) ctx.fail("", "missing member 'format'");
+    if (!format) ctx.fail_at(doc, "", "missing member 'format'");
     if (!format->is_string()) wrong_type(*format, ctx, "member 'format'", "a string");
     const std::string& declared = format->get_ref<const std::string&>();
     if (declared == expected) return;
     const std::string family(expected.substr(0, expected.find('/') + 1));
     if (declared.rfind(family, 0) == 0)
-        ctx.fail("", "unknown format version '" + declared + "' (this build reads " + std::string(expected) + ")");
-    ctx.fail("", "format is '" + declared + "', expected " + std::string(expected));
+        ctx.fail_at(*format, "", "unknown format version '" + declared + "' (this build reads " + std::string(expected) + ")");
+    ctx.fail_at(*format, "", "format is '" + declared + "', expected " + std::string(expected));
 }
 
 const Json& expect_object(const Json& value, const Context& ctx, const std::string& where) {
@@ -314,7 +200,7 @@ const Json* find(const Json& object, std::string_view key) {
 
 const Json& require(const Json& object, std::string_view key, const Context& ctx, const std::string& where) {
     const Json* value = find(object, key);
-    if (!value) ctx.fail(where, "missing member '" + std::string(key) + "'");
+    if (!value) ctx.fail_at(object, where, "missing member '" + std::string(key) + "'");
     return *value;
 }
 
@@ -325,7 +211,7 @@ std::string get_string(const Json& value, const Context& ctx, const std::string&
 
 std::string get_nonempty_string(const Json& value, const Context& ctx, const std::string& where) {
     std::string text = get_string(value, ctx, where);
-    if (text.empty()) ctx.fail(where, "must not be empty");
+    if (text.empty()) ctx.fail_at(value, where, "must not be empty");
     return text;
 }
 
@@ -336,7 +222,7 @@ double get_number(const Json& value, const Context& ctx, const std::string& wher
 
 double get_finite(const Json& value, const Context& ctx, const std::string& where) {
     const double number_value = get_number(value, ctx, where);
-    if (!std::isfinite(number_value)) ctx.fail(where, "non-finite value");
+    if (!std::isfinite(number_value)) ctx.fail_at(value, where, "non-finite value");
     return number_value;
 }
 
@@ -350,7 +236,7 @@ std::size_t get_index(const Json& value, const Context& ctx, const std::string& 
     if (value.is_number_integer()) {
         const auto signed_value = value.get<std::int64_t>();
         if (signed_value >= 0) return static_cast<std::size_t>(signed_value);
-        ctx.fail(where, "expected a non-negative integer, got " + std::to_string(signed_value));
+        ctx.fail_at(value, where, "expected a non-negative integer, got " + std::to_string(signed_value));
     }
     wrong_type(value, ctx, where, "a non-negative integer");
 }
@@ -358,7 +244,7 @@ std::size_t get_index(const Json& value, const Context& ctx, const std::string& 
 int get_small_int(const Json& value, const Context& ctx, const std::string& where) {
     const std::size_t index = get_index(value, ctx, where);
     if (index > static_cast<std::size_t>(INT_MAX))
-        ctx.fail(where, "integer " + std::to_string(index) + " is too large");
+        ctx.fail_at(value, where, "integer " + std::to_string(index) + " is too large");
     return static_cast<int>(index);
 }
 
@@ -384,7 +270,7 @@ std::string collect_extras(const Json& object, std::initializer_list<std::string
 void reject_unknown(const Json& object, std::initializer_list<std::string_view> known, const Context& ctx,
                     const std::string& where) {
     for (const auto& [key, value] : object.items())
-        if (!contains(known, key)) ctx.fail(where, "unknown member '" + key + "'");
+        if (!contains(known, key)) ctx.fail_at(value, where, "unknown member '" + key + "'");
 }
 
 std::string number(double value) {
