@@ -337,6 +337,45 @@ TEST_CASE("write_take then read_take round trips through a file") {
     CHECK(smd::read_any_take(dir + "/t.smd.json").tracks.size() == take.tracks.size());
 }
 
+TEST_CASE("large files are read through a mapping: the same take as from the text, streams too") {
+    // Files of 64 KiB and more are mapped rather than copied (file_text.hpp); a take of several
+    // tracks also exercises the reader's reservation from the first rows.
+    const std::string dir = smd::test::scratch_dir("mapped_take");
+    smd::Take take = random_take(7);
+    std::mt19937_64 rng(7);
+    for (int k = 0; take.tracks.size() < 6; ++k) {
+        smd::Track copy = take.tracks.front();
+        copy.id = "extra-" + std::to_string(k);
+        take.tracks.push_back(copy);
+    }
+    for (smd::Track& track : take.tracks)
+        while (track.samples.size() < 500) {
+            smd::Sample s = track.samples.back();
+            s.t = std::nextafter(s.t, 1e308) + 0.01;
+            s.q = smd::test::random_rotation(rng);
+            track.samples.push_back(s);
+        }
+    std::size_t samples = 0;
+    for (const smd::Track& track : take.tracks) samples += track.samples.size();
+    const std::string text = smd::format_take(take);
+    REQUIRE(text.size() >= std::size_t{1} << 16);
+    smd::write_take(take, dir + "/big.smd.json");
+    require_same_take(take, smd::read_take(dir + "/big.smd.json"));
+    require_same_take(take, smd::read_any_take(dir + "/big.smd.json"));
+    smd::write_stream(take, dir + "/big.smd.jsonl");
+    const smd::StreamReadResult stream = smd::read_stream(dir + "/big.smd.jsonl");
+    CHECK(stream.records == samples);
+    require_same_take(take, smd::read_any_take(dir + "/big.smd.jsonl"));
+    // A mapped file with an error still names itself and the place.
+    std::string broken = text;
+    broken.replace(broken.rfind("]"), 1, "x");
+    {
+        std::ofstream out(dir + "/broken.smd.json", std::ios::binary);
+        out << broken;
+    }
+    CHECK_THROWS_WITH(smd::read_take(dir + "/broken.smd.json"), Contains("broken.smd.json: line ") && Contains("syntax error"));
+}
+
 TEST_CASE("detect_format reads the declared format and never throws") {
     CHECK(smd::detect_format(slurp(smd::test::data_path("golden/take.smd.json"))) == smd::Format::Take);
     CHECK(smd::detect_format(slurp(smd::test::data_path("golden/stream.smd.jsonl"))) == smd::Format::Stream);

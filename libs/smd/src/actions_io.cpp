@@ -5,6 +5,7 @@
 #include <smd/error.hpp>
 #include <smd/io.hpp>
 
+#include <smd/internal/file_text.hpp>
 #include <smd/internal/json.hpp>
 
 #include <cmath>
@@ -180,7 +181,7 @@ ActionList parse_actions(std::string_view text, const std::string& source) {
     return list;
 }
 
-ActionList read_actions(const std::string& path) { return parse_actions(read_text(path), display_name(path)); }
+ActionList read_actions(const std::string& path) { return parse_actions(internal::FileText(path).view(), display_name(path)); }
 
 std::string format_actions(const ActionList& list) {
     Json doc = Json::object();

@@ -4,6 +4,7 @@
 #include <smd/error.hpp>
 #include <smd/io.hpp>
 
+#include <smd/internal/file_text.hpp>
 #include <smd/internal/json.hpp>
 
 #include <algorithm>
@@ -17,6 +18,7 @@
 #include <utility>
 
 #include <fcntl.h>
+#include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -120,6 +122,40 @@ std::string read_text(const std::string& path) {
     text.resize(size);
     return text;
 }
+
+namespace internal {
+
+FileText::FileText(const std::string& path) {
+    if (path != "-" && !path.empty()) {
+        int fd = -1;
+        do {
+            fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+        } while (fd < 0 && errno == EINTR);
+        if (fd < 0) fail_errno(path, "cannot open", errno);
+        const Descriptor file(fd);
+        struct stat info {};
+        if (::fstat(fd, &info) != 0) fail_errno(path, "cannot read", errno);
+        if (S_ISDIR(info.st_mode)) fail_errno(path, "cannot read", EISDIR);
+        // Small files are read: a mapping costs more than it saves below a few pages.
+        if (S_ISREG(info.st_mode) && info.st_size >= (1 << 16)) {
+            const auto size = static_cast<std::size_t>(info.st_size);
+            void* map = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
+            if (map != MAP_FAILED) {
+                ::madvise(map, size, MADV_SEQUENTIAL);
+                m_map = static_cast<const char*>(map);
+                m_size = size;
+                return;
+            }
+        }
+    }
+    m_text = read_text(path);
+}
+
+FileText::~FileText() {
+    if (m_map) ::munmap(const_cast<char*>(m_map), m_size);
+}
+
+} // namespace internal
 
 void write_text_atomic(const std::string& path, std::string_view content) {
     if (path == "-") {

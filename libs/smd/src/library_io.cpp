@@ -5,6 +5,7 @@
 #include <smd/error.hpp>
 #include <smd/io.hpp>
 
+#include <smd/internal/file_text.hpp>
 #include <smd/internal/json.hpp>
 
 #include <cmath>
@@ -266,7 +267,7 @@ Library parse_library(std::string_view text, const std::string& source) {
     return library;
 }
 
-Library read_library(const std::string& path) { return parse_library(read_text(path), display_name(path)); }
+Library read_library(const std::string& path) { return parse_library(internal::FileText(path).view(), display_name(path)); }
 
 std::string format_library(const Library& library) {
     Json doc = Json::object();

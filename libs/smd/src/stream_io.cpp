@@ -6,6 +6,7 @@
 #include <smd/io.hpp>
 #include <smd/units.hpp>
 
+#include <smd/internal/file_text.hpp>
 #include <smd/internal/json.hpp>
 
 #include <algorithm>
@@ -237,7 +238,7 @@ StreamReadResult parse_stream(std::string_view text, const std::string& source, 
 }
 
 StreamReadResult read_stream(const std::string& path, const ValidateOptions& options) {
-    return parse_stream(read_text(path), display_name(path), options);
+    return parse_stream(internal::FileText(path).view(), display_name(path), options);
 }
 
 std::string format_stream_header(const Take& take) {
@@ -281,7 +282,8 @@ void write_stream(const Take& take, const std::string& path) { write_text_atomic
 
 Take read_any_take(const std::string& path, const ValidateOptions& options) {
     const std::string source = display_name(path);
-    const std::string text = read_text(path);
+    const internal::FileText file(path);
+    const std::string_view text = file.view();
     const std::optional<std::string> declared = json::declared_format(text);
     if (declared && declared->rfind("smd-take/", 0) == 0) return parse_take(text, source, options);
     if (declared && declared->rfind("smd-stream/", 0) == 0) return parse_stream(text, source, options).take;

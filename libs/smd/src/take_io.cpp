@@ -7,6 +7,7 @@
 #include <smd/rotation.hpp>
 #include <smd/units.hpp>
 
+#include <smd/internal/file_text.hpp>
 #include <smd/internal/json.hpp>
 
 #include <algorithm>
@@ -218,7 +219,7 @@ Take parse_take(std::string_view text, const std::string& source, const Validate
 }
 
 Take read_take(const std::string& path, const ValidateOptions& options) {
-    return parse_take(read_text(path), display_name(path), options);
+    return parse_take(internal::FileText(path).view(), display_name(path), options);
 }
 
 std::string format_take(const Take& take) {
