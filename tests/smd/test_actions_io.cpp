@@ -195,7 +195,7 @@ TEST_CASE("bad action list: ranges, effort, members") {
         smd::parse_actions(
             R"({"format": "smd-actions/1", "tracks": [], "interactions": [{"interaction": "K", "tracks": ["a", 3], "t0": 0, "t1": 1}]})",
             "k.json"),
-        Contains("k.json: interactions[0] 'K', member 'tracks'[1]: expected a string"));
+        Contains("k.json: line 1, column 97: interactions[0] 'K', member 'tracks'[1]: expected a string"));
     CHECK_THROWS_WITH(smd::parse_actions(R"({"format": "smd-actions/1"})", "n.json"),
                       Contains("n.json: line 1, column 1: missing member 'tracks'"));
 }

@@ -257,3 +257,37 @@ TEST_CASE("json reader: a JSON Lines record reports the file's line") {
         CHECK(e.location().column == 7u);
     }
 }
+
+TEST_CASE("json reader: a located document names the line of every value, however its objects grew") {
+    // Members added after an object's first ones make ordered_json copy its member list: values
+    // inside earlier members must still be found at their final addresses.
+    std::string text = "{\n  \"stages\": {\"a\": [1, {\"deep\": \"x\"}]},\n";
+    for (int i = 0; i < 40; ++i) text += "  \"m" + std::to_string(i) + "\": {\"v\": [" + std::to_string(i) + "]},\n";
+    text += "  \"last\": true\n}";
+    const smd::json::Document document = smd::json::parse_located(text, "g.json");
+    const smd::json::Context ctx(document);
+    const smd::json::Json& deep = document.root["stages"]["a"][1]["deep"];
+    try {
+        smd::json::get_number(deep, ctx, "stages a[1] deep");
+        FAIL("accepted");
+    } catch (const smd::Error& e) {
+        CHECK(std::string(e.what()) == "g.json: line 2, column 32: stages a[1] deep: expected a number, got a string");
+    }
+    for (int i = 0; i < 40; ++i) {
+        const smd::json::Json& v = document.root["m" + std::to_string(i)]["v"][0];
+        try {
+            smd::json::get_string(v, ctx, "v");
+            FAIL("accepted");
+        } catch (const smd::Error& e) {
+            CHECK(e.location().line == static_cast<std::size_t>(3 + i));
+            CHECK(e.location().column == (i < 10 ? 16u : 17u));
+        }
+    }
+    try {
+        smd::json::get_number(document.root, ctx, "");
+        FAIL("accepted");
+    } catch (const smd::Error& e) {
+        CHECK(e.location().line == 1u);
+        CHECK(e.location().column == 1u);
+    }
+}

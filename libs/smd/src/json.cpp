@@ -101,17 +101,6 @@ Json parse_document(std::string_view text, const std::string& source, std::optio
     return doc;
 }
 
-Document parse_located(std::string_view text, const std::string& source, std::optional<std::size_t> line) {
-    Reader reader(text, source, line, Limits{kMaxDepth});
-    Document document;
-    document.root = build<Json>(reader, &document.offsets);
-    reader.finish();
-    document.text = text;
-    document.source = source;
-    document.line = line;
-    return document;
-}
-
 std::optional<std::string> declared_format(std::string_view text) {
     try {
         Reader reader(text, std::string(), {}, Limits{kMaxDepth});
@@ -133,16 +122,16 @@ void Context::fail(const std::string& where, const std::string& message) const {
     throw Error(Location{m_source, m_line, {}, where}, message);
 }
 
-void Context::fail_at(const Json& value, const std::string& where, const std::string& message) const {
-    if (m_document) {
+void Context::fail_at_node(const void* node, const std::string& where, const std::string& message) const {
+    if (m_offsets) {
         std::optional<std::size_t> offset;
-        if (&value == &m_document->root) {
-            offset = m_document->offsets.root;
-        } else if (const auto it = m_document->offsets.of.find(&value); it != m_document->offsets.of.end()) {
+        if (node == m_root) {
+            offset = m_offsets->root;
+        } else if (const auto it = m_offsets->of.find(node); it != m_offsets->of.end()) {
             offset = it->second;
         }
         if (offset) {
-            Location at = text_location(m_source, m_document->text, *offset);
+            Location at = text_location(m_source, m_text, *offset);
             if (m_line) at.line = *m_line + (*at.line - 1);
             at.where = where;
             throw Error(std::move(at), message);
@@ -285,6 +274,20 @@ std::string number(double value) {
 }
 
 std::string quote(std::string_view text) {
+    // Plain printable ASCII (names, ids, most paths) needs no escaping: written as is. Anything else
+    // goes through nlohmann's serializer, whose escapes and U+FFFD replacement the files always had.
+    const bool plain = std::all_of(text.begin(), text.end(), [](char c) {
+        const auto byte = static_cast<unsigned char>(c);
+        return byte >= 0x20 && byte < 0x7F && c != '"' && c != '\\';
+    });
+    if (plain) {
+        std::string out;
+        out.reserve(text.size() + 2);
+        out += '"';
+        out += text;
+        out += '"';
+        return out;
+    }
     return Json(std::string(text)).dump(-1, ' ', false, Json::error_handler_t::replace);
 }
 

@@ -32,9 +32,8 @@ struct ParseFailure {
     bool positioned = true; // false when no position is known (nesting too deep)
 };
 
-// Where each value of a built document starts in its text, by the address of its node (final
-// once the document is built: nodes live in their containers' heap storage, which moving the root
-// does not move). The root is not in the map: its offset is `root`.
+// Where each value of a built document starts in its text, by the address of its node. The root
+// is not in the map (its address changes when the document moves): its offset is `root`.
 struct Offsets {
     std::unordered_map<const void*, std::size_t> of;
     std::size_t root = 0;
@@ -42,28 +41,22 @@ struct Offsets {
 
 // Builds the value the reader is at (any kind) into a J (nlohmann::json or ordered_json), without
 // recursion; numbers keep nlohmann's kinds (unsigned, integer, float), a repeated key keeps its last
-// value. Errors are the reader's (located, bounded by its Limits). With `offsets`, records where
-// every value starts.
+// value. Errors are the reader's (located, bounded by its Limits).
 template <class J>
-J build(Reader& reader, Offsets* offsets = nullptr) {
-    struct Open {
-        J* node;
-        std::vector<std::size_t> offsets; // of the children, in reading order (with `offsets`)
-        std::vector<std::string> keys;    // objects: the children's keys, in reading order
-    };
+J build(Reader& reader) {
     J root;
-    std::vector<Open> open; // containers not yet closed, innermost last
+    std::vector<J*> open; // containers not yet closed, innermost last
     auto read_into = [&](J& slot) {
         switch (reader.peek()) {
         case Kind::Object:
             reader.begin_object();
             slot = J::object();
-            open.push_back(Open{&slot, {}, {}});
+            open.push_back(&slot);
             break;
         case Kind::Array:
             reader.begin_array();
             slot = J::array();
-            open.push_back(Open{&slot, {}, {}});
+            open.push_back(&slot);
             break;
         case Kind::String: slot = std::string(reader.string()); break;
         case Kind::Number: {
@@ -83,47 +76,23 @@ J build(Reader& reader, Offsets* offsets = nullptr) {
             break;
         }
     };
-    // A container's children have their final addresses once it is closed.
-    auto close = [&] {
-        Open& done = open.back();
-        if (offsets) {
-            J& node = *done.node;
-            if (node.is_array()) {
-                for (std::size_t i = 0; i < done.offsets.size(); ++i)
-                    offsets->of[&node[i]] = done.offsets[i];
-            } else {
-                for (std::size_t i = 0; i < done.offsets.size(); ++i)
-                    offsets->of[&*node.find(done.keys[i])] = done.offsets[i]; // a repeated key: the last
-            }
-        }
-        open.pop_back();
-    };
-    if (offsets) offsets->root = reader.offset();
     read_into(root);
-    if (offsets && !root.is_structured()) offsets->root = reader.offset();
     std::string_view key;
     while (!open.empty()) {
-        Open& frame = open.back();
-        J& container = *frame.node;
+        J& container = *open.back();
         if (container.is_array()) {
             if (!reader.next_element()) {
-                close();
+                open.pop_back();
                 continue;
             }
-            if (offsets) frame.offsets.push_back(reader.offset());
             container.push_back(J());
             read_into(container.back());
         } else {
             if (!reader.next_member(key)) {
-                close();
+                open.pop_back();
                 continue;
             }
-            std::string name(key);
-            if (offsets) {
-                frame.offsets.push_back(reader.offset());
-                frame.keys.push_back(name);
-            }
-            read_into(container[std::move(name)]);
+            read_into(container[std::string(key)]);
         }
     }
     return root;
@@ -131,14 +100,86 @@ J build(Reader& reader, Offsets* offsets = nullptr) {
 
 // A document with the place of each of its values, for readers whose type and range errors name
 // the line and column (Context below). `text` must outlive it.
-struct Document {
-    Json root;
+template <class J>
+struct BasicDocument {
+    J root;
     Offsets offsets;
     std::string_view text;
     std::string source;
     std::optional<std::size_t> line; // JSON Lines: the file line that `text` is
 };
-Document parse_located(std::string_view text, const std::string& source, std::optional<std::size_t> line = {});
+using Document = BasicDocument<Json>;
+
+// Builds the tree, then walks the text once more over the finished tree to record each value's
+// offset at its final address: while a tree is built, an ordered_json object's members (a vector of
+// pair<const std::string, Json>, not nothrow-movable) are copied to new addresses whenever it grows.
+template <class J>
+BasicDocument<J> parse_located_as(std::string_view text, const std::string& source,
+                                  std::optional<std::size_t> line = {}, Limits limits = Limits{kMaxDepth}) {
+    BasicDocument<J> document;
+    {
+        Reader reader(text, source, line, limits);
+        document.root = build<J>(reader);
+        reader.finish();
+    }
+    document.text = text;
+    document.source = source;
+    document.line = line;
+
+    Reader reader(text, source, line, limits);
+    struct Open {
+        J* node;
+        std::size_t index;
+    };
+    std::vector<Open> open; // containers being walked, innermost last (no recursion)
+    // `node` is the tree's value for the text's value, or nullptr where the tree keeps none of it
+    // (an earlier value of a repeated key of another kind): that one is skipped.
+    auto visit = [&](J* node) {
+        const Kind kind = reader.peek();
+        const bool object = kind == Kind::Object;
+        const bool array = kind == Kind::Array;
+        if (node != nullptr && ((object && !node->is_object()) || (array && !node->is_array()))) node = nullptr;
+        if (node == &document.root)
+            document.offsets.root = reader.offset();
+        else if (node != nullptr)
+            document.offsets.of[node] = reader.offset();
+        if (node == nullptr || !(object || array)) {
+            reader.skip();
+            return;
+        }
+        if (object)
+            reader.begin_object();
+        else
+            reader.begin_array();
+        open.push_back({node, 0});
+    };
+    visit(&document.root);
+    std::string_view key;
+    while (!open.empty()) {
+        J& container = *open.back().node;
+        if (container.is_array()) {
+            if (!reader.next_element()) {
+                open.pop_back();
+                continue;
+            }
+            const std::size_t index = open.back().index++;
+            visit(index < container.size() ? &container[index] : nullptr);
+        } else {
+            if (!reader.next_member(key)) {
+                open.pop_back();
+                continue;
+            }
+            const auto member = container.find(std::string(key));
+            visit(member == container.end() ? nullptr : &*member);
+        }
+    }
+    return document;
+}
+
+inline Document parse_located(std::string_view text, const std::string& source, std::optional<std::size_t> line = {},
+                              Limits limits = Limits{kMaxDepth}) {
+    return parse_located_as<Json>(text, source, line, limits);
+}
 
 // Parses one JSON document. On failure returns where and why; never throws.
 std::optional<ParseFailure> try_parse(std::string_view text, Json& out);
@@ -158,17 +199,25 @@ class Context {
 public:
     explicit Context(std::string source, std::optional<std::size_t> line = {})
         : m_source(std::move(source)), m_line(line) {}
-    explicit Context(const Document& document)
-        : m_source(document.source), m_line(document.line), m_document(&document) {}
+    template <class J>
+    explicit Context(const BasicDocument<J>& document)
+        : m_source(document.source), m_line(document.line), m_offsets(&document.offsets), m_text(document.text),
+          m_root(&document.root) {}
     [[noreturn]] void fail(const std::string& where, const std::string& message) const;
     // Located at `value` when it is a value of the Context's document.
-    [[noreturn]] void fail_at(const Json& value, const std::string& where, const std::string& message) const;
+    [[noreturn]] void fail_at(const Json& value, const std::string& where, const std::string& message) const {
+        fail_at_node(&value, where, message);
+    }
+    // The same for a node of any document type (BasicDocument<nlohmann::json>).
+    [[noreturn]] void fail_at_node(const void* node, const std::string& where, const std::string& message) const;
     const std::string& source() const noexcept { return m_source; }
 
 private:
     std::string m_source;
     std::optional<std::size_t> m_line;
-    const Document* m_document = nullptr;
+    const Offsets* m_offsets = nullptr;
+    std::string_view m_text;
+    const void* m_root = nullptr;
 };
 
 // "member 'key'" inside `where` ("" → top level).
