@@ -14,7 +14,8 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBLO REQUIRED IMPORTED_TARGET liblo)
 pkg_check_modules(LIBUSB REQUIRED IMPORTED_TARGET libusb-1.0)
 find_package(ZLIB REQUIRED)
-target_link_libraries(smd_devices PUBLIC smd::smd PRIVATE nlohmann_json::nlohmann_json Threads::Threads
+# smd::internal: the one JSON reading layer (stream lines, track extras); never installed.
+target_link_libraries(smd_devices PUBLIC smd::smd PRIVATE $<BUILD_INTERFACE:smd::internal> Threads::Threads
   PkgConfig::LIBLO PkgConfig::LIBUSB ZLIB::ZLIB)
 smd_target_warnings(smd_devices)
 

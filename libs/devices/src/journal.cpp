@@ -1,6 +1,8 @@
 // The recorder's journal (journal.hpp): an append-only smd-stream/1 file written with write(2) as
 // samples arrive and fdatasync(2)ed by a background thread on a bounded interval, and its recovery
-// after a crash through smd::parse_stream, which ignores a cut last line.
+// after a crash through smd::parse_stream, which ignores a cut last line. A journal that never
+// received a byte holds nothing to recover: it is removed when closed, and one left empty by a
+// process that died (no one holds its lock) is taken over instead of blocking the next recording.
 #include <smd/devices/journal.hpp>
 
 #include <smd/devices/recorder.hpp>
@@ -15,6 +17,8 @@
 #include <utility>
 
 #include <fcntl.h>
+#include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 namespace smd::devices {
@@ -72,20 +76,63 @@ struct Journal::Syncer {
     std::thread m_thread; // last: starts once the members above exist
 };
 
-Journal::Journal(std::string path, Clock::duration sync_interval) : m_path(std::move(path)) {
+namespace {
+
+int open_retrying(const char* path, int flags) {
+    int fd = -1;
     do {
-        m_fd = ::open(m_path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_APPEND | O_CLOEXEC, 0666);
-    } while (m_fd < 0 && errno == EINTR);
-    if (m_fd < 0 && errno == EEXIST)
-        throw Error(Location{m_path, {}, {}, {}},
-                    "journal exists (an interrupted recording?): rebuild its take with --recover, or remove it");
-    if (m_fd < 0)
-        throw Error(Location{m_path, {}, {}, {}}, std::string("cannot create the journal: ") + std::strerror(errno));
+        fd = ::open(path, flags, 0666);
+    } while (fd < 0 && errno == EINTR);
+    return fd;
+}
+
+// The lock says "a recording is writing this journal"; the kernel drops it when the process ends,
+// however it ends.
+bool lock(int fd) {
+    int rc = 0;
+    do {
+        rc = ::flock(fd, LOCK_EX | LOCK_NB);
+    } while (rc != 0 && errno == EINTR);
+    return rc == 0;
+}
+
+} // namespace
+
+Journal::Journal(std::string path, Clock::duration sync_interval) : m_path(std::move(path)) {
+    const Location at{m_path, {}, {}, {}};
+    const auto in_use = [&] { return Error(at, "journal is in use by another recording"); };
+    m_fd = open_retrying(m_path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_APPEND | O_CLOEXEC);
+    if (m_fd >= 0 && !lock(m_fd)) { // another recording took it over between our open and lock
+        ::close(std::exchange(m_fd, -1));
+        throw in_use();
+    }
+    if (m_fd < 0 && errno == EEXIST) {
+        // An empty journal left by a recording that ended (or died) before its first sample holds
+        // nothing: it is ours unless that recording still runs. One with bytes is never touched.
+        m_fd = open_retrying(m_path.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC | O_NOFOLLOW);
+        struct stat status {};
+        const bool empty_file = m_fd >= 0 && ::fstat(m_fd, &status) == 0 && S_ISREG(status.st_mode) && status.st_size == 0;
+        if (empty_file && !lock(m_fd)) {
+            ::close(std::exchange(m_fd, -1));
+            throw in_use();
+        }
+        // Checked again under the lock: its owner may have written just before dying.
+        if (!empty_file || ::fstat(m_fd, &status) != 0 || status.st_size != 0) {
+            if (m_fd >= 0) ::close(std::exchange(m_fd, -1));
+            throw Error(at, "journal exists (an interrupted recording?): rebuild its take with --recover, or remove it");
+        }
+    }
+    if (m_fd < 0) throw Error(at, std::string("cannot create the journal: ") + std::strerror(errno));
     m_syncer = std::make_unique<Syncer>(m_fd, sync_interval);
 }
 
 Journal::~Journal() {
-    if (m_fd >= 0) ::fdatasync(m_fd);
+    if (m_fd < 0) return;
+    if (m_bytes == 0) { // nothing to recover: it would only block the next recording
+        remove();
+        return;
+    }
+    ::fdatasync(m_fd);
     close_file();
 }
 
@@ -123,8 +170,11 @@ void Journal::sync() {
 std::uint64_t Journal::syncs() const noexcept { return m_syncer ? m_syncer->m_syncs.load() : 0; }
 
 void Journal::remove() {
-    close_file();
+    if (m_fd < 0) return; // removed already (or another recording's by now)
+    // Unlinked while still locked, so that no other recording takes it over in between.
+    m_syncer.reset();
     ::unlink(m_path.c_str());
+    close_file();
 }
 
 std::string journal_path_for(const std::string& take_path) {

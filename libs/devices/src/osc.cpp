@@ -27,8 +27,19 @@
 // unpacked here. A datagram or message that is not such a tracker message (not OSC, a malformed
 // bundle, an unknown address, type tags other than three floats or doubles, a non-finite value) is
 // counted as malformed and skipped with a located warning (the first 20), never fatal.
+//
+// Bounds. Before liblo sees a message, its whole layout is checked here against the bytes received
+// (OSC 1.0): a size that is a multiple of 4, the address and the type tags NUL-terminated and
+// zero-padded inside the message, and every argument's size — fixed, a padded string, or a blob's
+// declared size — inside what is left, the arguments ending exactly at the message's end. liblo
+// 0.31 reads a blob's size before checking that its 4 bytes are there; a sender must not be able to
+// make us read past a datagram. Bundle elements are checked the same way (size, alignment, nesting).
+// A stream can create at most 64 trackers (StreamParser::kMaxTracks, the bound of every live
+// source): a message for a 65th is counted and skipped.
 #include "drivers.hpp"
 #include "udp_socket.hpp"
+
+#include <smd/devices/stream_parser.hpp>
 
 #include <lo/lo.h>
 
@@ -40,6 +51,7 @@
 #include <cmath>
 #include <cstring>
 #include <memory>
+#include <optional>
 #include <string_view>
 #include <type_traits>
 #include <utility>
@@ -67,6 +79,66 @@ using Message = std::unique_ptr<std::remove_pointer_t<lo_message>, MessageFree>;
 
 std::uint32_t big_endian_32(const unsigned char* p) noexcept {
     return (std::uint32_t{p[0]} << 24) | (std::uint32_t{p[1]} << 16) | (std::uint32_t{p[2]} << 8) | std::uint32_t{p[3]};
+}
+
+// The size of the OSC string (NUL-terminated, zero-padded to 4 bytes) at data[0..size), or nullopt
+// when it does not end inside it.
+std::optional<std::size_t> padded_string(const unsigned char* data, std::size_t size) noexcept {
+    const void* nul = std::memchr(data, 0, size);
+    if (nul == nullptr) return std::nullopt;
+    const auto length = static_cast<std::size_t>(static_cast<const unsigned char*>(nul) - data);
+    const std::size_t padded = (length / 4 + 1) * 4;
+    if (padded > size) return std::nullopt;
+    for (std::size_t i = length; i < padded; ++i)
+        if (data[i] != 0) return std::nullopt;
+    return padded;
+}
+
+// What is wrong with the layout of the OSC message data[0..size) (the header's bounds), or nothing.
+std::optional<std::string> layout_error(const unsigned char* data, std::size_t size) {
+    const auto not_osc = [size] { return "not an OSC message or bundle (" + std::to_string(size) + " bytes)"; };
+    if (size == 0 || size % 4 != 0 || data[0] != '/') return not_osc();
+    const std::optional<std::size_t> address = padded_string(data, size);
+    if (!address) return not_osc();
+    const std::string path(reinterpret_cast<const char*>(data));
+    const std::string quoted = "'" + path.substr(0, 60) + "'";
+    std::size_t at = *address;
+    if (at == size || data[at] != ',') return quoted + ": no type tags";
+    const std::optional<std::size_t> tags_size = padded_string(data + at, size - at);
+    if (!tags_size) return quoted + ": type tags not terminated inside the message";
+    const std::string_view tags(reinterpret_cast<const char*>(data + at + 1));
+    at += *tags_size;
+    for (const char tag : tags) {
+        const std::size_t left = size - at;
+        std::size_t need = 0;
+        switch (tag) {
+        case 'i': case 'f': case 'c': case 'r': case 'm': need = 4; break;
+        case 'h': case 't': case 'd': need = 8; break;
+        case 'T': case 'F': case 'N': case 'I': case '[': case ']': need = 0; break;
+        case 's': case 'S': {
+            const std::optional<std::size_t> string = padded_string(data + at, left);
+            if (!string) return quoted + ": a string argument runs past the message's end";
+            need = *string;
+            break;
+        }
+        case 'b': {
+            if (left < 4) return quoted + ": a blob's size is cut";
+            const std::uint32_t declared = big_endian_32(data + at);
+            if (declared > left - 4)
+                return quoted + ": a blob of " + std::to_string(declared) + " bytes in " + std::to_string(left - 4) +
+                       " left";
+            need = 4 + (std::size_t{declared} + 3) / 4 * 4;
+            break;
+        }
+        default: return quoted + ": unknown type tag '" + std::string(1, tag) + "'";
+        }
+        if (need > left)
+            return quoted + ": arguments cut (type tags ," + std::string(tags.substr(0, 16)) + ", " +
+                   std::to_string(size) + " bytes)";
+        at += need;
+    }
+    if (at != size) return quoted + ": " + std::to_string(size - at) + " bytes after the arguments";
+    return std::nullopt;
 }
 
 // Unity's Euler angles (degrees) → our right-handed quaternion (the header's formula).
@@ -167,6 +239,7 @@ private:
     }
 
     void message(unsigned char* data, std::size_t size, std::vector<DeviceSample>& out) {
+        if (const std::optional<std::string> error = layout_error(data, size)) return reject(*error);
         const auto not_osc = [size] { return "not an OSC message or bundle (" + std::to_string(size) + " bytes)"; };
         const char* path = lo_get_path(data, static_cast<ssize_t>(size));
         if (path == nullptr) return reject(not_osc());
@@ -205,7 +278,11 @@ private:
             }
             if (!std::isfinite(v[i])) return reject("'" + address + "': a value is not a finite number");
         }
-        Tracker& tracker = tracker_of(name);
+        Tracker* found = tracker_of(name);
+        if (found == nullptr)
+            return reject("'" + address + "': a tracker beyond the " + std::to_string(StreamParser::kMaxTracks) +
+                          " a stream may create");
+        Tracker& tracker = *found;
         if (kind == "position") {
             if (tracker.position_waiting) emit(tracker, tracker.q, tracker.position_arrival, out);
             tracker.p = glm::dvec3(v[0], v[1], -v[2]);
@@ -238,15 +315,17 @@ private:
         tracker.rotation_waiting = false;
     }
 
-    Tracker& tracker_of(std::string_view name) {
+    // nullptr when the tracker is new and kMaxTracks exist.
+    Tracker* tracker_of(std::string_view name) {
         for (Tracker& tracker : m_trackers)
-            if (tracker.name == name) return tracker;
+            if (tracker.name == name) return &tracker;
+        if (m_trackers.size() >= StreamParser::kMaxTracks) return nullptr;
         Tracker tracker;
         tracker.name = std::string(name);
         tracker.track = static_cast<std::uint32_t>(m_tracks.size());
         m_tracks.push_back(TrackInfo{name == "head" ? "head" : "tracker-" + std::string(name), {}, {}});
         m_trackers.push_back(std::move(tracker));
-        return m_trackers.back();
+        return &m_trackers.back();
     }
 
     std::string m_name;

@@ -6,7 +6,7 @@
 #include <smd/io.hpp>
 #include <smd/validate.hpp>
 
-#include <nlohmann/json.hpp>
+#include <smd/internal/json.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -54,14 +54,15 @@ void apply_measured_rates(Take& take, double fallback_hz) {
     std::size_t rated = 0;
     for (Track& track : take.tracks) {
         const double rate = measured_rate(track);
-        nlohmann::json extras =
-            track.extra_json.empty() ? nlohmann::json::object() : nlohmann::json::parse(track.extra_json);
+        // Through the reading layer: extras nest no deeper than its limit, which bounds the
+        // recursion of the writer below (and the Error names the track instead of crashing).
+        json::Json extras = json::parse_extras(track.extra_json, "track '" + track.id + "' extra_json");
         if (rate > 0.0) {
             extras["measured_rate_hz"] = std::round(rate * 1000.0) / 1000.0;
             sum += rate;
             ++rated;
         }
-        track.extra_json = extras.empty() ? std::string() : extras.dump();
+        track.extra_json = extras.empty() ? std::string() : json::compact(extras);
     }
     take.rate_hz = rated > 0 ? std::round(sum / static_cast<double>(rated) * 1000.0) / 1000.0 : fallback_hz;
 }
@@ -191,7 +192,14 @@ void Recorder::sync() {
 Take Recorder::finish(const DeviceSet& devices) {
     Take take = m_take;
     std::erase_if(take.tracks, [](const Track& track) { return track.samples.empty(); });
-    if (take.tracks.empty()) throw Error("no sample was recorded");
+    if (take.tracks.empty()) {
+        std::uint64_t malformed = 0;
+        for (std::size_t i = 0; i < devices.size(); ++i)
+            malformed += devices[i].counters().malformed_lines;
+        if (malformed == 0) throw Error("no sample was recorded");
+        throw Error("no sample was recorded (" + std::to_string(malformed) + " malformed line" +
+                    (malformed == 1 ? "" : "s") + " or message" + (malformed == 1 ? "" : "s") + " skipped)");
+    }
     take.device = devices_description(devices);
     apply_measured_rates(take, nominal_rate(devices));
     validate_take(take, "<recording>"); // renormalizes quaternions that are unit only to 5%

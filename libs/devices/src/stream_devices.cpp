@@ -32,16 +32,17 @@ protected:
     StreamDevice(std::string spec, std::string name)
         : Device(std::move(spec)), m_name(name), m_parser(std::move(name)) {}
 
-    // Copies what the parser learnt, only when it changed (new track, header, malformed line).
+    // Copies what the parser learnt, only when it changed (new track, new header, malformed line):
+    // a header repeated as it was copies nothing.
     void sync() {
-        if (m_tracks.size() != m_parser.tracks().size() || m_headers != m_parser.headers()) {
+        if (m_revision != m_parser.revision()) {
             m_tracks = m_parser.tracks();
             m_nominal_rate_hz = m_parser.rate_hz();
-            m_headers = m_parser.headers();
+            m_revision = m_parser.revision();
         }
         if (m_counters.malformed_lines != m_parser.malformed()) {
             m_counters.malformed_lines = m_parser.malformed();
-            m_counters.warnings = m_parser.warnings();
+            if (m_counters.warnings.size() != m_parser.warnings().size()) m_counters.warnings = m_parser.warnings();
         }
     }
 
@@ -51,7 +52,7 @@ protected:
 
     std::string m_name;
     StreamParser m_parser;
-    std::uint64_t m_headers = 0;
+    std::uint64_t m_revision = 0;
 };
 
 class StdinDevice final : public StreamDevice {

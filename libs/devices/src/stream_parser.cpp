@@ -1,14 +1,16 @@
 // Incremental smd-stream/1 JSON Lines parser (stream_parser.hpp): the ingestion side of the format
 // that libs/smd's format_stream_header / format_stream_record write. Unlike smd::parse_stream, which
 // reads a whole file and rejects it on the first bad line, a live stream skips and counts bad lines.
+// Every line goes through the project's one JSON lexer (smd/internal/json_reader.hpp): records are
+// pulled straight into a sample (no document tree, no allocation once warm), headers are built as a
+// bounded document. What a live sender can make us hold is bounded (the header's limits).
 #include <smd/devices/stream_parser.hpp>
 
 #include <smd/units.hpp>
 #include <smd/validate.hpp>
 
-#include <nlohmann/json.hpp>
+#include <smd/internal/json.hpp>
 
-#include <charconv>
 #include <cmath>
 #include <utility>
 
@@ -16,104 +18,32 @@ namespace smd::devices {
 
 namespace {
 
-using Json = nlohmann::json;
+using json::Json;
 
-// Reads n finite numbers from `value` into out; false when it is not such an array.
-bool numbers(const Json& value, double* out, std::size_t n) {
-    if (!value.is_array() || value.size() != n) return false;
-    for (std::size_t i = 0; i < n; ++i) {
-        if (!value[i].is_number()) return false;
-        out[i] = value[i].get<double>();
-        if (!std::isfinite(out[i])) return false;
-    }
-    return true;
+// Nesting as deep as the file readers allow (a capture's header is re-read by smd::parse_stream when
+// a journal is recovered, and its extras end up at the same depth in the take); a string can be no
+// longer than the line that holds it.
+constexpr json::Limits kLineLimits{json::kMaxDepth, StreamParser::kMaxLineBytes};
+
+// At most this many bytes of a sender's text in a warning.
+constexpr std::size_t kExcerptBytes = 40;
+
+// The first bytes of `text` for a message, cut at a UTF-8 character boundary.
+std::string excerpt(std::string_view text) {
+    if (text.size() <= kExcerptBytes) return std::string(text);
+    std::size_t n = kExcerptBytes;
+    while (n > 0 && (static_cast<unsigned char>(text[n]) & 0xC0) == 0x80)
+        --n;
+    return std::string(text.substr(0, n)) + "...";
 }
 
-// The fast path: a record in the exact shape format_stream_record writes (members track, t, p, q
-// in that order, a plain track name, JSON whitespace anywhere) is read without building a DOM, at a
-// fraction of the cost; anything else returns false and takes nlohmann's path. Numbers must follow
-// JSON's grammar and are converted by std::from_chars, correctly rounded like strtod, so both paths
-// give the same bits.
-class FastRecord {
-public:
-    explicit FastRecord(std::string_view text) : m_p(text.data()), m_end(text.data() + text.size()) {}
-
-    bool parse(std::string_view& track, double& t, double* p, double* q) {
-        return symbol('{') && key("track") && string(track) && symbol(',') && key("t") && number(t) && symbol(',') &&
-               key("p") && array(p, 3) && symbol(',') && key("q") && array(q, 4) && symbol('}') &&
-               (skip(), m_p == m_end);
-    }
-
-private:
-    void skip() {
-        while (m_p != m_end && (*m_p == ' ' || *m_p == '\t' || *m_p == '\r' || *m_p == '\n'))
-            ++m_p;
-    }
-    bool symbol(char c) {
-        skip();
-        if (m_p == m_end || *m_p != c) return false;
-        ++m_p;
-        return true;
-    }
-    bool string(std::string_view& out) {
-        skip();
-        if (m_p == m_end || *m_p != '"') return false;
-        const char* start = ++m_p;
-        while (m_p != m_end && *m_p != '"') {
-            if (*m_p == '\\' || static_cast<unsigned char>(*m_p) < 0x20) return false; // escapes: the slow path
-            ++m_p;
-        }
-        if (m_p == m_end) return false;
-        out = std::string_view(start, static_cast<std::size_t>(m_p - start));
-        ++m_p;
-        return true;
-    }
-    bool key(std::string_view name) {
-        std::string_view found;
-        return string(found) && found == name && symbol(':');
-    }
-    static bool digit(char c) { return c >= '0' && c <= '9'; }
-    bool number(double& out) {
-        skip();
-        const char* start = m_p;
-        const char* c = m_p;
-        if (c != m_end && *c == '-') ++c;
-        if (c == m_end) return false;
-        if (*c == '0') {
-            ++c;
-        } else if (digit(*c)) {
-            while (c != m_end && digit(*c))
-                ++c;
-        } else {
-            return false;
-        }
-        if (c != m_end && *c == '.') {
-            ++c;
-            if (c == m_end || !digit(*c)) return false;
-            while (c != m_end && digit(*c))
-                ++c;
-        }
-        if (c != m_end && (*c == 'e' || *c == 'E')) {
-            ++c;
-            if (c != m_end && (*c == '+' || *c == '-')) ++c;
-            if (c == m_end || !digit(*c)) return false;
-            while (c != m_end && digit(*c))
-                ++c;
-        }
-        const auto [end, ec] = std::from_chars(start, c, out);
-        if (ec != std::errc() || end != c || !std::isfinite(out)) return false;
-        m_p = c;
-        return true;
-    }
-    bool array(double* out, std::size_t n) {
-        if (!symbol('[')) return false;
-        for (std::size_t i = 0; i < n; ++i)
-            if ((i > 0 && !symbol(',')) || !number(out[i])) return false;
-        return symbol(']');
-    }
-
-    const char* m_p;
-    const char* m_end;
+// A record's members as the lexer reads them.
+struct RecordFields {
+    bool track = false;
+    bool t = false;
+    bool p = false;
+    bool q = false;
+    bool header = false; // a "format" member: the line is a header
 };
 
 } // namespace
@@ -122,12 +52,16 @@ StreamParser::StreamParser(std::string source, bool strict) : m_source(std::move
 
 void StreamParser::reset() {
     m_pending.clear();
+    m_discarding = false;
     m_tracks.clear();
     m_rate_hz = 0.0;
     m_device.clear();
     m_units_per_metre = 1.0;
     m_line = 0;
     m_headers = 0;
+    m_header_changes = 0;
+    m_last_header.clear();
+    m_revision = 0;
     m_records = 0;
     m_malformed = 0;
     m_warnings.clear();
@@ -138,24 +72,54 @@ void StreamParser::push(std::string_view bytes, Clock::time_point arrival, std::
     while (start < bytes.size()) {
         const std::size_t end = bytes.find('\n', start);
         if (end == std::string_view::npos) {
-            m_pending.append(bytes.substr(start));
+            hold(bytes.substr(start));
             return;
         }
-        if (m_pending.empty()) {
-            parse_line(bytes.substr(start, end - start), arrival, out);
+        const std::string_view piece = bytes.substr(start, end - start);
+        start = end + 1;
+        if (m_discarding) {
+            m_discarding = false;
+            overlong();
+        } else if (m_pending.empty()) {
+            if (piece.size() > kMaxLineBytes)
+                overlong();
+            else
+                parse_line(piece, arrival, out);
+        } else if (m_pending.size() + piece.size() > kMaxLineBytes) {
+            m_pending.clear();
+            overlong();
         } else {
-            m_pending.append(bytes.substr(start, end - start));
+            m_pending.append(piece);
             const std::string line = std::exchange(m_pending, std::string());
             parse_line(line, arrival, out);
         }
-        start = end + 1;
     }
 }
 
 void StreamParser::finish(Clock::time_point arrival, std::vector<DeviceSample>& out) {
+    if (m_discarding) {
+        m_discarding = false;
+        return overlong();
+    }
     if (m_pending.empty()) return;
     const std::string line = std::exchange(m_pending, std::string());
     parse_line(line, arrival, out);
+}
+
+void StreamParser::hold(std::string_view part) {
+    if (m_discarding) return;
+    if (m_pending.size() + part.size() > kMaxLineBytes) {
+        // The line is refused already: nothing more of it is kept, up to its end.
+        std::string().swap(m_pending);
+        m_discarding = true;
+        return;
+    }
+    m_pending.append(part);
+}
+
+void StreamParser::overlong() {
+    ++m_line;
+    reject("line longer than " + std::to_string(kMaxLineBytes) + " bytes");
 }
 
 void StreamParser::reject(const std::string& message) {
@@ -165,11 +129,21 @@ void StreamParser::reject(const std::string& message) {
         m_warnings.push_back(format_location(Location{m_source, m_line, {}, {}}) + ": " + message + " (line skipped)");
 }
 
-std::uint32_t StreamParser::track_index(std::string_view id) {
+void StreamParser::reject(const Error& error) {
+    const Location& at = error.location();
+    const bool syntax = error.message().rfind("syntax error", 0) == 0;
+    std::string place = syntax ? std::string() : at.where; // the JSON pointer of the value, if any
+    if (at.column) place += (place.empty() ? "column " : ", column ") + std::to_string(*at.column);
+    reject((syntax ? "not JSON: " : "") + error.message() + (place.empty() ? "" : " (at " + place + ")"));
+}
+
+std::optional<std::uint32_t> StreamParser::track_index(std::string_view id) {
     // Few tracks: a linear scan beats a map and allocates nothing per record.
     for (std::size_t i = 0; i < m_tracks.size(); ++i)
         if (m_tracks[i].id == id) return static_cast<std::uint32_t>(i);
+    if (m_tracks.size() >= kMaxTracks) return std::nullopt;
     m_tracks.push_back(TrackInfo{std::string(id), {}, {}});
+    ++m_revision;
     return static_cast<std::uint32_t>(m_tracks.size() - 1);
 }
 
@@ -177,67 +151,151 @@ void StreamParser::parse_line(std::string_view line, Clock::time_point arrival, 
     ++m_line;
     if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
     if (line.find_first_not_of(" \t") == std::string_view::npos) return;
-    std::string_view fast_track;
-    double fast_t = 0.0;
-    double pv[3];
-    double qv[4];
-    if (FastRecord(line).parse(fast_track, fast_t, pv, qv) && !fast_track.empty())
-        return add_record(fast_track, fast_t, pv, qv, arrival, out);
-    const Json value = Json::parse(line, nullptr, /*allow_exceptions=*/false);
-    if (value.is_discarded()) return reject("not JSON");
-    if (!value.is_object()) return reject("not a JSON object");
+    double t = 0.0;
+    double p[3] = {};
+    double q[4] = {};
+    RecordFields seen;
+    try {
+        // No source: the reader's errors are reported with ours (reject), and a name longer than the
+        // small-string buffer would cost an allocation a line.
+        json::Reader reader(line, std::string(), m_line, kLineLimits);
+        if (reader.peek() != json::Kind::Object) return reject("not a JSON object");
+        reader.begin_object();
+        std::string_view key;
+        while (reader.next_member(key)) {
+            if (key == "format") {
+                seen.header = true;
+                break;
+            }
+            if (key == "track") {
+                if (reader.peek() != json::Kind::String) return reject("record without a \"track\" name");
+                m_track_buffer.assign(reader.string());
+                seen.track = true;
+            } else if (key == "t") {
+                if (reader.peek() != json::Kind::Number) return reject("record without a finite time \"t\"");
+                t = reader.number();
+                seen.t = true;
+            } else if (key == "p" || key == "q") {
+                const bool position = key == "p";
+                const json::Kind kind = reader.peek();
+                const json::Reader::RowResult row =
+                    kind == json::Kind::Array ? reader.number_row(position ? p : q, position ? 3 : 4)
+                                              : json::Reader::RowResult{};
+                if (kind != json::Kind::Array || row.bad_entry || row.count != (position ? 3U : 4U))
+                    return reject(position ? "record: \"p\" is not [x, y, z] (3 finite numbers)"
+                                           : "record: \"q\" is not [w, x, y, z] (4 finite numbers)");
+                (position ? seen.p : seen.q) = true;
+            } else {
+                reader.skip();
+            }
+        }
+        if (!seen.header) reader.finish();
+    } catch (const Error& e) {
+        return reject(e);
+    }
+    if (seen.header) return parse_header(line);
+    if (!seen.track || m_track_buffer.empty()) return reject("record without a \"track\" name");
+    if (!seen.t) return reject("record without a finite time \"t\"");
+    if (!seen.p) return reject("record: \"p\" is not [x, y, z] (3 finite numbers)");
+    if (!seen.q) return reject("record: \"q\" is not [w, x, y, z] (4 finite numbers)");
+    add_record(m_track_buffer, t, p, q, arrival, out);
+}
 
-    if (const auto format = value.find("format"); format != value.end()) {
-        if (!format->is_string() || format->get<std::string>() != "smd-stream/1")
-            return reject("header of an unknown format (expected \"smd-stream/1\")");
+void StreamParser::parse_header(std::string_view line) {
+    // A header repeated as it was (senders re-send theirs for late listeners) changes nothing.
+    if (m_headers > 0 && line == m_last_header) {
         ++m_headers;
-        if (const auto rate = value.find("rate_hz"); rate != value.end()) {
-            if (!rate->is_number() || !(rate->get<double>() > 0.0) || !std::isfinite(rate->get<double>()))
-                return reject("header: rate_hz is not a positive number");
-            m_rate_hz = rate->get<double>();
-        }
-        if (const auto device = value.find("device"); device != value.end() && device->is_string())
-            m_device = device->get<std::string>();
-        if (const auto units = value.find("units"); units != value.end()) {
-            if (!units->is_string()) return reject("header: units is not a string");
-            try {
-                // Units per metre, then divide: the arithmetic of smd::parse_stream, so both read the same bits.
-                m_units_per_metre = 1.0 / metres_per_unit(units->get<std::string>());
-            } catch (const Error& e) {
-                return reject("header: " + e.message());
-            }
-        }
-        if (const auto tracks = value.find("tracks"); tracks != value.end() && tracks->is_array()) {
-            for (const Json& entry : *tracks) {
-                const auto id = entry.is_object() ? entry.find("id") : entry.end();
-                if (!entry.is_object() || id == entry.end() || !id->is_string() || id->get<std::string>().empty())
-                    return reject("header: a track without an id");
-                TrackInfo& info = m_tracks[track_index(id->get<std::string>())];
-                Json extras = Json::object();
-                for (const auto& [key, member] : entry.items()) {
-                    if (key == "id") continue;
-                    if (key == "character" && member.is_string())
-                        info.character = member.get<std::string>();
-                    else
-                        extras[key] = member;
-                }
-                if (!extras.empty()) info.extra_json = extras.dump();
-            }
-        }
         return;
     }
+    Json header;
+    try {
+        json::Reader reader(line, std::string(), m_line, kLineLimits);
+        header = json::build<Json>(reader);
+        reader.finish();
+    } catch (const Error& e) {
+        return reject(e);
+    }
+    const auto format = header.find("format");
+    if (format == header.end() || !format->is_string() || format->get_ref<const std::string&>() != "smd-stream/1")
+        return reject("header of an unknown format (expected \"smd-stream/1\")");
+    if (m_header_changes >= kMaxHeaderChanges)
+        return reject("header: the stream changed its header " + std::to_string(kMaxHeaderChanges) +
+                      " times already (a live stream may not change it again)");
 
-    const auto track = value.find("track");
-    if (track == value.end() || !track->is_string() || track->get_ref<const std::string&>().empty())
-        return reject("record without a \"track\" name");
-    const auto t = value.find("t");
-    if (t == value.end() || !t->is_number() || !std::isfinite(t->get<double>()))
-        return reject("record without a finite time \"t\"");
-    const auto p = value.find("p");
-    if (p == value.end() || !numbers(*p, pv, 3)) return reject("record: \"p\" is not [x, y, z] (3 finite numbers)");
-    const auto q = value.find("q");
-    if (q == value.end() || !numbers(*q, qv, 4)) return reject("record: \"q\" is not [w, x, y, z] (4 finite numbers)");
-    add_record(track->get_ref<const std::string&>(), t->get<double>(), pv, qv, arrival, out);
+    // Everything is checked before anything is applied: a rejected header changes nothing.
+    double rate_hz = m_rate_hz;
+    if (const auto rate = header.find("rate_hz"); rate != header.end()) {
+        if (!rate->is_number() || !(rate->get<double>() > 0.0) || !std::isfinite(rate->get<double>()))
+            return reject("header: rate_hz is not a positive number");
+        rate_hz = rate->get<double>();
+    }
+    double units_per_metre = m_units_per_metre;
+    if (const auto units = header.find("units"); units != header.end()) {
+        if (!units->is_string()) return reject("header: units is not a string");
+        try {
+            // Units per metre, then divide: the arithmetic of smd::parse_stream, so both read the same bits.
+            units_per_metre = 1.0 / metres_per_unit(units->get<std::string>());
+        } catch (const Error& e) {
+            return reject("header: " + e.message());
+        }
+    }
+    std::vector<TrackInfo> entries;
+    std::vector<bool> has_character; // per entry: it names a character (else the track keeps its own)
+    if (const auto tracks = header.find("tracks"); tracks != header.end() && tracks->is_array()) {
+        std::size_t added = 0;
+        for (const Json& entry : *tracks) {
+            const auto id = entry.is_object() ? entry.find("id") : entry.end();
+            if (!entry.is_object() || id == entry.end() || !id->is_string() || id->get_ref<const std::string&>().empty())
+                return reject("header: a track without an id");
+            TrackInfo info{id->get<std::string>(), {}, {}};
+            bool character = false;
+            if (info.id.size() > kMaxTrackIdBytes)
+                return reject("header: track id '" + excerpt(info.id) + "' is longer than " +
+                              std::to_string(kMaxTrackIdBytes) + " bytes");
+            Json extras = Json::object();
+            for (const auto& [key, member] : entry.items()) {
+                if (key == "id") continue;
+                if (key == "character" && member.is_string()) {
+                    info.character = member.get<std::string>();
+                    character = true;
+                } else {
+                    extras[key] = member;
+                }
+            }
+            // Bounded by the reader's depth limit: the writers recurse on what they keep verbatim.
+            if (!extras.empty()) info.extra_json = json::compact(extras);
+            const auto known = [&](const std::string& name) {
+                for (const TrackInfo& track : m_tracks)
+                    if (track.id == name) return true;
+                for (const TrackInfo& earlier : entries)
+                    if (earlier.id == name) return true;
+                return false;
+            };
+            if (!known(info.id)) ++added;
+            entries.push_back(std::move(info));
+            has_character.push_back(character);
+        }
+        if (m_tracks.size() + added > kMaxTracks)
+            return reject("header: " + std::to_string(m_tracks.size() + added) + " tracks (a live stream has at most " +
+                          std::to_string(kMaxTracks) + ")");
+    }
+
+    ++m_headers;
+    ++m_header_changes;
+    ++m_revision;
+    m_last_header.assign(line);
+    m_rate_hz = rate_hz;
+    m_units_per_metre = units_per_metre;
+    if (const auto device = header.find("device"); device != header.end() && device->is_string())
+        m_device = device->get<std::string>();
+    for (std::size_t i = 0; i < entries.size(); ++i) {
+        TrackInfo& entry = entries[i];
+        TrackInfo& info = m_tracks[*track_index(entry.id)]; // room checked above
+        if (has_character[i]) info.character = std::move(entry.character);
+        // Members an earlier header gave stay unless this one gives others: as before, a header
+        // entry without extras leaves them.
+        if (!entry.extra_json.empty()) info.extra_json = std::move(entry.extra_json);
+    }
 }
 
 void StreamParser::add_record(std::string_view id, double t, const double* p, const double* q,
@@ -245,8 +303,15 @@ void StreamParser::add_record(std::string_view id, double t, const double* p, co
     const double norm = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
     if (!(std::abs(norm - 1.0) <= kQuaternionNormTolerance))
         return reject("record: quaternion norm " + std::to_string(norm) + " is not within 0.05 of 1");
+    if (id.size() > kMaxTrackIdBytes)
+        return reject("record: track id '" + excerpt(id) + "' is longer than " + std::to_string(kMaxTrackIdBytes) +
+                      " bytes");
+    const std::optional<std::uint32_t> track = track_index(id);
+    if (!track)
+        return reject("record: track '" + excerpt(id) + "' would be track " + std::to_string(kMaxTracks + 1) +
+                      " (a live stream has at most " + std::to_string(kMaxTracks) + ")");
     DeviceSample s;
-    s.track = track_index(id);
+    s.track = *track;
     s.sample.t = t;
     s.sample.p = glm::dvec3(p[0], p[1], p[2]);
     if (m_units_per_metre != 1.0) s.sample.p /= m_units_per_metre;

@@ -21,11 +21,15 @@ namespace smd::devices {
 
 class Journal {
 public:
-    // Creates `path`; refuses (Error) when it exists: it may be an interrupted recording's.
+    // Creates `path` and holds an exclusive flock(2) on it while open. Refuses (Error) when it
+    // exists with content: it may be an interrupted recording's (--recover). An existing empty one
+    // is taken over, unless a running recording holds it ("in use"): a recording that failed to
+    // start or died before its first sample does not block the next one.
     explicit Journal(std::string path, Clock::duration sync_interval = std::chrono::milliseconds(100));
     Journal(const Journal&) = delete;
     Journal& operator=(const Journal&) = delete;
-    ~Journal(); // syncs and closes; the file stays
+    // Syncs and closes; the file stays when anything was appended, an empty one is removed.
+    ~Journal();
 
     const std::string& path() const noexcept { return m_path; }
     // Writes `lines` (complete lines) to the kernel now. Throws Error when writing failed, or when

@@ -14,11 +14,29 @@
 //
 // A line that is not such a header or record (bad JSON, a missing member, a non-finite number, a
 // quaternion whose norm is not within kQuaternionNormTolerance of 1) is counted and skipped, with a
-// located warning; in strict mode (replayed files) it throws smd::Error instead.
+// located warning (line, and column for JSON errors); in strict mode (replayed files) it throws
+// smd::Error instead. A rejected line changes nothing (a bad header applies none of its parts).
+//
+// What a sender can ask for is bounded, each excess counted and skipped like a malformed line:
+// - a line of at most kMaxLineBytes (1 MiB; a record is about 150 bytes, a header with a few tracks'
+//   extras a few KiB): a longer one is dropped as it arrives, never held whole;
+// - JSON nested at most json::kMaxDepth (128) levels, the depth the file readers accept, so that
+//   what is kept (a track's extras) can be written and re-read by recursive writers and readers;
+// - at most kMaxTracks (64) distinct track ids: every id becomes a take track with its own samples,
+//   stats and journal header entry, and ids are looked up by a linear scan per record. Live props
+//   are few (two hands, a head, a dozen VR trackers, the bodies of a motion-capture suit), so 64 is
+//   generous for a performance and keeps a stream that invents an id per record from growing the
+//   take without bound. A track id is at most kMaxTrackIdBytes (128) bytes: it is written again
+//   with every journalled sample;
+// - a header repeated byte for byte is free (senders re-send theirs for late listeners); one that
+//   differs from the last may come at most kMaxHeaderChanges (16) times, so that the track table
+//   and its extras (each header at most a line) are not rebuilt and copied without end.
 
 #include <smd/devices/device.hpp>
 
+#include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -27,6 +45,11 @@ namespace smd::devices {
 
 class StreamParser {
 public:
+    static constexpr std::size_t kMaxLineBytes = std::size_t{1} << 20;
+    static constexpr std::size_t kMaxTracks = 64;
+    static constexpr std::size_t kMaxTrackIdBytes = 128;
+    static constexpr std::uint64_t kMaxHeaderChanges = 16;
+
     // `source` names the input in warnings and errors ("<stdin>", "udp 127.0.0.1:9000", a path).
     explicit StreamParser(std::string source, bool strict = false);
 
@@ -40,7 +63,10 @@ public:
     const std::vector<TrackInfo>& tracks() const noexcept { return m_tracks; }
     double rate_hz() const noexcept { return m_rate_hz; }           // the last header's, 0 before any
     const std::string& device() const noexcept { return m_device; } // the last header's "device"
-    std::uint64_t headers() const noexcept { return m_headers; }    // header lines seen
+    std::uint64_t headers() const noexcept { return m_headers; }    // header lines accepted
+    // Changes whenever tracks(), rate_hz() or device() may have changed (a new track, a header that
+    // is not a repeat of the last): what a device copies them on.
+    std::uint64_t revision() const noexcept { return m_revision; }
     std::uint64_t lines() const noexcept { return m_line; }
     std::uint64_t records() const noexcept { return m_records; }
     std::uint64_t malformed() const noexcept { return m_malformed; }
@@ -50,18 +76,28 @@ private:
     void parse_line(std::string_view line, Clock::time_point arrival, std::vector<DeviceSample>& out);
     void add_record(std::string_view id, double t, const double* p, const double* q, Clock::time_point arrival,
                     std::vector<DeviceSample>& out);
+    void parse_header(std::string_view line);
+    void hold(std::string_view part);
+    void overlong();
     void reject(const std::string& message);
-    std::uint32_t track_index(std::string_view id);
+    void reject(const Error& error); // the JSON reader's error, located in the line
+    // The index of track `id`, added when new; nullopt when kMaxTracks are taken.
+    std::optional<std::uint32_t> track_index(std::string_view id);
 
     std::string m_source;
     bool m_strict;
-    std::string m_pending; // an incomplete line carried to the next push
+    std::string m_pending;     // an incomplete line carried to the next push
+    bool m_discarding = false; // the incomplete line is over kMaxLineBytes: dropped up to its end
+    std::string m_track_buffer;
+    std::string m_last_header; // the last header accepted, as written
     std::vector<TrackInfo> m_tracks;
     double m_rate_hz = 0.0;
     std::string m_device;
     double m_units_per_metre = 1.0;
     std::uint64_t m_line = 0;
     std::uint64_t m_headers = 0;
+    std::uint64_t m_header_changes = 0;
+    std::uint64_t m_revision = 0;
     std::uint64_t m_records = 0;
     std::uint64_t m_malformed = 0;
     std::vector<std::string> m_warnings;
