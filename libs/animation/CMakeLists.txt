@@ -8,6 +8,8 @@ target_include_directories(smd_animation PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(smd_animation PUBLIC smd::smd PRIVATE nlohmann_json::nlohmann_json)
+# Every JSON reader goes through the reading layer (never installed, never in a public header).
+target_link_libraries(smd_animation PRIVATE $<BUILD_INTERFACE:smd::internal>)
 # tinygltf stays private (DESIGN §2): only src/ includes it, through src/gltf_internal.hpp.
 target_include_directories(smd_animation SYSTEM PRIVATE ${SMD_TINYGLTF_INCLUDE_DIR})
 smd_target_warnings(smd_animation)

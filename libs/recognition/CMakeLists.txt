@@ -28,6 +28,8 @@ target_include_directories(smd_recognition PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(smd_recognition PUBLIC smd::smd)
 target_link_libraries(smd_recognition PRIVATE nlohmann_json::nlohmann_json)
+# Every JSON reader goes through the reading layer (never installed, never in a public header).
+target_link_libraries(smd_recognition PRIVATE $<BUILD_INTERFACE:smd::internal>)
 smd_target_warnings(smd_recognition)
 
 install(TARGETS smd_recognition EXPORT smdTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -391,7 +391,7 @@ TEST_CASE("smd-stages/1: bad input names the file, the clip and the field", "[st
         {R"({"format":"smd-stages/1","clips":{}})", {"\"clips\"", "expected an array"}},
         {R"({"format":"smd-stages/1","clips":[],"notes":1})", {"document", "unknown member \"notes\""}},
         {"[]", {"expected an object"}},
-        {"{\"format\":\n  \"smd-stages/1\",\n  \"clips\": [,]}", {"bad.stages.json: line 3", "invalid JSON"}},
+        {"{\"format\":\n  \"smd-stages/1\",\n  \"clips\": [,]}", {"bad.stages.json: line 3", "syntax error"}},
     };
     for (const Case& c : cases) {
         const std::string message = error(c.text);

@@ -109,11 +109,11 @@ TEST_CASE("synth effort: scripts parse an action's effort, and reject bad ones",
     CHECK(parse_script(script("{}"), "s.json").tracks[0].actions[1].effort.neutral());
     CHECK(!parse_script(script(R"({"time": 0})"), "s.json").tracks[0].actions[1].effort.space);
     CHECK(smd::test::error_of([&] { parse_script(script(R"({"time": 2})"), "s.json"); }) ==
-          "s.json: track 1, action 2: effort 'time' must be a number in [-1, 1] (got 2)");
+          "s.json: line 3, column 68: track 1, action 2: effort 'time' must be a number in [-1, 1] (got 2)");
     CHECK(smd::test::error_of([&] { parse_script(script(R"({"weight": "strong"})"), "s.json"); }) ==
-          "s.json: track 1, action 2: effort 'weight' must be a number in [-1, 1] (got \"strong\")");
+          "s.json: line 3, column 70: track 1, action 2: effort 'weight' must be a number in [-1, 1] (got \"strong\")");
     CHECK(smd::test::error_of([&] { parse_script(script(R"({"tme": 1})"), "s.json"); }) ==
-          "s.json: track 1, action 2: 'effort' has an unknown member 'tme' (space, time, weight or flow)");
+          "s.json: line 3, column 67: track 1, action 2: 'effort' has an unknown member 'tme' (space, time, weight or flow)");
     CHECK(smd::test::error_of([&] { parse_script(script("1"), "s.json"); }).find("'effort' must be an object") !=
           std::string::npos);
 }

@@ -78,7 +78,7 @@ JSON
 sed 's/"time": 1,/"time": 3,/' "$scratch/story.script.json" >"$scratch/bad.script.json"
 "$synth" "$scratch/bad.script.json" -o "$scratch/never.smd.json" 2>"$scratch/err"; rc=$?
 [[ $rc -eq 1 ]] || fail "a bad effort should exit 1, got $rc"
-grep -q "bad.script.json: track 1, action 2: effort 'time' must be a number in \[-1, 1\]" "$scratch/err" ||
+grep -q "bad.script.json: line 3, column 59: track 1, action 2: effort 'time' must be a number in \[-1, 1\]" "$scratch/err" ||
   fail "bad effort message: $(cat "$scratch/err")"
 [[ -e "$scratch/never.smd.json" ]] && fail "a failed run wrote its take"
 

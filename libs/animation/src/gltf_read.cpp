@@ -6,7 +6,8 @@
 // Decisions:
 //  - The GLB container (header, chunk lengths) is checked before tinygltf sees it: its own check
 //    lets a BIN chunk run 8 bytes past the end, and our messages say what is truncated.
-//  - The JSON is parsed once more with nlohmann first, for a line/column on syntax errors and to
+//  - The JSON is parsed once more by the project's reading layer first, for a line/column on every
+//    error (syntax, 1e999, nesting deeper than json::kMaxDepth, wrong types of what we check) and to
 //    reject unsupported extensionsRequired before anything else (KHR_draco_mesh_compression,
 //    EXT_meshopt_compression: data we would read is compressed). Required extensions whose data we
 //    carry untouched (materials, textures, KHR_mesh_quantization) are accepted.
@@ -27,7 +28,7 @@
 #include <smd/animation/pose.hpp>
 #include <smd/io.hpp>
 
-#include <nlohmann/json.hpp>
+#include <smd/internal/json.hpp>
 
 #include <algorithm>
 #include <array>
@@ -294,21 +295,6 @@ std::string_view check_glb(std::string_view bytes, const std::string& file) {
     return json;
 }
 
-// 1-based line and column of a byte offset.
-Location text_location(std::string_view text, std::size_t offset, const std::string& file) {
-    Location loc{file, std::size_t{1}, std::size_t{1}, {}};
-    offset = std::min(offset, text.size());
-    for (std::size_t i = 0; i < offset; ++i) {
-        if (text[i] == '\n') {
-            ++*loc.line;
-            loc.column = 1;
-        } else {
-            ++*loc.column;
-        }
-    }
-    return loc;
-}
-
 bool carried_extension(const std::string& name) {
     static const std::set<std::string> carried = {"KHR_texture_transform", "KHR_texture_basisu", "EXT_texture_webp",
                                                   "KHR_mesh_quantization"};
@@ -319,11 +305,11 @@ bool carried_extension(const std::string& name) {
 // folder: a relative path without ".." components, not absolute, no scheme except data:. A file
 // downloaded with a model could otherwise make the tools copy any file they can read ("../../.ssh/
 // id_rsa", "/etc/passwd", "file:///...") into the .glb they write.
-void check_resource_uri(const nlohmann::json& doc, const char* array, const std::string& file) {
+void check_resource_uri(const json::Json& doc, const char* array, const json::Context& ctx) {
     const auto list = doc.find(array);
     if (list == doc.end() || !list->is_array()) return;
     for (std::size_t i = 0; i < list->size(); ++i) {
-        const nlohmann::json& item = (*list)[i];
+        const json::Json& item = (*list)[i];
         if (!item.is_object()) continue;
         const auto uri = item.find("uri");
         if (uri == item.end() || !uri->is_string()) continue;
@@ -331,8 +317,7 @@ void check_resource_uri(const nlohmann::json& doc, const char* array, const std:
         if (text.rfind("data:", 0) == 0) continue;
         const std::string where = std::string(array) + "[" + std::to_string(i) + "].uri";
         const auto refuse = [&](const std::string& why) {
-            throw Error(Location{file, {}, {}, where},
-                        "'" + text + "' " + why + "; resources must be files inside the asset's folder");
+            ctx.fail_at(*uri, where, "'" + text + "' " + why + "; resources must be files inside the asset's folder");
         };
         if (text.empty()) refuse("is empty");
         if (text.front() == '/' || text.front() == '\\') refuse("is an absolute path");
@@ -349,40 +334,39 @@ void check_resource_uri(const nlohmann::json& doc, const char* array, const std:
     }
 }
 
-// Syntax, asset version, required extensions and resource URIs, before tinygltf.
+// Syntax, asset version, required extensions and resource URIs, before tinygltf. Strings may be
+// as long as the text (a .gltf embeds its buffers as data: URIs); nesting is the layer's bound.
 void precheck_json_impl(std::string_view text, const std::string& file, const std::string& where) {
-    nlohmann::json doc;
+    json::Document parsed;
     try {
-        doc = nlohmann::json::parse(text.begin(), text.end());
-    } catch (const nlohmann::json::parse_error& e) {
-        Location loc = text_location(text, e.byte > 0 ? e.byte - 1 : 0, file);
+        parsed = json::parse_located(text, file, {}, json::Limits{json::kMaxDepth, std::max<std::size_t>(text.size(), 1)});
+    } catch (const Error& e) {
+        Location loc = e.location();
         loc.where = where;
-        std::string message = e.what();
-        const auto colon = message.find("syntax error");
-        if (colon != std::string::npos) message = message.substr(colon);
-        throw Error(loc, "not valid JSON: " + message);
-    } catch (const nlohmann::json::exception& e) {  // e.g. out_of_range: a number overflows
-        throw Error(Location{file, {}, {}, where}, std::string("not valid JSON: ") + e.what());
+        throw Error(std::move(loc), "not valid JSON: " + e.message());
     }
-    if (!doc.is_object()) throw Error(Location{file, {}, {}, where}, "the glTF JSON is not an object");
+    const json::Context ctx(parsed);
+    const json::Json& doc = parsed.root;
+    if (!doc.is_object()) ctx.fail_at(doc, where, "the glTF JSON is not an object");
     const auto asset = doc.find("asset");
     if (asset == doc.end() || !asset->is_object() || !asset->contains("version") || !(*asset)["version"].is_string())
-        throw Error(Location{file, {}, {}, where}, "no asset.version (not a glTF 2.0 file?)");
-    const std::string version = (*asset)["version"].get<std::string>();
+        ctx.fail_at(asset == doc.end() ? doc : *asset, where, "no asset.version (not a glTF 2.0 file?)");
+    const json::Json& version_value = (*asset)["version"];
+    const std::string version = version_value.get<std::string>();
     if (version.rfind("2.", 0) != 0)
-        throw Error(Location{file, {}, {}, "asset.version"}, "glTF version " + version + " (only 2.x is supported)");
+        ctx.fail_at(version_value, "asset.version", "glTF version " + version + " (only 2.x is supported)");
     const auto required = doc.find("extensionsRequired");
     if (required != doc.end()) {
-        if (!required->is_array()) throw Error(Location{file, {}, {}, "extensionsRequired"}, "not an array");
+        if (!required->is_array()) ctx.fail_at(*required, "extensionsRequired", "not an array");
         for (const auto& name : *required) {
-            if (!name.is_string()) throw Error(Location{file, {}, {}, "extensionsRequired"}, "not a string");
+            if (!name.is_string()) ctx.fail_at(name, "extensionsRequired", "not a string");
             const std::string ext = name.get<std::string>();
             if (!carried_extension(ext))
-                throw Error(Location{file, {}, {}, "extensionsRequired"}, "requires the unsupported extension " + ext);
+                ctx.fail_at(name, "extensionsRequired", "requires the unsupported extension " + ext);
         }
     }
-    check_resource_uri(doc, "buffers", file);
-    check_resource_uri(doc, "images", file);
+    check_resource_uri(doc, "buffers", ctx);
+    check_resource_uri(doc, "images", ctx);
 }
 
 // --- tinygltf callbacks -------------------------------------------------------------------------

@@ -30,7 +30,7 @@
 
 #include <smd/io.hpp>
 
-#include <nlohmann/json.hpp>
+#include <smd/internal/json.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -56,26 +56,26 @@ std::string in_quotes(const std::string& s) { return "'" + s + "'"; }
 
 // --- JSON extras ----------------------------------------------------------------------------------
 
-Value to_value(const nlohmann::json& j, int depth, const std::string& where) {
+Value to_value(const json::Json& j, int depth, const std::string& where) {
     if (depth > 64) fail({}, where, "extras nest deeper than 64 levels");
     switch (j.type()) {
-    case nlohmann::json::value_t::boolean: return Value(j.get<bool>());
-    case nlohmann::json::value_t::number_integer:
-    case nlohmann::json::value_t::number_unsigned: {
+    case json::Json::value_t::boolean: return Value(j.get<bool>());
+    case json::Json::value_t::number_integer:
+    case json::Json::value_t::number_unsigned: {
         const double d = j.get<double>();
         if (d >= double(std::numeric_limits<int>::min()) && d <= double(std::numeric_limits<int>::max()))
             return Value(j.get<int>());
         return Value(d);
     }
-    case nlohmann::json::value_t::number_float: return Value(j.get<double>());
-    case nlohmann::json::value_t::string: return Value(j.get<std::string>());
-    case nlohmann::json::value_t::array: {
+    case json::Json::value_t::number_float: return Value(j.get<double>());
+    case json::Json::value_t::string: return Value(j.get<std::string>());
+    case json::Json::value_t::array: {
         Value::Array a;
         for (const auto& e : j)
             a.push_back(to_value(e, depth + 1, where));
         return Value(std::move(a));
     }
-    case nlohmann::json::value_t::object: {
+    case json::Json::value_t::object: {
         Value::Object o;
         for (const auto& [k, v] : j.items())
             o.emplace(k, to_value(v, depth + 1, where));
@@ -87,11 +87,13 @@ Value to_value(const nlohmann::json& j, int depth, const std::string& where) {
 
 Value parse_extras(const std::string& text, const std::string& where) {
     if (text.empty()) return Value();
-    nlohmann::json j;
+    // Through the reading layer: syntax errors, 1e999 and deep nesting come back with the line and
+    // column inside the extras text.
+    json::Json j;
     try {
-        j = nlohmann::json::parse(text);
-    } catch (const nlohmann::json::exception& e) {
-        fail({}, where, std::string("extras are not valid JSON: ") + e.what());
+        j = json::parse_document(text, {});
+    } catch (const Error& e) {
+        fail({}, where, "extras are not valid JSON: " + std::string(e.what()));
     }
     return to_value(j, 0, where);
 }

@@ -22,10 +22,8 @@
 #include <smd/animation/partition.hpp>
 #include <smd/error.hpp>
 
-#include "json_parse.hpp"
+#include <smd/internal/json.hpp>
 #include <smd/io.hpp>
-
-#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <array>
@@ -202,26 +200,26 @@ std::string quoted_list(std::span<const std::string_view> names) {
 
 // --- override ----------------------------------------------------------------------------------
 
-using detail::json_location;
+using json::Json;
 
-std::string string_member(const nlohmann::json& doc, const char* key, const std::string& source) {
+// Errors are located at the value (line and column, through the reading layer).
+std::string string_member(const Json& doc, const char* key, const json::Context& ctx) {
     const auto it = doc.find(key);
     if (it == doc.end()) return {};
     if (!it->is_string() || it->get_ref<const std::string&>().empty())
-        throw Error(Location{source, {}, {}, key}, "must be a non-empty joint name");
+        ctx.fail_at(*it, key, "must be a non-empty joint name");
     return it->get<std::string>();
 }
 
-std::vector<std::string> list_member(const nlohmann::json& doc, const char* key, const std::string& source) {
+std::vector<std::string> list_member(const Json& doc, const char* key, const json::Context& ctx) {
     const auto it = doc.find(key);
     if (it == doc.end()) return {};
-    if (!it->is_array()) throw Error(Location{source, {}, {}, key}, "must be a list of joint names");
+    if (!it->is_array()) ctx.fail_at(*it, key, "must be a list of joint names");
     std::vector<std::string> out;
     for (std::size_t i = 0; i < it->size(); ++i) {
-        const nlohmann::json& item = (*it)[i];
+        const Json& item = (*it)[i];
         if (!item.is_string() || item.get_ref<const std::string&>().empty())
-            throw Error(Location{source, {}, {}, std::string(key) + "[" + std::to_string(i) + "]"},
-                        "must be a non-empty joint name");
+            ctx.fail_at(item, std::string(key) + "[" + std::to_string(i) + "]", "must be a non-empty joint name");
         out.push_back(item.get<std::string>());
     }
     return out;
@@ -254,36 +252,32 @@ std::string normalized_joint_name(std::string_view name) {
 }
 
 PartitionOverride parse_partition_override(std::string_view json_text, const std::string& source) {
-    nlohmann::json doc;
-    try {
-        doc = nlohmann::json::parse(json_text.begin(), json_text.end());
-    } catch (const nlohmann::json::parse_error& e) {
-        throw Error(json_location(json_text, source, e.byte), "not valid JSON");
-    }
-    if (!doc.is_object()) throw Error(Location{source, {}, {}, {}}, "a partition override is a JSON object");
+    const json::Document parsed = json::parse_located(json_text, source);
+    const json::Context ctx(parsed);
+    const Json& doc = parsed.root;
+    if (!doc.is_object()) ctx.fail_at(doc, {}, "a partition override is a JSON object");
     for (auto it = doc.begin(); it != doc.end(); ++it) {
         const std::string& key = it.key();
         if (key != "format" && key != "pelvis" && key != "chest" && key != "head" && key != "spine" && key != "primary")
-            throw Error(Location{source, {}, {}, key},
-                        "unknown member (expected format, pelvis, chest, head, spine, primary)");
+            ctx.fail_at(it.value(), key, "unknown member (expected format, pelvis, chest, head, spine, primary)");
     }
     if (const auto format = doc.find("format"); format != doc.end() && *format != "smd-partition/1")
-        throw Error(Location{source, {}, {}, "format"}, "expected \"smd-partition/1\", found " + format->dump());
+        ctx.fail_at(*format, "format", "expected \"smd-partition/1\", found " + format->dump());
 
     PartitionOverride spec;
     spec.source = source;
-    spec.pelvis = string_member(doc, "pelvis", source);
-    spec.chest = string_member(doc, "chest", source);
-    spec.head = string_member(doc, "head", source);
-    spec.spine = list_member(doc, "spine", source);
-    spec.primary = list_member(doc, "primary", source);
-    if (doc.contains("spine")) {
-        if (spec.spine.empty()) throw Error(Location{source, {}, {}, "spine"}, "the spine list is empty");
+    spec.pelvis = string_member(doc, "pelvis", ctx);
+    spec.chest = string_member(doc, "chest", ctx);
+    spec.head = string_member(doc, "head", ctx);
+    spec.spine = list_member(doc, "spine", ctx);
+    spec.primary = list_member(doc, "primary", ctx);
+    if (const auto spine = doc.find("spine"); spine != doc.end()) {
+        if (spec.spine.empty()) ctx.fail_at(*spine, "spine", "the spine list is empty");
         if (!spec.pelvis.empty() || !spec.head.empty())
-            throw Error(Location{source, {}, {}, {}},
+            ctx.fail_at(doc, {},
                         "give either \"pelvis\" and \"head\" or a \"spine\" list (pelvis first, head last), not both");
     } else if (spec.pelvis.empty() || spec.head.empty()) {
-        throw Error(Location{source, {}, {}, {}}, "needs \"pelvis\" and \"head\", or a \"spine\" list");
+        ctx.fail_at(doc, {}, "needs \"pelvis\" and \"head\", or a \"spine\" list");
     }
     return spec;
 }

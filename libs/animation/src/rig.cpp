@@ -10,12 +10,10 @@
 #include <smd/animation/rig.hpp>
 #include <smd/error.hpp>
 
-#include "json_parse.hpp"
+#include <smd/internal/json.hpp>
 #include <smd/io.hpp>
 #include <smd/rotation.hpp>
 #include <smd/units.hpp>
-
-#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -28,61 +26,62 @@ namespace smd::animation {
 
 namespace {
 
-using Json = nlohmann::json;
+using json::Json;
 
 constexpr double degree = std::numbers::pi / 180.0;
 constexpr std::array<const char*, action_stage_count> stage_names{"preparation", "anticipation", "execution",
                                                                   "follow_through", "transition"};
 
-using detail::parse_json;
-
-// Typed access that names the element in its errors.
+// Typed access that names the element in its errors and locates them at the value (line, column).
 class Reader {
 public:
-    explicit Reader(std::string source) : m_source(std::move(source)) {}
+    explicit Reader(const json::Document& document) : m_ctx(document) {}
 
-    [[noreturn]] void fail(const std::string& where, const std::string& message) const {
-        throw Error(Location{m_source, {}, {}, where}, message);
+    // At `value` (line and column of where it starts in the text).
+    [[noreturn]] void fail(const Json& value, const std::string& where, const std::string& message) const {
+        m_ctx.fail_at(value, where, message);
     }
     const Json& member(const Json& object, const char* key, const std::string& where) const {
-        if (!object.is_object()) fail(where, "expected an object");
+        if (!object.is_object()) fail(object, where, "expected an object");
         const auto it = object.find(key);
-        if (it == object.end()) fail(where, std::string("missing \"") + key + "\"");
+        if (it == object.end()) fail(object, where, std::string("missing \"") + key + "\"");
         return *it;
     }
     const Json* optional_member(const Json& object, const char* key, const std::string& where) const {
-        if (!object.is_object()) fail(where, "expected an object");
+        if (!object.is_object()) fail(object, where, "expected an object");
         const auto it = object.find(key);
         return it == object.end() ? nullptr : &*it;
     }
+    // Numbers from the reading layer are finite (1e999 is refused where it is written).
     double number(const Json& value, const std::string& where) const {
-        if (!value.is_number()) fail(where, "expected a number");
-        const double v = value.get<double>();
-        if (!std::isfinite(v)) fail(where, "number is not finite");
-        return v;
+        if (!value.is_number()) fail(value, where, "expected a number");
+        return value.get<double>();
     }
     bool boolean(const Json& object, const char* key, const std::string& where) const {
         const Json* value = optional_member(object, key, where);
         if (value == nullptr) return false;
-        if (!value->is_boolean()) fail(where + ", \"" + key + "\"", "expected true or false");
+        if (!value->is_boolean()) fail(*value, where + ", \"" + key + "\"", "expected true or false");
         return value->get<bool>();
     }
     std::string string(const Json& value, const std::string& where) const {
-        if (!value.is_string()) fail(where, "expected a string");
+        if (!value.is_string()) fail(value, where, "expected a string");
         return value.get<std::string>();
     }
     glm::dvec3 vec3(const Json& value, const std::string& where, double scale = 1.0) const {
-        if (!value.is_array() || value.size() != 3) fail(where, "expected [x, y, z]");
+        if (!value.is_array() || value.size() != 3) fail(value, where, "expected [x, y, z]");
         return {number(value[0], where) * scale, number(value[1], where) * scale, number(value[2], where) * scale};
     }
-    const Json& array(const Json& value, const std::string& where) const {
-        if (!value.is_array()) fail(where, "expected an array");
+    const Json& array(const Json& value, const std::string& where, std::size_t max_size) const {
+        if (!value.is_array()) fail(value, where, "expected an array");
+        if (value.size() > max_size)
+            fail(value, where,
+                 std::to_string(value.size()) + " entries, more than the " + std::to_string(max_size) + " allowed");
         return value;
     }
     void format(const Json& document, const char* expected) const {
         const Json& f = member(document, "format", "document");
         if (string(f, "\"format\"") != expected)
-            fail("\"format\"", "expected \"" + std::string(expected) + "\", found \"" + f.get<std::string>() + "\"");
+            fail(f, "\"format\"", "expected \"" + std::string(expected) + "\", found \"" + f.get<std::string>() + "\"");
     }
     double unit_scale(const Json& document) const {
         const Json* units = optional_member(document, "units", "document");
@@ -90,38 +89,38 @@ public:
         try {
             return metres_per_unit(string(*units, "\"units\""));
         } catch (const Error& e) {
-            fail("\"units\"", e.message());
+            fail(*units, "\"units\"", e.message());
         }
     }
     std::size_t joint(const Skeleton& skeleton, const Json& value, const std::string& where) const {
         const std::string name = string(value, where);
         const auto j = skeleton.find(name);
-        if (!j) fail(where, "unknown joint '" + name + "'");
+        if (!j) fail(value, where, "unknown joint '" + name + "'");
         return *j;
     }
-
 private:
-    std::string m_source;
+    json::Context m_ctx;
 };
 
 std::string single_quoted(const std::string& name) { return "'" + name + "'"; }
 
 void read_joints(const Reader& r, const Json& document, double scale, Skeleton& skeleton) {
-    const Json& joints = r.array(r.member(document, "joints", "document"), "\"joints\"");
-    if (joints.empty()) r.fail("\"joints\"", "a rig needs at least one joint");
+    const Json& joints = r.array(r.member(document, "joints", "document"), "\"joints\"", kMaxRigJoints);
+    if (joints.empty()) r.fail(joints, "\"joints\"", "a rig needs at least one joint");
     for (std::size_t j = 0; j < joints.size(); ++j) {
         const Json& item = joints[j];
         std::string where = "joint " + std::to_string(j);
         Joint joint;
-        joint.name = r.string(r.member(item, "name", where), where + ", \"name\"");
+        const Json& name = r.member(item, "name", where);
+        joint.name = r.string(name, where + ", \"name\"");
         where += " " + single_quoted(joint.name);
-        if (joint.name.empty()) r.fail(where, "joint has no name");
-        if (skeleton.find(joint.name)) r.fail(where, "joint name is used twice");
+        if (joint.name.empty()) r.fail(name, where, "joint has no name");
+        if (skeleton.find(joint.name)) r.fail(name, where, "joint name is used twice");
         const Json* parent = r.optional_member(item, "parent", where);
         if (parent != nullptr && !parent->is_null()) {
             const std::string parent_name = r.string(*parent, where + ", \"parent\"");
             const auto p = skeleton.find(parent_name);
-            if (!p) r.fail(where, "parent " + single_quoted(parent_name) + " is not listed before the joint");
+            if (!p) r.fail(*parent, where, "parent " + single_quoted(parent_name) + " is not listed before the joint");
             joint.parent = static_cast<int>(*p);
         }
         joint.rest.translation = r.vec3(r.member(item, "translation", where), where + ", \"translation\"", scale);
@@ -136,7 +135,7 @@ void read_joints(const Reader& r, const Json& document, double scale, Skeleton& 
 void read_capsules(const Reader& r, const Json& document, double scale, RigFile& rig) {
     const Json* capsules = r.optional_member(document, "capsules", "document");
     if (capsules == nullptr) return;
-    r.array(*capsules, "\"capsules\"");
+    r.array(*capsules, "\"capsules\"", kMaxRigEntries);
     for (std::size_t i = 0; i < capsules->size(); ++i) {
         const Json& item = (*capsules)[i];
         const std::string where = "capsule " + std::to_string(i);
@@ -144,8 +143,9 @@ void read_capsules(const Reader& r, const Json& document, double scale, RigFile&
         c.joint = r.joint(rig.skeleton, r.member(item, "joint", where), where + ", \"joint\"");
         c.a = r.vec3(r.member(item, "a", where), where + ", \"a\"", scale);
         c.b = r.vec3(r.member(item, "b", where), where + ", \"b\"", scale);
-        c.radius = r.number(r.member(item, "radius", where), where + ", \"radius\"") * scale;
-        if (!(c.radius > 0.0)) r.fail(where + ", \"radius\"", "radius must be positive");
+        const Json& radius = r.member(item, "radius", where);
+        c.radius = r.number(radius, where + ", \"radius\"") * scale;
+        if (!(c.radius > 0.0)) r.fail(radius, where + ", \"radius\"", "radius must be positive");
         rig.capsules.push_back(c);
     }
 }
@@ -162,7 +162,7 @@ void read_groups(const Reader& r, const Json& document, double scale, RigFile& r
     auto joint_list = [&](const char* key) {
         std::vector<std::size_t> out;
         if (const Json* list = r.optional_member(*groups, key, where)) {
-            r.array(*list, where + ", \"" + key + "\"");
+            r.array(*list, where + ", \"" + key + "\"", kMaxRigJoints);
             for (std::size_t i = 0; i < list->size(); ++i)
                 out.push_back(r.joint(sk, (*list)[i], where + ", \"" + key + "\" " + std::to_string(i)));
         }
@@ -175,7 +175,7 @@ void read_groups(const Reader& r, const Json& document, double scale, RigFile& r
     rig.groups.hands = joint_list("hands");
     const Json* feet = r.optional_member(*groups, "feet", where);
     if (feet == nullptr) return;
-    r.array(*feet, where + ", \"feet\"");
+    r.array(*feet, where + ", \"feet\"", kMaxRigEntries);
     for (std::size_t i = 0; i < feet->size(); ++i) {
         const Json& item = (*feet)[i];
         const std::string w = where + ", foot " + std::to_string(i);
@@ -183,7 +183,7 @@ void read_groups(const Reader& r, const Json& document, double scale, RigFile& r
         foot.name = r.string(r.member(item, "name", w), w + ", \"name\"");
         foot.ankle = r.joint(sk, r.member(item, "ankle", w), w + ", \"ankle\"");
         foot.toe = r.joint(sk, r.member(item, "toe", w), w + ", \"toe\"");
-        const Json& sole = r.array(r.member(item, "sole", w), w + ", \"sole\"");
+        const Json& sole = r.array(r.member(item, "sole", w), w + ", \"sole\"", kMaxRigEntries);
         for (std::size_t k = 0; k < sole.size(); ++k) {
             const std::string ws = w + ", sole point " + std::to_string(k);
             JointPoint p;
@@ -315,21 +315,21 @@ void build_channels(const std::vector<KeyPose>& keys, const Skeleton& skeleton, 
     }
 }
 
-void check_cycle(const Reader& r, const std::vector<KeyPose>& keys, const Skeleton& skeleton, const glm::dvec3& stride,
-                 const std::string& where) {
+void check_cycle(const Reader& r, const Json& last_key, const std::vector<KeyPose>& keys, const Skeleton& skeleton,
+                 const glm::dvec3& stride, const std::string& where) {
     const KeyPose& first = keys.front();
     const KeyPose& last = keys.back();
     for (std::size_t j = 0; j < skeleton.size(); ++j) {
         const double angle = angle_between(rotation_at(first, j, skeleton), rotation_at(last, j, skeleton));
         if (angle > 1e-6)
-            r.fail(where + ", joint " + single_quoted(skeleton.joints[j].name),
+            r.fail(last_key, where + ", joint " + single_quoted(skeleton.joints[j].name),
                    "a cyclic clip must end in its first pose (last key's rotation differs by " +
                        std::to_string(angle / degree) + " degrees)");
     }
     const glm::dvec3 rest = skeleton.joints[0].rest.translation;
     const glm::dvec3 gap = last.root.value_or(rest) - first.root.value_or(rest) - stride;
     if (glm::length(gap) > 1e-6)
-        r.fail(where + ", \"root\"", "a cyclic clip's last root must be its first plus stride_m × travel (off by " +
+        r.fail(last_key, where + ", \"root\"", "a cyclic clip's last root must be its first plus stride_m × travel (off by " +
                                          std::to_string(glm::length(gap)) + " m)");
 }
 
@@ -338,8 +338,9 @@ void check_cycle(const Reader& r, const std::vector<KeyPose>& keys, const Skelet
 // --- rig -----------------------------------------------------------------------------------------
 
 RigFile parse_rig(std::string_view text, const std::string& source) {
-    const Reader r(source);
-    const Json document = parse_json(text, source);
+    const json::Document parsed = json::parse_located(text, source);
+    const Json& document = parsed.root;
+    const Reader r(parsed);
     r.format(document, "smd-rig/1");
     const double scale = r.unit_scale(document);
     RigFile rig;
@@ -356,7 +357,7 @@ RigFile parse_rig(std::string_view text, const std::string& source) {
     read_groups(r, document, scale, rig);
     if (const Json* height = r.optional_member(document, "height", "document")) {
         rig.height = r.number(*height, "\"height\"") * scale;
-        if (!(rig.height > 0.0)) r.fail("\"height\"", "height must be positive");
+        if (!(rig.height > 0.0)) r.fail(*height, "\"height\"", "height must be positive");
     }
     return rig;
 }
@@ -373,33 +374,43 @@ double KeyframeClip::stage_start(ActionStage stage) const {
 }
 
 KeyframeClip parse_keyframe_clip(std::string_view text, const std::string& source, const Skeleton& skeleton) {
-    const Reader r(source);
-    const Json document = parse_json(text, source);
+    const json::Document parsed = json::parse_located(text, source);
+    const Json& document = parsed.root;
+    const Reader r(parsed);
     r.format(document, "smd-keyframes/1");
-    if (skeleton.joints.empty()) r.fail("document", "the skeleton has no joints");
+    if (skeleton.joints.empty()) r.fail(document, "document", "the skeleton has no joints");
     const double scale = r.unit_scale(document);
 
     KeyframeClip clip;
-    clip.raw.name = r.string(r.member(document, "name", "document"), "\"name\"");
-    if (clip.raw.name.empty()) r.fail("\"name\"", "a clip needs a name");
+    const Json& clip_name = r.member(document, "name", "document");
+    clip.raw.name = r.string(clip_name, "\"name\"");
+    if (clip.raw.name.empty()) r.fail(clip_name, "\"name\"", "a clip needs a name");
     const std::string where = "clip " + single_quoted(clip.raw.name);
     clip.cyclic = r.boolean(document, "cyclic", where);
     clip.in_place = r.boolean(document, "in_place", where);
     clip.jumping = r.boolean(document, "jumping", where);
-    clip.duration = r.number(r.member(document, "duration", where), where + ", \"duration\"");
-    if (!(clip.duration > 0.0)) r.fail(where + ", \"duration\"", "duration must be positive");
+    const Json& duration = r.member(document, "duration", where);
+    clip.duration = r.number(duration, where + ", \"duration\"");
+    if (!(clip.duration > 0.0)) r.fail(duration, where + ", \"duration\"", "duration must be positive");
+    if (clip.duration > kMaxClipSeconds)
+        r.fail(duration, where + ", \"duration\"",
+               "duration " + std::to_string(clip.duration) + " s is longer than the " +
+                   std::to_string(static_cast<int>(kMaxClipSeconds)) + " s a keyframe clip may last");
 
-    if (const Json* stride = r.optional_member(document, "stride_m", where))
-        clip.stride_m = r.number(*stride, where + ", \"stride_m\"");
-    if (clip.stride_m < 0.0) r.fail(where + ", \"stride_m\"", "stride must not be negative");
+    // A stride is only ever set from its member, so the checks on it are located there.
+    if (const Json* stride_value = r.optional_member(document, "stride_m", where)) {
+        clip.stride_m = r.number(*stride_value, where + ", \"stride_m\"");
+        if (clip.stride_m < 0.0) r.fail(*stride_value, where + ", \"stride_m\"", "stride must not be negative");
+        if (clip.in_place && clip.stride_m > 0.0)
+            r.fail(*stride_value, where + ", \"stride_m\"", "an in-place clip cannot have a stride");
+        if (const Json* travel = r.optional_member(document, "travel", where); clip.stride_m > 0.0 && !travel)
+            r.fail(*stride_value, where + ", \"travel\"", "a clip with a stride needs a travel direction");
+    }
     if (const Json* travel = r.optional_member(document, "travel", where)) {
         const glm::dvec3 d = r.vec3(*travel, where + ", \"travel\"");
-        if (glm::length(d) < 1e-9) r.fail(where + ", \"travel\"", "travel direction must not be zero");
+        if (glm::length(d) < 1e-9) r.fail(*travel, where + ", \"travel\"", "travel direction must not be zero");
         clip.travel = glm::normalize(d);
     }
-    if (clip.stride_m > 0.0 && glm::length(clip.travel) == 0.0)
-        r.fail(where + ", \"travel\"", "a clip with a stride needs a travel direction");
-    if (clip.in_place && clip.stride_m > 0.0) r.fail(where + ", \"stride_m\"", "an in-place clip cannot have a stride");
     const glm::dvec3 stride = clip.travel * clip.stride_m;
 
     bool smooth = false;
@@ -408,12 +419,12 @@ KeyframeClip parse_keyframe_clip(std::string_view text, const std::string& sourc
         if (name == "smooth")
             smooth = true;
         else if (name != "linear")
-            r.fail(where + ", \"interpolation\"", "expected \"linear\" or \"smooth\", found \"" + name + "\"");
+            r.fail(*interpolation, where + ", \"interpolation\"", "expected \"linear\" or \"smooth\", found \"" + name + "\"");
     }
     if (const Json* euler = r.optional_member(document, "euler", where)) {
         const std::string name = r.string(*euler, where + ", \"euler\"");
         if (name != "zyx-degrees")
-            r.fail(where + ", \"euler\"",
+            r.fail(*euler, where + ", \"euler\"",
                    "only \"zyx-degrees\" (R = Rz·Ry·Rx, degrees) is supported, found \"" + name + "\"");
     }
 
@@ -421,38 +432,40 @@ KeyframeClip parse_keyframe_clip(std::string_view text, const std::string& sourc
     const Json& stages = r.member(document, "stages", where);
     for (std::size_t s = 0; s < action_stage_count; ++s) {
         const std::string ws = where + ", stage \"" + stage_names[s] + "\"";
-        const double t = r.number(r.member(stages, stage_names[s], where + ", \"stages\""), ws);
+        const Json& value = r.member(stages, stage_names[s], where + ", \"stages\"");
+        const double t = r.number(value, ws);
         if (t < 0.0 || t > clip.duration + 1e-9)
-            r.fail(ws,
+            r.fail(value, ws,
                    "end time " + std::to_string(t) + " is outside the clip [0, " + std::to_string(clip.duration) + "]");
         if (s > 0 && t < clip.stage_end[s - 1])
-            r.fail(ws, "end time " + std::to_string(t) + " comes before the previous stage's end " +
+            r.fail(value, ws, "end time " + std::to_string(t) + " comes before the previous stage's end " +
                            std::to_string(clip.stage_end[s - 1]));
         clip.stage_end[s] = std::min(t, clip.duration);
     }
     if (std::abs(clip.stage_end.back() - clip.duration) > 1e-9)
-        r.fail(where + ", stage \"transition\"", "the last stage must end at the clip's duration");
+        r.fail(stages["transition"], where + ", stage \"transition\"", "the last stage must end at the clip's duration");
     clip.stage_end.back() = clip.duration;
 
-    const Json& key_items = r.array(r.member(document, "keys", where), where + ", \"keys\"");
-    if (key_items.size() < 2) r.fail(where + ", \"keys\"", "a clip needs at least two keys");
+    const Json& key_items = r.array(r.member(document, "keys", where), where + ", \"keys\"", kMaxClipKeys);
+    if (key_items.size() < 2) r.fail(key_items, where + ", \"keys\"", "a clip needs at least two keys");
     std::vector<KeyPose> keys;
     for (std::size_t k = 0; k < key_items.size(); ++k) {
         const Json& item = key_items[k];
         const std::string wk = where + ", key " + std::to_string(k);
         KeyPose key;
-        key.t = r.number(r.member(item, "t", wk), wk + ", \"t\"");
-        if (k == 0 && key.t != 0.0) r.fail(wk, "the first key must be at t = 0");
+        const Json& t = r.member(item, "t", wk);
+        key.t = r.number(t, wk + ", \"t\"");
+        if (k == 0 && key.t != 0.0) r.fail(t, wk, "the first key must be at t = 0");
         if (k > 0 && !(key.t > keys.back().t))
-            r.fail(wk, "key times must increase (" + std::to_string(key.t) + " after " + std::to_string(keys.back().t) +
+            r.fail(t, wk, "key times must increase (" + std::to_string(key.t) + " after " + std::to_string(keys.back().t) +
                            ")");
         if (const Json* root = r.optional_member(item, "root", wk)) key.root = r.vec3(*root, wk + ", \"root\"", scale);
         if (const Json* rotations = r.optional_member(item, "rotations", wk)) {
-            if (!rotations->is_object()) r.fail(wk + ", \"rotations\"", "expected an object of joint: [rx, ry, rz]");
+            if (!rotations->is_object()) r.fail(*rotations, wk + ", \"rotations\"", "expected an object of joint: [rx, ry, rz]");
             for (const auto& [name, value] : rotations->items()) {
                 const std::string wj = wk + ", joint " + single_quoted(name);
                 const auto j = skeleton.find(name);
-                if (!j) r.fail(wj, "unknown joint");
+                if (!j) r.fail(value, wj, "unknown joint");
                 const glm::dvec3 e = r.vec3(value, wj);
                 key.rotations.emplace_back(*j, quat_from_euler_zyx(e.x * degree, e.y * degree, e.z * degree));
             }
@@ -460,13 +473,13 @@ KeyframeClip parse_keyframe_clip(std::string_view text, const std::string& sourc
         keys.push_back(std::move(key));
     }
     if (std::abs(keys.back().t - clip.duration) > 1e-9)
-        r.fail(where + ", key " + std::to_string(keys.size() - 1),
+        r.fail(key_items.back(), where + ", key " + std::to_string(keys.size() - 1),
                "the last key must be at the duration (" + std::to_string(clip.duration) + ")");
     keys.back().t = clip.duration;
     for (const KeyPose& key : keys)
         clip.key_times.push_back(key.t);
 
-    if (clip.cyclic) check_cycle(r, keys, skeleton, stride, where + ", last key");
+    if (clip.cyclic) check_cycle(r, key_items.back(), keys, skeleton, stride, where + ", last key");
     build_channels(keys, skeleton, smooth, clip.cyclic, stride, clip);
     try {
         clip.raw.validate(skeleton);

@@ -41,10 +41,8 @@
 #include <smd/animation/stages.hpp>
 #include <smd/error.hpp>
 
-#include "json_parse.hpp"
+#include <smd/internal/json.hpp>
 #include <smd/io.hpp>
-
-#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <charconv>
@@ -58,7 +56,7 @@ namespace smd::animation {
 
 namespace {
 
-using Json = nlohmann::json;
+using json::Json;
 
 constexpr std::array<const char*, action_stage_count> kStageNames{"preparation", "anticipation", "execution",
                                                                   "follow_through", "transition"};
@@ -574,37 +572,32 @@ namespace {
 
 constexpr const char* kFormat = "smd-stages/1";
 
-using detail::parse_json;
-
-[[noreturn]] void fail(const std::string& source, const std::string& where, const std::string& message) {
-    throw Error(Location{source, {}, {}, where}, message);
-}
-
-void only_members(const Json& object, std::initializer_list<std::string_view> allowed, const std::string& source,
+// Every error is located at the value it is about (line and column, through the reading layer).
+void only_members(const Json& object, std::initializer_list<std::string_view> allowed, const json::Context& ctx,
                   const std::string& where) {
     for (const auto& item : object.items())
         if (std::find(allowed.begin(), allowed.end(), item.key()) == allowed.end())
-            fail(source, where, "unknown member \"" + item.key() + "\"");
+            ctx.fail_at(item.value(), where, "unknown member \"" + item.key() + "\"");
 }
 
-ClipStages parse_clip(const Json& value, std::size_t index, const std::string& source) {
+ClipStages parse_clip(const Json& value, std::size_t index, const json::Context& ctx) {
     std::string where = "clips[" + std::to_string(index) + "]";
-    if (!value.is_object()) fail(source, where, "expected an object");
+    if (!value.is_object()) ctx.fail_at(value, where, "expected an object");
     const auto name = value.find("clip");
-    if (name == value.end()) fail(source, where, "missing \"clip\"");
+    if (name == value.end()) ctx.fail_at(value, where, "missing \"clip\"");
     if (!name->is_string() || name->get<std::string>().empty())
-        fail(source, where + ", \"clip\"", "expected a non-empty string");
+        ctx.fail_at(*name, where + ", \"clip\"", "expected a non-empty string");
     ClipStages out;
     out.clip = name->get<std::string>();
     where = clip_where(out.clip);
     only_members(value, {"clip", "preparation", "anticipation", "execution", "follow_through", "transition", "source"},
-                 source, where);
+                 ctx, where);
     for (std::size_t k = 0; k < action_stage_count; ++k) {
         const std::string field = where + ", \"" + kStageNames[k] + "\"";
         const auto it = value.find(kStageNames[k]);
-        if (it == value.end()) fail(source, where, std::string("missing \"") + kStageNames[k] + "\"");
-        if (!it->is_number()) fail(source, field, "expected a number (seconds)");
-        out.stages.ends[k] = it->get<double>();
+        if (it == value.end()) ctx.fail_at(value, where, std::string("missing \"") + kStageNames[k] + "\"");
+        if (!it->is_number()) ctx.fail_at(*it, field, "expected a number (seconds)");
+        out.stages.ends[k] = it->get<double>(); // finite: the reading layer refuses 1e999
     }
     out.stages.source = StageSource::manual;
     if (const auto it = value.find("source"); it != value.end()) {
@@ -612,31 +605,41 @@ ClipStages parse_clip(const Json& value, std::size_t index, const std::string& s
         if (text == "computed")
             out.stages.source = StageSource::computed;
         else if (text != "manual")
-            fail(source, where + ", \"source\"", "expected \"manual\" or \"computed\"");
+            ctx.fail_at(*it, where + ", \"source\"", "expected \"manual\" or \"computed\"");
     }
-    out.stages.validate(Location{source, {}, {}, where});
+    // Order and range of the times, located at the stage whose time is wrong.
+    try {
+        out.stages.validate(Location{ctx.source(), {}, {}, where});
+    } catch (const Error& e) {
+        const Json* at = &value;
+        for (const char* stage : kStageNames)
+            if (e.location().where.ends_with("\"" + std::string(stage) + "\"")) at = &value[stage];
+        ctx.fail_at(*at, e.location().where, e.message());
+    }
     return out;
 }
 
 } // namespace
 
 StageFile parse_stages(std::string_view text, const std::string& source) {
-    const Json document = parse_json(text, source);
-    if (!document.is_object()) fail(source, "document", "expected an object");
-    only_members(document, {"format", "clips"}, source, "document");
+    const json::Document parsed = json::parse_located(text, source);
+    const json::Context ctx(parsed);
+    const Json& document = parsed.root;
+    if (!document.is_object()) ctx.fail_at(document, "document", "expected an object");
+    only_members(document, {"format", "clips"}, ctx, "document");
     const auto format = document.find("format");
-    if (format == document.end()) fail(source, "document", "missing \"format\" (expected \"smd-stages/1\")");
+    if (format == document.end()) ctx.fail_at(document, "document", "missing \"format\" (expected \"smd-stages/1\")");
     if (!format->is_string() || format->get<std::string>() != kFormat)
-        fail(source, "\"format\"", "expected \"" + std::string(kFormat) + "\", found " + format->dump());
+        ctx.fail_at(*format, "\"format\"", "expected \"" + std::string(kFormat) + "\", found " + format->dump());
     const auto clips = document.find("clips");
-    if (clips == document.end()) fail(source, "document", "missing \"clips\"");
-    if (!clips->is_array()) fail(source, "\"clips\"", "expected an array");
+    if (clips == document.end()) ctx.fail_at(document, "document", "missing \"clips\"");
+    if (!clips->is_array()) ctx.fail_at(*clips, "\"clips\"", "expected an array");
     StageFile out;
     std::set<std::string, std::less<>> names;
     for (std::size_t i = 0; i < clips->size(); ++i) {
-        ClipStages clip = parse_clip((*clips)[i], i, source);
+        ClipStages clip = parse_clip((*clips)[i], i, ctx);
         if (!names.insert(clip.clip).second)
-            fail(source, clip_where(clip.clip), "is listed twice (clips[" + std::to_string(i) + "])");
+            ctx.fail_at((*clips)[i], clip_where(clip.clip), "is listed twice (clips[" + std::to_string(i) + "])");
         out.clips.push_back(std::move(clip));
     }
     return out;

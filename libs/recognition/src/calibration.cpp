@@ -9,7 +9,7 @@
 #include <smd/io.hpp>
 #include <smd/moving_frame.hpp>
 
-#include <nlohmann/json.hpp>
+#include <smd/internal/json.hpp>
 
 #include <algorithm>
 #include <array>
@@ -23,7 +23,7 @@ namespace smd::recognition {
 
 namespace {
 
-using Json = nlohmann::ordered_json;
+using json::Json;
 
 // Value at quantile q of `values` (nearest rank), which it reorders.
 double quantile(std::vector<double>& values, double q) {
@@ -85,34 +85,20 @@ void check_options(double rate_hz, const CalibrationOptions& options) {
 
 // --- profile reading ----------------------------------------------------------------------------
 
-std::string short_message(std::string message) {
-    if (const auto bracket = message.find("] "); message.rfind("[json.exception.", 0) == 0 && bracket != std::string::npos)
-        message.erase(0, bracket + 2);
-    if (message.rfind("parse error", 0) == 0)
-        if (const auto colon = message.find(": "); colon != std::string::npos) message.erase(0, colon + 2);
-    if (const auto last_read = message.find("; last read:"); last_read != std::string::npos) message.erase(last_read);
-    return message;
-}
+// A profile is flat; anything deeper than this is not one (the reading layer refuses it where the
+// nesting goes too deep, without recursing).
+constexpr std::size_t kMaxDepth = 4;
 
-// A profile is flat; anything deeper than this is not one (and bounds the parser's work).
-constexpr int kMaxDepth = 4;
-
-struct TooDeep {};
-
-[[noreturn]] void fail(const std::string& source, const std::string& where, const std::string& message) {
-    throw Error(Location{source, {}, {}, where}, message);
-}
-
-double read_number(const Json& doc, const std::string& key, const std::string& source, double low, bool inclusive) {
+double read_number(const Json& doc, const std::string& key, const json::Context& ctx, double low, bool inclusive) {
     const auto it = doc.find(key);
     const std::string where = "member '" + key + "'";
-    if (it == doc.end()) fail(source, "", "missing member '" + key + "'");
-    if (!it->is_number()) fail(source, where, "expected a number, got " + std::string(it->type_name()));
-    const double value = it->get<double>();
-    if (!std::isfinite(value) || (inclusive ? value < low : value <= low))
-        fail(source, where,
-             "expected a finite number " + std::string(inclusive ? ">= " : "> ") + std::to_string(low) + ", got " +
-                 it->dump());
+    if (it == doc.end()) ctx.fail_at(doc, "", "missing member '" + key + "'");
+    if (!it->is_number()) ctx.fail_at(*it, where, "expected a number, got " + std::string(it->type_name()));
+    const double value = it->get<double>(); // finite: the reading layer refuses 1e999
+    if (inclusive ? value < low : value <= low)
+        ctx.fail_at(*it, where,
+                    "expected a finite number " + std::string(inclusive ? ">= " : "> ") + std::to_string(low) +
+                        ", got " + it->dump());
     return value;
 }
 
@@ -157,51 +143,41 @@ std::string format_profile(const Profile& profile) {
 }
 
 Profile parse_profile(std::string_view text, const std::string& source) {
-    Json doc;
-    try {
-        doc = Json::parse(text, [](int depth, Json::parse_event_t, Json&) {
-            if (depth > kMaxDepth) throw TooDeep{};
-            return true;
-        });
-    } catch (const Json::parse_error& e) {
-        // nlohmann's byte is the 1-based offset of the last character read.
-        throw Error(text_location(source, text, e.byte > 0 ? e.byte - 1 : 0), short_message(e.what()));
-    } catch (const Json::exception& e) {
-        throw Error(Location{source, {}, {}, {}}, short_message(e.what()));
-    } catch (const TooDeep&) {
-        throw Error(Location{source, {}, {}, {}}, "not a profile: nested deeper than " + std::to_string(kMaxDepth));
-    }
-    if (!doc.is_object()) fail(source, "", "expected a JSON object, got " + std::string(doc.type_name()));
+    const json::Document parsed = json::parse_located(text, source, {}, json::Limits{kMaxDepth});
+    const json::Context ctx(parsed);
+    const Json& doc = parsed.root;
+    if (!doc.is_object()) ctx.fail_at(doc, "", "expected a JSON object, got " + std::string(doc.type_name()));
 
     const auto format = doc.find("format");
-    if (format == doc.end()) fail(source, "", "missing member 'format' (expected \"smd-profile/1\")");
-    if (!format->is_string()) fail(source, "member 'format'", "expected a string");
+    if (format == doc.end()) ctx.fail_at(doc, "", "missing member 'format' (expected \"smd-profile/1\")");
+    if (!format->is_string()) ctx.fail_at(*format, "member 'format'", "expected a string");
     const auto& declared = format->get_ref<const std::string&>();
     if (declared != kProfileFormat) {
         if (declared.rfind("smd-profile/", 0) == 0)
-            fail(source, "member 'format'",
-                 "unsupported version '" + declared + "' (this build reads " + std::string(kProfileFormat) + ")");
-        fail(source, "member 'format'", "not a profile: format '" + declared + "'");
+            ctx.fail_at(*format, "member 'format'",
+                        "unsupported version '" + declared + "' (this build reads " + std::string(kProfileFormat) + ")");
+        ctx.fail_at(*format, "member 'format'", "not a profile: format '" + declared + "'");
     }
     for (const auto& item : doc.items()) {
         static constexpr std::array<std::string_view, 7> known = {
             "format", "user", "rate_hz", "rho", "still_floor_speed", "still_floor_angular", "still_relative"};
         if (std::find(known.begin(), known.end(), item.key()) == known.end())
-            fail(source, "member '" + item.key() + "'", "unknown member");
+            ctx.fail_at(item.value(), "member '" + item.key() + "'", "unknown member");
     }
 
     Profile profile;
     if (const auto user = doc.find("user"); user != doc.end()) {
-        if (!user->is_string()) fail(source, "member 'user'", "expected a string");
+        if (!user->is_string()) ctx.fail_at(*user, "member 'user'", "expected a string");
         profile.user = user->get<std::string>();
     }
-    profile.rate_hz = read_number(doc, "rate_hz", source, 0.0, false);
-    profile.rho = read_number(doc, "rho", source, 0.0, false);
-    profile.still_floor_speed = read_number(doc, "still_floor_speed", source, 0.0, true);
-    profile.still_floor_angular = read_number(doc, "still_floor_angular", source, 0.0, true);
-    profile.still_relative = read_number(doc, "still_relative", source, 0.0, true);
+    profile.rate_hz = read_number(doc, "rate_hz", ctx, 0.0, false);
+    profile.rho = read_number(doc, "rho", ctx, 0.0, false);
+    profile.still_floor_speed = read_number(doc, "still_floor_speed", ctx, 0.0, true);
+    profile.still_floor_angular = read_number(doc, "still_floor_angular", ctx, 0.0, true);
+    profile.still_relative = read_number(doc, "still_relative", ctx, 0.0, true);
     if (profile.still_relative >= 1.0)
-        fail(source, "member 'still_relative'", "expected a fraction below 1, got " + doc["still_relative"].dump());
+        ctx.fail_at(doc["still_relative"], "member 'still_relative'",
+                    "expected a fraction below 1, got " + doc["still_relative"].dump());
     return profile;
 }
 

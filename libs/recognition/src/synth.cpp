@@ -26,13 +26,13 @@
 
 #include <glm/geometric.hpp>
 #include <glm/gtc/quaternion.hpp>
-#include <nlohmann/json.hpp>
+#include <smd/internal/json.hpp>
 
 namespace smd::recognition {
 
 namespace {
 
-using json = nlohmann::json;
+using json::Json;
 
 constexpr glm::dvec3 kUp{0.0, 1.0, 0.0};
 // A target needs the doodle to get somewhere: net travel at least this fraction of its path length.
@@ -185,6 +185,12 @@ ActionPlan make_plan(const std::vector<Token>& word, const Dfa* dfa, const Actio
     if (!(request.duration > 0.0) || !std::isfinite(request.duration))
         fail(where, "duration must be positive (got " + std::to_string(request.duration) + ")");
     if (request.repeat && *request.repeat == 0) fail(where, "repeat must be at least 1");
+    if (request.repeat && *request.repeat > kMaxRepeat)
+        fail(where, "repeat must be at most " + std::to_string(kMaxRepeat) + " (got " +
+                        std::to_string(*request.repeat) + ")");
+    if (request.duration * params.rate_hz > static_cast<double>(kMaxScriptSamples))
+        fail(where, "duration " + seconds(request.duration) + " at " + hertz(params.rate_hz) + " is more than " +
+                        std::to_string(kMaxScriptSamples) + " samples");
     if (request.repeat && dfa != nullptr && !dfa->matches(power(word, *request.repeat)))
         fail(where, "the pattern does not accept its word repeated " + std::to_string(*request.repeat) + " times");
     const std::size_t alpha = sensitivity_samples(params.rate_hz, params.alpha_seconds);
@@ -666,115 +672,150 @@ std::string place(std::size_t track, std::optional<std::size_t> action = std::nu
     return where;
 }
 
-glm::dvec3 read_vec3(const json& value, const Location& at, const std::string& what) {
-    if (!value.is_array() || value.size() != 3) throw Error(at, what + " must be an array of 3 numbers");
-    glm::dvec3 out{0.0};
-    for (std::size_t i = 0; i < 3; ++i) {
-        if (!value[i].is_number() || !std::isfinite(value[i].get<double>()))
-            throw Error(at, what + " must be an array of 3 finite numbers");
-        out[static_cast<glm::length_t>(i)] = value[i].get<double>();
-    }
-    return out;
-}
+// Errors at a value of the script: file, line and column of where the value starts, and `where`.
+class ScriptReader {
+public:
+    explicit ScriptReader(const json::Document& document) : m_ctx(document) {}
 
-double read_number(const json& object, const char* key, const Location& at) {
-    const auto it = object.find(key);
-    if (it == object.end()) throw Error(at, std::string("missing '") + key + "'");
-    if (!it->is_number() || !std::isfinite(it->get<double>()))
-        throw Error(at, std::string("'") + key + "' must be a finite number");
-    return it->get<double>();
-}
-
-std::string read_string(const json& object, const char* key, const Location& at, bool required) {
-    const auto it = object.find(key);
-    if (it == object.end()) {
-        if (required) throw Error(at, std::string("missing '") + key + "'");
-        return {};
+    [[noreturn]] void fail(const Json& value, const std::string& where, const std::string& message) const {
+        m_ctx.fail_at(value, where, message);
     }
-    if (!it->is_string()) throw Error(at, std::string("'") + key + "' must be a string");
-    return it->get<std::string>();
-}
-
-// "effort": {"space", "time", "weight", "flow"}, each optional, a number in [-1, 1].
-Effort read_effort(const json& value, const Location& at) {
-    if (!value.is_object()) throw Error(at, "'effort' must be an object with \"space\", \"time\", \"weight\" or \"flow\"");
-    Effort effort;
-    for (auto it = value.begin(); it != value.end(); ++it) {
-        std::optional<double>* slot = it.key() == "space"    ? &effort.space
-                                      : it.key() == "time"   ? &effort.time
-                                      : it.key() == "weight" ? &effort.weight
-                                      : it.key() == "flow"   ? &effort.flow
-                                                             : nullptr;
-        if (slot == nullptr)
-            throw Error(at, "'effort' has an unknown member '" + it.key() + "' (space, time, weight or flow)");
-        if (!it->is_number() || !std::isfinite(it->get<double>()) || it->get<double>() < -1.0 || it->get<double>() > 1.0)
-            throw Error(at, "effort '" + it.key() + "' must be a number in [-1, 1] (got " + it->dump() + ")");
-        *slot = it->get<double>();
+    // Numbers from the reading layer are finite: 1e999 is refused where it is written.
+    glm::dvec3 vec3(const Json& value, const std::string& where, const std::string& what) const {
+        if (!value.is_array() || value.size() != 3) fail(value, where, what + " must be an array of 3 numbers");
+        glm::dvec3 out{0.0};
+        for (std::size_t i = 0; i < 3; ++i) {
+            if (!value[i].is_number()) fail(value[i], where, what + " must be an array of 3 finite numbers");
+            out[static_cast<glm::length_t>(i)] = value[i].get<double>();
+        }
+        return out;
     }
-    return effort;
+    const Json& member(const Json& object, const char* key, const std::string& where) const {
+        const auto it = object.find(key);
+        if (it == object.end()) fail(object, where, std::string("missing '") + key + "'");
+        return *it;
+    }
+    double number(const Json& value, const char* key, const std::string& where) const {
+        if (!value.is_number()) fail(value, where, std::string("'") + key + "' must be a finite number");
+        return value.get<double>();
+    }
+    std::string string(const Json& object, const char* key, const std::string& where, bool required) const {
+        const auto it = object.find(key);
+        if (it == object.end()) {
+            if (required) fail(object, where, std::string("missing '") + key + "'");
+            return {};
+        }
+        if (!it->is_string()) fail(*it, where, std::string("'") + key + "' must be a string");
+        return it->get<std::string>();
+    }
+    // "effort": {"space", "time", "weight", "flow"}, each optional, a number in [-1, 1].
+    Effort effort(const Json& value, const std::string& where) const {
+        if (!value.is_object())
+            fail(value, where, "'effort' must be an object with \"space\", \"time\", \"weight\" or \"flow\"");
+        Effort out;
+        for (auto it = value.begin(); it != value.end(); ++it) {
+            std::optional<double>* slot = it.key() == "space"    ? &out.space
+                                          : it.key() == "time"   ? &out.time
+                                          : it.key() == "weight" ? &out.weight
+                                          : it.key() == "flow"   ? &out.flow
+                                                                 : nullptr;
+            if (slot == nullptr)
+                fail(*it, where, "'effort' has an unknown member '" + it.key() + "' (space, time, weight or flow)");
+            if (!it->is_number() || it->get<double>() < -1.0 || it->get<double>() > 1.0)
+                fail(*it, where, "effort '" + it.key() + "' must be a number in [-1, 1] (got " + it->dump() + ")");
+            *slot = it->get<double>();
+        }
+        return out;
+    }
+
+private:
+    json::Context m_ctx;
+};
+
+std::string seconds_text(double s) {
+    char buffer[32];
+    std::snprintf(buffer, sizeof buffer, "%g s", s);
+    return buffer;
 }
 
 } // namespace
 
 Script parse_script(std::string_view text, const std::string& source) {
-    json doc;
-    try {
-        doc = json::parse(text.begin(), text.end());
-    } catch (const json::parse_error& e) {
-        // nlohmann's byte is the 1-based offset of the last character read.
-        const Location at = text_location(source, text, e.byte > 0 ? e.byte - 1 : 0);
-        throw Error(at, "not valid JSON");
-    }
-    const Location top{source, {}, {}, {}};
-    if (!doc.is_object()) throw Error(top, "a script must be a JSON object");
-    if (read_string(doc, "format", top, true) != "smd-script/1")
-        throw Error(top, "format must be \"smd-script/1\"");
+    const json::Document parsed = json::parse_located(text, source);
+    const ScriptReader r(parsed);
+    const Json& doc = parsed.root;
+    if (!doc.is_object()) r.fail(doc, "", "a script must be a JSON object");
+    if (r.string(doc, "format", "", true) != "smd-script/1")
+        r.fail(doc["format"], "", "format must be \"smd-script/1\"");
     Script script;
-    if (doc.contains("rate_hz")) {
-        script.rate_hz = read_number(doc, "rate_hz", Location{source, {}, {}, "rate_hz"});
-        if (!(script.rate_hz > 0.0)) throw Error(Location{source, {}, {}, "rate_hz"}, "must be positive");
+    if (const auto rate = doc.find("rate_hz"); rate != doc.end()) {
+        script.rate_hz = r.number(*rate, "rate_hz", "rate_hz");
+        if (!(script.rate_hz > 0.0)) r.fail(*rate, "rate_hz", "must be positive");
+        if (script.rate_hz > kMaxScriptRateHz)
+            r.fail(*rate, "rate_hz", "must be at most " + hertz(kMaxScriptRateHz) + " (got " + hertz(script.rate_hz) + ")");
     }
-    script.library = read_string(doc, "library", top, false);
+    script.library = r.string(doc, "library", "", false);
     const auto tracks = doc.find("tracks");
     if (tracks == doc.end() || !tracks->is_array() || tracks->empty())
-        throw Error(top, "'tracks' must be a non-empty array");
+        r.fail(tracks == doc.end() ? doc : *tracks, "", "'tracks' must be a non-empty array");
+    // Samples the whole script asks for, counted as the actions are read (see kMaxScriptSamples).
+    double script_samples = 0.0;
     for (std::size_t ti = 0; ti < tracks->size(); ++ti) {
-        const json& jt = (*tracks)[ti];
-        const Location at{source, {}, {}, place(ti)};
-        if (!jt.is_object()) throw Error(at, "a track must be an object");
+        const Json& jt = (*tracks)[ti];
+        const std::string at = place(ti);
+        if (!jt.is_object()) r.fail(jt, at, "a track must be an object");
         ScriptTrack track;
-        track.id = read_string(jt, "id", at, true);
-        if (track.id.empty()) throw Error(at, "'id' must not be empty");
+        track.id = r.string(jt, "id", at, true);
+        if (track.id.empty()) r.fail(jt["id"], at, "'id' must not be empty");
         for (const ScriptTrack& other : script.tracks)
-            if (other.id == track.id) throw Error(at, "duplicate track id '" + track.id + "'");
-        track.character = read_string(jt, "character", at, false);
+            if (other.id == track.id) r.fail(jt["id"], at, "duplicate track id '" + track.id + "'");
+        track.character = r.string(jt, "character", at, false);
         if (const auto start = jt.find("start"); start != jt.end()) {
-            const Location sat{source, {}, {}, place(ti) + ", start"};
-            if (!start->is_object()) throw Error(sat, "'start' must be an object");
+            const std::string sat = place(ti) + ", start";
+            if (!start->is_object()) r.fail(*start, sat, "'start' must be an object");
             glm::dvec3 p{0.0};
             double yaw = 0.0;
-            if (start->contains("p")) p = read_vec3((*start)["p"], sat, "'p'");
-            if (start->contains("yaw")) yaw = read_number(*start, "yaw", sat);
+            if (const auto jp = start->find("p"); jp != start->end()) p = r.vec3(*jp, sat, "'p'");
+            if (const auto jy = start->find("yaw"); jy != start->end()) yaw = r.number(*jy, "yaw", sat);
             track.start = pose_from_yaw(p, yaw);
         }
         const auto actions = jt.find("actions");
         if (actions == jt.end() || !actions->is_array() || actions->empty())
-            throw Error(at, "'actions' must be a non-empty array");
+            r.fail(actions == jt.end() ? jt : *actions, at, "'actions' must be a non-empty array");
+        double track_seconds = 0.0;
         for (std::size_t ai = 0; ai < actions->size(); ++ai) {
-            const json& ja = (*actions)[ai];
-            const Location aat{source, {}, {}, place(ti, ai)};
-            if (!ja.is_object()) throw Error(aat, "an action must be an object");
+            const Json& ja = (*actions)[ai];
+            const std::string aat = place(ti, ai);
+            if (!ja.is_object()) r.fail(ja, aat, "an action must be an object");
             ScriptAction action;
-            action.action = read_string(ja, "action", aat, true);
-            action.duration = read_number(ja, "duration", aat);
+            action.action = r.string(ja, "action", aat, true);
+            const Json& duration = r.member(ja, "duration", aat);
+            action.duration = r.number(duration, "duration", aat);
             if (!(action.duration > 0.0))
-                throw Error(aat, "'duration' must be positive (got " + std::to_string(action.duration) + ")");
-            if (ja.contains("target")) action.target = read_vec3(ja["target"], aat, "'target'");
-            if (const auto effort = ja.find("effort"); effort != ja.end()) action.effort = read_effort(*effort, aat);
+                r.fail(duration, aat, "'duration' must be positive (got " + std::to_string(action.duration) + ")");
+            track_seconds += action.duration;
+            if (track_seconds > kMaxTrackSeconds)
+                r.fail(duration, aat,
+                       "the track lasts more than " + seconds_text(kMaxTrackSeconds) + " with this action (" +
+                           seconds_text(track_seconds) + "): split the story into several scripts");
+            script_samples += action.duration * script.rate_hz;
+            if (script_samples > static_cast<double>(kMaxScriptSamples))
+                r.fail(duration, aat,
+                       "the script asks for more than " + std::to_string(kMaxScriptSamples) + " samples with this action (" +
+                           std::to_string(static_cast<long long>(script_samples)) + " at " + hertz(script.rate_hz) +
+                           ")");
+            if (const auto target = ja.find("target"); target != ja.end())
+                action.target = r.vec3(*target, aat, "'target'");
+            if (const auto effort = ja.find("effort"); effort != ja.end()) action.effort = r.effort(*effort, aat);
             if (const auto repeat = ja.find("repeat"); repeat != ja.end()) {
-                if (!repeat->is_number_integer() || repeat->get<long long>() < 1)
-                    throw Error(aat, "'repeat' must be a positive integer");
-                action.repeat = static_cast<std::size_t>(repeat->get<long long>());
+                // The reading layer stores every non-negative integer as unsigned.
+                if (!repeat->is_number_unsigned() || repeat->get<std::uint64_t>() < 1)
+                    r.fail(*repeat, aat, "'repeat' must be a positive integer");
+                if (repeat->get<std::uint64_t>() > kMaxRepeat)
+                    r.fail(*repeat, aat,
+                           "'repeat' must be at most " + std::to_string(kMaxRepeat) + " (got " + repeat->dump() +
+                               ")");
+                action.repeat = static_cast<std::size_t>(repeat->get<std::uint64_t>());
             }
             track.actions.push_back(std::move(action));
         }

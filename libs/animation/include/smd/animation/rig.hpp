@@ -47,6 +47,18 @@ struct RigFile {
     double height = 0.0; // declared standing height (metres)
 };
 
+// What a rig or clip file may ask for; more is refused with an error at the value. The readers'
+// work and memory grow with these counts beyond the size of the text: every channel of a clip holds
+// one value per key for every keyed joint (joints × keys), every capsule becomes a mesh of a few
+// hundred vertices, and the clip is sampled at the build rate over its duration (duration × rate ×
+// joints poses). Real rigs have under 256 joints (Mixamo 65, CMU 31, the mannequin 22), hand-keyed
+// action clips tens of keys and a few seconds; the caps leave two orders of magnitude above that
+// while keeping the worst case near 100 MB.
+inline constexpr std::size_t kMaxRigJoints = 1024;  // joints, and every joint list of "groups"
+inline constexpr std::size_t kMaxRigEntries = 1024; // capsules, feet, sole points of a foot
+inline constexpr std::size_t kMaxClipKeys = 1000;   // keys of a keyframe clip
+inline constexpr double kMaxClipSeconds = 60.0;     // duration of a keyframe clip
+
 // smd-rig/1. `source` names the document in messages. Throws smd::Error naming the file and the
 // element (joint, capsule, group) for unknown or repeated joint names, parents listed after their
 // children, non-finite numbers or non-positive radii.

@@ -174,7 +174,26 @@ struct Script {
     std::vector<ScriptTrack> tracks;
 };
 
-// Parses smd-script/1. Errors are smd::Error{source, where = "track 1, action 2"} (1-based indices).
+// What a script may ask for. parse_script refuses more with an error at the value (file, line,
+// column); make_plan / synthesize_action refuse requests beyond kMaxRepeat and kMaxScriptSamples too.
+// The limits are on what the text can multiply, not on its size: a repeat count allocates the word
+// repeated before anything is checked against the duration, and a duration × rate is the number of
+// samples written (64 bytes each in memory, ~100 in the take file), while planning a stretched
+// action costs about the square of its token count (some 15 tokens a second at any rate).
+//  - repeat: at most 1000 passes of an action's word (a cyclic action drawn for minutes at a
+//    normal step rate needs a few hundred).
+//  - rate_hz: at most 10 kHz (tracking devices deliver at most 1 kHz).
+//  - a track: at most 10 minutes of actions in total (a story performed with props lasts minutes;
+//    the thesis's takes are under a minute), which plans in about a second per track.
+//  - the whole script: at most 2^22 samples over all tracks (256 MiB of samples, ~400 MB of take
+//    text: 10 minutes of 7 tracks at 1 kHz, or 77 tracks at 90 Hz).
+inline constexpr std::size_t kMaxRepeat = 1000;
+inline constexpr double kMaxScriptRateHz = 10000.0;
+inline constexpr double kMaxTrackSeconds = 600.0;
+inline constexpr std::size_t kMaxScriptSamples = std::size_t{1} << 22;
+
+// Parses smd-script/1. Errors are smd::Error{source, line, column, where = "track 1, action 2"}
+// (1-based indices), located at the offending value.
 Script parse_script(std::string_view text, const std::string& source);
 
 // Where each synthesized action lies in its track (what recognition should report).
