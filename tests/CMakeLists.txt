@@ -14,6 +14,19 @@ target_link_libraries(smd_core_tests PRIVATE smd_test_main smd::internal)
 smd_target_warnings(smd_core_tests)
 catch_discover_tests(smd_core_tests TEST_PREFIX "smd: " WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 
+# Every fuzz target's seed corpus (tests/fuzz/corpus/NAME: seeds and the inputs that once crashed)
+# replayed through the target without libFuzzer, in every build — under the sanitizers in CI.
+include(${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_targets.cmake)
+foreach(entry IN LISTS SMD_FUZZ_TARGETS)
+  string(REPLACE "=" ";" parts ${entry})
+  list(GET parts 0 name)
+  list(GET parts 1 library)
+  add_executable(fuzz_replay_${name} fuzz/fuzz_${name}.cpp fuzz/replay_main.cpp)
+  target_link_libraries(fuzz_replay_${name} PRIVATE ${library})
+  smd_target_warnings(fuzz_replay_${name})
+  add_test(NAME "fuzz corpus: ${name}" COMMAND fuzz_replay_${name} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${name})
+endforeach()
+
 # Tool-level tests (exit codes, messages, no partial output): tests/tools/*.sh run by CTest, when
 # the tools are built (SMD_BUILD_TOOLS).
 file(GLOB SMD_TOOL_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_*.sh)
@@ -70,10 +83,12 @@ if(SMD_GHMM_INCLUDE_DIR AND SMD_GHMM_LIBRARY AND SMD_LAPACK_LIBRARY)
 else()
   message(STATUS "GHMM not found (libghmm-dev): the HMM differential test will be skipped")
 endif()
-# The naive Bayes tests read the private naive_bayes_json.hpp, and run tests/laban/sklearn_gnb.py
-# (scikit-learn's GaussianNB, Debian python3-sklearn) as the oracle of their differential test.
+# The naive Bayes and HMM classifier tests read the private naive_bayes_json.hpp and
+# hmm_classifier_json.hpp (over documents of the reading layer, smd::internal), and run
+# tests/laban/sklearn_gnb.py (scikit-learn's GaussianNB, Debian python3-sklearn) as the oracle of
+# their differential test.
 target_include_directories(smd_laban_tests PRIVATE ${PROJECT_SOURCE_DIR}/libs/laban/src)
-target_link_libraries(smd_laban_tests PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(smd_laban_tests PRIVATE smd::internal nlohmann_json::nlohmann_json)
 target_compile_definitions(smd_laban_tests PRIVATE SMD_LABAN_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}/laban")
 catch_discover_tests(smd_laban_tests TEST_PREFIX "laban: " WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 

@@ -8,7 +8,9 @@ set_target_properties(smd_laban PROPERTIES EXPORT_NAME laban POSITION_INDEPENDEN
 target_include_directories(smd_laban PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(smd_laban PUBLIC smd::smd PRIVATE nlohmann_json::nlohmann_json)
+# smd::internal: the one JSON reading layer (model files, smd-hmm/1, sequence data, dataset
+# manifests), never installed; nlohmann_json builds what the writers write.
+target_link_libraries(smd_laban PUBLIC smd::smd PRIVATE $<BUILD_INTERFACE:smd::internal> nlohmann_json::nlohmann_json)
 smd_target_warnings(smd_laban)
 
 install(TARGETS smd_laban EXPORT smdTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})

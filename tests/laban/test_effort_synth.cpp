@@ -358,28 +358,39 @@ TEST_CASE("laban dataset: bad manifests and examples are located errors", "[effo
         return R"({"format": "smd-laban-dataset/1", "examples": [{"take": "a.smd.json"}, {"take": "b.smd.json")" +
                (fields.empty() ? "" : ", " + fields) + "}]}";
     };
+    // The texts are one line: an error's column is where `token` starts, plus one.
+    const auto at = [](const std::string& text, const std::string& token) {
+        const std::size_t offset = text.find(token);
+        REQUIRE(offset != std::string::npos);
+        return "m.json: line 1, column " + std::to_string(offset + 1) + ": ";
+    };
+    const auto fails = [&](const std::string& text) { return smd::test::error_of([&] { parse(text); }); };
     CHECK_NOTHROW(parse(entry(R"("space": -1, "time": 0, "weight": 1, "flow": -1)")));
-    CHECK(smd::test::error_of([&] { parse(entry(R"("time": 2)")); }) ==
-          "m.json: example 2 ('b.smd.json'): 'time' must be -1, 0 or 1 (got 2)");
-    CHECK(smd::test::error_of([&] { parse(entry(R"("weight": 0.5)")); }).find("'weight' must be -1, 0 or 1") !=
-          std::string::npos);
-    CHECK(smd::test::error_of([&] { parse(entry(R"("first": 3)")); }) ==
-          "m.json: example 2 ('b.smd.json'): give both 'first' and 'last', or neither");
-    CHECK(smd::test::error_of([&] { parse(entry(R"("first": 9, "last": 3)")); }) ==
-          "m.json: example 2 ('b.smd.json'): 'first' (9) is after 'last' (3)");
-    CHECK(smd::test::error_of([&] { parse(entry(R"("first": -1, "last": 3)")); }).find("non-negative") !=
-          std::string::npos);
-    CHECK(smd::test::error_of([&] { parse(R"({"format": "smd-dataset/1", "examples": []})"); }) ==
-          "m.json: format must be \"smd-laban-dataset/1\" (got \"smd-dataset/1\")");
-    CHECK(smd::test::error_of([&] { parse(R"({"examples": []})"); }) ==
-          "m.json: format must be \"smd-laban-dataset/1\"");
-    CHECK(smd::test::error_of([&] { parse(R"({"format": "smd-laban-dataset/1", "examples": [{"time": 1}]})"); }) ==
-          "m.json: example 1: 'take' must be a non-empty string (the take's path)");
-    {
-        const std::string message = smd::test::error_of([&] { parse("{\"format\": "); });
-        CHECK(message.find("m.json: line 1, column ") == 0);
-        CHECK(message.find("invalid JSON") != std::string::npos);
-    }
+    std::string text = entry(R"("time": 2)");
+    CHECK(fails(text) == at(text, "2}") + "example 2 ('b.smd.json'): 'time' must be -1, 0 or 1 (got 2)");
+    CHECK(fails(entry(R"("weight": 0.5)")).find("'weight' must be -1, 0 or 1 (got 0.5)") != std::string::npos);
+    // Beyond int64: refused, not wrapped round to -1.
+    text = entry(R"("time": 18446744073709551615)");
+    CHECK(fails(text) ==
+          at(text, "1844") + "example 2 ('b.smd.json'): 'time' must be -1, 0 or 1 (got " + "18446744073709551615)");
+    text = entry(R"("first": 3)");
+    CHECK(fails(text) ==
+          at(text, "{\"take\": \"b") + "example 2 ('b.smd.json'): give both 'first' and 'last', or neither");
+    text = entry(R"("first": 9, "last": 3)");
+    CHECK(fails(text) == at(text, "9") + "example 2 ('b.smd.json'): 'first' (9) is after 'last' (3)");
+    CHECK(fails(entry(R"("first": -1, "last": 3)")).find("non-negative") != std::string::npos);
+    text = entry(R"("time": 1e999)");
+    CHECK(fails(text) == at(text, "1e999") + "/examples/1/time: non-finite number '1e999'");
+    text = R"({"format": "smd-dataset/1", "examples": []})";
+    CHECK(fails(text) == at(text, "\"smd-dataset") + "format must be \"smd-laban-dataset/1\" (got \"smd-dataset/1\")");
+    CHECK(fails(R"({"examples": []})") == "m.json: line 1, column 1: format must be \"smd-laban-dataset/1\"");
+    text = R"({"format": "smd-laban-dataset/1", "examples": [{"time": 1}]})";
+    CHECK(fails(text) == at(text, "{\"time") + "example 1: 'take' must be a non-empty string (the take's path)");
+    CHECK(fails("{\"format\": ") == "m.json: line 1, column 12: syntax error: unexpected end of text");
+    CHECK(fails(std::string(100000, '{')) ==
+          "m.json: line 1, column 2: syntax error: expected a member name in quotes");
+    CHECK(fails("{\"x\": " + std::string(100000, '[')) ==
+          "m.json: line 1, column " + std::to_string(7 + 127) + ": nesting deeper than 128 levels");
     CHECK(parse(entry("")).examples[1].path == "/nowhere/b.smd.json");
 
     // Loading: a missing take, a range past the end, a track that is not there.

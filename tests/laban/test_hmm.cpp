@@ -534,7 +534,7 @@ TEST_CASE("smd-hmm/1 and HMM data round-trip and name the bad member", "[hmm]") 
     t = good;
     CHECK_THAT(fails(t.replace(t.find("[0, 1]]"), 7, "[0, 1, 2]]")), Catch::Contains("trans[1]"));
     CHECK_THAT(fails("{\"format\": \"smd-hmm/1\"}"), Catch::Contains("covariance") && Catch::Contains("missing"));
-    CHECK_THAT(fails("{"), Catch::Contains("m.json: line 1") && Catch::Contains("invalid JSON"));
+    CHECK_THAT(fails("{"), Catch::Contains("m.json: line 1") && Catch::Contains("syntax error"));
 
     const std::vector<Sequence> data = {Sequence{2, 2, {1, 2, 3, 4}}, Sequence{1, 2, {5, 6}}};
     const std::vector<Sequence> read = parse_sequences(format_sequences(data), "d.json");
@@ -545,4 +545,130 @@ TEST_CASE("smd-hmm/1 and HMM data round-trip and name the bad member", "[hmm]") 
                Catch::Contains("d.json") && Catch::Contains("sequences[1][0]") && Catch::Contains("expected 2"));
     CHECK_THAT(error_of([] { parse_sequences(R"({"sequences": [[[1, "x"]]]})", "d.json"); }),
                Catch::Contains("sequences[0][0][1]"));
+}
+
+namespace {
+
+// The error that reading `text` throws, or a failed check when there is none.
+smd::Location located_error(const std::function<void()>& read, std::string& message) {
+    try {
+        read();
+    } catch (const smd::Error& e) {
+        message = e.what();
+        return e.location();
+    }
+    FAIL("no error");
+    return {};
+}
+
+} // namespace
+
+TEST_CASE("bad smd-hmm/1 files are errors at their file, line and column", "[hmm]") {
+    const std::string good = "{\"format\": \"smd-hmm/1\", \"covariance\": \"diag\",\n"
+                             "  \"start\": [1, 0],\n"
+                             "  \"trans\": [[0.5, 0.5], [0, 1]],\n"
+                             "  \"means\": [[0, 1], [2, 3]],\n"
+                             "  \"vars\": [[1, 1], [1, 1]]}\n";
+    REQUIRE_NOTHROW(parse_hmm(good, "m.json"));
+    auto with = [&](const std::string& from, const std::string& to) {
+        std::string text = good;
+        const std::size_t at = text.find(from);
+        REQUIRE(at != std::string::npos);
+        return text.replace(at, from.size(), to);
+    };
+    struct Case {
+        std::string text;
+        std::size_t line, column;
+        std::string message; // the end of what()
+    };
+    const Case cases[] = {
+        // A number beyond double: refused by the lexer, where it is.
+        {with("[2, 3]", "[2, 1e999]"), 4, 25, "non-finite number '1e999'"},
+        // A wrong type, at the value.
+        {with("[1, 1]]}", "[1, \"1\"]]}"), 5, 24, "vars[1][1]: expected a number"},
+        // Out of range: validate() names the row, located at it.
+        {with("[[0.5, 0.5]", "[[0.5, 0.75]"), 3, 13, "trans[0]: sums to 1.25, not 1"},
+        {with("[[1, 1], [1, 1]]", "[[1, 1], [1, -1]]"), 5, 24, "vars[1][1]: is not a positive variance (-1)"},
+        // A missing member, at the object that lacks it.
+        {with(",\n  \"vars\": [[1, 1], [1, 1]]", ""), 1, 1, "vars: missing member"},
+        // Truncated: at the end of the text.
+        {good.substr(0, good.find("[0, 1]]")), 3, 25, "syntax error: unexpected end of text"},
+    };
+    for (const Case& c : cases) {
+        std::string message;
+        const smd::Location at = located_error([&] { parse_hmm(c.text, "m.json"); }, message);
+        INFO(message);
+        CHECK(at.file == "m.json");
+        CHECK(at.line == c.line);
+        CHECK(at.column == c.column);
+        CHECK_THAT(message, Catch::EndsWith(c.message));
+    }
+    // Nesting 100000 deep ends at the reading layer's depth limit, not in a stack overflow.
+    std::string message;
+    const smd::Location deep = located_error([&] { parse_hmm(std::string(100000, '['), "deep.json"); }, message);
+    CHECK(deep.file == "deep.json");
+    CHECK(deep.line == 1);
+    CHECK(deep.column == 129);
+    CHECK_THAT(message, Catch::Contains("nesting deeper than 128 levels"));
+}
+
+TEST_CASE("bad HMM data is an error at its file, line and column", "[hmm]") {
+    const std::string good = "{\"sequences\": [\n"
+                             "  [[1, 2], [3, 4], [5, 6]],\n"
+                             "  [[7, 8], [9, 10]]]}\n";
+    const std::vector<Sequence> read = parse_sequences(good, "d.json");
+    REQUIRE(read.size() == 2);
+    CHECK(read[0].frames == 3);
+    CHECK(read[0].dimension == 2);
+    CHECK(read[0].values == std::vector<double>{1, 2, 3, 4, 5, 6});
+    CHECK(read[1].values == std::vector<double>{7, 8, 9, 10});
+    // Other members (what smd-laban features writes around the sequences) are skipped.
+    CHECK(parse_sequences(R"({"names": ["a", "b"], "sequences": [[[1, 2]]], "take": {"x": [[]]}})", "d.json")
+              .at(0)
+              .values == std::vector<double>{1, 2});
+    auto with = [&](const std::string& from, const std::string& to) {
+        std::string text = good;
+        const std::size_t at = text.find(from);
+        REQUIRE(at != std::string::npos);
+        return text.replace(at, from.size(), to);
+    };
+    struct Case {
+        std::string text;
+        std::size_t line, column;
+        std::string message;
+    };
+    const Case cases[] = {
+        {with("[9, 10]", "[9, 1e999]"), 3, 16, "non-finite number '1e999'"},
+        {with("[1, 2]", "[1e999, 2]"), 2, 5, "non-finite number '1e999'"},
+        {with("[5, 6]", "[5, true]"), 2, 24, "sequences[0][2][1]: expected a number, got a boolean"},
+        {with("[1, 2]", "[1, \"2\"]"), 2, 8, "sequences[0][0][1]: expected a number, got a string"},
+        {with("[9, 10]", "[9]"), 3, 12, "sequences[1][1]: has 1 entries, expected 2"},
+        {with("[9, 10]", "9"), 3, 12, "sequences[1][1]: expected an array of features, got a number"},
+        {with("[[7, 8], [9, 10]]", "[]"), 3, 3, "sequences[1]: expected a non-empty array of frames"},
+        {good.substr(0, good.find("[9, 10]") + 3), 3, 15, "syntax error: unexpected end of text inside an array"},
+        {"[[[1]]]", 1, 1, "HMM data is a JSON object with a \"sequences\" member, got an array"},
+        {"{\"data\": []}", 1, 1, "sequences: missing member"},
+        {"{\"sequences\": [[[1]]]} x", 1, 24, "syntax error: unexpected text after the JSON value"},
+    };
+    for (const Case& c : cases) {
+        std::string message;
+        const smd::Location at = located_error([&] { parse_sequences(c.text, "d.json"); }, message);
+        INFO(message);
+        CHECK(at.file == "d.json");
+        CHECK(at.line == c.line);
+        CHECK(at.column == c.column);
+        CHECK_THAT(message, Catch::EndsWith(c.message));
+    }
+    // Deep nesting, in the data and in a member that is skipped: located errors, no stack overflow.
+    const std::string deep(100000, '[');
+    std::string message;
+    smd::Location at = located_error([&] { parse_sequences("{\"sequences\": " + deep, "d.json"); }, message);
+    CHECK(at.line == 1);
+    CHECK(at.column == 18);
+    CHECK_THAT(message, Catch::EndsWith("sequences[0][0][0]: expected a number, got an array"));
+    at = located_error([&] { parse_sequences("{\"x\": " + deep, "d.json"); }, message);
+    CHECK(at.file == "d.json");
+    CHECK(at.line == 1);
+    CHECK(at.column == 7 + 127);
+    CHECK_THAT(message, Catch::Contains("nesting deeper than 128 levels"));
 }

@@ -208,7 +208,19 @@ TEST_CASE("a classifier survives JSON with identical log-likelihoods", "[hmm-cla
     CHECK(j["features"] == "euclidean");
     CHECK(j["models"][0]["class"] == "Punch");
     CHECK(j["models"][0]["format"] == "smd-hmm/1");
-    const HmmClassifier back = hmm_classifier_from_json(nlohmann::json::parse(j.dump()), "m.laban.json");
+    // Read as the model file reader does: a located document of the text.
+    auto from_text = [](const nlohmann::json& value) {
+        const std::string text = value.dump();
+        const smd::laban::detail::LocatedJson document(text, "m.laban.json");
+        return hmm_classifier_from_json(document.root(), document);
+    };
+    // Where `token` starts in the (one-line) text of `value`, as an error shows it.
+    auto at = [](const nlohmann::json& value, const std::string& token) {
+        const std::size_t offset = value.dump().find(token);
+        REQUIRE(offset != std::string::npos);
+        return "m.laban.json: line 1, column " + std::to_string(offset + 1) + ": ";
+    };
+    const HmmClassifier back = from_text(j);
     CHECK(back.feature_mean == c.feature_mean);
     CHECK(back.feature_scale == c.feature_scale);
     for (std::size_t k = 0; k < c.models.size(); ++k) {
@@ -238,22 +250,25 @@ TEST_CASE("a classifier survives JSON with identical log-likelihoods", "[hmm-cla
 
     nlohmann::json bad = j;
     bad["models"][3]["trans"][1] = {1.0, 0.5};
-    CHECK(error_of([&] { hmm_classifier_from_json(bad, "m.laban.json"); }) ==
-          "m.laban.json: models[3].trans[1]: has 2 entries, expected 6");
+    CHECK(error_of([&] { from_text(bad); }) == at(bad, "[1.0,0.5]") + "models[3].trans[1]: has 2 entries, expected 6");
     bad = j;
     bad["standardization"].erase("scale");
-    CHECK(error_of([&] { hmm_classifier_from_json(bad, "m.laban.json"); }) ==
-          "m.laban.json: standardization.scale: missing member");
+    CHECK(error_of([&] { from_text(bad); }) == at(bad, "{\"mean\"") + "standardization.scale: missing member");
     bad = j;
     bad["classifier"] = "hmm-tree";
-    CHECK(error_of([&] { hmm_classifier_from_json(bad, "m.laban.json"); }).starts_with("m.laban.json: classifier: "));
+    CHECK(error_of([&] { from_text(bad); }).starts_with(at(bad, "\"hmm-tree\"") + "classifier: "));
     bad = j;
     bad["models"].erase(7);
-    CHECK(error_of([&] { hmm_classifier_from_json(bad, "m.laban.json"); }).starts_with("m.laban.json: models: "));
+    CHECK(error_of([&] { from_text(bad); }).starts_with(at(bad, "[{\"class\"") + "models: "));
     bad = j;
     bad["features"] = "all";
-    CHECK(
-        error_of([&] { hmm_classifier_from_json(bad, "m.laban.json"); }).starts_with("m.laban.json: standardization"));
+    CHECK(error_of([&] { from_text(bad); }).starts_with("m.laban.json: line 1, column "));
+    CHECK_THAT(error_of([&] { from_text(bad); }), Catch::Contains(": standardization"));
+    // A validate() error on a model points at the value it names.
+    bad = j;
+    bad["models"][2]["trans"][0][0] = 2.0;
+    CHECK_THAT(error_of([&] { from_text(bad); }),
+               Catch::StartsWith("m.laban.json: line 1, column ") && Catch::Contains(": models[2].trans[0]: sums to"));
 }
 
 TEST_CASE("bad training input names the class or the example", "[hmm-classifier]") {

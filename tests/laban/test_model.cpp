@@ -185,7 +185,67 @@ TEST_CASE("bad Laban model files are located errors", "[laban-model]") {
                }),
                Catch::Contains("classifier") && Catch::Contains("equi-affine"));
     CHECK_THAT(test::error_of([&] { parse_laban_model(good.substr(0, good.size() / 2), "m.json"); }),
-               Catch::Contains("m.json: line") && Catch::Contains("invalid JSON"));
+               Catch::Contains("m.json: line") && Catch::Contains("syntax error"));
     CHECK_THAT(test::error_of([] { read_laban_model(test::data_path("laban/no-such.laban.json")); }),
                Catch::Contains("no-such.laban.json"));
+}
+
+namespace {
+
+// Line and column (1-based) of byte `offset` of `text`.
+std::pair<std::size_t, std::size_t> line_column(const std::string& text, std::size_t offset) {
+    const std::size_t line_start = offset == 0 ? std::string::npos : text.rfind('\n', offset - 1);
+    const auto lines = std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(offset), '\n');
+    return {static_cast<std::size_t>(lines) + 1, line_start == std::string::npos ? offset + 1 : offset - line_start};
+}
+
+} // namespace
+
+TEST_CASE("bad Laban model files are errors at their line and column", "[laban-model]") {
+    const std::string good = format_laban_model(naive_bayes_model(kEuclidean));
+    // `from` replaced by `to` at its first place after `after`; the offset of `to`.
+    auto replaced = [&](const std::string& after, const std::string& from, const std::string& to, std::size_t& at) {
+        std::string text = good;
+        at = text.find(from, text.find(after));
+        REQUIRE(at != std::string::npos);
+        return text.replace(at, from.size(), to);
+    };
+    auto expect_at = [](const std::string& text, std::size_t offset, const std::string& ending) {
+        const auto [line, column] = line_column(text, offset);
+        try {
+            parse_laban_model(text, "m.laban.json");
+            FAIL("no error");
+        } catch (const Error& e) {
+            INFO(e.what());
+            CHECK(e.location().file == "m.laban.json");
+            CHECK(e.location().line == line);
+            CHECK(e.location().column == column);
+            CHECK_THAT(std::string(e.what()), Catch::StartsWith("m.laban.json: line " + std::to_string(line) +
+                                                                ", column " + std::to_string(column) + ": ") &&
+                                                  Catch::EndsWith(ending));
+        }
+    };
+    std::size_t at = 0;
+    // 1e999 is refused by the lexer where it is, not turned into a number that is not finite.
+    std::string text = replaced("\"time\": {", "\"epsilon\": ", "\"epsilon\": 1e999,\n  \"x\": ", at);
+    expect_at(text, at + 11, "non-finite number '1e999'");
+    // A wrong type, at the value.
+    text = replaced("", "\"method\": \"nb\"", "\"method\": 3", at);
+    expect_at(text, at + 10, "method: expected \"nb\", \"hmm-drive\" or \"hmm-element\"");
+    text = replaced("\"weight\": {", "\"normalization\": ", "\"normalization\": \"none\", \"y\": ", at);
+    expect_at(text, at + 17, "weight.normalization: expected an object");
+    // Out of range: an integer class beyond int, a negative epsilon (validate(), located at it).
+    text = replaced("\"space\": {", "\"classes\": [", "\"classes\": [10000000000, ", at);
+    expect_at(text, at + 12, "space.model.classes[0]: integer 10000000000 is out of range");
+    text = replaced("\"space\": {", "\"epsilon\": ", "\"epsilon\": -1, \"x\": ", at);
+    expect_at(text, at + 11, "space.model.epsilon: is not a finite non-negative number");
+    // Truncated: at the end of the text, inside an array and after an object's comma.
+    text = good.substr(0, good.find("[\n", good.size() / 2) + 1);
+    expect_at(text, text.size(), "syntax error: unexpected end of text inside an array");
+    text = good.substr(0, good.find("\",\n", good.size() / 2) + 2);
+    expect_at(text, text.size(), "syntax error: expected a member name in quotes");
+    // Deep nesting: the reading layer's limit, at the first bracket beyond it; no stack overflow.
+    expect_at(std::string(100000, '['), 128, "nesting deeper than 128 levels");
+    text = replaced("", "\"provenance\": ", "\"provenance\": " + std::string(100000, '[') + " ", at);
+    expect_at(text, at + 14 + 127, "nesting deeper than 128 levels");
 }

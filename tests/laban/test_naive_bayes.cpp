@@ -387,7 +387,8 @@ TEST_CASE("naive Bayes: the JSON form survives a round trip bit for bit", "[naiv
     std::mt19937_64 rng(37);
     const DriveNaiveBayes drive = train_drive_naive_bayes(drive_data(rng, 120));
     const std::string text = to_json(drive).dump();
-    const DriveNaiveBayes back = drive_nb_from_json(nlohmann::json::parse(text), "model.json");
+    const smd::laban::detail::LocatedJson document(text, "model.json");
+    const DriveNaiveBayes back = drive_nb_from_json(document.root(), document);
     CHECK(back.feature_names == drive.feature_names);
     const std::pair<const AxisNaiveBayes*, const AxisNaiveBayes*> axes[] = {
         {&drive.space, &back.space}, {&drive.time, &back.time}, {&drive.weight, &back.weight}};
@@ -405,23 +406,42 @@ TEST_CASE("naive Bayes: the JSON form survives a round trip bit for bit", "[naiv
     }
     CHECK(to_json(back).dump() == text);
 
-    SECTION("errors name the source and the member") {
+    SECTION("errors name the source, the line and column, and the member") {
+        // The model is written on one line: the column is the offset of the bad value plus one.
+        auto read = [](const nlohmann::json& j) {
+            const std::string bad = j.dump();
+            const smd::laban::detail::LocatedJson doc(bad, "model.json");
+            drive_nb_from_json(doc.root(), doc);
+        };
+        auto column_of = [](const nlohmann::json& j, const std::string& token) {
+            const std::string bad = j.dump();
+            return bad.find(token) + 1;
+        };
         nlohmann::json j = nlohmann::json::parse(text);
         j["space"]["model"].erase("vars");
-        CHECK_THAT(smd::test::error_of([&] { drive_nb_from_json(j, "model.json"); }),
-                   Catch::Contains("model.json") && Catch::Contains("space.model.vars") && Catch::Contains("missing"));
+        CHECK_THAT(smd::test::error_of([&] { read(j); }), Catch::StartsWith("model.json: line 1, column ") &&
+                                                              Catch::Contains("space.model.vars: missing member"));
         j = nlohmann::json::parse(text);
         j["time"]["features"][0] = "no_such_feature";
-        CHECK_THAT(smd::test::error_of([&] { drive_nb_from_json(j, "model.json"); }),
-                   Catch::Contains("time.features[0]") && Catch::Contains("no_such_feature"));
+        CHECK(smd::test::error_of([&] { read(j); }) ==
+              "model.json: line 1, column " + std::to_string(column_of(j, "\"no_such_feature\"")) +
+                  ": time.features[0]: 'no_such_feature' is not a feature name");
         j = nlohmann::json::parse(text);
         j["weight"]["model"]["vars"][0][0] = -1.0;
-        CHECK_THAT(smd::test::error_of([&] { drive_nb_from_json(j, "model.json"); }),
-                   Catch::Contains("weight.model.vars[0][0]") && Catch::Contains("not positive"));
+        CHECK_THAT(smd::test::error_of([&] { read(j); }), Catch::StartsWith("model.json: line 1, column ") &&
+                                                              Catch::Contains("weight.model.vars[0][0]") &&
+                                                              Catch::Contains("not positive"));
         j = nlohmann::json::parse(text);
         j["space"]["normalization"]["min"] = nlohmann::json::array();
-        CHECK_THAT(smd::test::error_of([&] { drive_nb_from_json(j, "model.json"); }),
-                   Catch::Contains("space.normalization.min"));
+        CHECK_THAT(smd::test::error_of([&] { read(j); }), Catch::Contains("space.normalization.min"));
+        j = nlohmann::json::parse(text);
+        j["space"]["model"]["classes"][1] = 1e10;
+        CHECK_THAT(smd::test::error_of([&] { read(j); }),
+                   Catch::Contains("space.model.classes[1]") && Catch::Contains("expected an integer"));
+        j = nlohmann::json::parse(text);
+        j["space"]["model"]["classes"][1] = 10000000000LL;
+        CHECK_THAT(smd::test::error_of([&] { read(j); }),
+                   Catch::Contains("space.model.classes[1]: integer 10000000000 is out of range"));
     }
 }
 

@@ -94,7 +94,7 @@ printf '{"sequences": [[[1, 2], [3, 4]], [[5, 6], [7]]]}' >"$scratch/ragged.json
 "$laban" fit-hmm "$scratch/ragged.json" --states 1 --topology ergodic --iterations 2 -o "$scratch/out.json" \
   2>"$scratch/err"; rc=$?
 [[ $rc -eq 1 ]] || fail "ragged data should exit 1, got $rc"
-grep -q "ragged.json: sequences\[1\]\[1\]: has 1 entries, expected 2" "$scratch/err" || fail "ragged: $(cat "$scratch/err")"
+grep -q "ragged.json: line 1, column 43: sequences\[1\]\[1\]: has 1 entries, expected 2" "$scratch/err" || fail "ragged: $(cat "$scratch/err")"
 printf '{"sequences": [[[1, 2], [3, 4' >"$scratch/cut.json"
 "$laban" fit-hmm "$scratch/cut.json" --states 1 --topology ergodic --iterations 2 -o "$scratch/out.json" \
   2>"$scratch/err"; rc=$?
@@ -111,7 +111,7 @@ printf '{"sequences": [[[1], [2], [3]]]}' >"$scratch/one_d.json"
   fail "dimension mismatch: $rc $(cat "$scratch/err")"
 jq '.trans[0][0] = 2' "$scratch/fit.json" >"$scratch/badmodel.json"
 "$laban" fit-hmm "$seqs" --init "$scratch/badmodel.json" --iterations 2 -o "$scratch/out.json" 2>"$scratch/err"; rc=$?
-[[ $rc -eq 1 ]] && grep -q "badmodel.json: trans\[0\]" "$scratch/err" || fail "bad model: $rc $(cat "$scratch/err")"
+[[ $rc -eq 1 ]] && grep -q "badmodel.json: line [0-9]*, column [0-9]*: trans\[0\]" "$scratch/err" || fail "bad model: $rc $(cat "$scratch/err")"
 "$laban" fit-hmm "$scratch/missing.json" --states 2 --topology ergodic --iterations 2 -o "$scratch/out.json" \
   2>"$scratch/err"; rc=$?
 [[ $rc -eq 1 ]] && grep -q "missing.json" "$scratch/err" || fail "missing data file: $rc $(cat "$scratch/err")"
@@ -190,7 +190,7 @@ jq '.examples |= map(select(.take | test("-punch-") | not))' "$scratch/effort/p1
 jq '.classifier.models[2].trans[0] = [0.5]' "$scratch/drive.laban.json" >"$scratch/broken.laban.json"
 "$laban" eval --model "$scratch/broken.laban.json" "$scratch/effort/p2.json" -o "$scratch/never.json" \
   2>"$scratch/err"; rc=$?
-[[ $rc -eq 1 ]] && grep -q "broken.laban.json: models\[2\].trans\[0\]: has 1 entries, expected 6" "$scratch/err" ||
+[[ $rc -eq 1 ]] && grep -q "broken.laban.json: line [0-9]*, column [0-9]*: models\[2\].trans\[0\]: has 1 entries, expected 6" "$scratch/err" ||
   fail "broken model: $rc $(cat "$scratch/err")"
 [[ -e "$scratch/never.json" ]] && fail "a failed train or eval left its output"
 

@@ -6,17 +6,17 @@
 #include <smd/error.hpp>
 #include <smd/io.hpp>
 
-#include <filesystem>
 
-#include "json_support.hpp"
+#include "located_json.hpp"
 
 #include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <filesystem>
 
 namespace smd::laban {
 
 namespace {
-
-using json = nlohmann::ordered_json;
 
 constexpr const char* kFormat = "smd-laban-dataset/1";
 
@@ -26,30 +26,36 @@ std::string entry(std::size_t index, const std::string& take) {
     return where;
 }
 
-int read_label(const json& object, const char* key, const Location& at) {
-    const auto it = object.find(key);
-    if (it == object.end() || it->is_null()) return 0;
-    if (!it->is_number_integer())
-        throw Error(at, std::string("'") + key + "' must be -1, 0 or 1 (got " + it->dump() + ")");
-    const auto value = it->get<long long>();
-    if (value < -1 || value > 1)
-        throw Error(at, std::string("'") + key + "' must be -1, 0 or 1 (got " + std::to_string(value) + ")");
-    return static_cast<int>(value);
+int read_label(const nlohmann::json& object, const char* key, const detail::LocatedJson& ctx,
+               const std::string& where) {
+    const nlohmann::json* value = detail::find(object, key);
+    if (!value || value->is_null()) return 0;
+    if (!value->is_number_integer())
+        ctx.fail_at(*value, where, std::string("'") + key + "' must be -1, 0 or 1 (got " + value->dump() + ")");
+    // An unsigned beyond int64 must not wrap into range.
+    if (value->is_number_unsigned() ? value->get<std::uint64_t>() > 1
+                                    : value->get<std::int64_t>() < -1 || value->get<std::int64_t>() > 1)
+        ctx.fail_at(*value, where, std::string("'") + key + "' must be -1, 0 or 1 (got " + value->dump() + ")");
+    return static_cast<int>(value->get<std::int64_t>());
 }
 
-std::optional<std::size_t> read_index(const json& object, const char* key, const Location& at) {
-    const auto it = object.find(key);
-    if (it == object.end()) return std::nullopt;
-    if (!it->is_number_integer() || it->get<long long>() < 0)
-        throw Error(at, std::string("'") + key + "' must be a non-negative integer (got " + it->dump() + ")");
-    return static_cast<std::size_t>(it->get<long long>());
+std::optional<std::size_t> read_index(const nlohmann::json& object, const char* key, const detail::LocatedJson& ctx,
+                                      const std::string& where) {
+    const nlohmann::json* value = detail::find(object, key);
+    if (!value) return std::nullopt;
+    // Every non-negative integer is stored unsigned by the reading layer.
+    if (!value->is_number_unsigned())
+        ctx.fail_at(*value, where,
+                    std::string("'") + key + "' must be a non-negative integer (got " + value->dump() + ")");
+    return static_cast<std::size_t>(value->get<std::uint64_t>());
 }
 
-std::string read_string(const json& object, const char* key, const Location& at) {
-    const auto it = object.find(key);
-    if (it == object.end()) return {};
-    if (!it->is_string()) throw Error(at, std::string("'") + key + "' must be a string");
-    return it->get<std::string>();
+std::string read_string(const nlohmann::json& object, const char* key, const detail::LocatedJson& ctx,
+                        const std::string& where) {
+    const nlohmann::json* value = detail::find(object, key);
+    if (!value) return {};
+    if (!value->is_string()) ctx.fail_at(*value, where, std::string("'") + key + "' must be a string");
+    return value->get<std::string>();
 }
 
 } // namespace
@@ -64,42 +70,45 @@ Effort LabelledExample::effort() const {
 }
 
 LabanDataset parse_laban_dataset(std::string_view text, const std::string& source, const std::string& base_dir) {
-    const Location top{source, {}, {}, {}};
-    const json doc = detail::parse_json(text, source);
-    if (!doc.is_object()) throw Error(top, "a dataset manifest must be a JSON object");
-    const auto format = doc.find("format");
-    if (format == doc.end() || !format->is_string() || format->get<std::string>() != kFormat)
-        throw Error(top, std::string("format must be \"") + kFormat + "\"" +
-                             (format != doc.end() ? " (got " + format->dump() + ")" : ""));
-    const auto examples = doc.find("examples");
-    if (examples == doc.end() || !examples->is_array()) throw Error(top, "'examples' must be an array");
+    const detail::LocatedJson ctx(text, source);
+    const nlohmann::json& doc = ctx.root();
+    if (!doc.is_object()) ctx.fail_at(doc, "", "a dataset manifest must be a JSON object");
+    const nlohmann::json* format = detail::find(doc, "format");
+    if (!format || !format->is_string() || format->get_ref<const std::string&>() != kFormat)
+        ctx.fail_at(format ? *format : doc, "",
+                    std::string("format must be \"") + kFormat + "\"" +
+                        (format ? " (got " + format->dump() + ")" : ""));
+    const nlohmann::json* examples = detail::find(doc, "examples");
+    if (!examples || !examples->is_array()) ctx.fail_at(examples ? *examples : doc, "", "'examples' must be an array");
     LabanDataset dataset;
     dataset.examples.reserve(examples->size());
     for (std::size_t i = 0; i < examples->size(); ++i) {
-        const json& je = (*examples)[i];
-        Location at{source, {}, {}, entry(i, {})};
-        if (!je.is_object()) throw Error(at, "an example must be an object");
+        const nlohmann::json& je = (*examples)[i];
+        std::string at = entry(i, {});
+        if (!je.is_object()) ctx.fail_at(je, at, "an example must be an object");
         LabelledExample ex;
-        const auto take = je.find("take");
-        if (take == je.end() || !take->is_string() || take->get<std::string>().empty())
-            throw Error(at, "'take' must be a non-empty string (the take's path)");
+        const nlohmann::json* take = detail::find(je, "take");
+        if (!take || !take->is_string() || take->get_ref<const std::string&>().empty())
+            ctx.fail_at(take ? *take : je, at, "'take' must be a non-empty string (the take's path)");
         ex.take = take->get<std::string>();
-        at.where = entry(i, ex.take);
+        at = entry(i, ex.take);
         const std::filesystem::path p(ex.take);
         ex.path = p.is_absolute() || base_dir.empty() ? ex.take : (std::filesystem::path(base_dir) / p).string();
-        ex.track = read_string(je, "track", at);
-        ex.first = read_index(je, "first", at);
-        ex.last = read_index(je, "last", at);
-        if (ex.first.has_value() != ex.last.has_value()) throw Error(at, "give both 'first' and 'last', or neither");
+        ex.track = read_string(je, "track", ctx, at);
+        ex.first = read_index(je, "first", ctx, at);
+        ex.last = read_index(je, "last", ctx, at);
+        if (ex.first.has_value() != ex.last.has_value())
+            ctx.fail_at(je, at, "give both 'first' and 'last', or neither");
         if (ex.first && *ex.first > *ex.last)
-            throw Error(at, "'first' (" + std::to_string(*ex.first) + ") is after 'last' (" + std::to_string(*ex.last) +
-                                ")");
-        ex.space = read_label(je, "space", at);
-        ex.time = read_label(je, "time", at);
-        ex.weight = read_label(je, "weight", at);
-        ex.flow = read_label(je, "flow", at);
-        ex.performer = read_string(je, "performer", at);
-        ex.shape = read_string(je, "shape", at);
+            ctx.fail_at(*detail::find(je, "first"), at,
+                        "'first' (" + std::to_string(*ex.first) + ") is after 'last' (" + std::to_string(*ex.last) +
+                            ")");
+        ex.space = read_label(je, "space", ctx, at);
+        ex.time = read_label(je, "time", ctx, at);
+        ex.weight = read_label(je, "weight", ctx, at);
+        ex.flow = read_label(je, "flow", ctx, at);
+        ex.performer = read_string(je, "performer", ctx, at);
+        ex.shape = read_string(je, "shape", ctx, at);
         dataset.examples.push_back(std::move(ex));
     }
     return dataset;
@@ -111,9 +120,9 @@ LabanDataset read_laban_dataset(const std::string& path) {
 }
 
 std::string format_laban_dataset(const LabanDataset& dataset) {
-    json examples = json::array();
+    nlohmann::ordered_json examples = nlohmann::ordered_json::array();
     for (const LabelledExample& ex : dataset.examples) {
-        json je;
+        nlohmann::ordered_json je;
         je["take"] = ex.take;
         if (!ex.track.empty()) je["track"] = ex.track;
         if (ex.first && ex.last) {
@@ -130,7 +139,7 @@ std::string format_laban_dataset(const LabanDataset& dataset) {
     }
     // One example a line: readable, and diffs stay small.
     std::string out = "{\"format\": \"" + std::string(kFormat) + "\",\n \"examples\": [";
-    const json& list = examples;
+    const nlohmann::ordered_json& list = examples;
     for (std::size_t i = 0; i < list.size(); ++i)
         out += (i == 0 ? "\n  " : ",\n  ") + list[i].dump();
     out += list.empty() ? "]}\n" : "\n ]}\n";

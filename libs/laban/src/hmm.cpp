@@ -24,7 +24,6 @@
 #include <smd/error.hpp>
 
 #include "hmm_detail.hpp"
-#include "json_support.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -43,8 +42,20 @@ const double log_two_pi = std::log(2.0 * std::numbers::pi);
 // underflow flag) for those, and the lattice meets them on most states of most frames.
 inline double exp_or_zero(double x) { return x < -745.2 ? 0.0 : std::exp(x); }
 
-using detail::fail;
-using detail::num;
+// Throws smd::Error at `where` (no file: the reader or tool that knows it adds it).
+[[noreturn]] void fail(const std::string& where, const std::string& message) {
+    Location location;
+    location.where = where;
+    throw Error(location, message);
+}
+
+// v with 17 significant digits, for messages.
+std::string num(double v) {
+    std::ostringstream out;
+    out.precision(17);
+    out << v;
+    return out.str();
+}
 
 // Lower Cholesky factor of a D × D symmetric matrix in place; false when not positive definite.
 bool cholesky(std::vector<double>& a, std::size_t d) {

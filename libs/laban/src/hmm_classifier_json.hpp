@@ -6,20 +6,21 @@
 //  "standardization": {"names": [D], "mean": [D], "scale": [D]},
 //  "models": [{"class": "Punch", "format": "smd-hmm/1", "covariance": "diag", "start": [...],
 //              "trans": [[...]], "means": [[...]], "vars": [[...]]}, ...]}
-// Each model is an smd-hmm/1 document (hmm_io.hpp) plus its "class". Numbers are written as the
+// Each model is an smd-hmm/1 object (hmm_json.hpp) plus its "class". Numbers are written as the
 // shortest decimal that reads back to the same double, so a round trip gives identical likelihoods.
 
 #include <smd/laban/hmm_classifier.hpp>
 
-#include <nlohmann/json.hpp>
 
-#include <string>
+#include "located_json.hpp"
+
+#include <nlohmann/json.hpp>
 
 namespace smd::laban {
 
 nlohmann::json to_json(const HmmClassifier& classifier);
-// Throws smd::Error naming `source` and the member ("models[3].trans[1]") for anything missing or
-// invalid.
-HmmClassifier hmm_classifier_from_json(const nlohmann::json& j, const std::string& source);
+// Reads the classifier object `j`, a value of `doc`. Throws smd::Error at the line and column of
+// the value, naming the member ("models[3].trans[1]"), for anything missing or invalid.
+HmmClassifier hmm_classifier_from_json(const nlohmann::json& j, const detail::LocatedJson& doc);
 
 } // namespace smd::laban

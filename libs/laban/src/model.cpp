@@ -8,8 +8,11 @@
 #include <smd/io.hpp>
 
 #include "hmm_classifier_json.hpp"
-#include "json_support.hpp"
 #include "naive_bayes_json.hpp"
+
+#include <smd/internal/json.hpp>
+
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -18,10 +21,16 @@ namespace smd::laban {
 
 namespace {
 
-using nlohmann::json;
-using detail::at;
-
 constexpr const char* kFormat = "smd-laban/1";
+
+// A Location naming the manifest and a place in the training (no line: what went wrong is the data,
+// not the text).
+Location at(const std::string& source, const std::string& where) {
+    Location l;
+    l.file = source;
+    l.where = where;
+    return l;
+}
 
 Effort to_effort(const EffortLabel& label) {
     Effort e;
@@ -31,10 +40,18 @@ Effort to_effort(const EffortLabel& label) {
     return e;
 }
 
-const json& member(const json& j, const char* name, const std::string& source) {
-    const auto it = j.find(name);
-    if (it == j.end()) throw Error(at(source, name), "missing member");
-    return *it;
+const nlohmann::json& member(const nlohmann::json& j, const char* name, const detail::LocatedJson& ctx) {
+    const nlohmann::json* value = detail::find(j, name);
+    if (!value) ctx.fail_at(j, name, "missing member");
+    return *value;
+}
+
+// The provenance kept as text, as a value of the (unordered) document the writer builds.
+nlohmann::json provenance_value(const std::string& text) {
+    json::Reader reader(text, "provenance", {}, json::Limits{json::kMaxDepth});
+    nlohmann::json value = json::build<nlohmann::json>(reader);
+    reader.finish();
+    return value;
 }
 
 } // namespace
@@ -138,7 +155,7 @@ LabanModel train_laban_model(const LabanDataset& dataset, const std::string& sou
     LabanModel model;
     model.method = params.method;
     model.feature_sets = params.feature_sets;
-    json provenance;
+    nlohmann::json provenance;
     provenance["trained_by"] = "smd-laban train";
     provenance["dataset"] = params.dataset_name.empty() ? source : params.dataset_name;
     if (!params.note.empty()) provenance["note"] = params.note;
@@ -174,7 +191,7 @@ LabanModel train_laban_model(const LabanDataset& dataset, const std::string& sou
         provenance["examples_skipped_unlabelled"] = unlabelled;
         provenance["folds"] = params.naive_bayes.folds;
         provenance["seed"] = params.naive_bayes.seed;
-        json kept;
+        nlohmann::json kept;
         kept["space"] = kept_feature_names(nb.space, nb.feature_names);
         kept["time"] = kept_feature_names(nb.time, nb.feature_names);
         kept["weight"] = kept_feature_names(nb.weight, nb.feature_names);
@@ -224,40 +241,42 @@ LabanEvaluation evaluate_laban_model(const LabanModel& model, const LabanDataset
 }
 
 LabanModel parse_laban_model(std::string_view text, const std::string& source) {
-    const json j = detail::parse_json(text, source);
-    if (!j.is_object()) throw Error(at(source, ""), "a Laban model is a JSON object");
-    const json& format = member(j, "format", source);
-    if (!format.is_string() || format.get<std::string>() != kFormat)
-        throw Error(at(source, "format"), std::string("expected \"") + kFormat + "\" (a Laban model file)" +
-                                              (format.is_string() ? ", got \"" + format.get<std::string>() + "\"" : ""));
+    const detail::LocatedJson ctx(text, source);
+    const nlohmann::json& j = ctx.root();
+    if (!j.is_object()) ctx.fail_at(j, "", "a Laban model is a JSON object");
+    const nlohmann::json& format = member(j, "format", ctx);
+    if (!format.is_string() || format.get_ref<const std::string&>() != kFormat)
+        ctx.fail_at(format, "format",
+                    std::string("expected \"") + kFormat + "\" (a Laban model file)" +
+                        (format.is_string() ? ", got \"" + format.get<std::string>() + "\"" : ""));
     LabanModel m;
-    const json& method = member(j, "method", source);
-    if (!method.is_string()) throw Error(at(source, "method"), "expected \"nb\", \"hmm-drive\" or \"hmm-element\"");
+    const nlohmann::json& method = member(j, "method", ctx);
+    if (!method.is_string()) ctx.fail_at(method, "method", "expected \"nb\", \"hmm-drive\" or \"hmm-element\"");
     try {
-        m.method = parse_laban_method(method.get<std::string>());
+        m.method = parse_laban_method(method.get_ref<const std::string&>());
     } catch (const Error& e) {
-        throw Error(at(source, "method"), e.message());
+        ctx.fail_at(method, "method", e.message());
     }
-    const json& features = member(j, "features", source);
-    if (!features.is_string()) throw Error(at(source, "features"), "expected a feature-set name");
+    const nlohmann::json& features = member(j, "features", ctx);
+    if (!features.is_string()) ctx.fail_at(features, "features", "expected a feature-set name");
     try {
-        m.feature_sets = parse_feature_sets(features.get<std::string>());
+        m.feature_sets = parse_feature_sets(features.get_ref<const std::string&>());
     } catch (const Error& e) {
-        throw Error(at(source, "features"), e.message());
+        ctx.fail_at(features, "features", e.message());
     }
-    const json& classifier = member(j, "classifier", source);
+    const nlohmann::json& classifier = member(j, "classifier", ctx);
     if (m.method == LabanMethod::naive_bayes)
-        m.classifier = drive_nb_from_json(classifier, source);
+        m.classifier = drive_nb_from_json(classifier, ctx);
     else
-        m.classifier = hmm_classifier_from_json(classifier, source);
-    if (const auto p = j.find("provenance"); p != j.end()) {
-        if (!p->is_object()) throw Error(at(source, "provenance"), "expected an object");
+        m.classifier = hmm_classifier_from_json(classifier, ctx);
+    if (const nlohmann::json* p = detail::find(j, "provenance")) {
+        if (!p->is_object()) ctx.fail_at(*p, "provenance", "expected an object");
         m.provenance_json = p->dump();
     }
     try {
         m.validate();
     } catch (const Error& e) {
-        throw Error(at(source, "classifier"), e.message());
+        ctx.fail_at(classifier, "classifier", e.message());
     }
     return m;
 }
@@ -266,7 +285,7 @@ LabanModel read_laban_model(const std::string& path) { return parse_laban_model(
 
 std::string format_laban_model(const LabanModel& model) {
     model.validate();
-    json j;
+    nlohmann::json j;
     j["format"] = kFormat;
     j["method"] = to_string(model.method);
     j["features"] = format_feature_sets(model.feature_sets);
@@ -274,7 +293,7 @@ std::string format_laban_model(const LabanModel& model) {
         j["classifier"] = to_json(*nb);
     else
         j["classifier"] = to_json(std::get<HmmClassifier>(model.classifier));
-    if (!model.provenance_json.empty()) j["provenance"] = json::parse(model.provenance_json);
+    if (!model.provenance_json.empty()) j["provenance"] = provenance_value(model.provenance_json);
     return j.dump(1) + "\n";
 }
 

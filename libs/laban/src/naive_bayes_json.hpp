@@ -8,10 +8,14 @@
 //         "range": [M]}, "model": {...}, "relevance": [F] (+inf written as "inf"), "accuracy": [F]}
 // Drive: {"classifier": "naive-bayes", "feature_names": [F], "space": {...}, "time": {...},
 //         "weight": {...}}
-// Readers throw smd::Error naming the source and the member; doubles are written in the shortest
+// Readers take a value of a located document (located_json.hpp) and throw smd::Error at the line
+// and column of the value, naming the member; doubles are written in the shortest
 // form that reads back to the same value, so a model survives a round trip bit for bit.
 
 #include <smd/laban/naive_bayes.hpp>
+
+
+#include "located_json.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -25,10 +29,10 @@ nlohmann::json to_json(const AxisNaiveBayes& axis, const std::vector<std::string
 nlohmann::json to_json(const DriveNaiveBayes& drive);
 
 // `where` prefixes the member names in errors ("space.model").
-GaussianNaiveBayes gaussian_nb_from_json(const nlohmann::json& j, const std::string& source,
+GaussianNaiveBayes gaussian_nb_from_json(const nlohmann::json& j, const detail::LocatedJson& doc,
                                          const std::string& where = "");
 AxisNaiveBayes axis_nb_from_json(const nlohmann::json& j, const std::vector<std::string>& feature_names,
-                                 const std::string& source, const std::string& where = "");
-DriveNaiveBayes drive_nb_from_json(const nlohmann::json& j, const std::string& source);
+                                 const detail::LocatedJson& doc, const std::string& where = "");
+DriveNaiveBayes drive_nb_from_json(const nlohmann::json& j, const detail::LocatedJson& doc);
 
 } // namespace smd::laban
