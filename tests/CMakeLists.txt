@@ -12,7 +12,8 @@ file(GLOB SMD_CORE_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/smd/test_
 add_executable(smd_core_tests ${SMD_CORE_TESTS})
 target_link_libraries(smd_core_tests PRIVATE smd_test_main smd::internal)
 smd_target_warnings(smd_core_tests)
-catch_discover_tests(smd_core_tests TEST_PREFIX "smd: " WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+catch_discover_tests(smd_core_tests TEST_PREFIX "smd: " WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+  PROPERTIES SKIP_REGULAR_EXPRESSION "SMD-SKIPPED: ")
 
 # Every fuzz target's seed corpus (tests/fuzz/corpus/NAME: seeds and the inputs that once crashed)
 # replayed through the target without libFuzzer, in every build — under the sanitizers in CI.
@@ -56,13 +57,15 @@ file(GLOB SMD_RECOGNITION_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/re
 add_executable(smd_recognition_tests ${SMD_RECOGNITION_TESTS})
 target_link_libraries(smd_recognition_tests PRIVATE smd_test_main smd::recognition nlohmann_json::nlohmann_json)
 smd_target_warnings(smd_recognition_tests)
-catch_discover_tests(smd_recognition_tests TEST_PREFIX "recognition: " WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+catch_discover_tests(smd_recognition_tests TEST_PREFIX "recognition: " WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+  PROPERTIES SKIP_REGULAR_EXPRESSION "SMD-SKIPPED: ")
 
 file(GLOB SMD_ANIMATION_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/animation/test_*.cpp)
 add_executable(smd_animation_tests ${SMD_ANIMATION_TESTS})
 target_link_libraries(smd_animation_tests PRIVATE smd_test_main smd::animation)
 smd_target_warnings(smd_animation_tests)
-catch_discover_tests(smd_animation_tests TEST_PREFIX "animation: " WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+catch_discover_tests(smd_animation_tests TEST_PREFIX "animation: " WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+  PROPERTIES SKIP_REGULAR_EXPRESSION "SMD-SKIPPED: ")
 
 file(GLOB SMD_LABAN_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/laban/test_*.cpp)
 add_executable(smd_laban_tests ${SMD_LABAN_TESTS})
@@ -90,13 +93,15 @@ endif()
 target_include_directories(smd_laban_tests PRIVATE ${PROJECT_SOURCE_DIR}/libs/laban/src)
 target_link_libraries(smd_laban_tests PRIVATE smd::internal nlohmann_json::nlohmann_json)
 target_compile_definitions(smd_laban_tests PRIVATE SMD_LABAN_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}/laban")
-catch_discover_tests(smd_laban_tests TEST_PREFIX "laban: " WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+catch_discover_tests(smd_laban_tests TEST_PREFIX "laban: " WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+  PROPERTIES SKIP_REGULAR_EXPRESSION "SMD-SKIPPED: ")
 
 file(GLOB SMD_DEVICES_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/devices/test_*.cpp)
 add_executable(smd_devices_tests ${SMD_DEVICES_TESTS})
 target_link_libraries(smd_devices_tests PRIVATE smd_test_main smd::devices nlohmann_json::nlohmann_json)
 smd_target_warnings(smd_devices_tests)
-catch_discover_tests(smd_devices_tests TEST_PREFIX "devices: " WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+catch_discover_tests(smd_devices_tests TEST_PREFIX "devices: " WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+  PROPERTIES SKIP_REGULAR_EXPRESSION "SMD-SKIPPED: ")
 
 # The SpaceMouse through the real libusb code path, under umockdev (Debian libumockdev-dev and
 # umockdev): emulated USB devices and a scripted usbfs. The tests run under umockdev-wrapper, which
@@ -124,7 +129,8 @@ if(UMOCKDEV_FOUND AND SMD_UMOCKDEV_WRAPPER)
     target_compile_definitions(smd_spacemouse_tests PRIVATE SMD_RECORD_EXE="$<TARGET_FILE:smd-record>")
     add_dependencies(smd_spacemouse_tests smd-record)
   endif()
-  catch_discover_tests(smd_spacemouse_tests TEST_PREFIX "devices-usb: " WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  catch_discover_tests(smd_spacemouse_tests TEST_PREFIX "devices-usb: " WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+  PROPERTIES SKIP_REGULAR_EXPRESSION "SMD-SKIPPED: ")
 else()
   message(STATUS "umockdev not found (libumockdev-dev, umockdev): the SpaceMouse USB tests will be skipped")
 endif()

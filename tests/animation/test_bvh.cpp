@@ -192,7 +192,7 @@ TEST_CASE("BVH: the real CMU and Boxing files load with their header counts and 
     for (const Expected& e : files) {
         const auto path = smd::test::shared_data_path(e.file);
         if (!path) {
-            WARN("skipped: ../shared/data/" << e.file << " is not present");
+            WARN("not checked: ../shared/data/" << e.file << " is not present");
             continue;
         }
         INFO(e.file);
@@ -228,7 +228,7 @@ TEST_CASE("BVH: the real CMU and Boxing files load with their header counts and 
         const BvhDocument by_default = round_trip(doc, clip);
         require_same_motion(doc.skeleton, clip, by_default.skeleton, to_clip(by_default), by_default.layout, 1e-6);
     }
-    if (loaded == 0) WARN("skipped: no BVH file of ../shared/data/bvh is present");
+    if (loaded == 0) SMD_SKIP("no BVH file of ../shared/data/bvh is present");
 }
 
 TEST_CASE("BVH: random skeletons and channel layouts round trip to 1e-6", "[bvh]") {

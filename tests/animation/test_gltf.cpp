@@ -469,22 +469,24 @@ TEST_CASE("every shared character round-trips through write_glb", "[gltf][shared
                            "gltf/quaternius_showcase/mech_pack_Stan.glb",
                            "gltf/quaternius_showcase/platformer_game_pack_Character.glb",
                            "gltf/quaternius_showcase/single_knight_pack_KnightCharacter.glb"};
+    int present = 0;
     for (const char* name : files) {
         const auto path = shared_data_path(name);
         if (!path) {
-            WARN("skipped: ../shared/data/" << name << " is not present");
+            WARN("not checked: ../shared/data/" << name << " is not present");
             continue;
         }
+        ++present;
         SECTION(std::string(name) + " at 30 Hz") { round_trip(*path, 30.0, dir); }
         SECTION(std::string(name) + " at 240 Hz") { round_trip(*path, 240.0, dir); }
     }
+    if (present == 0) SMD_SKIP("no shared character of ../shared/data/gltf is present");
 }
 
 TEST_CASE("RobotExpressive's two skins are one character with its morph weights", "[gltf][shared]") {
     const auto path = shared_data_path("gltf/threejs_RobotExpressive/RobotExpressive.glb");
     if (!path) {
-        WARN("skipped: ../shared/data/gltf/threejs_RobotExpressive/RobotExpressive.glb is not present");
-        return;
+        SMD_SKIP("../shared/data/gltf/threejs_RobotExpressive/RobotExpressive.glb is not present");
     }
     const GltfFile file = read_gltf(*path);
     REQUIRE(file.characters.size() == 1);
@@ -506,7 +508,7 @@ TEST_CASE("a file requiring KHR_draco_mesh_compression is rejected naming it", "
     const auto frog =
         shared_data_path("gltf/quaternius_showcase/ultimate_space_pack_Astronaut_FinnTheFrog-transformed.glb");
     if (!frog) {
-        WARN("skipped the shared Draco file: not present");
+        WARN("not checked: the shared Draco file is not present");
         return;
     }
     CHECK_THAT(error_of([&] { read_gltf(*frog); }),

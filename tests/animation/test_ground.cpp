@@ -7,6 +7,8 @@
 #include <smd/error.hpp>
 
 #include <catch2/catch.hpp>
+
+#include "test_support.hpp"
 #include <glm/geometric.hpp>
 
 #include <cmath>
@@ -436,8 +438,7 @@ TEST_CASE("read_ground reads a real character", "[ground]") {
     const std::filesystem::path dir = std::string(SMD_SHARED_DATA_DIR) + "/gltf";
     const std::filesystem::path robot = dir / "threejs_RobotExpressive" / "RobotExpressive.glb";
     if (!std::filesystem::exists(robot)) {
-        WARN("skipped: " << robot.string() << " is absent");
-        return;
+        SMD_SKIP(robot.string() << " is absent");
     }
     const GroundFile file = read_ground(robot.string());
     const Ground& g = file.ground;

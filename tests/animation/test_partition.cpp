@@ -235,7 +235,7 @@ Skeleton quaternius_platformer() {
 void check_names_in_clips(const Skeleton& s, const std::string& file) {
     const auto clips = smd::test::shared_data_path("gltf/CLIPS.txt");
     if (!clips) {
-        WARN("SKIP name check for " << file << ": ../shared/data/gltf/CLIPS.txt is absent");
+        WARN("not checked: the names of " << file << " (../shared/data/gltf/CLIPS.txt is absent)");
         return;
     }
     const std::string text = smd::test::slurp(*clips);
@@ -329,7 +329,7 @@ TEST_CASE("CMU and Boxing BVH skeletons", "[partition]") {
     for (const Case& c : cases) {
         const auto path = smd::test::shared_data_path(c.file);
         if (!path) {
-            WARN("SKIP " << c.file << ": ../shared/data is absent");
+            WARN("not checked: " << c.file << " (../shared/data is absent)");
             continue;
         }
         INFO(c.file);

@@ -419,8 +419,7 @@ TEST_CASE("extracted stages match the mannequin's annotations within 2 frames", 
         (std::filesystem::path(SMD_TEST_DATA_DIR) / ".." / ".." / "data" / "characters" / "mannequin")
             .lexically_normal();
     if (!std::filesystem::exists(root / "rig.json") || !std::filesystem::exists(root / "clips")) {
-        WARN("skipped: no mannequin in " << root.string());
-        return;
+        SMD_SKIP("no mannequin in " << root.string());
     }
     const RigFile rig = read_rig((root / "rig.json").string());
     const std::vector<KeyframeClip> clips = read_keyframe_clips((root / "clips").string(), rig.skeleton);

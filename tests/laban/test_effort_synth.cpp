@@ -418,8 +418,11 @@ TEST_CASE("laban dataset: bad manifests and examples are located errors", "[effo
     CHECK_THROWS_AS(load_examples(d, manifest), smd::Error);
 }
 
-TEST_CASE("effort synth: separations over a generated dataset", "[.][effort-synth-measure]") {
-    // Prints the numbers the documentation quotes (hidden: run with "[effort-synth-measure]").
+TEST_CASE("effort synth: separations over a generated dataset", "[effort-synth-measure]") {
+    // The generator separates each Effort pole on the signals that define it (§4.3), by the margins
+    // the documentation quotes; the numbers are printed for it. Measured: jerk 5282 vs 21 m/s^3,
+    // peak speed 3.03 vs 0.87 m/s, duration 1.40 vs 4.17 s, CV 0.77 vs 1.00, amplitude 0.30 vs
+    // 0.58 m, median curvature 7.5 vs 18.8 1/m, median |torsion| 10.5 vs 17.0 1/m.
     EffortDatasetParams params;
     const auto data = synthesize_effort_dataset(params);
     double jerk[2] = {0, 0}, dur[2] = {0, 0}, cv[2] = {0, 0}, amp[2] = {0, 0}, kappa[2] = {0, 0}, tau[2] = {0, 0};
@@ -451,4 +454,16 @@ TEST_CASE("effort synth: separations over a generated dataset", "[.][effort-synt
     std::printf("median curvature: Direct %.2f, Indirect %.2f 1/m\n", mkappa[0] / ns[0], mkappa[1] / ns[1]);
     std::printf("median |torsion|: Direct %.2f, Indirect %.2f 1/m\n", mtau[0] / ns[0], mtau[1] / ns[1]);
     CHECK(data.size() == 3 * 8 * 57);
+    // Time: Sudden starts harder, moves faster and is over sooner than Sustained.
+    CHECK(jerk[0] / nt[0] > 20.0 * jerk[1] / nt[1]);
+    CHECK(speed[0] / nt[0] > 2.0 * speed[1] / nt[1]);
+    CHECK(dur[0] / nt[0] < 0.5 * dur[1] / nt[1]);
+    // Weight: Strong varies its equi-affine speed more, over a larger gesture, than Light.
+    CHECK(cv[1] / nw[1] > 1.15 * cv[0] / nw[0]);
+    CHECK(amp[1] / nw[1] > 1.5 * amp[0] / nw[0]);
+    // Space: Indirect bends and twists more than Direct.
+    CHECK(mkappa[1] / ns[1] > 2.0 * mkappa[0] / ns[0]);
+    CHECK(mtau[1] / ns[1] > 1.3 * mtau[0] / ns[0]);
+    CHECK(kappa[1] / ns[1] > kappa[0] / ns[0]);
+    CHECK(tau[1] / ns[1] > tau[0] / ns[0]);
 }

@@ -104,7 +104,7 @@ double relative(double a, double b) { return std::abs(a - b) / std::max(1.0, std
 
 TEST_CASE("forward log-likelihoods and one Baum–Welch step equal GHMM's", "[hmm][ghmm]") {
 #ifndef SMD_HAVE_GHMM
-    WARN("skipped: GHMM (libghmm-dev) was not found when the tests were configured");
+    SMD_SKIP("GHMM (libghmm-dev) was not found when the tests were configured");
 #else
     std::mt19937_64 rng(17);
     for (int trial = 0; trial < 12; ++trial) {

@@ -496,11 +496,8 @@ SklearnCase sklearn_case(std::uint64_t seed, int classes, Prior prior, double va
 } // namespace
 
 TEST_CASE("naive Bayes: equals scikit-learn's GaussianNB", "[naive-bayes][sklearn]") {
-    const char* skip = "skipped: scikit-learn not available (Debian python3-sklearn)";
-    if (!std::ifstream("/usr/bin/python3").good()) {
-        WARN(skip);
-        return;
-    }
+    const char* skip = "scikit-learn not available (Debian python3-sklearn)";
+    if (!std::ifstream("/usr/bin/python3").good()) SMD_SKIP(skip);
     std::vector<SklearnCase> cases;
     nlohmann::json in = {{"cases", nlohmann::json::array()}};
     for (const std::uint64_t seed : {1u, 2u, 3u, 4u})
@@ -516,10 +513,7 @@ TEST_CASE("naive Bayes: equals scikit-learn's GaussianNB", "[naive-bayes][sklear
     const std::string command = "/usr/bin/python3 '" + std::string(SMD_LABAN_TEST_DIR) + "/sklearn_gnb.py' '" +
                                 in_path + "' '" + out_path + "'";
     const int status = std::system(command.c_str());
-    if (WIFEXITED(status) && (WEXITSTATUS(status) == 77 || WEXITSTATUS(status) == 127)) {
-        WARN(skip);
-        return;
-    }
+    if (WIFEXITED(status) && (WEXITSTATUS(status) == 77 || WEXITSTATUS(status) == 127)) SMD_SKIP(skip);
     REQUIRE(status == 0);
     const nlohmann::json out = nlohmann::json::parse(smd::test::slurp(out_path));
     REQUIRE(out["cases"].size() == cases.size());

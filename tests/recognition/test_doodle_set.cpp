@@ -65,12 +65,14 @@ TEST_CASE("doodle set: human-like doodles are read at the accuracy reached", "[d
         const char* name;
         double at_least;  // reached: 1.00, 0.97, 1.00 (greedy, per sample: 0.55, 0.19, 0.27)
     };
+    int checked = 0;
     for (const Set& set : {Set{"pauses", 0.98}, Set{"no-pauses", 0.95}, Set{"tracker-noise", 0.98}}) {
         const auto dir = smd::test::shared_data_path(std::string("doodles/") + set.name);
         if (!dir || !std::filesystem::exists(*dir + "/truth.json")) {
-            WARN("skipped: ../shared/data/doodles/" << set.name << " is not present");
+            WARN("not checked: ../shared/data/doodles/" << set.name << " is not present");
             continue;
         }
+        ++checked;
         const double accuracy = score(*dir, library, {});
         WARN("doodles/" << set.name << ": action accuracy " << accuracy);
         CHECK(accuracy >= set.at_least);
@@ -85,6 +87,7 @@ TEST_CASE("doodle set: human-like doodles are read at the accuracy reached", "[d
             CHECK(greedy < accuracy);
         }
     }
+    if (checked == 0) SMD_SKIP("../shared/data/doodles is not present");
 }
 
 namespace {
@@ -143,7 +146,7 @@ TEST_CASE("doodle set: rigid motion, scale and rate keep every action list", "[d
     for (const char* set : {"pauses", "no-pauses", "tracker-noise"}) {
         const auto dir = smd::test::shared_data_path(std::string("doodles/") + set);
         if (!dir) {
-            WARN("skipped: ../shared/data/doodles/" << set << " is not present");
+            WARN("not checked: ../shared/data/doodles/" << set << " is not present");
             continue;
         }
         for (int k = 0; k < 30; ++k) {

@@ -333,8 +333,7 @@ TEST_CASE("Python's re agrees with the engines (tests/recognition/re_oracle.py)"
     const std::filesystem::path python = "/usr/bin/python3";
     const std::filesystem::path script = SMD_TEST_DATA_DIR "/../recognition/re_oracle.py";
     if (!std::filesystem::exists(python)) {
-        WARN("SKIP: " << python << " not found; the comparison with Python's re did not run");
-        return;
+        SMD_SKIP(python << " not found; the comparison with Python's re did not run");
     }
     REQUIRE(std::filesystem::exists(script));
     const auto cases = generate_cases(4242, kPatternCount, kWordsPerPattern);

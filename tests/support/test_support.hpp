@@ -11,6 +11,16 @@
 #include <string>
 #include <vector>
 
+// Skips the whole test case: it prints "SMD-SKIPPED: why" and returns, and CTest reports the test
+// as SKIPPED (SKIP_REGULAR_EXPRESSION in tests/CMakeLists.txt), never as passed. Only where the test
+// checks nothing else; a loop over optional files warns about each one it leaves out and skips only
+// when it checked none. Needs catch.hpp included first.
+#define SMD_SKIP(why)                                                                                         \
+    do {                                                                                                       \
+        WARN("SMD-SKIPPED: " << why);                                                                          \
+        return;                                                                                                \
+    } while (false)
+
 namespace smd::test {
 
 // tests/data/<name>

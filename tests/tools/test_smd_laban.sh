@@ -131,6 +131,12 @@ jq -e '.names[0] == "speed" and (.names | length) == 7 and .sets == "euclidean+e
   >/dev/null || fail "features --sets: $(jq -c .names "$scratch/f2.json")"
 "$laban" fit-hmm "$scratch/f2.json" --states 2 --topology left-right --iterations 3 -q -o "$scratch/f2.hmm.json" ||
   fail "fit-hmm does not read the features output"
+# A 2-state left-right model over the 7 features, trained 3 iterations without losing likelihood.
+jq -e '.format == "smd-hmm/1" and (.means | length) == 2 and (.means[0] | length) == 7 and
+       .trans[1][0] == 0 and (.log_likelihood_history | length) >= 2 and
+       ([.log_likelihood_history as $h | range(1; $h | length) | $h[.] >= $h[. - 1] - 1e-6] | all)' \
+  "$scratch/f2.hmm.json" >/dev/null ||
+  fail "fit-hmm on the features: $(jq -c '{format, states: (.means | length), dim: (.means[0] | length), trans, log_likelihood_history}' "$scratch/f2.hmm.json")"
 "$laban" features "$take" --stats -o "$scratch/s.json" || fail "features --stats failed"
 jq -e '(.names | length) == 50 and (.statistics | length) == 50 and .names[0] == "speed_mean"' "$scratch/s.json" \
   >/dev/null || fail "features --stats: $(jq -c '.names[0:2]' "$scratch/s.json")"

@@ -85,7 +85,9 @@ grep -q "warning: .*lasts .* very different lengths" "$scratch/err" || fail "no 
 
 # Takes with several tracks: the gesture's track is named with --track.
 for k in 1 2; do
-  jq '.tracks += [.tracks[0] | .id = "other"] | .tracks[0].id = "pen"' "${zigzag[$k]}" >"$scratch/two$k.smd.json"
+  # "other" holds the prop still where the gesture starts: nothing to learn there.
+  jq '.tracks += [.tracks[0] | .id = "other" | .samples |= (.[0] as $f | map(.[1] = $f[1] | .[2] = $f[2] | .[3] = $f[3] | .[4] = $f[4] | .[5] = $f[5] | .[6] = $f[6] | .[7] = $f[7]))] | .tracks[0].id = "pen"' \
+    "${zigzag[$k]}" >"$scratch/two$k.smd.json"
 done
 "$learn" --name Z2 "$scratch/two1.smd.json" "$scratch/two2.smd.json" --library "$library" -o "$scratch/never" \
   2>"$scratch/err"; rc=$?
@@ -93,6 +95,15 @@ done
   fail "two tracks without --track: $rc $(cat "$scratch/err")"
 "$learn" --name Z2 "$scratch/two1.smd.json" "$scratch/two2.smd.json" --track pen --library "$library" \
   -o "$scratch/z2.json" 2>/dev/null || fail "--track pen should work"
+"$learn" --name Z2 "${zigzag[1]}" "${zigzag[2]}" --library "$library" -o "$scratch/z1.json" 2>/dev/null ||
+  fail "learning the one-track takes failed"
+"$learn" --name Z2 "$scratch/two1.smd.json" "$scratch/two2.smd.json" --track other --library "$library" \
+  -o "$scratch/z3.json" 2>/dev/null
+pattern() { jq -r '.actions[] | select(.name == "Z2") | .pattern' "$1"; }
+[[ -n $(pattern "$scratch/z2.json") && $(pattern "$scratch/z2.json") == $(pattern "$scratch/z1.json") ]] ||
+  fail "--track pen did not learn the pen's gesture: '$(pattern "$scratch/z2.json")' vs '$(pattern "$scratch/z1.json")'"
+[[ ! -e "$scratch/z3.json" || $(pattern "$scratch/z3.json") != $(pattern "$scratch/z1.json") ]] ||
+  fail "--track other learned the pen's pattern: the track option is not used"
 
 # Few-shot evaluation of user2 (3 shots, 1 test take per action).
 "$learn" eval "$scratch/data/user2" --shots 3 --json -o "$scratch/eval.json" || fail "eval failed"

@@ -29,7 +29,12 @@ for f in neutral sudden_strong sustained light; do validate "$scratch/$f.glb"; d
 n=$(duration "$scratch/neutral.glb")
 [[ $n == 1.3000 ]] || fail "neutral duration $n, expected the BVH's 1.3 s"
 [[ $(duration "$scratch/light.glb") == "$n" ]] || fail "Weight must keep the duration: $(duration "$scratch/light.glb")"
-[[ $(duration "$scratch/sustained.glb") != "$n" ]] || fail "Time must change the duration"
+# Time's direction: Sustained (-1) lasts longer than the neutral clip, Sudden (+1) less.
+awk -v s="$(duration "$scratch/sustained.glb")" -v n="$n" 'BEGIN { exit !(s > n) }' ||
+  fail "Sustained must last longer than neutral: $(duration "$scratch/sustained.glb") vs $n"
+awk -v s="$(duration "$scratch/sudden_strong.glb")" -v n="$n" 'BEGIN { exit !(s < n) }' ||
+  fail "Sudden must last less than neutral: $(duration "$scratch/sudden_strong.glb") vs $n"
+cmp -s "$scratch/neutral.glb" "$scratch/light.glb" && fail "Weight -1 left the clip unchanged"
 cat >"$scratch/punch.stages.json" <<'JSON'
 {"format": "smd-stages/1", "clips": [{"clip": "humanoid_punch", "preparation": 0.1, "anticipation": 0.45,
   "execution": 0.72, "follow_through": 1.05, "transition": 1.3}]}

@@ -52,6 +52,10 @@ grep -qF "${b64:0:4000}" "$scratch/page.html" || fail "the page does not hold th
 "$view" "$mannequin" -o "$scratch/file.html" || fail "-o FILE failed"
 cmp -s "$scratch/stdout.html" "$scratch/file.html" || fail "-o - and -o FILE differ"
 "$view" "$mannequin" --animation Walk -o "$scratch/walk.html" || fail "--animation Walk failed"
+# The page plays the animation asked for (the mannequin's first is Back Flip, which plays without it).
+grep -qE '"animation":"Walk","animation_index":[0-9]+' "$scratch/walk.html" ||
+  fail "--animation Walk: the page does not play Walk"
+grep -qE '"animation":"Walk"' "$scratch/file.html" && fail "without --animation the page should not play Walk"
 
 # A glb as smd-transfer writes it: the animation "scene" with extras.segments (here the mannequin's
 # Walk renamed, its segments given), which the page plays and shows as a timeline row of its own.
