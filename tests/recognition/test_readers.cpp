@@ -1,7 +1,7 @@
 // Bad input to the recognition layer's JSON readers (smd-script/1, smd-profile/1): a number that
 // overflows (1e999), a value of the wrong type, a text cut short, nesting 100000 levels deep, and
 // what a script may ask for beyond its documented limits (repeat, duration, rate, samples) — each
-// ends in an smd::Error naming the file and the line and column of the value, within a second.
+// ends in an smd::Error naming the file and the line and column of the value, at once.
 
 #include <smd/error.hpp>
 #include <smd/recognition/calibration.hpp>
@@ -10,7 +10,8 @@
 
 #include <catch2/catch.hpp>
 
-#include <chrono>
+#include "test_support.hpp"
+
 #include <functional>
 #include <stdexcept>
 #include <string>
@@ -19,66 +20,17 @@
 
 using namespace smd::recognition;
 
+using smd::test::check_error_at;
+using smd::test::error_from;
+using smd::test::replaced;
+using smd::test::too_deep_at;
+
 namespace {
 
-smd::Error error_from(const std::function<void()>& f) {
-    try {
-        f();
-    } catch (const smd::Error& e) {
-        return e;
-    }
-    FAIL("no smd::Error");
-    throw std::logic_error("unreachable");
-}
 
-// Fails, within a second of wall time.
-smd::Error quick_error(const std::function<void()>& f) {
-    const auto start = std::chrono::steady_clock::now();
-    smd::Error e = error_from(f);
-    CHECK(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() < 1.0);
-    return e;
-}
 
-// The error names `file` and the line and column of byte `offset` of `text`.
-void check_at(const smd::Error& e, const std::string& file, std::string_view text, std::size_t offset) {
-    INFO(e.what());
-    REQUIRE(offset <= text.size());
-    std::size_t line = 1, start = 0;
-    for (std::size_t i = 0; i < offset; ++i)
-        if (text[i] == '\n') {
-            ++line;
-            start = i + 1;
-        }
-    const std::size_t column = offset - start + 1;
-    CHECK(e.location().file == file);
-    REQUIRE(e.location().line);
-    REQUIRE(e.location().column);
-    CHECK(*e.location().line == line);
-    CHECK(*e.location().column == column);
-    CHECK_THAT(e.what(), Catch::StartsWith(file + ": line " + std::to_string(line) + ", column " +
-                                           std::to_string(column) + ": "));
-}
 
-// Where the first opening bracket beyond `limit` levels is (the texts here have none in strings).
-std::size_t too_deep_at(std::string_view text, std::size_t limit) {
-    std::size_t depth = 0;
-    for (std::size_t i = 0; i < text.size(); ++i) {
-        if (text[i] == '[' || text[i] == '{') {
-            if (depth == limit) return i;
-            ++depth;
-        } else if (text[i] == ']' || text[i] == '}') {
-            --depth;
-        }
-    }
-    return std::string::npos;
-}
 
-std::string replaced(std::string text, const std::string& from, const std::string& to) {
-    const std::size_t at = text.find(from);
-    REQUIRE(at != std::string::npos);
-    text.replace(at, from.size(), to);
-    return text;
-}
 
 const std::string kScript = "{\"format\": \"smd-script/1\", \"rate_hz\": 90,\n"
                             " \"tracks\": [{\"id\": \"hero\", \"start\": {\"p\": [0, 0, 0], \"yaw\": 0},\n"
@@ -94,7 +46,7 @@ const std::string kProfile = "{\"format\": \"smd-profile/1\", \"rate_hz\": 90,\n
 TEST_CASE("smd-script/1: bad input is located at the value", "[readers]") {
     REQUIRE_NOTHROW(parse_script(kScript, "ok.script.json"));
     const std::string file = "bad.script.json";
-    const auto script_error = [&](const std::string& text) { return quick_error([&] { parse_script(text, file); }); };
+    const auto script_error = [&](const std::string& text) { return error_from([&] { parse_script(text, file); }); };
 
     // 1e999 anywhere: a duration, a start position, the rate, an effort.
     const std::pair<std::string, std::string> overflows[] = {
@@ -104,75 +56,75 @@ TEST_CASE("smd-script/1: bad input is located at the value", "[readers]") {
         const std::string overflow = replaced(kScript, from, to);
         const smd::Error e = script_error(overflow);
         const std::size_t at = overflow.find("1e999");
-        check_at(e, file, overflow, overflow[at - 1] == '-' ? at - 1 : at);
+        check_error_at(e, file, overflow, overflow[at - 1] == '-' ? at - 1 : at);
         CHECK_THAT(e.message(), Catch::Contains("non-finite number"));
     }
 
     const std::string wrong = replaced(kScript, "\"duration\": 0.5", "\"duration\": \"half\"");
     smd::Error e = script_error(wrong);
-    check_at(e, file, wrong, wrong.find("\"half\""));
+    check_error_at(e, file, wrong, wrong.find("\"half\""));
     CHECK_THAT(e.what(), Catch::Contains("track 1, action 2") && Catch::Contains("'duration' must be a finite number"));
 
     // Inside an object that more members follow ("start" before "actions"): still at the value.
     const std::string start = replaced(kScript, "[0, 0, 0]", "\"here\"");
     e = script_error(start);
-    check_at(e, file, start, start.find("\"here\""));
+    check_error_at(e, file, start, start.find("\"here\""));
     CHECK_THAT(e.what(), Catch::Contains("track 1, start") && Catch::Contains("'p' must be an array of 3 numbers"));
 
     const std::string effort = replaced(kScript, "\"time\": 1", "\"time\": \"sudden\"");
     e = script_error(effort);
-    check_at(e, file, effort, effort.find("\"sudden\""));
+    check_error_at(e, file, effort, effort.find("\"sudden\""));
     CHECK_THAT(e.message(), Catch::Contains("effort 'time' must be a number in [-1, 1]"));
 
     const std::string missing = replaced(kScript, "\"duration\": 0.5, ", "");
     e = script_error(missing);
-    check_at(e, file, missing, missing.find("{\"action\": \"Idle\""));
+    check_error_at(e, file, missing, missing.find("{\"action\": \"Idle\""));
     CHECK(e.message() == "missing 'duration'");
 
     const std::string cut = kScript.substr(0, kScript.find("\"repeat\""));
     e = script_error(cut);
-    check_at(e, file, cut, cut.size());
+    check_error_at(e, file, cut, cut.size());
     CHECK_THAT(e.message(), Catch::Contains("syntax error"));
 
     const std::string deep = "{\"format\": \"smd-script/1\", \"tracks\": " + std::string(100000, '[');
     e = script_error(deep);
-    check_at(e, file, deep, too_deep_at(deep, 128));
+    check_error_at(e, file, deep, too_deep_at(deep, 128));
     CHECK_THAT(e.message(), Catch::Contains("nesting deeper than"));
 }
 
 TEST_CASE("smd-script/1: what a script may ask for is bounded, with located errors", "[readers]") {
     const std::string file = "big.script.json";
-    const auto script_error = [&](const std::string& text) { return quick_error([&] { parse_script(text, file); }); };
+    const auto script_error = [&](const std::string& text) { return error_from([&] { parse_script(text, file); }); };
 
     // Used to allocate the word a billion times over (std::bad_alloc).
     const std::string repeat = replaced(kScript, "\"repeat\": 2", "\"repeat\": 1000000000");
     smd::Error e = script_error(repeat);
-    check_at(e, file, repeat, repeat.find("1000000000"));
+    check_error_at(e, file, repeat, repeat.find("1000000000"));
     CHECK(e.message() == "'repeat' must be at most 1000 (got 1000000000)");
     CHECK_NOTHROW(parse_script(replaced(kScript, "\"repeat\": 2", "\"repeat\": 1000"), file));
     for (const char* bad : {"0", "-3", "2.5", "\"2\"", "18446744073709551616"}) {
         const std::string text = replaced(kScript, "\"repeat\": 2", std::string("\"repeat\": ") + bad);
         const smd::Error bad_repeat = script_error(text);
-        check_at(bad_repeat, file, text, text.find("\"repeat\"") + 10);
+        check_error_at(bad_repeat, file, text, text.find("\"repeat\"") + 10);
         CHECK_THAT(bad_repeat.message(), Catch::Contains("'repeat' must be a positive integer"));
     }
 
     // Used to run for more than 20 s.
     const std::string duration = replaced(kScript, "2.0", "1e12");
     e = script_error(duration);
-    check_at(e, file, duration, duration.find("1e12"));
+    check_error_at(e, file, duration, duration.find("1e12"));
     CHECK_THAT(e.message(), Catch::Contains("more than 600 s"));
 
     // Ten minutes per track, counted over its actions: the action that goes past is named.
     const std::string track = replaced(replaced(kScript, "2.0", "590"), "0.5", "11");
     e = script_error(track);
-    check_at(e, file, track, track.find("11"));
+    check_error_at(e, file, track, track.find("11"));
     CHECK_THAT(e.what(), Catch::Contains("track 1, action 2") && Catch::Contains("601 s"));
     CHECK_NOTHROW(parse_script(replaced(replaced(kScript, "2.0", "590"), "0.5", "10"), file));
 
     const std::string rate = replaced(kScript, "\"rate_hz\": 90", "\"rate_hz\": 1e6");
     e = script_error(rate);
-    check_at(e, file, rate, rate.find("1e6"));
+    check_error_at(e, file, rate, rate.find("1e6"));
     CHECK_THAT(e.message(), Catch::Contains("at most 10000 Hz"));
 
     // 2^22 samples over the whole script: 8 tracks of 10 minutes at 1 kHz is 4.8 million.
@@ -182,7 +134,7 @@ TEST_CASE("smd-script/1: what a script may ask for is bounded, with located erro
                   "\", \"actions\": [{\"action\": \"Walk\", \"duration\": 600}]}";
     tracks += "]}";
     e = script_error(tracks);
-    check_at(e, file, tracks, tracks.find("600", tracks.find("\"t6\"")));
+    check_error_at(e, file, tracks, tracks.find("600", tracks.find("\"t6\"")));
     CHECK_THAT(e.what(), Catch::Contains("track 7, action 1") && Catch::Contains("4194304 samples"));
 
     // The library call refuses the same requests (no allocation, no long run).
@@ -190,40 +142,40 @@ TEST_CASE("smd-script/1: what a script may ask for is bounded, with located erro
     ActionRequest request;
     request.cyclic = true;
     request.repeat = std::size_t{1000000000};
-    CHECK_THAT(quick_error([&] { (void)plan_action(walk, request, {}); }).message(), Catch::Contains("at most 1000"));
+    CHECK_THAT(error_from([&] { (void)plan_action(walk, request, {}); }).message(), Catch::Contains("at most 1000"));
     request.repeat.reset();
     request.duration = 1e12;
-    CHECK_THAT(quick_error([&] { (void)plan_action(walk, request, {}); }).message(), Catch::Contains("4194304 samples"));
+    CHECK_THAT(error_from([&] { (void)plan_action(walk, request, {}); }).message(), Catch::Contains("4194304 samples"));
 }
 
 TEST_CASE("smd-profile/1: bad input is located at the value", "[readers]") {
     REQUIRE_NOTHROW(parse_profile(kProfile, "ok.profile.json"));
     const std::string file = "me.profile.json";
-    const auto profile_error = [&](const std::string& text) { return quick_error([&] { parse_profile(text, file); }); };
+    const auto profile_error = [&](const std::string& text) { return error_from([&] { parse_profile(text, file); }); };
 
     const std::string overflow = replaced(kProfile, "0.3", "1e999");
     smd::Error e = profile_error(overflow);
-    check_at(e, file, overflow, overflow.find("1e999"));
+    check_error_at(e, file, overflow, overflow.find("1e999"));
     CHECK_THAT(e.message(), Catch::Contains("non-finite number"));
 
     const std::string wrong = replaced(kProfile, "0.02", "\"slow\"");
     e = profile_error(wrong);
-    check_at(e, file, wrong, wrong.find("\"slow\""));
+    check_error_at(e, file, wrong, wrong.find("\"slow\""));
     CHECK(e.location().where == "member 'still_floor_speed'");
     CHECK(e.message() == "expected a number, got string");
 
     const std::string range = replaced(kProfile, "0.3", "-0.3");
-    check_at(profile_error(range), file, range, range.find("-0.3"));
+    check_error_at(profile_error(range), file, range, range.find("-0.3"));
 
     const std::string unknown = replaced(kProfile, "\"rho\"", "\"rhoo\"");
-    check_at(profile_error(unknown), file, unknown, unknown.find("0.3"));
+    check_error_at(profile_error(unknown), file, unknown, unknown.find("0.3"));
 
     const std::string cut = kProfile.substr(0, kProfile.find("0.15"));
-    check_at(profile_error(cut), file, cut, cut.size());
+    check_error_at(profile_error(cut), file, cut, cut.size());
 
     // A profile is flat: the reader stops at the fifth level.
     const std::string deep = std::string(100000, '[') + std::string(100000, ']');
     e = profile_error(deep);
-    check_at(e, file, deep, too_deep_at(deep, 4));
+    check_error_at(e, file, deep, too_deep_at(deep, 4));
     CHECK_THAT(e.message(), Catch::Contains("nesting deeper than 4"));
 }

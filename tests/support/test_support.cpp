@@ -3,9 +3,12 @@
 
 #include <smd/error.hpp>
 
+#include <catch2/catch.hpp>
+
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 
 namespace smd::test {
 
@@ -104,6 +107,56 @@ Library library_of(std::vector<ActionSpec> actions) {
     Library library;
     library.actions = std::move(actions);
     return library;
+}
+
+smd::Error error_from(const std::function<void()>& f) {
+    try {
+        f();
+    } catch (const smd::Error& e) {
+        return e;
+    }
+    FAIL("no smd::Error");
+    throw std::logic_error("unreachable");
+}
+
+void check_error_at(const smd::Error& e, const std::string& file, std::string_view text, std::size_t offset) {
+    INFO(e.what());
+    REQUIRE(offset <= text.size());
+    std::size_t line = 1;
+    std::size_t start = 0;
+    for (std::size_t i = 0; i < offset; ++i)
+        if (text[i] == '\n') {
+            ++line;
+            start = i + 1;
+        }
+    const std::size_t column = offset - start + 1;
+    CHECK(e.location().file == file);
+    REQUIRE(e.location().line);
+    REQUIRE(e.location().column);
+    CHECK(*e.location().line == line);
+    CHECK(*e.location().column == column);
+    CHECK_THAT(e.what(), Catch::StartsWith(file + ": line " + std::to_string(line) + ", column " +
+                                           std::to_string(column) + ": "));
+}
+
+std::size_t too_deep_at(std::string_view text, std::size_t limit) {
+    std::size_t depth = 0;
+    for (std::size_t i = 0; i < text.size(); ++i) {
+        if (text[i] == '[' || text[i] == '{') {
+            if (depth == limit) return i;
+            ++depth;
+        } else if (text[i] == ']' || text[i] == '}') {
+            --depth;
+        }
+    }
+    return std::string::npos;
+}
+
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+    const std::size_t at = text.find(from);
+    REQUIRE(at != std::string::npos);
+    text.replace(at, from.size(), to);
+    return text;
 }
 
 } // namespace smd::test

@@ -2,6 +2,7 @@
 // Helpers shared by the tests: paths to test data, random rigid motions, synthetic tracks.
 
 #include <smd/effort.hpp>
+#include <smd/error.hpp>
 #include <smd/library.hpp>
 #include <smd/take.hpp>
 
@@ -9,6 +10,7 @@
 #include <optional>
 #include <random>
 #include <string>
+#include <string_view>
 #include <vector>
 
 // Skips the whole test case: it prints "SMD-SKIPPED: why" and returns, and CTest reports the test
@@ -33,6 +35,16 @@ std::string slurp(const std::string& path);
 std::string scratch_dir(const std::string& name);
 // The message of the smd::Error that `f` throws, or "(no error)".
 std::string error_of(const std::function<void()>& f);
+// The smd::Error that `f` throws; the test fails when it throws none.
+smd::Error error_from(const std::function<void()>& f);
+// Checks that `e` names `file` and the line and column of byte `offset` of `text`, and that its
+// message starts with them ("file: line L, column C: ").
+void check_error_at(const smd::Error& e, const std::string& file, std::string_view text, std::size_t offset);
+// Where the first opening bracket deeper than `limit` levels is in `text` (npos when none; the
+// texts of the tests hold no brackets in strings).
+std::size_t too_deep_at(std::string_view text, std::size_t limit);
+// `text` with the first `from` replaced by `to` (the test fails when there is none).
+std::string replaced(std::string text, const std::string& from, const std::string& to);
 
 // A track sampling f(t) = (position, orientation) at n points from t0 with step dt.
 Track make_track(const std::string& id, std::size_t n, double dt,

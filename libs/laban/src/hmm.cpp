@@ -23,6 +23,8 @@
 
 #include <smd/error.hpp>
 
+#include "messages.hpp"
+
 #include "hmm_detail.hpp"
 
 #include <algorithm>
@@ -42,20 +44,8 @@ const double log_two_pi = std::log(2.0 * std::numbers::pi);
 // underflow flag) for those, and the lattice meets them on most states of most frames.
 inline double exp_or_zero(double x) { return x < -745.2 ? 0.0 : std::exp(x); }
 
-// Throws smd::Error at `where` (no file: the reader or tool that knows it adds it).
-[[noreturn]] void fail(const std::string& where, const std::string& message) {
-    Location location;
-    location.where = where;
-    throw Error(location, message);
-}
-
-// v with 17 significant digits, for messages.
-std::string num(double v) {
-    std::ostringstream out;
-    out.precision(17);
-    out << v;
-    return out.str();
-}
+using detail::fail;
+using detail::num;
 
 // Lower Cholesky factor of a D × D symmetric matrix in place; false when not positive definite.
 bool cholesky(std::vector<double>& a, std::size_t d) {

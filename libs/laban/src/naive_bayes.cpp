@@ -15,6 +15,8 @@
 
 #include <smd/error.hpp>
 
+#include "messages.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -28,20 +30,8 @@ namespace smd::laban {
 
 namespace {
 
-// Throws smd::Error at `where` (no file: the reader or tool that knows it adds it).
-[[noreturn]] void fail(const std::string& where, const std::string& message) {
-    Location location;
-    location.where = where;
-    throw Error(location, message);
-}
-
-// v with 17 significant digits, for messages.
-std::string num(double v) {
-    std::ostringstream out;
-    out.precision(17);
-    out << v;
-    return out.str();
-}
+using detail::fail;
+using detail::num;
 
 std::string plural(std::size_t n, const char* word) { return std::to_string(n) + " " + word + (n == 1 ? "" : "s"); }
 

@@ -38,6 +38,7 @@ class Descriptor {
 public:
     explicit Descriptor(int fd) : m_fd(fd) {}
     Descriptor(const Descriptor&) = delete;
+    Descriptor(Descriptor&& other) noexcept : m_fd(other.release()) {}
     Descriptor& operator=(const Descriptor&) = delete;
     ~Descriptor() {
         if (m_fd >= 0) ::close(m_fd);
@@ -66,6 +67,19 @@ bool write_all(int fd, std::string_view content) {
 
 std::atomic<unsigned> g_temp_counter{0};
 
+// Opens `path` to read and fills `info`; a folder is refused (EISDIR). Errors name the path.
+Descriptor open_for_reading(const std::string& path, struct stat& info) {
+    int fd = -1;
+    do {
+        fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    } while (fd < 0 && errno == EINTR);
+    if (fd < 0) fail_errno(path, "cannot open", errno);
+    Descriptor file(fd);
+    if (::fstat(fd, &info) != 0) fail_errno(path, "cannot read", errno);
+    if (S_ISDIR(info.st_mode)) fail_errno(path, "cannot read", EISDIR);
+    return file;
+}
+
 } // namespace
 
 const char* to_string(Format format) noexcept {
@@ -86,15 +100,9 @@ std::string read_text(const std::string& path) {
         return text;
     }
     if (path.empty()) throw Error("cannot open a file with an empty name");
-    int fd = -1;
-    do {
-        fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-    } while (fd < 0 && errno == EINTR);
-    if (fd < 0) fail_errno(path, "cannot open", errno);
-    const Descriptor file(fd);
     struct stat info {};
-    if (::fstat(fd, &info) != 0) fail_errno(path, "cannot read", errno);
-    if (S_ISDIR(info.st_mode)) fail_errno(path, "cannot read", EISDIR);
+    const Descriptor file = open_for_reading(path, info);
+    const int fd = file.get();
     std::string text;
     std::size_t size = 0;
     // A regular file is read straight into its final buffer (one copy); a pipe or device in chunks.
@@ -127,15 +135,9 @@ namespace internal {
 
 FileText::FileText(const std::string& path) {
     if (path != "-" && !path.empty()) {
-        int fd = -1;
-        do {
-            fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-        } while (fd < 0 && errno == EINTR);
-        if (fd < 0) fail_errno(path, "cannot open", errno);
-        const Descriptor file(fd);
         struct stat info {};
-        if (::fstat(fd, &info) != 0) fail_errno(path, "cannot read", errno);
-        if (S_ISDIR(info.st_mode)) fail_errno(path, "cannot read", EISDIR);
+        const Descriptor file = open_for_reading(path, info);
+        const int fd = file.get();
         // Small files are read: a mapping costs more than it saves below a few pages.
         if (S_ISREG(info.st_mode) && info.st_size >= (1 << 16)) {
             const auto size = static_cast<std::size_t>(info.st_size);
