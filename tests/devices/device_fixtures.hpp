@@ -2,12 +2,20 @@
 // Shared by the device tests: random takes whose numbers use all 17 digits, exact comparison of
 // samples, and a scripted device for the recorder's rules.
 #include <smd/devices/device.hpp>
+#include <smd/devices/device_set.hpp>
 #include <smd/take.hpp>
 
 #include "test_support.hpp"
 
 #include <catch2/catch.hpp>
 
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdint>
 #include <cstring>
 #include <random>
 #include <string>
@@ -97,6 +105,30 @@ inline DeviceSample at(std::uint32_t track, double t) {
     s.track = track;
     s.sample.t = t;
     return s;
+}
+
+// A datagram of any bytes to 127.0.0.1:`port`, from a plain socket.
+inline void send_raw(std::uint16_t port, const std::string& bytes) {
+    const int fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+    REQUIRE(fd >= 0);
+    sockaddr_in to{};
+    to.sin_family = AF_INET;
+    to.sin_port = htons(port);
+    to.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    const ssize_t sent = ::sendto(fd, bytes.data(), bytes.size(), 0, reinterpret_cast<const sockaddr*>(&to), sizeof to);
+    ::close(fd);
+    REQUIRE(sent == static_cast<ssize_t>(bytes.size()));
+}
+
+// Receives from the first device until `samples` samples and `malformed` malformed inputs arrived,
+// or a 5 s deadline; then 50 ms more, so that anything else that arrives is seen.
+inline std::vector<DeviceSample> receive(DeviceSet& devices, std::size_t samples, std::uint64_t malformed = 0) {
+    std::vector<DeviceSample> all;
+    const Clock::time_point bound = Clock::now() + std::chrono::seconds(5);
+    while ((all.size() < samples || devices[0].counters().malformed_lines < malformed) && Clock::now() < bound)
+        devices.wait(all, bound);
+    devices.wait(all, Clock::now() + std::chrono::milliseconds(50));
+    return all;
 }
 
 } // namespace smd::devices::test

@@ -25,6 +25,8 @@
 using Catch::Matchers::Contains;
 using Catch::Matchers::StartsWith;
 using namespace smd::devices;
+using smd::devices::test::receive;
+using smd::devices::test::send_raw;
 using smd::devices::test::at;
 using smd::devices::test::ScriptedDevice;
 
@@ -74,27 +76,7 @@ RecordOutcome record_stdin(const std::string& text, DeviceSet& devices, Recorder
     return outcome;
 }
 
-void send_raw(std::uint16_t port, const std::string& bytes) {
-    const int fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
-    REQUIRE(fd >= 0);
-    sockaddr_in to{};
-    to.sin_family = AF_INET;
-    to.sin_port = htons(port);
-    to.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    const ssize_t sent = ::sendto(fd, bytes.data(), bytes.size(), 0, reinterpret_cast<const sockaddr*>(&to), sizeof to);
-    ::close(fd);
-    REQUIRE(sent == static_cast<ssize_t>(bytes.size()));
-}
 
-// Waits until `samples` samples and `malformed` malformed inputs arrived, or 5 s.
-std::vector<DeviceSample> receive(DeviceSet& devices, std::size_t samples, std::uint64_t malformed) {
-    std::vector<DeviceSample> all;
-    const Clock::time_point bound = Clock::now() + std::chrono::seconds(5);
-    while ((all.size() < samples || devices[0].counters().malformed_lines < malformed) && Clock::now() < bound)
-        devices.wait(all, bound);
-    devices.wait(all, Clock::now() + std::chrono::milliseconds(50));
-    return all;
-}
 
 // An OSC string: the text, a NUL, zero padding to 4 bytes.
 std::string osc_string(const std::string& text) {

@@ -22,6 +22,8 @@
 
 using Catch::Matchers::Contains;
 using namespace smd::devices;
+using smd::devices::test::receive;
+using smd::devices::test::send_raw;
 
 namespace {
 
@@ -63,29 +65,7 @@ private:
     lo_address m_address;
 };
 
-// A datagram of any bytes, from a plain socket.
-void send_raw(std::uint16_t port, const std::string& bytes) {
-    const int fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
-    REQUIRE(fd >= 0);
-    sockaddr_in to{};
-    to.sin_family = AF_INET;
-    to.sin_port = htons(port);
-    to.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    const ssize_t sent = ::sendto(fd, bytes.data(), bytes.size(), 0, reinterpret_cast<const sockaddr*>(&to), sizeof to);
-    ::close(fd);
-    REQUIRE(sent == static_cast<ssize_t>(bytes.size()));
-}
 
-// Receives until `samples` samples and `malformed` malformed messages, or a 5 s deadline.
-std::vector<DeviceSample> receive(DeviceSet& devices, std::size_t samples, std::uint64_t malformed = 0) {
-    std::vector<DeviceSample> all;
-    const Clock::time_point bound = Clock::now() + std::chrono::seconds(5);
-    while ((all.size() < samples || devices[0].counters().malformed_lines < malformed) && Clock::now() < bound)
-        devices.wait(all, bound);
-    // A little more: nothing else arrives.
-    devices.wait(all, Clock::now() + std::chrono::milliseconds(50));
-    return all;
-}
 
 const TrackInfo& track(const Device& device, const DeviceSample& s) { return device.tracks().at(s.track); }
 
