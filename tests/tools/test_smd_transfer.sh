@@ -132,9 +132,26 @@ cmp -s "$scratch/main.glb" "$scratch/terrain.glb" && fail "the ground mesh did n
   fail "transfer on a ground the doodle does not overhang failed: $(cat "$scratch/log")"
 grep -q "does not overhang" "$scratch/log" || fail "no warning for a ground the doodle does not overhang: $(cat "$scratch/log")"
 cmp -s "$scratch/main.glb" "$scratch/far.glb" || fail "a ground the doodle does not overhang should fall back to the plane"
-# Enforced positioning changes where in-place actions end.
-"$transfer" "$take" --enforce-positioning -o "$scratch/enforced.glb" 2>/dev/null || fail "--enforce-positioning failed"
+# Enforced positioning: an in-place action (Stomp) during which the doodle moved 0.6 m ends with a
+# walk to where the doodle went; without the option the character stomps in place and the rest of
+# the scene is shifted back, with no walk added.
+jq --slurpfile a "$scratch/neutral.actions.json" '
+  ($a[0].tracks[0].actions[] | select(.action == "Stomp") | .first) as $f |
+  ($a[0].tracks[0].actions[] | select(.action == "Stomp") | .last) as $l |
+  .tracks[0].samples |= [to_entries[] | .key as $i | .value |
+    if $i >= $f then .[1] += 0.6 * ([1, ($i - $f) / ($l - $f)] | min) else . end]' "$take" >"$scratch/moved.smd.json"
+"$transfer" "$scratch/moved.smd.json" -a "$scratch/neutral.actions.json" -o "$scratch/in_place.glb" 2>/dev/null ||
+  fail "transfer of the moved take failed"
+"$transfer" "$scratch/moved.smd.json" -a "$scratch/neutral.actions.json" --enforce-positioning \
+  -o "$scratch/enforced.glb" 2>/dev/null || fail "--enforce-positioning failed"
 validate "$scratch/enforced.glb"
+after_stomp() {
+  gltf_json "$1" | jq -r '[.animations[] | select(.name == "scene") | .extras.segments[].action] as $s |
+    [range(0; $s | length) | select($s[.] == "Stomp")] | .[0] as $k | $s[$k + 1]'
+}
+[[ $(after_stomp "$scratch/enforced.glb") == Walk ]] ||
+  fail "--enforce-positioning: after the Stomp comes '$(after_stomp "$scratch/enforced.glb")', expected a Walk"
+[[ $(after_stomp "$scratch/in_place.glb") != Walk ]] || fail "without --enforce-positioning a Walk was added"
 
 # Bad input: clear errors naming the file, exit 1, no output.
 bad() { local name=$1; shift
