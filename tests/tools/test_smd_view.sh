@@ -107,6 +107,15 @@ expect_bad "stub\.glb: is not a glb: 7 bytes" "$scratch/stub.glb"
 expect_bad "main\.smd\.json: header: is not a binary glTF" "$take"
 { printf 'glTF\001\000\000\000'; tail -c +9 "$mannequin"; } >"$scratch/v1.glb"
 expect_bad "v1\.glb: header: glb version 1" "$scratch/v1.glb"
+# A JSON chunk nested 100,000 levels: refused by the reading layer's bound, located, no page.
+python3 - "$scratch/deep.glb" <<'EOF_PY'
+import struct, sys
+chunk = b'{"asset": {"version": "2.0"}, "extras": ' + b"[" * 100000 + b"]" * 100000 + b"}"
+chunk += b" " * (-len(chunk) % 4)
+open(sys.argv[1], "wb").write(b"glTF" + struct.pack("<II", 2, 20 + len(chunk)) + struct.pack("<II", len(chunk), 0x4E4F534A) + chunk)
+EOF_PY
+expect_bad "deep\.glb: line 1, column [0-9]+: JSON chunk: not valid JSON: nesting deeper than 128 levels" "$scratch/deep.glb"
+[[ -e "$scratch/never.html" ]] && fail "a refused glb left a page"
 head -c 3000 "$take" >"$scratch/cut.smd.json"
 expect_bad "cut\.smd\.json" "$mannequin" --take "$scratch/cut.smd.json"
 head -c 200 "$scratch/main.actions.json" >"$scratch/cut.actions.json"

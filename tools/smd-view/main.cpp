@@ -16,6 +16,8 @@
 
 #include <smd/io.hpp>
 
+#include <smd/internal/json.hpp>
+
 #include <nlohmann/json.hpp>
 
 #include <cmath>
@@ -60,9 +62,14 @@ json glb_json(std::string_view bytes, const std::string& file) {
         fail(file, "chunk 0", "the JSON chunk's " + std::to_string(chunk) + " bytes run past the end of the file");
     json document;
     try {
-        document = json::parse(bytes.substr(20, chunk));
-    } catch (const json::exception& e) {
-        fail(file, "JSON chunk", std::string("is not valid JSON: ") + e.what());
+        // The reading layer's lexer: bounded nesting and located errors, like every other reader.
+        smd::json::Reader reader(bytes.substr(20, chunk), file);
+        document = smd::json::build<json>(reader);
+        reader.finish();
+    } catch (const smd::Error& e) {
+        smd::Location at = e.location();
+        at.where = "JSON chunk";
+        throw smd::Error(std::move(at), "not valid JSON: " + e.message());
     }
     if (!document.is_object() || !document.contains("asset"))
         fail(file, "JSON chunk", "is not a glTF document (no 'asset')");

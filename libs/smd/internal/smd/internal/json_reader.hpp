@@ -20,7 +20,7 @@ namespace smd::json {
 // What the input may ask of a reader. Deeper documents are refused: nothing we read nests beyond a
 // handful of levels, and writers of kept user extras must not be driven into deep recursion.
 struct Limits {
-    std::size_t max_depth = 64;
+    std::size_t max_depth = 128;
     std::size_t max_string_bytes = std::size_t{16} << 20; // one string (or key), unescaped
 };
 
