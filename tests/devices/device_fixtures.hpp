@@ -3,6 +3,7 @@
 // samples, and a scripted device for the recorder's rules.
 #include <smd/devices/device.hpp>
 #include <smd/devices/device_set.hpp>
+#include <smd/devices/recorder.hpp>
 #include <smd/take.hpp>
 
 #include "test_support.hpp"
@@ -12,6 +13,7 @@
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -129,6 +131,38 @@ inline std::vector<DeviceSample> receive(DeviceSet& devices, std::size_t samples
         devices.wait(all, bound);
     devices.wait(all, Clock::now() + std::chrono::milliseconds(50));
     return all;
+}
+
+// Runs record() on the stdin device with `text` on standard input (written by a child process, so
+// that a pipe's 64 KiB cannot block the test), bounded by 5 s.
+inline RecordOutcome record_stdin(const std::string& text, DeviceSet& devices, Recorder& recorder) {
+    int pipe_fds[2];
+    REQUIRE(::pipe(pipe_fds) == 0);
+    const int saved = ::dup(STDIN_FILENO);
+    REQUIRE(::dup2(pipe_fds[0], STDIN_FILENO) == STDIN_FILENO);
+    ::close(pipe_fds[0]);
+    const pid_t child = ::fork();
+    if (child == 0) {
+        ::close(STDIN_FILENO);
+        std::size_t done = 0;
+        while (done < text.size()) {
+            const ssize_t n = ::write(pipe_fds[1], text.data() + done, text.size() - done);
+            if (n <= 0) ::_exit(1);
+            done += static_cast<std::size_t>(n);
+        }
+        ::_exit(0);
+    }
+    ::close(pipe_fds[1]);
+    devices.add(open_device("stdin"));
+    RecordOptions run;
+    run.duration = std::chrono::seconds(5);
+    RecordOutcome outcome = record(devices, recorder, run);
+    ::dup2(saved, STDIN_FILENO);
+    ::close(saved);
+    int status = 0;
+    ::waitpid(child, &status, 0);
+    CHECK((WIFEXITED(status) && WEXITSTATUS(status) == 0));
+    return outcome;
 }
 
 } // namespace smd::devices::test

@@ -26,6 +26,7 @@ using Catch::Matchers::Contains;
 using Catch::Matchers::StartsWith;
 using namespace smd::devices;
 using smd::devices::test::receive;
+using smd::devices::test::record_stdin;
 using smd::devices::test::send_raw;
 using smd::devices::test::at;
 using smd::devices::test::ScriptedDevice;
@@ -44,37 +45,6 @@ std::string record_line(const std::string& track, double t) {
     return smd::format_stream_record(track, s);
 }
 
-// Runs record() on the stdin device with `text` on standard input (written by a child process, so
-// that a pipe's 64 KiB cannot block the test), bounded by 5 s.
-RecordOutcome record_stdin(const std::string& text, DeviceSet& devices, Recorder& recorder) {
-    int pipe_fds[2];
-    REQUIRE(::pipe(pipe_fds) == 0);
-    const int saved = ::dup(STDIN_FILENO);
-    REQUIRE(::dup2(pipe_fds[0], STDIN_FILENO) == STDIN_FILENO);
-    ::close(pipe_fds[0]);
-    const pid_t child = ::fork();
-    if (child == 0) {
-        ::close(STDIN_FILENO);
-        std::size_t done = 0;
-        while (done < text.size()) {
-            const ssize_t n = ::write(pipe_fds[1], text.data() + done, text.size() - done);
-            if (n <= 0) ::_exit(1);
-            done += static_cast<std::size_t>(n);
-        }
-        ::_exit(0);
-    }
-    ::close(pipe_fds[1]);
-    devices.add(open_device("stdin"));
-    RecordOptions run;
-    run.duration = std::chrono::seconds(5);
-    RecordOutcome outcome = record(devices, recorder, run);
-    ::dup2(saved, STDIN_FILENO);
-    ::close(saved);
-    int status = 0;
-    ::waitpid(child, &status, 0);
-    CHECK((WIFEXITED(status) && WEXITSTATUS(status) == 0));
-    return outcome;
-}
 
 
 

@@ -125,35 +125,9 @@ TEST_CASE("udp: binding an address that is not ours fails to open, naming it") {
 TEST_CASE("stdin: a stream on standard input is read to its end") {
     const smd::Take take = random_take(12, 2, 300, 500.0);
     const std::string text = smd::format_stream(take) + "bad line\n";
-    int pipe_fds[2];
-    REQUIRE(::pipe(pipe_fds) == 0);
-    const int saved = ::dup(STDIN_FILENO);
-    REQUIRE(::dup2(pipe_fds[0], STDIN_FILENO) == STDIN_FILENO);
-    ::close(pipe_fds[0]);
-    // The pipe holds 64 KiB: the writer is a child process, so that the test cannot block itself.
-    const pid_t child = ::fork();
-    if (child == 0) {
-        ::close(STDIN_FILENO);
-        std::size_t done = 0;
-        while (done < text.size()) {
-            const ssize_t n = ::write(pipe_fds[1], text.data() + done, text.size() - done);
-            if (n <= 0) ::_exit(1);
-            done += static_cast<std::size_t>(n);
-        }
-        ::_exit(0);
-    }
-    ::close(pipe_fds[1]);
     DeviceSet devices;
-    devices.add(open_device("stdin"));
     Recorder recorder(RecorderOptions{});
-    RecordOptions run;
-    run.duration = std::chrono::seconds(5);
-    const RecordOutcome outcome = record(devices, recorder, run);
-    ::dup2(saved, STDIN_FILENO);
-    ::close(saved);
-    int status = 0;
-    ::waitpid(child, &status, 0);
-    CHECK((WIFEXITED(status) && WEXITSTATUS(status) == 0));
+    const RecordOutcome outcome = smd::devices::test::record_stdin(text, devices, recorder);
     CHECK(outcome.end == RecordEnd::sources_ended);
     require_same_samples(recorder.finish(devices), smd::parse_stream(smd::format_stream(take), "in").take);
     CHECK(devices[0].counters().malformed_lines == 1);
