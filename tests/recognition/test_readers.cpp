@@ -179,3 +179,24 @@ TEST_CASE("smd-profile/1: bad input is located at the value", "[readers]") {
     check_error_at(e, file, deep, too_deep_at(deep, 4));
     CHECK_THAT(e.message(), Catch::Contains("nesting deeper than 4"));
 }
+
+TEST_CASE("script reader: a member the format does not know is refused at its place (a typo is not dropped)") {
+    const std::string file = "typo.script.json";
+    struct Case {
+        std::string from, to, value, message;
+    };
+    const Case cases[] = {
+        {"\"effort\": {\"time\": 1}", "\"efort\": {\"time\": 1}", "{\"time\": 1}", "unknown member 'efort'"},
+        {"\"yaw\": 0}", "\"yw\": 0}", "0}", "unknown member 'yw' (expected p, yaw)"},
+        {"\"id\": \"hero\"", "\"id\": \"hero\", \"colour\": \"red\"", "\"red\"", "unknown member 'colour'"},
+        {"\"rate_hz\": 90", "\"rate_hz\": 90, \"bogus\": true", "true", "unknown member 'bogus'"},
+    };
+    for (const Case& c : cases) {
+        const std::string text = replaced(kScript, c.from, c.to);
+        INFO(text);
+        const smd::Error e = error_from([&] { (void)parse_script(text, file); });
+        check_error_at(e, file, text, text.find(c.value, text.find(c.to)));
+        CHECK_THAT(e.message(), Catch::Contains(c.message));
+    }
+    CHECK_NOTHROW(parse_script(kScript, file)); // the unchanged script reads
+}

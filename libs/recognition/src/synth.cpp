@@ -15,6 +15,7 @@
 #include <smd/rotation.hpp>
 
 #include <algorithm>
+#include <initializer_list>
 #include <array>
 #include <cstdio>
 #include <cmath>
@@ -680,6 +681,16 @@ public:
     [[noreturn]] void fail(const Json& value, const std::string& where, const std::string& message) const {
         m_ctx.fail_at(value, where, message);
     }
+    // A script is a contract, not a place for user data: a member it does not know is a typo
+    // ("efort" would drop the effort silently), refused at its place (docs/reading.md).
+    void only(const Json& object, std::initializer_list<std::string_view> known, const std::string& where) const {
+        for (auto it = object.begin(); it != object.end(); ++it) {
+            if (std::find(known.begin(), known.end(), it.key()) != known.end()) continue;
+            std::string names;
+            for (const std::string_view name : known) names += (names.empty() ? "" : ", ") + std::string(name);
+            fail(*it, where, "unknown member '" + it.key() + "' (expected " + names + ")");
+        }
+    }
     // Numbers from the reading layer are finite: 1e999 is refused where it is written.
     glm::dvec3 vec3(const Json& value, const std::string& where, const std::string& what) const {
         if (!value.is_array() || value.size() != 3) fail(value, where, what + " must be an array of 3 numbers");
@@ -745,6 +756,7 @@ Script parse_script(std::string_view text, const std::string& source) {
     const ScriptReader r(parsed);
     const Json& doc = parsed.root;
     if (!doc.is_object()) r.fail(doc, "", "a script must be a JSON object");
+    r.only(doc, {"format", "rate_hz", "library", "tracks"}, "");
     if (r.string(doc, "format", "", true) != "smd-script/1")
         r.fail(doc["format"], "", "format must be \"smd-script/1\"");
     Script script;
@@ -764,6 +776,7 @@ Script parse_script(std::string_view text, const std::string& source) {
         const Json& jt = (*tracks)[ti];
         const std::string at = place(ti);
         if (!jt.is_object()) r.fail(jt, at, "a track must be an object");
+        r.only(jt, {"id", "character", "start", "actions"}, at);
         ScriptTrack track;
         track.id = r.string(jt, "id", at, true);
         if (track.id.empty()) r.fail(jt["id"], at, "'id' must not be empty");
@@ -773,6 +786,7 @@ Script parse_script(std::string_view text, const std::string& source) {
         if (const auto start = jt.find("start"); start != jt.end()) {
             const std::string sat = place(ti) + ", start";
             if (!start->is_object()) r.fail(*start, sat, "'start' must be an object");
+            r.only(*start, {"p", "yaw"}, sat);
             glm::dvec3 p{0.0};
             double yaw = 0.0;
             if (const auto jp = start->find("p"); jp != start->end()) p = r.vec3(*jp, sat, "'p'");
@@ -787,6 +801,7 @@ Script parse_script(std::string_view text, const std::string& source) {
             const Json& ja = (*actions)[ai];
             const std::string aat = place(ti, ai);
             if (!ja.is_object()) r.fail(ja, aat, "an action must be an object");
+            r.only(ja, {"action", "duration", "target", "effort", "repeat"}, aat);
             ScriptAction action;
             action.action = r.string(ja, "action", aat, true);
             const Json& duration = r.member(ja, "duration", aat);
