@@ -70,8 +70,7 @@ void first_frame(json::Reader& reader, const std::string& where, std::vector<dou
     const std::size_t at = reader.offset();
     reader.begin_array();
     for (std::size_t k = 0; reader.next_element(); ++k) {
-        if (reader.peek() != json::Kind::Number)
-            reader.fail(std::string("expected a number, got ") + json::kind_name(reader.peek()), index(where, k));
+        reader.expect(json::Kind::Number, index(where, k));
         values.push_back(reader.number());
     }
     if (values.empty()) reader.fail_at(at, "expected an array of features", where);

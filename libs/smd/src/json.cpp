@@ -80,20 +80,6 @@ constexpr std::size_t kLineWidth = 100;
 
 } // namespace
 
-std::optional<ParseFailure> try_parse(std::string_view text, Json& out) {
-    try {
-        out = parse_document(text, std::string());
-        return std::nullopt;
-    } catch (const Error& e) {
-        out = Json();
-        ParseFailure failure;
-        failure.line = e.location().line.value_or(1);
-        failure.column = e.location().column.value_or(1);
-        failure.message = e.message();
-        return failure;
-    }
-}
-
 Json parse_document(std::string_view text, const std::string& source, std::optional<std::size_t> line) {
     Reader reader(text, source, line, Limits{kMaxDepth});
     Json doc = build<Json>(reader);
@@ -294,7 +280,12 @@ std::string quote(std::string_view text) {
 Json parse_extras(const std::string& extra_json, const std::string& where) {
     if (extra_json.empty()) return Json::object();
     Json extras;
-    if (try_parse(extra_json, extras) || !extras.is_object())
+    try {
+        extras = parse_document(extra_json, std::string());
+    } catch (const Error&) {
+        extras = nullptr;
+    }
+    if (!extras.is_object())
         throw Error(Location{{}, {}, {}, where}, "extra_json is not a JSON object: " + extra_json.substr(0, 60));
     return extras;
 }

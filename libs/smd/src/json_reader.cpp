@@ -222,6 +222,11 @@ Kind Reader::peek() {
     }
 }
 
+void Reader::expect(Kind kind, const std::optional<std::string>& where) {
+    const Kind actual = peek();
+    if (actual != kind) fail(std::string("expected ") + kind_name(kind) + ", got " + kind_name(actual), where);
+}
+
 void Reader::wrong_kind(const char* expected) {
     const Kind kind = peek();
     fail(std::string("expected ") + expected + ", got " + kind_name(kind));

@@ -61,27 +61,20 @@ void read_vector(json::Reader& reader, std::string_view key, double* out, std::s
     const std::size_t at = reader.offset();
     if (reader.peek() != json::Kind::Array)
         reader.fail("expected an array of " + std::to_string(n) + " numbers " + shape, where);
-    reader.begin_array();
-    std::size_t k = 0;
-    while (reader.next_element()) {
-        if (reader.peek() != json::Kind::Number) {
-            const std::size_t entry_at = reader.offset();
-            const std::string_view raw = reader.skip();
-            reader.fail_at(entry_at,
-                           "entry " + std::to_string(k) + " is not a number (" + std::string(raw.substr(0, 40)) + ")",
-                           where);
-        }
-        const double value = reader.number();
-        if (k < n) out[k] = value;
-        ++k;
+    const json::Reader::RowResult row = reader.number_row(out, n);
+    if (row.bad_entry) {
+        const std::string_view raw = reader.skip();
+        reader.fail_at(row.bad_offset,
+                       "entry " + std::to_string(*row.bad_entry) + " is not a number (" +
+                           std::string(raw.substr(0, 40)) + ")",
+                       where);
     }
-    if (k != n) reader.fail_at(at, "expected an array of " + std::to_string(n) + " numbers " + shape, where);
+    if (row.count != n) reader.fail_at(at, "expected an array of " + std::to_string(n) + " numbers " + shape, where);
 }
 
 Record read_record(json::Reader& reader, std::string& track_buffer) {
     Record record;
-    if (reader.peek() != json::Kind::Object)
-        reader.fail(std::string("expected an object, got ") + json::kind_name(reader.peek()), "record");
+    reader.expect(json::Kind::Object, "record");
     const std::size_t start = reader.offset();
     reader.begin_object();
     bool has_track = false;
@@ -93,13 +86,11 @@ Record read_record(json::Reader& reader, std::string& track_buffer) {
     std::string_view key;
     while (reader.next_member(key)) {
         if (key == "track") {
-            if (reader.peek() != json::Kind::String)
-                reader.fail(std::string("expected a string, got ") + json::kind_name(reader.peek()), "member 'track'");
+            reader.expect(json::Kind::String, "member 'track'");
             track_buffer.assign(reader.string());
             has_track = true;
         } else if (key == "t") {
-            if (reader.peek() != json::Kind::Number)
-                reader.fail(std::string("expected a number, got ") + json::kind_name(reader.peek()), "member 't'");
+            reader.expect(json::Kind::Number, "member 't'");
             record.sample.t = reader.number();
             has_t = true;
         } else if (key == "p") {

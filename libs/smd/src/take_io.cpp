@@ -34,8 +34,7 @@ double units_per_metre(std::string_view unit, const json::Reader& reader, std::s
 }
 
 std::string read_string(json::Reader& reader, const std::string& where) {
-    if (reader.peek() != json::Kind::String)
-        reader.fail(std::string("expected a string, got ") + json::kind_name(reader.peek()), where);
+    reader.expect(json::Kind::String, where);
     return std::string(reader.string());
 }
 
@@ -53,9 +52,7 @@ struct RowShapes {
 };
 
 void read_samples(json::Reader& reader, Track& track, const std::string& name, RowShapes& shapes) {
-    if (reader.peek() != json::Kind::Array)
-        reader.fail(std::string("expected an array, got ") + json::kind_name(reader.peek()),
-                    json::member_where(name, "samples"));
+    reader.expect(json::Kind::Array, json::member_where(name, "samples"));
     const std::size_t array_start = reader.offset();
     reader.begin_array();
     double row[8] = {};
@@ -103,8 +100,7 @@ void read_samples(json::Reader& reader, Track& track, const std::string& name, R
 
 Track read_track(json::Reader& reader, std::size_t index) {
     const std::string at = json::indexed("tracks", index);
-    if (reader.peek() != json::Kind::Object)
-        reader.fail(std::string("expected an object, got ") + json::kind_name(reader.peek()), at);
+    reader.expect(json::Kind::Object, at);
     const std::size_t track_start = reader.offset();
     reader.begin_object();
     Track track;
@@ -183,8 +179,7 @@ Take parse_take(std::string_view text, const std::string& source, const Validate
             }
             has_format = true;
         } else if (key == "rate_hz") {
-            if (reader.peek() != json::Kind::Number)
-                reader.fail(std::string("expected a number, got ") + json::kind_name(reader.peek()), "member 'rate_hz'");
+            reader.expect(json::Kind::Number, "member 'rate_hz'");
             take.rate_hz = reader.number();
             has_rate = true;
         } else if (key == "units") {
@@ -193,8 +188,7 @@ Take parse_take(std::string_view text, const std::string& source, const Validate
         } else if (key == "device") {
             take.device = read_string(reader, "member 'device'");
         } else if (key == "tracks") {
-            if (reader.peek() != json::Kind::Array)
-                reader.fail(std::string("expected an array, got ") + json::kind_name(reader.peek()), "member 'tracks'");
+            reader.expect(json::Kind::Array, "member 'tracks'");
             reader.begin_array();
             has_tracks = true;
             for (std::size_t i = 0; reader.next_element(); ++i)

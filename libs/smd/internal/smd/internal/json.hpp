@@ -21,17 +21,6 @@ namespace smd::json {
 // Insertion-ordered, so unknown members are written back in the order the file had them.
 using Json = nlohmann::ordered_json;
 
-// Deeper documents are rejected: nothing we read nests beyond a handful of levels, and the writers
-// recurse on what they keep verbatim.
-inline constexpr std::size_t kMaxDepth = 128;
-
-struct ParseFailure {
-    std::size_t line = 1;   // 1-based, within the parsed text
-    std::size_t column = 1; // 1-based
-    std::string message;    // short, without nlohmann's prefix
-    bool positioned = true; // false when no position is known (nesting too deep)
-};
-
 // Where each value of a built document starts in its text, by the address of its node. The root
 // is not in the map (its address changes when the document moves): its offset is `root`.
 struct Offsets {
@@ -180,9 +169,6 @@ inline Document parse_located(std::string_view text, const std::string& source, 
                               Limits limits = Limits{kMaxDepth}) {
     return parse_located_as<Json>(text, source, line, limits);
 }
-
-// Parses one JSON document. On failure returns where and why; never throws.
-std::optional<ParseFailure> try_parse(std::string_view text, Json& out);
 
 // Parses one JSON document or throws Error{source, line, column}. `line`, when given, is the line of
 // the file that `text` is (JSON Lines): it replaces the line inside `text`.

@@ -17,10 +17,13 @@
 
 namespace smd::json {
 
-// What the input may ask of a reader. Deeper documents are refused: nothing we read nests beyond a
-// handful of levels, and writers of kept user extras must not be driven into deep recursion.
+// Deeper documents are refused: nothing we read nests beyond a handful of levels, and writers of
+// kept user extras (which recurse on what they keep verbatim) must not be driven deeper.
+inline constexpr std::size_t kMaxDepth = 128;
+
+// What the input may ask of a reader.
 struct Limits {
-    std::size_t max_depth = 128;
+    std::size_t max_depth = kMaxDepth;
     std::size_t max_string_bytes = std::size_t{16} << 20; // one string (or key), unescaped
 };
 
@@ -49,6 +52,9 @@ public:
     // Kind of the next value (skipping white space); error at the end of the text or on a character
     // that starts no value.
     Kind peek();
+    // Fails with "expected <kind>, got <kind>" at the next value, named by `where`, unless it is a
+    // `kind`.
+    void expect(Kind kind, const std::optional<std::string>& where = {});
 
     // Containers. begin_* consumes the opening bracket (error naming the expected kind otherwise);
     // next_* consumes a separator and returns false (consuming the closing bracket) at the end.
