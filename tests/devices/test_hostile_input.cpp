@@ -5,6 +5,7 @@
 // the next one with the same path starts; a journal with samples is never touched.
 #include <smd/devices/device_set.hpp>
 #include <smd/devices/journal.hpp>
+#include <smd/devices/osc_decoder.hpp>
 #include <smd/devices/recorder.hpp>
 #include <smd/devices/stream_parser.hpp>
 #include <smd/io.hpp>
@@ -19,6 +20,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
+#include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -44,9 +48,6 @@ std::string record_line(const std::string& track, double t) {
     s.p = {0.0, 1.0, 0.0};
     return smd::format_stream_record(track, s);
 }
-
-
-
 
 // An OSC string: the text, a NUL, zero padding to 4 bytes.
 std::string osc_string(const std::string& text) {
@@ -174,6 +175,48 @@ TEST_CASE("osc: datagrams cut short or declaring sizes they do not hold are coun
     }
     CHECK(devices[0].state() == DeviceState::running);
     devices.stop();
+}
+
+TEST_CASE("osc decoder: fed without a socket, bad datagrams are skipped and good ones timed from the origin") {
+    const auto origin = Clock::now();
+    OscDecoder decoder("fed", origin);
+    std::vector<DeviceSample> out;
+    const auto feed = [&](const std::string& bytes, double at_s) {
+        decoder.datagram(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size(),
+                         origin + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(at_s)), out);
+    };
+    const std::string position = osc_string("/tracking/trackers/2/position");
+    const auto floats = [](float a, float b, float c) {
+        std::string bytes;
+        for (const float f : {a, b, c}) {
+            std::uint32_t bits = 0;
+            std::memcpy(&bits, &f, sizeof bits);
+            bytes += big_endian(bits);
+        }
+        return bytes;
+    };
+    const std::string p_message = position + osc_string(",fff") + floats(1.0f, 2.0f, 3.0f);
+    const std::string q_message = osc_string("/tracking/trackers/2/rotation") + osc_string(",fff") + floats(0, 90, 0);
+    std::string deep = p_message;
+    for (int level = 0; level <= OscDecoder::kMaxBundleDepth; ++level)
+        deep = std::string("#bundle\0", 8) + std::string(8, '\0') + big_endian(std::uint32_t(deep.size())) + deep;
+    feed(deep, 0.5);                                                   // 9 bundles deep
+    feed(std::string(OscDecoder::kMaxDatagramBytes + 4, '/'), 0.75);  // larger than any UDP payload
+    feed(position + osc_string(",b") + big_endian(0xFFFFFFF0), 1.0); // a blob it does not hold
+    feed(p_message, 2.0);
+    feed(q_message, 2.5);
+    REQUIRE(out.size() == 1);
+    CHECK(out[0].sample.t == Approx(2.5).margin(1e-9)); // the datagram that completed the pair
+    CHECK(out[0].sample.p == glm::dvec3(1.0, 2.0, -3.0));       // Unity's z mirrored
+    CHECK(std::abs(out[0].sample.q.y) == Approx(std::sqrt(0.5))); // 90° about the vertical
+    REQUIRE(decoder.tracks().size() == 1);
+    CHECK(decoder.tracks()[0].id == "tracker-2");
+    CHECK(decoder.datagrams() == 5);
+    CHECK(decoder.malformed() == 3);
+    REQUIRE(decoder.warnings().size() == 3);
+    CHECK_THAT(decoder.warnings()[0], Contains("fed: datagram 1: bundles nested deeper than 8"));
+    CHECK_THAT(decoder.warnings()[1], Contains("fed: datagram 2: a datagram of 65540 bytes (at most 65536)"));
+    CHECK_THAT(decoder.warnings()[2], Contains("fed: datagram 3: '/tracking/trackers/2/position': a blob of"));
 }
 
 TEST_CASE("osc: a stream creates at most 64 trackers") {

@@ -5,4 +5,4 @@ set(SMD_FUZZ_TARGETS
   script=smd::recognition profile=smd::recognition
   stages=smd::animation partition=smd::animation rig=smd::animation bvh=smd::animation gltf=smd::animation
   laban_model=smd::laban hmm=smd::laban
-  stream_live=smd::devices)
+  stream_live=smd::devices osc=smd::devices)
