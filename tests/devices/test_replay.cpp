@@ -137,6 +137,44 @@ TEST_CASE("replay: a capture broken midway delivers what precedes the bad line, 
     CHECK(got.tracks[0].samples.size() == 2000);
 }
 
+TEST_CASE("replay: a sample due more than 7 days after the start is a located error, not a wait") {
+    const std::string dir = smd::test::scratch_dir("replay_far");
+    smd::Take take = random_take(7, 2, 50, 100.0);
+    take.tracks[1].samples[40].t = 1e300;
+    for (std::size_t i = 41; i < take.tracks[1].samples.size(); ++i)
+        take.tracks[1].samples[i].t = 1e300 * (1.0 + double(i) * 1e-3);
+    smd::write_take(take, dir + "/far.smd.json");
+    const std::string id = take.tracks[1].id;
+    // A take is checked whole at open: nothing plays, the track and the sample are named.
+    CHECK_THROWS_WITH(open_device("replay:" + dir + "/far.smd.json", {1.0}),
+                      Contains("far.smd.json: track '" + id + "', sample 40: t = 1e+300 s would fall due more than 7 days"));
+    // As fast as possible there is no due time to bound: the take plays whole.
+    CHECK(play("replay:" + dir + "/far.smd.json", 0.0).tracks.at(1).samples.size() == 50);
+    // A speed that stretches an ordinary take past the bound is refused the same way, and says so.
+    const smd::Take ordinary = random_take(8, 1, 50, 100.0);
+    smd::write_take(ordinary, dir + "/ordinary.smd.json");
+    CHECK_THROWS_WITH(open_device("replay:" + dir + "/ordinary.smd.json", {1e-9}),
+                      Contains("after the replay starts at speed 1e-09"));
+
+    // A capture is checked as it is read: what precedes the far record is delivered, then the
+    // replay fails at its line.
+    const smd::Take capture = random_take(9, 1, 3000, 1000.0);
+    std::string text = smd::format_stream(capture);
+    std::size_t at = 0;
+    for (int line = 0; line < 2001; ++line)
+        at = text.find('\n', at) + 1; // header + 2000 records, past the first read
+    text.insert(at, "{\"track\":\"" + capture.tracks[0].id + "\",\"t\":1e12,\"p\":[0,0,0],\"q\":[1,0,0,0]}\n");
+    { std::ofstream(dir + "/far.smd.jsonl") << text; }
+    DeviceSet devices;
+    devices.add(open_device("replay:" + dir + "/far.smd.jsonl", {1000.0})); // 3 s of take in 3 ms
+    Recorder recorder(RecorderOptions{});
+    const RecordOutcome outcome = record(devices, recorder, {});
+    CHECK(outcome.end == RecordEnd::device_failed);
+    REQUIRE(outcome.device_errors.size() == 1);
+    CHECK_THAT(outcome.device_errors[0], Contains("far.smd.jsonl: line 2002: record: t = 1e+12 s would fall due"));
+    CHECK(recorder.finish(devices).tracks.at(0).samples.size() == 2000);
+}
+
 TEST_CASE("specs: the forms parse, bad ones are SpecErrors that say what is expected") {
     CHECK(parse_spec("replay:x.smd.json").path == "x.smd.json");
     CHECK(parse_spec("stdin").kind == DeviceKind::stdin_stream);

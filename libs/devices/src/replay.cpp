@@ -3,6 +3,9 @@
 // deep in a file ends the replay there, with what came before delivered). The sample stamped t is
 // due at origin + t / speed; speed 0 delivers as fast as the reader takes them. The same player
 // plays a take held in memory (play_take): imports such as survive-rec: convert, then play here.
+// A sample falls due at most kMaxReplaySeconds (7 days) after the start: a later one (a time stamp
+// of 1e300, or of an epoch clock, or a --speed of 1e-9) is a located error at the sample, so that no
+// due time overflows the clock and a typo cannot make a recording wait for ever.
 #include "drivers.hpp"
 
 #include <smd/devices/stream_parser.hpp>
@@ -10,7 +13,10 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
+#include <limits>
+#include <string>
 #include <utility>
 
 #include <fcntl.h>
@@ -22,6 +28,22 @@ namespace {
 
 constexpr std::size_t kChunk = 1 << 16;
 constexpr std::size_t kFastBatch = 4096; // at speed 0, per read(), so the recorder stays responsive
+constexpr double kMaxReplaySeconds = 7.0 * 24 * 3600;
+
+std::string shortest(double value) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%g", value);
+    return text;
+}
+
+// The largest sample time a replay at `speed` accepts, and why, for messages ("t = 1e+300 s " + why).
+double max_time(double speed) noexcept {
+    return speed == 0.0 ? std::numeric_limits<double>::infinity() : kMaxReplaySeconds * speed;
+}
+std::string max_time_why(double speed) {
+    return "would fall due more than 7 days (" + std::to_string(static_cast<long long>(kMaxReplaySeconds)) +
+           " s) after the replay starts" + (speed == 1.0 ? std::string() : " at speed " + shortest(speed));
+}
 
 double checked_speed(const std::string& spec_text, double speed) {
     if (!(speed >= 0.0)) throw SpecError("device '" + spec_text + "': the replay speed must be >= 0");
@@ -33,6 +55,7 @@ public:
     ReplayDevice(const DeviceSpec& spec, const OpenOptions& options)
         : Device(spec.text), m_path(spec.path), m_speed(checked_speed(spec.text, options.speed)),
           m_parser(spec.path, /*strict=*/true) {
+        m_parser.limit_times(max_time(m_speed), max_time_why(m_speed));
         do {
             m_fd = ::open(m_path.c_str(), O_RDONLY | O_CLOEXEC);
         } while (m_fd < 0 && errno == EINTR);
@@ -56,6 +79,7 @@ public:
         const Take take = read_any_take(m_path); // throws Error naming the file and the place
         m_description = take.device.empty() ? "replay of " + m_path : take.device;
         m_nominal_rate_hz = take.rate_hz;
+        check_times(take, m_path);
         queue(take);
     }
     // A take already in memory (an import): nothing is read, nothing can fail later.
@@ -64,6 +88,7 @@ public:
           m_parser(source.description, /*strict=*/true), m_description(std::move(source.description)) {
         m_nominal_rate_hz = source.nominal_rate_hz;
         m_counters = std::move(source.counters);
+        check_times(take, m_path);
         queue(take);
     }
     ~ReplayDevice() override { close_file(); }
@@ -98,6 +123,19 @@ protected:
     void on_stop() override { close_file(); }
 
 private:
+    // A take's samples are checked against the bound before anything plays (capture records are
+    // checked by the parser as they are read).
+    void check_times(const Take& take, const std::string& source) const {
+        const double bound = max_time(m_speed);
+        for (const Track& track : take.tracks) {
+            if (track.samples.empty() || !(track.samples.back().t > bound)) continue;
+            std::size_t i = 0;
+            while (!(track.samples[i].t > bound)) ++i;
+            throw Error(Location{source, {}, {}, "track '" + track.id + "', sample " + std::to_string(i)},
+                        "t = " + shortest(track.samples[i].t) + " s " + max_time_why(m_speed));
+        }
+    }
+
     // Queues every sample of `take` in capture order: merged by time, ties to the earlier track.
     void queue(const Take& take) {
         for (const Track& track : take.tracks)

@@ -36,6 +36,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -59,6 +60,9 @@ public:
     // Parses a pending unterminated line (end of input, end of a datagram).
     void finish(Clock::time_point arrival, std::vector<DeviceSample>& out);
     void reset();
+    // Records whose t exceeds max_t are rejected like malformed lines, with `why` after the time in
+    // the message ("t = 9e+05 s " + why). A replay bounds its times so (replay.cpp); unset: no bound.
+    void limit_times(double max_t, std::string why);
 
     const std::vector<TrackInfo>& tracks() const noexcept { return m_tracks; }
     double rate_hz() const noexcept { return m_rate_hz; }           // the last header's, 0 before any
@@ -94,6 +98,8 @@ private:
     double m_rate_hz = 0.0;
     std::string m_device;
     double m_units_per_metre = 1.0;
+    double m_max_t = std::numeric_limits<double>::infinity();
+    std::string m_max_t_why;
     std::uint64_t m_line = 0;
     std::uint64_t m_headers = 0;
     std::uint64_t m_header_changes = 0;
