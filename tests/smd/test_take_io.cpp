@@ -2,6 +2,8 @@
 // takes round trip to the bit, every bad-input class is rejected naming the file and the place; and
 // the file helpers: read_text, write_text_atomic, detect_format, read_any_take.
 #include <smd/io.hpp>
+#include <smd/internal/file_text.hpp>
+#include <smd/internal/json.hpp>
 #include <smd/rotation.hpp>
 
 #include "test_support.hpp"
@@ -288,6 +290,28 @@ TEST_CASE("read_text: missing files and folders are named") {
                       Contains(dir + "/nope.json: cannot open: No such file or directory"));
     CHECK_THROWS_WITH(smd::read_text(dir), Contains(dir + ": cannot read: Is a directory"));
     CHECK_THROWS_WITH(smd::read_take(dir + "/nope.json"), Contains("nope.json: cannot open"));
+}
+
+TEST_CASE("read_text: what is read whole is bounded, for files and endless devices alike") {
+    const std::string dir = smd::test::scratch_dir("read_limit");
+    const std::uint64_t limit = std::uint64_t{1} << 20;
+    { std::ofstream(dir + "/exact.bin", std::ios::binary) << std::string(std::size_t(limit), 'x'); }
+    { std::ofstream(dir + "/over.bin", std::ios::binary) << std::string(std::size_t(limit) + 1, 'x'); }
+    CHECK(smd::read_text(dir + "/exact.bin", limit).size() == limit);
+    CHECK_THROWS_WITH(smd::read_text(dir + "/over.bin", limit),
+                      Contains(dir + "/over.bin: more than 1 MiB, the most a reader takes in"));
+    CHECK(smd::internal::FileText(dir + "/exact.bin", limit).view().size() == limit); // mapped
+    CHECK_THROWS_WITH(smd::internal::FileText(dir + "/over.bin", limit), Contains("over.bin: more than 1 MiB"));
+    // A device without end (or a pipe that never closes) stops at the limit instead of filling memory.
+    CHECK_THROWS_WITH(smd::read_text("/dev/zero", limit), Contains("/dev/zero: more than 1 MiB"));
+    CHECK_THROWS_WITH(smd::internal::FileText("/dev/zero", limit), Contains("/dev/zero: more than 1 MiB"));
+    CHECK(smd::kMaxReadBytes == std::uint64_t{4} << 30);
+    // A document built whole as a tree has its own, smaller bound (takes stream past it).
+    smd::json::Limits small;
+    small.max_document_bytes = 16;
+    CHECK_THROWS_WITH(smd::json::parse_located("[1, 2, 3, 4, 5, 6, 7, 8]", "big.json", {}, small),
+                      Contains("big.json: a document of 24 bytes; one read whole is limited to 16 bytes"));
+    CHECK(smd::json::parse_located("[1, 2, 3, 4, 5]", "ok.json", {}, small).root.size() == 5);
 }
 
 TEST_CASE("write_text_atomic: replaces the file, leaves no temp files") {

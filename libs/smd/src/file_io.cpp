@@ -14,7 +14,6 @@
 #include <cstring>
 #include <filesystem>
 #include <iostream>
-#include <iterator>
 #include <utility>
 
 #include <fcntl.h>
@@ -93,16 +92,23 @@ const char* to_string(Format format) noexcept {
     return "unknown";
 }
 
-std::string read_text(const std::string& path) {
-    if (path == "-") {
-        std::string text{std::istreambuf_iterator<char>(std::cin), std::istreambuf_iterator<char>()};
-        if (std::cin.bad()) throw Error(Location{display_name(path), {}, {}, {}}, "cannot read standard input");
-        return text;
-    }
+namespace {
+
+[[noreturn]] void too_large(const std::string& path, std::uint64_t max_bytes) {
+    throw Error(Location{display_name(path), {}, {}, {}},
+                "more than " + internal::format_bytes(max_bytes) + ", the most a reader takes in (smd::kMaxReadBytes)");
+}
+
+} // namespace
+
+std::string read_text(const std::string& path, std::uint64_t max_bytes) {
     if (path.empty()) throw Error("cannot open a file with an empty name");
     struct stat info {};
-    const Descriptor file = open_for_reading(path, info);
-    const int fd = file.get();
+    // Standard input is read from its descriptor (nothing here reads it through std::cin first).
+    const Descriptor opened = path == "-" ? Descriptor(-1) : open_for_reading(path, info);
+    const int fd = path == "-" ? STDIN_FILENO : opened.get();
+    if (path == "-" && ::fstat(fd, &info) != 0) info = {};
+    if (S_ISREG(info.st_mode) && static_cast<std::uint64_t>(info.st_size) > max_bytes) too_large(path, max_bytes);
     std::string text;
     std::size_t size = 0;
     // A regular file is read straight into its final buffer (one copy); a pipe or device in chunks.
@@ -117,9 +123,11 @@ std::string read_text(const std::string& path) {
         const ssize_t got = ::read(fd, into, room);
         if (got < 0) {
             if (errno == EINTR) continue;
+            if (path == "-") throw Error(Location{display_name(path), {}, {}, {}}, "cannot read standard input");
             fail_errno(path, "cannot read", errno);
         }
         if (got == 0) break;
+        if (size + static_cast<std::size_t>(got) > max_bytes) too_large(path, max_bytes);
         if (full) {
             text.resize(size);
             text.append(probe, static_cast<std::size_t>(got));
@@ -133,12 +141,21 @@ std::string read_text(const std::string& path) {
 
 namespace internal {
 
-FileText::FileText(const std::string& path) {
+std::string format_bytes(std::uint64_t bytes) {
+    if (bytes >= (std::uint64_t{1} << 30) && bytes % (std::uint64_t{1} << 30) == 0)
+        return std::to_string(bytes >> 30) + " GiB";
+    if (bytes >= (std::uint64_t{1} << 20) && bytes % (std::uint64_t{1} << 20) == 0)
+        return std::to_string(bytes >> 20) + " MiB";
+    return std::to_string(bytes) + " bytes";
+}
+
+FileText::FileText(const std::string& path, std::uint64_t max_bytes) {
     if (path != "-" && !path.empty()) {
         struct stat info {};
         const Descriptor file = open_for_reading(path, info);
         const int fd = file.get();
         // Small files are read: a mapping costs more than it saves below a few pages.
+        if (S_ISREG(info.st_mode) && static_cast<std::uint64_t>(info.st_size) > max_bytes) too_large(path, max_bytes);
         if (S_ISREG(info.st_mode) && info.st_size >= (1 << 16)) {
             const auto size = static_cast<std::size_t>(info.st_size);
             void* map = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
@@ -150,7 +167,7 @@ FileText::FileText(const std::string& path) {
             }
         }
     }
-    m_text = read_text(path);
+    m_text = read_text(path, max_bytes);
 }
 
 FileText::~FileText() {

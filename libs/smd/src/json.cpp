@@ -81,6 +81,7 @@ constexpr std::size_t kLineWidth = 100;
 } // namespace
 
 Json parse_document(std::string_view text, const std::string& source, std::optional<std::size_t> line) {
+    check_document_size(text, source, Limits{kMaxDepth});
     Reader reader(text, source, line, Limits{kMaxDepth});
     Json doc = build<Json>(reader);
     reader.finish();

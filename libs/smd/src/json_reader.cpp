@@ -1,6 +1,7 @@
 // The pull reader of json_reader.hpp: the one JSON lexer behind every reader of the project.
 // Strings without escapes are returned as views of the text (no copy), numbers go through
 // std::from_chars (correctly rounded), and a location is computed only when an error needs it.
+#include <smd/internal/file_text.hpp>
 #include <smd/internal/json_reader.hpp>
 
 #include <bit>
@@ -10,6 +11,13 @@
 #include <cstring>
 
 namespace smd::json {
+
+void check_document_size(std::string_view text, const std::string& source, const Limits& limits) {
+    if (text.size() <= limits.max_document_bytes) return;
+    throw Error(Location{source, {}, {}, {}},
+                "a document of " + std::to_string(text.size()) + " bytes; one read whole is limited to " +
+                    internal::format_bytes(limits.max_document_bytes));
+}
 
 const char* kind_name(Kind kind) noexcept {
     switch (kind) {

@@ -11,6 +11,7 @@
 #include <smd/validate.hpp>
 
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -24,8 +25,14 @@ const char* to_string(Format format) noexcept;
 // How a path is named in messages: "<stdin>" for "-", else the path as given.
 std::string display_name(const std::string& path);
 
-// Whole file as text; "-" reads standard input. Throws Error{file} when it cannot be read.
-std::string read_text(const std::string& path);
+// The most a reader takes in: every file or stream read whole (read_text, and the readers built on
+// it) stops at 4 GiB with an error naming the file, so that a pipe from /dev/zero or a runaway
+// file ends rather than filling memory. An hour of four props at 1 kHz is about 1.3 GB of take.
+inline constexpr std::uint64_t kMaxReadBytes = std::uint64_t{4} << 30;
+
+// Whole file as text; "-" reads standard input. Throws Error{file} when it cannot be read or holds
+// more than `max_bytes`.
+std::string read_text(const std::string& path, std::uint64_t max_bytes = kMaxReadBytes);
 
 // Writes `content` to `path` atomically (temp file + fsync + rename); "-" writes standard output.
 // Nothing is left at `path` (nor a temp file) when writing fails.

@@ -3,15 +3,22 @@
 // (no copy and no zeroed buffer: the reader walks the page cache), anything else — a pipe, "-",
 // a device — is read whole with smd::read_text. Errors are smd::Error naming the file.
 
+#include <smd/io.hpp>
+
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <string_view>
 
 namespace smd::internal {
 
+// "4 GiB", "256 MiB", "1000 bytes": a size as the limits' messages give it.
+std::string format_bytes(std::uint64_t bytes);
+
 class FileText {
 public:
-    explicit FileText(const std::string& path);
+    // Refuses, with an Error naming the file, an input of more than max_bytes (smd::kMaxReadBytes).
+    explicit FileText(const std::string& path, std::uint64_t max_bytes = kMaxReadBytes);
     ~FileText();
     FileText(const FileText&) = delete;
     FileText& operator=(const FileText&) = delete;

@@ -105,6 +105,7 @@ using Document = BasicDocument<Json>;
 template <class J>
 BasicDocument<J> parse_located_as(std::string_view text, const std::string& source,
                                   std::optional<std::size_t> line = {}, Limits limits = Limits{kMaxDepth}) {
+    check_document_size(text, source, limits);
     BasicDocument<J> document;
     {
         Reader reader(text, source, line, limits);

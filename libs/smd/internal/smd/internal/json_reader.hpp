@@ -25,7 +25,14 @@ inline constexpr std::size_t kMaxDepth = 128;
 struct Limits {
     std::size_t max_depth = kMaxDepth;
     std::size_t max_string_bytes = std::size_t{16} << 20; // one string (or key), unescaped
+    // A document built whole as a tree (parse_located, parse_document: libraries, action lists, rigs,
+    // models; a tree costs a few times its text). Takes, captures and HMM sequences stream and are
+    // bounded by the whole-file limit (smd::kMaxReadBytes) only.
+    std::size_t max_document_bytes = std::size_t{256} << 20;
 };
+
+// Throws Error{source} when `text`, to be built as a tree, exceeds limits.max_document_bytes.
+void check_document_size(std::string_view text, const std::string& source, const Limits& limits);
 
 enum class Kind { Null, Bool, Number, String, Array, Object };
 
