@@ -25,6 +25,7 @@
 #include <vector>
 
 using namespace smd::animation;
+using Catch::Matchers::Contains;
 using smd::test::data_path;
 using smd::test::error_of;
 using smd::test::scratch_dir;
@@ -327,6 +328,32 @@ TEST_CASE("resource URIs that leave the asset's folder are refused, and their fi
         CHECK(pngs_in(slurp(root + "/link.glb")) == 1);  // the data: URI's, not the linked file
         CHECK(!report.warnings.empty());
     }
+}
+
+// An asset's external files are bounded (1 GiB in all): a buffer or image file beyond it is refused
+// before a byte of it is read. Sparse files, so the test costs no disk or time.
+TEST_CASE("external resources larger than the asset bound are refused unread", "[gltf]") {
+    const std::string dir = scratch_dir("gltf_resource_bound");
+    std::filesystem::copy_file(data_path("gltf/arm.gltf"), dir + "/arm.gltf",
+                               std::filesystem::copy_options::overwrite_existing);
+    std::filesystem::copy_file(data_path("gltf/arm.bin"), dir + "/arm.bin",
+                               std::filesystem::copy_options::overwrite_existing);
+    REQUIRE(read_gltf(dir + "/arm.gltf").characters.size() == 1);
+    std::filesystem::resize_file(dir + "/arm.bin", (std::uintmax_t{1} << 30) + 1);
+    CHECK_THROWS_WITH(read_gltf(dir + "/arm.gltf"),
+                      Contains(dir + "/arm.gltf: cannot load glTF") && Contains("arm.bin") &&
+                          Contains("1073741825 bytes: an asset's external resources are limited to 1 GiB"));
+    // An image file: not read either; the character still loads, without that texture, and says so
+    // (as for an image behind a link out of the folder).
+    std::filesystem::copy_file(data_path("gltf/arm_textured.gltf"), dir + "/arm_textured.gltf",
+                               std::filesystem::copy_options::overwrite_existing);
+    { std::ofstream(dir + "/pixel.png", std::ios::binary) << slurp(data_path("gltf/pixel.png")); }
+    std::filesystem::resize_file(dir + "/pixel.png", (std::uintmax_t{1} << 30) + 1);
+    const GltfFile file = read_gltf(dir + "/arm_textured.gltf");
+    REQUIRE(file.characters.size() == 1);
+    REQUIRE(file.warnings.size() == 1);
+    CHECK_THAT(file.warnings[0], Contains("pixel.png : 1073741825 bytes: an asset's external resources are limited") &&
+                                     Contains("image[1]"));
 }
 
 TEST_CASE("normalized integer rotations are dequantized", "[gltf]") {

@@ -13,6 +13,7 @@
 #include <smd/error.hpp>
 
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -63,9 +64,12 @@ std::string_view glb_json_chunk(std::string_view bytes, const std::string& file)
 void precheck_json(std::string_view text, const std::string& file, const std::string& where);
 
 // File access for tinygltf: external URIs only inside `base_dir` ("" = none; tinygltf would also try
-// the working directory), never writing.
+// the working directory), never writing, and at most kMaxResourceBytes of them for one asset (the
+// buffers and images a character needs are a few to a few hundred MB; images stay encoded).
+inline constexpr std::uint64_t kMaxResourceBytes = std::uint64_t{1} << 30;
 struct FsContext {
     std::string base_dir;
+    std::uint64_t read_bytes = 0; // of external resources so far
 };
 tinygltf::FsCallbacks file_callbacks(FsContext& context);
 

@@ -28,6 +28,7 @@
 #include <smd/animation/pose.hpp>
 #include <smd/io.hpp>
 
+#include <smd/internal/file_text.hpp>
 #include <smd/internal/json.hpp>
 
 #include <algorithm>
@@ -339,7 +340,7 @@ void check_resource_uri(const json::Json& doc, const char* array, const json::Co
 void precheck_json_impl(std::string_view text, const std::string& file, const std::string& where) {
     json::Document parsed;
     try {
-        parsed = json::parse_located(text, file, {}, json::Limits{json::kMaxDepth, std::max<std::size_t>(text.size(), 1)});
+        parsed = json::parse_located(text, file, {}, json::Limits{json::kMaxDepth, std::max<std::size_t>(text.size(), 1), text.size()});
     } catch (const Error& e) {
         Location loc = e.location();
         loc.where = where;
@@ -401,9 +402,21 @@ bool fs_exists(const std::string& path, void* user) {
 std::string fs_expand(const std::string& path, void*) { return path; }
 
 bool fs_read(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user) {
-    const auto* ctx = static_cast<const gltf::FsContext*>(user);
+    auto* ctx = static_cast<gltf::FsContext*>(user);
     if (ctx == nullptr || ctx->base_dir.empty() || !inside(ctx->base_dir, path)) {
         if (err) *err = "outside the asset's folder";
+        return false;
+    }
+    std::error_code ec;
+    const std::uintmax_t size = std::filesystem::file_size(path, ec);
+    if (ec) {
+        if (err) *err = "cannot open";
+        return false;
+    }
+    if (size > gltf::kMaxResourceBytes - ctx->read_bytes) {
+        if (err)
+            *err = std::to_string(size) + " bytes: an asset's external resources are limited to " +
+                   smd::internal::format_bytes(gltf::kMaxResourceBytes);
         return false;
     }
     std::ifstream in(path, std::ios::binary);
@@ -411,11 +424,13 @@ bool fs_read(std::vector<unsigned char>* out, std::string* err, const std::strin
         if (err) *err = "cannot open";
         return false;
     }
-    out->assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-    if (in.bad()) {
+    out->resize(static_cast<std::size_t>(size));
+    in.read(reinterpret_cast<char*>(out->data()), static_cast<std::streamsize>(size));
+    if (in.bad() || static_cast<std::uintmax_t>(in.gcount()) != size) {
         if (err) *err = "cannot read";
         return false;
     }
+    ctx->read_bytes += size;
     return true;
 }
 
