@@ -13,6 +13,8 @@
 
 #include <zlib.h>
 
+#include <filesystem>
+
 #include <glm/gtc/quaternion.hpp>
 
 #include <cmath>
@@ -243,6 +245,32 @@ TEST_CASE("survive-rec: a gzip file cut short keeps the lines before the cut, wi
         INFO("sample " << i);
         REQUIRE(smd::devices::test::same_sample(kept[i], full.tracks[0].samples[i]));
     }
+}
+
+// A gzip bomb: 64 MiB of one endless line and 2^20 blank lines compress to a few hundred KiB. The
+// import never holds more than a line's bound of it: the long line is skipped unread (one warning),
+// the blank lines cost nothing, and the one pose after them is the whole take.
+TEST_CASE("survive-rec: a gzip bomb costs its poses, not its expanded size") {
+    const std::string dir = smd::test::scratch_dir("survive_bomb");
+    const std::string pose = pose_line("T20", {0.5, 0.1, 0.2, 0.3, 1, 0, 0, 0});
+    {
+        gzFile file = gzopen((dir + "/bomb.rec.gz").c_str(), "wb9");
+        REQUIRE(file != nullptr);
+        const std::string block(1 << 20, 'x');
+        for (int i = 0; i < 64; ++i)
+            REQUIRE(gzwrite(file, block.data(), static_cast<unsigned>(block.size())) == static_cast<int>(block.size()));
+        const std::string blanks(1 << 20, '\n');
+        REQUIRE(gzwrite(file, blanks.data(), static_cast<unsigned>(blanks.size())) == static_cast<int>(blanks.size()));
+        REQUIRE(gzwrite(file, pose.data(), static_cast<unsigned>(pose.size())) == static_cast<int>(pose.size()));
+        REQUIRE(gzclose(file) == Z_OK);
+    }
+    CHECK(std::filesystem::file_size(dir + "/bomb.rec.gz") < (std::uintmax_t{1} << 20));
+    SurviveImportReport report;
+    const smd::Take take = read_survive_recording(dir + "/bomb.rec.gz", &report);
+    REQUIRE(take.tracks.size() == 1);
+    CHECK(take.tracks[0].samples.size() == 1);
+    REQUIRE(report.warnings.size() == 1);
+    CHECK_THAT(report.warnings[0], Contains("bomb.rec.gz: line 1") && Contains("longer than"));
 }
 
 TEST_CASE("survive-rec: missing, corrupt and pose-less recordings are errors naming the file") {

@@ -68,6 +68,13 @@ class Importer {
 public:
     Importer(const std::string& path, SurviveImportReport& report) : m_path(path), m_report(report) {}
 
+    // A line past kMaxLine, skipped unread (none libsurvive writes: a damaged or hostile file).
+    void overlong_line() {
+        ++m_report.lines;
+        ++m_report.malformed;
+        warn("a line longer than " + std::to_string(kMaxLine) + " bytes (skipped unread)");
+    }
+
     void line(std::string_view text) {
         ++m_report.lines;
         if (!text.empty() && text.back() == '\r') text.remove_suffix(1);
@@ -187,8 +194,7 @@ Take read_survive_recording(const std::string& path, SurviveImportReport* report
                 break;
             }
             if (overlong) {
-                ++r.lines;
-                ++r.skipped;
+                importer.overlong_line();
                 overlong = false;
             } else if (pending.empty()) {
                 importer.line(piece);
@@ -209,8 +215,7 @@ Take read_survive_recording(const std::string& path, SurviveImportReport* report
                              ": kept the " + std::to_string(r.lines) + " complete lines before the cut" +
                              (pending.empty() && !overlong ? "" : ", dropped the cut line"));
     } else if (overlong) {
-        ++r.lines;
-        ++r.skipped;
+        importer.overlong_line();
     } else if (!pending.empty()) {
         importer.line(pending); // a last line without '\n'
     }

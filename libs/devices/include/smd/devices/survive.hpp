@@ -10,7 +10,10 @@
 // (IMU "i"/"I", light "A"/"S"/"C", LH_POSE, VELOCITY, EXTERNAL_POSE, CONFIG, OPTION, INFO, BUTTON,
 // comments...) is skipped and counted. A POSE line that cannot be read (not 10 fields, a field that
 // is not a finite number, a quaternion whose norm is not within 0.05 of 1) is counted and skipped with
-// a located warning; so is a pose whose time does not increase over its object's previous one.
+// a located warning; so is a pose whose time does not increase over its object's previous one, and
+// a line longer than 1 MiB (none libsurvive writes), which is skipped unread. The file is read in
+// 64 KiB pieces and only the poses are kept, so that memory follows the take, never the size a
+// gzip stream expands to.
 //
 // One track per codename (T20, WM0, WM1, HMD...), in the order of their first pose, id = codename;
 // t = the recording's own time stamps, unchanged. The take's rate_hz is measured (recorder.hpp's
