@@ -25,7 +25,8 @@ bvh=$data/bvh/humanoid_punch.bvh
 "$stylize" "$bvh" -a humanoid_punch -t 1 -w 1 -o "$scratch/sudden_strong.glb" || fail "sudden strong failed"
 "$stylize" "$bvh" -a humanoid_punch -t -1 -o "$scratch/sustained.glb" || fail "sustained failed"
 "$stylize" "$bvh" -a humanoid_punch -w -1 -o "$scratch/light.glb" || fail "light failed"
-for f in neutral sudden_strong sustained light; do validate "$scratch/$f.glb"; done
+"$stylize" "$bvh" -a humanoid_punch -w 1 -o "$scratch/strong.glb" || fail "strong failed"
+for f in neutral sudden_strong sustained light strong; do validate "$scratch/$f.glb"; done
 n=$(duration "$scratch/neutral.glb")
 [[ $n == 1.3000 ]] || fail "neutral duration $n, expected the BVH's 1.3 s"
 [[ $(duration "$scratch/light.glb") == "$n" ]] || fail "Weight must keep the duration: $(duration "$scratch/light.glb")"
@@ -35,6 +36,13 @@ awk -v s="$(duration "$scratch/sustained.glb")" -v n="$n" 'BEGIN { exit !(s > n)
 awk -v s="$(duration "$scratch/sudden_strong.glb")" -v n="$n" 'BEGIN { exit !(s < n) }' ||
   fail "Sudden must last less than neutral: $(duration "$scratch/sudden_strong.glb") vs $n"
 cmp -s "$scratch/neutral.glb" "$scratch/light.glb" && fail "Weight -1 left the clip unchanged"
+# Weight's direction (§5.4.3: the motion scaled about the first frame by 1/2 for Light, 2 for
+# Strong): Light moves the joints less far from their first pose than neutral, Strong farther.
+amp_light=$(rotation_amplitude "$scratch/light.glb")
+amp_neutral=$(rotation_amplitude "$scratch/neutral.glb")
+amp_strong=$(rotation_amplitude "$scratch/strong.glb")
+awk -v l="$amp_light" -v n="$amp_neutral" -v s="$amp_strong" 'BEGIN { exit !(l < 0.9 * n && s > 1.1 * n) }' ||
+  fail "Weight's direction: rotation amplitude Light $amp_light, neutral $amp_neutral, Strong $amp_strong"
 cat >"$scratch/punch.stages.json" <<'JSON'
 {"format": "smd-stages/1", "clips": [{"clip": "humanoid_punch", "preparation": 0.1, "anticipation": 0.45,
   "execution": 0.72, "follow_through": 1.05, "transition": 1.3}]}
