@@ -26,7 +26,9 @@ set_target_properties(smd_smd PROPERTIES EXPORT_NAME smd POSITION_INDEPENDENT_CO
 target_include_directories(smd_smd PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(smd_smd PUBLIC glm::glm PRIVATE nlohmann_json::nlohmann_json)
+# Threads: a large take's rows are read by two threads (take_io.cpp).
+find_package(Threads REQUIRED)
+target_link_libraries(smd_smd PUBLIC glm::glm PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
 target_include_directories(smd_smd PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/internal)
 
 # smd::internal — the reading layer (json_reader.hpp, json.hpp) for the other libraries' sources:

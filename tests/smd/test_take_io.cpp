@@ -4,6 +4,7 @@
 #include <smd/io.hpp>
 #include <smd/internal/file_text.hpp>
 #include <smd/internal/json.hpp>
+#include <smd/internal/take_rows.hpp>
 #include <smd/rotation.hpp>
 
 #include "test_support.hpp"
@@ -12,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <bit>
 #include <cstdint>
 #include <filesystem>
@@ -137,6 +139,96 @@ TEST_CASE("random takes round trip exactly (fixed seeds)") {
         // The writer's output is ordinary JSON.
         CHECK_NOTHROW(nlohmann::json::parse(text));
     }
+}
+
+namespace {
+
+// A take of `sizes[i]` samples a track, values of 4 to 17 digits (rows of 60–120 bytes).
+smd::Take large_take(const std::vector<std::size_t>& sizes, std::uint64_t seed) {
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> unit(-2.0, 2.0);
+    smd::Take take;
+    take.rate_hz = 90.0;
+    for (std::size_t i = 0; i < sizes.size(); ++i) {
+        smd::Track track;
+        track.id = "track-" + std::to_string(i);
+        for (std::size_t k = 0; k < sizes[i]; ++k) {
+            smd::Sample s;
+            s.t = static_cast<double>(k) / 90.0;
+            const double v = unit(rng);
+            s.p = glm::dvec3(std::round(v * 1e4) / 1e4, v, std::round(v * 1e6) / 1e6);
+            s.q = smd::test::random_rotation(rng);
+            track.samples.push_back(s);
+        }
+        take.tracks.push_back(std::move(track));
+    }
+    return take;
+}
+
+std::size_t line_of(const std::string& text, std::size_t offset) {
+    return 1 + static_cast<std::size_t>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(offset), '\n'));
+}
+
+// The offset of sample `k`'s row in track `track` of a take written by format_take (one row a line).
+std::size_t row_offset(const std::string& text, const std::string& track, std::size_t k) {
+    std::size_t at = text.find("\"id\": \"" + track + "\"");
+    at = text.find("\"samples\": [", at);
+    at = text.find('[', at + 12);
+    for (std::size_t i = 0; i < k; ++i) at = text.find('[', text.find('\n', at));
+    return at;
+}
+
+} // namespace
+
+// Above 8 MiB of rows a second thread reads the second half (take_io.cpp). Results and errors must
+// be the sequential reader's: exact samples wherever the split lands (a later track too), errors in
+// the second half with their sample index, line and column, and a split point inside a string
+// dropped without effect.
+TEST_CASE("large takes, read on two threads, are read exactly, errors included") {
+    const std::uint64_t before = smd::internal::rows_read_ahead();
+    const smd::Take take = large_take({40000, 120000, 20000}, 11);
+    std::string text = smd::format_take(take);
+    REQUIRE(text.size() > (std::size_t{12} << 20));
+    require_same_take(take, smd::parse_take(text, "large"));
+    const std::uint64_t ahead = smd::internal::rows_read_ahead() - before;
+    CHECK(ahead > 40000); // the split fell in track 1's rows, and the second thread's were taken
+    CHECK(ahead < 140000);
+
+    // A string entry, then a 7-number row, far in the second half: each the first error there.
+    const std::size_t bad = row_offset(text, "track-1", 110000);
+    std::string broken = text;
+    const std::size_t entry = broken.find(',', bad) + 2; // entry 1
+    broken.replace(entry, 1, "\"x");
+    broken.insert(broken.find(',', entry) , "\"");
+    try {
+        (void)smd::parse_take(broken, "broken");
+        FAIL("accepted");
+    } catch (const smd::Error& e) {
+        CHECK(e.location().line == line_of(broken, bad));
+        CHECK(e.location().column == entry - broken.rfind('\n', entry));
+        CHECK_THAT(e.what(), Contains("track 'track-1', sample 110000: entry 1 is not a number"));
+    }
+    std::string short_row = text;
+    const std::size_t last_entry = short_row.rfind(',', short_row.find(']', bad));
+    short_row.erase(last_entry, short_row.find(']', bad) - last_entry);
+    try {
+        (void)smd::parse_take(short_row, "short");
+        FAIL("accepted");
+    } catch (const smd::Error& e) {
+        CHECK(e.location().line == line_of(short_row, bad));
+        CHECK_THAT(e.what(), Contains("track 'track-1', sample 110000: expected a row of 8 numbers") &&
+                                 Contains("got 7 values"));
+    }
+
+    // The middle of the text inside a track's string member that looks like rows: the second
+    // thread's work is dropped, the member and the rows after it read as always.
+    std::string rows_in_string;
+    while (rows_in_string.size() < (std::size_t{10} << 20)) rows_in_string += "], [0.5, 1, 2, 3, 1, 0, 0, 0";
+    smd::Take small = large_take({100, 100}, 12);
+    small.tracks[1].extra_json = "{\"notes\":\"" + rows_in_string + "\"}";
+    const std::uint64_t start = smd::internal::rows_read_ahead();
+    require_same_take(small, smd::parse_take(smd::format_take(small), "string"));
+    CHECK(smd::internal::rows_read_ahead() == start);
 }
 
 TEST_CASE("the writer puts one sample row a line") {

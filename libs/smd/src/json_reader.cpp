@@ -155,6 +155,14 @@ Reader::Reader(std::string_view text, std::string source, std::optional<std::siz
     m_value_start = m_pos;
 }
 
+Reader Reader::inside_array(std::string_view text, std::size_t offset, std::string source, Limits limits) {
+    Reader reader(text, std::move(source), {}, limits);
+    reader.m_pos = std::min(offset, text.size());
+    reader.m_value_start = reader.m_pos;
+    reader.m_stack.emplace_back().array = true;
+    return reader;
+}
+
 Location Reader::location_at(std::size_t offset) const {
     Location at;
     at.file = m_source;

@@ -9,16 +9,23 @@
 
 #include <smd/internal/file_text.hpp>
 #include <smd/internal/json.hpp>
+#include <smd/internal/take_rows.hpp>
 
 #include <algorithm>
+#include <atomic>
 #include <iterator>
 #include <optional>
+#include <system_error>
+#include <thread>
+#include <vector>
 
 namespace smd {
 
 namespace {
 
 using json::Json;
+
+std::atomic<std::uint64_t> g_rows_read_ahead{0};
 
 constexpr std::string_view kTakeFormat = "smd-take/1";
 
@@ -51,54 +58,171 @@ struct RowShapes {
     std::size_t not_7_length = 0;
 };
 
-void read_samples(json::Reader& reader, Track& track, const std::string& name, RowShapes& shapes) {
+// The row at the reader's next element, appended to `samples`; `i` is its index in the track (for
+// messages and shapes).
+void read_row(json::Reader& reader, std::vector<Sample>& samples, std::size_t i, const std::string& name,
+              RowShapes& shapes) {
+    double row[8] = {};
+    const std::size_t row_start = reader.offset();
+    if (reader.peek() != json::Kind::Array)
+        reader.fail(std::string("expected a row of numbers [t, x, y, z, qw, qx, qy, qz], got no array"),
+                    name + ", sample " + std::to_string(i));
+    const json::Reader::RowResult read = reader.number_row(row, 8);
+    if (read.bad_entry) {
+        const std::string_view raw = reader.skip();
+        reader.fail_at(read.bad_offset,
+                       "entry " + std::to_string(*read.bad_entry) + " is not a number (" +
+                           std::string(raw.substr(0, 40)) + (raw.size() > 40 ? "…" : "") + ")",
+                       name + ", sample " + std::to_string(i));
+    }
+    const std::size_t k = read.count;
+    if (k != 8 && !shapes.first_not_8) {
+        shapes.first_not_8 = i;
+        shapes.not_8_offset = row_start;
+        shapes.not_8_length = k;
+    }
+    if (k != 7 && !shapes.first_not_7) {
+        shapes.first_not_7 = i;
+        shapes.not_7_offset = row_start;
+        shapes.not_7_length = k;
+    }
+    Sample& s = samples.emplace_back();
+    s.t = row[0];
+    s.p = glm::dvec3(row[1], row[2], row[3]);
+    s.q = glm::dquat(row[4], row[5], row[6], k >= 8 ? row[7] : 0.0);
+}
+
+// Two threads read the rows of a large take (docs/reading.md, Speed). While this thread reads from
+// the start, a second one reads from a row boundary ("]" "," "[") near the middle of what is left,
+// to the end of that boundary's array. When this thread's reading arrives exactly at that boundary
+// inside a samples array, the second thread's rows are the ones it would have read itself (the same
+// text read by the same code), so they are appended and reading jumps to the array's end. When it
+// passes the boundary otherwise (it lay in other text), or the second thread met anything but
+// clean rows, that work is dropped and this thread reads on alone: results and errors are the
+// sequential reader's, located as before.
+class RowSpeculation {
+public:
+    static constexpr std::size_t kMinBytes = std::size_t{8} << 20; // below this a thread costs more than it saves
+
+    RowSpeculation(std::string_view text, std::size_t from, double bytes_per_row, const std::string& source) {
+        const std::size_t start = boundary_after(text, from);
+        if (start == std::string_view::npos) return;
+        m_samples.reserve(static_cast<std::size_t>(static_cast<double>(text.size() - start) / bytes_per_row * 1.02));
+        try {
+            m_thread = std::thread([this, text, start, source] { run(text, start, source); });
+            m_start = start;
+        } catch (const std::system_error&) {
+            // No thread to be had: read alone.
+        }
+    }
+    ~RowSpeculation() { cancel(); }
+    RowSpeculation(const RowSpeculation&) = delete;
+    RowSpeculation& operator=(const RowSpeculation&) = delete;
+
+    std::size_t start() const noexcept { return m_start; } // npos: none (any more)
+
+    // Called with a row's start at or past start(): at start() exactly, waits for the second thread
+    // and, when it read clean rows, appends them to `samples` and moves `reader` to the array's end.
+    bool take_over(std::size_t row_start, json::Reader& reader, std::vector<Sample>& samples, std::size_t index,
+                   RowShapes& shapes) {
+        if (row_start != m_start) {
+            cancel();
+            return false;
+        }
+        m_start = std::string_view::npos;
+        m_thread.join();
+        if (!m_ok) return false;
+        if (!shapes.first_not_8 && m_shapes.first_not_8) {
+            shapes.first_not_8 = index + *m_shapes.first_not_8;
+            shapes.not_8_offset = m_shapes.not_8_offset;
+            shapes.not_8_length = m_shapes.not_8_length;
+        }
+        if (!shapes.first_not_7 && m_shapes.first_not_7) {
+            shapes.first_not_7 = index + *m_shapes.first_not_7;
+            shapes.not_7_offset = m_shapes.not_7_offset;
+            shapes.not_7_length = m_shapes.not_7_length;
+        }
+        samples.insert(samples.end(), m_samples.begin(), m_samples.end());
+        g_rows_read_ahead.fetch_add(m_samples.size(), std::memory_order_relaxed);
+        std::vector<Sample>().swap(m_samples);
+        reader.resume_at(m_end - 1); // at the array's closing bracket
+        return true;
+    }
+
+private:
+    // The first '[' after `from` that follows "]" and "," (white space between): a row's start when
+    // `from` lies inside a samples array.
+    static std::size_t boundary_after(std::string_view text, std::size_t from) {
+        const auto space = [](char c) { return c == ' ' || c == '\n' || c == '\r' || c == '\t'; };
+        for (std::size_t at = text.find(']', from); at != std::string_view::npos; at = text.find(']', at + 1)) {
+            std::size_t k = at + 1;
+            while (k < text.size() && space(text[k])) ++k;
+            if (k >= text.size() || text[k] != ',') continue;
+            ++k;
+            while (k < text.size() && space(text[k])) ++k;
+            if (k < text.size() && text[k] == '[') return k;
+        }
+        return std::string_view::npos;
+    }
+
+    void run(std::string_view text, std::size_t start, const std::string& source) noexcept {
+        try {
+            json::Reader reader = json::Reader::inside_array(text, start, source);
+            for (std::size_t i = 0; reader.next_element(); ++i) {
+                if ((i & 1023) == 0 && m_stop.load(std::memory_order_relaxed)) return;
+                read_row(reader, m_samples, i, source, m_shapes);
+            }
+            m_end = reader.position();
+            m_ok = true;
+        } catch (...) {
+            // Not clean rows (or no memory): the sequential reader reads them, and says what is wrong.
+        }
+    }
+
+    void cancel() noexcept {
+        m_start = std::string_view::npos;
+        if (!m_thread.joinable()) return;
+        m_stop.store(true, std::memory_order_relaxed);
+        m_thread.join();
+    }
+
+    std::size_t m_start = std::string_view::npos;
+    std::thread m_thread;
+    std::atomic<bool> m_stop{false};
+    bool m_ok = false;
+    std::size_t m_end = 0;
+    std::vector<Sample> m_samples;
+    RowShapes m_shapes;
+};
+
+void read_samples(json::Reader& reader, Track& track, const std::string& name, RowShapes& shapes,
+                  std::optional<RowSpeculation>& speculation) {
     reader.expect(json::Kind::Array, json::member_where(name, "samples"));
     const std::size_t array_start = reader.offset();
     reader.begin_array();
-    double row[8] = {};
-    std::size_t i = 0;
-    for (; reader.next_element(); ++i) {
+    for (std::size_t i = 0; reader.next_element(); ++i) {
+        const std::size_t row_start = reader.offset();
         if (i == 64) {
             // Reserve from the size of the first rows and what is left of the text: one allocation
             // for a single-track take instead of doubling (the peak of the growth is 1.5 times the
             // samples); a take with several tracks gives the spare capacity back below.
-            const double per_row = static_cast<double>(reader.offset() - array_start) / 64.0;
-            const double left = static_cast<double>(reader.text().size() - reader.offset());
-            track.samples.reserve(64 + static_cast<std::size_t>(left / std::max(per_row, 17.0) * 1.02));
+            const double per_row = std::max(static_cast<double>(row_start - array_start) / 64.0, 17.0);
+            const std::size_t left = reader.text().size() - row_start;
+            track.samples.reserve(64 + static_cast<std::size_t>(static_cast<double>(left) / per_row * 1.02));
+            // A large rest is read by two threads, split at its middle (first track only).
+            if (!speculation && left >= RowSpeculation::kMinBytes && std::thread::hardware_concurrency() > 1)
+                speculation.emplace(reader.text(), row_start + left / 2, per_row, reader.source());
         }
-        const std::size_t row_start = reader.offset();
-        if (reader.peek() != json::Kind::Array)
-            reader.fail(std::string("expected a row of numbers [t, x, y, z, qw, qx, qy, qz], got no array"),
-                        name + ", sample " + std::to_string(i));
-        const json::Reader::RowResult read = reader.number_row(row, 8);
-        if (read.bad_entry) {
-            const std::string_view raw = reader.skip();
-            reader.fail_at(read.bad_offset,
-                           "entry " + std::to_string(*read.bad_entry) + " is not a number (" +
-                               std::string(raw.substr(0, 40)) + (raw.size() > 40 ? "…" : "") + ")",
-                           name + ", sample " + std::to_string(i));
-        }
-        const std::size_t k = read.count;
-        if (k != 8 && !shapes.first_not_8) {
-            shapes.first_not_8 = i;
-            shapes.not_8_offset = row_start;
-            shapes.not_8_length = k;
-        }
-        if (k != 7 && !shapes.first_not_7) {
-            shapes.first_not_7 = i;
-            shapes.not_7_offset = row_start;
-            shapes.not_7_length = k;
-        }
-        Sample& s = track.samples.emplace_back();
-        s.t = row[0];
-        s.p = glm::dvec3(row[1], row[2], row[3]);
-        s.q = glm::dquat(row[4], row[5], row[6], k >= 8 ? row[7] : 0.0);
+        if (speculation && row_start >= speculation->start() &&
+            speculation->take_over(row_start, reader, track.samples, i, shapes))
+            continue;
+        read_row(reader, track.samples, i, name, shapes);
     }
     if (track.samples.capacity() > track.samples.size() + track.samples.size() / 4 + 1024)
         track.samples.shrink_to_fit();
 }
 
-Track read_track(json::Reader& reader, std::size_t index) {
+Track read_track(json::Reader& reader, std::size_t index, std::optional<RowSpeculation>& speculation) {
     const std::string at = json::indexed("tracks", index);
     reader.expect(json::Kind::Object, at);
     const std::size_t track_start = reader.offset();
@@ -123,7 +247,7 @@ Track read_track(json::Reader& reader, std::size_t index) {
             orientation = read_string(reader, json::member_where(name(), "orientation"));
         } else if (key == "samples") {
             has_samples = true;
-            read_samples(reader, track, name(), shapes);
+            read_samples(reader, track, name(), shapes, speculation);
         } else {
             std::string member(key);
             extras[member] = json::build<Json>(reader);
@@ -153,8 +277,11 @@ Track read_track(json::Reader& reader, std::size_t index) {
 
 } // namespace
 
+std::uint64_t internal::rows_read_ahead() noexcept { return g_rows_read_ahead.load(std::memory_order_relaxed); }
+
 Take parse_take(std::string_view text, const std::string& source, const ValidateOptions& options) {
     json::Reader reader(text, source, {}, json::Limits{json::kMaxDepth});
+    std::optional<RowSpeculation> speculation; // a second thread for a large take's rows
     if (reader.peek() != json::Kind::Object)
         reader.fail("expected a JSON object with \"format\": \"" + std::string(kTakeFormat) + "\", got " +
                         json::kind_name(reader.peek()),
@@ -192,7 +319,7 @@ Take parse_take(std::string_view text, const std::string& source, const Validate
             reader.begin_array();
             has_tracks = true;
             for (std::size_t i = 0; reader.next_element(); ++i)
-                take.tracks.push_back(read_track(reader, i));
+                take.tracks.push_back(read_track(reader, i, speculation));
         } else {
             std::string member(key);
             extras[member] = json::build<Json>(reader);

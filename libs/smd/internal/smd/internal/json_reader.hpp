@@ -56,6 +56,17 @@ public:
     // report that line and the column inside it.
     Reader(std::string_view text, std::string source, std::optional<std::size_t> line = {}, Limits limits = {});
 
+    // A reader that continues inside an array of `text` at `offset`, a boundary between two of its
+    // elements found by the caller, as if the bracket had been read: next_element() gives the
+    // element at `offset`, then the rest up to the array's end. For reading one large array on two
+    // threads (take rows, take_io.cpp); locations are the text's, pointers start at the array.
+    static Reader inside_array(std::string_view text, std::size_t offset, std::string source, Limits limits = {});
+    // Where reading stands (past the value just read); and a jump, inside the current array, to
+    // `position`, which must be what position() was on an inside_array() reader of the same text
+    // at the same array's element boundary: the elements between were read by that other reader.
+    std::size_t position() const noexcept { return m_pos; }
+    void resume_at(std::size_t position) noexcept { m_pos = position; }
+
     // Kind of the next value (skipping white space); error at the end of the text or on a character
     // that starts no value.
     Kind peek();
