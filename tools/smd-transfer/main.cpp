@@ -217,7 +217,7 @@ int main(int argc, char** argv) {
             for (const smd::ActionSegment& s : segments)
                 if (const auto it = clips.fallbacks.find(s.action); it != clips.fallbacks.end() && warned.insert(s.action).second)
                     warnings.push_back(it->second);
-            const a::Sequence sequence = smd::tools::within_file(smd::display_name(take_path), [&] {
+            a::Sequence sequence = smd::tools::within_file(smd::display_name(take_path), [&] {
                 return a::transfer_sequence(track, segments, clips.clips, clips.rig, ground, params);
             });
             for (const std::string& w : sequence.warnings)
@@ -225,7 +225,7 @@ int main(int argc, char** argv) {
             a::GltfOutputCharacter character = a::output_character(clips.character);
             character.placement = clips.rig.placement; // the sequence's root motion is relative to it
             character.name = unique_name(track.character.empty() ? track.id : track.character, names);
-            a::Clip clip = sequence.clip;
+            a::Clip clip = std::move(sequence.clip); // the largest thing a transfer holds: moved, not copied
             clip.name = character.name;
             const std::string extras = a::sequence_extras_json(sequence);
             const nlohmann::ordered_json parsed = nlohmann::ordered_json::parse(extras);

@@ -294,9 +294,18 @@ Sequence transfer_sequence(const Track& track, std::span<const ActionSegment> gi
     if (pieces.empty()) throw Error(where + ": no segment lasts any time");
 
     // Transitions between pieces of different segments. The same clips meet again and again in a
-    // long take (Idle between everything): their features and transitions are computed once.
+    // long take (Idle between everything): their features and transitions are computed once. A
+    // clip's features (about as large as the clip) are dropped after the last boundary that needs
+    // them, so that the per-segment clips (a stylized or shortened cycle) do not all keep theirs:
+    // they were a third of a long transfer's memory.
     const double rate = params.fps;
     std::map<const Clip*, FrameFeatures> features;
+    std::map<const Clip*, std::size_t> last_boundary; // the last i whose boundary (i, i + 1) uses the clip
+    for (std::size_t i = 0; i + 1 < pieces.size(); ++i) {
+        if (pieces[i].segment == pieces[i + 1].segment) continue;
+        last_boundary[pieces[i].clip] = i;
+        last_boundary[pieces[i + 1].clip] = i;
+    }
     std::map<std::pair<const Clip*, const Clip*>, Transition> known;
     auto features_of = [&](const Clip* clip) -> const FrameFeatures& {
         auto it = features.find(clip);
@@ -315,6 +324,8 @@ Sequence transfer_sequence(const Track& track, std::span<const ActionSegment> gi
                                  find_transition(*a.clip, a.stages, features_of(a.clip), *b.clip, b.stages,
                                                  features_of(b.clip)))
                         .first;
+        for (const Clip* used : {a.clip, b.clip})
+            if (last_boundary[used] == i) features.erase(used);
         const Transition& t = found->second;
         const double s1 = double(t.source_frame) / a.clip->rate_hz, s0 = double(t.target_frame) / b.clip->rate_hz;
         if (s1 > a.s0 + 1.0 / rate) a.s1 = std::min(s1, a.clip->duration());
