@@ -17,6 +17,7 @@ option(SMD_BUILD_BENCH "Build the Google Benchmark benchmarks" OFF)
 
 include(GNUInstallDirs)
 include(SmdWarnings)
+include(SmdLibrary)
 include(SmdSanitize)
 include(SmdDependencies)
 
