@@ -26,7 +26,7 @@ smd_add_tool(smd-laban smd::laban nlohmann_json::nlohmann_json)
 smd_add_tool(smd-record smd::devices)
 include(smd-view/assets.cmake) # three.js and the page, embedded at build time: sets SMD_VIEW_ASSETS
 if(SMD_VIEW_ASSETS)
-  smd_add_tool(smd-view nlohmann_json::nlohmann_json $<BUILD_INTERFACE:smd::internal>)
+  smd_add_tool(smd-view smd::animation nlohmann_json::nlohmann_json $<BUILD_INTERFACE:smd::internal>)
   target_sources(smd-view PRIVATE ${SMD_VIEW_ASSETS})
   target_include_directories(smd-view PRIVATE smd-view)
 endif()

@@ -101,12 +101,12 @@ expect_bad() { # expect_bad MESSAGE-REGEX ARGS...
 }
 expect_bad "nope\.glb: cannot open" "$scratch/nope.glb"
 head -c 5000 "$mannequin" >"$scratch/cut.glb"
-expect_bad "cut\.glb: header: declares [0-9]+ bytes but has 5000 \(truncated\?\)" "$scratch/cut.glb"
+expect_bad "cut\.glb: GLB header: truncated: the header declares [0-9]+ bytes but the file has 5000" "$scratch/cut.glb"
 head -c 7 "$mannequin" >"$scratch/stub.glb"
-expect_bad "stub\.glb: is not a glb: 7 bytes" "$scratch/stub.glb"
-expect_bad "main\.smd\.json: header: is not a binary glTF" "$take"
+expect_bad "stub\.glb: GLB header: truncated: 7 bytes, a GLB header needs 12" "$scratch/stub.glb"
+expect_bad "main\.smd\.json: GLB header: not a binary glTF \(\.glb\): no .glTF. magic" "$take"
 { printf 'glTF\001\000\000\000'; tail -c +9 "$mannequin"; } >"$scratch/v1.glb"
-expect_bad "v1\.glb: header: glb version 1" "$scratch/v1.glb"
+expect_bad "v1\.glb: GLB header: GLB version 1 \(only 2 is supported\)" "$scratch/v1.glb"
 # A JSON chunk nested 100,000 levels: refused by the reading layer's bound, located, no page.
 python3 - "$scratch/deep.glb" <<'EOF_PY'
 import struct, sys

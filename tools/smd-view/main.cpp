@@ -7,13 +7,14 @@
 //    no module loader, import map or bundler. The files come from npm (js/package-lock.json,
 //    installed by scripts/js-deps) and are compiled into the tool at build time (embed.cmake), so
 //    an installed smd-view needs nothing beside it.
-//  - The glb goes into the page as base64, after its header is checked (magic, version 2, declared
-//    length, a JSON chunk that parses). The played animation's extras.segments are read here and
+//  - The glb goes into the page as base64, after its container is checked by the glTF reader's
+//    own check (smd::animation::glb_json_chunk) and its JSON chunk parses. The played animation's extras.segments are read here and
 //    passed to the page as data, as are the take's positions (0.1 mm, 0.1 ms) and the action list.
 //  - Every "<" of the page's JSON data is written \u003c, so no value can close its <script>.
 #include "assets.hpp"
 #include "tool_support.hpp"
 
+#include <smd/animation/gltf.hpp>
 #include <smd/io.hpp>
 
 #include <smd/internal/json.hpp>
@@ -39,31 +40,14 @@ constexpr std::size_t kLargePage = 20'000'000; // bytes: past it, warn
     throw smd::Error(smd::Location{file, {}, {}, where}, message);
 }
 
-std::uint32_t u32(std::string_view bytes, std::size_t at) {
-    return std::uint32_t(std::uint8_t(bytes[at])) | std::uint32_t(std::uint8_t(bytes[at + 1])) << 8 |
-           std::uint32_t(std::uint8_t(bytes[at + 2])) << 16 | std::uint32_t(std::uint8_t(bytes[at + 3])) << 24;
-}
-
-// The glb's JSON chunk, after checking the 12-byte header and the first chunk's header.
+// The glb's JSON chunk, its container checked by the glTF reader's own check (magic, version,
+// length, chunk table), read by the reading layer.
 json glb_json(std::string_view bytes, const std::string& file) {
-    if (bytes.size() < 12)
-        fail(file, "", "is not a glb: " + std::to_string(bytes.size()) + " bytes, shorter than the 12-byte header");
-    if (bytes.substr(0, 4) != "glTF") fail(file, "header", "is not a binary glTF (.glb): no 'glTF' magic");
-    if (const std::uint32_t version = u32(bytes, 4); version != 2)
-        fail(file, "header", "glb version " + std::to_string(version) + ", only version 2 is supported");
-    if (const std::uint32_t length = u32(bytes, 8); length != bytes.size())
-        fail(file, "header",
-             "declares " + std::to_string(length) + " bytes but has " + std::to_string(bytes.size()) +
-                 (length > bytes.size() ? " (truncated?)" : ""));
-    if (bytes.size() < 20) fail(file, "chunk 0", "the file ends before the first chunk's header");
-    const std::uint32_t chunk = u32(bytes, 12);
-    if (u32(bytes, 16) != 0x4E4F534Au) fail(file, "chunk 0", "the first chunk is not JSON");
-    if (chunk > bytes.size() - 20)
-        fail(file, "chunk 0", "the JSON chunk's " + std::to_string(chunk) + " bytes run past the end of the file");
+    const std::string_view chunk = smd::animation::glb_json_chunk(bytes, file);
     json document;
     try {
         // The reading layer's lexer: bounded nesting and located errors, like every other reader.
-        smd::json::Reader reader(bytes.substr(20, chunk), file);
+        smd::json::Reader reader(chunk, file);
         document = smd::json::build<json>(reader);
         reader.finish();
     } catch (const smd::Error& e) {

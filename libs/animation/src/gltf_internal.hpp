@@ -57,9 +57,6 @@ std::size_t component_count(int type);
 
 [[noreturn]] void fail(const std::string& file, const std::string& where, const std::string& message);
 
-// The GLB header and chunk table checked (glTF 2.0 §4.4); returns the JSON chunk. Throws smd::Error
-// naming the file.
-std::string_view glb_json_chunk(std::string_view bytes, const std::string& file);
 // JSON syntax (line and column), asset version and required extensions, before tinygltf sees it.
 void precheck_json(std::string_view text, const std::string& file, const std::string& where);
 

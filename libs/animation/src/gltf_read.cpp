@@ -257,6 +257,7 @@ std::string_view check_glb(std::string_view bytes, const std::string& file) {
     const Location loc{file, {}, {}, "GLB header"};
     if (bytes.size() < 12)
         throw Error(loc, "truncated: " + std::to_string(bytes.size()) + " bytes, a GLB header needs 12");
+    if (le32(bytes, 0) != glb_magic) throw Error(loc, "not a binary glTF (.glb): no 'glTF' magic");
     const std::uint32_t version = le32(bytes, 4);
     const std::uint32_t length = le32(bytes, 8);
     if (version != 2) throw Error(loc, "GLB version " + std::to_string(version) + " (only 2 is supported)");
@@ -442,7 +443,6 @@ bool fs_write(std::string* err, const std::string&, const std::vector<unsigned c
 } // namespace
 
 namespace gltf {
-std::string_view glb_json_chunk(std::string_view bytes, const std::string& file) { return check_glb(bytes, file); }
 void precheck_json(std::string_view text, const std::string& file, const std::string& where) {
     precheck_json_impl(text, file, where);
 }
@@ -450,6 +450,8 @@ tinygltf::FsCallbacks file_callbacks(FsContext& context) {
     return tinygltf::FsCallbacks{&fs_exists, &fs_expand, &fs_read, &fs_write, &context};
 }
 } // namespace gltf
+
+std::string_view glb_json_chunk(std::string_view bytes, const std::string& file) { return check_glb(bytes, file); }
 
 namespace {
 

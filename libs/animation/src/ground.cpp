@@ -692,7 +692,7 @@ GroundFile read_ground(const std::string& path) {
     if (bytes.empty()) fail(path, "", "empty file");
     if (bytes.size() > std::numeric_limits<unsigned int>::max()) fail(path, "", "too large for a glTF file");
     const bool binary = bytes.size() >= 4 && std::string_view(bytes).substr(0, 4) == "glTF";
-    gltf::precheck_json(binary ? gltf::glb_json_chunk(bytes, path) : std::string_view(bytes), path,
+    gltf::precheck_json(binary ? glb_json_chunk(bytes, path) : std::string_view(bytes), path,
                         binary ? "JSON chunk" : "");
     const std::filesystem::path folder = std::filesystem::path(path).parent_path();
     gltf::FsContext context{folder.empty() ? std::string(".") : folder.string()};

@@ -96,6 +96,13 @@ GltfFile read_gltf(const std::string& path, const GltfReadOptions& options = {})
 // The same from bytes in memory; `source` names them in messages.
 GltfFile parse_gltf(std::string_view bytes, const std::string& source, const GltfReadOptions& options = {});
 
+// The JSON chunk of a binary glTF (.glb), after its container is checked (glTF 2.0 §4.4): the
+// "glTF" magic, version 2, a declared length equal to the bytes', a first chunk of JSON, at most
+// one BIN chunk and second, every chunk inside the file. For readers of a .glb's JSON that do not
+// load it (smd-view); read_gltf checks the same. Throws smd::Error naming `file` and the header
+// or chunk.
+std::string_view glb_json_chunk(std::string_view bytes, const std::string& file);
+
 // --- writing ------------------------------------------------------------------------------------
 
 struct GltfAnimation {
