@@ -56,6 +56,9 @@ set_tests_properties("package: install and build a consumer" PROPERTIES TIMEOUT 
 file(GLOB SMD_RECOGNITION_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/recognition/test_*.cpp)
 add_executable(smd_recognition_tests ${SMD_RECOGNITION_TESTS})
 target_link_libraries(smd_recognition_tests PRIVATE smd_test_main smd::recognition nlohmann_json::nlohmann_json)
+# Tests reach a library's private headers one way: its src/ folder on their include path (the
+# pattern engine's NFA, DFA and parser for the differential test, the approximate matcher).
+target_include_directories(smd_recognition_tests PRIVATE ${PROJECT_SOURCE_DIR}/libs/recognition/src)
 smd_target_warnings(smd_recognition_tests)
 catch_discover_tests(smd_recognition_tests TEST_PREFIX "recognition: " WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
   PROPERTIES SKIP_REGULAR_EXPRESSION "SMD-SKIPPED: ")

@@ -2,7 +2,7 @@
 // dynamic programming over DFA states, checked on the thesis's Jump example (substitution, insertion,
 // deletion), against the "Levenshtein expression" expansion it generalizes, and against a brute
 // force over enumerated words of random short patterns.
-#include "../../libs/recognition/src/approximate.hpp"
+#include "approximate.hpp"
 
 #include <smd/recognition/matcher.hpp>
 #include <smd/recognition/pattern.hpp>

@@ -3,9 +3,9 @@
 // Thompson NFA simulation (of the parsed and of the simplified tree), the subset-construction DFA,
 // the minimized DFA, the DFA of the canonical re-print, and finally Python's `re` run through
 // tests/recognition/re_oracle.py with each token mapped to a letter. All must agree.
-#include "../../libs/recognition/src/dfa.hpp"
-#include "../../libs/recognition/src/nfa.hpp"
-#include "../../libs/recognition/src/pattern_parser.hpp"
+#include "dfa.hpp"
+#include "nfa.hpp"
+#include "pattern_parser.hpp"
 
 #include <smd/recognition/pattern.hpp>
 
