@@ -13,9 +13,9 @@
 
 #include <algorithm>
 #include <atomic>
+#include <exception>
 #include <iterator>
 #include <optional>
-#include <system_error>
 #include <thread>
 #include <vector>
 
@@ -107,12 +107,13 @@ public:
     RowSpeculation(std::string_view text, std::size_t from, double bytes_per_row, const std::string& source) {
         const std::size_t start = boundary_after(text, from);
         if (start == std::string_view::npos) return;
-        m_samples.reserve(static_cast<std::size_t>(static_cast<double>(text.size() - start) / bytes_per_row * 1.02));
         try {
+            m_samples.reserve(static_cast<std::size_t>(static_cast<double>(text.size() - start) / bytes_per_row * 1.02));
             m_thread = std::thread([this, text, start, source] { run(text, start, source); });
             m_start = start;
-        } catch (const std::system_error&) {
-            // No thread to be had: read alone.
+        } catch (const std::exception&) {
+            // No memory or no thread to be had for it: read alone.
+            std::vector<Sample>().swap(m_samples);
         }
     }
     ~RowSpeculation() { cancel(); }
