@@ -8,8 +8,9 @@
 //    installed by scripts/js-deps) and are compiled into the tool at build time (embed.cmake), so
 //    an installed smd-view needs nothing beside it.
 //  - The glb goes into the page as base64, after its container is checked by the glTF reader's
-//    own check (smd::animation::glb_json_chunk) and its JSON chunk parses. The played animation's extras.segments are read here and
-//    passed to the page as data, as are the take's positions (0.1 mm, 0.1 ms) and the action list.
+//    own check (smd::animation::glb_json_chunk) and its JSON chunk parses. The played animation's
+//    extras.segments are read here and passed to the page as data, as are the take's positions
+//    (0.1 mm, 0.1 ms) and the action list.
 //  - Every "<" of the page's JSON data is written \u003c, so no value can close its <script>.
 #include "assets.hpp"
 #include "tool_support.hpp"

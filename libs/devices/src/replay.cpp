@@ -11,9 +11,10 @@
 #include <smd/devices/stream_parser.hpp>
 #include <smd/io.hpp>
 
+#include <smd/internal/json.hpp>
+
 #include <algorithm>
 #include <cerrno>
-#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <string>
@@ -30,19 +31,13 @@ constexpr std::size_t kChunk = 1 << 16;
 constexpr std::size_t kFastBatch = 4096; // at speed 0, per read(), so the recorder stays responsive
 constexpr double kMaxReplaySeconds = 7.0 * 24 * 3600;
 
-std::string shortest(double value) {
-    char text[32];
-    std::snprintf(text, sizeof text, "%g", value);
-    return text;
-}
-
 // The largest sample time a replay at `speed` accepts, and why, for messages ("t = 1e+300 s " + why).
 double max_time(double speed) noexcept {
     return speed == 0.0 ? std::numeric_limits<double>::infinity() : kMaxReplaySeconds * speed;
 }
 std::string max_time_why(double speed) {
     return "would fall due more than 7 days (" + std::to_string(static_cast<long long>(kMaxReplaySeconds)) +
-           " s) after the replay starts" + (speed == 1.0 ? std::string() : " at speed " + shortest(speed));
+           " s) after the replay starts" + (speed == 1.0 ? std::string() : " at speed " + json::number(speed));
 }
 
 double checked_speed(const std::string& spec_text, double speed) {
@@ -132,7 +127,7 @@ private:
             std::size_t i = 0;
             while (!(track.samples[i].t > bound)) ++i;
             throw Error(Location{source, {}, {}, "track '" + track.id + "', sample " + std::to_string(i)},
-                        "t = " + shortest(track.samples[i].t) + " s " + max_time_why(m_speed));
+                        "t = " + json::number(track.samples[i].t) + " s " + max_time_why(m_speed));
         }
     }
 

@@ -12,7 +12,6 @@
 #include <smd/internal/json.hpp>
 
 #include <cmath>
-#include <cstdio>
 #include <utility>
 
 namespace smd::devices {
@@ -117,14 +116,6 @@ void StreamParser::hold(std::string_view part) {
     }
     m_pending.append(part);
 }
-
-namespace {
-std::string format_seconds(double t) {
-    char text[32];
-    std::snprintf(text, sizeof text, "%g", t);
-    return text;
-}
-} // namespace
 
 void StreamParser::limit_times(double max_t, std::string why) {
     m_max_t = max_t;
@@ -314,7 +305,7 @@ void StreamParser::parse_header(std::string_view line) {
 
 void StreamParser::add_record(std::string_view id, double t, const double* p, const double* q,
                               Clock::time_point arrival, std::vector<DeviceSample>& out) {
-    if (t > m_max_t) return reject("record: t = " + format_seconds(t) + " s " + m_max_t_why);
+    if (t > m_max_t) return reject("record: t = " + json::number(t) + " s " + m_max_t_why);
     const double norm = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
     if (!(std::abs(norm - 1.0) <= kQuaternionNormTolerance))
         return reject("record: quaternion norm " + std::to_string(norm) + " is not within 0.05 of 1");

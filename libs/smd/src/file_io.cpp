@@ -154,8 +154,8 @@ FileText::FileText(const std::string& path, std::uint64_t max_bytes) {
         struct stat info {};
         const Descriptor file = open_for_reading(path, info);
         const int fd = file.get();
-        // Small files are read: a mapping costs more than it saves below a few pages.
         if (S_ISREG(info.st_mode) && static_cast<std::uint64_t>(info.st_size) > max_bytes) too_large(path, max_bytes);
+        // Small files are read: a mapping costs more than it saves below a few pages.
         if (S_ISREG(info.st_mode) && info.st_size >= (1 << 16)) {
             const auto size = static_cast<std::size_t>(info.st_size);
             void* map = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);

@@ -17,6 +17,7 @@
 #include <iterator>
 #include <optional>
 #include <thread>
+#include <utility>
 #include <vector>
 
 namespace smd {
@@ -50,12 +51,22 @@ std::string read_string(json::Reader& reader, const std::string& where) {
 // [θ, φ, γ, 0] — and converted when the track is complete; the first row of each length that the
 // orientation could refuse is remembered with its place.
 struct RowShapes {
-    std::optional<std::size_t> first_not_8; // sample index
-    std::size_t not_8_offset = 0;
-    std::size_t not_8_length = 0;
-    std::optional<std::size_t> first_not_7;
-    std::size_t not_7_offset = 0;
-    std::size_t not_7_length = 0;
+    struct FirstOther {
+        std::optional<std::size_t> sample; // the first row whose length is not the one expected
+        std::size_t offset = 0;
+        std::size_t length = 0;
+    };
+    FirstOther not_8, not_7; // for quaternion and euler-zyx rows
+
+    void note(std::size_t sample, std::size_t offset, std::size_t length) {
+        if (length != 8 && !not_8.sample) not_8 = {sample, offset, length};
+        if (length != 7 && !not_7.sample) not_7 = {sample, offset, length};
+    }
+    // Adds what `later` noted on rows that follow, its samples counted from `base`.
+    void merge(const RowShapes& later, std::size_t base) {
+        for (auto [mine, theirs] : {std::pair{&not_8, &later.not_8}, std::pair{&not_7, &later.not_7}})
+            if (!mine->sample && theirs->sample) *mine = {base + *theirs->sample, theirs->offset, theirs->length};
+    }
 };
 
 // The row at the reader's next element, appended to `samples`; `i` is its index in the track (for
@@ -76,16 +87,7 @@ void read_row(json::Reader& reader, std::vector<Sample>& samples, std::size_t i,
                        name + ", sample " + std::to_string(i));
     }
     const std::size_t k = read.count;
-    if (k != 8 && !shapes.first_not_8) {
-        shapes.first_not_8 = i;
-        shapes.not_8_offset = row_start;
-        shapes.not_8_length = k;
-    }
-    if (k != 7 && !shapes.first_not_7) {
-        shapes.first_not_7 = i;
-        shapes.not_7_offset = row_start;
-        shapes.not_7_length = k;
-    }
+    shapes.note(i, row_start, k);
     Sample& s = samples.emplace_back();
     s.t = row[0];
     s.p = glm::dvec3(row[1], row[2], row[3]);
@@ -133,16 +135,7 @@ public:
         m_start = std::string_view::npos;
         m_thread.join();
         if (!m_ok) return false;
-        if (!shapes.first_not_8 && m_shapes.first_not_8) {
-            shapes.first_not_8 = index + *m_shapes.first_not_8;
-            shapes.not_8_offset = m_shapes.not_8_offset;
-            shapes.not_8_length = m_shapes.not_8_length;
-        }
-        if (!shapes.first_not_7 && m_shapes.first_not_7) {
-            shapes.first_not_7 = index + *m_shapes.first_not_7;
-            shapes.not_7_offset = m_shapes.not_7_offset;
-            shapes.not_7_length = m_shapes.not_7_length;
-        }
+        shapes.merge(m_shapes, index);
         samples.insert(samples.end(), m_samples.begin(), m_samples.end());
         g_rows_read_ahead.fetch_add(m_samples.size(), std::memory_order_relaxed);
         std::vector<Sample>().swap(m_samples);
@@ -260,14 +253,13 @@ Track read_track(json::Reader& reader, std::size_t index, std::optional<RowSpecu
         reader.fail_at(orientation_at, "unknown orientation '" + orientation + "' (expected quaternion or euler-zyx)",
                        json::member_where(name(), "orientation"));
     if (!has_samples) reader.fail_at(track_start, "missing member 'samples'", name());
-    const auto& bad = euler ? shapes.first_not_7 : shapes.first_not_8;
-    if (bad) {
-        const std::size_t length = euler ? shapes.not_7_length : shapes.not_8_length;
-        reader.fail_at(euler ? shapes.not_7_offset : shapes.not_8_offset,
+    if (const RowShapes::FirstOther& bad = euler ? shapes.not_7 : shapes.not_8; bad.sample) {
+        const std::size_t length = bad.length;
+        reader.fail_at(bad.offset,
                        std::string("expected a row of ") + (euler ? "7" : "8") + " numbers " +
                            (euler ? "[t, x, y, z, theta, phi, gamma]" : "[t, x, y, z, qw, qx, qy, qz]") + ", got " +
                            std::to_string(length) + " values",
-                       name() + ", sample " + std::to_string(*bad));
+                       name() + ", sample " + std::to_string(*bad.sample));
     }
     if (euler)
         for (Sample& s : track.samples)
