@@ -5,8 +5,11 @@ target_link_libraries(smd_tool_support PUBLIC smd::smd CLI11::CLI11)
 target_compile_definitions(smd_tool_support PRIVATE SMD_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 smd_target_warnings(smd_tool_support)
 
+# A tool is its folder's .cpp files: main.cpp (the CLI wiring) and, where a tool has subcommands or
+# a page to build, one file for each.
 function(smd_add_tool name)
-  add_executable(${name} ${name}/main.cpp)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
+  add_executable(${name} ${sources})
   target_link_libraries(${name} PRIVATE smd_tool_support ${ARGN})
   target_compile_definitions(${name} PRIVATE SMD_VERSION="${PROJECT_VERSION}")
   smd_target_warnings(${name})
@@ -21,7 +24,7 @@ smd_add_tool(smd-learn smd::recognition)
 smd_add_tool(smd-stylize smd::animation)
 smd_add_tool(smd-extract smd::animation)
 smd_add_tool(smd-character smd::animation)
-smd_add_tool(smd-transfer smd::animation smd::recognition smd::laban nlohmann_json::nlohmann_json)
+smd_add_tool(smd-transfer smd::animation smd::recognition smd::laban)
 smd_add_tool(smd-laban smd::laban nlohmann_json::nlohmann_json)
 smd_add_tool(smd-record smd::devices)
 include(smd-view/assets.cmake) # three.js and the page, embedded at build time: sets SMD_VIEW_ASSETS

@@ -79,7 +79,7 @@ a::GltfOutput output_of(const Fixture& f, const a::Sequence& sequence) {
     gltf.always_scene = true;
     a::GltfOutputCharacter character = a::output_character(f.clips.character);
     character.placement = f.clips.rig.placement;
-    character.animations.push_back({sequence.clip, a::sequence_extras_json(sequence)});
+    character.animations.push_back({sequence.clip, a::segments_extras_json(sequence.segments)});
     gltf.characters.push_back(std::move(character));
     return gltf;
 }

@@ -159,7 +159,7 @@ TEST_CASE("an action list gets an effort on every segment but Idle and unknown o
     ActionList missing = list;
     missing.tracks[0].id = "nobody";
     CHECK_THAT(test::error_of([&] { classify_actions(model, take, missing); }),
-               Catch::Contains("track 'nobody'") && Catch::Contains("no such track"));
+               Catch::Contains("track 'nobody'") && Catch::Contains("is not a track of the take"));
     ActionList outside = list;
     outside.tracks[0].actions[1].last = g.track.size() + 5;
     CHECK_THAT(test::error_of([&] { classify_actions(model, take, outside); }),

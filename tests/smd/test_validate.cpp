@@ -1,5 +1,6 @@
 // validate_take (validate.hpp): every class of bad take is rejected with the source, the track and
 // the sample named; near-unit quaternions are normalized, unit ones kept bit for bit.
+// validate_actions: a list that does not fit its take is rejected naming the file, track and segment.
 #include <smd/rotation.hpp>
 #include <smd/validate.hpp>
 
@@ -141,4 +142,45 @@ TEST_CASE("validation errors are smd::Error with a structured location") {
         CHECK(e.location().where == "track 'left', sample 4");
         CHECK(e.message() == "non-finite value");
     }
+}
+
+namespace {
+
+smd::ActionSegment action_segment(const char* action, std::size_t first, std::size_t last) {
+    smd::ActionSegment s;
+    s.action = action;
+    s.first = first;
+    s.last = last;
+    return s;
+}
+
+} // namespace
+
+TEST_CASE("validate_actions accepts lists that fit the take and names what does not", "[validate]") {
+    const smd::Take take = two_track_take(); // 20 samples a track
+    smd::ActionList list;
+    list.tracks.push_back({"left", {action_segment("Idle", 0, 9), action_segment("Walk", 9, 19)}, {}});
+    list.tracks.push_back({"right", {}, {}});
+    CHECK_NOTHROW(smd::validate_actions(list, take, "a.actions.json"));
+    CHECK_NOTHROW(smd::validate_actions(smd::ActionList{}, take, "a.actions.json"));
+
+    smd::ActionList missing = list;
+    missing.tracks[1].id = "villain";
+    CHECK(smd::test::error_of([&] { smd::validate_actions(missing, take, "a.actions.json", "take.smd.json"); }) ==
+          "a.actions.json: track 'villain': is not a track of take.smd.json");
+
+    smd::ActionList outside = list;
+    outside.tracks[0].actions[1].last = 20;
+    CHECK(smd::test::error_of([&] { smd::validate_actions(outside, take, "a.actions.json"); }) ==
+          "a.actions.json: track 'left', segment 2 ('Walk'): covers samples 9–20, outside the track's 20 samples");
+
+    smd::ActionList reversed = list;
+    reversed.tracks[0].actions[0].first = 12;
+    CHECK_THAT(smd::test::error_of([&] { smd::validate_actions(reversed, take, "a.actions.json"); }),
+               Contains("segment 1 ('Idle'): covers samples 12–9, which end before they start"));
+
+    smd::ActionList overlapping = list;
+    overlapping.tracks[0].actions[1].first = 5;
+    CHECK_THAT(smd::test::error_of([&] { smd::validate_actions(overlapping, take, ""); }),
+               Contains("track 'left', segment 2 ('Walk'): starts at sample 5, before the previous segment ends at 9"));
 }

@@ -11,7 +11,20 @@
 #include <iostream>
 #include <vector>
 
+#include <unistd.h>
+
 namespace smd::tools {
+
+bool progress_wanted(bool quiet) { return !quiet && isatty(STDERR_FILENO) != 0; }
+
+Stopwatch::Stopwatch(std::string tool, bool on)
+    : m_tool(std::move(tool)), m_on(on), m_started(std::chrono::steady_clock::now()) {}
+
+void Stopwatch::stamp(const std::string& what) const {
+    if (!m_on) return;
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - m_started).count();
+    std::cerr << m_tool << ": " << what << " (" << ms << " ms)\n";
+}
 
 void add_common_flags(CLI::App& app, const std::string& version) {
     app.set_version_flag("--version", app.get_name() + " " + version);

@@ -6,6 +6,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <chrono>
 #include <functional>
 #include <string>
 
@@ -27,21 +28,21 @@ int run(CLI::App& app, int argc, char** argv, const std::function<int()>& body);
 // from. Throws smd::Error naming the places looked in when none has it.
 std::string bundled_data(const std::string& relative);
 
-// Runs `work`; an smd::Error it throws without a file is thrown again naming `file`, for library
-// calls that check a document they did not read themselves (a script's actions against a library).
-template <class Work>
-auto within_file(const std::string& file, Work&& work) -> decltype(work());
+using smd::within_file;
 
-template <class Work>
-auto within_file(const std::string& file, Work&& work) -> decltype(work()) {
-    try {
-        return work();
-    } catch (const smd::Error& e) {
-        if (!e.location().file.empty()) throw;
-        smd::Location location = e.location();
-        location.file = file;
-        throw smd::Error(location, e.message());
-    }
-}
+// True when progress belongs on stderr: not --quiet, and stderr is a terminal (not a log or a pipe).
+bool progress_wanted(bool quiet);
+
+// Prints "<tool>: <what> (<ms since construction> ms)" on stderr at each stamp, when `on`.
+class Stopwatch {
+public:
+    Stopwatch(std::string tool, bool on);
+    void stamp(const std::string& what) const;
+
+private:
+    std::string m_tool;
+    bool m_on;
+    std::chrono::steady_clock::time_point m_started;
+};
 
 } // namespace smd::tools

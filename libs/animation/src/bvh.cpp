@@ -28,6 +28,8 @@
 //    default_bvh_layout in bvh.hpp.
 // The hierarchy is parsed with an explicit stack, never recursion, so deep files cannot overflow it.
 
+#include "unique_name.hpp"
+
 #include <smd/animation/bvh.hpp>
 #include <smd/animation/pose.hpp>
 #include <smd/error.hpp>
@@ -44,8 +46,8 @@
 #include <filesystem>
 #include <limits>
 #include <numbers>
+#include <set>
 #include <unordered_map>
-#include <unordered_set>
 
 namespace smd::animation {
 
@@ -567,18 +569,12 @@ BvhDocument parse_bvh(std::string_view text, const std::string& source, const Bv
     doc.scale = options.scale ? *options.scale : guess_bvh_scale(extent_of(joints));
 
     // End Site names, after every real joint name is known.
-    std::unordered_set<std::string> used;
+    std::set<std::string> used;
     for (const ParsedJoint& joint : joints)
         if (!joint.layout.end_site) used.insert(joint.name);
-    for (ParsedJoint& joint : joints) {
-        if (!joint.layout.end_site) continue;
-        const std::string base = joints[static_cast<std::size_t>(joint.parent)].name + "_End";
-        std::string name = base;
-        for (std::size_t k = 2; used.count(name) != 0; ++k)
-            name = base + "_" + std::to_string(k);
-        used.insert(name);
-        joint.name = name;
-    }
+    for (ParsedJoint& joint : joints)
+        if (joint.layout.end_site)
+            joint.name = unique_name(joints[static_cast<std::size_t>(joint.parent)].name + "_End", used);
 
     const std::string stem = stem_of(source);
     doc.skeleton.name = stem;

@@ -24,6 +24,7 @@
 //  - The placement node write_glb puts above each character (extras {"smd":"character"}) is not a
 //    joint when read back: it gives the character's name and placement.
 #include "gltf_internal.hpp"
+#include "unique_name.hpp"
 
 #include <smd/animation/pose.hpp>
 #include <smd/io.hpp>
@@ -640,12 +641,8 @@ std::vector<std::string> unique_names(const tinygltf::Model& model, const std::v
         for (std::size_t i = 0; i < n; ++i) {
             const bool joints_pass = pass == 0;
             if (bool(is_joint[i]) != joints_pass || !names[i].empty()) continue;
-            const std::string base = model.nodes[i].name.empty() ? "node_" + std::to_string(i) : model.nodes[i].name;
-            std::string candidate = base;
-            for (int k = 2; taken.count(candidate) > 0; ++k)
-                candidate = base + "_" + std::to_string(k);
-            taken.insert(candidate);
-            names[i] = candidate;
+            names[i] = unique_name(model.nodes[i].name.empty() ? "node_" + std::to_string(i) : model.nodes[i].name,
+                                   taken);
         }
     return names;
 }
@@ -871,12 +868,8 @@ struct Reader {
                 name = model.skins[std::size_t(ch.skins.front())].name;
             else
                 name = stem + "_" + std::to_string(c + 1);
-            std::string candidate = name;
-            for (int k = 2; taken.count(candidate) > 0; ++k)
-                candidate = name + "_" + std::to_string(k);
-            taken.insert(candidate);
-            ch.name = candidate;
-            skeletons[c].name = candidate;
+            ch.name = unique_name(name, taken);
+            skeletons[c].name = ch.name;
         }
     }
 
@@ -969,11 +962,7 @@ struct Reader {
             for (std::size_t c = 0; c < doc.characters.size(); ++c) {
                 RawClip& clip = clips[c];
                 if (clip.tracks.empty() && clip.weights.empty()) continue;
-                std::string candidate = name;
-                for (int k = 2; clip_names[c].count(candidate) > 0; ++k)
-                    candidate = name + "_" + std::to_string(k);
-                clip_names[c].insert(candidate);
-                clip.name = candidate;
+                clip.name = unique_name(name, clip_names[c]);
                 try {
                     clip.validate(skeletons[c]);
                 } catch (const Error& e) {

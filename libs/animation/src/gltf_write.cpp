@@ -27,6 +27,7 @@
 //    indices inside material extensions stay right after offsetting), and only the meshes, skins
 //    and accessors the carried nodes use. Lights, cameras and KHR_materials_variants are dropped.
 #include "gltf_internal.hpp"
+#include "unique_name.hpp"
 
 #include <smd/io.hpp>
 
@@ -199,16 +200,6 @@ int add_integers(Model& model, Bin& bin, const std::vector<T>& values, std::size
     }
     const int view = bin.view(model, values.data(), values.size() * sizeof(T), target);
     return add_accessor(model, view, component_type, type, count, normalized, std::move(lo), std::move(hi));
-}
-
-// --- names ----------------------------------------------------------------------------------------
-
-std::string unique(const std::string& base, std::set<std::string>& taken) {
-    std::string candidate = base;
-    for (int k = 2; taken.count(candidate) > 0; ++k)
-        candidate = base + "_" + std::to_string(k);
-    taken.insert(candidate);
-    return candidate;
 }
 
 // --- weights ----------------------------------------------------------------------------------------
@@ -498,7 +489,7 @@ private:
             CharacterPlan p;
             std::string base = ch.name;
             if (base.empty()) base = ch.skeleton.name.empty() ? "character_" + std::to_string(c + 1) : ch.skeleton.name;
-            p.name = unique(base, character_names);
+            p.name = unique_name(base, character_names);
             PlannedNode root;
             root.name = p.name;
             root.placement = true;
@@ -519,15 +510,15 @@ private:
             for (PlannedNode& n : m_plans[c].nodes) {
                 if (n.placement) continue;
                 if (users[n.name].size() > 1) n.name = m_plans[c].name + "_" + n.name;
-                n.name = unique(n.name, taken);
+                n.name = unique_name(n.name, taken);
             }
         for (std::size_t p = 0; p < m_output.polylines.size(); ++p) {
             const std::string& name = m_output.polylines[p].name;
-            m_polyline_names.push_back(unique(name.empty() ? "polyline_" + std::to_string(p + 1) : name, taken));
+            m_polyline_names.push_back(unique_name(name.empty() ? "polyline_" + std::to_string(p + 1) : name, taken));
         }
         for (std::size_t p = 0; p < m_output.surfaces.size(); ++p) {
             const std::string& name = m_output.surfaces[p].name;
-            m_surface_names.push_back(unique(name.empty() ? "surface_" + std::to_string(p + 1) : name, taken));
+            m_surface_names.push_back(unique_name(name.empty() ? "surface_" + std::to_string(p + 1) : name, taken));
         }
         int next = 0;
         for (CharacterPlan& p : m_plans) {
@@ -623,7 +614,7 @@ private:
         for (std::size_t c = 0; c < m_plans.size(); ++c)
             for (std::string base : bases[c]) {
                 if (users[base].size() > 1 || (scene && base == "scene")) base = m_plans[c].name + "_" + base;
-                m_plans[c].animation_names.push_back(unique(base, taken));
+                m_plans[c].animation_names.push_back(unique_name(base, taken));
             }
     }
 

@@ -5,7 +5,6 @@
 
 #include <glm/gtc/quaternion.hpp>
 #include <glm/mat4x4.hpp>
-#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -222,7 +221,12 @@ Sequence transfer_sequence(const Track& track, std::span<const ActionSegment> gi
         const ActionClip& c = *resolved[k];
         const double o0 = k == 0 ? out.start_time : track.samples[a.first].t;
         const double o1 = k + 1 < actions.size() ? track.samples[actions[k + 1].first].t : take_end;
-        SequenceSegment seg{a.action, c.clip_name, o0 - out.start_time, o1 - out.start_time, a.effort, 1, 1.0};
+        SegmentRecord seg;
+        seg.action = a.action;
+        seg.clip = c.clip_name;
+        seg.t0 = o0 - out.start_time;
+        seg.t1 = o1 - out.start_time;
+        seg.effort = a.effort;
         const auto [clip, stages] = stylized_clip(c, a.effort);
         Piece base;
         base.action = &c;
@@ -476,31 +480,6 @@ Sequence transfer_sequence(const Track& track, std::span<const ActionSegment> gi
     }
     out.trajectory = std::move(trajectory);
     return out;
-}
-
-std::string sequence_extras_json(const Sequence& sequence) {
-    nlohmann::ordered_json j;
-    nlohmann::ordered_json segments = nlohmann::ordered_json::array();
-    for (const SequenceSegment& s : sequence.segments) {
-        nlohmann::ordered_json e;
-        e["action"] = s.action;
-        e["clip"] = s.clip;
-        e["t0"] = s.t0;
-        e["t1"] = s.t1;
-        if (s.effort && !s.effort->neutral()) {
-            nlohmann::ordered_json effort = nlohmann::ordered_json::object();
-            if (s.effort->space) effort["space"] = *s.effort->space;
-            if (s.effort->time) effort["time"] = *s.effort->time;
-            if (s.effort->weight) effort["weight"] = *s.effort->weight;
-            if (s.effort->flow) effort["flow"] = *s.effort->flow;
-            e["effort"] = effort;
-        }
-        if (s.cycles != 1) e["cycles"] = s.cycles;
-        if (s.last_cycle_fraction < 1.0) e["last_cycle_fraction"] = s.last_cycle_fraction;
-        segments.push_back(e);
-    }
-    j["segments"] = segments;
-    return j.dump();
 }
 
 } // namespace smd::animation

@@ -6,6 +6,7 @@
 
 #include <smd/error.hpp>
 #include <smd/io.hpp>
+#include <smd/validate.hpp>
 
 #include "hmm_classifier_json.hpp"
 #include "naive_bayes_json.hpp"
@@ -103,14 +104,11 @@ Effort classify_segment(const LabanModel& model, const Track& track, std::size_t
 
 ClassifyReport classify_actions(const LabanModel& model, const Take& take, ActionList& actions,
                                 const ClassifyOptions& options) {
+    validate_actions(actions, take, {});
     ClassifyReport report;
     for (TrackActions& ta : actions.tracks) {
-        const auto it = std::find_if(take.tracks.begin(), take.tracks.end(),
-                                     [&](const Track& t) { return t.id == ta.id; });
-        if (it == take.tracks.end())
-            throw Error(Location{{}, {}, {}, "track '" + ta.id + "'"}, "the take has no such track");
-        for (std::size_t k = 0; k < ta.actions.size(); ++k) {
-            ActionSegment& s = ta.actions[k];
+        const Track& track = *take.find(ta.id);
+        for (ActionSegment& s : ta.actions) {
             const bool skip = options.skip_actions.count(s.action) > 0 ||
                               (options.skip_unknown && s.match == MatchKind::Unknown) ||
                               (!options.overwrite && s.effort.has_value()) || s.last <= s.first;
@@ -118,12 +116,7 @@ ClassifyReport classify_actions(const LabanModel& model, const Take& take, Actio
                 ++report.skipped;
                 continue;
             }
-            if (s.last >= it->size())
-                throw Error(Location{{}, {}, {}, "track '" + ta.id + "', segment " + std::to_string(k + 1) + " ('" +
-                                                     s.action + "')"},
-                            "samples [" + std::to_string(s.first) + ", " + std::to_string(s.last) +
-                                "] are outside the track's " + std::to_string(it->size()));
-            Effort e = classify_segment(model, *it, s.first, s.last);
+            Effort e = classify_segment(model, track, s.first, s.last);
             if (!options.space) e.space.reset();
             s.effort = e;
             ++report.classified;

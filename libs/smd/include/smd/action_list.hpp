@@ -58,4 +58,7 @@ struct ActionList {
 
 const char* to_string(MatchKind kind) noexcept;
 
+// The action name of segments no action explains (match "unknown").
+inline constexpr const char* kUnknownAction = "unknown";
+
 } // namespace smd

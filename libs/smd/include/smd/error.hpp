@@ -41,4 +41,18 @@ std::string format_location(const Location& location);
 // in `source`. For the JSON readers' syntax errors.
 Location text_location(const std::string& source, std::string_view text, std::size_t offset);
 
+// Runs `work`; an Error it throws without a file is thrown again naming `file`, for calls that check
+// a document they did not read themselves (a script's actions against a library, a list against a take).
+template <class Work>
+auto within_file(const std::string& file, Work&& work) -> decltype(work()) {
+    try {
+        return work();
+    } catch (const Error& e) {
+        if (!e.location().file.empty()) throw;
+        Location location = e.location();
+        location.file = file;
+        throw Error(location, e.message());
+    }
+}
+
 } // namespace smd

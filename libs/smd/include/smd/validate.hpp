@@ -1,6 +1,7 @@
 #pragma once
 // Validation of takes (DESIGN §3, §4): every reader calls it; code that builds a Take by hand may too.
 
+#include <smd/action_list.hpp>
 #include <smd/error.hpp>
 #include <smd/take.hpp>
 
@@ -21,5 +22,13 @@ struct ValidateOptions {
 // non-finite values, zero or far-from-unit quaternions, non-increasing time, empty tracks,
 // duplicate or empty track ids, a non-positive or non-finite rate, a take without tracks.
 void validate_take(Take& take, const std::string& source, const ValidateOptions& options = {});
+
+// Checks an action list against the take it describes, for everything that plays or reads segments
+// (transfer, viewer, Laban classification): every track it names is a track of the take, and each
+// track's segments cover samples inside their track (first <= last < size), in order (a segment may
+// start on the sample where the one before ends). Throws Error naming `source` (the list's file; ""
+// = none), the track and the segment counted from 1; `take_name` names the take in the message.
+void validate_actions(const ActionList& actions, const Take& take, const std::string& source,
+                      const std::string& take_name = "the take");
 
 } // namespace smd

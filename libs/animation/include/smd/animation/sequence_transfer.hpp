@@ -32,6 +32,7 @@
 #include <smd/animation/laban_modifiers.hpp>
 #include <smd/animation/operators.hpp>
 #include <smd/animation/partition.hpp>
+#include <smd/animation/segment_extras.hpp>
 #include <smd/animation/skeleton.hpp>
 #include <smd/animation/trajectory_transfer.hpp>
 #include <smd/animation/transitions.hpp>
@@ -83,15 +84,6 @@ struct SequenceParams {
     double enforce_min_distance = 0.15;
 };
 
-struct SequenceSegment {
-    std::string action;
-    std::string clip;
-    double t0 = 0.0, t1 = 0.0; // output seconds (0 = the track's first sample)
-    std::optional<Effort> effort;
-    std::size_t cycles = 1;           // pieces the segment was cut into (cyclic actions)
-    double last_cycle_fraction = 1.0; // motion scale of the last one
-};
-
 struct SequenceTransition {
     std::size_t segment = 0; // the transition from this segment to the next
     Transition transition;
@@ -100,7 +92,7 @@ struct SequenceTransition {
 struct Sequence {
     Clip clip;               // the character's animation, frames over [0, track duration]
     double start_time = 0.0; // take time of output time 0
-    std::vector<SequenceSegment> segments;
+    std::vector<SegmentRecord> segments; // t0, t1: output seconds (0 = the track's first sample)
     std::vector<SequenceTransition> transitions;
     TransferredTrajectory trajectory; // per take sample
     std::vector<glm::dvec3> root_path; // the root's ground point per output frame (debug curve)
@@ -113,9 +105,5 @@ struct Sequence {
 Sequence transfer_sequence(const Track& track, std::span<const ActionSegment> actions,
                            const std::map<std::string, ActionClip>& clips, const SequenceCharacter& character,
                            const Ground& ground, const SequenceParams& params = {});
-
-// The smd-actions/1-style `extras` of the character's animation: {"segments":[{"action","clip",
-// "t0","t1","effort"?}], "transitions":[...]} (DESIGN §4).
-std::string sequence_extras_json(const Sequence& sequence);
 
 } // namespace smd::animation

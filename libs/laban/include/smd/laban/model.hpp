@@ -63,8 +63,7 @@ struct ClassifyReport {
     std::size_t classified = 0, skipped = 0;
 };
 // Writes `effort` into every segment of `actions` (whose tracks are found in `take` by id). Throws
-// smd::Error naming the track and the segment for a track missing from the take or a segment range
-// outside its track.
+// smd::Error naming the track and the segment when the list does not fit the take (validate_actions).
 ClassifyReport classify_actions(const LabanModel& model, const Take& take, ActionList& actions,
                                 const ClassifyOptions& options = {});
 

@@ -124,7 +124,7 @@ struct MatchedSegment {
 bool operator==(const MatchedSegment& a, const MatchedSegment& b) noexcept;
 
 // Name given to segments no action explains.
-inline constexpr const char* kUnknownAction = "unknown";
+using smd::kUnknownAction;
 
 // Rules, in order, from the current start token s:
 //  1. Exact: the longest nonempty prefix from s accepted by some action's DFA; ties → library order.

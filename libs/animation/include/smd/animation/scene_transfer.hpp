@@ -1,0 +1,48 @@
+#pragma once
+// The main job as one call (thesis ch. 5): a take and its action list become a scene in which every
+// track with actions is a character playing them along the doodle's ground-projected path, ready for
+// write_glb. `smd-transfer` parses its options, loads the inputs and calls transfer_scene.
+
+#include <smd/action_list.hpp>
+#include <smd/animation/action_clips.hpp>
+#include <smd/animation/gltf.hpp>
+#include <smd/animation/ground.hpp>
+#include <smd/animation/sequence_transfer.hpp>
+#include <smd/take.hpp>
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace smd::animation {
+
+struct SceneParams {
+    SequenceParams sequence;
+    std::string take_name;      // the take as the user named it: in the scene's extras and in errors
+    std::string actions_source; // the action list's file (or what it came from), in errors
+    bool debug_curves = false;  // also each track's doodle and transferred root path as line strips
+    // Called after each track is transferred, with its id (progress output); may be empty.
+    std::function<void(const std::string& track)> on_track;
+};
+
+struct Scene {
+    GltfOutput gltf; // characters in take order, the `scene` animation, the ground's surface
+    std::vector<std::string> warnings;
+};
+
+// The ground a take is transferred onto: `file`'s ground, or the plane y = 0 (with a warning) when
+// the doodle overhangs it nowhere; a warning counts the samples outside it, which keep the last
+// height. `ground_name` names the file in the warnings, which `warnings` receives.
+Ground ground_for_take(GroundFile file, const Take& take, const std::string& ground_name,
+                       std::vector<std::string>& warnings);
+
+// Checks the list against the take (validate_actions) and the library (every action has a clip;
+// "unknown" segments play Idle, with a warning), then transfers each track with actions
+// (transfer_sequence) to a character named after the track (`track.character` when set, made
+// unique). Tracks without actions are not animated, with a warning. The scene's extras name the take
+// and list every segment with its character (segment_extras.hpp). Throws Error naming the file and
+// the segment for a list that does not fit, and when no track has actions.
+Scene transfer_scene(const Take& take, const ActionList& actions, const ActionClipSet& clips, const Ground& ground,
+                     const SceneParams& params);
+
+} // namespace smd::animation

@@ -1,0 +1,41 @@
+#pragma once
+// The `extras.segments` contract of a transferred scene (docs/formats.md, "Transferred scene"): what
+// each character's animation, and the `scene` animation, record of the action segments they play, so
+// that a viewer can draw the timeline. One encoder and one decoder of it.
+
+#include <smd/effort.hpp>
+#include <smd/error.hpp>
+
+#include <cstddef>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace smd::animation {
+
+// One played segment. Written as {"action", "clip", "t0", "t1", "effort"?, "cycles"?,
+// "last_cycle_fraction"?, "character"?}; members at their default are left out.
+struct SegmentRecord {
+    std::string action;
+    std::string clip;                 // the animation played for it ("" = not recorded)
+    double t0 = 0.0, t1 = 0.0;        // output seconds
+    std::optional<Effort> effort;     // absent or neutral = not written
+    std::size_t cycles = 1;           // pieces the segment was cut into (cyclic actions)
+    double last_cycle_fraction = 1.0; // motion scale of the last one
+    std::string character;            // the scene's list only: the character node that plays it
+
+    friend bool operator==(const SegmentRecord&, const SegmentRecord&) = default;
+};
+
+// {"take"?: take, "segments": [...]} as compact JSON (`take` empty = left out).
+std::string segments_extras_json(std::span<const SegmentRecord> segments, const std::string& take = {});
+
+// The segments of an animation's extras (a JSON object's text; "" = none): an empty list when it
+// has no "segments". Throws Error at `where` ("animation 'scene'") of `file` when a segment lacks an
+// action name or finite t0 <= t1, or an effort value, cycles or fraction is not a finite number.
+// Unknown members are ignored (extras belong to whoever writes them).
+std::vector<SegmentRecord> read_segments_extras(const std::string& extras_json, const std::string& file,
+                                                const std::string& where);
+
+} // namespace smd::animation

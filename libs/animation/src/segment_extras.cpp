@@ -1,0 +1,98 @@
+// The `extras.segments` contract of a transferred scene: its one encoder and one decoder.
+#include <smd/animation/segment_extras.hpp>
+
+#include <smd/internal/json.hpp>
+
+#include <cmath>
+
+namespace smd::animation {
+
+namespace {
+
+using smd::json::Json;
+
+Json effort_json(const Effort& effort) {
+    Json out = Json::object();
+    if (effort.space) out["space"] = *effort.space;
+    if (effort.time) out["time"] = *effort.time;
+    if (effort.weight) out["weight"] = *effort.weight;
+    if (effort.flow) out["flow"] = *effort.flow;
+    return out;
+}
+
+std::optional<double> effort_value(const Json& effort, const char* key, const json::Context& ctx,
+                                   const std::string& where) {
+    const Json* value = json::find(effort, key);
+    if (!value) return std::nullopt;
+    return json::get_finite(*value, ctx, json::member_where(where, key));
+}
+
+} // namespace
+
+std::string segments_extras_json(std::span<const SegmentRecord> segments, const std::string& take) {
+    Json out = Json::object();
+    if (!take.empty()) out["take"] = take;
+    Json list = Json::array();
+    for (const SegmentRecord& s : segments) {
+        Json e = Json::object();
+        e["action"] = s.action;
+        if (!s.clip.empty()) e["clip"] = s.clip;
+        e["t0"] = s.t0;
+        e["t1"] = s.t1;
+        if (s.effort && !s.effort->neutral()) e["effort"] = effort_json(*s.effort);
+        if (s.cycles != 1) e["cycles"] = s.cycles;
+        if (s.last_cycle_fraction < 1.0) e["last_cycle_fraction"] = s.last_cycle_fraction;
+        if (!s.character.empty()) e["character"] = s.character;
+        list.push_back(std::move(e));
+    }
+    out["segments"] = std::move(list);
+    return out.dump();
+}
+
+std::vector<SegmentRecord> read_segments_extras(const std::string& extras_json, const std::string& file,
+                                                const std::string& where) {
+    std::vector<SegmentRecord> out;
+    if (extras_json.empty()) return out;
+    const json::Context ctx(file);
+    const Json extras = json::parse_document(extras_json, file);
+    if (!extras.is_object()) return out;
+    const Json* segments = json::find(extras, "segments");
+    if (!segments) return out;
+    if (!segments->is_array()) ctx.fail(where + ", extras.segments", "is not an array");
+    for (std::size_t k = 0; k < segments->size(); ++k) {
+        const Json& s = (*segments)[k];
+        const std::string at = where + ", extras.segments[" + std::to_string(k) + "]";
+        SegmentRecord record;
+        const Json* action = s.is_object() ? json::find(s, "action") : nullptr;
+        if (!action || !action->is_string()) ctx.fail(at, "needs an 'action' name");
+        record.action = action->get<std::string>();
+        for (const char* key : {"t0", "t1"}) {
+            const Json* t = json::find(s, key);
+            if (!t || !t->is_number() || !std::isfinite(t->get<double>()))
+                ctx.fail(at, std::string("needs a finite number '") + key + "'");
+        }
+        record.t0 = json::find(s, "t0")->get<double>();
+        record.t1 = json::find(s, "t1")->get<double>();
+        if (record.t1 < record.t0) ctx.fail(at, "ends (t1) before it starts (t0)");
+        record.clip = json::optional_string(s, "clip", ctx, at);
+        record.character = json::optional_string(s, "character", ctx, at);
+        if (const Json* effort = json::find(s, "effort")) {
+            const std::string effort_at = json::member_where(at, "effort");
+            json::expect_object(*effort, ctx, effort_at);
+            Effort e;
+            e.space = effort_value(*effort, "space", ctx, effort_at);
+            e.time = effort_value(*effort, "time", ctx, effort_at);
+            e.weight = effort_value(*effort, "weight", ctx, effort_at);
+            e.flow = effort_value(*effort, "flow", ctx, effort_at);
+            record.effort = e;
+        }
+        if (const Json* cycles = json::find(s, "cycles"))
+            record.cycles = json::get_index(*cycles, ctx, at + ", cycles");
+        if (const Json* fraction = json::find(s, "last_cycle_fraction"))
+            record.last_cycle_fraction = json::get_finite(*fraction, ctx, at + ", last_cycle_fraction");
+        out.push_back(std::move(record));
+    }
+    return out;
+}
+
+} // namespace smd::animation

@@ -1,0 +1,207 @@
+// The main job as one call (scene_transfer.hpp) and the extras.segments contract
+// (segment_extras.hpp): encode → decode round trips and located decoding errors; transfer_scene
+// plays each track with actions exactly as transfer_sequence does, names characters after their
+// tracks (unique), records every segment with its character in the scene's extras, plays unknown
+// segments as Idle with a warning, and refuses lists that do not fit; ground_for_take falls back to
+// the plane for a ground the doodle does not overhang.
+#include <smd/animation/scene_transfer.hpp>
+#include <smd/animation/segment_extras.hpp>
+#include <smd/io.hpp>
+
+#include "test_support.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+
+using namespace smd::animation;
+using Catch::Matchers::Contains;
+
+namespace {
+
+std::string library_path() {
+    return (std::filesystem::path(SMD_TEST_DATA_DIR) / ".." / ".." / "data" / "actions" / "default.library.json")
+        .lexically_normal()
+        .string();
+}
+
+const ActionClipSet& mannequin_clips() {
+    static const ActionClipSet set = [] {
+        const smd::Library library = smd::read_library(library_path());
+        return load_action_clips(library, library_path());
+    }();
+    return set;
+}
+
+// 1 s still, then 2 m along +X in 2 s, then 1 s still, at 60 Hz from `start` seconds, offset by `at`.
+smd::Track walker(const std::string& id, glm::dvec3 at, double start) {
+    smd::Track t;
+    t.id = id;
+    for (int i = 0; i < 240; ++i) {
+        const double s = i < 60 ? 0.0 : i < 180 ? (i - 60) / 120.0 : 1.0;
+        t.samples.push_back({start + i / 60.0, at + glm::dvec3(2.0 * s, 1.0, 0.0), glm::dquat(1, 0, 0, 0)});
+    }
+    return t;
+}
+
+smd::ActionSegment segment(const std::string& action, std::size_t first, std::size_t last, const smd::Track& track) {
+    smd::ActionSegment s;
+    s.action = action;
+    s.first = first;
+    s.last = last;
+    s.t0 = track.samples[first].t;
+    s.t1 = track.samples[last].t;
+    return s;
+}
+
+smd::TrackActions idle_walk_idle(const smd::Track& track) {
+    return {track.id,
+            {segment("Idle", 0, 60, track), segment("Walk", 60, 180, track), segment("Idle", 180, 239, track)},
+            {}};
+}
+
+SceneParams scene_params() {
+    SceneParams p;
+    p.take_name = "two.smd.json";
+    p.actions_source = "two.actions.json";
+    return p;
+}
+
+} // namespace
+
+TEST_CASE("extras.segments round-trips through its encoder and decoder", "[scene]") {
+    SegmentRecord walk;
+    walk.action = "Walk";
+    walk.clip = "walk";
+    walk.t0 = 0.25;
+    walk.t1 = 2.0;
+    walk.effort = smd::Effort{std::nullopt, 0.5, -1.0, std::nullopt};
+    walk.cycles = 3;
+    walk.last_cycle_fraction = 0.4;
+    walk.character = "left";
+    SegmentRecord idle;
+    idle.action = "Idle";
+    idle.clip = "idle";
+    idle.t0 = 2.0;
+    idle.t1 = 3.5;
+    const std::vector<SegmentRecord> records{walk, idle};
+    const std::string text = segments_extras_json(records, "take.smd.json");
+    CHECK(read_segments_extras(text, "f.glb", "animation 'scene'") == records);
+    // Defaults are left out; the take comes first.
+    CHECK(segments_extras_json(std::vector<SegmentRecord>{idle}, "t") ==
+          R"({"take":"t","segments":[{"action":"Idle","clip":"idle","t0":2.0,"t1":3.5}]})");
+    CHECK(segments_extras_json({}) == R"({"segments":[]})");
+    CHECK(read_segments_extras("", "f.glb", "animation 'a'").empty());
+    CHECK(read_segments_extras(R"({"other":1})", "f.glb", "animation 'a'").empty());
+}
+
+TEST_CASE("extras.segments decoding names the file, the animation and the segment", "[scene]") {
+    auto error = [](const std::string& text) {
+        return smd::test::error_of([&] { read_segments_extras(text, "f.glb", "animation 'walk'"); });
+    };
+    CHECK(error(R"({"segments":3})") == "f.glb: animation 'walk', extras.segments: is not an array");
+    CHECK(error(R"({"segments":[{"t0":0,"t1":1}]})") ==
+          "f.glb: animation 'walk', extras.segments[0]: needs an 'action' name");
+    CHECK(error(R"({"segments":[{"action":"Walk","t0":0,"t1":1},{"action":"Idle","t0":1}]})") ==
+          "f.glb: animation 'walk', extras.segments[1]: needs a finite number 't1'");
+    CHECK(error(R"({"segments":[{"action":"Walk","t0":2,"t1":1}]})") ==
+          "f.glb: animation 'walk', extras.segments[0]: ends (t1) before it starts (t0)");
+    CHECK_THAT(error(R"({"segments":[{"action":"Walk","t0":0,"t1":1,"effort":{"time":"fast"}}]})"),
+               Contains("extras.segments[0]") && Contains("time"));
+}
+
+TEST_CASE("transfer_scene plays every track with actions as transfer_sequence does", "[scene]") {
+    const ActionClipSet& clips = mannequin_clips();
+    smd::Take take;
+    take.rate_hz = 60.0;
+    take.tracks = {walker("left", {0, 0, 0}, 0.0), walker("right", {0, 0, 2}, 0.0), walker("idle", {0, 0, 4}, 0.0)};
+    take.tracks[1].character = "left"; // asks for a name that is taken: made unique
+    smd::ActionList actions;
+    actions.tracks = {idle_walk_idle(take.tracks[0]), idle_walk_idle(take.tracks[1])};
+    actions.tracks[1].actions[2].match = smd::MatchKind::Unknown;
+    actions.tracks[1].actions[2].action = smd::kUnknownAction;
+    SceneParams params = scene_params();
+    params.debug_curves = true;
+    std::vector<std::string> progress;
+    params.on_track = [&](const std::string& id) { progress.push_back(id); };
+    const Scene scene = transfer_scene(take, actions, clips, Ground::plane(), params);
+
+    REQUIRE(scene.gltf.characters.size() == 2);
+    CHECK(scene.gltf.characters[0].name == "left");
+    CHECK(scene.gltf.characters[1].name == "left_2");
+    CHECK(progress == std::vector<std::string>{"left", "right"});
+    CHECK(scene.gltf.polylines.size() == 4); // each track's doodle and path
+    CHECK(scene.gltf.surfaces.empty());      // the plane is not drawn
+    CHECK_THAT(scene.warnings.front(), Contains("right: segment 3 ('unknown')") && Contains("playing Idle"));
+    CHECK_THAT(scene.warnings.back(), Contains("track 'idle' has no actions; it is not animated"));
+
+    // The first character's animation is transfer_sequence's, frame for frame.
+    const Sequence direct = transfer_sequence(take.tracks[0], actions.tracks[0].actions, clips.clips, clips.rig,
+                                              Ground::plane(), params.sequence);
+    const Clip& played = scene.gltf.characters[0].animations.at(0).clip;
+    REQUIRE(played.frame_count == direct.clip.frame_count);
+    for (std::size_t i = 0; i < played.frames.size(); ++i) {
+        CHECK(played.frames[i].translation == direct.clip.frames[i].translation);
+        CHECK(played.frames[i].rotation == direct.clip.frames[i].rotation);
+    }
+    const std::vector<SegmentRecord> own =
+        read_segments_extras(scene.gltf.characters[0].animations[0].extras_json, "", "");
+    CHECK(own == direct.segments);
+
+    // The scene lists every character's segments, each naming its character; the take is named.
+    const std::vector<SegmentRecord> all = read_segments_extras(scene.gltf.scene_extras_json, "", "");
+    REQUIRE(all.size() == 6);
+    CHECK(all[0].character == "left");
+    CHECK(all[5].character == "left_2");
+    CHECK(all[5].action == "Idle");
+    CHECK_THAT(scene.gltf.scene_extras_json, Contains(R"("take":"two.smd.json")"));
+}
+
+TEST_CASE("transfer_scene refuses lists that do not fit the take or the library", "[scene]") {
+    const ActionClipSet& clips = mannequin_clips();
+    smd::Take take;
+    take.rate_hz = 60.0;
+    take.tracks = {walker("left", {0, 0, 0}, 0.0)};
+    smd::ActionList actions;
+    actions.tracks = {idle_walk_idle(take.tracks[0])};
+    const SceneParams params = scene_params();
+
+    smd::ActionList stranger = actions;
+    stranger.tracks[0].id = "villain";
+    CHECK(smd::test::error_of([&] { transfer_scene(take, stranger, clips, Ground::plane(), params); }) ==
+          "two.actions.json: track 'villain': is not a track of two.smd.json");
+    smd::ActionList unknown_action = actions;
+    unknown_action.tracks[0].actions[1].action = "Moonwalk";
+    CHECK_THAT(smd::test::error_of([&] { transfer_scene(take, unknown_action, clips, Ground::plane(), params); }),
+               Contains("two.actions.json: track 'left', segment 2 ('Moonwalk'): the library has no action "
+                        "'Moonwalk' (it has "));
+    smd::ActionList empty = actions;
+    empty.tracks[0].actions.clear();
+    CHECK(smd::test::error_of([&] { transfer_scene(take, empty, clips, Ground::plane(), params); }) ==
+          "two.actions.json: no track of two.smd.json has actions to transfer");
+}
+
+TEST_CASE("ground_for_take keeps a ground the doodle overhangs and falls back to the plane", "[scene]") {
+    smd::Take take;
+    take.rate_hz = 60.0;
+    take.tracks = {walker("left", {0, 0, 0}, 0.0)}; // x from 0 to 2 m, z = 0
+    auto flat = [](double, double) { return 0.1; };
+    std::vector<std::string> warnings;
+    const Ground far = ground_for_take({height_field(2, 10, 11, 10, 11, flat), {}}, take, "far.glb", warnings);
+    CHECK(far.is_plane());
+    REQUIRE(warnings.size() == 1);
+    CHECK(warnings[0] == "far.glb: the doodle does not overhang this ground anywhere; using the plane y = 0");
+
+    warnings.clear();
+    const Ground half = ground_for_take({height_field(2, -1, 1, -1, 1, flat), {"a warning of the file"}}, take,
+                                        "half.glb", warnings);
+    CHECK_FALSE(half.is_plane());
+    REQUIRE(warnings.size() == 2);
+    CHECK(warnings[0] == "a warning of the file");
+    CHECK_THAT(warnings[1], Contains("half.glb: ") && Contains(" of 240 doodle samples are outside the ground"));
+
+    warnings.clear();
+    const Ground whole = ground_for_take({height_field(2, -1, 3, -1, 1, flat), {}}, take, "whole.glb", warnings);
+    CHECK_FALSE(whole.is_plane());
+    CHECK(warnings.empty());
+}
