@@ -1,9 +1,13 @@
 // Overlap checks (thesis §4.2.4: intersection by product automata, reverted to a regular expression by
 // state elimination) and looping actions (§4.5: the union of a pattern's cyclic shifts). The thesis's
 // example T_Z* T_Y+ T_X* ∩ T_Z* T_Y+ = T_Z* T_Y+, each kind of finding, to_regex round trips on random
-// patterns, loop_closure against brute force, and the default library's documented overlaps
+// patterns and its printed text on fixed ones, state elimination's term constructors (ast.hpp),
+// loop_closure against brute force, and the default library's documented overlaps
 // (data/actions/TRANSCRIPTION.md, "Known overlaps") with the time for all its pairs.
+#include "ast.hpp"
+
 #include <smd/io.hpp>
+#include <smd/recognition/automaton_ops.hpp>
 #include <smd/recognition/overlap.hpp>
 #include <smd/recognition/pattern.hpp>
 
@@ -251,6 +255,76 @@ TEST_CASE("overlap: to_regex round-trips random languages", "[overlap]") {
     check_round_trip(compile("T_X*").intersect(compile("T_Y*")));
     CHECK(to_regex(compile("T_X*").intersect(compile("T_Y*"))) == "ε");
     CHECK(to_regex(Dfa{}) == "");
+}
+
+TEST_CASE("overlap: to_regex prints what the overlap reports have always shown", "[overlap]") {
+    const std::vector<std::pair<Dfa, std::string>> cases{
+        {compile("T_X T_X*"), "T_X+"},
+        {compile("(T_X T_Y)* T_X T_Y"), "(T_X T_Y)+"},
+        {compile("T_X T_Y (T_X T_Y)*"), "(T_X T_Y)+"},
+        {compile("T_X?"), "T_X?"},
+        {compile("T_X|T_Y|T_X T_Y"), "T_Y|T_X T_Y?"},
+        {compile("(T_X|T_Y?)*"), "(T_Y|T_X)*"},
+        {compile("T_X* T_Y?"), "T_X* T_Y?"},
+        {compile("(T_X T_Y|T_Z)* T_X"), "T_Z* T_X (T_Y T_Z* T_X)*"},
+        {compile("T_X+|T_Y+"), "T_Y+|T_X+"},
+        {compile("(T_X|T_Y)* T_X (T_X|T_Y)"), "T_Y* T_X ((T_Y|T_X+ T_Y) (T_X|T_Y+ T_X))* (T_X+|T_Y|T_X+ T_Y)"},
+        {compile("T_X* T_Y* T_X*"), "T_X* (T_Y+ T_X*)?"},
+        {compile("(T_X T_Y?)+"), "T_X (T_X|T_Y T_X)* T_Y?"},
+        {compile("T_Z (T_X|T_Y)? T_Z"), "T_Z (T_Z|(T_Y|T_X) T_Z)"},
+        {compile("(T_X+|T_Y+) T_Z?"), "T_Y+|T_X+|T_Y+ T_Z|T_X+ T_Z"},
+        {compile("(T_X|T_Y)+ T_Z").intersect(compile("T_X+ (T_Z|T_Y)")), "T_X+ T_Z"},
+        {proper_prefixes(compile("T_Y T_N_Y T_Y_Z")), "(T_Y T_N_Y?)?"},
+        {proper_prefixes(compile("(T_X T_Y)+ T_Z")), "(T_X T_Y)* T_X?"},
+        {without_empty_word(compile("(T_X|T_Y T_Z)*")), "(T_X|T_Y T_Z)+"},
+        {loop_closure(compile("T_Z T_X_Z T_N_X_Z")), "T_N_X_Z T_Z T_X_Z|T_Z T_X_Z T_N_X_Z|T_X_Z T_N_X_Z T_Z"},
+        {loop_closure(compile("T_X T_Y+")), "(T_Y+ T_X|T_X T_Y) T_Y*"},
+        {compile("(T_X|T_Y)+").intersect(compile("T_X*").complement()), "T_X* T_Y (T_Y|T_X)*"},
+        {compile("T_X T_Y").unite(compile("T_Y T_X")), "T_Y T_X|T_X T_Y"}};
+    for (const auto& [dfa, text] : cases) CHECK(to_regex(dfa) == text);
+    // The length bound counts the printed characters, ε's two bytes included.
+    const Dfa only_empty = compile("T_X*").intersect(compile("T_Y*"));
+    CHECK(to_regex(only_empty, 1) == std::nullopt);
+    CHECK(to_regex(only_empty, 2) == "ε");
+    CHECK(to_regex(compile("(T_X|T_Y)+ T_Z").intersect(compile("T_X+ (T_Z|T_Y)")), 5) == std::nullopt);
+}
+
+TEST_CASE("overlap: state elimination's terms simplify as they are built", "[overlap]") {
+    using detail::Node;
+    using detail::Term;
+    const Node x = Node::literal(*token_from_name("T_X"));
+    const Node y = Node::literal(*token_from_name("T_Y"));
+    const Node eps = Node::epsilon();
+    const auto text = [](const Term& term) { return term ? detail::to_text(*term) : std::string("∅"); };
+    const Node x_star = detail::star_term(x);
+    const Term x_plus = detail::concat_terms({x, x_star});
+
+    CHECK(detail::to_text(eps) == "ε");
+    CHECK(text(x_plus) == "T_X+");
+    CHECK(text(detail::concat_terms({x_star, x})) == "T_X+");
+    CHECK(text(detail::concat_terms({x_star, x_star})) == "T_X*");
+    CHECK(text(detail::concat_terms({x_plus, x_star})) == "T_X+");
+    CHECK(text(detail::concat_terms({x_star, x_plus})) == "T_X+");
+    CHECK(text(detail::concat_terms({x, y, detail::star_term(detail::concat_terms({x, y}))})) == "(T_X T_Y)+");
+    CHECK(text(detail::concat_terms({eps, x, eps})) == "T_X");
+    CHECK(text(detail::concat_terms({eps, eps})) == "ε");
+    CHECK(text(detail::concat_terms({x, std::nullopt})) == "∅");
+
+    CHECK(text(detail::alternate_terms({x, x})) == "T_X");
+    CHECK(text(detail::alternate_terms({x, x_star})) == "T_X*");
+    CHECK(text(detail::alternate_terms({x_plus, x_star})) == "T_X*");
+    CHECK(text(detail::alternate_terms({eps, x})) == "T_X?");
+    CHECK(text(detail::alternate_terms({eps, x, detail::concat_terms({x, y})})) == "(T_X|T_X T_Y)?");
+    CHECK(text(detail::alternate_terms({eps, x_plus})) == "T_X*");
+    CHECK(text(detail::alternate_terms({eps, x_star, y})) == "T_X*|T_Y");
+    CHECK(text(detail::alternate_terms({std::nullopt, eps})) == "ε");
+    CHECK(text(detail::alternate_terms({std::nullopt, std::nullopt})) == "∅");
+
+    CHECK(text(detail::star_term(std::nullopt)) == "ε");
+    CHECK(text(detail::star_term(eps)) == "ε");
+    CHECK(text(detail::star_term(x_plus)) == "T_X*");
+    CHECK(text(detail::star_term(x_star)) == "T_X*");
+    CHECK(text(detail::star_term(detail::alternate_terms({eps, x, y}))) == "(T_X|T_Y)*");
 }
 
 TEST_CASE("overlap: the default library has only the documented prefix relations", "[overlap]") {

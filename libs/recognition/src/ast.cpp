@@ -1,9 +1,13 @@
 // Expression trees of token patterns: construction, simplification and canonical printing. The
 // simplification pass plays the role of RE2's Regexp::Simplify (DESIGN §6.4): it only rewrites to
 // equal languages, so that the Thompson program and the subset construction start smaller and so
-// that Pattern::to_string() reads like what a person would have written.
+// that Pattern::to_string() reads like what a person would have written. State elimination's term
+// constructors (to_regex) simplify the expressions it builds as it builds them, with rules of their
+// own: they also meet ∅ and ε, and the overlap reports print what they make.
 #include "ast.hpp"
 
+#include <algorithm>
+#include <span>
 #include <unordered_set>
 #include <utility>
 
@@ -181,6 +185,7 @@ void print(const Node& node, std::string& out) {
     switch (node.kind) {
     case Kind::Token: out += token_name(node.token); return;
     case Kind::Concat:
+        if (node.children.empty()) out += "ε";
         for (std::size_t i = 0; i < node.children.size(); ++i) {
             if (i > 0) out += ' ';
             const Node& part = node.children[i];
@@ -237,6 +242,170 @@ std::string to_text(const Node& node) {
     std::string out;
     print(node, out);
     return out;
+}
+
+namespace {
+
+// The elements a term stands for inside a concatenation: a concatenation's parts, any other term itself.
+std::span<const Node> elements(const Node& term) {
+    if (term.kind == Kind::Concat) return term.children;
+    return {&term, 1};
+}
+
+// `seq` has the elements `tail` just before position `end`.
+bool ends_with(const std::vector<Node>& seq, std::size_t end, std::span<const Node> tail) {
+    if (end < tail.size()) return false;
+    return std::equal(tail.begin(), tail.end(), seq.begin() + static_cast<std::ptrdiff_t>(end - tail.size()));
+}
+
+// body+, where ε, a repetition or an optional body gives body*.
+Node plus_term(Node body) {
+    if (body.is_epsilon() || body.is_repeat()) return star_term(std::move(body));
+    return Node::repeat(Kind::Plus, std::move(body));
+}
+
+// Rewrites the end of `seq`, just grown by one element, until no rule of concat_terms applies.
+void reduce_end(std::vector<Node>& seq) {
+    for (bool changed = true; changed;) {
+        changed = false;
+        const std::size_t n = seq.size();
+        if (n < 2) return;
+        const Node& last = seq[n - 1];
+        const Node& prev = seq[n - 2];
+        // Y* Y*, Y+ Y* → drop the star; Y* Y+ → Y+.
+        if (last.kind == Kind::Star && (prev.kind == Kind::Star || prev.kind == Kind::Plus) &&
+            last.children.front() == prev.children.front()) {
+            seq.pop_back();
+            changed = true;
+            continue;
+        }
+        if (last.kind == Kind::Plus && prev.kind == Kind::Star && last.children.front() == prev.children.front()) {
+            Node plus = std::move(seq.back());
+            seq.pop_back();
+            seq.back() = std::move(plus);
+            changed = true;
+            continue;
+        }
+        // Y Y* → Y+ (Y possibly a sequence).
+        if (last.kind == Kind::Star) {
+            const std::span<const Node> y = elements(last.children.front());
+            if (ends_with(seq, n - 1, y)) {
+                const std::size_t keep = n - 1 - y.size();
+                Node plus = plus_term(std::move(seq.back().children.front()));
+                seq.resize(keep);
+                seq.push_back(std::move(plus));
+                changed = true;
+                continue;
+            }
+        }
+        // Y* Y → Y+.
+        for (std::size_t m = 1; m < n; ++m) {
+            const Node& star = seq[n - 1 - m];
+            if (star.kind != Kind::Star) continue;
+            const std::span<const Node> y = elements(star.children.front());
+            if (y.size() != m || !ends_with(seq, n, y)) continue;
+            Node plus = plus_term(std::move(seq[n - 1 - m].children.front()));
+            seq.resize(n - 1 - m);
+            seq.push_back(std::move(plus));
+            changed = true;
+            break;
+        }
+    }
+}
+
+} // namespace
+
+Term alternate_terms(std::vector<Term> alternatives) {
+    std::vector<Node> flat;
+    bool has_epsilon = false;
+    const auto add = [&](Node node) {
+        if (node.is_epsilon()) {
+            has_epsilon = true;
+            return;
+        }
+        if (std::find(flat.begin(), flat.end(), node) == flat.end()) flat.push_back(std::move(node));
+    };
+    for (Term& alternative : alternatives) {
+        if (!alternative) continue;
+        Node body = std::move(*alternative);
+        if (body.kind == Kind::Quest) {
+            has_epsilon = true;
+            Node inner = std::move(body.children.front());
+            body = std::move(inner);
+        }
+        if (body.kind == Kind::Alternate) {
+            for (Node& inner : body.children)
+                add(std::move(inner));
+        } else {
+            add(std::move(body));
+        }
+    }
+    // X ⊆ X*, X+ ⊆ X*: drop them beside X*; ε beside a star is redundant; ε | X+ = X*.
+    std::vector<bool> covered(flat.size(), false);
+    for (std::size_t i = 0; i < flat.size(); ++i)
+        for (std::size_t j = 0; j < flat.size(); ++j) {
+            const Node& star = flat[j];
+            const Node& node = flat[i];
+            if (j != i && star.kind == Kind::Star &&
+                (star.children.front() == node ||
+                 (node.kind == Kind::Plus && star.children.front() == node.children.front())))
+                covered[i] = true;
+        }
+    std::vector<Node> kept;
+    for (std::size_t i = 0; i < flat.size(); ++i)
+        if (!covered[i]) kept.push_back(std::move(flat[i]));
+    if (has_epsilon) {
+        for (Node& node : kept)
+            if (node.kind == Kind::Plus) {
+                node = star_term(std::move(node.children.front()));
+                has_epsilon = false;
+            }
+        for (const Node& node : kept)
+            if (node.kind == Kind::Star) has_epsilon = false;
+    }
+    if (kept.empty()) return has_epsilon ? Term{Node::epsilon()} : std::nullopt;
+    if (kept.size() == 1 && !has_epsilon) return std::move(kept.front());
+    Node alternation = kept.size() == 1 ? std::move(kept.front()) : Node::alternate(std::move(kept));
+    if (has_epsilon) return Node::repeat(Kind::Quest, std::move(alternation));
+    return alternation;
+}
+
+Term concat_terms(std::vector<Term> parts) {
+    std::vector<Node> seq;
+    const auto push = [&seq](Node element) {
+        seq.push_back(std::move(element));
+        reduce_end(seq);
+    };
+    for (Term& part : parts) {
+        if (!part) return std::nullopt;
+        if (part->kind == Kind::Concat) { // ε included: no elements
+            for (Node& element : part->children)
+                push(std::move(element));
+        } else {
+            push(std::move(*part));
+        }
+    }
+    if (seq.empty()) return Node::epsilon();
+    if (seq.size() == 1) return std::move(seq.front());
+    return Node::concat(std::move(seq));
+}
+
+Node star_term(Term body) {
+    if (!body || body->is_epsilon()) return Node::epsilon();
+    if (body->kind == Kind::Star) return std::move(*body);
+    if (body->kind == Kind::Plus) return star_term(std::move(body->children.front()));
+    if (body->kind == Kind::Quest) {
+        Node inner = std::move(body->children.front());
+        std::vector<Term> rest;
+        if (inner.kind == Kind::Alternate) {
+            for (Node& alternative : inner.children)
+                rest.emplace_back(std::move(alternative));
+        } else {
+            rest.emplace_back(std::move(inner));
+        }
+        return star_term(alternate_terms(std::move(rest)));
+    }
+    return Node::repeat(Kind::Star, std::move(*body));
 }
 
 } // namespace smd::recognition::detail

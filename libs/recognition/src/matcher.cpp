@@ -2,7 +2,7 @@
 // with every action of the library run in parallel, the cyclic-action extension of Algorithm 1,
 // T_STILL runs as Idle, and approximate matching (approximate.cpp) for stretches no action matches
 // exactly. The rules are listed on the class in matcher.hpp. Actions with "loop": true are matched
-// through the union of their pattern's cyclic shifts (§4.5, overlap.cpp's loop_closure).
+// through the union of their pattern's cyclic shifts (§4.5, automaton_ops.cpp's loop_closure).
 //
 // Hot path: all actions' minimal DFAs are copied into one flat transition table whose state 0 is
 // the (shared) dead state, and only the actions still live are stepped, so a token costs one table
@@ -14,8 +14,8 @@
 #include "parser.hpp"
 
 #include <smd/error.hpp>
+#include <smd/recognition/automaton_ops.hpp>
 #include <smd/recognition/matcher.hpp>
-#include <smd/recognition/overlap.hpp>
 
 #include <algorithm>
 #include <limits>

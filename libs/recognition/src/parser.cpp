@@ -15,7 +15,7 @@
 #include "parser.hpp"
 
 #include <smd/error.hpp>
-#include <smd/recognition/overlap.hpp>
+#include <smd/recognition/automaton_ops.hpp>
 
 #include <algorithm>
 #include <cmath>

@@ -5,38 +5,20 @@
 // complement, product, emptiness, and turns the intersection back into a regular expression (the
 // thesis's example: T_Z* T_Y+ T_X* ∩ T_Z* T_Y+ = T_Z* T_Y+). Besides common words, a word of one
 // action that is a proper prefix of a word of another decides longest-match outcomes in a stream, so
-// it is reported too. Only non-empty words count: the Matcher never reports an empty match.
+// it is reported too. Only non-empty words count: the Matcher never reports an empty match. The
+// automaton operations these checks are made of (loop_closure, proper_prefixes, without_empty_word,
+// to_regex) are in automaton_ops.hpp.
 
 #include <smd/library.hpp>
+#include <smd/recognition/automaton_ops.hpp>
 #include <smd/recognition/pattern.hpp>
 #include <smd/recognition/token.hpp>
 
 #include <cstddef>
-#include <optional>
 #include <string>
 #include <vector>
 
 namespace smd::recognition {
-
-// §4.5: the words v·u for which u·v is a word of `dfa` (every cyclic shift; contains L(dfa)), as a
-// minimal DFA. Throws smd::Error when the subset construction needs more than max_states states.
-Dfa loop_closure(const Dfa& dfa, std::size_t max_states = 4096);
-
-// The words u for which u·v is accepted for some non-empty v (every state with a live successor
-// accepts), minimal.
-Dfa proper_prefixes(const Dfa& dfa);
-
-// The non-empty words of `dfa` (L ∖ {ε}), minimal.
-Dfa without_empty_word(const Dfa& dfa);
-
-inline constexpr std::size_t kDefaultMaxRegexLength = 2000;
-
-// A regular expression for L(dfa) by state elimination (states of fewest in × out edges first), with
-// light simplification (ε, ∅, x x* = x+, (x)? and unneeded parentheses). The result is accepted by
-// Pattern::compile and denotes the same language, except for the two languages the pattern syntax
-// cannot write: ∅ gives "" and {ε} gives "ε". nullopt when an intermediate expression grows past
-// max_length characters.
-std::optional<std::string> to_regex(const Dfa& dfa, std::size_t max_length = kDefaultMaxRegexLength);
 
 struct Finding {
     enum Kind {
