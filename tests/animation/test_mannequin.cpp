@@ -214,13 +214,13 @@ TEST_CASE("mannequin clips have ordered stages inside the clip", "[mannequin]") 
         CHECK(c.key_times.size() >= 3);
         double previous = 0.0;
         for (std::size_t s = 0; s < action_stage_count; ++s) {
-            CHECK(c.stage_end[s] >= previous);
-            CHECK(c.stage_end[s] <= c.duration);
-            previous = c.stage_end[s];
+            CHECK(c.stages.ends[s] >= previous);
+            CHECK(c.stages.ends[s] <= c.duration);
+            previous = c.stages.ends[s];
         }
-        CHECK(c.stage_end.back() == c.duration);
+        CHECK(c.stages.duration() == c.duration);
         // The main action takes time.
-        CHECK(c.stage_finish(ActionStage::execution) > c.stage_start(ActionStage::execution));
+        CHECK(c.stages.end(ActionStage::execution) > c.stages.start(ActionStage::execution));
     }
 }
 
@@ -248,8 +248,8 @@ TEST_CASE("jumping clips leave the ground during execution and only then", "[man
             const bool in_air = lowest_body_point(s.world[f]) > contact_height;
             INFO("t = " << t);
             if (in_air) {
-                CHECK(t >= c.stage_start(ActionStage::execution) - 1e-9);
-                CHECK(t <= c.stage_finish(ActionStage::execution) + 1e-9);
+                CHECK(t >= c.stages.start(ActionStage::execution) - 1e-9);
+                CHECK(t <= c.stages.end(ActionStage::execution) + 1e-9);
             }
             airborne = airborne || in_air;
         }

@@ -99,7 +99,7 @@ Clip punch(const Skeleton& s, double rate = 60.0) {
     return build_clip(raw, s, rate);
 }
 
-const StageEnds kPunchStages{0.2, 0.5, 0.7, 1.0, 1.3};
+const Stages kPunchStages{{0.2, 0.5, 0.7, 1.0, 1.3}};
 
 double rotation_range(const Clip& clip, const SkeletonPartition& p) {
     double range = 0.0;
@@ -194,8 +194,8 @@ TEST_CASE("stage retiming: forward and inverse agree, keep order and map the sta
     StageRetiming r;
     r.source = kPunchStages;
     CHECK(r.forward(0.9) == Approx(0.9));
-    r.timing[kAnticipation] = {2.0, 1.0};
-    r.timing[kExecution] = {1.0 / 3.0, 0.6};
+    r.timing_of(ActionStage::anticipation) = {2.0, 1.0};
+    r.timing_of(ActionStage::execution) = {1.0 / 3.0, 0.6};
     std::mt19937_64 rng(3);
     std::uniform_real_distribution<double> u(0.0, 1.3);
     double previous = -1.0;
@@ -205,15 +205,15 @@ TEST_CASE("stage retiming: forward and inverse agree, keep order and map the sta
         previous = tau;
         CHECK(r.inverse(tau) == Approx(t).margin(1e-9));
     }
-    const StageEnds out = r.output_ends();
-    CHECK(out[kPreparation] == Approx(0.2));
-    CHECK(out[kAnticipation] - out[kPreparation] == Approx(0.6));
-    CHECK(out[kExecution] - out[kAnticipation] == Approx(std::pow(0.2, 0.6) / 3.0));
-    CHECK(out[kTransition] - out[kFollowThrough] == Approx(0.3));
+    const Stages out = r.output_ends();
+    CHECK(out.end(ActionStage::preparation) == Approx(0.2));
+    CHECK(out.end(ActionStage::anticipation) - out.end(ActionStage::preparation) == Approx(0.6));
+    CHECK(out.end(ActionStage::execution) - out.end(ActionStage::anticipation) == Approx(std::pow(0.2, 0.6) / 3.0));
+    CHECK(out.end(ActionStage::transition) - out.end(ActionStage::follow_through) == Approx(0.3));
     const Skeleton s = humanoid();
     const Clip neutral = punch(s);
     const Clip retimed = retime(neutral, r, 60.0);
-    CHECK(retimed.duration() == Approx(out[kTransition]).margin(1e-9));
+    CHECK(retimed.duration() == Approx(out.end(ActionStage::transition)).margin(1e-9));
     for (std::size_t j = 0; j < s.size(); ++j) {
         CHECK(glm::dot(retimed.at(retimed.frame_count - 1, j).rotation,
                        neutral.at(neutral.frame_count - 1, j).rotation) == Approx(1.0).margin(1e-12));
@@ -270,14 +270,14 @@ TEST_CASE("Laban modifiers: neutral is the identity; Weight keeps the duration, 
     const StylizedClip sustained = apply_time(neutral, s, p, kPunchStages, -1.0);
     CHECK(std::abs(sudden.clip.duration() - neutral.duration()) > 0.05);
     CHECK(std::abs(sustained.clip.duration() - neutral.duration()) > 0.02); // anticipation −0.15 s, execution +0.115 s
-    const auto execution = [](const StageEnds& e) { return e[kExecution] - e[kAnticipation]; };
+    const auto execution = [](const Stages& e) { return e.end(ActionStage::execution) - e.end(ActionStage::anticipation); };
     CHECK(execution(sudden.stages) < execution(kPunchStages));
     CHECK(execution(sustained.stages) > execution(kPunchStages));
-    CHECK(sudden.stages[kTransition] == Approx(sudden.clip.duration()));
+    CHECK(sudden.stages.end(ActionStage::transition) == Approx(sudden.clip.duration()));
     CHECK_THROWS_WITH(apply_time(neutral, s, p, kPunchStages, 1.5), Catch::Contains("[-1, 1]"));
-    StageEnds bad = kPunchStages;
-    bad[kExecution] = 0.1;
-    CHECK_THROWS_WITH(apply_weight(neutral, s, p, bad, 0.5), Catch::Contains("must not decrease"));
+    Stages bad = kPunchStages;
+    bad.ends[stage_index(ActionStage::execution)] = 0.1;
+    CHECK_THROWS_WITH(apply_weight(neutral, s, p, bad, 0.5), Catch::Contains("comes before the end of"));
 }
 
 TEST_CASE("Laban modifiers: Strong widens and Light narrows the spine and primary rotation range",
@@ -292,7 +292,7 @@ TEST_CASE("Laban modifiers: Strong widens and Light narrows the spine and primar
     const std::size_t arm = *s.find("RightArm");
     const auto wind_back = [&](const StylizedClip& c) {
         double most = 0.0;
-        for (std::size_t f = 0; c.clip.frame_count > 0 && double(f) / c.clip.rate_hz <= c.stages[kAnticipation]; ++f)
+        for (std::size_t f = 0; c.clip.frame_count > 0 && double(f) / c.clip.rate_hz <= c.stages.end(ActionStage::anticipation); ++f)
             most = std::max(most, glm::angle(c.clip.at(f, arm).rotation));
         return most;
     };
@@ -313,12 +313,12 @@ TEST_CASE("Laban modifiers on the mannequin: a Sudden Punch executes faster, a S
     const KeyframeClip stomp = read_keyframe_clip(path("clips/stomp.clip.json"), rig.skeleton);
     const Clip punch_clip = build_clip(punch.raw, rig.skeleton, 30.0);
     const Clip stomp_clip = build_clip(stomp.raw, rig.skeleton, 30.0);
-    const auto execution = [](const StageEnds& e) { return e[kExecution] - e[kAnticipation]; };
-    const StylizedClip sudden = apply_time(punch_clip, rig.skeleton, p, punch.stage_end, 1.0);
-    INFO("neutral execution " << execution(punch.stage_end) << " s, sudden " << execution(sudden.stages) << " s");
-    CHECK(execution(sudden.stages) < 0.8 * execution(punch.stage_end));
+    const auto execution = [](const Stages& e) { return e.end(ActionStage::execution) - e.end(ActionStage::anticipation); };
+    const StylizedClip sudden = apply_time(punch_clip, rig.skeleton, p, punch.stages, 1.0);
+    INFO("neutral execution " << execution(punch.stages) << " s, sudden " << execution(sudden.stages) << " s");
+    CHECK(execution(sudden.stages) < 0.8 * execution(punch.stages));
     const double neutral_range = rotation_range(stomp_clip, p);
-    const StylizedClip strong = apply_weight(stomp_clip, rig.skeleton, p, stomp.stage_end, 1.0);
+    const StylizedClip strong = apply_weight(stomp_clip, rig.skeleton, p, stomp.stages, 1.0);
     INFO("stomp spine/primary range neutral " << neutral_range << " rad, strong " << rotation_range(strong.clip, p));
     CHECK(rotation_range(strong.clip, p) > 1.2 * neutral_range);
     CHECK(strong.clip.duration() == Approx(stomp_clip.duration()).margin(1e-9));
@@ -336,24 +336,24 @@ namespace {
 
 // The modifiers as the composition of the public operators (their definition in §5.4.3): the fused
 // implementation must give exactly these frames.
-StylizedClip reference_time(const Clip& clip, const SkeletonPartition& p, const StageEnds& stages, double time,
+StylizedClip reference_time(const Clip& clip, const SkeletonPartition& p, const Stages& stages, double time,
                             const StylizeParams& params) {
     Clip scaled = clip;
     const auto last = static_cast<std::size_t>(
-        std::clamp(std::round(stages[kAnticipation] * clip.rate_hz), 0.0, double(clip.frame_count - 1)));
+        std::clamp(std::round(stages.end(ActionStage::anticipation) * clip.rate_hz), 0.0, double(clip.frame_count - 1)));
     if (last > 0) motion_scale(scaled, p, 0, last, 1.0 / (3.0 * std::abs(time) + 1.0), ScaleMode::full);
     StageRetiming r;
     r.source = stages;
-    r.timing[kAnticipation].a = time >= 0.0 ? 1.0 / (1.0 - 0.5 * time) : 1.0 + 0.5 * time;
-    r.timing[kExecution].a = time >= 0.0 ? 1.0 / (1.0 + 2.0 * time) : 1.0 - 2.0 * time;
-    r.timing[kExecution].b = 1.0 - 0.4 * time;
+    r.timing_of(ActionStage::anticipation).a = time >= 0.0 ? 1.0 / (1.0 - 0.5 * time) : 1.0 + 0.5 * time;
+    r.timing_of(ActionStage::execution).a = time >= 0.0 ? 1.0 / (1.0 + 2.0 * time) : 1.0 - 2.0 * time;
+    r.timing_of(ActionStage::execution).b = 1.0 - 0.4 * time;
     StylizedClip out{retime(scaled, r, params.rate_hz), r.output_ends()};
-    out.stages[kTransition] = out.clip.duration();
+    out.stages.ends[stage_index(ActionStage::transition)] = out.clip.duration();
     return out;
 }
 
 StylizedClip reference_weight(const Clip& clip, const Skeleton& s, const SkeletonPartition& p,
-                              const StageEnds& stages, double weight, const StylizeParams& params) {
+                              const Stages& stages, double weight, const StylizeParams& params) {
     const std::vector<FootChain> legs = params.preserve_contacts ? find_legs(s, p) : std::vector<FootChain>{};
     Clip scaled = clip;
     const double c = weight < 0.0 ? 1.0 / (1.0 - weight) : 1.0 + weight;
@@ -381,9 +381,9 @@ StylizedClip reference_weight(const Clip& clip, const Skeleton& s, const Skeleto
         double lo = 0.0, hi = duration;
         for (int it = 0; it < 60; ++it) {
             const double mid = 0.5 * (lo + hi);
-            (source_time(mid) < stages[k] ? lo : hi) = mid;
+            (source_time(mid) < stages.ends[k] ? lo : hi) = mid;
         }
-        out.stages[k] = k == kTransition ? out.clip.duration() : hi;
+        out.stages.ends[k] = k == stage_index(ActionStage::transition) ? out.clip.duration() : hi;
     }
     reshape(out.clip, p, out.stages, ReshapeFeature::horizontal, params.reshape_factor * weight);
     return out;
@@ -441,7 +441,7 @@ TEST_CASE("a StylizeWorkspace gives the plain calls' results on the mannequin cl
     std::size_t checked = 0;
     for (const KeyframeClip& k : clips) {
         const Clip clip = build_clip(k.raw, rig.skeleton, 30.0);
-        const StageEnds& stages = k.stage_end;
+        const Stages& stages = k.stages;
         INFO(clip.name);
         for (const auto& [time, weight] : std::vector<std::pair<double, double>>{
                  {1.0, 1.0}, {-1.0, -1.0}, {0.7, -0.4}, {-0.3, 0.8}, {0.5, 0.0}, {0.0, -0.6}}) {

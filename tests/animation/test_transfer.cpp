@@ -90,20 +90,20 @@ std::vector<std::vector<glm::dmat4>> world_frames(const Clip& clip, const Sequen
 TEST_CASE("transition policies follow §5.3.1's six rules", "[transfer]") {
     // Target with a preparation ending at 0.4: t_t = 0.2. Source with a transition stage
     // (follow-through ends 1.6, transition 2.0): t_s = 1.8.
-    StageEnds s{0.2, 0.5, 1.0, 1.6, 2.0}, t{0.4, 0.6, 1.0, 1.2, 1.5};
+    Stages s{{0.2, 0.5, 1.0, 1.6, 2.0}}, t{{0.4, 0.6, 1.0, 1.2, 1.5}};
     TransitionTimes p = transition_policy(s, t);
     CHECK(p.source == Approx(1.8));
     CHECK(p.target == Approx(0.2));
     // Target without preparation, anticipation ending at 0.6: t_t = 0.3. Source without transition:
     // t_s = f_s.
-    s = {0.2, 0.5, 1.0, 1.6, 1.6};
-    t = {0.0, 0.6, 1.0, 1.2, 1.5};
+    s.ends = {0.2, 0.5, 1.0, 1.6, 1.6};
+    t.ends = {0.0, 0.6, 1.0, 1.2, 1.5};
     p = transition_policy(s, t);
     CHECK(p.source == Approx(1.6));
     CHECK(p.target == Approx(0.3));
     // No anticipation: T's start; no follow-through: S's end.
-    s = {0.2, 0.5, 1.7, 1.7, 1.7};
-    t = {0.0, 0.0, 1.0, 1.2, 1.5};
+    s.ends = {0.2, 0.5, 1.7, 1.7, 1.7};
+    t.ends = {0.0, 0.0, 1.0, 1.2, 1.5};
     p = transition_policy(s, t);
     CHECK(p.source == Approx(1.7));
     CHECK(p.target == Approx(0.0));
@@ -147,8 +147,8 @@ TEST_CASE("a clip's distance map to itself is zero on the diagonal and symmetric
         const Transition tr = find_transition(s.clip, s.stages, t.clip, t.stages, set.rig.skeleton,
                                               set.rig.partition.pelvis);
         INFO(from << " -> " << to << ": frames " << tr.source_frame << ", " << tr.target_frame);
-        CHECK(double(tr.source_frame) / s.clip.rate_hz >= s.stages[kExecution] - 1.0 / s.clip.rate_hz);
-        CHECK(double(tr.target_frame) / t.clip.rate_hz <= stage_start(t.stages, kExecution) + 1.0 / t.clip.rate_hz);
+        CHECK(double(tr.source_frame) / s.clip.rate_hz >= s.stages.end(ActionStage::execution) - 1.0 / s.clip.rate_hz);
+        CHECK(double(tr.target_frame) / t.clip.rate_hz <= t.stages.start(ActionStage::execution) + 1.0 / t.clip.rate_hz);
     }
 }
 

@@ -122,7 +122,7 @@ void BM_StylizeTimeWeight(benchmark::State& state) {
     const Skeleton s = skeleton43();
     const Clip clip = clip43(s, 2.0);
     const SkeletonPartition p = partition_skeleton(s);
-    const StageEnds stages{0.3, 0.7, 1.2, 1.6, clip.duration()};
+    const Stages stages{{0.3, 0.7, 1.2, 1.6, clip.duration()}};
     StylizeParams params;
     params.preserve_contacts = state.range(0) != 0;
     const bool workspace = state.range(1) != 0;
@@ -150,7 +150,7 @@ void BM_ApplyTimeThenWeight(benchmark::State& state) {
     const Skeleton s = skeleton43();
     const Clip clip = clip43(s, 2.0);
     const SkeletonPartition p = partition_skeleton(s);
-    const StageEnds stages{0.3, 0.7, 1.2, 1.6, clip.duration()};
+    const Stages stages{{0.3, 0.7, 1.2, 1.6, clip.duration()}};
     const StylizeParams params;
     for (auto _ : state) {
         StylizedClip timed = apply_time(clip, s, p, stages, 0.8, params);

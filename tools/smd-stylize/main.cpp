@@ -62,14 +62,14 @@ int main(int argc, char** argv) {
                 : a::partition_skeleton(file.skeleton, a::read_partition_override(partition_path));
         params.weight_scale = full ? a::ScaleMode::full : a::ScaleMode::partial;
         const a::StylizedClip out = smd::tools::within_file(file.file, [&] {
-            return a::stylize(neutral, file.skeleton, partition, stages.ends, time, weight, params);
+            return a::stylize(neutral, file.skeleton, partition, stages, time, weight, params);
         });
         a::GltfOutput gltf;
         gltf.characters.push_back(a::output_character(file));
         std::ostringstream extras;
         extras << "{\"stylized\":{\"time\":" << time << ",\"weight\":" << weight << ",\"stages\":[";
-        for (std::size_t k = 0; k < out.stages.size(); ++k)
-            extras << (k ? "," : "") << out.stages[k];
+        for (std::size_t k = 0; k < out.stages.ends.size(); ++k)
+            extras << (k ? "," : "") << out.stages.ends[k];
         extras << "]}}";
         gltf.characters.back().animations.push_back({out.clip, extras.str()});
         const a::WriteReport report = a::write_glb(gltf, output);

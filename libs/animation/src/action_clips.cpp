@@ -150,7 +150,7 @@ ActionClipSet load_action_clips(const Library& library, const std::string& libra
             if (const Stages* s = beside->find(c.clip_name)) manual = *s;
         StageExtractionParams extraction;
         extraction.travelling_cycle = c.cyclic && !c.in_place;
-        c.stages = resolve_stages(c.clip, file.skeleton, manual, extraction).ends;
+        c.stages = resolve_stages(c.clip, file.skeleton, manual, extraction);
         if (c.cyclic && !c.in_place) {
             const StrideEstimate s = estimate_stride(c.clip, file.skeleton, set.rig.partition, set.rig.placement);
             c.stride_m = s.stride_m;

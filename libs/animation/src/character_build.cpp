@@ -16,7 +16,7 @@ std::string clip_extras_json(const KeyframeClip& clip) {
     j["jumping"] = clip.jumping;
     j["stride_m"] = clip.stride_m;
     j["travel"] = {clip.travel.x, clip.travel.y, clip.travel.z};
-    j["stages"] = clip.stage_end;
+    j["stages"] = clip.stages.ends;
     return j.dump();
 }
 

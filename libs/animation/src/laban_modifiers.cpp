@@ -78,17 +78,12 @@ void check_effort(double value, const char* what, const Clip& clip) {
                     std::string(what) + " must be in [-1, 1], got " + std::to_string(value));
 }
 
-void check_stages(const StageEnds& stages, const Clip& clip) {
-    double previous = 0.0;
-    for (const double e : stages) {
-        if (!(e >= previous - 1e-9))
-            throw Error(Location{{}, {}, {}, "animation '" + clip.name + "'"}, "stage ends must not decrease");
-        previous = e;
-    }
-    if (std::abs(stages[kTransition] - clip.duration()) > 1.5 / clip.rate_hz)
-        throw Error(Location{{}, {}, {}, "animation '" + clip.name + "'"},
-                    "the last stage ends at " + std::to_string(stages[kTransition]) + " s but the clip lasts " +
-                        std::to_string(clip.duration()) + " s");
+void check_stages(const Stages& stages, const Clip& clip) {
+    const Location at{{}, {}, {}, "animation '" + clip.name + "', stages"};
+    stages.validate(at);
+    if (std::abs(stages.duration() - clip.duration()) > 1.5 / clip.rate_hz)
+        throw Error(at, "the last stage ends at " + std::to_string(stages.duration()) + " s but the clip lasts " +
+                            std::to_string(clip.duration()) + " s");
 }
 
 std::size_t frame_at(const Clip& clip, double t) {
@@ -197,12 +192,12 @@ std::vector<Transform> output_frames(Buffers& b, std::size_t count) {
 // apply_time after its checks, time ≠ 0. `source` null: the clip is `clip` itself, retimed in
 // place; else `clip` is a fresh output and `*source` the clip to stylize.
 StylizedClip time_modifier(Clip&& clip, const Clip* source_clip, const SkeletonPartition& partition,
-                           const StageEnds& stages, double time, const StylizeParams& params, Buffers& b) {
+                           const Stages& stages, double time, const StylizeParams& params, Buffers& b) {
     const Clip& original = source_clip != nullptr ? *source_clip : clip;
     const Source src(original);
     const std::size_t joints = src.joint_count;
     const double c = 1.0 / (3.0 * std::abs(time) + 1.0);
-    const std::size_t last = frame_at(original, stages[kAnticipation]);
+    const std::size_t last = frame_at(original, stages.end(ActionStage::anticipation));
     const bool scaled = last > 0;
     if (scaled && last >= src.frame_count) // an empty clip, as motion_scale reports it
         throw Error(Location{{}, {}, {}, "animation '" + original.name + "'"},
@@ -213,10 +208,10 @@ StylizedClip time_modifier(Clip&& clip, const Clip* source_clip, const SkeletonP
 
     StageRetiming retiming;
     retiming.source = stages;
-    retiming.timing[kAnticipation].a = time >= 0.0 ? 1.0 / (1.0 - 0.5 * time) : 1.0 + 0.5 * time;
-    retiming.timing[kExecution].a = time >= 0.0 ? 1.0 / (1.0 + 2.0 * time) : 1.0 - 2.0 * time;
-    retiming.timing[kExecution].b = 1.0 - 0.4 * time;
-    const double output_duration = retiming.forward(retiming.source[4]);
+    retiming.timing_of(ActionStage::anticipation).a = time >= 0.0 ? 1.0 / (1.0 - 0.5 * time) : 1.0 + 0.5 * time;
+    retiming.timing_of(ActionStage::execution).a = time >= 0.0 ? 1.0 / (1.0 + 2.0 * time) : 1.0 - 2.0 * time;
+    retiming.timing_of(ActionStage::execution).b = 1.0 - 0.4 * time;
+    const double output_duration = retiming.forward(retiming.source.duration());
     Clip shape = retimed_shape(original, output_duration, params.rate_hz);
 
     // Eq. 5.1 over preparation and anticipation (frames 0 … last, about frame 0, full), eq. 5.2 after
@@ -271,13 +266,13 @@ StylizedClip time_modifier(Clip&& clip, const Clip* source_clip, const SkeletonP
         retime_frames(b, src, source, shape, output_duration, source_time, nullptr);
     shape.frames.resize(shape.frame_count * joints);
     StylizedClip out{std::move(shape), retiming.output_ends()};
-    out.stages[kTransition] = out.clip.duration();
+    out.stages.ends[stage_index(ActionStage::transition)] = out.clip.duration();
     return out;
 }
 
 // apply_weight after its checks, weight ≠ 0, on a clip it owns (scaled and retimed in place).
 StylizedClip weight_modifier(Clip&& clip, const Skeleton& skeleton, const SkeletonPartition& partition,
-                             const StageEnds& stages, double weight, const StylizeParams& params, Buffers& b) {
+                             const Stages& stages, double weight, const StylizeParams& params, Buffers& b) {
     // 1. Motion scale of the whole clip, feet kept on the ground: their positions before the scale
     // give both the contacts and the heights to restore.
     b.legs.clear();
@@ -332,22 +327,22 @@ StylizedClip weight_modifier(Clip&& clip, const Skeleton& skeleton, const Skelet
     shape.weights = std::move(clip.weights);
     retime_frames(b, src, nullptr, shape, duration, source_time, nullptr);
     shape.frames.resize(shape.frame_count * src.joint_count);
-    StylizedClip out{std::move(shape), {}};
+    StylizedClip out{std::move(shape), stages};
     // Stage ends move with the retiming: the output time at which each source end is shown.
     for (std::size_t k = 0; k < 5; ++k) {
         double lo = 0.0, hi = duration;
         for (int it = 0; it < 60; ++it) {
             const double mid = 0.5 * (lo + hi);
-            (source_time(mid) < stages[k] ? lo : hi) = mid;
+            (source_time(mid) < stages.ends[k] ? lo : hi) = mid;
         }
-        out.stages[k] = k == kTransition ? out.clip.duration() : hi;
+        out.stages.ends[k] = k == stage_index(ActionStage::transition) ? out.clip.duration() : hi;
     }
     // 3. Reshape: rising posture for Light, sinking for Strong.
     reshape(out.clip, partition, out.stages, ReshapeFeature::horizontal, params.reshape_factor * weight);
     return out;
 }
 
-StylizedClip apply_time_with(Clip clip, const SkeletonPartition& partition, const StageEnds& stages, double time,
+StylizedClip apply_time_with(Clip clip, const SkeletonPartition& partition, const Stages& stages, double time,
                              const StylizeParams& params, Buffers& b) {
     check_effort(time, "Time", clip);
     check_stages(stages, clip);
@@ -356,7 +351,7 @@ StylizedClip apply_time_with(Clip clip, const SkeletonPartition& partition, cons
 }
 
 StylizedClip apply_weight_with(Clip clip, const Skeleton& skeleton, const SkeletonPartition& partition,
-                               const StageEnds& stages, double weight, const StylizeParams& params, Buffers& b) {
+                               const Stages& stages, double weight, const StylizeParams& params, Buffers& b) {
     check_effort(weight, "Weight", clip);
     check_stages(stages, clip);
     if (weight == 0.0) return {std::move(clip), stages};
@@ -364,7 +359,7 @@ StylizedClip apply_weight_with(Clip clip, const Skeleton& skeleton, const Skelet
 }
 
 StylizedClip stylize_with(const Clip& clip, const Skeleton& skeleton, const SkeletonPartition& partition,
-                          const StageEnds& stages, std::optional<double> time, std::optional<double> weight,
+                          const Stages& stages, std::optional<double> time, std::optional<double> weight,
                           const StylizeParams& params, Buffers& b) {
     const bool timed = time && *time != 0.0, weighted = weight && *weight != 0.0;
     if (!timed) {
@@ -393,40 +388,40 @@ StylizedClip stylize_with(const Clip& clip, const Skeleton& skeleton, const Skel
 } // namespace
 
 StylizedClip apply_time(Clip clip, const Skeleton& skeleton, const SkeletonPartition& partition,
-                        const StageEnds& stages, double time, const StylizeParams& params) {
+                        const Stages& stages, double time, const StylizeParams& params) {
     (void)skeleton;
     Buffers b;
     return apply_time_with(std::move(clip), partition, stages, time, params, b);
 }
 
 StylizedClip apply_time(Clip clip, const Skeleton& skeleton, const SkeletonPartition& partition,
-                        const StageEnds& stages, double time, const StylizeParams& params,
+                        const Stages& stages, double time, const StylizeParams& params,
                         StylizeWorkspace& workspace) {
     (void)skeleton;
     return apply_time_with(std::move(clip), partition, stages, time, params, workspace.buffers());
 }
 
 StylizedClip apply_weight(Clip clip, const Skeleton& skeleton, const SkeletonPartition& partition,
-                          const StageEnds& stages, double weight, const StylizeParams& params) {
+                          const Stages& stages, double weight, const StylizeParams& params) {
     Buffers b;
     return apply_weight_with(std::move(clip), skeleton, partition, stages, weight, params, b);
 }
 
 StylizedClip apply_weight(Clip clip, const Skeleton& skeleton, const SkeletonPartition& partition,
-                          const StageEnds& stages, double weight, const StylizeParams& params,
+                          const Stages& stages, double weight, const StylizeParams& params,
                           StylizeWorkspace& workspace) {
     return apply_weight_with(std::move(clip), skeleton, partition, stages, weight, params, workspace.buffers());
 }
 
 StylizedClip stylize(const Clip& clip, const Skeleton& skeleton, const SkeletonPartition& partition,
-                     const StageEnds& stages, std::optional<double> time, std::optional<double> weight,
+                     const Stages& stages, std::optional<double> time, std::optional<double> weight,
                      const StylizeParams& params) {
     Buffers b;
     return stylize_with(clip, skeleton, partition, stages, time, weight, params, b);
 }
 
 StylizedClip stylize(const Clip& clip, const Skeleton& skeleton, const SkeletonPartition& partition,
-                     const StageEnds& stages, std::optional<double> time, std::optional<double> weight,
+                     const Stages& stages, std::optional<double> time, std::optional<double> weight,
                      const StylizeParams& params, StylizeWorkspace& workspace) {
     return stylize_with(clip, skeleton, partition, stages, time, weight, params, workspace.buffers());
 }

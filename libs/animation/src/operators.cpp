@@ -240,7 +240,7 @@ std::size_t preserve_contacts(Clip& clip, const Clip& before, const Skeleton& sk
 double StageRetiming::forward(double t) const {
     double out = 0.0;
     for (std::size_t i = 0; i < 5; ++i) {
-        const double start = stage_start(source, i), end = source[i];
+        const double start = source.start(static_cast<ActionStage>(i)), end = source.ends[i];
         if (t <= start) break;
         const double d = std::min(t, end) - start;
         out += timing[i].a * std::pow(d, timing[i].b);
@@ -252,7 +252,7 @@ double StageRetiming::forward(double t) const {
 double StageRetiming::inverse(double tau) const {
     double before = 0.0;
     for (std::size_t i = 0; i < 5; ++i) {
-        const double start = stage_start(source, i), end = source[i];
+        const double start = source.start(static_cast<ActionStage>(i)), end = source.ends[i];
         const double span = timing[i].a * std::pow(end - start, timing[i].b);
         if (tau <= before + span || i == 4) {
             if (end <= start || timing[i].a <= 0.0) return start;
@@ -261,13 +261,13 @@ double StageRetiming::inverse(double tau) const {
         }
         before += span;
     }
-    return source[4];
+    return source.duration();
 }
 
-StageEnds StageRetiming::output_ends() const {
-    StageEnds out{};
-    for (std::size_t i = 0; i < 5; ++i)
-        out[i] = forward(source[i]);
+Stages StageRetiming::output_ends() const {
+    Stages out = source; // the same origin, retimed
+    for (double& end : out.ends)
+        end = forward(end);
     return out;
 }
 
@@ -295,7 +295,7 @@ Clip retime(const Clip& clip, const std::function<double(double)>& source_time, 
 
 Clip retime(const Clip& clip, const StageRetiming& retiming, double rate_hz) {
     return retime_with(
-        clip, [&](double tau) { return retiming.inverse(tau); }, retiming.forward(retiming.source[4]), rate_hz);
+        clip, [&](double tau) { return retiming.inverse(tau); }, retiming.forward(retiming.source.duration()), rate_hz);
 }
 
 Clip retime_to_gesture(const Clip& clip, const Track& gesture, ArcLength kind, double rate_hz) {
@@ -316,12 +316,12 @@ Clip retime_to_gesture(const Clip& clip, const Track& gesture, ArcLength kind, d
         duration, rate_hz);
 }
 
-void reshape(Clip& clip, const SkeletonPartition& partition, const StageEnds& stages, ReshapeFeature feature,
+void reshape(Clip& clip, const SkeletonPartition& partition, const Stages& stages, ReshapeFeature feature,
              double delta_theta) {
     const BoneClass target = feature == ReshapeFeature::horizontal ? BoneClass::spine : BoneClass::primary;
     const glm::dvec3 axis = feature == ReshapeFeature::horizontal ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 0, 1);
-    const double a0 = stage_start(stages, kAnticipation), a1 = stages[kAnticipation];
-    const double e1 = stages[kExecution], f1 = stages[kFollowThrough];
+    const double a0 = stages.start(ActionStage::anticipation), a1 = stages.end(ActionStage::anticipation);
+    const double e1 = stages.end(ActionStage::execution), f1 = stages.end(ActionStage::follow_through);
     const auto weight = [&](double t) {
         if (t < a0 || t > f1) return 0.0;
         if (t < a1) return a1 > a0 ? (t - a0) / (a1 - a0) : 1.0;

@@ -29,9 +29,6 @@ namespace {
 using json::Json;
 
 constexpr double degree = std::numbers::pi / 180.0;
-constexpr std::array<const char*, action_stage_count> stage_names{"preparation", "anticipation", "execution",
-                                                                  "follow_through", "transition"};
-
 // Typed access that names the element in its errors and locates them at the value (line, column).
 class Reader {
 public:
@@ -366,13 +363,6 @@ RigFile read_rig(const std::string& path) { return parse_rig(read_text(path), di
 
 // --- clips ---------------------------------------------------------------------------------------
 
-const char* to_string(ActionStage stage) noexcept { return stage_names[static_cast<std::size_t>(stage)]; }
-
-double KeyframeClip::stage_start(ActionStage stage) const {
-    const auto i = static_cast<std::size_t>(stage);
-    return i == 0 ? 0.0 : stage_end[i - 1];
-}
-
 KeyframeClip parse_keyframe_clip(std::string_view text, const std::string& source, const Skeleton& skeleton) {
     const json::Document parsed = json::parse_located(text, source);
     const Json& document = parsed.root;
@@ -431,20 +421,20 @@ KeyframeClip parse_keyframe_clip(std::string_view text, const std::string& sourc
     // Stages: every one present, non-decreasing, inside the clip, the last at the end.
     const Json& stages = r.member(document, "stages", where);
     for (std::size_t s = 0; s < action_stage_count; ++s) {
-        const std::string ws = where + ", stage \"" + stage_names[s] + "\"";
-        const Json& value = r.member(stages, stage_names[s], where + ", \"stages\"");
+        const std::string ws = where + ", stage \"" + to_string(static_cast<ActionStage>(s)) + "\"";
+        const Json& value = r.member(stages, to_string(static_cast<ActionStage>(s)), where + ", \"stages\"");
         const double t = r.number(value, ws);
         if (t < 0.0 || t > clip.duration + 1e-9)
             r.fail(value, ws,
                    "end time " + std::to_string(t) + " is outside the clip [0, " + std::to_string(clip.duration) + "]");
-        if (s > 0 && t < clip.stage_end[s - 1])
+        if (s > 0 && t < clip.stages.ends[s - 1])
             r.fail(value, ws, "end time " + std::to_string(t) + " comes before the previous stage's end " +
-                           std::to_string(clip.stage_end[s - 1]));
-        clip.stage_end[s] = std::min(t, clip.duration);
+                           std::to_string(clip.stages.ends[s - 1]));
+        clip.stages.ends[s] = std::min(t, clip.duration);
     }
-    if (std::abs(clip.stage_end.back() - clip.duration) > 1e-9)
+    if (std::abs(clip.stages.ends.back() - clip.duration) > 1e-9)
         r.fail(stages["transition"], where + ", stage \"transition\"", "the last stage must end at the clip's duration");
-    clip.stage_end.back() = clip.duration;
+    clip.stages.ends.back() = clip.duration;
 
     const Json& key_items = r.array(r.member(document, "keys", where), where + ", \"keys\"", kMaxClipKeys);
     if (key_items.size() < 2) r.fail(key_items, where + ", \"keys\"", "a clip needs at least two keys");

@@ -20,7 +20,7 @@ namespace {
 struct Piece {
     const ActionClip* action = nullptr;
     const Clip* clip = nullptr;
-    StageEnds stages{};
+    Stages stages{};
     double s0 = 0.0, s1 = 0.0;
     double o0 = 0.0, o1 = 0.0;
     std::size_t segment = 0;
@@ -194,8 +194,8 @@ Sequence transfer_sequence(const Track& track, std::span<const ActionSegment> gi
 
     // Stylized clips (one per action and effort) and scaled last cycles live here.
     std::deque<Clip> storage;
-    std::map<std::string, std::pair<const Clip*, StageEnds>> stylized;
-    auto stylized_clip = [&](const ActionClip& c, const std::optional<Effort>& effort) -> std::pair<const Clip*, StageEnds> {
+    std::map<std::string, std::pair<const Clip*, Stages>> stylized;
+    auto stylized_clip = [&](const ActionClip& c, const std::optional<Effort>& effort) -> std::pair<const Clip*, Stages> {
         const std::optional<double> time = effort ? effort->time : std::nullopt;
         const std::optional<double> weight = effort ? effort->weight : std::nullopt;
         const bool neutral = (!time || *time == 0.0) && (!weight || *weight == 0.0);
@@ -346,16 +346,16 @@ Sequence transfer_sequence(const Track& track, std::span<const ActionSegment> gi
         auto output_of = [&](double source) {
             return p.o0 + (std::clamp(source, p.s0, p.s1) - p.s0) * (p.o1 - p.o0) / (p.s1 - p.s0);
         };
-        s.travel_t0 = output_of(stage_start(p.stages, kExecution));
-        s.travel_t1 = output_of(p.stages[kExecution]);
+        s.travel_t0 = output_of(p.stages.start(ActionStage::execution));
+        s.travel_t1 = output_of(p.stages.end(ActionStage::execution));
     }
     if (any_jump) trajectory = transfer_trajectory(track, path, ground, params.trajectory);
     for (Piece& p : pieces) {
         if (!path[p.segment].jumping) continue;
         const Clip& clip = *p.clip;
-        const auto f0 = static_cast<std::size_t>(std::floor(stage_start(p.stages, kExecution) * clip.rate_hz));
+        const auto f0 = static_cast<std::size_t>(std::floor(p.stages.start(ActionStage::execution) * clip.rate_hz));
         const auto f1 = std::min(clip.frame_count - 1,
-                                 static_cast<std::size_t>(std::ceil(p.stages[kExecution] * clip.rate_hz)));
+                                 static_cast<std::size_t>(std::ceil(p.stages.end(ActionStage::execution) * clip.rate_hz)));
         for (std::size_t f = f0; f <= f1; ++f)
             p.clip_apex = std::max(p.clip_apex, root_position(clip, double(f) / clip.rate_hz).y - p.root0.y);
         const double apex = trajectory.apex[p.segment];

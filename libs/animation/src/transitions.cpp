@@ -109,26 +109,25 @@ std::vector<std::pair<std::size_t, std::size_t>> local_minima(const DistanceMap&
     return minima;
 }
 
-TransitionTimes transition_policy(const StageEnds& source, const StageEnds& target) {
-    auto has = [](const StageEnds& ends, std::size_t k) { return ends[k] > stage_start(ends, k); };
+TransitionTimes transition_policy(const Stages& source, const Stages& target) {
     TransitionTimes times;
-    if (has(target, kPreparation))
-        times.target = target[kPreparation] / 2.0;
-    else if (has(target, kAnticipation))
-        times.target = target[kAnticipation] / 2.0;
+    if (!target.empty(ActionStage::preparation))
+        times.target = target.end(ActionStage::preparation) / 2.0;
+    else if (!target.empty(ActionStage::anticipation))
+        times.target = target.end(ActionStage::anticipation) / 2.0;
     else
         times.target = 0.0;
-    if (has(source, kTransition))
-        times.source = (source[kTransition] + source[kFollowThrough]) / 2.0;
-    else if (has(source, kFollowThrough))
-        times.source = source[kFollowThrough];
+    if (!source.empty(ActionStage::transition))
+        times.source = (source.end(ActionStage::transition) + source.end(ActionStage::follow_through)) / 2.0;
+    else if (!source.empty(ActionStage::follow_through))
+        times.source = source.end(ActionStage::follow_through);
     else
-        times.source = source[kTransition];
+        times.source = source.end(ActionStage::transition);
     return times;
 }
 
-Transition find_transition(const Clip& source, const StageEnds& source_stages, const Clip& target,
-                           const StageEnds& target_stages, const Skeleton& skeleton, std::size_t motion_root,
+Transition find_transition(const Clip& source, const Stages& source_stages, const Clip& target,
+                           const Stages& target_stages, const Skeleton& skeleton, std::size_t motion_root,
                            const TransitionParams& params) {
     if (source.frame_count == 0 || target.frame_count == 0)
         throw Error("transition '" + source.name + "' → '" + target.name + "': a clip has no frames");
@@ -136,8 +135,8 @@ Transition find_transition(const Clip& source, const StageEnds& source_stages, c
                            target, target_stages, frame_features(target, skeleton, motion_root, params.weights));
 }
 
-Transition find_transition(const Clip& source, const StageEnds& source_stages, const FrameFeatures& fs,
-                           const Clip& target, const StageEnds& target_stages, const FrameFeatures& ft) {
+Transition find_transition(const Clip& source, const Stages& source_stages, const FrameFeatures& fs,
+                           const Clip& target, const Stages& target_stages, const FrameFeatures& ft) {
     if (source.frame_count == 0 || target.frame_count == 0)
         throw Error("transition '" + source.name + "' → '" + target.name + "': a clip has no frames");
     if (fs.frame_count != source.frame_count || ft.frame_count != target.frame_count)
@@ -150,8 +149,8 @@ Transition find_transition(const Clip& source, const StageEnds& source_stages, c
     result.policy = transition_policy(source_stages, target_stages);
     // The window that cuts no execution: source frames from its execution's end, target frames up to
     // its execution's start.
-    const std::size_t row0 = frame_of(source_stages[kExecution], source);
-    const std::size_t col1 = frame_of(stage_start(target_stages, kExecution), target);
+    const std::size_t row0 = frame_of(source_stages.end(ActionStage::execution), source);
+    const std::size_t col1 = frame_of(target_stages.start(ActionStage::execution), target);
 
     // Only the window and a ring of neighbours around it are computed: the rest of the map cannot
     // be chosen (a long sequence joins hundreds of clips, and the whole map is most of its cost).

@@ -28,7 +28,7 @@ struct StylizeParams {
 
 struct StylizedClip {
     Clip clip;
-    StageEnds stages{}; // the stage ends in the output's time
+    Stages stages{}; // the stage ends in the output's time
 };
 
 // Time modifier, L_t ∈ [−1, 1] (+1 Sudden, −1 Sustained): preparation and anticipation fully
@@ -38,18 +38,18 @@ struct StylizedClip {
 // f(t) = t^(1 − 0.4 L_t) / (1 + 2 L_t) for L_t ≥ 0, (1 − 2 L_t) t^(1 − 0.4 L_t) otherwise (t in
 // seconds from the stage's start); other stages unchanged.
 StylizedClip apply_time(Clip clip, const Skeleton& skeleton, const SkeletonPartition& partition,
-                        const StageEnds& stages, double time, const StylizeParams& params = {});
+                        const Stages& stages, double time, const StylizeParams& params = {});
 
 // Weight modifier, L_w ∈ [−1, 1] (+1 Strong, −1 Light): motion scale of the whole clip about its
 // first frame with c = 1 / (1 − L_w) (Light) or 1 + L_w (Strong), contacts restored by IK; then the
 // arc-length retiming of eq. 5.4–5.5 with speeds raised to α L_w (duration kept); then the
 // Horizontal reshape with δθ = 0.1 L_w during execution.
 StylizedClip apply_weight(Clip clip, const Skeleton& skeleton, const SkeletonPartition& partition,
-                          const StageEnds& stages, double weight, const StylizeParams& params = {});
+                          const Stages& stages, double weight, const StylizeParams& params = {});
 
 // Time then Weight; an absent or zero value skips its modifier.
 StylizedClip stylize(const Clip& clip, const Skeleton& skeleton, const SkeletonPartition& partition,
-                     const StageEnds& stages, std::optional<double> time, std::optional<double> weight,
+                     const Stages& stages, std::optional<double> time, std::optional<double> weight,
                      const StylizeParams& params = {});
 
 // Scratch memory of the modifiers kept from one call to the next, for a batch that stylizes many
@@ -76,13 +76,13 @@ private:
 };
 
 StylizedClip apply_time(Clip clip, const Skeleton& skeleton, const SkeletonPartition& partition,
-                        const StageEnds& stages, double time, const StylizeParams& params,
+                        const Stages& stages, double time, const StylizeParams& params,
                         StylizeWorkspace& workspace);
 StylizedClip apply_weight(Clip clip, const Skeleton& skeleton, const SkeletonPartition& partition,
-                          const StageEnds& stages, double weight, const StylizeParams& params,
+                          const Stages& stages, double weight, const StylizeParams& params,
                           StylizeWorkspace& workspace);
 StylizedClip stylize(const Clip& clip, const Skeleton& skeleton, const SkeletonPartition& partition,
-                     const StageEnds& stages, std::optional<double> time, std::optional<double> weight,
+                     const Stages& stages, std::optional<double> time, std::optional<double> weight,
                      const StylizeParams& params, StylizeWorkspace& workspace);
 
 } // namespace smd::animation

@@ -5,6 +5,7 @@
 // length; and reshaping (a rotation shift of spine or articulation bones). The Laban modifiers
 // (laban_modifiers.hpp) are built from these.
 
+#include <smd/animation/action_stages.hpp>
 #include <smd/animation/clip.hpp>
 #include <smd/animation/partition.hpp>
 #include <smd/animation/skeleton.hpp>
@@ -16,13 +17,6 @@
 #include <vector>
 
 namespace smd::animation {
-
-// End times (s) of the five stages of §2.1.2 — preparation, anticipation, execution,
-// follow-through, transition — non-decreasing, the last one the clip's duration.
-using StageEnds = std::array<double, 5>;
-inline constexpr std::size_t kPreparation = 0, kAnticipation = 1, kExecution = 2, kFollowThrough = 3, kTransition = 4;
-// Start time of stage k (0 for the preparation).
-inline double stage_start(const StageEnds& ends, std::size_t k) { return k == 0 ? 0.0 : ends[k - 1]; }
 
 // §5.4.2: S_c(b) = c for spine and primary bones and 1 for the others (partial), or c for all (full).
 enum class ScaleMode { partial, full };
@@ -69,11 +63,13 @@ struct StageTiming {
     double b = 1.0;
 };
 struct StageRetiming {
-    StageEnds source{}; // the clip's stage ends
-    std::array<StageTiming, 5> timing{};
+    Stages source; // the clip's stages
+    std::array<StageTiming, action_stage_count> timing{};
+    StageTiming& timing_of(ActionStage stage) { return timing[stage_index(stage)]; }
+    const StageTiming& timing_of(ActionStage stage) const { return timing[stage_index(stage)]; }
     double forward(double source_time) const; // source → output time (monotonic)
     double inverse(double output_time) const; // output → source time
-    StageEnds output_ends() const;            // forward() of every stage end
+    Stages output_ends() const;               // forward() of every stage end
 };
 
 // A clip sampled at `rate_hz` over [0, output_duration] where output time τ shows the source pose
@@ -93,7 +89,7 @@ Clip retime_to_gesture(const Clip& clip, const Track& gesture, ArcLength kind, d
 // across the anticipation and back to 0 across the follow-through, so the posture changes without a
 // pop. (The printed q_i(δθ, 0, 0, δθ) is read as this axis–angle shift.)
 enum class ReshapeFeature { horizontal, vertical };
-void reshape(Clip& clip, const SkeletonPartition& partition, const StageEnds& stages, ReshapeFeature feature,
+void reshape(Clip& clip, const SkeletonPartition& partition, const Stages& stages, ReshapeFeature feature,
              double delta_theta);
 
 // Mean world joint speed per frame (m/s; eq. 5.4's V̄_e: forward differences, the last frame

@@ -3,6 +3,7 @@
 // (smd-rig/1: joints, body capsules, joint groups) and keyframe clips (smd-keyframes/1: Euler-angle
 // key poses with cyclic / travel metadata and the five stage end times of thesis §2.1.2, Fig. 2.2).
 
+#include <smd/animation/action_stages.hpp>
 #include <smd/animation/capsule_mesh.hpp>
 #include <smd/animation/clip.hpp>
 #include <smd/animation/skeleton.hpp>
@@ -65,10 +66,6 @@ inline constexpr double kMaxClipSeconds = 60.0;     // duration of a keyframe cl
 RigFile parse_rig(std::string_view text, const std::string& source);
 RigFile read_rig(const std::string& path);
 
-// The five stages of an action (thesis §2.1.2, Fig. 2.2), in order.
-enum class ActionStage { preparation, anticipation, execution, follow_through, transition };
-inline constexpr std::size_t action_stage_count = 5;
-const char* to_string(ActionStage stage) noexcept;
 
 struct KeyframeClip {
     RawClip raw;            // one channel per animated joint, every channel keyed at the same times
@@ -78,12 +75,10 @@ struct KeyframeClip {
     double stride_m = 0.0;  // root displacement per clip (per cycle when cyclic), 0 when in place
     glm::dvec3 travel{0.0}; // unit travel direction in the character frame ({0,0,0} when in place)
     double duration = 0.0;
-    // End time of each stage, non-decreasing, the last equal to the duration.
-    std::array<double, action_stage_count> stage_end{};
+    // The stages, hand-given (source manual): ends non-decreasing, the last equal to the duration.
+    Stages stages{{}, StageSource::manual};
     std::vector<double> key_times; // the clip's key times (shared by every channel)
 
-    double stage_start(ActionStage stage) const;
-    double stage_finish(ActionStage stage) const { return stage_end[static_cast<std::size_t>(stage)]; }
 };
 
 // smd-keyframes/1 for `skeleton`. Throws smd::Error naming the file and the element: unknown joint

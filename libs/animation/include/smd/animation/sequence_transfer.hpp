@@ -55,7 +55,7 @@ struct ActionClip {
     bool in_place = false;
     bool jumping = false;
     Clip clip;         // at the output rate, in the character's frame (faces +Z, ground y = 0)
-    StageEnds stages{}; // of `clip`
+    Stages stages{}; // of `clip`
     double stride_m = 0.0;             // root travel per clip (per cycle), 0 in place
     glm::dvec3 travel{0.0, 0.0, 1.0}; // unit travel direction, character frame
 };

@@ -1,6 +1,5 @@
 #pragma once
-// The five stages of an action (thesis §2.1.2, Fig. 2.2: preparation, anticipation, execution,
-// follow-through, transition) as end times over a clip; their automatic extraction from the
+// The automatic extraction of an action's stages (action_stages.hpp) from the
 // clip's motion (§5.3.2: extreme poses are simultaneous minima of speed and acceleration); the
 // Ramer–Douglas–Peucker keyframe reduction §5.3.2 names as the alternative; and the stage
 // annotation file (DESIGN §4, `*.stages.json`):
@@ -14,7 +13,8 @@
 // No other member is allowed (a misspelt key is an error, not ignored).
 
 #include <smd/animation/clip.hpp>
-#include <smd/animation/rig.hpp> // ActionStage, action_stage_count
+#include <smd/animation/action_stages.hpp>
+#include <smd/animation/rig.hpp>
 #include <smd/animation/skeleton.hpp>
 #include <smd/error.hpp>
 
@@ -28,31 +28,6 @@
 #include <vector>
 
 namespace smd::animation {
-
-enum class StageSource : std::uint8_t { computed, manual };
-const char* to_string(StageSource source) noexcept;
-
-struct Stages {
-    // End time of each stage in ActionStage order; the same array type as operators.hpp's
-    // StageEnds, so `stages.ends` can be handed to the stage-wise operators directly.
-    std::array<double, action_stage_count> ends{};
-    StageSource source = StageSource::computed;
-
-    double duration() const { return ends.back(); }
-    double start(ActionStage stage) const;
-    double end(ActionStage stage) const { return ends[static_cast<std::size_t>(stage)]; }
-    double length(ActionStage stage) const { return end(stage) - start(stage); }
-    bool empty(ActionStage stage) const { return !(end(stage) > start(stage)); }
-    // The stage whose half-open interval [start, end) holds t; empty stages hold nothing. Times
-    // before 0 belong to the first non-empty stage, times from the duration on to the last
-    // non-empty one; when every stage is empty (a clip of one frame), execution.
-    ActionStage stage_at(double t) const;
-    // Throws smd::Error at `location`, naming the stage, for a non-finite or negative end or one
-    // before the previous stage's end.
-    void validate(const Location& location = {}) const;
-};
-
-bool operator==(const Stages& a, const Stages& b);
 
 // The hand-given stages of one of the project's keyframe clips (rig.hpp), source manual.
 Stages manual_stages(const KeyframeClip& clip);

@@ -51,7 +51,7 @@ struct TransitionTimes {
     double source = 0.0;
     double target = 0.0;
 };
-TransitionTimes transition_policy(const StageEnds& source, const StageEnds& target);
+TransitionTimes transition_policy(const Stages& source, const Stages& target);
 
 struct TransitionParams {
     FeatureWeights weights{1.0, 1.0, 1.0, 1.0};
@@ -70,13 +70,13 @@ struct Transition {
 // no execution is cut), the one nearest (in seconds, Euclidean in (t_s, t_t)) to the policy pair; when
 // that window holds no local minimum, the policy pair's frames themselves. Both clips must be of
 // `skeleton`; their rates may differ slightly (each clip's own rate converts its frames to times).
-Transition find_transition(const Clip& source, const StageEnds& source_stages, const Clip& target,
-                           const StageEnds& target_stages, const Skeleton& skeleton, std::size_t motion_root,
+Transition find_transition(const Clip& source, const Stages& source_stages, const Clip& target,
+                           const Stages& target_stages, const Skeleton& skeleton, std::size_t motion_root,
                            const TransitionParams& params = {});
 
 // The same with the clips' features computed beforehand (frame_features with the same motion root
 // and weights), for callers that join the same clips many times.
-Transition find_transition(const Clip& source, const StageEnds& source_stages, const FrameFeatures& source_features,
-                           const Clip& target, const StageEnds& target_stages, const FrameFeatures& target_features);
+Transition find_transition(const Clip& source, const Stages& source_stages, const FrameFeatures& source_features,
+                           const Clip& target, const Stages& target_stages, const FrameFeatures& target_features);
 
 } // namespace smd::animation
