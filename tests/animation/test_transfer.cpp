@@ -353,6 +353,69 @@ TEST_CASE("sequence transfer on the mannequin covers the take and follows the pa
     }
 }
 
+TEST_CASE("the sequence plan covers the take with pieces, cycles and transitions before any frame is rendered",
+          "[transfer]") {
+    const ActionClipSet& set = mannequin_clips();
+    // 1 s idle, 3 m walk along +X in 3 s, a 1 s Stomp (Strong: a stylized clip), 1 s idle; 90 Hz.
+    std::vector<glm::dvec3> pts = line({0, 1, 0}, {0, 1, 0}, 90);
+    pts = concat(pts, line({0, 1, 0}, {3, 1, 0}, 270));
+    pts = concat(pts, line({3, 1, 0}, {3, 1, 0}, 180));
+    const smd::Track track = track_of(pts);
+    std::vector<smd::ActionSegment> actions{segment("Idle", 0, 89, track), segment("Walk", 90, 359, track),
+                                            segment("Stomp", 360, 449, track), segment("Idle", 450, 539, track)};
+    actions[2].effort = smd::Effort{std::nullopt, std::nullopt, 1.0, std::nullopt};
+    SequenceParams params;
+    const SequencePlan plan = plan_sequence(track, actions, set.clips, set.rig, Ground::plane(), params);
+
+    CHECK(plan.start_time == track.samples.front().t);
+    CHECK(plan.end_time == track.samples.back().t);
+    REQUIRE(plan.segments.size() == 4);
+    REQUIRE(plan.clips.size() == 4);
+    CHECK(plan.clips[1] == &set.clips.at("Walk"));
+    // The pieces follow each other without gap or overlap from the first sample to the last.
+    REQUIRE_FALSE(plan.pieces.empty());
+    CHECK(plan.pieces.front().o0 == plan.start_time);
+    CHECK(plan.pieces.back().o1 == plan.end_time);
+    for (std::size_t i = 0; i + 1 < plan.pieces.size(); ++i) {
+        CHECK(plan.pieces[i].o1 == plan.pieces[i + 1].o0);
+        CHECK(plan.pieces[i].segment <= plan.pieces[i + 1].segment);
+    }
+    // Each segment's pieces are its cycles; the walk's cover its 3 m in strides.
+    for (std::size_t k = 0; k < plan.segments.size(); ++k) {
+        const auto n = std::count_if(plan.pieces.begin(), plan.pieces.end(),
+                                     [&](const SequencePiece& p) { return p.segment == k; });
+        CHECK(std::size_t(n) == plan.segments[k].cycles);
+    }
+    const double stride = set.clips.at("Walk").stride_m;
+    CHECK(double(plan.segments[1].cycles) == Approx(std::ceil(3.0 / stride - params.min_cycle_fraction)));
+    // One transition per boundary between segments, each played inside its pieces' source ranges.
+    CHECK(plan.transitions.size() == 3);
+    for (const SequencePiece& p : plan.pieces) {
+        CHECK(p.s0 >= 0.0);
+        CHECK(p.s0 < p.s1);
+        CHECK(p.s1 <= p.clip->duration() + 1e-12);
+    }
+    // The Strong stomp plays a stylized clip the plan owns; neutral full cycles play the library's.
+    const auto stomp = std::find_if(plan.pieces.begin(), plan.pieces.end(),
+                                    [](const SequencePiece& p) { return p.segment == 2; });
+    REQUIRE(stomp != plan.pieces.end());
+    CHECK(stomp->clip != &set.clips.at("Stomp").clip);
+    CHECK(std::any_of(plan.owned.begin(), plan.owned.end(),
+                      [&](const std::unique_ptr<Clip>& c) { return c.get() == stomp->clip; }));
+    const auto walk = std::find_if(plan.pieces.begin(), plan.pieces.end(),
+                                   [](const SequencePiece& p) { return p.segment == 1; });
+    CHECK(walk->clip == &set.clips.at("Walk").clip); // a full cycle, neither stylized nor scaled
+    // The trajectory is planned per sample; rendering the plan is transfer_sequence.
+    CHECK(plan.trajectory.points.size() == track.size());
+    const Sequence rendered = render_sequence(plan_sequence(track, actions, set.clips, set.rig, Ground::plane(), params),
+                                              track, set.rig, params);
+    const Sequence direct = transfer_sequence(track, actions, set.clips, set.rig, Ground::plane(), params);
+    REQUIRE(rendered.clip.frames.size() == direct.clip.frames.size());
+    for (std::size_t i = 0; i < direct.clip.frames.size(); ++i)
+        CHECK(rendered.clip.frames[i].rotation == direct.clip.frames[i].rotation);
+    CHECK(rendered.segments == plan.segments);
+}
+
 TEST_CASE("editing the action list changes the transferred sequence", "[transfer]") {
     const ActionClipSet& set = mannequin_clips();
     const smd::Track track = track_of(concat(line({0, 1, 0}, {0, 1, 0}, 90), line({0, 1, 0}, {0, 1, 0}, 180)));

@@ -24,12 +24,13 @@ int main(int argc, char** argv) {
     a::SceneParams scene; // what transfer_scene is asked for
     a::SequenceParams& params = scene.sequence;
     a::ActionClipOptions clip_options;
-    app.add_option("TAKE", take_path, "take or stream (smd-take/1, smd-stream/1); - reads standard input")
-        ->required();
+    app.add_option("TAKE", take_path, "take or stream (smd-take/1, smd-stream/1); - reads standard input")->required();
     app.add_option("-a,--actions", actions_path, "action list (smd-actions/1); default: recognize the take");
     app.add_option("-l,--library", library_path, "action library (default: the bundled default library)");
     app.add_option("-g,--ground", ground_path, "ground mesh (.glb/.gltf; default: the plane y = 0)");
-    app.add_option("--fps", params.fps, "output frame rate")->capture_default_str()->check(CLI::Range(1.0, 240.0));
+    app.add_option("--fps", clip_options.fps, "output frame rate")
+        ->capture_default_str()
+        ->check(CLI::Range(1.0, 240.0));
     app.add_option("--facing", facing, "character heading: path (the path's tangent) or prop (the prop's heading)")
         ->capture_default_str()
         ->check(CLI::IsMember({"path", "prop"}));
@@ -50,7 +51,8 @@ int main(int argc, char** argv) {
                    "without --actions: the Laban model that reads each recognized segment's Effort (smd-laban/1); "
                    "'default' is the bundled data/laban/default.laban.json, 'none' leaves the segments neutral")
         ->capture_default_str();
-    app.add_option("--character", clip_options.character_file, "character file to animate (default: the library's clips' file)");
+    app.add_option("--character", clip_options.character_file,
+                   "character file to animate (default: the library's clips' file)");
     app.add_option("--character-name", clip_options.character_name, "glTF character within it (default: the first)");
     app.add_option("--partition", clip_options.partition_file, "spine override (smd-partition/1)");
     app.add_option("--scale", clip_options.scale, "the character's size in the scene (its file's units times this)")
@@ -65,7 +67,6 @@ int main(int argc, char** argv) {
         params.trajectory.facing = facing == "prop" ? a::Facing::prop : a::Facing::path;
         params.trajectory.apex = apex == "doodle" ? a::JumpApex::doodle : a::JumpApex::alpha;
         params.stylize = !neutral;
-        params.stylize_params.rate_hz = params.fps;
 
         const smd::Take take = smd::read_any_take(take_path);
         if (library_path.empty()) library_path = smd::tools::bundled_data("actions/default.library.json");
@@ -86,9 +87,8 @@ int main(int argc, char** argv) {
         } else {
             actions = smd::read_actions(actions_path);
         }
-        clip_options.fps = params.fps;
-        const a::ActionClipSet clips =
-            smd::tools::within_file(library_path, [&] { return a::load_action_clips(library, library_path, clip_options); });
+        const a::ActionClipSet clips = smd::tools::within_file(
+            library_path, [&] { return a::load_action_clips(library, library_path, clip_options); });
         std::vector<std::string> warnings = clips.warnings;
         watch.stamp("clips loaded");
 

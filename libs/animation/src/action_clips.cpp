@@ -102,6 +102,7 @@ ActionClipSet load_action_clips(const Library& library, const std::string& libra
         throw Error(Location{library_path, {}, {}, {}}, "no action names a clip, so there is no character to animate");
 
     ActionClipSet set;
+    set.fps = options.fps;
     set.character = read_character_file(character_path, options.character_name);
     const CharacterFile& file = set.character;
     set.rig.skeleton = file.skeleton;

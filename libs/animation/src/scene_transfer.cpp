@@ -84,6 +84,8 @@ Ground ground_for_take(GroundFile file, const Take& take, const std::string& gro
 Scene transfer_scene(const Take& take, const ActionList& actions, const ActionClipSet& clips, const Ground& ground,
                      const SceneParams& params) {
     validate_actions(actions, take, params.actions_source, params.take_name);
+    SequenceParams sequence_params = params.sequence;
+    sequence_params.fps = clips.fps; // one output rate: the one the clips were sampled at
     Scene scene;
     GltfOutput& gltf = scene.gltf;
     gltf.always_scene = true;
@@ -104,7 +106,7 @@ Scene transfer_scene(const Take& take, const ActionList& actions, const ActionCl
                 it != clips.fallbacks.end() && warned.insert(s.action).second)
                 scene.warnings.push_back(it->second);
         Sequence sequence = within_file(params.take_name, [&] {
-            return transfer_sequence(track, segments, clips.clips, clips.rig, ground, params.sequence);
+            return transfer_sequence(track, segments, clips.clips, clips.rig, ground, sequence_params);
         });
         for (const std::string& w : sequence.warnings)
             scene.warnings.push_back(w);

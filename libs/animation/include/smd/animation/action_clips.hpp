@@ -28,10 +28,11 @@ struct ActionClipSet {
     // 'Idle'"). Callers warn about the ones they use.
     std::map<std::string, std::string> fallbacks;
     std::vector<std::string> warnings; // about clips that are used as they are (e.g. a guessed stride)
+    double fps = 30.0; // the output rate the clips were sampled at (ActionClipOptions::fps)
 };
 
 struct ActionClipOptions {
-    double fps = 30.0;
+    double fps = 30.0; // the output rate: every clip is sampled at it, and a scene plays at it
     // The character file to animate; empty: the file of the first action that names one.
     std::string character_file;
     std::string character_name; // glTF character within it ("" = the first)

@@ -17,7 +17,7 @@
 namespace smd::animation {
 
 struct SceneParams {
-    SequenceParams sequence;
+    SequenceParams sequence; // its fps is not read: a scene plays at the rate its clips were loaded at
     std::string take_name;      // the take as the user named it: in the scene's extras and in errors
     std::string actions_source; // the action list's file (or what it came from), in errors
     bool debug_curves = false;  // also each track's doodle and transferred root path as line strips

@@ -40,6 +40,7 @@
 
 #include <cstddef>
 #include <map>
+#include <memory>
 #include <optional>
 #include <span>
 #include <string>
@@ -55,7 +56,7 @@ struct ActionClip {
     bool in_place = false;
     bool jumping = false;
     Clip clip;         // at the output rate, in the character's frame (faces +Z, ground y = 0)
-    Stages stages{}; // of `clip`
+    Stages stages; // of `clip`
     double stride_m = 0.0;             // root travel per clip (per cycle), 0 in place
     glm::dvec3 travel{0.0, 0.0, 1.0}; // unit travel direction, character frame
 };
@@ -68,7 +69,7 @@ struct SequenceCharacter {
 };
 
 struct SequenceParams {
-    double fps = 30.0;
+    double fps = 30.0; // the output rate: the sequence's, and the stylized clips' (stylize_params.rate_hz is not read)
     TrajectoryParams trajectory;
     double transition_window = 0.3; // s, the blend's full width at a boundary
     TransitionParams transitions;
@@ -99,9 +100,56 @@ struct Sequence {
     std::vector<std::string> warnings;
 };
 
+// --- The pipeline ------------------------------------------------------------------------------
+// transfer_sequence is plan_sequence then render_sequence. The plan holds every decision — which
+// clip plays when, cut into cycles, joined where, along which path — as values tests can check
+// without rendering; rendering samples it at the output rate.
+
+// One stretch of the output played by one clip: source seconds [s0, s1] shown over take seconds
+// [o0, o1] (linearly).
+struct SequencePiece {
+    const ActionClip* action = nullptr;
+    const Clip* clip = nullptr; // the action's clip, stylized or motion-scaled (then owned by the plan)
+    Stages stages;              // of `clip`
+    double s0 = 0.0, s1 = 0.0;
+    double o0 = 0.0, o1 = 0.0;
+    std::size_t segment = 0;   // the segment it plays (index into SequencePlan::segments)
+    glm::dvec3 root0{0.0};     // the clip's root world position at its first frame (character frame)
+    glm::dvec3 root1{0.0};     // ... and at its last
+    double travel_scale = 1.0; // the clip's stride as played (a motion-scaled last cycle travels less)
+    double clip_apex = 0.0;    // jumps: the clip's highest root lift over its first frame
+    double lift_scale = 1.0;   // jumps: the factor on that lift
+
+    double source_time(double take_time) const; // within [0, the clip's duration]
+};
+
+struct SequencePlan {
+    double start_time = 0.0, end_time = 0.0; // take seconds of the track's first and last sample
+    // The segments as played: the given ones, and the walks enforced positioning adds, each with
+    // the clip that plays it, its path segment and its record (output seconds from start_time).
+    std::vector<ActionSegment> actions;
+    std::vector<const ActionClip*> clips;
+    std::vector<PathSegment> path;
+    std::vector<SegmentRecord> segments;
+    std::vector<SequencePiece> pieces; // in time order, covering [start_time, end_time]
+    std::vector<SequenceTransition> transitions;
+    TransferredTrajectory trajectory; // per take sample, jumps retimed to their pieces
+    std::vector<std::unique_ptr<Clip>> owned; // the stylized and motion-scaled clips pieces play
+    std::vector<std::string> warnings;
+};
+
 // `actions`: the track's segments (in order, within the track); every segment's action must be in
 // `clips` (keyed by action name), or smd::Error names the segment and the action. Throws for a
 // track of fewer than 2 samples, segments out of range or order, or clips of another skeleton.
+SequencePlan plan_sequence(const Track& track, std::span<const ActionSegment> actions,
+                           const std::map<std::string, ActionClip>& clips, const SequenceCharacter& character,
+                           const Ground& ground, const SequenceParams& params = {});
+
+// The plan played at params.fps: every frame's pose, the root on the planned path and facing.
+Sequence render_sequence(SequencePlan plan, const Track& track, const SequenceCharacter& character,
+                         const SequenceParams& params = {});
+
+// plan_sequence, then render_sequence.
 Sequence transfer_sequence(const Track& track, std::span<const ActionSegment> actions,
                            const std::map<std::string, ActionClip>& clips, const SequenceCharacter& character,
                            const Ground& ground, const SequenceParams& params = {});
