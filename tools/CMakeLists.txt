@@ -1,4 +1,4 @@
-# Thin command-line tools: CLI11 wiring around one library call each (DESIGN §5).
+# Thin command-line tools: CLI11 wiring around one library call each (docs/tools.md).
 add_library(smd_tool_support STATIC common/tool_support.cpp)
 target_include_directories(smd_tool_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
 target_link_libraries(smd_tool_support PUBLIC smd::smd CLI11::CLI11)

@@ -1,5 +1,6 @@
 // Shared wiring of the command-line tools: one place that maps exceptions to exit codes, so no tool
-// calls CLI11_PARSE or exits from the middle of its work (DESIGN §5, §6.7).
+// calls CLI11_PARSE or exits from the middle of its work (docs/tools.md#common-contract;
+// DESIGN §6.7).
 #include "tool_support.hpp"
 
 #include <smd/error.hpp>

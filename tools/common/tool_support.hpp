@@ -1,6 +1,7 @@
 #pragma once
-// What every smd tool shares (DESIGN §5): --help/--version, exit codes 0 / 1 (bad input, located
-// message on stderr) / 2 (usage), "-" for stdin/stdout, atomic output, progress only on a terminal.
+// What every smd tool shares (docs/tools.md#common-contract): --help/--version, exit codes 0 / 1 (bad
+// input, located message on stderr) / 2 (usage), "-" for stdin/stdout, atomic output, progress only on
+// a terminal.
 
 #include <smd/error.hpp>
 

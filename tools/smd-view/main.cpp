@@ -1,12 +1,7 @@
 // smd-view: a .glb (with, optionally, the take it was made from and its action list) as one
 // self-contained HTML page that plays it with three.js — no network when it is viewed.
 //
-// Decisions:
-//  - three.js is 0.147.0, the last release whose examples/js/ still has the non-module GLTFLoader
-//    and OrbitControls: the page inlines build/three.min.js and those two as plain <script>s, with
-//    no module loader, import map or bundler. The files come from npm (js/package-lock.json,
-//    installed by scripts/js-deps) and are compiled into the tool at build time (embed.cmake), so
-//    an installed smd-view needs nothing beside it.
+// Decisions: docs/tools.md#smd-view (the pinned three.js 0.147.0, inlined and compiled in). Here:
 //  - The glb goes into the page as base64, after its container is checked by the glTF reader's
 //    own check (smd::animation::glb_json_chunk) and its JSON chunk parses. The played animation's
 //    extras.segments are read here and passed to the page as data, as are the take's positions

@@ -5,7 +5,8 @@
 // plays a take held in memory (play_take): imports such as survive-rec: convert, then play here.
 // A sample falls due at most kMaxReplaySeconds (7 days) after the start: a later one (a time stamp
 // of 1e300, or of an epoch clock, or a --speed of 1e-9) is a located error at the sample, so that no
-// due time overflows the clock and a typo cannot make a recording wait for ever.
+// due time overflows the clock and a typo cannot make a recording wait for ever
+// (docs/reading.md#limits).
 #include "drivers.hpp"
 
 #include <smd/devices/stream_parser.hpp>

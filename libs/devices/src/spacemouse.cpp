@@ -1,5 +1,6 @@
 // The SpaceMouse driver (`spacemouse[:N]`): a 3Dconnexion 6-DoF cap read over USB with libusb, its
-// deflection integrated into a pose (spacemouse.hpp: ids, report layouts, gains, axes).
+// deflection integrated into a pose (spacemouse.hpp: ids, report layouts, gains, axes). Behaviour and
+// reasons: docs/devices.md#the-spacemouse
 //
 // USB: the N-th connected SpaceMouse in libusb's enumeration order is opened, the kernel's HID
 // driver detached from its interface (only when one is bound, and attached again on stop: the

@@ -1,8 +1,8 @@
 // Calibration of the Segmenter, thesis §4.2.2: θ from a minimal translation-only and a minimal
 // rotation-only gesture (θ = min‖v‖ / min‖ω‖), the stillness floor from a gesture at the user's
 // minimal speed (ε = min‖(v, ω)‖²), with the minima read as low percentiles of the gestures' moving
-// parts (calibration.hpp says why). Also the profile file, format smd-profile/1, that
-// `smd-recognize calibrate` writes and `--profile` reads.
+// parts. Also the profile file, format smd-profile/1, that `smd-recognize calibrate` writes and
+// `--profile` reads. Decisions: docs/decisions.md#422-tokenization
 #include <smd/recognition/calibration.hpp>
 
 #include <smd/error.hpp>

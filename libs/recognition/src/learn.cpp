@@ -5,6 +5,7 @@
 // the shortest mandatory sequence), and the optional tokens between mandatory ones are inserted before
 // each r_i as alternatives of starred tokens (plain tokens when all sequences agree). See learn.hpp for
 // the exact reading and why every training sequence matches the result.
+// Decisions: docs/decisions.md#425-learning-action-expression
 #include <smd/recognition/learn.hpp>
 
 #include "dtw.hpp"

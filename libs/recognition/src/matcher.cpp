@@ -3,6 +3,8 @@
 // T_STILL runs as Idle, and approximate matching (approximate.cpp) for stretches no action matches
 // exactly. The rules are listed on the class in matcher.hpp. Actions with "loop": true are matched
 // through the union of their pattern's cyclic shifts (§4.5, automaton_ops.cpp's loop_closure).
+// Decisions: docs/decisions.md#423-action-matching; looping actions:
+// docs/decisions.md#425-learning-action-expression
 //
 // Hot path: all actions' minimal DFAs are copied into one flat transition table whose state 0 is
 // the (shared) dead state, and only the actions still live are stepped, so a token costs one table

@@ -1,17 +1,12 @@
-// The global parse of a token stream (MatchMode::Global; costs documented on ParseCosts). Thesis
-// §4.2.3 reads the stream with a greedy longest match and repairs the gaps with a Levenshtein distance
-// of unit costs; §4.2.7 asks for "a token distance which is more relevant of their spatial
-// representation". Here the stream is parsed as a whole: a Viterbi search over (run, action state),
-// every action's minimal DFA turned into the DFA of its run-collapsed language (a stroke is one run
-// whatever its length, so `+` needs no counting and run lengths weigh only the edits), the actions'
-// automata joined into one global automaton whose states carry their deletion closures (the states a
-// few skipped pattern tokens away) and their live motion successors (the substitution candidates).
+// The global parse of a token stream (MatchMode::Global; costs documented on ParseCosts). Decisions:
+// docs/decisions.md#423-action-matching. The actions' run-collapsed automata are joined into one
+// global automaton whose states carry their deletion closures (the states a few skipped pattern
+// tokens away) and their live motion successors (the substitution candidates).
 //
 // A hypothesis is (state, cost, the boundary its segment started after). Boundaries (the best way to
 // end a segment after each run) form a tree through their `previous` links; the decisions are the
 // common ancestor of every live hypothesis' origin, which the search reaches at every pause (only
-// stills-reading actions survive a T_STILL run) and usually a few runs after an action's end. Memory
-// is the live hypotheses (at most the global automaton's states) plus the undecided runs.
+// stills-reading actions survive a T_STILL run) and usually a few runs after an action's end.
 #include "parser.hpp"
 
 #include <smd/error.hpp>

@@ -1,6 +1,6 @@
-// Parser of token patterns (DESIGN §4): tokens read longest-name first so glued tokens work
-// ("T_YT_Z" is T_Y T_Z), juxtaposition, `|` (or the thesis tables' escaped `\|`), postfix `*`, `+`,
-// `?` and parentheses. Recursive descent over
+// Parser of token patterns (syntax: docs/formats.md#action-library--smd-library1-libraryjson): tokens
+// read longest-name first so glued tokens work ("T_YT_Z" is T_Y T_Z), juxtaposition, `|` (or the
+// thesis tables' escaped `\|`), postfix `*`, `+`, `?` and parentheses. Recursive descent over
 //     alternation := concatenation ('|' concatenation)*
 //     concatenation := repetition+
 //     repetition := atom ('*' | '+' | '?')*

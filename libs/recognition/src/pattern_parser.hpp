@@ -1,6 +1,6 @@
 #pragma once
-// Private: the recursive-descent parser of DESIGN §4's pattern syntax, and the token reader it
-// shares with parse_tokens().
+// Private: the recursive-descent parser of the pattern syntax
+// (docs/formats.md#action-library--smd-library1-libraryjson), and the token reader it shares with parse_tokens().
 
 #include "ast.hpp"
 

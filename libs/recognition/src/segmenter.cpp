@@ -1,10 +1,6 @@
-// The Segmenter, thesis §4.2.2: per-sample classification of local velocities into 26 translation,
-// 26 rotation bins and T_STILL (axis contributes when the normalized component reaches cos π/3;
-// translation when ‖v‖ ≥ θ‖ω‖, θ = 300 mm/rad), and the stack of sensitivity α = 5 · F_d / F_HTC that
-// emits a token for every run of more than α identical classes. Stillness follows DESIGN §3 instead of
-// the thesis's absolute ε: relative to a running quantile of the take's own speeds, with absolute
-// floors (see segmenter.hpp). Optional Laplacian pre-smoothing (§4.1.1) runs as a cascade of one
-// stream stage per Jacobi iteration, computing exactly what smooth_laplacian computes on the track.
+// The Segmenter (segmenter.hpp). Decisions: docs/decisions.md#422-tokenization. Optional Laplacian
+// pre-smoothing (§4.1.1) runs as a cascade of one stream stage per Jacobi iteration, computing
+// exactly what smooth_laplacian computes on the track.
 //
 // The hot path (push) allocates nothing except when the token list grows, and never throws.
 #include <smd/recognition/segmenter.hpp>

@@ -260,7 +260,8 @@ ActionPlan make_plan(const std::vector<Token>& word, const Dfa* dfa, const Actio
 // ---- sample generation --------------------------------------------------------------------------
 
 // One sample's local motion: position step in the frame of the sample's own orientation (so that
-// q_i⁻¹ (p_i − p_{i−1}) = d exactly, DESIGN §3) and the local rotation vector from the previous sample.
+// q_i⁻¹ (p_i − p_{i−1}) = d exactly, docs/decisions.md#411-spatial-motion-doodle) and the local
+// rotation vector from the previous sample.
 struct Increment {
     glm::dvec3 d{0.0};
     glm::dvec3 theta{0.0};

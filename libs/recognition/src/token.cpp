@@ -1,5 +1,5 @@
-// Motion token alphabet (thesis §4.2.2; naming fixed in DESIGN §4). Ids are dense so that automata
-// can index transition tables by token.
+// Motion token alphabet (thesis §4.2.2; naming fixed in docs/formats.md#action-library--smd-library1-libraryjson).
+// Ids are dense so that automata can index transition tables by token.
 #include <smd/recognition/token.hpp>
 
 #include <algorithm>

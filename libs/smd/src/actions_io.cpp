@@ -1,7 +1,9 @@
-// Reader and writer of action lists, format smd-actions/1 (DESIGN §4): what recognition found in a
-// take — per track, the recognized actions (sample range, times, exact/approximate match, Laban
-// Effort, DESIGN §3) and the interactions between tracks. People edit these files before transfer,
-// so the reader rejects unknown members (a misspelt "efort" would otherwise vanish silently).
+// Reader and writer of action lists, format smd-actions/1
+// (docs/formats.md#action-list--smd-actions1-actionsjson): what recognition found in a take — per
+// track, the recognized actions (sample range, times, exact/approximate match, Laban Effort with the
+// signs of docs/decisions.md#conventions) and the interactions between tracks. People edit these files
+// before transfer, so the reader rejects unknown members (a misspelt "efort" would otherwise vanish
+// silently).
 #include <smd/error.hpp>
 #include <smd/io.hpp>
 

@@ -1,7 +1,7 @@
 // Arc length of a trajectory for gesture-based retiming, thesis §5.3.3: l_i = Σ_{j<i} |p_{j+1} − p_j|
 // and β(t_i) = l_i, linearly interpolated between samples. The rotational variant the thesis
 // mentions sums the angles of the relative rotations q_j⁻¹ q_{j+1} instead of Euler differences
-// (DESIGN §3).
+// (docs/decisions.md#411-spatial-motion-doodle).
 #include <smd/arc_length.hpp>
 #include <smd/error.hpp>
 #include <smd/rotation.hpp>

@@ -1,5 +1,5 @@
-// Reading and atomically writing whole text files (io.hpp, DESIGN §5: tools write -o FILE
-// atomically, "-" is a pipe), and format detection by the declared "format" member. POSIX calls
+// Reading and atomically writing whole text files (io.hpp, docs/tools.md#common-contract: tools write
+// -o FILE atomically, "-" is a pipe), and format detection by the declared "format" member. POSIX calls
 // are used directly so that every failure has its errno for the message.
 #include <smd/error.hpp>
 #include <smd/io.hpp>

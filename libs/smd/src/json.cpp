@@ -1,4 +1,4 @@
-// JSON plumbing shared by the readers and writers of DESIGN §4's formats: documents built by the
+// JSON plumbing shared by the readers and writers of docs/formats.md's formats: documents built by the
 // one lexer (json_reader.hpp) with located errors, typed member access that names the place,
 // unknown members kept verbatim, and the writers' number and layout rules.
 #include <smd/internal/json.hpp>

@@ -2,6 +2,7 @@
 // Laban Effort classifier): world speed, acceleration and jerk (linear and angular), the moving-frame
 // velocity and its two derivatives, curvature κ = |v × v̇| / |v|³, torsion τ = [v, v̇, v̈] / |v × v̇|²,
 // equi-affine speed V_a = |[v, v̇, v̈]|^(1/6) and equi-affine acceleration A_a = dV_a/dt.
+// Decisions: docs/decisions.md#43-motion-quality-recognition
 //
 // Finite differences on non-uniform times. With D_k = (f_{k+1} − f_k) / h_k the divided difference of
 // interval k (h_k = t_{k+1} − t_k), the derivative at sample i is
@@ -9,7 +10,7 @@
 //   ends:     the 3-point one-sided formula, e.g. ((2h_0 + h_1) D_0 − h_0 D_1) / (h_0 + h_1)
 // — all second order, exact for parabolas; two samples give D_0 at both, one sample gives zero.
 // Higher derivatives apply the same rule again. Angular velocity fits the same scheme: the interval
-// rate is rotation_vector(q_{k+1} q_k⁻¹) / h_k (world frame, DESIGN §3), and the sample value is the
+// rate is rotation_vector(q_{k+1} q_k⁻¹) / h_k (world frame), and the sample value is the
 // same weighted combination of the two neighbouring interval rates, so it is centred on the sample
 // like the linear velocity. The moving-frame quantities are those world vectors expressed in the prop frame
 // at the sample, q_i⁻¹ v_i and q_i⁻¹ ω_i (sample-centred versions of eq. 4.1–4.2), and their time

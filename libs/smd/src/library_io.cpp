@@ -1,7 +1,8 @@
-// Reader and writer of action libraries, format smd-library/1 (DESIGN §4): the actions that can be
-// recognized (thesis §4.1.2: cyclic, in place, jumping; §4.5 loop), their clips, the state they
-// require and set (§6.3.3), and the interactions between characters with their constraints (§6.2,
-// §6.3: proxemic distance, view, mutual view, state). Pattern syntax is checked by libs/recognition.
+// Reader and writer of action libraries, format smd-library/1
+// (docs/formats.md#action-library--smd-library1-libraryjson): the actions that can be recognized
+// (thesis §4.1.2: cyclic, in place, jumping; §4.5 loop), their clips, the state they require and set
+// (§6.3.3), and the interactions between characters with their constraints (§6.2, §6.3: proxemic
+// distance, view, mutual view, state). Pattern syntax is checked by libs/recognition.
 #include <smd/error.hpp>
 #include <smd/io.hpp>
 

@@ -1,7 +1,5 @@
-// Local (moving-frame) velocities of a prop, thesis §4.1.1 eq. 4.1–4.2, read as DESIGN §3 fixes
-// them: the world displacement expressed in the prop's frame, q_i⁻¹ (p_i − p_{i−1}) / Δt, and the
-// rotation vector of the relative rotation q_{i−1}⁻¹ q_i over Δt (never differences of Euler angles,
-// which are frame-dependent and wrap). Both are invariant under a rigid motion of the whole track.
+// Local (moving-frame) velocities of a prop (moving_frame.hpp); both are invariant under a rigid
+// motion of the whole track. Decisions: docs/decisions.md#411-spatial-motion-doodle
 #include <smd/error.hpp>
 #include <smd/moving_frame.hpp>
 #include <smd/rotation.hpp>

@@ -1,6 +1,7 @@
 // Euler angles <-> quaternions (thesis §4.2.1, eq. 4.3-4.5): R = Rz(γ) Ry(φ) Rx(θ), the convention in
 // which take files may give orientations ("orientation": "euler-zyx"). Also the rotation vector and
-// the angle between orientations, which DESIGN §3 uses instead of differencing Euler angles.
+// the angle between orientations, which the project uses instead of differencing Euler angles
+// (docs/decisions.md#411-spatial-motion-doodle).
 #include <smd/rotation.hpp>
 
 #include <glm/gtc/quaternion.hpp>

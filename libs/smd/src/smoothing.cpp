@@ -1,13 +1,13 @@
 // De-noising of trajectories, thesis §4.1.1: Laplacian smoothing (the thesis's choice), a
 // Savitzky–Golay filter [Savitzky and Golay 1964] of any order below the window (third order in the
 // thesis), and Laplacian smoothing of orientations on sign-consistent quaternions.
+// Decisions: docs/decisions.md#411-spatial-motion-doodle
 //
-// Laplacian: Jacobi iterations (every point moves towards the mean of its *old* neighbours), so the
-// result does not depend on the sweep direction. Savitzky–Golay: the projection onto polynomials of
-// degree `order` over the window is Q Qᵀ, with Q an orthonormal basis of the window's Vandermonde
-// matrix (Gram–Schmidt, i.e. discrete Gram polynomials computed numerically); row e of Q Qᵀ is the
-// convolution kernel that evaluates the fitted polynomial at window offset e. The centre row filters
-// the interior; the other rows evaluate the first / last window's fit near the ends.
+// Savitzky–Golay: the projection onto polynomials of degree `order` over the window is Q Qᵀ, with Q
+// an orthonormal basis of the window's Vandermonde matrix (Gram–Schmidt, i.e. discrete Gram
+// polynomials computed numerically); row e of Q Qᵀ is the convolution kernel that evaluates the
+// fitted polynomial at window offset e. The centre row filters the interior; the other rows evaluate
+// the first / last window's fit near the ends.
 #include <smd/error.hpp>
 #include <smd/smoothing.hpp>
 

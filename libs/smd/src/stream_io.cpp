@@ -1,6 +1,6 @@
-// Reader and writer of captures, format smd-stream/1 (DESIGN §4): JSON Lines, a header line then
-// one {"track","t","p","q"} record a line, as devices and the recorder write them while capturing.
-// A capture interrupted mid-write leaves a cut last line: it is ignored with a warning, never fatal.
+// Reader and writer of captures, format smd-stream/1 (docs/formats.md#stream--smd-stream1-smdjsonl):
+// JSON Lines, a header line then one {"track","t","p","q"} record a line, as devices and the recorder
+// write them while capturing. A cut last line: docs/decisions.md#conventions.
 // Also read_any_take, which reads either a take or a stream by the format it declares.
 #include <smd/error.hpp>
 #include <smd/io.hpp>

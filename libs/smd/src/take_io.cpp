@@ -1,6 +1,7 @@
-// Reader and writer of takes, format smd-take/1 (DESIGN §4): several synchronized 6-DoF tracks,
-// rows [t, x, y, z, qw, qx, qy, qz] or, with "orientation": "euler-zyx", [t, x, y, z, θ, φ, γ]
-// (thesis eq. 4.3). Positions are converted to metres on load; unknown members are kept verbatim.
+// Reader and writer of takes, format smd-take/1 (docs/formats.md#take--smd-take1-smdjson): several
+// synchronized 6-DoF tracks, rows [t, x, y, z, qw, qx, qy, qz] or, with "orientation": "euler-zyx",
+// [t, x, y, z, θ, φ, γ] (thesis eq. 4.3). Positions are converted to metres on load; unknown members
+// are kept verbatim.
 // The writer emits one sample row a line so that takes stay readable and diffable.
 #include <smd/error.hpp>
 #include <smd/io.hpp>

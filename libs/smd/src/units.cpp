@@ -1,5 +1,5 @@
-// Length units a file may declare (DESIGN §3: metres inside the project; "units": "m" | "cm" | "mm"
-// in files). Readers scale positions to metres on load with these factors.
+// Length units a file may declare (docs/decisions.md#conventions: metres inside the project;
+// "units": "m" | "cm" | "mm" in files). Readers scale positions to metres on load with these factors.
 #include <smd/error.hpp>
 #include <smd/units.hpp>
 

@@ -1,6 +1,7 @@
-// Validation of takes (DESIGN §3-4): the invariants every algorithm relies on — finite values, unit
-// quaternions, strictly increasing time, unique non-empty track ids, a positive rate. Readers call it
-// after parsing; the first problem found is thrown, located by source, track and sample index.
+// Validation of takes (docs/decisions.md#conventions, docs/formats.md): the invariants every
+// algorithm relies on — finite values, unit quaternions, strictly increasing time, unique non-empty
+// track ids, a positive rate. Readers call it after parsing; the first problem found is thrown,
+// located by source, track and sample index.
 #include <smd/error.hpp>
 #include <smd/validate.hpp>
 

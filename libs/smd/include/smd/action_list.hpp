@@ -1,6 +1,6 @@
 #pragma once
-// The action-list model (DESIGN §4, format smd-actions/1): output of recognition, input of transfer.
-// Deliberately a readable, editable file.
+// The action-list model (format smd-actions/1, docs/formats.md#action-list--smd-actions1-actionsjson):
+// output of recognition, input of transfer. Deliberately a readable, editable file.
 
 #include <smd/effort.hpp>
 

@@ -1,5 +1,5 @@
 #pragma once
-// Laban Effort values (DESIGN §3), each in [-1, 1]; an absent factor is neutral (0).
+// Laban Effort values (docs/decisions.md#conventions), each in [-1, 1]; an absent factor is neutral (0).
 //   space  +1 Direct / -1 Indirect      time  +1 Sudden / -1 Sustained
 //   weight +1 Strong / -1 Light         flow  +1 Bound  / -1 Free
 

@@ -2,7 +2,7 @@
 // How a Laban Effort shapes a movement (thesis §2.1.2 for the qualities, §4.3 for what each one does
 // to the trajectory): the one rendering law shared by everything that synthesizes Effort-labelled
 // motion. Pure functions of an smd::Effort (components in [-1, 1], absent = neutral = 0, out-of-range
-// values clamped).
+// values clamped). Decisions: docs/decisions.md#the-effort-generator
 //
 //   Time   — the time warp s(u) of the movement's progress over its normalized time u ∈ [0, 1], and
 //            its duration. Neutral: minimum jerk, s = 10u³ − 15u⁴ + 6u⁵ (speed 30u²(1−u)²).

@@ -1,5 +1,5 @@
 #pragma once
-// Readers and writers of the four file formats (DESIGN §4): smd-take/1, smd-stream/1,
+// Readers and writers of the four file formats (docs/formats.md): smd-take/1, smd-stream/1,
 // smd-library/1 and smd-actions/1. Readers validate (validate.hpp) and throw smd::Error naming the
 // file and the place; writers are atomic (temp file in the target folder, then rename) and "-" means
 // standard input / standard output.

@@ -1,6 +1,7 @@
 #pragma once
-// The action library model (DESIGN §4, format smd-library/1): what can be recognized and how it is
-// animated. Thesis §4.1.2 (action types), §6.2.1 (interactions), §6.3 (constraints).
+// The action library model (format smd-library/1, docs/formats.md#action-library--smd-library1-libraryjson):
+// what can be recognized and how it is animated. Thesis §4.1.2 (action types), §6.2.1 (interactions),
+// §6.3 (constraints).
 
 #include <array>
 #include <map>
@@ -18,7 +19,7 @@ struct ClipRef {
 
 struct ActionSpec {
     std::string name;
-    std::string pattern;     // token regular expression (syntax in DESIGN §4), checked by libs/recognition
+    std::string pattern;     // token regular expression (syntax in docs/formats.md), checked by libs/recognition
     bool cyclic = false;     // §4.1.2
     bool in_place = false;
     bool jumping = false;

@@ -1,7 +1,6 @@
 #pragma once
-// Local (moving-frame) velocities of a prop, thesis eq. 4.1–4.2 read as DESIGN §3 fixes them:
-// local linear velocity  v_i = q_i⁻¹ (p_i − p_{i−1}) / Δt   (world displacement in the prop's frame)
-// local angular velocity ω_i = rotvec(q_{i−1}⁻¹ q_i) / Δt    (never differences of Euler angles)
+// Local (moving-frame) velocities of a prop: v_i = q_i⁻¹ (p_i − p_{i−1}) / Δt and
+// ω_i = rotvec(q_{i−1}⁻¹ q_i) / Δt. Decisions: docs/decisions.md#411-spatial-motion-doodle
 
 #include <smd/track.hpp>
 

@@ -1,6 +1,6 @@
 #pragma once
 // Euler angles ↔ quaternions, thesis eq. 4.3–4.5: R = Rz(γ) Ry(φ) Rx(θ). Files may carry these
-// "euler-zyx" angles; everything inside the project uses unit quaternions (DESIGN §3).
+// "euler-zyx" angles; everything inside the project uses unit quaternions (docs/decisions.md#conventions).
 
 #include <glm/gtc/quaternion.hpp>
 #include <glm/mat3x3.hpp>

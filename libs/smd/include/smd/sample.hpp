@@ -1,6 +1,6 @@
 #pragma once
 // One 6-DoF sample of a prop (thesis §4.1.1: p_i = (x, y, z, θ, φ, γ) at time t_i), stored with a
-// unit quaternion instead of Euler angles (DESIGN §3).
+// unit quaternion instead of Euler angles (docs/decisions.md#conventions).
 
 #include <glm/vec3.hpp>
 #include <glm/gtc/quaternion.hpp>

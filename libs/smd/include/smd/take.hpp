@@ -1,5 +1,6 @@
 #pragma once
-// A take (DESIGN §4, format smd-take/1): several synchronized tracks from one recording.
+// A take (format smd-take/1, docs/formats.md#take--smd-take1-smdjson): several synchronized tracks from
+// one recording.
 
 #include <smd/track.hpp>
 

@@ -1,5 +1,5 @@
 #pragma once
-// Length units a file may declare (DESIGN §3): readers convert to metres on load.
+// Length units a file may declare (docs/decisions.md#conventions): readers convert to metres on load.
 
 #include <string>
 #include <string_view>

@@ -1,5 +1,6 @@
 #pragma once
-// Validation of takes (DESIGN §3, §4): every reader calls it; code that builds a Take by hand may too.
+// Validation of takes (docs/decisions.md#conventions, docs/formats.md): every reader calls it; code that
+// builds a Take by hand may too.
 
 #include <smd/action_list.hpp>
 #include <smd/error.hpp>

@@ -6,15 +6,7 @@
 // stamp (Sample::t, seconds) and its arrival on the host's monotonic clock (std::chrono::steady_clock),
 // the one clock all devices of a recording share.
 //
-// Specs (docs/devices.md):
-//   replay:FILE       a take (smd-take/1) or a capture (smd-stream/1) played back; OpenOptions::speed
-//   stdin             JSON Lines of smd-stream/1 records on standard input (stream_parser.hpp)
-//   udp:HOST:PORT     the same lines in UDP datagrams (one or more lines a datagram), bound to HOST
-//   udp:PORT          the same, bound to the loopback address 127.0.0.1
-//   osc:HOST:PORT     OSC over UDP, the tracker layout of VR applications (/tracking/trackers/N/...)
-//   osc:PORT          the same, bound to 127.0.0.1
-//   spacemouse[:N]    the N-th connected 3Dconnexion SpaceMouse (0 = the first), through libusb
-//   survive-rec:FILE  a libsurvive recording (plain or gzip) imported and played back; OpenOptions::speed
+// Specs: docs/devices.md#device-specs (OpenOptions::speed paces replay: and survive-rec:).
 // A new kind is a parse rule in parse_spec and a Device subclass.
 
 #include <smd/error.hpp>

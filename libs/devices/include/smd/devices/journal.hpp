@@ -1,11 +1,12 @@
 #pragma once
 // The recorder's journal: a smd-stream/1 capture (header line, then one record a line) appended
-// while recording, so that a crash loses at most the last moments. Durability policy: every batch of
-// samples is handed to the kernel with write(2) as soon as it is journalled (no user-space buffer, so
-// a killed process — even kill -9 — loses nothing already written); a background thread runs
-// fdatasync(2) every half sync_interval (default 100 ms) while anything written is unsynced, so that
-// a power loss or a kernel crash loses at most about sync_interval, and so that the recording thread
-// never waits for the disk. recover_journal() rebuilds the take, tolerating a cut last line.
+// while recording, so that a crash loses at most the last moments. Durability policy
+// (docs/devices.md#ending-and-losing-nothing): every batch of samples is handed to the kernel with
+// write(2) as soon as it is journalled (no user-space buffer, so a killed process — even kill -9 —
+// loses nothing already written); a background thread runs fdatasync(2) every half sync_interval
+// (default 100 ms) while anything written is unsynced, so that a power loss or a kernel crash loses
+// at most about sync_interval, and so that the recording thread never waits for the disk.
+// recover_journal() rebuilds the take, tolerating a cut last line.
 
 #include <smd/devices/device.hpp>
 #include <smd/take.hpp>

@@ -7,7 +7,7 @@
 // in Unity's world (left-handed, +Y up, +Z forward, Euler order z, x, y: q = qy ⊗ qx ⊗ qz). One track
 // per tracker, "tracker-N" or "head", made on its first message. Like StreamParser for JSON Lines, it
 // is the whole of what a sender's bytes reach, so it can be fed datagrams without a socket (the fuzz
-// target does).
+// target does). Frame, pairing and time: docs/devices.md#osc-trackers; bounds: docs/reading.md#limits
 //
 // Frame. Ours is right-handed, +Y up: mirroring Unity's z axis maps one onto the other. A position
 // (x, y, z) becomes (x, y, −z); a rotation R becomes M R M (M = diag(1, 1, −1)), which for Unity's

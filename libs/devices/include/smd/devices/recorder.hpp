@@ -4,22 +4,10 @@
 // builds the take, reset(). record() is the loop smd-record runs: wait, push, status, until the
 // sources end, a device fails, the duration passes or a stop is requested.
 //
-// Time base. With TimeBase::device (the default) a sample keeps the time stamp its device gave
-// (replays and streams carry one), so a replay or a stream is reproduced exactly; a sample whose time
-// does not increase over its track's last one is dropped and counted (out_of_order). With
-// TimeBase::host a sample's time is its arrival on the host's monotonic clock since the start of the
-// recording — the one clock to use when independent senders stamp on clocks of their own — nudged by
-// 1 µs when two samples of a track arrive at the same instant (lines of one datagram).
-//
-// Rates. A track's measured rate is (n − 1) / (t_last − t_first); the take's rate_hz is the mean of
-// its tracks' measured rates (tracks of at least two samples), rounded to 1 mHz, else the devices'
-// nominal rate, else 90 Hz. Each track also records its own as "measured_rate_hz".
-//
-// The take and its journal record when the recording started: "start_unix_s", the wall-clock time of
-// the origin in seconds since 1970 (to the millisecond).
-//
-// Dropouts. A gap between consecutive samples of a track longer than 2.5 periods of the device's
-// nominal rate (or, when the device declares none, of the track's measured rate after 10 samples).
+// Time base (TimeBase::device, the default, or TimeBase::host; out_of_order counts the samples
+// dropped), measured rates, "start_unix_s" (to the millisecond) and dropouts: docs/devices.md#time.
+// The take's rate_hz is the mean of the measured rates of its tracks of at least two samples; without
+// one, the devices' nominal rate, else 90 Hz.
 
 #include <smd/devices/device_set.hpp>
 #include <smd/devices/journal.hpp>

@@ -1,7 +1,7 @@
 #pragma once
 // The pure parts of the SpaceMouse driver (spacemouse.cpp), apart so that they can be tested without
 // a device: which USB ids are 3Dconnexion SpaceMice, how their HID input reports decode, and how the
-// deflection of the cap is integrated into a pose.
+// deflection of the cap is integrated into a pose. Behaviour and reasons: docs/devices.md#the-spacemouse
 //
 // Reports (int16 little-endian axes, report ID first):
 //   ID 1, 7 bytes       translation x, y, z (older models: SpaceNavigator, SpacePilot, ...)
@@ -25,7 +25,7 @@
 // The pose starts at the origin with the identity orientation.
 //
 // Sampling: the driver emits the pose on a fixed grid of kRateHz, t_k = k / kRateHz seconds since
-// the recording's origin, whether the cap moves or not (docs/devices.md, "Timing").
+// the recording's origin, whether the cap moves or not (docs/devices.md#the-spacemouse, "Timing").
 
 #include <smd/sample.hpp>
 

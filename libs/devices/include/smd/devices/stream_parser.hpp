@@ -1,9 +1,11 @@
 #pragma once
-// Incremental parser of smd-stream/1 JSON Lines (DESIGN §4), the wire format of the stdin and udp
-// devices and of replayed captures. A streaming state machine (DESIGN §6.3): push() bytes as they
-// come (lines may span pushes), finish() at the end of the input (or of a datagram), reset().
+// Incremental parser of smd-stream/1 JSON Lines (docs/formats.md#stream--smd-stream1-smdjsonl), the
+// wire format of the stdin and udp devices and of replayed captures. A streaming state machine
+// (DESIGN §6.3): push() bytes as they come (lines may span pushes), finish() at the end of the input
+// (or of a datagram), reset().
 //
-// Line format, one JSON object a line ('\n' ends a line, a '\r' before it is ignored):
+// Line format (docs/devices.md#the-line-format-stdin-udp-captures-journals), one JSON object a line
+// ('\n' ends a line, a '\r' before it is ignored):
 //   header (optional, any time):  {"format":"smd-stream/1","rate_hz":90,"units":"m",
 //                                  "tracks":[{"id":"left","character":"knight"}]}
 //   record:                       {"track":"left","t":0.011,"p":[x,y,z],"q":[w,x,y,z]}
@@ -17,7 +19,8 @@
 // located warning (line, and column for JSON errors); in strict mode (replayed files) it throws
 // smd::Error instead. A rejected line changes nothing (a bad header applies none of its parts).
 //
-// What a sender can ask for is bounded, each excess counted and skipped like a malformed line:
+// What a sender can ask for is bounded (docs/reading.md#limits), each excess counted and skipped like
+// a malformed line:
 // - a line of at most kMaxLineBytes (1 MiB; a record is about 150 bytes, a header with a few tracks'
 //   extras a few KiB): a longer one is dropped as it arrives, never held whole;
 // - JSON nested at most json::kMaxDepth (128) levels, the depth the file readers accept, so that

@@ -1,7 +1,8 @@
 #pragma once
-// Import of libsurvive recordings (the survive-rec:FILE device, docs/devices.md): the text files
-// libsurvive writes with --record FILE, plain or gzip'd (FILE.gz), turned into a take. libsurvive
-// tracks Vive / Index headsets, controllers and trackers with the Lighthouse base stations.
+// Import of libsurvive recordings (the survive-rec:FILE device,
+// docs/devices.md#libsurvive-recordings): the text files libsurvive writes with --record FILE, plain
+// or gzip'd (FILE.gz), turned into a take. libsurvive tracks Vive / Index headsets, controllers and
+// trackers with the Lighthouse base stations.
 //
 // Of the lines libsurvive writes, one an event a line ("TIME CODENAME TYPE ...", TIME in seconds since
 // libsurvive started), only the poses are read:

@@ -1,23 +1,11 @@
 #pragma once
-// Per-user calibration of the Segmenter's thresholds (thesis §4.2.2) and its profile file.
+// Per-user calibration of the Segmenter's thresholds (thesis §4.2.2) and its smd-profile/1 file
+// (docs/formats.md#calibration-profile--smd-profile1-profilejson). Decisions:
+// docs/decisions.md#422-tokenization
 //
-// The thesis asks the user for a minimal translation-only gesture and a minimal rotation-only gesture
-// and sets θ = min_i ‖v_i‖ / min_j ‖ω_j‖, and for a gesture at their minimal speed to set
-// ε = min_i ‖(v_i, ω_i)‖². We read "min" as a low percentile (`low_quantile`, 10 %) of the gesture's
-// moving part (samples at ≥ `moving_fraction` of the gesture's 90th-percentile speed): the literal
-// minimum of noisy samples is a single sample — a sensor glitch, the turning point of a wobble, the
-// start of the gesture — and would put ρ or the floor anywhere, while a low percentile is what the
-// user sustains. The minimal-speed gesture may be a translation or a rotation: its speed is measured
-// as max(|v|, ρ|ω|) (ρ converts rad to m, as in the classification); still_floor_speed is
-// `floor_fraction` (½) of its robust minimum — the floor must sit below the slowest intended motion,
-// not on it, or the calibration gesture itself would read as half still — and
-// still_floor_angular = still_floor_speed / ρ.
-//
-// Profile file, format "smd-profile/1":
-//   { "format": "smd-profile/1", "user": "ana", "rate_hz": 90, "rho": 0.3,
-//     "still_floor_speed": 0.01, "still_floor_angular": 0.033, "still_relative": 0.1 }
-// All members but "user" are required; unknown members are errors (a mistyped threshold must not be
-// silently replaced by its default).
+// A gesture's moving part is its samples at ≥ `moving_fraction` of its 90th-percentile speed; the
+// still floor is `floor_fraction` of the slow gesture's robust minimum because it must sit below the
+// slowest intended motion, not on it, or the calibration gesture itself would read as half still.
 
 #include <smd/recognition/segmenter.hpp>
 #include <smd/track.hpp>

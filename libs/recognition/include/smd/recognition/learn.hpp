@@ -6,10 +6,9 @@
 // mean doodle; the n examples and the mean are tokenized by the Segmenter into n + 1 sequences, which
 // the token-level core (learn_pattern) turns into a pattern text.
 //
-// Token level (learn_pattern), the reading of §4.2.5 used here:
+// Token level (learn_pattern); decisions: docs/decisions.md#425-learning-action-expression
 //  - runs longer than 2 are compressed to 2 (compress_runs);
-//  - a run of 2 (after compression) is ONE mandatory token m; a run of 1 is an optional token o. (The
-//    thesis says "repeated more than twice"; its own worked example only works with "at least twice".)
+//  - a run of 2 (after compression) is ONE mandatory token m; a run of 1 is an optional token o.
 //  - M_j = the mandatory tokens of sequence j in order; r_i = (m_i0 | … | m_in) over the sequences that
 //    have an i-th mandatory token, written r_i+ for i < min_j |M_j| and r_i* past it;
 //  - slot i (0 ≤ i ≤ max_j |M_j|) of sequence j = its optional tokens whose next mandatory token is

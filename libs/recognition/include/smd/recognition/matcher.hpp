@@ -1,14 +1,7 @@
 #pragma once
-// The Matcher (thesis §4.2.3): turns a track's token stream into action segments. By default it
-// parses the whole stream (MatchMode::Global, ParseCosts below); MatchMode::Greedy is the thesis's
-// Algorithm 1:
-//
-// Every action of the library is matched in parallel from the current start token, as a lexer does
-// (maximal munch): the longest accepted prefix over all actions wins, ties go to the earlier action
-// in library order, and matching resumes right after it. When no action accepts any prefix from the
-// start, the stretch of tokens up to the next T_STILL is compared with every action by edit distance
-// on its run-collapsed form (approximate matching); failing that it is `unknown`. The rules, in the
-// order they apply, are documented on Matcher below.
+// The Matcher (thesis §4.2.3): turns a track's token stream into action segments, by the global
+// parse (MatchMode::Global, the default) or the thesis's Algorithm 1 (MatchMode::Greedy, whose rules
+// are on Matcher below). Decisions: docs/decisions.md#423-action-matching
 //
 // The Matcher is a streaming state machine (DESIGN §6.3): push() one TokenEvent at a time,
 // take_segments() whenever convenient, finish() at the end of the take; match() is the batch form and

@@ -1,7 +1,8 @@
 #pragma once
-// Token regular expressions (thesis §4.2.3–4.2.4, DESIGN §4 syntax, §6.4 engine): an action's pattern
-// compiled to a minimal complete DFA over the 53-token alphabet, and the automata operations the
-// Matcher and the overlap checks need (complement, product, emptiness with a shortest witness).
+// Token regular expressions (thesis §4.2.3–4.2.4, DESIGN §6.4 engine; syntax:
+// docs/formats.md#action-library--smd-library1-libraryjson): an action's pattern compiled to a minimal complete DFA
+// over the 53-token alphabet, and the automata operations the Matcher and the overlap checks need
+// (complement, product, emptiness with a shortest witness).
 //
 // Syntax: tokens (whitespace optional, "T_YT_Z" reads as T_Y T_Z), juxtaposition, `|` (also written
 // `\|`, as in the thesis's tables), postfix `*`, `+`, `?`, parentheses. Stacked postfix operators

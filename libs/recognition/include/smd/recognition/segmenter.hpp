@@ -1,61 +1,38 @@
 #pragma once
-// The Segmenter (thesis §4.2.2): a streaming state machine that turns the samples of one track into
-// motion tokens. Each sample is classified from its local (moving-frame) velocities — T_STILL, one of
-// 26 translation directions or one of 26 rotation directions — and a token is emitted once for every
-// run of more than α identical classes (the thesis's stack of sensitivity α).
+// The Segmenter (thesis §4.2.2): a streaming state machine that turns one track's samples into
+// motion tokens. Decisions: docs/decisions.md#422-tokenization (the reasons for the window, the still
+// rule, the warm-up, ρ, α and the flicker rule, and the rules measured and not kept).
 //
-// Rules (DESIGN §3: thresholds are physical, converted per sample):
+// Rules (thresholds are physical, converted per sample: docs/decisions.md#conventions):
 //  - velocities across a window of velocity_window_seconds centred on the sample (default 70 ms):
 //    with a = max(0, i − h), b = min(n − 1, i + h), h = velocity_half_window(rate),
 //    v_i = q_i⁻¹ (p_b − p_a) / (t_b − t_a), ω_i = (q_i⁻¹ q_a) rotvec(q_a⁻¹ q_b) / (t_b − t_a), both in
-//    sample i's frame. Tracker jitter σ per sample becomes σ√2 / (t_b − t_a), the same at any rate
-//    (differences of consecutive samples multiply it by the rate: 0.6 mm at 90 Hz is 0.07 m/s), and
-//    tremor faster than the window averages out. A classification waits h samples for its window.
+//    sample i's frame. A classification waits h samples for its window.
 //    With a window of 0 (the thesis's eq. 4.1): v_i = q_i⁻¹ (p_i − p_{i−1}) / Δt,
 //    ω_i = rotvec(q_{i−1}⁻¹ q_i) / Δt (moving_frame.hpp), sample 0 taking the velocities of sample 1.
 //  - still when |v| ≤ max(still_floor_speed, still_relative · S_v) and
 //              |ω| ≤ max(still_floor_angular, still_relative · S_ω),
 //    where S_v (S_ω) is the `reference_quantile` quantile of |v| (|ω|) over the samples before this one
-//    that were classified as translations (rotations) — the take's own moving speed, so a doodle drawn
-//    at a quarter of the size (a quarter of the speed) is cut the same way, and still-phase noise does
-//    not dilute it. The start of a take is judged once its speed is known (warm-up): samples are held,
-//    unclassified, until they show motion against rest — kWarmupMinSeconds of samples at least
-//    kWarmupContrast times faster than the held samples' 10th percentile (and than the floor): the
-//    motion has lasted long enough to show its speed — or warmup_seconds have passed (or the take
-//    ends); the held samples are then classified in order with S_v at least the reference quantile
-//    of those motion samples' speeds, and a still speed at least the geometric mean of that and the
-//    median speed of the rest before the first motion, when the take starts with one (a noisy rest
-//    before a slow first stroke). So a pause before
-//    the first action is cut like every later pause, at any scale, where the floor alone (S = 0)
-//    would read a doodle drawn 4× larger as moving from its first sample. Before the first motion
-//    of a kind its S is otherwise 0 and the floor alone decides. The
-//    estimate is causal (constant-memory log histogram, 1/16-octave bins), so the batch function and
-//    the streaming class are one computation. `reference_speed` / `reference_angular` > 0 replace
-//    the estimates (live use with a known speed, tests). The floors are there for sensor noise: the
+//    that were classified as translations (rotations). The start of a take is judged once its speed
+//    is known (warm-up: samples are held until kWarmupMinSeconds of them are kWarmupContrast times
+//    faster than the held samples' 10th percentile and than the floor, or for warmup_seconds, or to
+//    the take's end); before the first motion of a kind its S is otherwise 0 and the floor alone
+//    decides. The estimate is causal (log histogram, 1/16-octave bins), so the batch function and the
+//    streaming class are one computation. `reference_speed` / `reference_angular` > 0 replace the
+//    estimates (live use with a known speed, tests). The floors are there for sensor noise: the
 //    angular one can be generous (scaling a doodle does not change its rotation rates), the linear one
 //    is the only part of the rule that is not scale invariant — it should stay below the slowest
 //    intended motion at the smallest scale one draws (0.01 m/s is 8 % of the peak of a 0.25× stroke
 //    of 0.5 m/s).
-//  - otherwise translation when |v| ≥ ρ |ω| (ρ = 0.3 m/rad, the thesis's θ = 300 read as mm per rad),
-//    else rotation; the chosen vector's axis signs are +1 where its normalized component is
-//    ≥ axis_cos (cos π/3), −1 where ≤ −axis_cos, else 0. With axis_cos ≤ 1/√3 some axis always
-//    qualifies (a unit vector's largest component is ≥ 1/√3 ≈ 0.577); above that, the largest
-//    component alone is taken.
-//  - direction hysteresis was measured and not kept: keeping a class while the vector stays within
-//    0.05 of its bounds did as well as the flicker rule below on noisy 3-D letters, but lengthened
-//    the first class of every turn at the next one's expense (a synthesized walk lost its T_X_Z runs).
-//  - α = max(1, round(alpha_seconds · rate_hz)) samples (5 at 90 Hz, 3 at 60, 7 at 120, 14 at 250).
-//    A run of identical classes emits its token when it reaches α + 1 samples, covering exactly those
-//    samples, and starts counting again, so a stroke of k(α+1) samples emits k tokens (long strokes
-//    repeat their token, §4.2.5). The leftover (≤ α samples) at a class change or at finish() is
-//    dropped: that is the thesis's de-noising of small unintended gestures.
-//  - flicker (absorb_flicker, on by default; off = the thesis's rule): a run of at most α samples
-//    between two runs of one class joins them — its samples count towards the surrounding class,
-//    as if it had not changed. A stroke drawn near a class boundary (a 60° stroke: an A's legs)
-//    otherwise flips between the two classes every few samples with tracker jitter, every run is
-//    dropped and the stroke vanishes from the tokens. A short run between two different classes (a
-//    corner) is still dropped. Tokens keep α + 1 samples each: when the joined samples already
-//    make one, it is emitted on joining.
+//  - otherwise translation when |v| ≥ ρ |ω| (ρ = 0.3 m/rad), else rotation; the chosen vector's axis
+//    signs are +1 where its normalized component is ≥ axis_cos (cos π/3), −1 where ≤ −axis_cos, else
+//    0. With axis_cos ≤ 1/√3 some axis always qualifies (a unit vector's largest component is
+//    ≥ 1/√3 ≈ 0.577); above that, the largest component alone is taken.
+//  - α = max(1, round(alpha_seconds · rate_hz)) samples (5 at 90 Hz, 3 at 60, 7 at 120, 14 at 250); a
+//    run of identical classes emits a token at α + 1 samples, covering exactly those samples.
+//  - flicker (absorb_flicker, on by default; off = the thesis's rule): the samples of a short run
+//    absorbed between two runs of one class count towards that class. Tokens keep α + 1 samples
+//    each: when the joined samples already make one, it is emitted on joining.
 //  - optional Laplacian pre-smoothing of positions (smoothing.hpp, ends fixed): k iterations delay the
 //    classification by k samples; streaming gives the same tokens as smooth_laplacian on the track.
 //

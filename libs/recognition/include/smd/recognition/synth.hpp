@@ -6,9 +6,9 @@
 // (eq. 6.8), with the rotation spread over the translation samples (eq. 6.9) so the prop turns
 // gradually instead of jumping. `human` adds what a hand does, bounded so the tokens do not change.
 //
-// Sample budget (DESIGN §3: α = max(1, round(alpha_seconds · rate))): the Segmenter emits
-// floor(L / (α + 1)) tokens from a run of L samples of one class and drops the rest. So a run that must
-// emit k tokens gets between k(α+1) and k(α+1)+α samples. An action of duration t gets
+// Sample budget (α = max(1, round(alpha_seconds · rate)), docs/decisions.md#422-tokenization): the
+// Segmenter emits floor(L / (α + 1)) tokens from a run of L samples of one class and drops the rest.
+// So a run that must emit k tokens gets between k(α+1) and k(α+1)+α samples. An action of duration t gets
 // N = round(t · rate) samples; when N exceeds what one pass of the word can fill, the word is stretched:
 // cyclic actions repeat the whole word (as the pattern allows), other tokens are repeated one at a
 // time, round-robin, where the pattern's DFA still accepts the result (the thesis's m = t·F_d/(n·α)
@@ -24,10 +24,10 @@
 // Consecutive actions follow each other directly: nothing is inserted unless the script says Idle.
 //
 // Effort (optional, each of "space", "time", "weight", "flow" a number in [-1, 1], absent = neutral;
-// DESIGN §3 signs) renders the action with smd/effort_profile.hpp's law, within what keeps the
-// Segmenter's tokens — and so the recognized actions — exactly those of the plain doodle (the stroke
-// sample counts and directions are fixed by the plan; only speeds along a stroke change, never below
-// kEffortMinSpeed of the nominal speed, far above the still threshold):
+// signs: docs/decisions.md#conventions) renders the action with smd/effort_profile.hpp's law, within
+// what keeps the Segmenter's tokens — and so the recognized actions — exactly those of the plain doodle
+// (the stroke sample counts and directions are fixed by the plan; only speeds along a stroke change,
+// never below kEffortMinSpeed of the nominal speed, far above the still threshold):
 //  - Time: speeds along a stroke follow the Time warp, raised by a floor so no sample nears
 //    stillness. Sustained: one smooth symmetric bell over the stroke (floor 0.6 of the mean speed:
 //    gentle, slower at the corners); neutral: minimum jerk over the stroke (floor 0.4); Sudden: a
@@ -38,9 +38,8 @@
 //    speed, and for Strong bursts of half the law's depth (speed × 1 ± 0.3) across the action, one
 //    burst per ~0.5 s. With a target the end still lands on it (the target fixes the translation's
 //    size).
-//  - Space and Flow: not rendered. Detours would turn into other tokens (thesis §4.4.3: varying an
-//    action's Space "changes the output motion token sequence"); the label is carried to the action
-//    list only.
+//  - Space and Flow: not rendered (docs/decisions.md#443-classifiers-comparison-and-discussion); the
+//    label is carried to the action list only.
 // An action without "effort" is synthesized exactly as before (same samples).
 
 #include <smd/effort.hpp>
@@ -84,7 +83,8 @@ struct HumanParams {
 struct SynthParams {
     double rate_hz = 90.0;
     // Per-sample displacement D = speed / rate_hz (m) and angular step angular_speed / rate_hz (rad):
-    // the thesis's "2ε", kept physical so that a doodle lasts the same at any rate (DESIGN §3).
+    // the thesis's "2ε", kept physical so that a doodle lasts the same at any rate
+    // (docs/decisions.md#conventions).
     double speed = 0.5;          // m/s
     double angular_speed = 2.0;  // rad/s
     double alpha_seconds = kDefaultAlphaSeconds;  // must equal the Segmenter's

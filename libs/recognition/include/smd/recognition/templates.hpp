@@ -1,9 +1,6 @@
 #pragma once
-// The template check: a learned action keeps its examples' paths, and a segment the token parse read
-// approximately (or split into several actions, or left unknown) is compared with them by dynamic
-// time warping. Token patterns fix the order of directions; templates see the shape, so they tell a
-// C from a G and keep one gesture whole when its pattern reads it in pieces (thesis §4.2.5 learns
-// from about three examples: too few for a pattern to cover other people's speeds and sizes).
+// The template check: a learned action's example paths, compared with the segments a token parse
+// read approximately, in pieces or as unknown. Decisions: docs/decisions.md#the-template-check
 //
 // A template path (template_path) of samples [first, last] of a track:
 //  - frame: the samples' mean orientation q̄ (sign-aligned, normalized), so that the path turns with
@@ -23,8 +20,7 @@
 // normalization, bounded: the rotation that best maps the DTW-matched points of one path onto the
 // other (Horn's quaternion method) is applied, limited to `max_rotation` (45°), and the DTW repeated
 // — up to 4 rounds while the distance falls, since the first matching already bends to absorb part
-// of a turn; the smallest distance counts. Bounded, because direction is meaning: a letter slanted 30° by one
-// person and −10° by another is one letter, a swipe left rotated by 180° is a swipe right.
+// of a turn; the smallest distance counts. Bounded (docs/decisions.md#the-template-check).
 //
 // The check (apply_templates), per run of consecutive non-Idle segments between Idle segments
 // (a span), when the library has templates:

@@ -1,5 +1,6 @@
 #pragma once
-// Motion tokens (thesis §4.2.2, DESIGN §4): 26 translation tokens, 26 rotation tokens and T_STILL.
+// Motion tokens (thesis §4.2.2, named as in docs/formats.md#action-library--smd-library1-libraryjson):
+// 26 translation tokens, 26 rotation tokens and T_STILL.
 // A token names the signs of the local axes a motion follows: T_ (translation) or R_ (rotation),
 // then the non-zero axes in X, Y, Z order, each prefixed N_ when negative: T_Z, T_N_X_Z, R_X_N_Y_Z.
 
