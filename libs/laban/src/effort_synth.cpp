@@ -9,6 +9,8 @@
 #include <smd/effort_profile.hpp>
 #include <smd/error.hpp>
 #include <smd/io.hpp>
+#include <smd/rotation.hpp>
+#include <smd/tremor.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -32,12 +34,6 @@ std::uint64_t mix(std::uint64_t x) noexcept { // splitmix64's finalizer
     return x ^ (x >> 31);
 }
 std::uint64_t mix(std::uint64_t a, std::uint64_t b) noexcept { return mix(a ^ mix(b)); }
-
-glm::dquat exp_rotvec(const glm::dvec3& r) {
-    const double angle = glm::length(r);
-    if (angle < 1e-300) return glm::dquat{1.0, 0.0, 0.0, 0.0};
-    return glm::angleAxis(angle, r / angle);
-}
 
 glm::dvec3 random_unit(std::mt19937_64& rng) {
     std::normal_distribution<double> n(0.0, 1.0);
@@ -97,26 +93,6 @@ double neutral_duration(GestureShape shape) {
     }
     return 2.0;
 }
-
-// Band-limited tremor: per axis three sines in [hz − 1, hz + 1].
-struct Tremor {
-    std::array<std::array<std::array<double, 3>, 3>, 3> terms{};
-    Tremor() = default;
-    Tremor(std::mt19937_64& rng, double amplitude, double hz) {
-        std::uniform_real_distribution<double> freq(std::max(0.5, hz - 1.0), hz + 1.0), phase(0.0, 2.0 * kPi),
-            weight(0.5, 1.0);
-        for (auto& axis : terms)
-            for (auto& term : axis)
-                term = {amplitude / 3.0 * weight(rng), 2.0 * kPi * freq(rng), phase(rng)};
-    }
-    glm::dvec3 at(double t) const {
-        glm::dvec3 e{0.0};
-        for (int a = 0; a < 3; ++a)
-            for (const auto& term : terms[static_cast<std::size_t>(a)])
-                e[a] += term[0] * std::sin(term[1] * t + term[2]);
-        return e;
-    }
-};
 
 // The motion's path in the drawing frame: shape × size × amplitude plus the Indirect detours.
 struct Path {
@@ -357,8 +333,8 @@ Performer make_performer(std::size_t index, std::uint64_t seed) {
     p.angular_tremor = range(0.3e-3, 0.8e-3);
     p.tremor_hz = range(4.0, 7.0);
     const glm::dquat yaw = glm::angleAxis(range(-kPi, kPi), glm::dvec3{0.0, 1.0, 0.0});
-    p.grip = glm::normalize(yaw * exp_rotvec(range(0.0, 0.4) * random_unit(rng)));
-    p.plane = glm::normalize(exp_rotvec(range(0.0, 0.3) * random_unit(rng)));
+    p.grip = glm::normalize(yaw * quat_from_rotation_vector(range(0.0, 0.4) * random_unit(rng)));
+    p.plane = glm::normalize(quat_from_rotation_vector(range(0.0, 0.3) * random_unit(rng)));
     p.origin = {range(-0.3, 0.3), range(0.9, 1.3), range(0.2, 0.5)};
     p.rate_jitter = range(0.0, 0.02);
     return p;
@@ -379,7 +355,7 @@ Gesture render_gesture(const Performer& performer, GestureShape shape, const Eff
     if (shape == GestureShape::Free) path.free = free_curve(mix(seed, 0xc0ffeeull));
     const double size_jitter = 1.0 + 0.08 * sym(rng);
     const double duration_jitter = 1.0 + 0.08 * sym(rng);
-    const glm::dquat plane = glm::normalize(performer.plane * exp_rotvec(0.1 * u(rng) * random_unit(rng)));
+    const glm::dquat plane = glm::normalize(performer.plane * quat_from_rotation_vector(0.1 * u(rng) * random_unit(rng)));
     path.scale = performer.size * size_jitter * r.amplitude_scale;
     path.turn_scale = r.amplitude_scale;
     path.deviation = r.deviation;
@@ -389,8 +365,10 @@ Gesture render_gesture(const Performer& performer, GestureShape shape, const Eff
         path.detour_cycles[i] = (i == 1 ? 5.0 : 3.0) + 2.0 * u(rng);
         path.detour_phases[i] = 2.0 * kPi * u(rng);
     }
-    Tremor tremor(rng, performer.tremor, performer.tremor_hz);
-    Tremor angular_tremor(rng, performer.angular_tremor, performer.tremor_hz);
+    // A band of [hz − 1, hz + 1] (at least 0.5 Hz) about the performer's tremor frequency.
+    const double lo_hz = std::max(0.5, performer.tremor_hz - 1.0), hi_hz = performer.tremor_hz + 1.0;
+    const Tremor tremor(rng, performer.tremor, lo_hz, hi_hz);
+    const Tremor angular_tremor(rng, performer.angular_tremor, lo_hz, hi_hz);
     const ArcTables tables = arc_tables(path);
 
     const double motion = neutral_duration(shape) * performer.tempo * r.duration_factor * duration_jitter;
@@ -416,7 +394,7 @@ Gesture render_gesture(const Performer& performer, GestureShape shape, const Eff
         Sample s;
         s.t = t;
         s.p = performer.origin + plane * sp.position + tremor.at(t);
-        s.q = glm::normalize(plane * exp_rotvec(sp.rotation) * performer.grip * exp_rotvec(angular_tremor.at(t)));
+        s.q = glm::normalize(plane * quat_from_rotation_vector(sp.rotation) * performer.grip * quat_from_rotation_vector(angular_tremor.at(t)));
         g.track.samples.push_back(s);
         if (t <= t0) g.first = i, first_set = true;
         if (!last_set && t >= t1) g.last = i, last_set = true;

@@ -13,6 +13,7 @@
 
 #include <smd/effort_profile.hpp>
 #include <smd/rotation.hpp>
+#include <smd/tremor.hpp>
 
 #include <algorithm>
 #include <initializer_list>
@@ -67,12 +68,6 @@ glm::dvec3 unit_direction(Token token) {
 int axis_count(Token token) {
     const auto s = signs_of(token);
     return std::abs(s[0]) + std::abs(s[1]) + std::abs(s[2]);
-}
-
-glm::dquat exp_rotvec(const glm::dvec3& r) {
-    const double angle = glm::length(r);
-    if (angle < 1e-300) return glm::dquat{1.0, 0.0, 0.0, 0.0};
-    return glm::angleAxis(angle, r / angle);
 }
 
 // ---- planning -----------------------------------------------------------------------------------
@@ -266,38 +261,6 @@ struct Increment {
     glm::dvec3 d{0.0};
     glm::dvec3 theta{0.0};
     bool turnable = false;  // a translation core sample: may carry part of a target's turn (eq. 6.9)
-};
-
-// Band-limited tremor: per axis a sum of three sines in [min_hz, max_hz], seeded. `max_rate` bounds
-// the speed of the signal (|de/dt|), so per-sample increments are bounded by max_rate · Δt.
-class Tremor {
-public:
-    Tremor() = default;
-    Tremor(std::mt19937_64& rng, double amplitude, double min_hz, double max_hz) {
-        std::uniform_real_distribution<double> freq(min_hz, max_hz), phase(0.0, 2.0 * std::numbers::pi),
-            weight(0.5, 1.0);
-        double rate2 = 0.0;
-        for (auto& axis : m_terms) {
-            double rate = 0.0;
-            for (auto& term : axis) {
-                term = {amplitude / 3.0 * weight(rng), 2.0 * std::numbers::pi * freq(rng), phase(rng)};
-                rate += term[0] * term[1];
-            }
-            rate2 += rate * rate;
-        }
-        m_max_rate = std::sqrt(rate2);
-    }
-    glm::dvec3 at(double t) const {
-        glm::dvec3 e{0.0};
-        for (int a = 0; a < 3; ++a)
-            for (const auto& term : m_terms[static_cast<std::size_t>(a)]) e[a] += term[0] * std::sin(term[1] * t + term[2]);
-        return e;
-    }
-    double max_rate() const noexcept { return m_max_rate; }
-
-private:
-    std::array<std::array<std::array<double, 3>, 3>, 3> m_terms{};
-    double m_max_rate = 0.0;
 };
 
 // State carried along a track while actions are appended.
@@ -499,7 +462,7 @@ void append(TrackState& state, std::vector<Increment> incs, const std::optional<
     std::vector<glm::dvec3> e(n);
     glm::dquat q = state.pose.q;
     for (std::size_t i = 0; i < n; ++i) {
-        q = glm::normalize(q * exp_rotvec(incs[i].theta));
+        q = glm::normalize(q * quat_from_rotation_vector(incs[i].theta));
         q0[i] = q;
         e[i] = q * incs[i].d;
     }
@@ -542,7 +505,7 @@ void append(TrackState& state, std::vector<Increment> incs, const std::optional<
         const auto end_of = [&](const glm::dquat& r) {
             const glm::dvec3 rv = rotation_vector(r);
             glm::dvec3 sum{0.0};
-            for (std::size_t j = 0; j < n; ++j) sum += exp_rotvec(u[j] * rv) * e[j];
+            for (std::size_t j = 0; j < n; ++j) sum += quat_from_rotation_vector(u[j] * rv) * e[j];
             return sum;
         };
         // Aiming a doodle that ends (nearly) where it started would blow it up out of all proportion.
@@ -580,7 +543,7 @@ void append(TrackState& state, std::vector<Increment> incs, const std::optional<
                                 " rad, too sharp for a translation of this length (the prop may turn at most "
                                 "|v| / rho while translating): lengthen the action or aim nearer its heading");
         }
-        for (std::size_t j = 0; j < n; ++j) q0[j] = glm::normalize(residual * exp_rotvec(u[j] * rv) * q0[j]);
+        for (std::size_t j = 0; j < n; ++j) q0[j] = glm::normalize(residual * quat_from_rotation_vector(u[j] * rv) * q0[j]);
     }
 
     glm::dvec3 p = c1;

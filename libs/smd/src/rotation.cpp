@@ -77,6 +77,12 @@ glm::dvec3 rotation_vector(const glm::dquat& q) {
     return v * (angle / s);
 }
 
+glm::dquat quat_from_rotation_vector(const glm::dvec3& r) {
+    const double angle = glm::length(r);
+    if (angle < 1e-300) return glm::dquat{1.0, 0.0, 0.0, 0.0};
+    return glm::angleAxis(angle, r / angle);
+}
+
 double angle_between(const glm::dquat& a, const glm::dquat& b) {
     return glm::length(rotation_vector(glm::conjugate(a) * b));
 }

@@ -19,6 +19,8 @@ glm::dvec3 euler_zyx_from_quat(const glm::dquat& q);
 
 // Rotation vector (axis × angle, angle in [0, π]) of a unit quaternion, taking the shorter way.
 glm::dvec3 rotation_vector(const glm::dquat& q);
+// The unit quaternion of a rotation vector (the exponential map; the inverse of rotation_vector).
+glm::dquat quat_from_rotation_vector(const glm::dvec3& r);
 // Rotation angle in [0, π] between two orientations.
 double angle_between(const glm::dquat& a, const glm::dquat& b);
 
