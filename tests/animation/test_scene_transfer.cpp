@@ -8,6 +8,7 @@
 #include <smd/animation/segment_extras.hpp>
 #include <smd/io.hpp>
 
+#include "transfer_fixture.hpp"
 #include "test_support.hpp"
 
 #include <catch2/catch.hpp>
@@ -19,19 +20,7 @@ using Catch::Matchers::Contains;
 
 namespace {
 
-std::string library_path() {
-    return (std::filesystem::path(SMD_TEST_DATA_DIR) / ".." / ".." / "data" / "actions" / "default.library.json")
-        .lexically_normal()
-        .string();
-}
-
-const ActionClipSet& mannequin_clips() {
-    static const ActionClipSet set = [] {
-        const smd::Library library = smd::read_library(library_path());
-        return load_action_clips(library, library_path());
-    }();
-    return set;
-}
+using smd::test::mannequin_clips;
 
 // 1 s still, then 2 m along +X in 2 s, then 1 s still, at 60 Hz from `start` seconds, offset by `at`.
 smd::Track walker(const std::string& id, glm::dvec3 at, double start) {
@@ -44,15 +33,7 @@ smd::Track walker(const std::string& id, glm::dvec3 at, double start) {
     return t;
 }
 
-smd::ActionSegment segment(const std::string& action, std::size_t first, std::size_t last, const smd::Track& track) {
-    smd::ActionSegment s;
-    s.action = action;
-    s.first = first;
-    s.last = last;
-    s.t0 = track.samples[first].t;
-    s.t1 = track.samples[last].t;
-    return s;
-}
+using smd::test::segment;
 
 smd::TrackActions idle_walk_idle(const smd::Track& track) {
     return {track.id,

@@ -12,6 +12,7 @@
 #include <smd/error.hpp>
 #include <smd/io.hpp>
 
+#include "transfer_fixture.hpp"
 #include "test_support.hpp"
 
 #include <catch2/catch.hpp>
@@ -50,29 +51,9 @@ std::vector<glm::dvec3> concat(std::vector<glm::dvec3> a, const std::vector<glm:
     return a;
 }
 
-std::string library_path() {
-    return (std::filesystem::path(SMD_TEST_DATA_DIR) / ".." / ".." / "data" / "actions" / "default.library.json")
-        .lexically_normal()
-        .string();
-}
+using smd::test::mannequin_clips;
 
-const ActionClipSet& mannequin_clips() {
-    static const ActionClipSet set = [] {
-        const smd::Library library = smd::read_library(library_path());
-        return load_action_clips(library, library_path());
-    }();
-    return set;
-}
-
-smd::ActionSegment segment(const std::string& action, std::size_t first, std::size_t last, const smd::Track& track) {
-    smd::ActionSegment s;
-    s.action = action;
-    s.first = first;
-    s.last = last;
-    s.t0 = track.samples[first].t;
-    s.t1 = track.samples[last].t;
-    return s;
-}
+using smd::test::segment;
 
 // World joint positions of every frame of a sequence clip.
 std::vector<std::vector<glm::dmat4>> world_frames(const Clip& clip, const SequenceCharacter& rig) {

@@ -7,6 +7,7 @@
 //  - invariance: random rigid motions (any rotation) and scaling 0.25–4× about the first sample give
 //    the same action list; rate invariance: 60/90/120/250 Hz versions agree;
 //  - the thesis's main example (Fig. 4.7, tests/data/scripts/story.script.json) in order.
+#include "synth_fixture.hpp"
 #include "test_support.hpp"
 
 #include <smd/io.hpp>
@@ -34,13 +35,7 @@ using namespace smd::recognition;
 
 namespace {
 
-// The synthesizer sizes its strokes for the thesis's per-sample Segmenter (synth.hpp); its doodles
-// are read with that tokenizer (velocity window 0) and the default parse.
-smd::recognition::RecognizeOptions per_sample_tokens() {
-    smd::recognition::RecognizeOptions options;
-    options.segmenter.velocity_window_seconds = 0.0;
-    return options;
-}
+using smd::test::per_sample_tokens;
 
 // The thesis's longest match (MatchMode::Greedy), for the tests that pin down its documented reading of
 // back-to-back actions. The global parse reads the synthesizer's one-token strokes differently: a

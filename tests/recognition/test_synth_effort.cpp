@@ -2,6 +2,7 @@
 // with smd/effort_profile.hpp's law without changing what recognition reports (the bundled
 // data/examples/main.script.json and data/actions/default.library.json, plain and --human), while
 // the Time features (jerk, thesis §4.3) of Sudden-marked actions differ from Sustained-marked ones.
+#include "synth_fixture.hpp"
 #include "test_support.hpp"
 
 #include <smd/io.hpp>
@@ -24,13 +25,7 @@ using namespace smd::recognition;
 
 namespace {
 
-// The synthesizer sizes its strokes for the thesis's per-sample Segmenter (synth.hpp); its doodles
-// are read with that tokenizer (velocity window 0) and the default parse.
-smd::recognition::RecognizeOptions per_sample_tokens() {
-    smd::recognition::RecognizeOptions options;
-    options.segmenter.velocity_window_seconds = 0.0;
-    return options;
-}
+using smd::test::per_sample_tokens;
 
 const std::string kRepoRoot = SMD_TEST_DATA_DIR "/../..";
 

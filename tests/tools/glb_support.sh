@@ -1,10 +1,7 @@
-# Shared by the tool tests that write .glb files (sourced, not run; CTest runs only test_*.sh):
-# failure counting, a scratch folder removed on exit, the Khronos validator, and the glb's JSON.
+# Shared by the tool tests that write .glb files (sourced, not run; CTest runs only test_*.sh): what
+# tool_support.sh gives, the Khronos validator, and the glb's JSON.
 # Expects $data (tests/data) to be set by the sourcing script.
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
-scratch=$(mktemp -d)
-trap 'rm -rf "$scratch"' EXIT
+source "$(dirname "${BASH_SOURCE[0]}")/tool_support.sh"
 validator=$data/../js/validate.mjs
 if [[ ! -d $data/../js/node_modules/gltf-validator ]]; then
   echo "FAIL: the Khronos glTF validator is not installed; run scripts/js-deps"

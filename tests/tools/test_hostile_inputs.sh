@@ -8,10 +8,7 @@ set -uo pipefail
 tools=$1
 data=$2
 root=$(cd "$data/../.." && pwd)
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
-scratch=$(mktemp -d)
-trap 'rm -rf "$scratch"' EXIT
+source "$(dirname "${BASH_SOURCE[0]}")/tool_support.sh"
 
 # mutate CLASS IN OUT: writes IN changed by one class of bad input.
 mutate() {

@@ -6,10 +6,7 @@ set -uo pipefail
 check=$1/smd-check
 data=$2
 library=$data/../../data/actions/default.library.json
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
-scratch=$(mktemp -d)
-trap 'rm -rf "$scratch"' EXIT
+source "$(dirname "${BASH_SOURCE[0]}")/tool_support.sh"
 
 "$check" --help | grep -q -- "--strict" || fail "--help does not list --strict"
 "$check" >/dev/null 2>&1; rc=$?

@@ -6,10 +6,7 @@ set -uo pipefail
 tools=$1
 data=$2
 info=$tools/smd-info
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
-scratch=$(mktemp -d)
-trap 'rm -rf "$scratch"' EXIT
+source "$(dirname "${BASH_SOURCE[0]}")/tool_support.sh"
 
 "$info" --help >"$scratch/out" 2>&1 || fail "--help exits non-zero"
 grep -q -- "--json" "$scratch/out" || fail "--help does not list --json"

@@ -12,10 +12,7 @@ set -uo pipefail
 tools=$1
 data=$2
 laban=$tools/smd-laban
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
-scratch=$(mktemp -d)
-trap 'rm -rf "$scratch"' EXIT
+source "$(dirname "${BASH_SOURCE[0]}")/tool_support.sh"
 seqs=$data/laban/fit_hmm_data.json
 expected=$data/laban/fit_hmm_expected.json
 

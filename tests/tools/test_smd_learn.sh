@@ -9,10 +9,7 @@ tools=$1
 learn=$tools/smd-learn
 data=$2
 library=$data/../../data/actions/default.library.json
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
-scratch=$(mktemp -d)
-trap 'rm -rf "$scratch"' EXIT
+source "$(dirname "${BASH_SOURCE[0]}")/tool_support.sh"
 
 "$learn" --help | grep -q -- "--force" || fail "--help does not list --force"
 "$learn" eval --help | grep -q -- "--shots" || fail "eval --help does not list --shots"

@@ -11,12 +11,9 @@ set -uo pipefail
 tools=$1
 learn=$tools/smd-learn
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+source "$(dirname "${BASH_SOURCE[0]}")/tool_support.sh"
 py=/usr/bin/python3
 "$py" -c "import numpy" 2>/dev/null || { echo "SKIP: /usr/bin/python3 with numpy (python3-numpy) is not installed"; exit 77; }
-scratch=$(mktemp -d)
-trap 'rm -rf "$scratch"' EXIT
 
 for variant in none rigid small large; do
   "$py" "$here/airwriting.py" "$scratch/$variant" --people 10 --seed 5 --transform "$variant" ||

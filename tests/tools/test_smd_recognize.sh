@@ -8,10 +8,7 @@ tools=$1
 data=$2
 synth=$tools/smd-synth
 recognize=$tools/smd-recognize
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
-scratch=$(mktemp -d)
-trap 'rm -rf "$scratch"' EXIT
+source "$(dirname "${BASH_SOURCE[0]}")/tool_support.sh"
 script=$data/scripts/story.script.json
 
 for tool in "$synth" "$recognize"; do

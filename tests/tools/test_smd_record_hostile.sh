@@ -8,12 +8,8 @@
 set -uo pipefail
 tools=$1
 record=$tools/smd-record
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
-py=/usr/bin/python3
-[[ -x $py ]] || py=$(command -v python3) || { echo "SKIP: python3 is not installed"; exit 77; }
-scratch=$(mktemp -d)
-trap 'rm -rf "$scratch"' EXIT
+source "$(dirname "${BASH_SOURCE[0]}")/tool_support.sh"
+need_python
 
 # The hostile header, then (with an argument) two records of track "a" and a line of 2 MiB.
 "$py" - "$scratch/deep.jsonl" <<'EOF'

@@ -11,12 +11,8 @@ data=$2
 record=$tools/smd-record
 synth=$tools/smd-synth
 recognize=$tools/smd-recognize
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
-py=/usr/bin/python3
-[[ -x $py ]] || py=$(command -v python3) || { echo "SKIP: python3 is not installed"; exit 77; }
-scratch=$(mktemp -d)
-trap 'rm -rf "$scratch"' EXIT
+source "$(dirname "${BASH_SOURCE[0]}")/tool_support.sh"
+need_python
 script=$data/scripts/story.script.json
 want=$(jq -r '.tracks[0].actions | map(.action) | join(",")' "$script")
 

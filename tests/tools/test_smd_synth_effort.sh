@@ -7,10 +7,7 @@
 set -uo pipefail
 tools=$1
 synth=$tools/smd-synth
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
-scratch=$(mktemp -d)
-trap 'rm -rf "$scratch"' EXIT
+source "$(dirname "${BASH_SOURCE[0]}")/tool_support.sh"
 
 "$synth" --help | grep -q -- "--effort" || fail "--help does not list --effort"
 "$synth" --help | grep -q -- "--performers" || fail "--help does not list --performers"

@@ -14,10 +14,7 @@ view=$tools/smd-view
 recognize=$tools/smd-recognize
 js=$data/../js
 root=$data/../..
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
-scratch=$(mktemp -d)
-trap 'rm -rf "$scratch"' EXIT
+source "$(dirname "${BASH_SOURCE[0]}")/tool_support.sh"
 
 if [[ ! -x $view ]]; then
   echo "SKIP: smd-view is not built (three.js missing at configure time: run scripts/js-deps, then build)"

@@ -89,6 +89,18 @@
 
   // --- the doodle: each track's positions, coloured by the action list's segments ----------------
   const sceneBox = new THREE.Box3();
+  // A line through `positions` coloured per vertex, added to the scene and to its bounding box.
+  function addColouredLine(positions, colours, name) {
+    const geometry = new THREE.BufferGeometry();
+    geometry.setAttribute('position', new THREE.BufferAttribute(positions, 3));
+    geometry.setAttribute('color', new THREE.BufferAttribute(colours, 3));
+    geometry.computeBoundingBox();
+    sceneBox.union(geometry.boundingBox);
+    const line = new THREE.Line(geometry, new THREE.LineBasicMaterial({ vertexColors: true }));
+    line.name = name;
+    scene.add(line);
+    return line;
+  }
   const markers = [];
   const segmentsByTrack = new Map();
   if (data.actions) for (const track of data.actions.tracks) segmentsByTrack.set(track.id, track.segments);
@@ -105,14 +117,7 @@
         const c = threeColour(actionColour(segment.action));
         for (let i = segment.first; i <= Math.min(segment.last, n - 1); ++i) c.toArray(colours, 3 * i);
       }
-      const geometry = new THREE.BufferGeometry();
-      geometry.setAttribute('position', new THREE.BufferAttribute(positions, 3));
-      geometry.setAttribute('color', new THREE.BufferAttribute(colours, 3));
-      geometry.computeBoundingBox();
-      sceneBox.union(geometry.boundingBox);
-      const line = new THREE.Line(geometry, new THREE.LineBasicMaterial({ vertexColors: true }));
-      line.name = 'doodle ' + track.id;
-      scene.add(line);
+      addColouredLine(positions, colours, 'doodle ' + track.id);
       const marker = new THREE.Mesh(new THREE.SphereGeometry(0.04, 16, 8),
                                     new THREE.MeshBasicMaterial({ color: 0xffffff }));
       marker.name = 'now ' + track.id;
@@ -271,14 +276,7 @@
         const s = segmentAt(data.segments || [], t);
         threeColour(s ? actionColour(s.action) : '#f0f0f0').toArray(colours, 3 * i);
       }
-      const geometry = new THREE.BufferGeometry();
-      geometry.setAttribute('position', new THREE.BufferAttribute(positions, 3));
-      geometry.setAttribute('color', new THREE.BufferAttribute(colours, 3));
-      geometry.computeBoundingBox();
-      sceneBox.union(geometry.boundingBox);
-      const line = new THREE.Line(geometry, new THREE.LineBasicMaterial({ vertexColors: true }));
-      line.name = 'trajectory ' + (character.name || 'character');
-      scene.add(line);
+      addColouredLine(positions, colours, 'trajectory ' + (character.name || 'character'));
       ++count;
     }
     mixer.setTime(0);
