@@ -2,6 +2,7 @@
 // action), put_action's add/replace and what it reports, random words of a pattern, the synthetic
 // per-user data set, few-shot accuracy on it, and position-only (identity orientation) takes.
 #include <smd/error.hpp>
+#include <smd/io.hpp>
 #include <smd/recognition/authoring.hpp>
 #include <smd/recognition/dataset.hpp>
 #include <smd/recognition/fewshot.hpp>
@@ -13,6 +14,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <filesystem>
 #include <map>
 #include <random>
 #include <set>
@@ -165,4 +167,38 @@ TEST_CASE("fewshot: position-only takes (identity orientations) learn and recogn
     const auto actions = recognize_track(stroke, 90.0, library_of({act("Right", "T_X+")}));
     REQUIRE(actions.actions.size() == 1);
     CHECK(actions.actions[0].action == "Right");
+}
+
+TEST_CASE("write_dataset writes per user the layout read_labelled_takes reads and refuses action names that are no folder",
+          "[fewshot]") {
+    const smd::Library library =
+        library_of({act("Stomp", "((T_N_X)*) (T_Y)+ (T_N_Y)+"), act("Greet", "(T_Y)+ (T_N_X)+ (T_X)+ (T_N_Y)+")});
+    DatasetParams params;
+    params.users = 2;
+    params.examples = 2;
+    params.seed = 5;
+    const std::string dir = smd::test::scratch_dir("write_dataset");
+    write_dataset(library, "small.library.json", params, dir);
+    const std::vector<DatasetTake> expected = synthesize_dataset(library, params);
+    std::map<std::string, std::size_t> per_action;
+    for (const char* user : {"user1", "user2"}) // each user's folder is a few-shot set: <action>/<k>
+        for (const LabelledTake& t : read_labelled_takes(dir + "/" + user))
+            ++per_action[t.label];
+    CHECK(per_action == std::map<std::string, std::size_t>{{"Greet", 4}, {"Stomp", 4}});
+    REQUIRE(expected.size() == 8);
+    for (const DatasetTake& t : expected) {
+        const std::string path =
+            dir + "/" + t.user + "/" + t.action + "/" + std::to_string(t.example) + ".smd.json";
+        CHECK(smd::read_take(path).tracks.at(0).samples.size() == t.take.tracks.at(0).samples.size());
+    }
+
+    for (const char* bad : {"../up", ".hidden", "a/b", "a\\b", ""}) {
+        const std::string target = smd::test::scratch_dir("write_dataset_bad");
+        smd::Library named = library;
+        named.actions[0].name = bad;
+        CHECK_THAT(smd::test::error_of([&] { write_dataset(named, "bad.library.json", params, target); }),
+                   Catch::Contains("bad.library.json: action '" + std::string(bad) + "'") &&
+                       Catch::Contains("cannot be a folder"));
+        CHECK(std::filesystem::is_empty(target)); // nothing written
+    }
 }

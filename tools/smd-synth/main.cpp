@@ -9,8 +9,6 @@
 #include <smd/recognition/dataset.hpp>
 #include <smd/recognition/synth.hpp>
 
-#include <unistd.h>
-
 #include <filesystem>
 #include <functional>
 #include <iostream>
@@ -30,9 +28,12 @@ int main(int argc, char** argv) {
     app.add_flag("--human", params.human, "add what a hand does: speed bells, blended corners, tremor, pauses");
     app.add_option("--seed", params.seed, "seed of the --human variations (and of --effort's gestures)")
         ->capture_default_str();
-    app.add_option("--speed", params.speed, "translation speed, m/s")->capture_default_str()->check(CLI::PositiveNumber);
+    app.add_option("--speed", params.speed, "translation speed, m/s")
+        ->capture_default_str()
+        ->check(CLI::PositiveNumber);
     app.add_option("--angular-speed", params.angular_speed, "rotation speed, rad/s")
-        ->capture_default_str()->check(CLI::PositiveNumber);
+        ->capture_default_str()
+        ->check(CLI::PositiveNumber);
     app.add_flag("--stream", stream, "write a capture stream (smd-stream/1) instead of a take");
 
     std::string effort_dir;
@@ -43,21 +44,27 @@ int main(int argc, char** argv) {
                    "and DIR/dataset.json) instead of synthesizing a script")
         ->type_name("DIR");
     app.add_option("--performers", effort.performers, "--effort: simulated performers")
-        ->capture_default_str()->check(CLI::Range(1, 100));
+        ->capture_default_str()
+        ->check(CLI::Range(1, 100));
     app.add_option("--repetitions", effort.repetitions, "--effort: repetitions per performer, pattern and Drive")
-        ->capture_default_str()->check(CLI::Range(0, 1000));
+        ->capture_default_str()
+        ->check(CLI::Range(0, 1000));
     app.add_option("--free", effort.free_curves, "--effort: free curves per performer and Drive")
-        ->capture_default_str()->check(CLI::Range(0, 1000));
+        ->capture_default_str()
+        ->check(CLI::Range(0, 1000));
     app.add_option("--rate", effort.gesture.rate_hz, "--effort: sampling rate, Hz")
-        ->capture_default_str()->check(CLI::Range(1.0, 10000.0));
+        ->capture_default_str()
+        ->check(CLI::Range(1.0, 10000.0));
     app.add_flag("-q,--quiet", quiet, "no progress on stderr");
 
     smd::recognition::DatasetParams data;
     std::string dir;
-    CLI::App* dataset = app.add_subcommand("dataset", "labelled gestures of simulated users: DIR/<user>/<action>/<k>.smd.json");
+    CLI::App* dataset =
+        app.add_subcommand("dataset", "labelled gestures of simulated users: DIR/<user>/<action>/<k>.smd.json");
     dataset->add_option("-o,--output", dir, "folder to fill")->required();
     dataset->add_option("--users", data.users, "simulated users")->capture_default_str()->check(CLI::Range(1, 100));
-    dataset->add_option("--examples", data.examples, "takes per user and action")->capture_default_str()
+    dataset->add_option("--examples", data.examples, "takes per user and action")
+        ->capture_default_str()
         ->check(CLI::Range(1, 1000));
     dataset->add_option("--seed", data.seed, "seed of users, words and takes")->capture_default_str();
     dataset->add_option("-l,--library", library_path, "action library (default: the bundled default library)");
@@ -74,7 +81,7 @@ int main(int argc, char** argv) {
             }
             effort.seed = params.seed;
             std::function<void(std::size_t, std::size_t)> progress;
-            if (!quiet && isatty(STDERR_FILENO) != 0)
+            if (smd::tools::progress_wanted(quiet))
                 progress = [](std::size_t i, std::size_t n) {
                     std::cerr << "\rsmd-synth: wrote " << i << " of " << n << " gestures" << (i == n ? "\n" : "")
                               << std::flush;
@@ -84,24 +91,8 @@ int main(int argc, char** argv) {
         }
         if (dataset->parsed()) {
             if (library_path.empty()) library_path = smd::tools::bundled_data("actions/default.library.json");
-            const smd::Library library = smd::read_library(library_path);
-            // Action names become folder names: one that is not a plain name (a path, "..", hidden)
-            // would write outside DIR or be skipped by the reader; all are checked before writing.
-            for (const smd::ActionSpec& action : library.actions) {
-                const std::string& n = action.name;
-                if (n.empty() || n == "." || n == ".." || n.front() == '.' ||
-                    n.find_first_of(std::string("/\\\0", 3)) != std::string::npos)
-                    throw smd::Error(smd::Location{smd::display_name(library_path), {}, {}, "action '" + n + "'"},
-                                     "its name cannot be a folder of the data set (no '/', '\\', leading '.')");
-            }
-            const auto takes = smd::tools::within_file(smd::display_name(library_path), [&] {
-                return smd::recognition::synthesize_dataset(library, data);
-            });
-            for (const auto& t : takes) {
-                const std::filesystem::path folder = std::filesystem::path(dir) / t.user / t.action;
-                std::filesystem::create_directories(folder);
-                smd::write_take(t.take, (folder / (std::to_string(t.example) + ".smd.json")).string());
-            }
+            smd::recognition::write_dataset(smd::read_library(library_path), smd::display_name(library_path), data,
+                                            dir);
             return smd::tools::kExitOk;
         }
         if (script_path.empty()) {
@@ -120,10 +111,7 @@ int main(int argc, char** argv) {
         const smd::Library library = smd::read_library(library_path);
         const smd::Take take = smd::tools::within_file(
             source, [&] { return smd::recognition::synthesize_script(script, library, params); });
-        if (stream)
-            smd::write_stream(take, output);
-        else
-            smd::write_take(take, output);
+        stream ? smd::write_stream(take, output) : smd::write_take(take, output);
         return smd::tools::kExitOk;
     });
 }

@@ -6,6 +6,7 @@
 #include <smd/recognition/dataset.hpp>
 
 #include <smd/error.hpp>
+#include <smd/io.hpp>
 #include <smd/recognition/matcher.hpp>
 #include <smd/recognition/pattern.hpp>
 #include <smd/recognition/segmenter.hpp>
@@ -13,6 +14,7 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#include <filesystem>
 #include <optional>
 
 namespace smd::recognition {
@@ -151,6 +153,24 @@ std::vector<DatasetTake> synthesize_dataset(const Library& library, const Datase
         }
     }
     return out;
+}
+
+void write_dataset(const Library& library, const std::string& library_source, const DatasetParams& params,
+                   const std::string& dir) {
+    for (const ActionSpec& action : library.actions) {
+        const std::string& n = action.name;
+        if (n.empty() || n == "." || n == ".." || n.front() == '.' ||
+            n.find_first_of(std::string("/\\\0", 3)) != std::string::npos)
+            throw Error(Location{library_source, {}, {}, "action '" + n + "'"},
+                        "its name cannot be a folder of the data set (no '/', '\\', leading '.')");
+    }
+    const std::vector<DatasetTake> takes =
+        within_file(library_source, [&] { return synthesize_dataset(library, params); });
+    for (const DatasetTake& t : takes) {
+        const std::filesystem::path folder = std::filesystem::path(dir) / t.user / t.action;
+        std::filesystem::create_directories(folder);
+        write_take(t.take, (folder / (std::to_string(t.example) + ".smd.json")).string());
+    }
 }
 
 } // namespace smd::recognition

@@ -47,4 +47,11 @@ std::vector<Token> random_word(const Dfa& dfa, std::mt19937_64& rng);
 // action when its pattern does not compile or accepts no word.
 std::vector<DatasetTake> synthesize_dataset(const Library& library, const DatasetParams& params);
 
+// synthesize_dataset written as dir/<user>/<action>/<example>.smd.json (each user's folder is what
+// read_labelled_takes reads). Action names become folder names, so every one is checked first: a
+// name that is empty, starts with '.', or holds '/' or '\\' is an error naming the action in
+// `library_source`, before anything is written.
+void write_dataset(const Library& library, const std::string& library_source, const DatasetParams& params,
+                   const std::string& dir);
+
 } // namespace smd::recognition
