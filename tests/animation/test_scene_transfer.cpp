@@ -99,7 +99,7 @@ TEST_CASE("transfer_scene plays every track with actions as transfer_sequence do
     take.tracks[1].character = "left"; // asks for a name that is taken: made unique
     smd::ActionList actions;
     actions.tracks = {idle_walk_idle(take.tracks[0]), idle_walk_idle(take.tracks[1])};
-    actions.tracks[1].actions[2].match = smd::MatchKind::Unknown;
+    actions.tracks[1].actions[2].match = smd::MatchKind::unknown;
     actions.tracks[1].actions[2].action = smd::kUnknownAction;
     SceneParams params = scene_params();
     params.debug_curves = true;

@@ -108,7 +108,7 @@ std::vector<TokenEvent> bench_stream(double noise) {
 // Arg 0: the global parse (the default); 1: the thesis's longest match.
 void run(benchmark::State& state, const std::vector<TokenEvent>& events) {
     MatcherParams params;
-    params.mode = state.range(0) == 0 ? MatchMode::Global : MatchMode::Greedy;
+    params.mode = state.range(0) == 0 ? MatchMode::global : MatchMode::greedy;
     Matcher matcher(bench_library(), params);
     std::size_t approximate = 0;
     for (auto _ : state) {
@@ -118,11 +118,11 @@ void run(benchmark::State& state, const std::vector<TokenEvent>& events) {
             matcher.push(events[i]);
             if ((i & 4095) == 4095)
                 for (const auto& s : matcher.take_segments())
-                    approximate += s.segment.match != smd::MatchKind::Exact ? 1 : 0;
+                    approximate += s.segment.match != smd::MatchKind::exact ? 1 : 0;
         }
         matcher.finish();
         for (const auto& s : matcher.take_segments())
-            approximate += s.segment.match != smd::MatchKind::Exact ? 1 : 0;
+            approximate += s.segment.match != smd::MatchKind::exact ? 1 : 0;
         benchmark::DoNotOptimize(approximate);
     }
     state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * events.size()));

@@ -77,7 +77,7 @@ std::size_t stream_track(smd::recognition::Segmenter& segmenter, smd::recognitio
 
 smd::recognition::MatcherParams mode_of(const benchmark::State& state) {
     smd::recognition::MatcherParams params;
-    params.mode = state.range(0) == 0 ? smd::recognition::MatchMode::Global : smd::recognition::MatchMode::Greedy;
+    params.mode = state.range(0) == 0 ? smd::recognition::MatchMode::global : smd::recognition::MatchMode::greedy;
     return params;
 }
 

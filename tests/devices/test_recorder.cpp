@@ -36,7 +36,7 @@ TEST_CASE("recorder: the journal holds every sample and recovers to the take") {
 
     // The journal is a capture of the same samples (what a crash would have left).
     REQUIRE(std::filesystem::exists(options.journal_path));
-    CHECK(smd::detect_format(smd::test::slurp(options.journal_path)) == smd::Format::Stream);
+    CHECK(smd::detect_format(smd::test::slurp(options.journal_path)) == smd::Format::stream);
     const Recovery recovered = recover_journal(options.journal_path);
     require_same_samples(recovered.take, input);
     CHECK(recovered.samples == 800);

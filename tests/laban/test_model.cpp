@@ -136,9 +136,9 @@ TEST_CASE("an action list gets an effort on every segment but Idle and unknown o
     ActionList list;
     TrackActions ta;
     ta.id = g.track.id;
-    ta.actions.push_back({"Idle", 0, g.first, 0.0, 0.0, MatchKind::Exact, 0, std::nullopt, ""});
-    ta.actions.push_back({"Punch", g.first, g.last, 0.0, 0.0, MatchKind::Exact, 0, std::nullopt, ""});
-    ta.actions.push_back({"?", g.last, g.track.size() - 1, 0.0, 0.0, MatchKind::Unknown, 0, std::nullopt, ""});
+    ta.actions.push_back({"Idle", 0, g.first, 0.0, 0.0, MatchKind::exact, 0, std::nullopt, ""});
+    ta.actions.push_back({"Punch", g.first, g.last, 0.0, 0.0, MatchKind::exact, 0, std::nullopt, ""});
+    ta.actions.push_back({"?", g.last, g.track.size() - 1, 0.0, 0.0, MatchKind::unknown, 0, std::nullopt, ""});
     list.tracks.push_back(ta);
     const ClassifyReport report = classify_actions(model, take, list);
     CHECK(report.classified == 1);

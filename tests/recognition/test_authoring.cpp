@@ -52,7 +52,7 @@ TEST_CASE("authoring: put_action adds last, replaces in place, reports overlaps 
     bool prefix_of_up = false;
     for (const Finding& f : added.findings) {
         CHECK((f.a == "Hop" || f.b == "Hop"));
-        if (f.kind == Finding::Prefix && f.a == "Up" && f.b == "Hop") prefix_of_up = true;
+        if (f.kind == Finding::Kind::prefix && f.a == "Up" && f.b == "Hop") prefix_of_up = true;
     }
     CHECK(prefix_of_up); // T_Y (Up) is a proper prefix of T_Y T_N_Y
 

@@ -80,7 +80,7 @@ TEST_CASE("doodle set: human-like doodles are read at the accuracy reached", "[d
             // The thesis's reading (longest match, per-sample velocities) on the same doodles, for
             // comparison: far below.
             smd::recognition::RecognizeOptions thesis;
-            thesis.matcher.mode = smd::recognition::MatchMode::Greedy;
+            thesis.matcher.mode = smd::recognition::MatchMode::greedy;
             thesis.segmenter.velocity_window_seconds = 0.0;
             const double greedy = score(*dir, library, thesis);
             WARN("doodles/" << set.name << ": the thesis's reading " << greedy);

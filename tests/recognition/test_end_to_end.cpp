@@ -37,13 +37,13 @@ namespace {
 
 using smd::test::per_sample_tokens;
 
-// The thesis's longest match (MatchMode::Greedy), for the tests that pin down its documented reading of
+// The thesis's longest match (MatchMode::greedy), for the tests that pin down its documented reading of
 // back-to-back actions. The global parse reads the synthesizer's one-token strokes differently: a
 // stroke of α + 1 samples at 45° from its neighbour costs less as a drift of that neighbour (0.29)
 // than as an action of its own (0.4); human-like doodles are scored in test_doodle_set.cpp.
 smd::recognition::RecognizeOptions longest_match() {
     smd::recognition::RecognizeOptions options = per_sample_tokens();
-    options.matcher.mode = smd::recognition::MatchMode::Greedy;
+    options.matcher.mode = smd::recognition::MatchMode::greedy;
     return options;
 }
 
@@ -120,7 +120,7 @@ std::string describe(const smd::TrackActions& track) {
     std::ostringstream out;
     for (const smd::ActionSegment& s : track.actions)
         out << "\n  " << s.action << " [" << kind(s.match)
-            << (s.match == smd::MatchKind::Approximate ? " d=" + std::to_string(s.distance) : "") << "] samples "
+            << (s.match == smd::MatchKind::approximate ? " d=" + std::to_string(s.distance) : "") << "] samples "
             << s.first << ".." << s.last << ": " << s.tokens;
     return out.str();
 }
@@ -158,7 +158,7 @@ void check_recognized(const smd::TrackActions& got, const std::vector<Synthesize
         const SynthesizedAction& e = expected[i];
         INFO("segment " << i << " " << s.action << ": recognized " << s.first << ".." << s.last << ", placed "
                         << e.first << ".." << e.last << ", planned tokens " << format_tokens(e.emissions));
-        CHECK(s.match == smd::MatchKind::Exact);
+        CHECK(s.match == smd::MatchKind::exact);
         CHECK(s.distance == 0);
         CHECK(s.first + tolerance >= e.first);
         CHECK(s.first <= e.first + tolerance);
@@ -368,7 +368,7 @@ TEST_CASE("end to end: the documented prefix overlaps, with and without a pause"
                 INFO("recognized:" << describe(got.tracks[0]));
                 CHECK(names_of(got.tracks[0]) == names_of(c.read));
                 for (const smd::ActionSegment& s : got.tracks[0].actions)
-                    CHECK(s.match == smd::MatchKind::Exact);
+                    CHECK(s.match == smd::MatchKind::exact);
             }
             { // with pauses: as performed
                 std::vector<std::string> paused;

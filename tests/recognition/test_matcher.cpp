@@ -19,10 +19,10 @@ using smd::MatchKind;
 
 namespace {
 
-// These tests pin down the thesis's Algorithm 1 (MatchMode::Greedy); the global parse (the default)
+// These tests pin down the thesis's Algorithm 1 (MatchMode::greedy); the global parse (the default)
 // is tested in test_parser.cpp.
 MatcherParams greedy(MatcherParams params = {}) {
-    params.mode = MatchMode::Greedy;
+    params.mode = MatchMode::greedy;
     return params;
 }
 
@@ -90,8 +90,8 @@ void check_well_formed(const std::vector<MatchedSegment>& segments, const std::v
         }
         CHECK(s.segment.last == events[e - 1].last);
         CHECK(s.segment.t1 == events[e - 1].t1);
-        CHECK((s.segment.match == MatchKind::Unknown) == !s.action_index.has_value());
-        if (s.segment.match != MatchKind::Approximate) CHECK(s.segment.distance == 0);
+        CHECK((s.segment.match == MatchKind::unknown) == !s.action_index.has_value());
+        if (s.segment.match != MatchKind::approximate) CHECK(s.segment.distance == 0);
     }
     for (; e < events.size(); ++e) {
         CHECK(events[e].token == kStill);
@@ -108,7 +108,7 @@ TEST_CASE("the longest match wins over a shorter one", "[matcher]") {
         const auto segments = match_greedy(library_of(actions), events_of("T_X T_Y"));
         REQUIRE(segments.size() == 1);
         CHECK(segments[0].segment.action == "Long");
-        CHECK(segments[0].segment.match == MatchKind::Exact);
+        CHECK(segments[0].segment.match == MatchKind::exact);
         CHECK(segments[0].action_index == (long_first ? 0u : 1u));
     }
 }
@@ -149,7 +149,7 @@ TEST_CASE("a cyclic action extends over many cycles and keeps its unfinished las
         const auto segments = match_greedy(library, events);
         REQUIRE(names(segments) == Names{"Walk", "Idle"});
         CHECK(segments[0].tokens.size() == 152);
-        CHECK(segments[0].segment.match == MatchKind::Exact);
+        CHECK(segments[0].segment.match == MatchKind::exact);
         CHECK(segments[1].segment.first == events[152].first);
     }
     SECTION("unfinished last cycle at the end of the take") {
@@ -163,7 +163,7 @@ TEST_CASE("a cyclic action extends over many cycles and keeps its unfinished las
         const auto segments = match_greedy(library_of({act("Walk", walk, false)}), events);
         REQUIRE(names(segments) == Names{"Walk", "Walk"});
         CHECK(segments[0].tokens.size() == 150);
-        CHECK(segments[1].segment.match == MatchKind::Approximate);
+        CHECK(segments[1].segment.match == MatchKind::approximate);
         CHECK(segments[1].segment.distance == 1);
     }
     SECTION("an exact match right after the last full cycle beats the extension") {
@@ -194,7 +194,7 @@ TEST_CASE("runs of T_STILL become Idle when the library has it, else separate an
             match_greedy(library_of({act("Idle", "T_STILL T_Y"), act("Side Walk Left", "(T_X)+", true)}), events);
         CHECK(names(segments) == Names{"Idle", "Side Walk Left", "Idle", "Side Walk Left", "Idle"});
         CHECK(segments[0].action_index == 0u);
-        CHECK(segments[0].segment.match == MatchKind::Exact);
+        CHECK(segments[0].segment.match == MatchKind::exact);
         CHECK(segments[0].tokens.size() == 3);
     }
     SECTION("a configurable idle name") {
@@ -224,7 +224,7 @@ TEST_CASE("a sequence of actions yields exactly the expected segments, ranges an
             const auto& e = expected[i];
             INFO("segment " << i);
             CHECK(s.action == e.action);
-            CHECK(s.match == MatchKind::Exact);
+            CHECK(s.match == MatchKind::exact);
             CHECK(s.first == events[e.first_token].first);
             CHECK(s.last == events[e.first_token + e.token_count - 1].last);
             CHECK(s.t0 == events[e.first_token].t0);
@@ -268,7 +268,7 @@ TEST_CASE("approximate matching within the edit distance, exact first, otherwise
             INFO(text);
             const auto s = one(text);
             CHECK(s.segment.action == "Jump");
-            CHECK(s.segment.match == MatchKind::Approximate);
+            CHECK(s.segment.match == MatchKind::approximate);
             CHECK(s.segment.distance == 1);
             CHECK(s.tokens == parse_tokens(text));
         }
@@ -276,7 +276,7 @@ TEST_CASE("approximate matching within the edit distance, exact first, otherwise
     SECTION("distance 2") {
         const auto s = one("T_Y T_N_X T_X_Z T_N_Y T_N_Y"); // T_Z → T_N_X, T_X_Z inserted
         CHECK(s.segment.action == "Jump");
-        CHECK(s.segment.match == MatchKind::Approximate);
+        CHECK(s.segment.match == MatchKind::approximate);
         CHECK(s.segment.distance == 2);
     }
     SECTION("runs are collapsed before comparing") {
@@ -288,7 +288,7 @@ TEST_CASE("approximate matching within the edit distance, exact first, otherwise
         const auto segments =
             match_greedy(library_of({act("Walk", "(T_Z T_X_Z T_N_X_Z)+", true)}), events_of("T_Z T_Z T_X_Z T_N_X_Z T_N_X_Z"));
         REQUIRE(segments.size() == 1);
-        CHECK(segments[0].segment.match == MatchKind::Approximate);
+        CHECK(segments[0].segment.match == MatchKind::approximate);
         CHECK(segments[0].segment.distance == 0);
         CHECK(segments[0].tokens.size() == 5);
         MatcherParams zero;
@@ -300,35 +300,35 @@ TEST_CASE("approximate matching within the edit distance, exact first, otherwise
     SECTION("beyond the distance: unknown") {
         const auto s = one("T_Y T_N_X T_X_Z T_N_Z T_N_Y");
         CHECK(s.segment.action == "unknown");
-        CHECK(s.segment.match == MatchKind::Unknown);
+        CHECK(s.segment.match == MatchKind::unknown);
         CHECK_FALSE(s.action_index.has_value());
         MatcherParams wide;
         wide.max_distance = 3;
         CHECK(one("T_Y T_N_X T_X_Z T_N_Z T_N_Y", wide).segment.action == "Jump");
         MatcherParams none;
         none.max_distance = -1;
-        CHECK(one("T_Y T_Y T_N_X T_N_Y", none).segment.match == MatchKind::Unknown);
+        CHECK(one("T_Y T_Y T_N_X T_N_Y", none).segment.match == MatchKind::unknown);
     }
     SECTION("exact beats approximate") {
         // One substitution from Jump (earlier in the library), exactly Punch.
         const auto s = one("T_N_Z T_Z T_N_Z");
         CHECK(s.segment.action == "Punch");
-        CHECK(s.segment.match == MatchKind::Exact);
+        CHECK(s.segment.match == MatchKind::exact);
         // Stray tokens before an exact match stay unknown rather than bend the match.
         const auto segments = match_greedy(library, events_of("T_N_Y_Z T_N_Z T_Z T_N_Z"));
         CHECK(names(segments) == Names{"unknown", "Punch"});
-        CHECK(segments[1].segment.match == MatchKind::Exact);
+        CHECK(segments[1].segment.match == MatchKind::exact);
     }
     SECTION("a lone stray token is not approximately anything") {
-        CHECK(one("T_N_Y_Z").segment.match == MatchKind::Unknown);
-        CHECK(one("T_Y").segment.match == MatchKind::Unknown);
+        CHECK(one("T_N_Y_Z").segment.match == MatchKind::unknown);
+        CHECK(one("T_Y").segment.match == MatchKind::unknown);
     }
     SECTION("an erroneous action directly followed by an exact one") {
         const auto segments = match_greedy(library, events_of("T_Y T_N_X T_N_Y T_N_Z T_Z T_N_Z"));
         REQUIRE(names(segments) == Names{"Jump", "Punch"});
-        CHECK(segments[0].segment.match == MatchKind::Approximate);
+        CHECK(segments[0].segment.match == MatchKind::approximate);
         CHECK(segments[0].segment.distance == 1);
-        CHECK(segments[1].segment.match == MatchKind::Exact);
+        CHECK(segments[1].segment.match == MatchKind::exact);
     }
 }
 
@@ -495,7 +495,7 @@ TEST_CASE("random action sequences of a non-overlapping library are recovered", 
             INFO("tokens " << format_tokens(tokens));
             CHECK(names(segments) == expected);
             for (const auto& s : segments)
-                CHECK(s.segment.match == MatchKind::Exact);
+                CHECK(s.segment.match == MatchKind::exact);
             check_well_formed(segments, events, !with_idle);
         }
     }
@@ -520,9 +520,9 @@ TEST_CASE("the lookahead past the last accepted end is bounded, long cyclic matc
         CHECK(most <= 65);
         REQUIRE(segments.size() >= 2);
         CHECK(segments.back().segment.action == "A");
-        CHECK(segments.back().segment.match == MatchKind::Exact);
+        CHECK(segments.back().segment.match == MatchKind::exact);
         for (std::size_t i = 0; i + 1 < segments.size(); ++i)
-            CHECK(segments[i].segment.match == MatchKind::Unknown);
+            CHECK(segments[i].segment.match == MatchKind::unknown);
     }
     SECTION("a cyclic match keeps accepting") {
         MatcherParams params;
@@ -547,7 +547,7 @@ TEST_CASE("matcher: a looping action is recognized from any cyclic shift (4.5)",
         const auto events = events_of(std::string(shifted) + " T_STILL");
         const auto with_loop = match_greedy(looping, events, exact_only);
         REQUIRE(names(with_loop) == std::vector<std::string>{"Circle", "Idle"});
-        CHECK(with_loop[0].segment.match == MatchKind::Exact);
+        CHECK(with_loop[0].segment.match == MatchKind::exact);
         CHECK(with_loop[0].tokens.size() == 4);
     }
     // Without "loop" only the written start works.

@@ -108,7 +108,7 @@ TEST_CASE("overlap: the thesis's example reverts to T_Z* T_Y+", "[overlap]") {
 
     const auto findings = check_library(library_of({{"R1", "T_Z* T_Y+ T_X*"}, {"R2", "T_Z* T_Y+"}}));
     REQUIRE(!findings.empty());
-    CHECK(findings[0].kind == Finding::Subset);
+    CHECK(findings[0].kind == Finding::Kind::subset);
     CHECK(findings[0].a == "R2");
     CHECK(findings[0].b == "R1");
     CHECK(format_tokens(findings[0].witness) == "T_Y");
@@ -119,7 +119,7 @@ TEST_CASE("overlap: subset, equal, intersect, prefix and disjoint pairs", "[over
     SECTION("subset") {
         const auto f = check_library(library_of({{"Long", "T_Z+"}, {"Two", "T_Z T_Z"}}), no_prefixes());
         REQUIRE(f.size() == 1);
-        CHECK(f[0].kind == Finding::Subset);
+        CHECK(f[0].kind == Finding::Kind::subset);
         CHECK(f[0].a == "Two");
         CHECK(f[0].b == "Long");
         CHECK(format_tokens(f[0].witness) == "T_Z T_Z");
@@ -128,21 +128,21 @@ TEST_CASE("overlap: subset, equal, intersect, prefix and disjoint pairs", "[over
     SECTION("equal") {
         const auto f = check_library(library_of({{"A", "T_Z+"}, {"B", "T_Z T_Z*"}}), no_prefixes());
         REQUIRE(f.size() == 1);
-        CHECK(f[0].kind == Finding::Equal);
+        CHECK(f[0].kind == Finding::Kind::equal);
         CHECK(format_tokens(f[0].witness) == "T_Z");
         CHECK(f[0].intersection_regex == "T_Z+");
     }
     SECTION("intersect") {
         const auto f = check_library(library_of({{"A", "T_Z T_Y?"}, {"B", "T_Z T_X?"}}), no_prefixes());
         REQUIRE(f.size() == 1);
-        CHECK(f[0].kind == Finding::Intersect);
+        CHECK(f[0].kind == Finding::Kind::intersect);
         CHECK(format_tokens(f[0].witness) == "T_Z");
         CHECK(f[0].intersection_regex == "T_Z");
     }
     SECTION("prefix") {
         const auto f = check_library(library_of({{"Stomp", "T_Y T_N_Y"}, {"Jump", "T_Y T_N_Y T_Y_Z"}}));
         REQUIRE(f.size() == 1);
-        CHECK(f[0].kind == Finding::Prefix);
+        CHECK(f[0].kind == Finding::Kind::prefix);
         CHECK(f[0].a == "Stomp");
         CHECK(f[0].b == "Jump");
         CHECK(format_tokens(f[0].witness) == "T_Y T_N_Y");
@@ -186,12 +186,12 @@ TEST_CASE("overlap: interaction roles and looping actions", "[overlap]") {
     const auto f = check_library(lib);
     // The roles are neither compared with Greet (the action they perform) nor with each other; each is a
     // prefix of Wave, like Greet.
-    std::set<std::tuple<int, std::string, std::string>> got;
+    std::set<std::tuple<Finding::Kind, std::string, std::string>> got;
     for (const Finding& x : f) got.insert({x.kind, x.a, x.b});
-    const std::set<std::tuple<int, std::string, std::string>> expected{
-        {Finding::Prefix, "Greet", "Wave"},
-        {Finding::Prefix, "Meet/role 0", "Wave"},
-        {Finding::Prefix, "Meet/role 1", "Wave"}};
+    const std::set<std::tuple<Finding::Kind, std::string, std::string>> expected{
+        {Finding::Kind::prefix, "Greet", "Wave"},
+        {Finding::Kind::prefix, "Meet/role 0", "Wave"},
+        {Finding::Kind::prefix, "Meet/role 1", "Wave"}};
     CHECK(got == expected);
 
     smd::Library looping = library_of({{"Circle", "T_X T_Y T_Z"}, {"Shifted", "T_Z T_X T_Y"}});
@@ -199,7 +199,7 @@ TEST_CASE("overlap: interaction roles and looping actions", "[overlap]") {
     looping.actions[0].loop = true;
     const auto l = check_library(looping, no_prefixes());
     REQUIRE(l.size() == 1);
-    CHECK(l[0].kind == Finding::Subset);
+    CHECK(l[0].kind == Finding::Kind::subset);
     CHECK(l[0].a == "Shifted");
     CHECK(l[0].b == "Circle");
 }
@@ -337,7 +337,7 @@ TEST_CASE("overlap: the default library has only the documented prefix relations
     std::set<std::tuple<std::string, std::string, std::string>> got;
     for (const Finding& f : findings) {
         INFO(format_report({f}));
-        CHECK(f.kind == Finding::Prefix);
+        CHECK(f.kind == Finding::Kind::prefix);
         CHECK(!f.regex_too_long);
         got.insert({f.a, f.b, format_tokens(f.witness)});
     }

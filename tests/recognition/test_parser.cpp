@@ -1,4 +1,4 @@
-// The global parse (MatchMode::Global, ParseCosts): the optimum against a brute-force reference on
+// The global parse (MatchMode::global, ParseCosts): the optimum against a brute-force reference on
 // short random token streams (every segmentation, every word of every action's language up to a
 // length, a plain weighted edit distance written from the documented costs), the edit costs' order,
 // streaming = batch, bounded buffering and memory, and the Matcher's contracts (exact stays exact,
@@ -194,7 +194,7 @@ double reference_optimum(const smd::Library& library, const std::vector<RunSpec>
 double parse_cost(const std::vector<MatchedSegment>& segments, const ParseCosts& c) {
     double total = 0;
     for (const MatchedSegment& s : segments) {
-        if (s.segment.match == MatchKind::Unknown) {
+        if (s.segment.match == MatchKind::unknown) {
             total += c.unknown_segment + c.unknown_run * static_cast<double>(collapse_runs(s.tokens).size());
             continue;
         }
@@ -288,7 +288,7 @@ TEST_CASE("parse: a neighbouring direction costs less than a perpendicular one, 
     const auto cost_of = [&](const char* stroke) {
         const auto segments = match(library, events_of(std::string(stroke) + " T_STILL"));
         REQUIRE(segments.size() == 1);
-        CHECK(segments[0].segment.match == MatchKind::Approximate);
+        CHECK(segments[0].segment.match == MatchKind::approximate);
         return segments[0].segment.distance;
     };
     const double neighbour = cost_of("T_X_Y");   // 45°
@@ -302,7 +302,7 @@ TEST_CASE("parse: a neighbouring direction costs less than a perpendicular one, 
     // stroke unknown (1.5 + 0.5), so it is not read as the action.
     const auto opposite = match(library, events_of("T_N_X T_STILL"));
     REQUIRE(opposite.size() == 1);
-    CHECK(opposite[0].segment.match == MatchKind::Unknown);
+    CHECK(opposite[0].segment.match == MatchKind::unknown);
 }
 
 TEST_CASE("parse: a short corner between two strokes costs little, a detour a full insertion", "[parser]") {
@@ -325,7 +325,7 @@ TEST_CASE("parse: one long gesture with an error beats many exact short actions"
     const auto events = events_of("T_STILL T_Y T_N_X T_N_X T_N_Y T_X_Y T_Y T_STILL");
     CHECK(names(match(library, events)) == Names{"Idle", "Long", "Idle"});
     MatcherParams greedy;
-    greedy.mode = MatchMode::Greedy;
+    greedy.mode = MatchMode::greedy;
     CHECK(names(match(library, events, greedy)) != Names{"Idle", "Long", "Idle"});
 }
 
@@ -335,12 +335,12 @@ TEST_CASE("parse: exact matches stay exact, and what no action explains stays un
     const auto exact = match(library, events_of("T_Z T_X_Z T_N_X_Z T_Z T_X_Z T_N_X_Z T_STILL T_Y T_N_Y T_STILL"));
     REQUIRE(names(exact) == Names{"Walk", "Idle", "Jump", "Idle"});
     for (const auto& s : exact) {
-        CHECK(s.segment.match == MatchKind::Exact);
+        CHECK(s.segment.match == MatchKind::exact);
         CHECK(s.segment.distance == 0.0);
     }
     const auto unknown = match(library, events_of("T_STILL R_X R_N_Y R_Z R_N_X T_STILL"));
     REQUIRE(names(unknown) == Names{"Idle", kUnknownAction, "Idle"});
-    CHECK(unknown[1].segment.match == MatchKind::Unknown);
+    CHECK(unknown[1].segment.match == MatchKind::unknown);
     CHECK(unknown[1].action_index == std::nullopt);
 }
 
@@ -424,7 +424,7 @@ TEST_CASE("parse: of two actions that read a segment equally well, the more spec
                                 library_of({plain, general, act("Idle", "(T_STILL)+", true)})}) {
         const auto segments = match(library, events);
         REQUIRE(names(segments) == Names{"Idle", "Lift", "Idle"});
-        CHECK(segments[1].segment.match == MatchKind::Exact);
+        CHECK(segments[1].segment.match == MatchKind::exact);
         CHECK(segments[1].segment.distance == 0.0);
     }
     // Without it the tie goes to library order.

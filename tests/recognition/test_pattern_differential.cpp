@@ -36,8 +36,8 @@ Token letter_token(int letter) {
 
 // A generated expression, independent of the library's tree.
 struct Gen {
-    enum class Kind { Token, Concat, Alternate, Star, Plus, Quest };
-    Kind kind = Kind::Token;
+    enum class Kind { token, concat, alternate, star, plus, quest };
+    Kind kind = Kind::token;
     int letter = 0;
     std::vector<Gen> kids;
 };
@@ -53,13 +53,13 @@ public:
             return g;
         }
         switch (pick(5)) {
-        case 0: g.kind = Gen::Kind::Concat; break;
-        case 1: g.kind = Gen::Kind::Alternate; break;
-        case 2: g.kind = Gen::Kind::Star; break;
-        case 3: g.kind = Gen::Kind::Plus; break;
-        default: g.kind = Gen::Kind::Quest; break;
+        case 0: g.kind = Gen::Kind::concat; break;
+        case 1: g.kind = Gen::Kind::alternate; break;
+        case 2: g.kind = Gen::Kind::star; break;
+        case 3: g.kind = Gen::Kind::plus; break;
+        default: g.kind = Gen::Kind::quest; break;
         }
-        const int kids = g.kind == Gen::Kind::Concat || g.kind == Gen::Kind::Alternate ? 2 + pick(2) : 1;
+        const int kids = g.kind == Gen::Kind::concat || g.kind == Gen::Kind::alternate ? 2 + pick(2) : 1;
         for (int i = 0; i < kids; ++i)
             g.kids.push_back(tree(depth - 1));
         return g;
@@ -86,17 +86,17 @@ private:
 
     std::string smd_inner(const Gen& g) {
         switch (g.kind) {
-        case Gen::Kind::Token: return kNames[static_cast<std::size_t>(g.letter)];
-        case Gen::Kind::Concat: {
+        case Gen::Kind::token: return kNames[static_cast<std::size_t>(g.letter)];
+        case Gen::Kind::concat: {
             std::string out;
             for (std::size_t i = 0; i < g.kids.size(); ++i) {
                 if (i > 0) out += chance(0.5) ? " " : ""; // glued tokens half of the time
                 const std::string part = smd_text(g.kids[i]);
-                out += g.kids[i].kind == Gen::Kind::Alternate ? "(" + part + ")" : part;
+                out += g.kids[i].kind == Gen::Kind::alternate ? "(" + part + ")" : part;
             }
             return out;
         }
-        case Gen::Kind::Alternate: {
+        case Gen::Kind::alternate: {
             std::string out;
             for (std::size_t i = 0; i < g.kids.size(); ++i) {
                 if (i > 0) out += space() + (chance(0.2) ? "\\|" : "|") + space();
@@ -107,8 +107,8 @@ private:
         default: {
             const Gen& kid = g.kids.front();
             std::string part = smd_text(kid);
-            if (kid.kind != Gen::Kind::Token) part = "(" + part + ")";
-            const char op = g.kind == Gen::Kind::Star ? '*' : g.kind == Gen::Kind::Plus ? '+' : '?';
+            if (kid.kind != Gen::Kind::token) part = "(" + part + ")";
+            const char op = g.kind == Gen::Kind::star ? '*' : g.kind == Gen::Kind::plus ? '+' : '?';
             return part + space() + op;
         }
         }
@@ -120,14 +120,14 @@ private:
 // Python `re` syntax over letters.
 std::string python_text(const Gen& g) {
     switch (g.kind) {
-    case Gen::Kind::Token: return std::string(1, kLetters[g.letter]);
-    case Gen::Kind::Concat: {
+    case Gen::Kind::token: return std::string(1, kLetters[g.letter]);
+    case Gen::Kind::concat: {
         std::string out;
         for (const Gen& kid : g.kids)
-            out += kid.kind == Gen::Kind::Alternate ? "(?:" + python_text(kid) + ")" : python_text(kid);
+            out += kid.kind == Gen::Kind::alternate ? "(?:" + python_text(kid) + ")" : python_text(kid);
         return out;
     }
-    case Gen::Kind::Alternate: {
+    case Gen::Kind::alternate: {
         std::string out;
         for (std::size_t i = 0; i < g.kids.size(); ++i)
             out += (i > 0 ? "|" : "") + python_text(g.kids[i]);
@@ -135,8 +135,8 @@ std::string python_text(const Gen& g) {
     }
     default: {
         const Gen& kid = g.kids.front();
-        const std::string part = kid.kind == Gen::Kind::Token ? python_text(kid) : "(?:" + python_text(kid) + ")";
-        return part + (g.kind == Gen::Kind::Star ? "*" : g.kind == Gen::Kind::Plus ? "+" : "?");
+        const std::string part = kid.kind == Gen::Kind::token ? python_text(kid) : "(?:" + python_text(kid) + ")";
+        return part + (g.kind == Gen::Kind::star ? "*" : g.kind == Gen::Kind::plus ? "+" : "?");
     }
     }
 }
@@ -171,16 +171,16 @@ bool backtrack_concat(const Gen& g, std::size_t part, const std::vector<Token>& 
 
 bool backtrack(const Gen& g, const std::vector<Token>& s, std::size_t i, const Continuation& k) {
     switch (g.kind) {
-    case Gen::Kind::Token: return i < s.size() && s[i] == letter_token(g.letter) && k(i + 1);
-    case Gen::Kind::Concat: return backtrack_concat(g, 0, s, i, k);
-    case Gen::Kind::Alternate:
+    case Gen::Kind::token: return i < s.size() && s[i] == letter_token(g.letter) && k(i + 1);
+    case Gen::Kind::concat: return backtrack_concat(g, 0, s, i, k);
+    case Gen::Kind::alternate:
         for (const Gen& kid : g.kids)
             if (backtrack(kid, s, i, k)) return true;
         return false;
-    case Gen::Kind::Star: return backtrack_star(g.kids.front(), s, i, k);
-    case Gen::Kind::Plus:
+    case Gen::Kind::star: return backtrack_star(g.kids.front(), s, i, k);
+    case Gen::Kind::plus:
         return backtrack(g.kids.front(), s, i, [&](std::size_t j) { return backtrack_star(g.kids.front(), s, j, k); });
-    case Gen::Kind::Quest: return backtrack(g.kids.front(), s, i, k) || k(i);
+    case Gen::Kind::quest: return backtrack(g.kids.front(), s, i, k) || k(i);
     }
     return false;
 }

@@ -28,8 +28,8 @@ using smd::Track;
 
 namespace {
 
-Token T(int sx, int sy, int sz) { return make_token(TokenKind::Translation, sx, sy, sz); }
-Token R(int sx, int sy, int sz) { return make_token(TokenKind::Rotation, sx, sy, sz); }
+Token T(int sx, int sy, int sz) { return make_token(TokenKind::translation, sx, sy, sz); }
+Token R(int sx, int sy, int sz) { return make_token(TokenKind::rotation, sx, sy, sz); }
 
 std::vector<std::array<int, 3>> all_directions() {
     std::vector<std::array<int, 3>> out;
@@ -47,7 +47,7 @@ glm::dvec3 unit(const std::array<int, 3>& s) {
 // --- synthetic doodles: strokes with minimum-jerk profiles, in the prop's frame -----------------
 
 struct Stroke {
-    enum class Kind { Still, Move, Turn } kind = Kind::Still;
+    enum class Kind { still, move, turn } kind = Kind::still;
     glm::dvec3 axis{0.0}; // local direction (Move) or rotation axis (Turn), unit
     double amount = 0.0;  // metres or radians
     double duration = 0.0;
@@ -65,8 +65,8 @@ public:
         double t = 0.0;
         for (const Stroke& s : m_strokes) {
             m_start.push_back({t, p, q});
-            if (s.kind == Stroke::Kind::Move) p += q * (s.axis * s.amount);
-            if (s.kind == Stroke::Kind::Turn) q = q * glm::angleAxis(s.amount, s.axis);
+            if (s.kind == Stroke::Kind::move) p += q * (s.axis * s.amount);
+            if (s.kind == Stroke::Kind::turn) q = q * glm::angleAxis(s.amount, s.axis);
             t += s.duration;
         }
         m_end = {t, p, q};
@@ -81,8 +81,8 @@ public:
             if (t >= a.t + s.duration) continue;
             const double e = min_jerk(std::clamp((t - a.t) / s.duration, 0.0, 1.0));
             Sample out{t, a.p, a.q};
-            if (s.kind == Stroke::Kind::Move) out.p = a.p + a.q * (s.axis * (s.amount * e));
-            if (s.kind == Stroke::Kind::Turn) out.q = a.q * glm::angleAxis(s.amount * e, s.axis);
+            if (s.kind == Stroke::Kind::move) out.p = a.p + a.q * (s.axis * (s.amount * e));
+            if (s.kind == Stroke::Kind::turn) out.q = a.q * glm::angleAxis(s.amount * e, s.axis);
             return out;
         }
         return Sample{t, m_end.p, m_end.q};
@@ -117,16 +117,16 @@ private:
 // Every translation direction and a dozen rotations, separated by stills.
 Doodle standard_doodle() {
     std::vector<Stroke> strokes;
-    const Stroke pause{Stroke::Kind::Still, {}, 0.0, 0.35, kStill};
-    strokes.push_back(Stroke{Stroke::Kind::Still, {}, 0.0, 0.4, kStill});
+    const Stroke pause{Stroke::Kind::still, {}, 0.0, 0.35, kStill};
+    strokes.push_back(Stroke{Stroke::Kind::still, {}, 0.0, 0.4, kStill});
     const auto dirs = all_directions();
     for (const auto& d : dirs) {
-        strokes.push_back(Stroke{Stroke::Kind::Move, unit(d), 0.25, 0.5, T(d[0], d[1], d[2])});
+        strokes.push_back(Stroke{Stroke::Kind::move, unit(d), 0.25, 0.5, T(d[0], d[1], d[2])});
         strokes.push_back(pause);
     }
     for (std::size_t k = 0; k < dirs.size(); k += 2) {
         const auto& d = dirs[k];
-        strokes.push_back(Stroke{Stroke::Kind::Turn, unit(d), 1.5, 0.5, R(d[0], d[1], d[2])});
+        strokes.push_back(Stroke{Stroke::Kind::turn, unit(d), 1.5, 0.5, R(d[0], d[1], d[2])});
         strokes.push_back(pause);
     }
     return Doodle(std::move(strokes), glm::normalize(glm::dquat(0.9, 0.1, -0.3, 0.2)));
@@ -212,8 +212,8 @@ Track track_of_classes(const std::vector<Token>& steps, double rate, glm::dquat 
     for (std::size_t i = 0; i < steps.size(); ++i) {
         s.t = static_cast<double>(i + 1) * dt;
         const Token c = steps[i];
-        if (kind_of(c) == TokenKind::Translation) s.p += s.q * (unit(signs_of(c)) * (0.5 * dt));
-        if (kind_of(c) == TokenKind::Rotation) s.q = s.q * glm::angleAxis(2.0 * dt, unit(signs_of(c)));
+        if (kind_of(c) == TokenKind::translation) s.p += s.q * (unit(signs_of(c)) * (0.5 * dt));
+        if (kind_of(c) == TokenKind::rotation) s.q = s.q * glm::angleAxis(2.0 * dt, unit(signs_of(c)));
         track.samples.push_back(s);
     }
     return track;

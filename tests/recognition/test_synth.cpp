@@ -82,17 +82,17 @@ TEST_CASE("synth: each stroke moves in its token's local direction for its plann
         sum += stroke.samples;
         for (std::size_t j = 0; j < stroke.samples; ++j, ++i) {
             switch (kind_of(stroke.token)) {
-            case TokenKind::Translation:
+            case TokenKind::translation:
                 CHECK(glm::length(w[i]) < 1e-12);
                 CHECK(glm::length(v[i] / glm::length(v[i]) - unit(stroke.token)) < 1e-9);
                 CHECK(glm::length(v[i]) == Approx(params.speed));
                 break;
-            case TokenKind::Rotation:
+            case TokenKind::rotation:
                 CHECK(glm::length(v[i]) < 1e-12);
                 CHECK(glm::length(w[i] / glm::length(w[i]) - unit(stroke.token)) < 1e-9);
                 CHECK(glm::length(w[i]) == Approx(params.angular_speed));
                 break;
-            case TokenKind::Still:
+            case TokenKind::still:
                 CHECK(glm::length(v[i]) < 1e-12);
                 CHECK(glm::length(w[i]) < 1e-12);
                 break;

@@ -154,8 +154,8 @@ TEST_CASE("synth effort: efforts never change the recognized actions of the main
                 for (std::size_t i = 0; i < a.size(); ++i) {
                     INFO("segment " << i << " " << a[i].action);
                     CHECK(b[i].action == a[i].action);
-                    CHECK(b[i].match == smd::MatchKind::Exact);
-                    CHECK(a[i].match == smd::MatchKind::Exact);
+                    CHECK(b[i].match == smd::MatchKind::exact);
+                    CHECK(a[i].match == smd::MatchKind::exact);
                     // The same samples: the plan (stroke lengths) is the Effort's invariant.
                     CHECK(b[i].first == a[i].first);
                     CHECK(b[i].last == a[i].last);

@@ -240,7 +240,7 @@ ActionSegment seg(const std::string& action, std::size_t first, std::size_t last
     s.tokens = tokens;
     return s;
 }
-ActionSegment idle(const Piece& p) { return seg("Idle", p.first, p.last, MatchKind::Exact, 0.0, "T_STILL"); }
+ActionSegment idle(const Piece& p) { return seg("Idle", p.first, p.last, MatchKind::exact, 0.0, "T_STILL"); }
 
 // One line per segment, every field, so that a failed comparison shows what changed.
 std::string describe(const std::vector<ActionSegment>& segments) {
@@ -438,7 +438,7 @@ TEST_CASE("templates: the scene's gestures measure near their own templates and 
 
 TEST_CASE("templates: an exact match of an untemplated action stays, however near a template", "[templates]") {
     const Scene& s = scene();
-    const std::vector<ActionSegment> before = {idle(s.rest0), seg("Wave", s.circle.first, s.circle.last, MatchKind::Exact, 0.0, "R_Z R_N_Z"),
+    const std::vector<ActionSegment> before = {idle(s.rest0), seg("Wave", s.circle.first, s.circle.last, MatchKind::exact, 0.0, "R_Z R_N_Z"),
                                                idle(s.rest1)};
     TemplateParams generous;
     generous.accept = 10.0;
@@ -450,8 +450,8 @@ TEST_CASE("templates: an exact match of an untemplated action stays, however nea
     const Piece c = s.circle;
     const std::size_t middle = (c.first + c.last) / 2;
     REQUIRE(distance_to("Circle", c.first, c.last) <= TemplateParams{}.strict);
-    const std::vector<ActionSegment> shared = {idle(s.rest0), seg("Wave", c.first, middle, MatchKind::Exact, 0.0, "R_Z R_N_Z"),
-                                               seg("unknown", middle + 1, c.last, MatchKind::Unknown, 0.0, "T_Y"),
+    const std::vector<ActionSegment> shared = {idle(s.rest0), seg("Wave", c.first, middle, MatchKind::exact, 0.0, "R_Z R_N_Z"),
+                                               seg("unknown", middle + 1, c.last, MatchKind::unknown, 0.0, "T_Y"),
                                                idle(s.rest1)};
     const std::vector<ActionSegment> out = checked(shared);
     INFO(describe(out));
@@ -473,16 +473,16 @@ TEST_CASE("templates: approximate and unknown readings go to the nearest templat
         CHECK(out[0].action == "Idle");
         CHECK(out[2].action == "Idle");
         CHECK(out[1].action == "Circle");
-        CHECK(out[1].match == MatchKind::Approximate);
+        CHECK(out[1].match == MatchKind::approximate);
         CHECK(out[1].distance == Approx(d).margin(1e-12));
         CHECK(out[1].first == c.first);
         CHECK(out[1].last == c.last);
     };
-    const std::vector<ActionSegment> wave = {idle(s.rest0), seg("Wave", c.first, c.last, MatchKind::Approximate, 1.5, "R_Z"),
+    const std::vector<ActionSegment> wave = {idle(s.rest0), seg("Wave", c.first, c.last, MatchKind::approximate, 1.5, "R_Z"),
                                              idle(s.rest1)};
-    const std::vector<ActionSegment> unknown = {idle(s.rest0), seg("unknown", c.first, c.last, MatchKind::Unknown, 0.0, "T_X"),
+    const std::vector<ActionSegment> unknown = {idle(s.rest0), seg("unknown", c.first, c.last, MatchKind::unknown, 0.0, "T_X"),
                                                 idle(s.rest1)};
-    const std::vector<ActionSegment> zigzag = {idle(s.rest0), seg("Zigzag", c.first, c.last, MatchKind::Approximate, 1.0, "T_X_Y"),
+    const std::vector<ActionSegment> zigzag = {idle(s.rest0), seg("Zigzag", c.first, c.last, MatchKind::approximate, 1.0, "T_X_Y"),
                                                idle(s.rest1)};
     // Defaults: d is within strict, so all three are re-read.
     REQUIRE(d <= TemplateParams{}.strict);
@@ -508,7 +508,7 @@ TEST_CASE("templates: approximate and unknown readings go to the nearest templat
 
     // An approximate reading already naming the nearest action is left as it was (its distance
     // stays the edit cost).
-    const std::vector<ActionSegment> own = {seg("Circle", c.first, c.last, MatchKind::Approximate, 2.0, "T_X")};
+    const std::vector<ActionSegment> own = {seg("Circle", c.first, c.last, MatchKind::approximate, 2.0, "T_X")};
     CHECK(describe(checked(own)) == describe(own));
 }
 
@@ -518,9 +518,9 @@ TEST_CASE("templates: a gesture read in pieces becomes one segment of the neares
     const std::size_t a = c.first + (c.last - c.first) / 3, b = c.first + 2 * (c.last - c.first) / 3;
     const std::vector<ActionSegment> pieces = {
         idle(s.rest0),
-        seg("Zigzag", c.first, a, MatchKind::Approximate, 1.0, "T_X T_X_Y"),
-        seg("unknown", a + 1, b, MatchKind::Unknown, 0.0, ""),
-        seg("Circle", b + 1, c.last, MatchKind::Exact, 0.0, "T_N_X T_N_Y"),
+        seg("Zigzag", c.first, a, MatchKind::approximate, 1.0, "T_X T_X_Y"),
+        seg("unknown", a + 1, b, MatchKind::unknown, 0.0, ""),
+        seg("Circle", b + 1, c.last, MatchKind::exact, 0.0, "T_N_X T_N_Y"),
         idle(s.rest1)};
     const std::vector<ActionSegment> out = checked(pieces);
     INFO(describe(out));
@@ -533,7 +533,7 @@ TEST_CASE("templates: a gesture read in pieces becomes one segment of the neares
     CHECK(whole.last == c.last);
     CHECK(whole.t0 == pieces[1].t0);
     CHECK(whole.t1 == pieces[3].t1);
-    CHECK(whole.match == MatchKind::Approximate);
+    CHECK(whole.match == MatchKind::approximate);
     CHECK(whole.distance == Approx(distance_to("Circle", c.first, c.last)).margin(1e-12));
     // The empty tokens of the middle piece leave no double space.
     CHECK(whole.tokens == "T_X T_X_Y T_N_X T_N_Y");
@@ -545,11 +545,11 @@ TEST_CASE("templates: idle segments separate the spans and stay as they were", "
     const std::size_t cm = (c.first + c.last) / 2, zm = (z.first + z.last) / 2;
     const std::vector<ActionSegment> before = {
         idle(s.rest0),
-        seg("Wave", c.first, cm, MatchKind::Approximate, 1.0, "R_Z"),
-        seg("unknown", cm + 1, c.last, MatchKind::Unknown, 0.0, "T_Y"),
+        seg("Wave", c.first, cm, MatchKind::approximate, 1.0, "R_Z"),
+        seg("unknown", cm + 1, c.last, MatchKind::unknown, 0.0, "T_Y"),
         idle(s.rest1),
-        seg("Circle", z.first, zm, MatchKind::Approximate, 1.0, "T_X"),
-        seg("Circle", zm + 1, z.last, MatchKind::Approximate, 0.5, "T_N_Y"),
+        seg("Circle", z.first, zm, MatchKind::approximate, 1.0, "T_X"),
+        seg("Circle", zm + 1, z.last, MatchKind::approximate, 0.5, "T_N_Y"),
         idle(s.rest2)};
     const std::vector<ActionSegment> out = checked(before);
     INFO(describe(out));
@@ -576,9 +576,9 @@ TEST_CASE("templates: a brief Idle inside a gesture is bridged, a long one is no
     const std::size_t a = c.first + (c.last - c.first) / 3, b = a + 12;  // 12 samples: 0.13 s
     const std::vector<ActionSegment> before = {
         idle(s.rest0),
-        seg("Circle", c.first, a - 1, MatchKind::Approximate, 1.0, "T_X"),
-        seg("Idle", a, b, MatchKind::Exact, 0.0, "T_STILL"),
-        seg("unknown", b + 1, c.last, MatchKind::Unknown, 0.0, "T_N_X T_N_Y"),
+        seg("Circle", c.first, a - 1, MatchKind::approximate, 1.0, "T_X"),
+        seg("Idle", a, b, MatchKind::exact, 0.0, "T_STILL"),
+        seg("unknown", b + 1, c.last, MatchKind::unknown, 0.0, "T_N_X T_N_Y"),
         idle(s.rest1)};
     const std::vector<ActionSegment> out = checked(before);
     INFO(describe(out));
@@ -586,7 +586,7 @@ TEST_CASE("templates: a brief Idle inside a gesture is bridged, a long one is no
     CHECK(out[1].action == "Circle");
     CHECK(out[1].first == c.first);
     CHECK(out[1].last == c.last);
-    CHECK(out[1].match == MatchKind::Approximate);
+    CHECK(out[1].match == MatchKind::approximate);
     CHECK(out[1].tokens == "T_X T_STILL T_N_X T_N_Y");
     CHECK(out[1].distance == Approx(distance_to("Circle", c.first, c.last)).margin(1e-12));
     CHECK(describe({out[0], out[2]}) == describe({before[0], before[4]}));
@@ -607,7 +607,7 @@ TEST_CASE("templates: a motion unlike every template stays unknown", "[templates
     const Piece w = s.swipe;
     REQUIRE(std::min(distance_to("Circle", w.first, w.last), distance_to("Zigzag", w.first, w.last)) >
             TemplateParams{}.strict);
-    const std::vector<ActionSegment> before = {idle(s.rest2), seg("unknown", w.first, w.last, MatchKind::Unknown, 0.0, "T_Z T_N_Z")};
+    const std::vector<ActionSegment> before = {idle(s.rest2), seg("unknown", w.first, w.last, MatchKind::unknown, 0.0, "T_Z T_N_Z")};
     CHECK(describe(checked(before)) == describe(before));
 }
 
@@ -618,15 +618,15 @@ TEST_CASE("templates: a span that stays has its non-exact segments checked alone
     const Piece w = s.swipe, c = s.circle2;
     REQUIRE(std::min(distance_to("Circle", w.first, c.last), distance_to("Zigzag", w.first, c.last)) >
             TemplateParams{}.strict);
-    const std::vector<ActionSegment> before = {idle(s.rest2), seg("Wave", w.first, w.last, MatchKind::Exact, 0.0, "R_Z R_N_Z"),
-                                               seg("unknown", c.first, c.last, MatchKind::Unknown, 0.0, "T_X T_Y"),
+    const std::vector<ActionSegment> before = {idle(s.rest2), seg("Wave", w.first, w.last, MatchKind::exact, 0.0, "R_Z R_N_Z"),
+                                               seg("unknown", c.first, c.last, MatchKind::unknown, 0.0, "T_X T_Y"),
                                                idle(s.rest3)};
     const std::vector<ActionSegment> out = checked(before);
     INFO(describe(out));
     REQUIRE(out.size() == 4);
     CHECK(describe({out[0], out[1], out[3]}) == describe({before[0], before[1], before[3]}));
     CHECK(out[2].action == "Circle");
-    CHECK(out[2].match == MatchKind::Approximate);
+    CHECK(out[2].match == MatchKind::approximate);
     CHECK(out[2].first == c.first);
     CHECK(out[2].last == c.last);
     CHECK(out[2].tokens == "T_X T_Y");
@@ -635,7 +635,7 @@ TEST_CASE("templates: a span that stays has its non-exact segments checked alone
     // Exact pieces are not checked alone: the exact Zigzag reading of the circle stays, though alone
     // it would give way to the circle's template (the exact-match rule below).
     const std::vector<ActionSegment> exact = {before[0], before[1],
-                                              seg("Zigzag", c.first, c.last, MatchKind::Exact, 0.0, "T_X_Y"), before[3]};
+                                              seg("Zigzag", c.first, c.last, MatchKind::exact, 0.0, "T_X_Y"), before[3]};
     REQUIRE(checked({exact[2]})[0].action == "Circle");
     CHECK(describe(checked(exact)) == describe(exact));
 }
@@ -647,11 +647,11 @@ TEST_CASE("templates: an exact match of a templated action gives way only to a c
     const Piece c = s.circle;
     const double own = distance_to("Zigzag", c.first, c.last), nearer = distance_to("Circle", c.first, c.last);
     REQUIRE(nearer < TemplateParams{}.exact_margin * own);
-    const std::vector<ActionSegment> zig = {seg("Zigzag", c.first, c.last, MatchKind::Exact, 0.0, "T_X_Y T_X_N_Y")};
+    const std::vector<ActionSegment> zig = {seg("Zigzag", c.first, c.last, MatchKind::exact, 0.0, "T_X_Y T_X_N_Y")};
     const std::vector<ActionSegment> out = checked(zig);
     REQUIRE(out.size() == 1);
     CHECK(out[0].action == "Circle");
-    CHECK(out[0].match == MatchKind::Approximate);
+    CHECK(out[0].match == MatchKind::approximate);
     CHECK(out[0].distance == Approx(nearer).margin(1e-12));
     CHECK(out[0].tokens == "T_X_Y T_X_N_Y");
 
@@ -662,7 +662,7 @@ TEST_CASE("templates: an exact match of a templated action gives way only to a c
     accept.accept = nearer / 2.0; // nor within accept
     CHECK(describe(checked(zig, accept)) == describe(zig));
     // The exact match of the nearest action itself stays.
-    const std::vector<ActionSegment> round = {seg("Circle", c.first, c.last, MatchKind::Exact, 0.0, "T_X T_Y")};
+    const std::vector<ActionSegment> round = {seg("Circle", c.first, c.last, MatchKind::exact, 0.0, "T_X T_Y")};
     CHECK(describe(checked(round)) == describe(round));
 }
 
@@ -670,7 +670,7 @@ TEST_CASE("templates: disabled, or without templates, the check changes nothing,
           "[templates]") {
     const Scene& s = scene();
     const Piece c = s.circle;
-    const std::vector<ActionSegment> before = {idle(s.rest0), seg("unknown", c.first, c.last, MatchKind::Unknown, 0.0, "T_X"),
+    const std::vector<ActionSegment> before = {idle(s.rest0), seg("unknown", c.first, c.last, MatchKind::unknown, 0.0, "T_X"),
                                                idle(s.rest1)};
     REQUIRE(checked(before)[1].action == "Circle"); // enabled, it would be re-read
     TemplateParams off;

@@ -23,14 +23,14 @@ TEST_CASE("the alphabet has 26 + 26 + 1 distinct tokens whose names round-trip")
 }
 
 TEST_CASE("names follow X, Y, Z order with N_ for negative axes") {
-    CHECK(token_name(make_token(TokenKind::Translation, 0, 0, 1)) == "T_Z");
-    CHECK(token_name(make_token(TokenKind::Translation, -1, 0, 1)) == "T_N_X_Z");
-    CHECK(token_name(make_token(TokenKind::Rotation, 1, -1, 1)) == "R_X_N_Y_Z");
-    CHECK(token_name(make_token(TokenKind::Rotation, -1, -1, -1)) == "R_N_X_N_Y_N_Z");
-    CHECK(kind_of(*token_from_name("R_Y")) == TokenKind::Rotation);
-    CHECK(kind_of(*token_from_name("T_N_Y")) == TokenKind::Translation);
+    CHECK(token_name(make_token(TokenKind::translation, 0, 0, 1)) == "T_Z");
+    CHECK(token_name(make_token(TokenKind::translation, -1, 0, 1)) == "T_N_X_Z");
+    CHECK(token_name(make_token(TokenKind::rotation, 1, -1, 1)) == "R_X_N_Y_Z");
+    CHECK(token_name(make_token(TokenKind::rotation, -1, -1, -1)) == "R_N_X_N_Y_N_Z");
+    CHECK(kind_of(*token_from_name("R_Y")) == TokenKind::rotation);
+    CHECK(kind_of(*token_from_name("T_N_Y")) == TokenKind::translation);
     CHECK(signs_of(*token_from_name("T_N_X_Y")) == std::array<int, 3>{-1, 1, 0});
-    CHECK_THROWS(make_token(TokenKind::Translation, 0, 0, 0));
+    CHECK_THROWS(make_token(TokenKind::translation, 0, 0, 0));
 }
 
 TEST_CASE("token_prefix reads glued tokens, longest name first") {

@@ -67,16 +67,16 @@ TEST_CASE("golden action list: parse then format gives the file back exactly") {
     CHECK(walk.first == 0);
     CHECK(walk.last == 133);
     CHECK(walk.t1 == 1.48);
-    CHECK(walk.match == smd::MatchKind::Exact);
+    CHECK(walk.match == smd::MatchKind::exact);
     REQUIRE(walk.effort);
     CHECK(walk.effort->time == 0.6);
     CHECK(walk.effort->weight == -0.4);
     CHECK(!walk.effort->space);
     CHECK(!walk.effort->flow);
-    CHECK(left->actions[1].match == smd::MatchKind::Approximate);
+    CHECK(left->actions[1].match == smd::MatchKind::approximate);
     CHECK(left->actions[1].distance == 2);
     CHECK(!left->actions[1].effort);
-    CHECK(left->actions[2].match == smd::MatchKind::Unknown);
+    CHECK(left->actions[2].match == smd::MatchKind::unknown);
     REQUIRE(list.tracks[1].actions[0].effort);
     CHECK(list.tracks[1].actions[0].effort->neutral());
     REQUIRE(list.interactions.size() == 1);
@@ -106,7 +106,7 @@ TEST_CASE("random action lists round trip exactly (fixed seed)") {
                 s.t1 = t + 0.1 * (unit(rng) + 1.0);
                 t = s.t1;
                 s.match = static_cast<smd::MatchKind>(k % 3);
-                s.distance = s.match == smd::MatchKind::Approximate ? k : 0;
+                s.distance = s.match == smd::MatchKind::approximate ? k : 0;
                 if (coin(rng)) {
                     smd::Effort e;
                     if (coin(rng)) e.space = unit(rng);
@@ -131,7 +131,7 @@ TEST_CASE("the writer omits absent optionals") {
     smd::ActionList list;
     smd::TrackActions track;
     track.id = "left";
-    track.actions.push_back(smd::ActionSegment{"Walk", 0, 9, 0.0, 0.1, smd::MatchKind::Exact, 0, std::nullopt, {}});
+    track.actions.push_back(smd::ActionSegment{"Walk", 0, 9, 0.0, 0.1, smd::MatchKind::exact, 0, std::nullopt, {}});
     list.tracks.push_back(track);
     CHECK(smd::format_actions(list) ==
           "{\n  \"format\": \"smd-actions/1\",\n  \"tracks\": [\n    {\n      \"id\": \"left\",\n"

@@ -232,7 +232,7 @@ TEST_CASE("json reader: the pull interface walks members and rows, and names the
     REQUIRE(wrong.next_element());
     CHECK(wrong.number() == 0.0);
     REQUIRE(wrong.next_element());
-    CHECK(wrong.peek() == Kind::String);
+    CHECK(wrong.peek() == Kind::string);
     try {
         wrong.number();
         FAIL("accepted");

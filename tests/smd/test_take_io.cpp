@@ -493,19 +493,19 @@ TEST_CASE("large files are read through a mapping: the same take as from the tex
 }
 
 TEST_CASE("detect_format reads the declared format and never throws") {
-    CHECK(smd::detect_format(slurp(smd::test::data_path("golden/take.smd.json"))) == smd::Format::Take);
-    CHECK(smd::detect_format(slurp(smd::test::data_path("golden/stream.smd.jsonl"))) == smd::Format::Stream);
-    CHECK(smd::detect_format(slurp(smd::test::data_path("golden/library.library.json"))) == smd::Format::Library);
-    CHECK(smd::detect_format(slurp(smd::test::data_path("golden/actions.actions.json"))) == smd::Format::Actions);
+    CHECK(smd::detect_format(slurp(smd::test::data_path("golden/take.smd.json"))) == smd::Format::take);
+    CHECK(smd::detect_format(slurp(smd::test::data_path("golden/stream.smd.jsonl"))) == smd::Format::stream);
+    CHECK(smd::detect_format(slurp(smd::test::data_path("golden/library.library.json"))) == smd::Format::library);
+    CHECK(smd::detect_format(slurp(smd::test::data_path("golden/actions.actions.json"))) == smd::Format::actions);
     CHECK(smd::detect_format(R"({"tracks": [{"format": "smd-take/1"}], "format": "smd-actions/1"})") ==
-          smd::Format::Actions);
-    CHECK(smd::detect_format(R"({"format": "smd-take/2"})") == smd::Format::Unknown);
-    CHECK(smd::detect_format(R"({"format": 1})") == smd::Format::Unknown);
-    CHECK(smd::detect_format(R"(["format", "smd-take/1"])") == smd::Format::Unknown);
-    CHECK(smd::detect_format("not json") == smd::Format::Unknown);
-    CHECK(smd::detect_format("") == smd::Format::Unknown);
-    CHECK(smd::detect_format(std::string(100000, '{')) == smd::Format::Unknown);
-    CHECK(std::string(smd::to_string(smd::Format::Take)) == "smd-take/1");
+          smd::Format::actions);
+    CHECK(smd::detect_format(R"({"format": "smd-take/2"})") == smd::Format::unknown);
+    CHECK(smd::detect_format(R"({"format": 1})") == smd::Format::unknown);
+    CHECK(smd::detect_format(R"(["format", "smd-take/1"])") == smd::Format::unknown);
+    CHECK(smd::detect_format("not json") == smd::Format::unknown);
+    CHECK(smd::detect_format("") == smd::Format::unknown);
+    CHECK(smd::detect_format(std::string(100000, '{')) == smd::Format::unknown);
+    CHECK(std::string(smd::to_string(smd::Format::take)) == "smd-take/1");
 }
 
 TEST_CASE("read_any_take reads takes and streams, and names what else it found") {
@@ -536,9 +536,9 @@ TEST_CASE("every file in tests/data/bad fails with the message its README promis
         const std::string text = slurp(path);
         auto read = [&] {
             switch (smd::detect_format(text)) {
-            case smd::Format::Stream: smd::parse_stream(text, name); break;
-            case smd::Format::Library: smd::parse_library(text, name); break;
-            case smd::Format::Actions: smd::parse_actions(text, name); break;
+            case smd::Format::stream: smd::parse_stream(text, name); break;
+            case smd::Format::library: smd::parse_library(text, name); break;
+            case smd::Format::actions: smd::parse_actions(text, name); break;
             default: smd::parse_take(text, name); break;
             }
         };

@@ -40,7 +40,7 @@ int main(int argc, char** argv) {
         smd::write_text_atomic(output, json ? smd::recognition::format_report_json(findings)
                                             : smd::recognition::format_report(findings));
         const bool failing = std::any_of(findings.begin(), findings.end(), [&](const auto& f) {
-            return strict || f.kind != smd::recognition::Finding::Prefix;
+            return strict || f.kind != smd::recognition::Finding::Kind::prefix;
         });
         return failing ? kExitOverlaps : smd::tools::kExitOk;
     });

@@ -24,29 +24,29 @@ int main(int argc, char** argv) {
         const std::string text = smd::read_text(path);
         std::string report;
         switch (smd::detect_format(text)) {
-        case smd::Format::Take: {
+        case smd::Format::take: {
             const smd::TakeSummary summary = smd::summarize(smd::parse_take(text, source));
             report = json ? smd::report_json(summary) : smd::report_text(summary);
             break;
         }
-        case smd::Format::Stream: {
+        case smd::Format::stream: {
             const smd::StreamReadResult stream = smd::parse_stream(text, source);
             for (const std::string& warning : stream.warnings) std::cerr << "smd-info: warning: " << warning << "\n";
             const smd::TakeSummary summary = smd::summarize(stream.take);
             report = json ? smd::report_json(summary) : smd::report_text(summary);
             break;
         }
-        case smd::Format::Library: {
+        case smd::Format::library: {
             const smd::Library library = smd::parse_library(text, source);
             report = json ? smd::report_json(library) : smd::report_text(library);
             break;
         }
-        case smd::Format::Actions: {
+        case smd::Format::actions: {
             const smd::ActionList actions = smd::parse_actions(text, source);
             report = json ? smd::report_json(actions) : smd::report_text(actions);
             break;
         }
-        case smd::Format::Unknown:
+        case smd::Format::unknown:
             // Not JSON, no "format", or a version this build does not read: the take reader gives
             // the located reason (JSON line and column, or the unknown version).
             smd::parse_take(text, source);

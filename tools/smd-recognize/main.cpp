@@ -89,7 +89,7 @@ int main(int argc, char** argv) {
         options.segmenter.smooth = smooth;
         options.templates.enabled = !no_templates;
         options.matcher.mode =
-            mode == "greedy" ? smd::recognition::MatchMode::Greedy : smd::recognition::MatchMode::Global;
+            mode == "greedy" ? smd::recognition::MatchMode::greedy : smd::recognition::MatchMode::global;
         options.record_tokens = tokens;
         // Read the model before the work, so a bad one fails fast.
         std::optional<smd::laban::LabanModel> laban;

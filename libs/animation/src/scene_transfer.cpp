@@ -21,7 +21,7 @@ std::vector<ActionSegment> playable_segments(const TrackActions& list, const Act
         ActionSegment s = list.actions[k];
         const std::string which = "segment " + std::to_string(k + 1) + " ('" + s.action + "')";
         const Location at{source, {}, {}, "track '" + list.id + "', " + which};
-        if (s.match == MatchKind::Unknown || s.action == kUnknownAction) {
+        if (s.match == MatchKind::unknown || s.action == kUnknownAction) {
             if (clips.clips.count("Idle") == 0)
                 throw Error(at, "is unrecognized and the library has no Idle to play instead");
             warnings.push_back(list.id + ": " + which + " (" + std::to_string(s.t0) + "–" + std::to_string(s.t1) +

@@ -61,7 +61,7 @@ public:
         while (head.find('\n') == std::string::npos && !m_eof)
             read_chunk(head);
         const std::string first_line = head.substr(0, head.find('\n'));
-        if (detect_format(first_line) == Format::Stream) {
+        if (detect_format(first_line) == Format::stream) {
             m_parser.push(head, Clock::time_point{}, m_queue); // may throw: a bad file fails to open
             if (m_eof) {
                 m_parser.finish(Clock::time_point{}, m_queue);

@@ -164,7 +164,7 @@ void StreamParser::parse_line(std::string_view line, Clock::time_point arrival, 
         // No source: the reader's errors are reported with ours (reject), and a name longer than the
         // small-string buffer would cost an allocation a line.
         json::Reader reader(line, std::string(), m_line, kLineLimits);
-        if (reader.peek() != json::Kind::Object) return reject("not a JSON object");
+        if (reader.peek() != json::Kind::object) return reject("not a JSON object");
         reader.begin_object();
         std::string_view key;
         while (reader.next_member(key)) {
@@ -173,20 +173,20 @@ void StreamParser::parse_line(std::string_view line, Clock::time_point arrival, 
                 break;
             }
             if (key == "track") {
-                if (reader.peek() != json::Kind::String) return reject("record without a \"track\" name");
+                if (reader.peek() != json::Kind::string) return reject("record without a \"track\" name");
                 m_track_buffer.assign(reader.string());
                 seen.track = true;
             } else if (key == "t") {
-                if (reader.peek() != json::Kind::Number) return reject("record without a finite time \"t\"");
+                if (reader.peek() != json::Kind::number) return reject("record without a finite time \"t\"");
                 t = reader.number();
                 seen.t = true;
             } else if (key == "p" || key == "q") {
                 const bool position = key == "p";
                 const json::Kind kind = reader.peek();
                 const json::Reader::RowResult row =
-                    kind == json::Kind::Array ? reader.number_row(position ? p : q, position ? 3 : 4)
+                    kind == json::Kind::array ? reader.number_row(position ? p : q, position ? 3 : 4)
                                               : json::Reader::RowResult{};
-                if (kind != json::Kind::Array || row.bad_entry || row.count != (position ? 3U : 4U))
+                if (kind != json::Kind::array || row.bad_entry || row.count != (position ? 3U : 4U))
                     return reject(position ? "record: \"p\" is not [x, y, z] (3 finite numbers)"
                                            : "record: \"q\" is not [w, x, y, z] (4 finite numbers)");
                 (position ? seen.p : seen.q) = true;

@@ -65,12 +65,12 @@ void matrix(const nlohmann::json& j, std::size_t rows, std::size_t cols, const d
 // The first frame of the data, which fixes the dimension: read entry by entry, since its length is
 // not known yet.
 void first_frame(json::Reader& reader, const std::string& where, std::vector<double>& values) {
-    if (reader.peek() != json::Kind::Array)
+    if (reader.peek() != json::Kind::array)
         reader.fail(std::string("expected an array of features, got ") + json::kind_name(reader.peek()), where);
     const std::size_t at = reader.offset();
     reader.begin_array();
     for (std::size_t k = 0; reader.next_element(); ++k) {
-        reader.expect(json::Kind::Number, index(where, k));
+        reader.expect(json::Kind::number, index(where, k));
         values.push_back(reader.number());
     }
     if (values.empty()) reader.fail_at(at, "expected an array of features", where);
@@ -80,7 +80,7 @@ void first_frame(json::Reader& reader, const std::string& where, std::vector<dou
 // seq.values.
 void read_sequence(json::Reader& reader, std::size_t s, std::size_t& dimension, Sequence& seq) {
     auto where = [s] { return "sequences[" + std::to_string(s) + "]"; };
-    if (reader.peek() != json::Kind::Array)
+    if (reader.peek() != json::Kind::array)
         reader.fail(std::string("expected a non-empty array of frames, got ") + json::kind_name(reader.peek()),
                     where());
     const std::size_t at = reader.offset();
@@ -92,7 +92,7 @@ void read_sequence(json::Reader& reader, std::size_t s, std::size_t& dimension, 
             dimension = seq.values.size();
             continue;
         }
-        if (reader.peek() != json::Kind::Array)
+        if (reader.peek() != json::Kind::array)
             reader.fail(std::string("expected an array of features, got ") + json::kind_name(reader.peek()),
                         index(where(), t));
         const std::size_t row_at = reader.offset();
@@ -113,7 +113,7 @@ void read_sequence(json::Reader& reader, std::size_t s, std::size_t& dimension, 
 }
 
 void read_sequence_list(json::Reader& reader, std::vector<Sequence>& out) {
-    if (reader.peek() != json::Kind::Array)
+    if (reader.peek() != json::Kind::array)
         reader.fail(std::string("expected a non-empty array of sequences, got ") + json::kind_name(reader.peek()),
                     "sequences");
     const std::size_t at = reader.offset();
@@ -197,7 +197,7 @@ void write_hmm(const GaussianHmm& model, const std::string& path, const std::vec
 
 std::vector<Sequence> parse_sequences(std::string_view text, const std::string& source) {
     json::Reader reader(text, source, {}, json::Limits{json::kMaxDepth});
-    if (reader.peek() != json::Kind::Object)
+    if (reader.peek() != json::Kind::object)
         reader.fail(std::string("HMM data is a JSON object with a \"sequences\" member, got ") +
                         json::kind_name(reader.peek()),
                     "");

@@ -110,7 +110,7 @@ ClassifyReport classify_actions(const LabanModel& model, const Take& take, Actio
         const Track& track = *take.find(ta.id);
         for (ActionSegment& s : ta.actions) {
             const bool skip = options.skip_actions.count(s.action) > 0 ||
-                              (options.skip_unknown && s.match == MatchKind::Unknown) ||
+                              (options.skip_unknown && s.match == MatchKind::unknown) ||
                               (!options.overwrite && s.effort.has_value()) || s.last <= s.first;
             if (skip) {
                 ++report.skipped;

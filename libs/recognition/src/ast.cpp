@@ -15,21 +15,21 @@ namespace smd::recognition::detail {
 
 Node Node::literal(Token token) {
     Node node;
-    node.kind = Kind::Token;
+    node.kind = Kind::token;
     node.token = token;
     return node;
 }
 
 Node Node::concat(std::vector<Node> children) {
     Node node;
-    node.kind = Kind::Concat;
+    node.kind = Kind::concat;
     node.children = std::move(children);
     return node;
 }
 
 Node Node::alternate(std::vector<Node> children) {
     Node node;
-    node.kind = Kind::Alternate;
+    node.kind = Kind::alternate;
     node.children = std::move(children);
     return node;
 }
@@ -43,15 +43,15 @@ Node Node::repeat(Kind kind, Node child) {
 
 bool nullable(const Node& node) {
     switch (node.kind) {
-    case Node::Kind::Token: return false;
-    case Node::Kind::Star:
-    case Node::Kind::Quest: return true;
-    case Node::Kind::Plus: return nullable(node.children.front());
-    case Node::Kind::Concat:
+    case Node::Kind::token: return false;
+    case Node::Kind::star:
+    case Node::Kind::quest: return true;
+    case Node::Kind::plus: return nullable(node.children.front());
+    case Node::Kind::concat:
         for (const Node& child : node.children)
             if (!nullable(child)) return false;
         return true;
-    case Node::Kind::Alternate:
+    case Node::Kind::alternate:
         for (const Node& child : node.children)
             if (nullable(child)) return true;
         return false;
@@ -71,22 +71,22 @@ struct Bounds {
 
 Bounds bounds_of(Kind kind) {
     switch (kind) {
-    case Kind::Star: return {0, true};
-    case Kind::Plus: return {1, true};
-    case Kind::Quest: return {0, false};
+    case Kind::star: return {0, true};
+    case Kind::plus: return {1, true};
+    case Kind::quest: return {0, false};
     default: return {1, false};
     }
 }
 
 Kind kind_of_bounds(Bounds bounds) {
-    if (bounds.unbounded) return bounds.min == 0 ? Kind::Star : Kind::Plus;
-    return Kind::Quest; // {1, 1} never reaches here
+    if (bounds.unbounded) return bounds.min == 0 ? Kind::star : Kind::plus;
+    return Kind::quest; // {1, 1} never reaches here
 }
 
 // (x^a)^b for repetition kinds a (inner) and b (outer).
 Kind combine_repeats(Kind inner, Kind outer) {
     if (inner == outer) return inner;
-    return Kind::Star; // any mix of *, + and ? is *
+    return Kind::star; // any mix of *, + and ? is *
 }
 
 Node make_alternate(std::vector<Node> alternatives);
@@ -96,7 +96,7 @@ Node make_repeat(Kind kind, Node child);
 Node make_alternate(std::vector<Node> alternatives) {
     std::vector<Node> flat;
     for (Node& alternative : alternatives) {
-        if (alternative.kind == Kind::Alternate) {
+        if (alternative.kind == Kind::alternate) {
             for (Node& inner : alternative.children)
                 flat.push_back(std::move(inner));
         } else {
@@ -115,12 +115,12 @@ Node make_alternate(std::vector<Node> alternatives) {
 // concatenation of nullable parts is the alternation of its parts: (x* y?)* = (x|y)*.
 Node strip_under_star(Node node) {
     if (node.is_repeat()) return strip_under_star(std::move(node.children.front()));
-    if (node.kind == Kind::Alternate) {
+    if (node.kind == Kind::alternate) {
         for (Node& alternative : node.children)
             alternative = strip_under_star(std::move(alternative));
         return make_alternate(std::move(node.children));
     }
-    if (node.kind == Kind::Concat && nullable(node)) {
+    if (node.kind == Kind::concat && nullable(node)) {
         for (Node& part : node.children)
             part = strip_under_star(std::move(part));
         return make_alternate(std::move(node.children));
@@ -133,11 +133,11 @@ Node make_repeat(Kind kind, Node child) {
         const Kind combined = combine_repeats(child.kind, kind);
         return make_repeat(combined, std::move(child.children.front()));
     }
-    if (kind == Kind::Plus && nullable(child)) kind = Kind::Star;
-    if (kind == Kind::Quest && nullable(child)) return child;
-    if (kind == Kind::Star) {
+    if (kind == Kind::plus && nullable(child)) kind = Kind::star;
+    if (kind == Kind::quest && nullable(child)) return child;
+    if (kind == Kind::star) {
         Node stripped = strip_under_star(std::move(child));
-        return Node::repeat(Kind::Star, std::move(stripped));
+        return Node::repeat(Kind::star, std::move(stripped));
     }
     return Node::repeat(kind, std::move(child));
 }
@@ -170,7 +170,7 @@ Node make_concat(std::vector<Node> parts) {
         }
     };
     for (Node& part : parts) {
-        if (part.kind == Kind::Concat) {
+        if (part.kind == Kind::concat) {
             for (Node& inner : part.children)
                 push(std::move(inner));
         } else {
@@ -183,36 +183,36 @@ Node make_concat(std::vector<Node> parts) {
 
 void print(const Node& node, std::string& out) {
     switch (node.kind) {
-    case Kind::Token: out += token_name(node.token); return;
-    case Kind::Concat:
+    case Kind::token: out += token_name(node.token); return;
+    case Kind::concat:
         if (node.children.empty()) out += "ε";
         for (std::size_t i = 0; i < node.children.size(); ++i) {
             if (i > 0) out += ' ';
             const Node& part = node.children[i];
-            const bool parens = part.kind == Kind::Alternate || part.kind == Kind::Concat;
+            const bool parens = part.kind == Kind::alternate || part.kind == Kind::concat;
             if (parens) out += '(';
             print(part, out);
             if (parens) out += ')';
         }
         return;
-    case Kind::Alternate:
+    case Kind::alternate:
         for (std::size_t i = 0; i < node.children.size(); ++i) {
             if (i > 0) out += '|';
-            const bool parens = node.children[i].kind == Kind::Alternate;
+            const bool parens = node.children[i].kind == Kind::alternate;
             if (parens) out += '(';
             print(node.children[i], out);
             if (parens) out += ')';
         }
         return;
-    case Kind::Star:
-    case Kind::Plus:
-    case Kind::Quest: {
+    case Kind::star:
+    case Kind::plus:
+    case Kind::quest: {
         const Node& child = node.children.front();
-        const bool parens = child.kind != Kind::Token;
+        const bool parens = child.kind != Kind::token;
         if (parens) out += '(';
         print(child, out);
         if (parens) out += ')';
-        out += node.kind == Kind::Star ? '*' : node.kind == Kind::Plus ? '+' : '?';
+        out += node.kind == Kind::star ? '*' : node.kind == Kind::plus ? '+' : '?';
         return;
     }
     }
@@ -222,18 +222,18 @@ void print(const Node& node, std::string& out) {
 
 Node simplify(Node node) {
     switch (node.kind) {
-    case Kind::Token: return node;
-    case Kind::Concat:
+    case Kind::token: return node;
+    case Kind::concat:
         for (Node& child : node.children)
             child = simplify(std::move(child));
         return make_concat(std::move(node.children));
-    case Kind::Alternate:
+    case Kind::alternate:
         for (Node& child : node.children)
             child = simplify(std::move(child));
         return make_alternate(std::move(node.children));
-    case Kind::Star:
-    case Kind::Plus:
-    case Kind::Quest: return make_repeat(node.kind, simplify(std::move(node.children.front())));
+    case Kind::star:
+    case Kind::plus:
+    case Kind::quest: return make_repeat(node.kind, simplify(std::move(node.children.front())));
     }
     return node;
 }
@@ -248,7 +248,7 @@ namespace {
 
 // The elements a term stands for inside a concatenation: a concatenation's parts, any other term itself.
 std::span<const Node> elements(const Node& term) {
-    if (term.kind == Kind::Concat) return term.children;
+    if (term.kind == Kind::concat) return term.children;
     return {&term, 1};
 }
 
@@ -261,7 +261,7 @@ bool ends_with(const std::vector<Node>& seq, std::size_t end, std::span<const No
 // body+, where ε, a repetition or an optional body gives body*.
 Node plus_term(Node body) {
     if (body.is_epsilon() || body.is_repeat()) return star_term(std::move(body));
-    return Node::repeat(Kind::Plus, std::move(body));
+    return Node::repeat(Kind::plus, std::move(body));
 }
 
 // Rewrites the end of `seq`, just grown by one element, until no rule of concat_terms applies.
@@ -273,13 +273,13 @@ void reduce_end(std::vector<Node>& seq) {
         const Node& last = seq[n - 1];
         const Node& prev = seq[n - 2];
         // Y* Y*, Y+ Y* → drop the star; Y* Y+ → Y+.
-        if (last.kind == Kind::Star && (prev.kind == Kind::Star || prev.kind == Kind::Plus) &&
+        if (last.kind == Kind::star && (prev.kind == Kind::star || prev.kind == Kind::plus) &&
             last.children.front() == prev.children.front()) {
             seq.pop_back();
             changed = true;
             continue;
         }
-        if (last.kind == Kind::Plus && prev.kind == Kind::Star && last.children.front() == prev.children.front()) {
+        if (last.kind == Kind::plus && prev.kind == Kind::star && last.children.front() == prev.children.front()) {
             Node plus = std::move(seq.back());
             seq.pop_back();
             seq.back() = std::move(plus);
@@ -287,7 +287,7 @@ void reduce_end(std::vector<Node>& seq) {
             continue;
         }
         // Y Y* → Y+ (Y possibly a sequence).
-        if (last.kind == Kind::Star) {
+        if (last.kind == Kind::star) {
             const std::span<const Node> y = elements(last.children.front());
             if (ends_with(seq, n - 1, y)) {
                 const std::size_t keep = n - 1 - y.size();
@@ -301,7 +301,7 @@ void reduce_end(std::vector<Node>& seq) {
         // Y* Y → Y+.
         for (std::size_t m = 1; m < n; ++m) {
             const Node& star = seq[n - 1 - m];
-            if (star.kind != Kind::Star) continue;
+            if (star.kind != Kind::star) continue;
             const std::span<const Node> y = elements(star.children.front());
             if (y.size() != m || !ends_with(seq, n, y)) continue;
             Node plus = plus_term(std::move(seq[n - 1 - m].children.front()));
@@ -328,12 +328,12 @@ Term alternate_terms(std::vector<Term> alternatives) {
     for (Term& alternative : alternatives) {
         if (!alternative) continue;
         Node body = std::move(*alternative);
-        if (body.kind == Kind::Quest) {
+        if (body.kind == Kind::quest) {
             has_epsilon = true;
             Node inner = std::move(body.children.front());
             body = std::move(inner);
         }
-        if (body.kind == Kind::Alternate) {
+        if (body.kind == Kind::alternate) {
             for (Node& inner : body.children)
                 add(std::move(inner));
         } else {
@@ -346,9 +346,9 @@ Term alternate_terms(std::vector<Term> alternatives) {
         for (std::size_t j = 0; j < flat.size(); ++j) {
             const Node& star = flat[j];
             const Node& node = flat[i];
-            if (j != i && star.kind == Kind::Star &&
+            if (j != i && star.kind == Kind::star &&
                 (star.children.front() == node ||
-                 (node.kind == Kind::Plus && star.children.front() == node.children.front())))
+                 (node.kind == Kind::plus && star.children.front() == node.children.front())))
                 covered[i] = true;
         }
     std::vector<Node> kept;
@@ -356,17 +356,17 @@ Term alternate_terms(std::vector<Term> alternatives) {
         if (!covered[i]) kept.push_back(std::move(flat[i]));
     if (has_epsilon) {
         for (Node& node : kept)
-            if (node.kind == Kind::Plus) {
+            if (node.kind == Kind::plus) {
                 node = star_term(std::move(node.children.front()));
                 has_epsilon = false;
             }
         for (const Node& node : kept)
-            if (node.kind == Kind::Star) has_epsilon = false;
+            if (node.kind == Kind::star) has_epsilon = false;
     }
     if (kept.empty()) return has_epsilon ? Term{Node::epsilon()} : std::nullopt;
     if (kept.size() == 1 && !has_epsilon) return std::move(kept.front());
     Node alternation = kept.size() == 1 ? std::move(kept.front()) : Node::alternate(std::move(kept));
-    if (has_epsilon) return Node::repeat(Kind::Quest, std::move(alternation));
+    if (has_epsilon) return Node::repeat(Kind::quest, std::move(alternation));
     return alternation;
 }
 
@@ -378,7 +378,7 @@ Term concat_terms(std::vector<Term> parts) {
     };
     for (Term& part : parts) {
         if (!part) return std::nullopt;
-        if (part->kind == Kind::Concat) { // ε included: no elements
+        if (part->kind == Kind::concat) { // ε included: no elements
             for (Node& element : part->children)
                 push(std::move(element));
         } else {
@@ -392,12 +392,12 @@ Term concat_terms(std::vector<Term> parts) {
 
 Node star_term(Term body) {
     if (!body || body->is_epsilon()) return Node::epsilon();
-    if (body->kind == Kind::Star) return std::move(*body);
-    if (body->kind == Kind::Plus) return star_term(std::move(body->children.front()));
-    if (body->kind == Kind::Quest) {
+    if (body->kind == Kind::star) return std::move(*body);
+    if (body->kind == Kind::plus) return star_term(std::move(body->children.front()));
+    if (body->kind == Kind::quest) {
         Node inner = std::move(body->children.front());
         std::vector<Term> rest;
-        if (inner.kind == Kind::Alternate) {
+        if (inner.kind == Kind::alternate) {
             for (Node& alternative : inner.children)
                 rest.emplace_back(std::move(alternative));
         } else {
@@ -405,7 +405,7 @@ Node star_term(Term body) {
         }
         return star_term(alternate_terms(std::move(rest)));
     }
-    return Node::repeat(Kind::Star, std::move(*body));
+    return Node::repeat(Kind::star, std::move(*body));
 }
 
 } // namespace smd::recognition::detail

@@ -16,10 +16,10 @@ namespace smd::recognition::detail {
 // three levels deeper than its parenthesis nesting. The empty concatenation is ε, the empty word,
 // which patterns cannot write: only state elimination builds it.
 struct Node {
-    enum class Kind : std::uint8_t { Token, Concat, Alternate, Star, Plus, Quest };
+    enum class Kind : std::uint8_t { token, concat, alternate, star, plus, quest };
 
-    Kind kind = Kind::Token;
-    Token token = 0;            // Kind::Token only
+    Kind kind = Kind::token;
+    Token token = 0;            // Kind::token only
     std::vector<Node> children; // Concat, Alternate: two or more (Concat: none for ε); Star, Plus, Quest: exactly one
 
     static Node literal(Token token);
@@ -28,8 +28,8 @@ struct Node {
     static Node repeat(Kind kind, Node child);
     static Node epsilon() { return concat({}); }
 
-    bool is_repeat() const noexcept { return kind == Kind::Star || kind == Kind::Plus || kind == Kind::Quest; }
-    bool is_epsilon() const noexcept { return kind == Kind::Concat && children.empty(); }
+    bool is_repeat() const noexcept { return kind == Kind::star || kind == Kind::plus || kind == Kind::quest; }
+    bool is_epsilon() const noexcept { return kind == Kind::concat && children.empty(); }
     friend bool operator==(const Node&, const Node&) = default;
 };
 

@@ -387,7 +387,7 @@ Dfa determinize(const Nfa& nfa, std::size_t max_states, std::string_view action_
         bool accepts = false;
         for (const std::uint32_t pc : subsets[i]) {
             const Inst& inst = nfa.insts[pc];
-            if (inst.op == Inst::Op::Match)
+            if (inst.op == Inst::Op::match)
                 accepts = true;
             else
                 targets[inst.token].push_back(inst.out);

@@ -259,13 +259,13 @@ void Matcher::Impl::on_exact() {
     const std::size_t e = best_end;
     const std::uint32_t action = best_action;
     if (pending) { // an exact match right after the accepted end: the cycle's tail is not its own
-        emit(pending->action, pending->first, pending->accepted_end, MatchKind::Exact, 0);
+        emit(pending->action, pending->first, pending->accepted_end, MatchKind::exact, 0);
         pending.reset();
     }
     if (actions[action].cyclic && last_live[action] > e)
         pending = Pending{action, s, e, last_live[action]};
     else
-        emit(action, s, e, MatchKind::Exact, 0);
+        emit(action, s, e, MatchKind::exact, 0);
     restart(e);
 }
 
@@ -274,7 +274,7 @@ void Matcher::Impl::on_no_exact() {
     if (pending) { // Algorithm 1: a partially matched cyclic action keeps the tokens it read
         const Pending p = *pending;
         pending.reset();
-        emit(p.action, p.first, p.live_end, MatchKind::Exact, 0);
+        emit(p.action, p.first, p.live_end, MatchKind::exact, 0);
         restart(p.live_end);
         return;
     }
@@ -337,15 +337,15 @@ bool Matcher::Impl::resolve_gap(bool final) {
     const int part_cost = part ? part->first : static_cast<int>(collapsed.size());
     if (p < r) {
         if (const auto whole = approximate(s, r); whole && whole->first < part_cost) {
-            emit(whole->second, s, r, MatchKind::Approximate, whole->first);
+            emit(whole->second, s, r, MatchKind::approximate, whole->first);
             restart(r);
             return true;
         }
     }
     if (part)
-        emit(part->second, s, p, MatchKind::Approximate, part->first);
+        emit(part->second, s, p, MatchKind::approximate, part->first);
     else
-        emit(std::nullopt, s, p, MatchKind::Unknown, 0);
+        emit(std::nullopt, s, p, MatchKind::unknown, 0);
     restart(p);
     return true;
 }
@@ -383,7 +383,7 @@ void Matcher::Impl::clear_stream() {
 }
 
 Matcher::Matcher(const Library& library, MatcherParams params, PatternLimits limits) {
-    if (params.mode == MatchMode::Global)
+    if (params.mode == MatchMode::global)
         m_parser = std::make_unique<detail::GlobalParser>(library, params, limits);
     else
         m_impl = std::make_unique<Impl>(library, std::move(params), limits);

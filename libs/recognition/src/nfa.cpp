@@ -19,7 +19,7 @@ struct Fragment {
 class Compiler {
 public:
     Nfa compile(const Node& node) {
-        m_nfa.insts.push_back(Inst{Inst::Op::Match, 0, 0, 0});
+        m_nfa.insts.push_back(Inst{Inst::Op::match, 0, 0, 0});
         Fragment whole = build(node);
         patch(whole.exits, 0);
         m_nfa.start = whole.start;
@@ -46,11 +46,11 @@ private:
     // Recursion follows the tree, whose depth the parser bounds.
     Fragment build(const Node& node) {
         switch (node.kind) {
-        case Node::Kind::Token: {
-            const std::uint32_t at = emit(Inst{Inst::Op::Token, node.token, 0, 0});
+        case Node::Kind::token: {
+            const std::uint32_t at = emit(Inst{Inst::Op::token, node.token, 0, 0});
             return {at, {at * 2}};
         }
-        case Node::Kind::Concat: {
+        case Node::Kind::concat: {
             Fragment first = build(node.children.front());
             std::vector<std::uint32_t> exits = std::move(first.exits);
             for (std::size_t i = 1; i < node.children.size(); ++i) {
@@ -60,32 +60,32 @@ private:
             }
             return {first.start, std::move(exits)};
         }
-        case Node::Kind::Alternate: {
+        case Node::Kind::alternate: {
             // A chain of splits: split(a, split(b, c)).
             Fragment last = build(node.children.back());
             for (std::size_t i = node.children.size() - 1; i-- > 0;) {
                 Fragment branch = build(node.children[i]);
-                const std::uint32_t split = emit(Inst{Inst::Op::Split, 0, branch.start, last.start});
+                const std::uint32_t split = emit(Inst{Inst::Op::split, 0, branch.start, last.start});
                 append(branch.exits, last.exits);
                 last = {split, std::move(branch.exits)};
             }
             return last;
         }
-        case Node::Kind::Star: {
+        case Node::Kind::star: {
             Fragment body = build(node.children.front());
-            const std::uint32_t split = emit(Inst{Inst::Op::Split, 0, body.start, 0});
+            const std::uint32_t split = emit(Inst{Inst::Op::split, 0, body.start, 0});
             patch(body.exits, split);
             return {split, {split * 2 + 1}};
         }
-        case Node::Kind::Plus: {
+        case Node::Kind::plus: {
             Fragment body = build(node.children.front());
-            const std::uint32_t split = emit(Inst{Inst::Op::Split, 0, body.start, 0});
+            const std::uint32_t split = emit(Inst{Inst::Op::split, 0, body.start, 0});
             patch(body.exits, split);
             return {body.start, {split * 2 + 1}};
         }
-        case Node::Kind::Quest: {
+        case Node::Kind::quest: {
             Fragment body = build(node.children.front());
-            const std::uint32_t split = emit(Inst{Inst::Op::Split, 0, body.start, 0});
+            const std::uint32_t split = emit(Inst{Inst::Op::split, 0, body.start, 0});
             body.exits.push_back(split * 2 + 1);
             return {split, std::move(body.exits)};
         }
@@ -110,7 +110,7 @@ void epsilon_closure(const Nfa& nfa, std::span<const std::uint32_t> from, std::v
         if (visited[pc] == mark) continue;
         visited[pc] = mark;
         const Inst& inst = nfa.insts[pc];
-        if (inst.op == Inst::Op::Split) {
+        if (inst.op == Inst::Op::split) {
             stack.push_back(inst.out1);
             stack.push_back(inst.out);
         } else {
@@ -130,7 +130,7 @@ bool nfa_matches(const Nfa& nfa, std::span<const Token> tokens) {
     for (const Token token : tokens) {
         targets.clear();
         for (const std::uint32_t pc : current)
-            if (nfa.insts[pc].op == Inst::Op::Token && nfa.insts[pc].token == token)
+            if (nfa.insts[pc].op == Inst::Op::token && nfa.insts[pc].token == token)
                 targets.push_back(nfa.insts[pc].out);
         next.clear();
         epsilon_closure(nfa, targets, visited, ++mark, next);
@@ -138,7 +138,7 @@ bool nfa_matches(const Nfa& nfa, std::span<const Token> tokens) {
         if (current.empty()) return false;
     }
     for (const std::uint32_t pc : current)
-        if (nfa.insts[pc].op == Inst::Op::Match) return true;
+        if (nfa.insts[pc].op == Inst::Op::match) return true;
     return false;
 }
 

@@ -10,9 +10,9 @@
 namespace smd::recognition::detail {
 
 struct Inst {
-    enum class Op : std::uint8_t { Token, Split, Match };
-    Op op = Op::Match;
-    Token token = 0;        // Op::Token: the token consumed
+    enum class Op : std::uint8_t { token, split, match };
+    Op op = Op::match;
+    Token token = 0;        // Op::token: the token consumed
     std::uint32_t out = 0;  // Token: next; Split: first branch
     std::uint32_t out1 = 0; // Split: second branch
 };

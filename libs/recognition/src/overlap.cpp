@@ -35,10 +35,10 @@ Dfa with_start(const Dfa& d, State start) {
 
 const char* to_string(Finding::Kind kind) noexcept {
     switch (kind) {
-    case Finding::Intersect: return "intersect";
-    case Finding::Subset: return "subset";
-    case Finding::Equal: return "equal";
-    case Finding::Prefix: return "prefix";
+    case Finding::Kind::intersect: return "intersect";
+    case Finding::Kind::subset: return "subset";
+    case Finding::Kind::equal: return "equal";
+    case Finding::Kind::prefix: return "prefix";
     }
     return "?";
 }
@@ -114,7 +114,7 @@ std::vector<Finding> check_library(const Library& library, const OverlapOptions&
         const Dfa p = x.dfa.intersect(y_prefixes, options.max_product_states);
         if (p.empty()) return;
         Finding f;
-        f.kind = Finding::Prefix;
+        f.kind = Finding::Kind::prefix;
         f.a = x.name;
         f.b = y.name;
         f.witness = p.shortest_word().value_or(std::vector<Token>{});
@@ -137,12 +137,12 @@ std::vector<Finding> check_library(const Library& library, const OverlapOptions&
                 const bool x_in_y = x.dfa.subset_of(y.dfa);
                 const bool y_in_x = y.dfa.subset_of(x.dfa);
                 if (x_in_y && y_in_x) {
-                    f.kind = Finding::Equal;
+                    f.kind = Finding::Kind::equal;
                 } else if (x_in_y || y_in_x) {
-                    f.kind = Finding::Subset;
+                    f.kind = Finding::Kind::subset;
                     if (y_in_x) std::swap(f.a, f.b);
                 } else {
-                    f.kind = Finding::Intersect;
+                    f.kind = Finding::Kind::intersect;
                 }
                 f.witness = both.shortest_word().value_or(std::vector<Token>{});
                 set_regex(f, both, options.max_regex_length);
@@ -168,7 +168,7 @@ std::string format_report(const std::vector<Finding>& findings) {
     if (findings.empty()) return "No overlaps.\n";
     std::size_t common = 0;
     for (const Finding& f : findings)
-        if (f.kind != Finding::Prefix) ++common;
+        if (f.kind != Finding::Kind::prefix) ++common;
     std::string out = std::to_string(findings.size()) + (findings.size() == 1 ? " overlap" : " overlaps") + " (" +
                       std::to_string(common) + " with common words, " + std::to_string(findings.size() - common) +
                       " prefix relations):\n";
@@ -176,19 +176,19 @@ std::string format_report(const std::vector<Finding>& findings) {
         const std::string a = "'" + f.a + "'";
         const std::string b = "'" + f.b + "'";
         switch (f.kind) {
-        case Finding::Intersect:
+        case Finding::Kind::intersect:
             out += "intersect: " + a + " and " + b + " share words, e.g. " + words(f.witness) + "\n";
             out += "  common words: " + regex_text(f) + "\n";
             break;
-        case Finding::Subset:
+        case Finding::Kind::subset:
             out += "subset: every word of " + a + " is a word of " + b + ", e.g. " + words(f.witness) + "\n";
             out += "  words of " + a + ": " + regex_text(f) + "\n";
             break;
-        case Finding::Equal:
+        case Finding::Kind::equal:
             out += "equal: " + a + " and " + b + " accept the same words, e.g. " + words(f.witness) + "\n";
             out += "  words: " + regex_text(f) + "\n";
             break;
-        case Finding::Prefix:
+        case Finding::Kind::prefix:
             out += "prefix: a word of " + a + " is a proper prefix of a word of " + b + ": " + words(f.witness) +
                    ", then " + words(f.continuation) + " completes " + b + "\n";
             out += "  such words of " + a + ": " + regex_text(f) + "\n";
@@ -212,7 +212,7 @@ std::string format_report_json(const std::vector<Finding>& findings) {
         item["a"] = f.a;
         item["b"] = f.b;
         item["witness"] = names(f.witness);
-        if (f.kind == Finding::Prefix) item["continuation"] = names(f.continuation);
+        if (f.kind == Finding::Kind::prefix) item["continuation"] = names(f.continuation);
         item["intersection"] = f.regex_too_long ? ordered_json(nullptr) : ordered_json(f.intersection_regex);
         list.push_back(std::move(item));
     }

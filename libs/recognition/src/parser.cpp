@@ -1,4 +1,4 @@
-// The global parse of a token stream (MatchMode::Global; costs documented on ParseCosts). Decisions:
+// The global parse of a token stream (MatchMode::global; costs documented on ParseCosts). Decisions:
 // docs/decisions.md#423-action-matching. The actions' run-collapsed automata are joined into one
 // global automaton whose states carry their deletion closures (the states a few skipped pattern
 // tokens away) and their live motion successors (the substitution candidates).
@@ -558,10 +558,10 @@ void GlobalParser::emit_until(std::size_t boundary) {
             m.segment.t0 = a.t0;
             m.segment.t1 = b.t1;
             if (unknown) {
-                m.segment.match = MatchKind::Unknown;
+                m.segment.match = MatchKind::unknown;
             } else {
                 const std::int32_t edits = end.edits;  // the segment's own cost is in its start cost
-                m.segment.match = edits > 0 ? MatchKind::Approximate : MatchKind::Exact;
+                m.segment.match = edits > 0 ? MatchKind::approximate : MatchKind::exact;
                 m.segment.distance = edits > 0 ? static_cast<double>(edits) / 1000.0 : 0.0;
                 m.action_index = action->library_index;
             }

@@ -1,5 +1,5 @@
 #pragma once
-// Private: the global parse of a track's token stream (matcher.hpp, MatchMode::Global). The stream is
+// Private: the global parse of a track's token stream (matcher.hpp, MatchMode::global). The stream is
 // read as runs (maximal repeats of one token) and parsed as the cheapest sequence of action segments
 // under one cost (parse costs in matcher.hpp), by a Viterbi search over (run, action, automaton
 // state) with decisions fixed once every surviving hypothesis agrees on them, or after a bounded lag.

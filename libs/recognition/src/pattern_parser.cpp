@@ -139,18 +139,18 @@ private:
             const char c = peek();
             Node::Kind kind;
             if (c == '*')
-                kind = Node::Kind::Star;
+                kind = Node::Kind::star;
             else if (c == '+')
-                kind = Node::Kind::Plus;
+                kind = Node::Kind::plus;
             else if (c == '?')
-                kind = Node::Kind::Quest;
+                kind = Node::Kind::quest;
             else
                 break;
             ++m_pos;
             // Stacked operators combine at once (x*+ is x*), so the tree never grows deeper than
             // the parentheses allow.
             if (node.is_repeat()) {
-                node.kind = node.kind == kind ? kind : Node::Kind::Star;
+                node.kind = node.kind == kind ? kind : Node::Kind::star;
             } else {
                 node = Node::repeat(kind, std::move(node));
             }

@@ -29,7 +29,7 @@ struct TokenTable {
             for (int code = 0; code < 27; ++code) {
                 if (code == 13) continue;  // (0, 0, 0)
                 ids[static_cast<std::size_t>(kind)][static_cast<std::size_t>(code)] =
-                    make_token(kind == 0 ? TokenKind::Translation : TokenKind::Rotation, code / 9 - 1,
+                    make_token(kind == 0 ? TokenKind::translation : TokenKind::rotation, code / 9 - 1,
                                (code / 3) % 3 - 1, code % 3 - 1);
             }
     }
@@ -404,7 +404,7 @@ void Segmenter::classify_sample(std::size_t index, double t, const glm::dvec3& v
     // drag the take's "moving speed" towards the noise, and translation strokes say nothing about how
     // fast this user rotates.
     if (token != kStill) {
-        if (kind_of(token) == TokenKind::Translation)
+        if (kind_of(token) == TokenKind::translation)
             m_speed.insert(sv);
         else
             m_angular.insert(sw);

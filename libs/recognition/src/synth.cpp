@@ -327,7 +327,7 @@ std::vector<Increment> generate(const ActionPlan& plan, const SynthParams& param
     std::vector<Increment> out;
     out.reserve(plan.samples);
 
-    enum class Role { TranslationCore, RotationCore, Still, Corner };
+    enum class Role { translation_core, rotation_core, still, corner };
     struct Limits {
         double position;
         double angular;
@@ -371,12 +371,12 @@ std::vector<Increment> generate(const ActionPlan& plan, const SynthParams& param
         for (std::size_t j = 0; j < stroke.samples; ++j) {
             Increment inc;
             Limits lim{0.5 * h.still_floor_speed * dt, 0.5 * h.still_floor_angular * dt};
-            if (kind == TokenKind::Translation) {
+            if (kind == TokenKind::translation) {
                 const double m = step * factor * profile[j];
                 inc.d = m * dir;
                 inc.turnable = true;
                 lim = {kappa * m, 0.25 * m / h.rho};
-            } else if (kind == TokenKind::Rotation) {
+            } else if (kind == TokenKind::rotation) {
                 const double m = angular_step * factor * profile[j];
                 inc.theta = m * dir;
                 lim = {0.25 * h.rho * m, kappa * m};
@@ -389,10 +389,10 @@ std::vector<Increment> generate(const ActionPlan& plan, const SynthParams& param
             const Stroke& next = plan.strokes[s + 1];
             const bool pause = coin(state.rng) < h.pause_probability;
             const glm::dvec3 a = unit_direction(stroke.token), b = unit_direction(next.token);
-            const bool at = kind_of(stroke.token) == TokenKind::Translation;
-            const bool bt = kind_of(next.token) == TokenKind::Translation;
-            const bool ar = kind_of(stroke.token) == TokenKind::Rotation;
-            const bool br = kind_of(next.token) == TokenKind::Rotation;
+            const bool at = kind_of(stroke.token) == TokenKind::translation;
+            const bool bt = kind_of(next.token) == TokenKind::translation;
+            const bool ar = kind_of(stroke.token) == TokenKind::rotation;
+            const bool br = kind_of(next.token) == TokenKind::rotation;
             for (std::size_t j = 0; j < stroke.corner; ++j) {
                 Increment inc;
                 if (!pause) {

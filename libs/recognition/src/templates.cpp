@@ -277,7 +277,7 @@ void apply_templates(const Track& track, const Library& library, std::vector<Act
         if (end - begin == 1) {
             const ActionSegment& s = segments[begin];
             if (s.action == best->name) return false;
-            if (s.match == MatchKind::Exact) {
+            if (s.match == MatchKind::exact) {
                 if (!has_templates(s.action)) return false;
                 return d <= params.accept && d < params.exact_margin * distance_to(s.first, s.last, s.action);
             }
@@ -285,10 +285,10 @@ void apply_templates(const Track& track, const Library& library, std::vector<Act
         bool all_templated = true, any_known = false;
         for (std::size_t i = begin; i < end; ++i) {
             const ActionSegment& s = segments[i];
-            if (s.match == MatchKind::Unknown || s.action == idle_action) continue;
+            if (s.match == MatchKind::unknown || s.action == idle_action) continue;
             any_known = true;
             if (has_templates(s.action)) continue;
-            if (s.match == MatchKind::Exact) return false;  // an exact hand-written action stays
+            if (s.match == MatchKind::exact) return false;  // an exact hand-written action stays
             all_templated = false;
         }
         return d <= (all_templated && any_known ? params.accept : params.strict);
@@ -298,7 +298,7 @@ void apply_templates(const Track& track, const Library& library, std::vector<Act
         out.action = action.name;
         out.last = segments[end - 1].last;
         out.t1 = segments[end - 1].t1;
-        out.match = MatchKind::Approximate;
+        out.match = MatchKind::approximate;
         out.distance = d;
         for (std::size_t i = begin + 1; i < end; ++i)
             if (!segments[i].tokens.empty())
@@ -315,7 +315,7 @@ void apply_templates(const Track& track, const Library& library, std::vector<Act
         }
         for (std::size_t k = i; k < end; ++k) {
             const ActionSegment& s = segments[k];
-            if (end - i > 1 && s.match != MatchKind::Exact) {
+            if (end - i > 1 && s.match != MatchKind::exact) {
                 const auto [one, e] = nearest(s.first, s.last);
                 if (rereads(k, k + 1, one, e)) {
                     out.push_back(merged(k, k + 1, *one, e));

@@ -54,15 +54,15 @@ const Names& names() {
 } // namespace
 
 Token make_token(TokenKind kind, int sx, int sy, int sz) {
-    if (kind == TokenKind::Still) return kStill;
+    if (kind == TokenKind::still) return kStill;
     if (sx == 0 && sy == 0 && sz == 0) throw std::invalid_argument("make_token: a direction needs a non-zero axis");
-    const int base = kind == TokenKind::Translation ? 0 : kDirectionCount;
+    const int base = kind == TokenKind::translation ? 0 : kDirectionCount;
     return static_cast<Token>(base + direction_index(sx, sy, sz));
 }
 
 TokenKind kind_of(Token token) noexcept {
-    if (token == kStill) return TokenKind::Still;
-    return token < kDirectionCount ? TokenKind::Translation : TokenKind::Rotation;
+    if (token == kStill) return TokenKind::still;
+    return token < kDirectionCount ? TokenKind::translation : TokenKind::rotation;
 }
 
 std::array<int, 3> signs_of(Token token) noexcept {

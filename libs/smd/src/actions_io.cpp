@@ -51,11 +51,11 @@ ActionSegment read_segment(const Json& value, const std::string& at, const json:
         ctx.fail(named, "t0 " + json::number(segment.t0) + " is after t1 " + json::number(segment.t1));
     const std::string match = json::optional_string(value, "match", ctx, named, "exact");
     if (match == "exact")
-        segment.match = MatchKind::Exact;
+        segment.match = MatchKind::exact;
     else if (match == "approximate")
-        segment.match = MatchKind::Approximate;
+        segment.match = MatchKind::approximate;
     else if (match == "unknown")
-        segment.match = MatchKind::Unknown;
+        segment.match = MatchKind::unknown;
     else
         ctx.fail(json::member_where(named, "match"),
                  "unknown match kind '" + match + "' (expected exact, approximate or unknown)");
@@ -125,7 +125,7 @@ Json segment_json(const ActionSegment& segment) {
     out["t0"] = segment.t0;
     out["t1"] = segment.t1;
     out["match"] = to_string(segment.match);
-    if (segment.match == MatchKind::Approximate || segment.distance != 0) out["distance"] = segment.distance;
+    if (segment.match == MatchKind::approximate || segment.distance != 0) out["distance"] = segment.distance;
     if (segment.effort) {
         Json effort = Json::object();
         if (segment.effort->space) effort["space"] = *segment.effort->space;

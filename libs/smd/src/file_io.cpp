@@ -83,11 +83,11 @@ Descriptor open_for_reading(const std::string& path, struct stat& info) {
 
 const char* to_string(Format format) noexcept {
     switch (format) {
-    case Format::Take: return "smd-take/1";
-    case Format::Stream: return "smd-stream/1";
-    case Format::Library: return "smd-library/1";
-    case Format::Actions: return "smd-actions/1";
-    case Format::Unknown: return "unknown";
+    case Format::take: return "smd-take/1";
+    case Format::stream: return "smd-stream/1";
+    case Format::library: return "smd-library/1";
+    case Format::actions: return "smd-actions/1";
+    case Format::unknown: return "unknown";
     }
     return "unknown";
 }
@@ -218,10 +218,10 @@ void write_text_atomic(const std::string& path, std::string_view content) {
 
 Format detect_format(std::string_view text) {
     const std::optional<std::string> declared = json::declared_format(text);
-    if (!declared) return Format::Unknown;
-    for (Format format : {Format::Take, Format::Stream, Format::Library, Format::Actions})
+    if (!declared) return Format::unknown;
+    for (Format format : {Format::take, Format::stream, Format::library, Format::actions})
         if (*declared == to_string(format)) return format;
-    return Format::Unknown;
+    return Format::unknown;
 }
 
 } // namespace smd

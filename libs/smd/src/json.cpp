@@ -95,7 +95,7 @@ std::optional<std::string> declared_format(std::string_view text) {
         std::string_view key;
         while (reader.next_member(key)) {
             if (key == "format") {
-                if (reader.peek() != Kind::String) return std::nullopt;
+                if (reader.peek() != Kind::string) return std::nullopt;
                 return std::string(reader.string());
             }
             reader.skip();

@@ -21,12 +21,12 @@ void check_document_size(std::string_view text, const std::string& source, const
 
 const char* kind_name(Kind kind) noexcept {
     switch (kind) {
-    case Kind::Null: return "null";
-    case Kind::Bool: return "a boolean";
-    case Kind::Number: return "a number";
-    case Kind::String: return "a string";
-    case Kind::Array: return "an array";
-    case Kind::Object: return "an object";
+    case Kind::null: return "null";
+    case Kind::boolean: return "a boolean";
+    case Kind::number: return "a number";
+    case Kind::string: return "a string";
+    case Kind::array: return "an array";
+    case Kind::object: return "an object";
     }
     return "a value";
 }
@@ -219,18 +219,18 @@ char Reader::expect_value_start() {
 Kind Reader::peek() {
     const char c = expect_value_start();
     switch (c) {
-    case '{': return Kind::Object;
-    case '[': return Kind::Array;
-    case '"': return Kind::String;
+    case '{': return Kind::object;
+    case '[': return Kind::array;
+    case '"': return Kind::string;
     case 't':
     case 'f':
     case 'n': {
         const std::string_view literal = c == 't' ? "true" : c == 'f' ? "false" : "null";
         if (m_text.compare(m_pos, literal.size(), literal) != 0) fail("syntax error: invalid literal");
-        return c == 'n' ? Kind::Null : Kind::Bool;
+        return c == 'n' ? Kind::null : Kind::boolean;
     }
     default:
-        if (c == '-' || is_digit(c)) return Kind::Number;
+        if (c == '-' || is_digit(c)) return Kind::number;
         if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) >= 0x7F)
             fail("syntax error: unexpected byte 0x" + std::string(1, "0123456789abcdef"[(c >> 4) & 0xF]) +
                  std::string(1, "0123456789abcdef"[c & 0xF]));
@@ -612,26 +612,26 @@ std::string_view Reader::skip() {
     const std::size_t start = m_value_start;
     auto scalar = [this](Kind k) {
         switch (k) {
-        case Kind::Null: null(); break;
-        case Kind::Bool: boolean(); break;
-        case Kind::Number: lex_number(); break;
-        case Kind::String: lex_string(m_string_buffer); break;
+        case Kind::null: null(); break;
+        case Kind::boolean: boolean(); break;
+        case Kind::number: lex_number(); break;
+        case Kind::string: lex_string(m_string_buffer); break;
         default: break;
         }
     };
-    if (kind != Kind::Array && kind != Kind::Object) {
+    if (kind != Kind::array && kind != Kind::object) {
         scalar(kind);
         return m_text.substr(start, m_pos - start);
     }
     const std::size_t base = m_stack.size();
-    push(kind == Kind::Array);
+    push(kind == Kind::array);
     std::string_view key;
     while (m_stack.size() > base) {
         const bool more = m_stack.back().array ? next_element() : next_member(key);
         if (!more) continue;
         const Kind next = peek();
-        if (next == Kind::Array || next == Kind::Object)
-            push(next == Kind::Array);
+        if (next == Kind::array || next == Kind::object)
+            push(next == Kind::array);
         else
             scalar(next);
     }

@@ -112,7 +112,7 @@ Constraint read_constraint(const Json& value, const std::string& at, std::size_t
         json::get_string(json::require(value, "type", ctx, at), ctx, json::member_where(at, "type"));
     if (type == "distance") {
         json::reject_unknown(value, {"type", "a", "b", "zone", "max"}, ctx, at);
-        c.type = Constraint::Type::Distance;
+        c.type = Constraint::Type::distance;
         c.a = read_role(value, "a", roles, ctx, at);
         c.b = read_role(value, "b", roles, ctx, at);
         const Json* zone = json::find(value, "zone");
@@ -122,7 +122,7 @@ Constraint read_constraint(const Json& value, const std::string& at, std::size_t
         if (zone) {
             const std::string zone_at = json::member_where(at, "zone");
             const std::string name = json::get_string(*zone, ctx, zone_at);
-            for (Zone z : {Zone::Intimate, Zone::Personal, Zone::Social, Zone::Public})
+            for (Zone z : {Zone::intimate, Zone::personal, Zone::social, Zone::public_})
                 if (name == to_string(z)) c.zone = z;
             if (!c.zone)
                 ctx.fail(zone_at, "unknown zone '" + name + "' (expected intimate, personal, social or public)");
@@ -134,19 +134,19 @@ Constraint read_constraint(const Json& value, const std::string& at, std::size_t
         }
     } else if (type == "view") {
         json::reject_unknown(value, {"type", "from", "to", "min_dot"}, ctx, at);
-        c.type = Constraint::Type::View;
+        c.type = Constraint::Type::view;
         c.a = read_role(value, "from", roles, ctx, at);
         c.b = read_role(value, "to", roles, ctx, at);
         c.min_dot = json::get_finite(json::require(value, "min_dot", ctx, at), ctx, json::member_where(at, "min_dot"));
     } else if (type == "mutual_view") {
         json::reject_unknown(value, {"type", "a", "b", "max_dot"}, ctx, at);
-        c.type = Constraint::Type::MutualView;
+        c.type = Constraint::Type::mutual_view;
         c.a = read_role(value, "a", roles, ctx, at);
         c.b = read_role(value, "b", roles, ctx, at);
         c.max_dot = json::get_finite(json::require(value, "max_dot", ctx, at), ctx, json::member_where(at, "max_dot"));
     } else if (type == "state") {
         json::reject_unknown(value, {"type", "role", "requires"}, ctx, at);
-        c.type = Constraint::Type::State;
+        c.type = Constraint::Type::state;
         c.a = read_role(value, "role", roles, ctx, at);
         json::require(value, "requires", ctx, at);
         c.requires_state = read_state(value, "requires", ctx, at);
@@ -204,7 +204,7 @@ Json constraint_json(const Constraint& c) {
     Json out = Json::object();
     out["type"] = to_string(c.type);
     switch (c.type) {
-    case Constraint::Type::Distance:
+    case Constraint::Type::distance:
         out["a"] = c.a;
         out["b"] = c.b;
         if (c.zone)
@@ -212,17 +212,17 @@ Json constraint_json(const Constraint& c) {
         else if (c.max_distance)
             out["max"] = *c.max_distance;
         break;
-    case Constraint::Type::View:
+    case Constraint::Type::view:
         out["from"] = c.a;
         out["to"] = c.b;
         out["min_dot"] = c.min_dot;
         break;
-    case Constraint::Type::MutualView:
+    case Constraint::Type::mutual_view:
         out["a"] = c.a;
         out["b"] = c.b;
         out["max_dot"] = c.max_dot;
         break;
-    case Constraint::Type::State:
+    case Constraint::Type::state:
         out["role"] = c.a;
         out["requires"] = state_json(c.requires_state);
         break;

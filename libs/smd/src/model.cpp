@@ -57,29 +57,29 @@ const TrackActions* ActionList::find(const std::string& id) const noexcept {
 
 const char* to_string(Zone zone) noexcept {
     switch (zone) {
-    case Zone::Intimate: return "intimate";
-    case Zone::Personal: return "personal";
-    case Zone::Social: return "social";
-    case Zone::Public: return "public";
+    case Zone::intimate: return "intimate";
+    case Zone::personal: return "personal";
+    case Zone::social: return "social";
+    case Zone::public_: return "public";
     }
     return "?";
 }
 
 const char* to_string(Constraint::Type type) noexcept {
     switch (type) {
-    case Constraint::Type::Distance: return "distance";
-    case Constraint::Type::View: return "view";
-    case Constraint::Type::MutualView: return "mutual_view";
-    case Constraint::Type::State: return "state";
+    case Constraint::Type::distance: return "distance";
+    case Constraint::Type::view: return "view";
+    case Constraint::Type::mutual_view: return "mutual_view";
+    case Constraint::Type::state: return "state";
     }
     return "?";
 }
 
 const char* to_string(MatchKind kind) noexcept {
     switch (kind) {
-    case MatchKind::Exact: return "exact";
-    case MatchKind::Approximate: return "approximate";
-    case MatchKind::Unknown: return "unknown";
+    case MatchKind::exact: return "exact";
+    case MatchKind::approximate: return "approximate";
+    case MatchKind::unknown: return "unknown";
     }
     return "?";
 }

@@ -59,7 +59,7 @@ struct Record {
 void read_vector(json::Reader& reader, std::string_view key, double* out, std::size_t n, const char* shape) {
     const std::string where = json::member_where("", key);
     const std::size_t at = reader.offset();
-    if (reader.peek() != json::Kind::Array)
+    if (reader.peek() != json::Kind::array)
         reader.fail("expected an array of " + std::to_string(n) + " numbers " + shape, where);
     const json::Reader::RowResult row = reader.number_row(out, n);
     if (row.bad_entry) {
@@ -74,7 +74,7 @@ void read_vector(json::Reader& reader, std::string_view key, double* out, std::s
 
 Record read_record(json::Reader& reader, std::string& track_buffer) {
     Record record;
-    reader.expect(json::Kind::Object, "record");
+    reader.expect(json::Kind::object, "record");
     const std::size_t start = reader.offset();
     reader.begin_object();
     bool has_track = false;
@@ -86,11 +86,11 @@ Record read_record(json::Reader& reader, std::string& track_buffer) {
     std::string_view key;
     while (reader.next_member(key)) {
         if (key == "track") {
-            reader.expect(json::Kind::String, "member 'track'");
+            reader.expect(json::Kind::string, "member 'track'");
             track_buffer.assign(reader.string());
             has_track = true;
         } else if (key == "t") {
-            reader.expect(json::Kind::Number, "member 't'");
+            reader.expect(json::Kind::number, "member 't'");
             record.sample.t = reader.number();
             has_t = true;
         } else if (key == "p") {

@@ -196,7 +196,7 @@ std::string report_text(const ActionList& list) {
         out += "track '" + t.id + "': " + std::to_string(t.actions.size()) + " segment(s)\n";
         for (const ActionSegment& s : t.actions) {
             out += "  " + fixed(s.t0) + "–" + fixed(s.t1) + " s  " + s.action + " (" + to_string(s.match);
-            if (s.match == MatchKind::Approximate) out += ", distance " + fixed(s.distance);
+            if (s.match == MatchKind::approximate) out += ", distance " + fixed(s.distance);
             out += ")\n";
         }
     }

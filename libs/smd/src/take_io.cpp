@@ -43,7 +43,7 @@ double units_per_metre(std::string_view unit, const json::Reader& reader, std::s
 }
 
 std::string read_string(json::Reader& reader, const std::string& where) {
-    reader.expect(json::Kind::String, where);
+    reader.expect(json::Kind::string, where);
     return std::string(reader.string());
 }
 
@@ -76,7 +76,7 @@ void read_row(json::Reader& reader, std::vector<Sample>& samples, std::size_t i,
               RowShapes& shapes) {
     double row[8] = {};
     const std::size_t row_start = reader.offset();
-    if (reader.peek() != json::Kind::Array)
+    if (reader.peek() != json::Kind::array)
         reader.fail(std::string("expected a row of numbers [t, x, y, z, qw, qx, qy, qz], got no array"),
                     name + ", sample " + std::to_string(i));
     const json::Reader::RowResult read = reader.number_row(row, 8);
@@ -192,7 +192,7 @@ private:
 
 void read_samples(json::Reader& reader, Track& track, const std::string& name, RowShapes& shapes,
                   std::optional<RowSpeculation>& speculation) {
-    reader.expect(json::Kind::Array, json::member_where(name, "samples"));
+    reader.expect(json::Kind::array, json::member_where(name, "samples"));
     const std::size_t array_start = reader.offset();
     reader.begin_array();
     for (std::size_t i = 0; reader.next_element(); ++i) {
@@ -219,7 +219,7 @@ void read_samples(json::Reader& reader, Track& track, const std::string& name, R
 
 Track read_track(json::Reader& reader, std::size_t index, std::optional<RowSpeculation>& speculation) {
     const std::string at = json::indexed("tracks", index);
-    reader.expect(json::Kind::Object, at);
+    reader.expect(json::Kind::object, at);
     const std::size_t track_start = reader.offset();
     reader.begin_object();
     Track track;
@@ -276,7 +276,7 @@ std::uint64_t internal::rows_read_ahead() noexcept { return g_rows_read_ahead.lo
 Take parse_take(std::string_view text, const std::string& source, const ValidateOptions& options) {
     json::Reader reader(text, source, {}, json::Limits{json::kMaxDepth});
     std::optional<RowSpeculation> speculation; // a second thread for a large take's rows
-    if (reader.peek() != json::Kind::Object)
+    if (reader.peek() != json::Kind::object)
         reader.fail("expected a JSON object with \"format\": \"" + std::string(kTakeFormat) + "\", got " +
                         json::kind_name(reader.peek()),
                     "");
@@ -300,7 +300,7 @@ Take parse_take(std::string_view text, const std::string& source, const Validate
             }
             has_format = true;
         } else if (key == "rate_hz") {
-            reader.expect(json::Kind::Number, "member 'rate_hz'");
+            reader.expect(json::Kind::number, "member 'rate_hz'");
             take.rate_hz = reader.number();
             has_rate = true;
         } else if (key == "units") {
@@ -309,7 +309,7 @@ Take parse_take(std::string_view text, const std::string& source, const Validate
         } else if (key == "device") {
             take.device = read_string(reader, "member 'device'");
         } else if (key == "tracks") {
-            reader.expect(json::Kind::Array, "member 'tracks'");
+            reader.expect(json::Kind::array, "member 'tracks'");
             reader.begin_array();
             has_tracks = true;
             for (std::size_t i = 0; reader.next_element(); ++i)

@@ -11,7 +11,7 @@
 
 namespace smd {
 
-enum class MatchKind { Exact, Approximate, Unknown };
+enum class MatchKind { exact, approximate, unknown };
 
 struct ActionSegment {
     std::string action;
@@ -19,7 +19,7 @@ struct ActionSegment {
     std::size_t last = 0;
     double t0 = 0.0;         // seconds
     double t1 = 0.0;
-    MatchKind match = MatchKind::Exact;
+    MatchKind match = MatchKind::exact;
     double distance = 0.0;   // edit cost of an approximate match (weighted edits, ParseCosts)
     std::optional<Effort> effort;  // absent = neutral
     std::string tokens;            // the motion tokens it covered, space-separated ("" = not recorded)

@@ -18,7 +18,7 @@
 
 namespace smd {
 
-enum class Format { Take, Stream, Library, Actions, Unknown };
+enum class Format { take, stream, library, actions, unknown };
 
 const char* to_string(Format format) noexcept;
 

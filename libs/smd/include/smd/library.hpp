@@ -38,17 +38,17 @@ inline constexpr std::size_t kMaxTemplates = 64;         // per action
 inline constexpr std::size_t kMaxTemplatePoints = 1024;  // per template
 
 // Hall's proxemic zones (§6.3.1): thresholds are multiples of r_i + r_j (1, 2, 4, 8).
-enum class Zone { Intimate, Personal, Social, Public };
+enum class Zone { intimate, personal, social, public_ };
 
 // One interaction constraint (§6.3). Indices refer to the interaction's roles.
 struct Constraint {
     enum class Type {
-        Distance,    // D(a, b, zone) or D(a, b, max_distance metres)
-        View,        // V(from, to, γ): dot(P_to − P_from, F_from) ≥ min_dot
-        MutualView,  // MV(a, b, β): dot(F_a, F_b) ≤ max_dot
-        State        // §6.3.3: role `a` must have the boolean state variables in `requires`
+        distance,    // D(a, b, zone) or D(a, b, max_distance metres)
+        view,        // V(from, to, γ): dot(P_to − P_from, F_from) ≥ min_dot
+        mutual_view, // MV(a, b, β): dot(F_a, F_b) ≤ max_dot
+        state        // §6.3.3: role `a` must have the boolean state variables in `requires`
     };
-    Type type = Type::Distance;
+    Type type = Type::distance;
     int a = 0;                              // Distance, MutualView, State; View: from
     int b = 1;                              // Distance, MutualView; View: to
     std::optional<Zone> zone;               // Distance: zone, or

@@ -1,6 +1,6 @@
 #pragma once
 // The Matcher (thesis §4.2.3): turns a track's token stream into action segments, by the global
-// parse (MatchMode::Global, the default) or the thesis's Algorithm 1 (MatchMode::Greedy, whose rules
+// parse (MatchMode::global, the default) or the thesis's Algorithm 1 (MatchMode::greedy, whose rules
 // are on Matcher below). Decisions: docs/decisions.md#423-action-matching
 //
 // The Matcher is a streaming state machine (DESIGN §6.3): push() one TokenEvent at a time,
@@ -31,7 +31,7 @@ class GlobalParser;
 //    below), by a Viterbi search with a bounded lag; see ParseCosts.
 //  - Greedy: the thesis's Algorithm 1, longest exact match first, approximate matching of the gaps
 //    (the rules documented on Matcher). Kept for comparison and for libraries tuned to it.
-enum class MatchMode { Global, Greedy };
+enum class MatchMode { global, greedy };
 
 // The costs of the global parse, in edits (one edit = one unit-cost Levenshtein operation). A track's
 // token stream is read as runs (maximal repeats of one token: a stroke); the parse chooses segments
@@ -87,9 +87,9 @@ struct ParseCosts {
 };
 
 struct MatcherParams {
-    MatchMode mode = MatchMode::Global;
+    MatchMode mode = MatchMode::global;
     ParseCosts costs;
-    // The rest is MatchMode::Greedy's, except idle_action, which both modes use.
+    // The rest is MatchMode::greedy's, except idle_action, which both modes use.
     // Largest edit distance (insertions, deletions, substitutions of tokens) of an approximate
     // match, the thesis's leven_threshold = 2. With 0 only run collapsing is forgiven ("T_Z T_Z T_X_Z"
     // for "T_Z T_X_Z"); a negative value disables approximate matching.
@@ -164,7 +164,7 @@ public:
 private:
     struct Impl;
     std::unique_ptr<Impl> m_impl;
-    std::unique_ptr<detail::GlobalParser> m_parser; // MatchMode::Global
+    std::unique_ptr<detail::GlobalParser> m_parser; // MatchMode::global
 };
 
 // Batch form: a Matcher fed every event, then finished.

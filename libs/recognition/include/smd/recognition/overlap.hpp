@@ -21,13 +21,13 @@
 namespace smd::recognition {
 
 struct Finding {
-    enum Kind {
-        Intersect, // a non-empty word accepted by both a and b, neither language inside the other
-        Subset,    // L(a) ⊂ L(b) (proper; non-empty words)
-        Equal,     // L(a) = L(b) (non-empty words)
-        Prefix     // a non-empty word of a is a proper prefix of a word of b (longest match picks b)
+    enum class Kind {
+        intersect, // a non-empty word accepted by both a and b, neither language inside the other
+        subset,    // L(a) ⊂ L(b) (proper; non-empty words)
+        equal,     // L(a) = L(b) (non-empty words)
+        prefix     // a non-empty word of a is a proper prefix of a word of b (longest match picks b)
     };
-    Kind kind = Intersect;
+    Kind kind = Kind::intersect;
     std::string a, b;             // action names, or "Interaction/role k" (k 0-based, as in constraints)
     std::vector<Token> witness;   // a shortest such word (smallest by token id among those)
     std::vector<Token> continuation; // Prefix only: a shortest non-empty v with witness·v in L(b)

@@ -20,7 +20,7 @@ inline constexpr int kDirectionCount = 26;
 inline constexpr int kTokenCount = 2 * kDirectionCount + 1;
 inline constexpr Token kStill = static_cast<Token>(2 * kDirectionCount);
 
-enum class TokenKind { Translation, Rotation, Still };
+enum class TokenKind { translation, rotation, still };
 
 // Axis signs (each −1, 0 or +1, not all 0) → token. Throws std::invalid_argument for (0, 0, 0).
 Token make_token(TokenKind kind, int sx, int sy, int sz);

@@ -37,18 +37,18 @@ J build(Reader& reader) {
     std::vector<J*> open; // containers not yet closed, innermost last
     auto read_into = [&](J& slot) {
         switch (reader.peek()) {
-        case Kind::Object:
+        case Kind::object:
             reader.begin_object();
             slot = J::object();
             open.push_back(&slot);
             break;
-        case Kind::Array:
+        case Kind::array:
             reader.begin_array();
             slot = J::array();
             open.push_back(&slot);
             break;
-        case Kind::String: slot = std::string(reader.string()); break;
-        case Kind::Number: {
+        case Kind::string: slot = std::string(reader.string()); break;
+        case Kind::number: {
             const NumberToken token = reader.number_token();
             if (token.integral && token.is_uint64)
                 slot = token.uint64;
@@ -58,8 +58,8 @@ J build(Reader& reader) {
                 slot = token.value;
             break;
         }
-        case Kind::Bool: slot = reader.boolean(); break;
-        case Kind::Null:
+        case Kind::boolean: slot = reader.boolean(); break;
+        case Kind::null:
             reader.null();
             slot = nullptr;
             break;
@@ -126,8 +126,8 @@ BasicDocument<J> parse_located_as(std::string_view text, const std::string& sour
     // (an earlier value of a repeated key of another kind): that one is skipped.
     auto visit = [&](J* node) {
         const Kind kind = reader.peek();
-        const bool object = kind == Kind::Object;
-        const bool array = kind == Kind::Array;
+        const bool object = kind == Kind::object;
+        const bool array = kind == Kind::array;
         if (node != nullptr && ((object && !node->is_object()) || (array && !node->is_array()))) node = nullptr;
         if (node == &document.root)
             document.offsets.root = reader.offset();

@@ -34,7 +34,7 @@ struct Limits {
 // Throws Error{source} when `text`, to be built as a tree, exceeds limits.max_document_bytes.
 void check_document_size(std::string_view text, const std::string& source, const Limits& limits);
 
-enum class Kind { Null, Bool, Number, String, Array, Object };
+enum class Kind { null, boolean, number, string, array, object };
 
 const char* kind_name(Kind kind) noexcept; // "null", "a boolean", "a number", ...
 
