@@ -3,6 +3,7 @@
 // and outside the footprint, planes, translation invariance, and read_ground on hand-made glTF files
 // (tests/data/ground: scene.gltf has a translated quad with a rotated and scaled child strip, a fan
 // placed by a matrix, a LINES primitive and a node outside the scene) and on a real character.
+#include <smd/animation/gltf.hpp>
 #include <smd/animation/ground.hpp>
 #include <smd/error.hpp>
 
@@ -12,6 +13,7 @@
 #include <glm/geometric.hpp>
 
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -432,6 +434,52 @@ TEST_CASE("read_ground names the file on bad input", "[ground]") {
         CHECK_THAT(error_of(cut.string()), Catch::Contains("smd_test_ground_cut.glb") && Catch::Contains("truncated"));
         std::filesystem::remove(cut);
     }
+}
+
+// read_ground loads through the character reader's loader (gltf_load.cpp): the same container and
+// JSON checks, the same resource policy, the same messages — including the two refusals the
+// readers once worded differently (a "glT" start that is not the GLB magic; tinygltf's blank error
+// lines, now left out by both).
+TEST_CASE("read_ground and read_gltf share one loader", "[ground]") {
+    const std::string dir = smd::test::scratch_dir("ground_loader");
+    const auto write = [&](const std::string& name, const std::string& bytes) {
+        std::ofstream(dir + "/" + name, std::ios::binary) << bytes;
+        return dir + "/" + name;
+    };
+    const auto gltf_error = [](const std::string& path) { return smd::test::error_of([&] { (void)read_gltf(path); }); };
+    const std::string asset = R"("asset": {"version": "2.0"})";
+    const std::string glb_json = "{" + asset + "}  "; // 4-aligned
+    std::string glb("glTF\x02\0\0\0", 8);
+    const auto le32 = [](std::uint32_t v) { return std::string(reinterpret_cast<const char*>(&v), 4); };
+    glb += le32(std::uint32_t(12 + 8 + glb_json.size())) + le32(std::uint32_t(glb_json.size())) + "JSON" + glb_json +
+           "tail"; // 4 bytes more than the header declares
+    const std::vector<std::string> same = {
+        write("empty.gltf", ""),
+        write("syntax.gltf", "{" + asset + ",, }"),
+        write("old.gltf", R"({"asset": {"version": "1.0"}})"),
+        write("draco.gltf", "{" + asset + R"(, "extensionsRequired": ["KHR_draco_mesh_compression"]})"),
+        write("escape.gltf", "{" + asset + R"(, "buffers": [{"uri": "../x.bin", "byteLength": 4}]})"),
+        write("absent.gltf", "{" + asset + R"(, "buffers": [{"uri": "absent.bin", "byteLength": 4}]})"),
+        write("stride.gltf", "{" + asset + R"(, "buffers": [{"uri": "data:application/octet-stream;base64,AAAAAAAAAAA=",
+            "byteLength": 8}], "bufferViews": [{"buffer": 0, "byteLength": 8, "byteStride": 2}]})"),
+        write("trailing.glb", glb),
+    };
+    for (const std::string& path : same) {
+        INFO(path);
+        const std::string message = error_of(path);
+        CHECK_THAT(message, Catch::Contains(path));
+        CHECK(message == gltf_error(path));
+    }
+    CHECK_THAT(error_of(dir + "/absent.gltf"), Catch::EndsWith("cannot load glTF: File not found : absent.bin"));
+    CHECK_THAT(error_of(dir + "/trailing.glb"), Catch::Contains("GLB header") && Catch::Contains("(trailing data)"));
+
+    const std::string magic = write("magic.gltf", "glTx{" + asset + "}");
+    CHECK_THAT(gltf_error(magic), Catch::Contains("GLB header: truncated or corrupt GLB magic"));
+    CHECK(error_of(magic) == gltf_error(magic));
+    const std::string blank =
+        write("blank.gltf", "{" + asset + R"(, "buffers": [{"uri": "a\n\nb.bin", "byteLength": 4}]})");
+    CHECK_THAT(gltf_error(blank), Catch::EndsWith("File not found : a; b.bin"));
+    CHECK(error_of(blank) == gltf_error(blank));
 }
 
 TEST_CASE("read_ground reads a real character", "[ground]") {

@@ -1,9 +1,9 @@
 #pragma once
-// Private to the glTF reader and writer: tinygltf (always included through here, so every
-// translation unit sees the same configuration macros), the document's parsed form and the
-// bounds-checked accessor reader both sides use.
+// Private to the glTF reader, the ground reader and the writer: tinygltf (always included through
+// here, so every translation unit sees the same configuration macros), the document's parsed form,
+// the bounds-checked accessor reader (gltf_accessors.cpp) and the wording of their messages.
 
-// No image decoding or encoding: images are carried as their encoded bytes (see gltf_read.cpp), so
+// No image decoding or encoding: images are carried as their encoded bytes (see gltf_load.cpp), so
 // neither stb_image nor stb_image_write is needed.
 #define TINYGLTF_NO_STB_IMAGE
 #define TINYGLTF_NO_STB_IMAGE_WRITE
@@ -13,9 +13,7 @@
 #include <smd/error.hpp>
 
 #include <cstddef>
-#include <cstdint>
 #include <string>
-#include <string_view>
 #include <vector>
 
 namespace smd::animation {
@@ -55,20 +53,29 @@ void check_accessor(const tinygltf::Model& model, int accessor, const std::strin
 std::size_t component_size(int component_type);
 std::size_t component_count(int type);
 
-[[noreturn]] void fail(const std::string& file, const std::string& where, const std::string& message);
+[[noreturn]] inline void fail(const std::string& file, const std::string& where, const std::string& message) {
+    throw Error(Location{file, {}, {}, where}, message);
+}
 
-// JSON syntax (line and column), asset version and required extensions, before tinygltf sees it.
-void precheck_json(std::string_view text, const std::string& file, const std::string& where);
+inline std::string in_quotes(const std::string& name) { return "'" + name + "'"; }
 
-// File access for tinygltf: external URIs only inside `base_dir` ("" = none; tinygltf would also try
-// the working directory), never writing, and at most kMaxResourceBytes of them for one asset (the
-// buffers and images a character needs are a few to a few hundred MB; images stay encoded).
-inline constexpr std::uint64_t kMaxResourceBytes = std::uint64_t{1} << 30;
-struct FsContext {
-    std::string base_dir;
-    std::uint64_t read_bytes = 0; // of external resources so far
-};
-tinygltf::FsCallbacks file_callbacks(FsContext& context);
+// "node 3" or "node 3 ('Hips')": how messages name a node of the file.
+inline std::string node_label(const tinygltf::Model& model, std::size_t n) {
+    const std::string& name = model.nodes[n].name;
+    return "node " + std::to_string(n) + (name.empty() ? "" : " (" + in_quotes(name) + ")");
+}
+
+// The morph targets of a node's mesh (its first primitive's; glTF requires all to have as many),
+// 0 for a node without a mesh.
+inline std::size_t morph_targets(const tinygltf::Model& model, const tinygltf::Node& node) {
+    if (node.mesh < 0 || model.meshes[std::size_t(node.mesh)].primitives.empty()) return 0;
+    return model.meshes[std::size_t(node.mesh)].primitives.front().targets.size();
+}
+
+template <class T>
+bool valid_index(int index, const std::vector<T>& items) {
+    return index >= 0 && std::size_t(index) < items.size();
+}
 
 } // namespace gltf
 } // namespace smd::animation

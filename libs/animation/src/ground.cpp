@@ -1,9 +1,11 @@
-// The ground of trajectory transfer (thesis §5.2, "Projecting the curve segment"): every point of an
-// action curve is cast along gravity onto the ground mesh with the ray–triangle test of Möller &
-// Trumbore (1997, "Fast, minimum storage ray-triangle intersection"), keeping the closest hit. The
-// thesis tests all triangles; a bounding volume hierarchy (binned surface-area heuristic, Wald 2007
-// "On fast construction of SAH-based bounding volume hierarchies") gives the same closest hit in
-// logarithmic time. read_ground collects a glTF scene's triangles in world space.
+// intersect, Ground, height_field and read_ground (ground.hpp): the ground of trajectory transfer
+// (thesis §5.2, "Projecting the curve segment"), onto which every point of an action curve is cast
+// along gravity with the ray–triangle test of Möller & Trumbore (1997, "Fast, minimum storage
+// ray-triangle intersection"), keeping the closest hit. The thesis tests all triangles; a bounding
+// volume hierarchy (binned surface-area heuristic, Wald 2007 "On fast construction of SAH-based
+// bounding volume hierarchies") gives the same closest hit in logarithmic time. read_ground loads a
+// glTF file through the character reader's loader (gltf::load_file, gltf_load.cpp) and collects its
+// scene's triangles in world space.
 //
 // Decisions:
 //  - Barycentrics are accepted within 1e-9 outside [0, 1] (and u + v ≤ 1 + 1e-9): a ray through a
@@ -23,10 +25,7 @@
 //    the common case); morph targets are ignored. Both with a warning.
 #include <smd/animation/ground.hpp>
 
-#include "gltf_internal.hpp"
-
-#include <smd/io.hpp>
-
+#include "gltf_load.hpp"
 
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
@@ -36,7 +35,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <filesystem>
 #include <limits>
 #include <utility>
 
@@ -462,64 +460,21 @@ Ground height_field(std::size_t n, double x0, double x1, double z0, double z1,
 namespace {
 
 using gltf::fail;
-
-std::string one_line(std::string text) {
-    while (!text.empty() && (text.back() == '\n' || text.back() == '\r' || text.back() == ' '))
-        text.pop_back();
-    std::string out;
-    for (char c : text)
-        if (c == '\n')
-            out += "; ";
-        else if (c != '\r')
-            out += c;
-    return out;
-}
-
-// Images are not needed for a ground: accepted undecoded.
-bool skip_image(tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int, void*) {
-    return true;
-}
-
-bool finite(const std::vector<double>& v) {
-    return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
-}
-
-std::string node_label(const tinygltf::Model& model, std::size_t n) {
-    const std::string& name = model.nodes[n].name;
-    return "node " + std::to_string(n) + (name.empty() ? "" : " ('" + name + "')");
-}
+using gltf::node_label;
 
 std::string mesh_label(const tinygltf::Model& model, std::size_t m) {
     const std::string& name = model.meshes[m].name;
     return "mesh " + std::to_string(m) + (name.empty() ? "" : " ('" + name + "')");
 }
 
+// A node's local matrix: its own, or translation × rotation × scale of the parts it gives.
 glm::dmat4 local_matrix(const tinygltf::Node& node, const std::string& file, const std::string& where) {
-    if (!node.matrix.empty()) {
-        if (node.matrix.size() != 16 || !finite(node.matrix)) fail(file, where, "matrix must be 16 finite numbers");
-        glm::dmat4 m(1.0);
-        for (int c = 0; c < 4; ++c)
-            for (int r = 0; r < 4; ++r)
-                m[c][r] = node.matrix[std::size_t(c) * 4 + std::size_t(r)];
-        return m;
-    }
+    const gltf::NodeTransform local = gltf::node_transform(node, file, where);
+    if (local.matrix) return *local.matrix;
     glm::dmat4 m(1.0);
-    if (!node.translation.empty()) {
-        if (node.translation.size() != 3 || !finite(node.translation))
-            fail(file, where, "translation must be 3 finite numbers");
-        m = glm::translate(m, glm::dvec3(node.translation[0], node.translation[1], node.translation[2]));
-    }
-    if (!node.rotation.empty()) {
-        if (node.rotation.size() != 4 || !finite(node.rotation)) fail(file, where, "rotation must be 4 finite numbers");
-        const glm::dquat q(node.rotation[3], node.rotation[0], node.rotation[1], node.rotation[2]);
-        const double len = glm::length(q);
-        if (!(len > 1e-6)) fail(file, where, "rotation is not a unit quaternion");
-        m = m * glm::mat4_cast(q / len);
-    }
-    if (!node.scale.empty()) {
-        if (node.scale.size() != 3 || !finite(node.scale)) fail(file, where, "scale must be 3 finite numbers");
-        m = glm::scale(m, glm::dvec3(node.scale[0], node.scale[1], node.scale[2]));
-    }
+    if (local.translation) m = glm::translate(m, *local.translation);
+    if (local.rotation) m = m * glm::mat4_cast(*local.rotation);
+    if (local.scale) m = glm::scale(m, *local.scale);
     return m;
 }
 
@@ -535,20 +490,6 @@ struct GroundReader {
 
     void warn(const std::string& where, const std::string& message) {
         warnings.push_back(format_location(Location{file, {}, {}, where}) + ": " + message);
-    }
-
-    void check_views() const {
-        for (std::size_t i = 0; i < model.bufferViews.size(); ++i) {
-            const tinygltf::BufferView& bv = model.bufferViews[i];
-            const std::string where = "buffer view " + std::to_string(i);
-            if (bv.buffer < 0 || std::size_t(bv.buffer) >= model.buffers.size())
-                fail(file, where, "buffer " + std::to_string(bv.buffer) + " does not exist");
-            const std::size_t size = model.buffers[std::size_t(bv.buffer)].data.size();
-            if (bv.byteOffset > size || bv.byteLength > size - bv.byteOffset)
-                fail(file, where,
-                     "bytes " + std::to_string(bv.byteOffset) + ".." + std::to_string(bv.byteOffset + bv.byteLength) +
-                         " are outside buffer " + std::to_string(bv.buffer) + " (" + std::to_string(size) + " bytes)");
-        }
     }
 
     const std::vector<Triangle>& mesh_triangles(std::size_t m) {
@@ -630,7 +571,7 @@ struct GroundReader {
     }
 
     std::vector<Triangle> collect() {
-        check_views();
+        gltf::check_buffer_views(model, file, false);
         local.assign(model.meshes.size(), std::nullopt);
         std::vector<int> roots;
         int scene = model.defaultScene;
@@ -688,45 +629,12 @@ struct GroundReader {
 } // namespace
 
 GroundFile read_ground(const std::string& path) {
-    const std::string bytes = read_text(path);
-    if (bytes.empty()) fail(path, "", "empty file");
-    if (bytes.size() > std::numeric_limits<unsigned int>::max()) fail(path, "", "too large for a glTF file");
-    const bool binary = bytes.size() >= 4 && std::string_view(bytes).substr(0, 4) == "glTF";
-    gltf::precheck_json(binary ? glb_json_chunk(bytes, path) : std::string_view(bytes), path,
-                        binary ? "JSON chunk" : "");
-    const std::filesystem::path folder = std::filesystem::path(path).parent_path();
-    gltf::FsContext context{folder.empty() ? std::string(".") : folder.string()};
-
-    tinygltf::Model model;
-    tinygltf::TinyGLTF loader;
-    loader.SetFsCallbacks(gltf::file_callbacks(context));
-    loader.SetImageLoader(&skip_image, nullptr);
-    std::string err, warn;
-    bool ok = false;
-    try {
-        const auto* data = reinterpret_cast<const unsigned char*>(bytes.data());
-        ok = binary ? loader.LoadBinaryFromMemory(&model, &err, &warn, data, unsigned(bytes.size()), context.base_dir)
-                    : loader.LoadASCIIFromString(&model, &err, &warn, bytes.data(), unsigned(bytes.size()),
-                                                 context.base_dir);
-    } catch (const std::exception& e) {
-        fail(path, "", std::string("cannot load glTF: ") + e.what());
-    }
-    // A skin without inverseBindMatrices does not matter for a ground (tinygltf calls it an error).
-    std::string kept;
-    std::size_t start = 0;
-    while (start < err.size()) {
-        std::size_t end = err.find('\n', start);
-        if (end == std::string::npos) end = err.size();
-        const std::string line = err.substr(start, end - start);
-        if (line.find("'inverseBindMatrices' property is missing") == std::string::npos && !line.empty())
-            kept += line + "\n";
-        start = end + 1;
-    }
-    if (!ok || !kept.empty())
-        fail(path, "", "cannot load glTF: " + one_line(kept.empty() ? std::string("unknown error") : kept));
-
+    gltf::LoadOptions options;
+    options.keep_images = false;
+    gltf::Loaded loaded = gltf::load_file(path, options);
+    const tinygltf::Model& model = loaded.model;
     GroundFile result;
-    if (!warn.empty()) result.warnings.push_back(path + ": " + one_line(warn));
+    result.warnings = std::move(loaded.warnings);
     GroundReader reader{path, model, result.warnings, {}, 0, {}, 0};
     std::vector<Triangle> triangles = reader.collect();
     if (triangles.empty())

@@ -1,12 +1,14 @@
 #pragma once
-// glTF 2.0 input and output (DESIGN §4 "Output glTF"). Reading turns every skin (or group of skins
-// sharing joints) of a .glb / .gltf into a character: a Skeleton and one RawClip per animation that
-// moves it. The source document stays attached to the character, opaque, so that its meshes,
-// materials, textures, skins and morph targets go unchanged into the files we write. Writing puts
-// one or more characters — read ones, or generated skeletons with SkinnedMesh bodies — into one
-// .glb with their animations sampled uniformly, plus optional debugging polylines.
+// glTF 2.0 input and output (docs/formats.md#transferred-scene--glb-written-by-smd-transfer).
+// Reading turns every skin (or group of skins sharing joints) of a .glb / .gltf into a character: a
+// Skeleton and one RawClip per animation that moves it. The source document stays attached to the
+// character, opaque, so that its meshes, materials, textures, skins and morph targets go unchanged
+// into the files we write. Writing puts one or more characters — read ones, or generated skeletons
+// with SkinnedMesh bodies — into one .glb with their animations sampled uniformly, plus optional
+// debugging polylines.
 //
-// Contracts worth knowing (details in gltf_read.cpp / gltf_write.cpp):
+// Contracts worth knowing (docs/decisions.md#gltf; details in src/gltf_load.cpp,
+// gltf_characters.cpp and gltf_write.cpp):
 //  - a skin without inverseBindMatrices is an error unless GltfReadOptions says otherwise;
 //  - files whose extensionsRequired name an extension we cannot carry (KHR_draco_mesh_compression,
 //    EXT_meshopt_compression, ...) are rejected naming the file and the extension;
@@ -152,7 +154,7 @@ struct GltfOutput {
     // With several characters an animation named "scene" plays every character's first animation
     // together (it reuses their samplers' data); this is its extras ("" for none).
     std::string scene_extras_json;
-    // Write "scene" with a single character too (a sequence file always has one, DESIGN §4).
+    // Write "scene" with a single character too (a sequence file always has one, docs/formats.md).
     bool always_scene = false;
     std::string generator = "smd";
 };
