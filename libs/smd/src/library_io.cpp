@@ -122,7 +122,7 @@ Constraint read_constraint(const Json& value, const std::string& at, std::size_t
         if (zone) {
             const std::string zone_at = json::member_where(at, "zone");
             const std::string name = json::get_string(*zone, ctx, zone_at);
-            for (Zone z : {Zone::intimate, Zone::personal, Zone::social, Zone::public_})
+            for (Zone z : {Zone::intimate, Zone::personal, Zone::social, Zone::public_zone})
                 if (name == to_string(z)) c.zone = z;
             if (!c.zone)
                 ctx.fail(zone_at, "unknown zone '" + name + "' (expected intimate, personal, social or public)");

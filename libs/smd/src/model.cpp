@@ -60,7 +60,7 @@ const char* to_string(Zone zone) noexcept {
     case Zone::intimate: return "intimate";
     case Zone::personal: return "personal";
     case Zone::social: return "social";
-    case Zone::public_: return "public";
+    case Zone::public_zone: return "public";
     }
     return "?";
 }

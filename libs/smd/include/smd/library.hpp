@@ -38,7 +38,7 @@ inline constexpr std::size_t kMaxTemplates = 64;         // per action
 inline constexpr std::size_t kMaxTemplatePoints = 1024;  // per template
 
 // Hall's proxemic zones (§6.3.1): thresholds are multiples of r_i + r_j (1, 2, 4, 8).
-enum class Zone { intimate, personal, social, public_ };
+enum class Zone { intimate, personal, social, public_zone }; // Hall's four ("public" is a keyword)
 
 // One interaction constraint (§6.3). Indices refer to the interaction's roles.
 struct Constraint {
