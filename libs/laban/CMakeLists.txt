@@ -3,4 +3,8 @@
 # smd-laban/1 and smd-hmm/1 files. Thesis §4.3–4.4.
 # smd::internal: the one JSON reading layer (model files, smd-hmm/1, sequence data, dataset
 # manifests), never installed; nlohmann_json builds what the writers write.
-smd_add_library(laban PUBLIC smd::smd PRIVATE $<BUILD_INTERFACE:smd::internal> nlohmann_json::nlohmann_json)
+# Eigen (header only): the full-covariance HMM's linear algebra, in hmm.cpp alone; no public header
+# includes it, so it is a build-time dependency only and the exported package does not name it.
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+smd_add_library(laban PUBLIC smd::smd
+  PRIVATE $<BUILD_INTERFACE:smd::internal> $<BUILD_INTERFACE:Eigen3::Eigen> nlohmann_json::nlohmann_json)

@@ -1,7 +1,9 @@
 // Gaussian HMM (hmm.hpp, hmm_io.hpp): the thesis's worked example (§4.4.2, SMD1–SMD3, Fig. 4.21),
 // forward and Viterbi against brute force over every state path, Baum–Welch properties (the
 // log-likelihood never decreases, structural zeros and the variance floor hold), recovery of known
-// parameters, the scaled E-step against the log-space one, bad input, and the smd-hmm/1 format.
+// parameters, the scaled E-step against the log-space one, bad input (full covariances that are not
+// symmetric positive definite among it), the M-step of a degenerate full covariance, topology_of, and
+// the smd-hmm/1 format.
 
 #include <smd/error.hpp>
 #include <smd/laban/hmm.hpp>
@@ -430,6 +432,8 @@ TEST_CASE("Baum–Welch never decreases the log-likelihood and keeps zeros, floo
             for (std::size_t i = 0; i < n; ++i)
                 for (std::size_t j = 0; j < n; ++j)
                     if (j != i && j != i + 1) CHECK(r.model.trans[i * n + j] == 0.0);
+        CHECK(topology_of(init) == (left_right ? Topology::left_right : Topology::ergodic));
+        CHECK(topology_of(r.model) == topology_of(init));
         for (std::size_t i = 0; i < n; ++i)
             for (std::size_t k = 0; k < d; ++k) {
                 const double v =
@@ -504,6 +508,65 @@ TEST_CASE("bad HMM input is reported with its place", "[hmm]") {
     bad = m;
     bad.vars[1] = 0.0;
     CHECK_THAT(error_of([&] { bad.validate(); }), Catch::Contains("vars[1][0]"));
+}
+
+TEST_CASE("full covariances must be symmetric positive definite, and a degenerate M-step keeps the variances",
+          "[hmm]") {
+    GaussianHmm m;
+    m.states = 1;
+    m.dimension = 2;
+    m.covariance = Covariance::full;
+    m.start = {1.0};
+    m.trans = {1.0};
+    m.means = {0.0, 0.0};
+    m.vars = {2.0, 0.5, 0.5, 1.0};
+    CHECK_NOTHROW(m.validate());
+    GaussianHmm bad = m;
+    bad.vars[1] = 0.25;
+    CHECK_THAT(error_of([&] { bad.validate(); }),
+               Catch::Contains("covariances[0]") && Catch::Contains("not a finite symmetric matrix"));
+    bad.vars = {1.0, 2.0, 2.0, 1.0}; // eigenvalues 3 and −1
+    CHECK_THAT(error_of([&] { bad.validate(); }),
+               Catch::Contains("covariances[0]") && Catch::Contains("not positive definite"));
+    std::vector<double> out(1);
+    CHECK_THAT(error_of([&] {
+                   log_emissions(bad, Sequence{1, 2, {0.0, 0.0}}, out);
+               }),
+               Catch::Contains("state 0") && Catch::Contains("not positive definite"));
+
+    // Statistics whose covariance is [[1, 1], [1, 1]] (two features that always move together):
+    // singular, so the new state keeps only its variances.
+    Statistics st;
+    st.states = 1;
+    st.dimension = 2;
+    st.covariance = Covariance::full;
+    st.start = {1.0};
+    st.trans = {1.0};
+    st.occupancy = {4.0};
+    st.shift = {1.0, -1.0};
+    st.sum = {0.0, 0.0};
+    st.sum_square = {4.0, 4.0, 4.0, 4.0};
+    const GaussianHmm next = m_step(m, st, 1e-6);
+    CHECK(next.means == std::vector<double>{1.0, -1.0});
+    CHECK(next.vars == std::vector<double>{1.0, 0.0, 0.0, 1.0});
+    st.sum_square = {8.0, 2.0, 2.0, 4.0};
+    CHECK(m_step(m, st, 1e-6).vars == std::vector<double>{2.0, 0.5, 0.5, 1.0});
+}
+
+TEST_CASE("topology_of tells a left-to-right model by its zeros", "[hmm]") {
+    GaussianHmm m;
+    m.states = 3;
+    m.start = {1.0, 0.0, 0.0};
+    m.trans = {0.5, 0.5, 0.0, 0.0, 0.5, 0.5, 0.0, 0.0, 1.0};
+    CHECK(topology_of(m) == Topology::left_right);
+    m.start = {0.9, 0.1, 0.0};
+    CHECK(topology_of(m) == Topology::ergodic);
+    m.start = {1.0, 0.0, 0.0};
+    m.trans[2] = 0.1; // 0 → 2 skips a state
+    CHECK(topology_of(m) == Topology::ergodic);
+    m.trans[2] = 0.0;
+    m.trans[3] = 0.1; // 1 → 0 goes back
+    CHECK(topology_of(m) == Topology::ergodic);
 }
 
 TEST_CASE("smd-hmm/1 and HMM data round-trip and name the bad member", "[hmm]") {

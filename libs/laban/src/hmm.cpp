@@ -18,6 +18,11 @@
 // curves whose states separate sharply) the entry is recomputed with its own maximum, otherwise it
 // would be −inf and γ = exp(α + β − log P) would blow up. Exponentials of arguments below the
 // smallest subnormal are 0 without calling exp (glibc's underflow path is slow).
+//
+// Full covariances go through Eigen, over the flat buffers of GaussianHmm and Statistics: LLT for the
+// Cholesky factors (positive definiteness, log det Σ), one triangular solve per state over all of a
+// sequence's frames for the emissions, and one product Δ W Δᵀ per state and sequence for the second
+// moments. The diagonal path (the classifiers', timed by bench_hmm) is plain loops.
 
 #include <smd/laban/hmm.hpp>
 
@@ -27,9 +32,13 @@
 
 #include "hmm_detail.hpp"
 
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <sstream>
 #include <string>
 
@@ -47,40 +56,48 @@ inline double exp_or_zero(double x) { return x < -745.2 ? 0.0 : std::exp(x); }
 using detail::fail;
 using detail::num;
 
-// Lower Cholesky factor of a D × D symmetric matrix in place; false when not positive definite.
-bool cholesky(std::vector<double>& a, std::size_t d) {
-    for (std::size_t j = 0; j < d; ++j) {
-        double s = a[j * d + j];
-        for (std::size_t k = 0; k < j; ++k)
-            s -= a[j * d + k] * a[j * d + k];
-        if (!(s > 0.0) || !std::isfinite(s)) return false;
-        const double l = std::sqrt(s);
-        a[j * d + j] = l;
-        for (std::size_t i = j + 1; i < d; ++i) {
-            double t = a[i * d + j];
-            for (std::size_t k = 0; k < j; ++k)
-                t -= a[i * d + k] * a[j * d + k];
-            a[i * d + j] = t / l;
-        }
-        for (std::size_t k = j + 1; k < d; ++k)
-            a[j * d + k] = 0.0;
-    }
-    return true;
+// Views of the flat buffers: a state's D × D covariance or second-moment sums (row-major, as
+// GaussianHmm and Statistics store them), a D-vector, and a sequence as D × T (frame t is column t).
+using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+using MatrixView = Eigen::Map<RowMatrix>;
+using ConstMatrixView = Eigen::Map<const RowMatrix>;
+using VectorView = Eigen::Map<Eigen::VectorXd>;
+using ConstVectorView = Eigen::Map<const Eigen::VectorXd>;
+using FramesView = Eigen::Map<const Eigen::MatrixXd>;
+using Cholesky = Eigen::LLT<Eigen::MatrixXd>;
+
+ConstMatrixView matrix_view(const double* a, std::size_t d) {
+    return {a, static_cast<Eigen::Index>(d), static_cast<Eigen::Index>(d)};
+}
+MatrixView matrix_view(double* a, std::size_t d) {
+    return {a, static_cast<Eigen::Index>(d), static_cast<Eigen::Index>(d)};
+}
+ConstVectorView vector_view(const double* v, std::size_t d) { return {v, static_cast<Eigen::Index>(d)}; }
+VectorView vector_view(double* v, std::size_t d) { return {v, static_cast<Eigen::Index>(d)}; }
+FramesView frames_of(const Sequence& s) {
+    return {s.values.data(), static_cast<Eigen::Index>(s.dimension), static_cast<Eigen::Index>(s.frames)};
+}
+
+// The Cholesky factorisation A = L Lᵀ of a symmetric matrix (its lower triangle is read); nothing
+// when A is not positive definite: a pivot is not positive, or not finite.
+std::optional<Cholesky> cholesky(const Eigen::Ref<const RowMatrix>& a) {
+    Cholesky llt(a);
+    if (llt.info() != Eigen::Success || !llt.matrixLLT().diagonal().allFinite()) return std::nullopt;
+    return llt;
 }
 
 // Per-state constants of the emission densities, computed once per model.
 struct EmissionCache {
     std::size_t states = 0, dimension = 0;
     Covariance covariance = Covariance::diag;
-    std::vector<double> means;     // N × D
-    std::vector<double> inv_var;   // N × D (diag)
-    std::vector<double> chol;      // N × D × D lower factors (full)
-    std::vector<double> constant;  // N: −½ (D log 2π + log det Σ)
-    mutable std::vector<double> z; // D scratch (full)
+    std::vector<double> means;            // N × D
+    std::vector<double> inv_var;          // N × D (diag)
+    std::vector<Cholesky> factors;        // N (full)
+    std::vector<double> constant;         // N: −½ (D log 2π + log det Σ)
+    mutable std::vector<double> whitened; // D × T scratch (full)
 
     explicit EmissionCache(const GaussianHmm& m)
-        : states(m.states), dimension(m.dimension), covariance(m.covariance), means(m.means), constant(m.states),
-          z(m.dimension) {
+        : states(m.states), dimension(m.dimension), covariance(m.covariance), means(m.means), constant(m.states) {
         const std::size_t n = m.states, d = m.dimension;
         if (covariance == Covariance::diag) {
             inv_var.resize(n * d);
@@ -93,49 +110,82 @@ struct EmissionCache {
                 constant[i] = -0.5 * (static_cast<double>(d) * log_two_pi + log_det);
             }
         } else {
-            chol = m.vars;
+            factors.reserve(n);
             for (std::size_t i = 0; i < n; ++i) {
-                std::vector<double> a(chol.begin() + static_cast<std::ptrdiff_t>(i * d * d),
-                                      chol.begin() + static_cast<std::ptrdiff_t>((i + 1) * d * d));
-                if (!cholesky(a, d)) fail("state " + std::to_string(i), "covariance is not positive definite");
-                std::copy(a.begin(), a.end(), chol.begin() + static_cast<std::ptrdiff_t>(i * d * d));
-                double log_det = 0.0;
-                for (std::size_t k = 0; k < d; ++k)
-                    log_det += 2.0 * std::log(a[k * d + k]);
+                std::optional<Cholesky> llt = cholesky(matrix_view(m.vars.data() + i * d * d, d));
+                if (!llt) fail("state " + std::to_string(i), "covariance is not positive definite");
+                // log det Σ = 2 Σ_k log L_kk.
+                const double log_det = 2.0 * llt->matrixLLT().diagonal().array().log().sum();
                 constant[i] = -0.5 * (static_cast<double>(d) * log_two_pi + log_det);
+                factors.push_back(std::move(*llt));
             }
         }
     }
 
+    // Scratch for sequences of up to `frames` frames, so that evaluate does not allocate for them.
+    void reserve(std::size_t frames) const {
+        if (covariance == Covariance::full && whitened.size() < dimension * frames) whitened.resize(dimension * frames);
+    }
+
     // out[t * N + i] for t in [0, T).
     void evaluate(const Sequence& s, double* out) const {
+        if (covariance == Covariance::full) {
+            evaluate_full(s, out);
+            return;
+        }
         const std::size_t n = states, d = dimension;
         for (std::size_t t = 0; t < s.frames; ++t) {
             const double* x = s.frame(t);
             for (std::size_t i = 0; i < n; ++i) {
                 const double* mu = means.data() + i * d;
+                const double* iv = inv_var.data() + i * d;
                 double q = 0.0;
-                if (covariance == Covariance::diag) {
-                    const double* iv = inv_var.data() + i * d;
-                    for (std::size_t k = 0; k < d; ++k) {
-                        const double e = x[k] - mu[k];
-                        q += e * e * iv[k];
-                    }
-                } else {
-                    const double* l = chol.data() + i * d * d;
-                    for (std::size_t r = 0; r < d; ++r) {
-                        double v = x[r] - mu[r];
-                        for (std::size_t c = 0; c < r; ++c)
-                            v -= l[r * d + c] * z[c];
-                        z[r] = v / l[r * d + r];
-                        q += z[r] * z[r];
-                    }
+                for (std::size_t k = 0; k < d; ++k) {
+                    const double e = x[k] - mu[k];
+                    q += e * e * iv[k];
                 }
                 out[t * n + i] = constant[i] - 0.5 * q;
             }
         }
     }
+
+    // (x − μ)ᵀ Σ⁻¹ (x − μ) = ‖z‖² with L z = x − μ: one triangular solve per state over all the
+    // sequence's frames. Out of line, like add_second_moments and for its reason.
+    [[gnu::noinline]] void evaluate_full(const Sequence& s, double* out) const {
+        const std::size_t n = states, d = dimension;
+        reserve(s.frames);
+        Eigen::Map<Eigen::MatrixXd> z(whitened.data(), static_cast<Eigen::Index>(d),
+                                      static_cast<Eigen::Index>(s.frames));
+        for (std::size_t i = 0; i < n; ++i) {
+            z = frames_of(s).colwise() - vector_view(means.data() + i * d, d);
+            factors[i].matrixL().solveInPlace(z);
+            for (std::size_t t = 0; t < s.frames; ++t)
+                out[t * n + i] = constant[i] - 0.5 * z.col(static_cast<Eigen::Index>(t)).squaredNorm();
+        }
+    }
 };
+
+// Σ_t γ_t(i) (x_t − shift_i)(x_t − shift_i)ᵀ = Δ W Δᵀ (Δ: D × T deviations, W = diag(γ_t(i)), a frame
+// with γ_t(i) ≤ 0 weighing 0) added into each state's D × D sums, one product per state. gamma is
+// T × N; deviation and weighted hold D × T, weight T. Out of line: inlined into e_step_with, Eigen's
+// products take the compiler's inlining budget for it, the scaled recursions are no longer inlined
+// there, and the diagonal iteration (bench_hmm) is 3–7 % slower.
+[[gnu::noinline]] void add_second_moments(const Sequence& seq, const double* gamma, Statistics& st, double* deviation,
+                                          double* weighted, double* weight) {
+    const std::size_t n = st.states, d = st.dimension, frames = seq.frames;
+    const auto rows = static_cast<Eigen::Index>(d), cols = static_cast<Eigen::Index>(frames);
+    Eigen::Map<Eigen::MatrixXd> dev(deviation, rows, cols), wdev(weighted, rows, cols);
+    const ConstVectorView w(weight, cols);
+    for (std::size_t i = 0; i < n; ++i) {
+        for (std::size_t t = 0; t < frames; ++t) {
+            const double g = gamma[t * n + i];
+            weight[t] = g > 0.0 ? g : 0.0;
+        }
+        dev = frames_of(seq).colwise() - vector_view(st.shift.data() + i * d, d);
+        wdev = dev * w.asDiagonal();
+        matrix_view(st.sum_square.data() + i * d * d, d).noalias() += wdev * dev.transpose();
+    }
+}
 
 // Transitions as probabilities plus, per destination, the list of predecessors with a_ij > 0.
 struct Lattice {
@@ -447,15 +497,22 @@ void GaussianHmm::validate() const {
                      "is not a positive variance (" + num(vars[k]) + ")");
     } else {
         for (std::size_t i = 0; i < n; ++i) {
-            std::vector<double> a(vars.begin() + static_cast<std::ptrdiff_t>(i * d * d),
-                                  vars.begin() + static_cast<std::ptrdiff_t>((i + 1) * d * d));
-            for (std::size_t r = 0; r < d; ++r)
-                for (std::size_t c = 0; c < d; ++c)
-                    if (!std::isfinite(a[r * d + c]) || a[r * d + c] != a[c * d + r])
-                        fail("covariances[" + std::to_string(i) + "]", "is not a finite symmetric matrix");
-            if (!cholesky(a, d)) fail("covariances[" + std::to_string(i) + "]", "is not positive definite");
+            const ConstMatrixView a = matrix_view(vars.data() + i * d * d, d);
+            if (!a.allFinite() || a != a.transpose())
+                fail("covariances[" + std::to_string(i) + "]", "is not a finite symmetric matrix");
+            if (!cholesky(a)) fail("covariances[" + std::to_string(i) + "]", "is not positive definite");
         }
     }
+}
+
+Topology topology_of(const GaussianHmm& model) {
+    const std::size_t n = model.states;
+    for (std::size_t i = 0; i < n; ++i) {
+        if (i > 0 && model.start[i] != 0.0) return Topology::ergodic;
+        for (std::size_t j = 0; j < n; ++j)
+            if (j != i && j != i + 1 && model.trans[i * n + j] != 0.0) return Topology::ergodic;
+    }
+    return Topology::left_right;
 }
 
 namespace {
@@ -546,22 +603,19 @@ GaussianHmm estimate_from_labels(const std::vector<Sequence>& data, const std::v
 
     // Second pass: centred (co)variances, per state and of all data (for empty states).
     std::vector<double> all_var(per_state, 0.0);
+    Eigen::VectorXd e(d), g(d); // x − the state's mean, x − the mean of all data
     for (std::size_t s = 0; s < data.size(); ++s) {
         const Sequence& q = data[s];
         for (std::size_t t = 0; t < q.frames; ++t) {
             const std::size_t a = labels[s][t];
-            const double* x = q.frame(t);
-            for (std::size_t r = 0; r < d; ++r) {
-                const double er = x[r] - m.means[a * d + r], gr = x[r] - all_mean[r];
-                if (!full) {
-                    m.vars[a * d + r] += er * er;
-                    all_var[r] += gr * gr;
-                } else {
-                    for (std::size_t c = 0; c < d; ++c) {
-                        m.vars[a * d * d + r * d + c] += er * (x[c] - m.means[a * d + c]);
-                        all_var[r * d + c] += gr * (x[c] - all_mean[c]);
-                    }
-                }
+            e = vector_view(q.frame(t), d) - vector_view(m.means.data() + a * d, d);
+            g = vector_view(q.frame(t), d) - vector_view(all_mean.data(), d);
+            if (!full) {
+                vector_view(m.vars.data() + a * d, d) += e.cwiseAbs2();
+                vector_view(all_var.data(), d) += g.cwiseAbs2();
+            } else {
+                matrix_view(m.vars.data() + a * d * d, d).noalias() += e * e.transpose();
+                matrix_view(all_var.data(), d).noalias() += g * g.transpose();
             }
         }
     }
@@ -705,9 +759,14 @@ Statistics detail::e_step_with(const GaussianHmm& model, const std::vector<Seque
     std::size_t max_frames = 0;
     for (const Sequence& q : data)
         max_frames = std::max(max_frames, q.frames);
-    // Buffers sized once for the longest sequence; nothing below allocates or throws.
+    // Buffers sized once for the longest sequence; nothing below allocates or throws (but Eigen's
+    // products, for full covariances, when D is so large that their blocks outgrow its stack limit).
+    emission.reserve(max_frames);
     std::vector<double> b(max_frames * n), alpha(b.size()), beta(b.size()), scale(max_frames), v(n), q(n), diff(d),
         xi(n * n);
+    // Full covariances: a state's deviations x_t − shift_i (D × T), the same weighted by γ_t(i), and
+    // the weights.
+    std::vector<double> deviation(full ? d * max_frames : 0), weighted(deviation.size()), weight(full ? max_frames : 0);
 
     for (const Sequence& seq : data) {
         const std::size_t frames = seq.frames;
@@ -749,19 +808,14 @@ Statistics detail::e_step_with(const GaussianHmm& model, const std::vector<Seque
                     diff[k] = x[k] - mu[k];
                     s1[k] += g * diff[k];
                 }
-                double* s2 = st.sum_square.data() + i * per_state;
                 if (!full) {
+                    double* s2 = st.sum_square.data() + i * d;
                     for (std::size_t k = 0; k < d; ++k)
                         s2[k] += g * diff[k] * diff[k];
-                } else {
-                    for (std::size_t r = 0; r < d; ++r) {
-                        const double gr = g * diff[r];
-                        for (std::size_t c = 0; c < d; ++c)
-                            s2[r * d + c] += gr * diff[c];
-                    }
                 }
             }
         }
+        if (full) add_second_moments(seq, alpha.data(), st, deviation.data(), weighted.data(), weight.data());
     }
     return st;
 }
@@ -804,20 +858,17 @@ GaussianHmm m_step(const GaussianHmm& model, const Statistics& st, double min_va
                 m.vars[i * d + k] = std::max(v, min_var);
             }
         } else {
-            double* c = m.vars.data() + i * per_state;
-            for (std::size_t r = 0; r < d; ++r)
-                for (std::size_t q = 0; q < d; ++q)
-                    c[r * d + q] = st.sum_square[i * per_state + r * d + q] / occ - mean_shift[r] * mean_shift[q];
-            for (std::size_t r = 0; r < d; ++r)
-                for (std::size_t q = r + 1; q < d; ++q)
-                    c[r * d + q] = c[q * d + r] = 0.5 * (c[r * d + q] + c[q * d + r]);
-            for (std::size_t r = 0; r < d; ++r)
-                c[r * d + r] = std::max(c[r * d + r], min_var);
-            std::vector<double> a(c, c + per_state);
-            if (!cholesky(a, d)) // a degenerate state: keep only the (floored) variances
-                for (std::size_t r = 0; r < d; ++r)
-                    for (std::size_t q = 0; q < d; ++q)
-                        if (r != q) c[r * d + q] = 0.0;
+            // Σ = S₂ / occ − m mᵀ (m the mean's shift), made exactly symmetric, its variances floored.
+            MatrixView c = matrix_view(m.vars.data() + i * per_state, d);
+            const ConstVectorView shift(mean_shift.data(), static_cast<Eigen::Index>(d));
+            c = matrix_view(st.sum_square.data() + i * per_state, d) / occ - shift * shift.transpose();
+            c = (0.5 * (c + c.transpose())).eval();
+            for (Eigen::Index r = 0; r < c.rows(); ++r)
+                c(r, r) = std::max(c(r, r), min_var);
+            if (!cholesky(c)) { // a degenerate state: keep only the (floored) variances
+                const Eigen::VectorXd variances = c.diagonal();
+                c = variances.asDiagonal();
+            }
         }
     }
     return m;

@@ -41,6 +41,10 @@ struct GaussianHmm {
     void validate() const;
 };
 
+// The topology a model's parameters have: left_right when only state 0 has a start probability and
+// every transition goes i → i or i → i + 1, ergodic otherwise.
+Topology topology_of(const GaussianHmm& model);
+
 struct HmmParams {
     Covariance covariance = Covariance::diag;
     double min_var = 1e-6; // variance floor (diagonal terms of full covariances)
