@@ -1,0 +1,57 @@
+// smd-laban classify: the Effort of every action segment of an action list, written into the list
+// (§5.5), by a Laban model (the bundled one by default).
+#include "commands.hpp"
+#include "tool_support.hpp"
+
+#include <smd/io.hpp>
+#include <smd/laban/model.hpp>
+
+#include <iostream>
+#include <memory>
+
+namespace smd::laban_tool {
+
+namespace {
+
+using namespace smd::laban;
+
+struct ClassifyCommand {
+    std::string model, take, actions, output = "-";
+    bool keep = false, quiet = false, space = false;
+};
+
+int classify_take(const ClassifyCommand& o) {
+    const std::string model_path = o.model.empty() ? smd::tools::bundled_data("laban/default.laban.json") : o.model;
+    const LabanModel model = read_laban_model(model_path);
+    const smd::Take take = smd::read_any_take(o.take);
+    smd::ActionList actions = smd::read_actions(o.actions);
+    smd::laban::ClassifyOptions options;
+    options.overwrite = !o.keep;
+    options.space = o.space;
+    const ClassifyReport report = smd::tools::within_file(
+        smd::display_name(o.actions), [&] { return classify_actions(model, take, actions, options); });
+    smd::write_actions(actions, o.output);
+    if (!o.quiet)
+        std::cerr << "smd-laban: " << report.classified << " segments classified, " << report.skipped
+                  << " left as they were (Idle, unknown, or already with an effort)\n";
+    return smd::tools::kExitOk;
+}
+
+} // namespace
+
+Subcommand add_classify(CLI::App& app) {
+    auto o = std::make_shared<ClassifyCommand>();
+    CLI::App* cmd = app.add_subcommand("classify", "write the Effort of every action segment into an action list");
+    cmd->add_option("TAKE", o->take, "take or stream the action list was recognized from")->required();
+    cmd->add_option("--actions", o->actions, "action list (smd-recognize's output); - reads stdin")->required();
+    cmd->add_option("--model", o->model, "Laban model (default: the bundled data/laban/default.laban.json)");
+    cmd->add_flag("--keep", o->keep, "keep efforts already in the list");
+    cmd->add_flag("--space", o->space,
+                  "also write Space (left out by default: §4.4.3, drawing an action Direct or Indirect "
+                  "changes its tokens)");
+    cmd->add_option("-o,--output", o->output, "action list to write; - is standard output")->capture_default_str();
+    cmd->add_flag("-q,--quiet", o->quiet, "no summary on stderr");
+    return {cmd, [o] { return classify_take(*o); }};
+}
+
+} // namespace smd::laban_tool
