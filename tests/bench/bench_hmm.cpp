@@ -84,7 +84,7 @@ const std::vector<Gesture>& gestures() {
         std::vector<Gesture> out;
         for (const Drive& drive : all_drives())
             for (std::uint64_t k = 0; k < 3; ++k)
-                out.push_back(render_gesture(performer, GestureShape::Circle, to_effort(drive), 10 * k + 1));
+                out.push_back(render_gesture(performer, GestureShape::circle, to_effort(drive), 10 * k + 1));
         return out;
     }();
     return g;

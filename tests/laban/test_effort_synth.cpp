@@ -88,7 +88,7 @@ using smd::test::effort;
 
 std::vector<GestureShape> all_shapes() {
     std::vector<GestureShape> shapes(pattern_shapes().begin(), pattern_shapes().end());
-    shapes.push_back(GestureShape::Free);
+    shapes.push_back(GestureShape::free);
     return shapes;
 }
 
@@ -152,8 +152,8 @@ TEST_CASE("effort synth: a gesture is still, moves, is still again, with increas
         for (const smd::Sample& sample : g.track.samples)
             CHECK(std::abs(glm::length(sample.q) - 1.0) < 1e-9);
     }
-    CHECK_THROWS_AS(render_gesture(p, GestureShape::Line, {}, 1, GestureParams{0.0, 0.4, "prop"}), smd::Error);
-    CHECK_THROWS_AS(render_gesture(p, GestureShape::Line, {}, 1, GestureParams{90.0, -1.0, "prop"}), smd::Error);
+    CHECK_THROWS_AS(render_gesture(p, GestureShape::line, {}, 1, GestureParams{0.0, 0.4, "prop"}), smd::Error);
+    CHECK_THROWS_AS(render_gesture(p, GestureShape::line, {}, 1, GestureParams{90.0, -1.0, "prop"}), smd::Error);
 }
 
 TEST_CASE("effort synth: Sudden is shorter and starts with a larger jerk than Sustained", "[effort-synth]") {
@@ -230,16 +230,16 @@ TEST_CASE("effort synth: Indirect curves and twists more than Direct", "[effort-
 
 TEST_CASE("effort synth: intermediate Efforts lie between the extremes", "[effort-synth]") {
     const Performer p = make_performer(0, 1);
-    const Measures sudden = measure(render_gesture(p, GestureShape::Circle, effort(0, 1, 0), 2));
-    const Measures half = measure(render_gesture(p, GestureShape::Circle, effort(0, 0.5, 0), 2));
-    const Measures sustained = measure(render_gesture(p, GestureShape::Circle, effort(0, -1, 0), 2));
+    const Measures sudden = measure(render_gesture(p, GestureShape::circle, effort(0, 1, 0), 2));
+    const Measures half = measure(render_gesture(p, GestureShape::circle, effort(0, 0.5, 0), 2));
+    const Measures sustained = measure(render_gesture(p, GestureShape::circle, effort(0, -1, 0), 2));
     CHECK(sudden.duration < half.duration);
     CHECK(half.duration < sustained.duration);
     CHECK(sudden.initial_jerk > half.initial_jerk);
     CHECK(half.initial_jerk > sustained.initial_jerk);
-    const Measures light = measure(render_gesture(p, GestureShape::Circle, effort(0, 0, -1), 2));
-    const Measures neutral = measure(render_gesture(p, GestureShape::Circle, {}, 2));
-    const Measures strong = measure(render_gesture(p, GestureShape::Circle, effort(0, 0, 1), 2));
+    const Measures light = measure(render_gesture(p, GestureShape::circle, effort(0, 0, -1), 2));
+    const Measures neutral = measure(render_gesture(p, GestureShape::circle, {}, 2));
+    const Measures strong = measure(render_gesture(p, GestureShape::circle, effort(0, 0, 1), 2));
     CHECK(light.amplitude < neutral.amplitude);
     CHECK(neutral.amplitude < strong.amplitude);
 }
@@ -285,7 +285,7 @@ TEST_CASE("effort synth: performers differ, and the same seed gives the same dat
 
 TEST_CASE("effort synth: the rate is honoured, with jittered sample times", "[effort-synth]") {
     const Performer p = make_performer(2, 8);
-    const Gesture g = render_gesture(p, GestureShape::Wave, {}, 3, GestureParams{250.0, 0.2, "hand"});
+    const Gesture g = render_gesture(p, GestureShape::wave, {}, 3, GestureParams{250.0, 0.2, "hand"});
     CHECK(g.track.id == "hand");
     const double span = g.track.samples.back().t - g.track.samples.front().t;
     CHECK(std::abs(static_cast<double>(g.track.samples.size() - 1) / span - 250.0) < 2.0);
@@ -296,7 +296,7 @@ TEST_CASE("effort synth: the rate is honoured, with jittered sample times", "[ef
 TEST_CASE("laban dataset: manifest round trip and example loading", "[effort-synth]") {
     const std::string dir = smd::test::scratch_dir("laban_dataset_roundtrip");
     const Performer p = make_performer(0, 1);
-    const Gesture g = render_gesture(p, GestureShape::Circle, to_effort({1, -1, 1}), 3);
+    const Gesture g = render_gesture(p, GestureShape::circle, to_effort({1, -1, 1}), 3);
     std::filesystem::create_directories(dir + "/p1");
     smd::Take take;
     take.rate_hz = 90.0;
@@ -396,7 +396,7 @@ TEST_CASE("laban dataset: bad manifests and examples are located errors", "[effo
     // Loading: a missing take, a range past the end, a track that is not there.
     const std::string dir = smd::test::scratch_dir("laban_dataset_errors");
     smd::Take take;
-    take.tracks.push_back(render_gesture(make_performer(0, 1), GestureShape::Line, {}, 1).track);
+    take.tracks.push_back(render_gesture(make_performer(0, 1), GestureShape::line, {}, 1).track);
     const std::size_t n = take.tracks[0].samples.size();
     smd::write_take(take, dir + "/t.smd.json");
     const std::string manifest = dir + "/dataset.json";

@@ -24,7 +24,7 @@ const std::vector<Gesture>& gestures() {
         for (std::size_t p = 0; p < 2; ++p) {
             const Performer performer = make_performer(p, 11);
             for (const Drive& d : all_drives())
-                for (GestureShape shape : {GestureShape::Line, GestureShape::Circle})
+                for (GestureShape shape : {GestureShape::line, GestureShape::circle})
                     for (std::uint64_t k = 0; k < 2; ++k)
                         out.push_back(render_gesture(performer, shape, to_effort(d),
                                                      1000 * p + 100 * static_cast<std::uint64_t>(shape) + k));

@@ -78,25 +78,25 @@ FreeCurve free_curve(std::uint64_t seed) {
 // 0.17 m radius peaks near 1 m/s).
 double neutral_duration(GestureShape shape) {
     switch (shape) {
-    case GestureShape::Line: return 1.2;
-    case GestureShape::Arc: return 1.35;
-    case GestureShape::Circle: return 1.95;
-    case GestureShape::FigureEight: return 2.4;
-    case GestureShape::Spiral: return 2.7;
-    case GestureShape::Zigzag: return 2.1;
-    case GestureShape::Wave: return 1.95;
-    case GestureShape::Square: return 2.4;
-    case GestureShape::Triangle: return 2.1;
-    case GestureShape::Helix: return 2.7;
-    case GestureShape::Loop:
-    case GestureShape::Free: return 2.4;
+    case GestureShape::line: return 1.2;
+    case GestureShape::arc: return 1.35;
+    case GestureShape::circle: return 1.95;
+    case GestureShape::figure_eight: return 2.4;
+    case GestureShape::spiral: return 2.7;
+    case GestureShape::zigzag: return 2.1;
+    case GestureShape::wave: return 1.95;
+    case GestureShape::square: return 2.4;
+    case GestureShape::triangle: return 2.1;
+    case GestureShape::helix: return 2.7;
+    case GestureShape::loop:
+    case GestureShape::free: return 2.4;
     }
     return 2.0;
 }
 
 // The motion's path in the drawing frame: shape × size × amplitude plus the Indirect detours.
 struct Path {
-    GestureShape shape = GestureShape::Line;
+    GestureShape shape = GestureShape::line;
     FreeCurve free;
     double scale = 1.0;                  // m per unit of the shape
     double deviation = 0.0;              // detour amplitude, units of the shape
@@ -107,7 +107,7 @@ struct Path {
     std::array<double, 3> detour_phases{};
 
     ShapePoint base(double p) const {
-        if (shape != GestureShape::Free) return shape_point(shape, p);
+        if (shape != GestureShape::free) return shape_point(shape, p);
         return {bspline(free.points, p), bspline(free.turns, p)};
     }
     // The detours coil around the path (a helix about its tangent: curvature and torsion both rise),
@@ -227,26 +227,26 @@ Effort to_effort(const Drive& drive) {
 
 const std::array<GestureShape, 11>& pattern_shapes() {
     static const std::array<GestureShape, 11> shapes{
-        GestureShape::Line,     GestureShape::Arc,    GestureShape::Circle, GestureShape::FigureEight,
-        GestureShape::Spiral,   GestureShape::Zigzag, GestureShape::Wave,   GestureShape::Square,
-        GestureShape::Triangle, GestureShape::Helix,  GestureShape::Loop};
+        GestureShape::line,     GestureShape::arc,    GestureShape::circle, GestureShape::figure_eight,
+        GestureShape::spiral,   GestureShape::zigzag, GestureShape::wave,   GestureShape::square,
+        GestureShape::triangle, GestureShape::helix,  GestureShape::loop};
     return shapes;
 }
 
 std::string shape_name(GestureShape shape) {
     switch (shape) {
-    case GestureShape::Line: return "line";
-    case GestureShape::Arc: return "arc";
-    case GestureShape::Circle: return "circle";
-    case GestureShape::FigureEight: return "figure-eight";
-    case GestureShape::Spiral: return "spiral";
-    case GestureShape::Zigzag: return "zigzag";
-    case GestureShape::Wave: return "wave";
-    case GestureShape::Square: return "square";
-    case GestureShape::Triangle: return "triangle";
-    case GestureShape::Helix: return "helix";
-    case GestureShape::Loop: return "loop";
-    case GestureShape::Free: return "free";
+    case GestureShape::line: return "line";
+    case GestureShape::arc: return "arc";
+    case GestureShape::circle: return "circle";
+    case GestureShape::figure_eight: return "figure-eight";
+    case GestureShape::spiral: return "spiral";
+    case GestureShape::zigzag: return "zigzag";
+    case GestureShape::wave: return "wave";
+    case GestureShape::square: return "square";
+    case GestureShape::triangle: return "triangle";
+    case GestureShape::helix: return "helix";
+    case GestureShape::loop: return "loop";
+    case GestureShape::free: return "free";
     }
     return "free";
 }
@@ -255,63 +255,63 @@ ShapePoint shape_point(GestureShape shape, double p, std::uint64_t free_seed) {
     const double a = 2.0 * kPi * p;
     ShapePoint s;
     switch (shape) {
-    case GestureShape::Line:
+    case GestureShape::line:
         s.position = {2.0 * p - 1.0, 0.1 * std::sin(kPi * p), 0.06 * std::sin(a)};
         s.rotation = {0.6 * p, 0.0, 0.0};
         break;
-    case GestureShape::Arc:
+    case GestureShape::arc:
         s.position = {-std::cos(kPi * p), std::sin(kPi * p) - 0.5, 0.2 * std::sin(a)};
         s.rotation = {0.0, 0.8 * p, 0.0};
         break;
-    case GestureShape::Circle:
+    case GestureShape::circle:
         s.position = {std::cos(a), std::sin(a), 0.15 * std::sin(2.0 * a)};
         s.rotation = {0.0, 0.0, 0.8 * p};
         break;
-    case GestureShape::FigureEight:
+    case GestureShape::figure_eight:
         s.position = {std::sin(a), 0.5 * std::sin(2.0 * a), 0.2 * std::cos(a)};
         s.rotation = {0.0, 0.0, 0.5 * std::sin(a)};
         break;
-    case GestureShape::Spiral: {
+    case GestureShape::spiral: {
         const double r = 0.2 + 0.8 * p;
         s.position = {r * std::cos(2.0 * a), r * std::sin(2.0 * a), 0.4 * p - 0.2};
         s.rotation = {0.0, 1.0 * p, 0.0};
         break;
     }
-    case GestureShape::Zigzag: {
+    case GestureShape::zigzag: {
         // Rounded triangle wave: four strokes, corners softened by the arcsine of a clipped sine.
         const double y = (2.0 / kPi) * std::asin(0.97 * std::sin(2.0 * kPi * 2.0 * p - kPi / 2.0));
         s.position = {2.0 * p - 1.0, 0.5 * y, 0.1 * std::sin(kPi * p)};
         s.rotation = {0.3 * y, 0.0, 0.0};
         break;
     }
-    case GestureShape::Wave:
+    case GestureShape::wave:
         s.position = {2.0 * p - 1.0, 0.4 * std::sin(1.5 * a), 0.15 * std::cos(a)};
         s.rotation = {0.4 * std::sin(1.5 * a), 0.0, 0.0};
         break;
-    case GestureShape::Square: {
+    case GestureShape::square: {
         // Rounded square: tanh flattens the circle's sides and keeps every derivative bounded.
         const double c = std::cos(a), sn = std::sin(a), k = 2.5;
         s.position = {std::tanh(k * c) / std::tanh(k), std::tanh(k * sn) / std::tanh(k), 0.15 * sn};
         s.rotation = {0.0, 0.0, 1.2 * p};
         break;
     }
-    case GestureShape::Triangle: {
+    case GestureShape::triangle: {
         const double r = 0.8 + 0.2 * std::cos(3.0 * a);
         s.position = {r * std::cos(a), r * std::sin(a), 0.15 * std::sin(3.0 * a + 0.5)};
         s.rotation = {0.0, 0.0, 1.0 * p};
         break;
     }
-    case GestureShape::Helix:
+    case GestureShape::helix:
         s.position = {0.6 * std::cos(2.0 * a), 2.0 * p - 1.0, 0.6 * std::sin(2.0 * a)};
         s.rotation = {0.0, 1.5 * p, 0.0};
         break;
-    case GestureShape::Loop: {
+    case GestureShape::loop: {
         const double b = 3.0 * a;
         s.position = {2.0 * p - 1.0 - 0.3 * std::sin(b), 0.3 * (1.0 - std::cos(b)), 0.1 * std::sin(a)};
         s.rotation = {0.8 * p, 0.0, 0.0};
         break;
     }
-    case GestureShape::Free: {
+    case GestureShape::free: {
         const FreeCurve c = free_curve(free_seed);
         s.position = bspline(c.points, p);
         s.rotation = bspline(c.turns, p);
@@ -352,14 +352,14 @@ Gesture render_gesture(const Performer& performer, GestureShape shape, const Eff
 
     Path path;
     path.shape = shape;
-    if (shape == GestureShape::Free) path.free = free_curve(mix(seed, 0xc0ffeeull));
+    if (shape == GestureShape::free) path.free = free_curve(mix(seed, 0xc0ffeeull));
     const double size_jitter = 1.0 + 0.08 * sym(rng);
     const double duration_jitter = 1.0 + 0.08 * sym(rng);
     const glm::dquat plane = glm::normalize(performer.plane * quat_from_rotation_vector(0.1 * u(rng) * random_unit(rng)));
     path.scale = performer.size * size_jitter * r.amplitude_scale;
     path.turn_scale = r.amplitude_scale;
     path.deviation = r.deviation;
-    if (shape == GestureShape::Helix) path.reference = {0.0, 1.0, 0.0};
+    if (shape == GestureShape::helix) path.reference = {0.0, 1.0, 0.0};
     for (std::size_t i = 0; i < 3; ++i) {
         path.detour_turns[i] = random_unit(rng);
         path.detour_cycles[i] = (i == 1 ? 5.0 : 3.0) + 2.0 * u(rng);
@@ -424,7 +424,7 @@ void for_each_effort_gesture(const EffortDatasetParams& params,
                 for (std::size_t k = 1; k <= params.repetitions; ++k)
                     render(shape, k);
             for (std::size_t k = 1; k <= params.free_curves; ++k)
-                render(GestureShape::Free, k);
+                render(GestureShape::free, k);
         }
     }
 }

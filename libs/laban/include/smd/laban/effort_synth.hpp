@@ -72,7 +72,7 @@ const std::array<Drive, 8>& all_drives();
 std::string drive_name(const Drive& drive);
 Effort to_effort(const Drive& drive);
 
-enum class GestureShape { Line, Arc, Circle, FigureEight, Spiral, Zigzag, Wave, Square, Triangle, Helix, Loop, Free };
+enum class GestureShape { line, arc, circle, figure_eight, spiral, zigzag, wave, square, triangle, helix, loop, free };
 // The 11 patterns, in the order above (Free excluded).
 const std::array<GestureShape, 11>& pattern_shapes();
 // "line", "arc", "circle", "figure-eight", "spiral", "zigzag", "wave", "square", "triangle", "helix",
@@ -113,7 +113,7 @@ struct GestureParams {
 // sample before it to the first still sample after it).
 struct Gesture {
     std::string performer;
-    GestureShape shape = GestureShape::Line;
+    GestureShape shape = GestureShape::line;
     Effort effort;
     std::size_t repetition = 1;
     Track track;

@@ -31,13 +31,12 @@ inline constexpr std::size_t kDerivativeMargin = 8;
 inline constexpr double kStillFraction = 0.05;
 inline constexpr double kStillFloorMps = 1e-3;
 
-// Table 4.3's feature sets, as bits; the HMM classifiers use a union of them.
-enum FeatureSet : unsigned {
-    kEuclidean = 1u,
-    kEquiAffine = 2u,
-    kMovingFrame = 4u,
-    kAllFeatures = 7u,
-};
+// Table 4.3's feature sets, as bits; the HMM classifiers use a union of them (an unsigned, so these
+// are constants that or together, not the enumerators of a type no value has).
+inline constexpr unsigned kEuclidean = 1u;
+inline constexpr unsigned kEquiAffine = 2u;
+inline constexpr unsigned kMovingFrame = 4u;
+inline constexpr unsigned kAllFeatures = kEuclidean | kEquiAffine | kMovingFrame;
 
 // "euclidean", "euclidean+equi-affine", "euclidean+equi-affine+moving-frame" (the thesis's three),
 // or any '+'-joined union of euclidean, equi-affine, moving-frame; "all" is all three. Throws
