@@ -2,12 +2,10 @@
 // with the speeds SMD1–SMD3), forward / backward / Viterbi in log space, Baum–Welch over many
 // sequences (Rabiner 1989, §III-C and eq. 40, 52–53) split into e_step and m_step (DESIGN §6.5).
 //
-// The E-step runs Rabiner's scaled recursions (§V-A): per frame, emissions relative to the frame's
-// likeliest and forward probabilities normalised to sum 1, so a frame and state costs one
-// exponential and a few multiply-adds. Where that scaling would lose precision (a frame whose mass
-// at that scale is below 1e-250, a backward value above 1e250: near-impossible sequences, states
-// hundreds of nats apart) the sequence is redone in log space, so the statistics are the log-space
-// ones to rounding in every case. forward_log / backward_log / log_likelihood are log space.
+// The E-step runs Rabiner's scaled recursions (§V-A: per frame, emissions relative to the frame's
+// likeliest, forward probabilities normalised to sum 1) and falls back to log space where scaling
+// would lose precision: docs/decisions.md#gaussian-hmms. forward_log / backward_log /
+// log_likelihood are log space.
 //
 // The log-space recursions are logsumexp over predecessors, factorised: with
 // m = max_i α_{t−1}(i), log Σ_i exp(α_{t−1}(i) + log a_ij) = m + log Σ_i exp(α_{t−1}(i) − m) a_ij,

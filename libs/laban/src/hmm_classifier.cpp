@@ -3,7 +3,7 @@
 // training curves by sub-sampling, per-feature standardization, one Gaussian HMM (6 left-to-right
 // states, diagonal covariances, equal-segmentation initialisation then Baum–Welch) per Drive or per
 // Element, and classification by the maximum forward log-likelihood. The readings of what the thesis
-// leaves open are in hmm_classifier.hpp.
+// leaves open: docs/decisions.md#the-drive-and-element-classifiers
 
 #include <smd/laban/hmm_classifier.hpp>
 

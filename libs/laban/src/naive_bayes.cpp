@@ -2,9 +2,9 @@
 // products of per-class normal densities (eq. 4.10, 4.12) with a uniform prior (eq. 4.11) or the
 // class frequencies, the relevance factor of Pink and Ramanathan (eq. 4.13–4.17) on min-max
 // normalised features, and the incremental training that keeps the M most relevant features with
-// the best stratified k-fold cross-validated accuracy. Variances and their smoothing follow
-// scikit-learn's GaussianNB (population variances plus var_smoothing × the largest variance of one
-// feature over all data), which the differential test compares against.
+// the best stratified k-fold cross-validated accuracy. Variances are population variances plus
+// var_smoothing × the largest variance of one feature over all data. Decisions (variance smoothing,
+// relevance): docs/decisions.md#441-naive-bayesian-classification
 //
 // Means are accumulated around the first value of each column (shifted sums): a column of equal
 // values then has exactly that mean and a variance of exactly 0, so a perfectly separating feature

@@ -2,7 +2,7 @@
 // Effort-labelled example sets for training and evaluating the Laban classifiers (thesis §4.4): a
 // manifest listing takes with their labels.
 //
-// Format smd-laban-dataset/1 (JSON):
+// Format smd-laban-dataset/1 (JSON, docs/formats.md#laban-dataset--smd-laban-dataset1):
 //   { "format": "smd-laban-dataset/1",
 //     "examples": [ { "take": "p1/circle-press-2.smd.json",
 //                     "track": "prop",
@@ -14,8 +14,8 @@
 //   track      optional: the track's id; absent = the take's only track
 //   first/last optional, both or neither: an inclusive sample range of the track (absent = all of it)
 //   space, time, weight, flow
-//              optional integers in {-1, 0, 1}, 0 or absent = not labelled (DESIGN §3 signs: Space +1
-//              Direct, Time +1 Sudden, Weight +1 Strong, Flow +1 Bound)
+//              optional integers in {-1, 0, 1}, 0 or absent = not labelled (signs:
+//              docs/decisions.md#conventions)
 //   performer, shape
 //              optional strings: provenance (who drew it, which pattern), for splits by performer
 // Unknown members are ignored. Readers throw smd::Error naming the manifest and the entry

@@ -1,12 +1,10 @@
 #pragma once
-// Effort-labelled 6-DoF gestures for training and testing the Laban classifiers (thesis §4.4.2, "Data
-// Registration": 11 predefined patterns and free-style curves, each performed in the 8 Drives by 3
-// people). No public Effort-labelled trajectory set exists, so we render one from the definitions of
-// §4.3 with the shared law of smd/effort_profile.hpp.
+// Effort-labelled 6-DoF gestures for training and testing the Laban classifiers (thesis §4.4.2,
+// "Data Registration"), rendered with the shared law of smd/effort_profile.hpp. Decisions:
+// docs/decisions.md#the-effort-generator
 //
-// The 11 patterns (Fig. 4.22's pictures are not in the text; our choice). Each is a closed-form path
-// of unit half-size, never exactly planar (a hand never draws in a perfect plane, and a planar path
-// has no equi-affine speed in 3-D: [v, v̇, v̈] = 0), with the prop turning as it goes:
+// The 11 patterns, each a closed-form path of unit half-size, never exactly planar (no hand draws in a
+// perfect plane), with the prop turning as it goes:
 //   line          a stroke along +X with a slight arch and sway; the prop rolls 0.6 rad about X
 //   arc           half a circle in the XY plane, bulging 0.2 in Z; yaws 0.8 rad
 //   circle        a full circle in XY, saddle-bent ±0.15 in Z; rolls 0.8 rad about Z
@@ -55,8 +53,7 @@
 
 namespace smd::laban {
 
-// One corner of the Effort cube (§2.1.2): each factor +1 or −1 (DESIGN §3 signs: Space +1 Direct,
-// Time +1 Sudden, Weight +1 Strong).
+// One corner of the Effort cube (§2.1.2): each factor +1 or −1 (signs: docs/decisions.md#conventions).
 struct Drive {
     int space = 1;
     int time = 1;

@@ -4,10 +4,10 @@
 // combinations, Fig. 4.24) and per State (Time × Weight, 4 classes, §4.4.3's "State classification"
 // where Space is left out).
 //
-// Labels are +1 / −1 per Factor with the signs of DESIGN §3 (Space +1 Direct, Time +1 Sudden, Weight
-// +1 Strong); 0 means unlabelled in a truth and no answer in a prediction. An example counts in a
-// matrix when its truth has every Factor the matrix needs; a prediction missing one of them lands in
-// the matrix's last column, "none", and is wrong.
+// Labels are +1 / −1 per Factor with the signs of docs/decisions.md#conventions; 0 means unlabelled in
+// a truth and no answer in a prediction. An example counts in a matrix when its truth has every Factor
+// the matrix needs; a prediction missing one of them lands in the matrix's last column, "none", and is
+// wrong.
 
 #include <array>
 #include <cstddef>

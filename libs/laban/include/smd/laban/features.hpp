@@ -1,9 +1,9 @@
 #pragma once
 // Laban Effort features of a trajectory (thesis §4.3, §4.4.1, Table 4.3): 25 per-sample signals and
 // the 50 per-segment statistics (mean and standard deviation of each signal) of the naive Bayes
-// classifier, each with a stable name.
+// classifier, each with a stable name. Decisions: docs/decisions.md#43-motion-quality-recognition
 //
-// The signals, in order (the prop frame is +X left, +Y up, +Z front, DESIGN §3):
+// The signals, in order (the prop frame is +X left, +Y up, +Z front, docs/decisions.md#conventions):
 //   euclidean    speed, accel, jerk: ‖V_e‖, ‖A_e‖, ‖J_e‖ of the world 6-vectors V_e = (v_e, ω),
 //                A_e = (v̇_e, ω̇), J_e = (v̈_e, ω̈) as §4.3 defines them (m/s and rad/s summed in one
 //                norm, as printed; a translation-only take reduces to the linear norms)
@@ -13,10 +13,8 @@
 //                (the same of the prop-frame angular velocity): v of §4.2.2 is the 6-vector (v, ω)
 // 3 + 4 + 18 = 25 signals, × {mean, std} = the 50 features of §4.4.1.
 //
-// κ and τ divide by powers of the speed, so where the prop is (nearly) still they measure its tremor,
-// thousands of times larger than on the motion, and would swamp every statistic and Gaussian they
-// enter. They are 0 where the linear speed is below kStillFraction × the segment's 90th-percentile
-// speed (at least kStillFloorMps): a still prop has no path to bend.
+// κ and τ are 0 where the linear speed is below kStillFraction × the segment's 90th-percentile speed
+// (at least kStillFloorMps): see docs/decisions.md#43-motion-quality-recognition
 #include <smd/laban/hmm.hpp>
 #include <smd/track.hpp>
 

@@ -4,24 +4,7 @@
 // the likelier of its two Elements, combined into a Drive). Both use 6 left-to-right states with
 // diagonal covariances over the per-sample signals of features.hpp (a union of Table 4.3's sets).
 //
-// Curve preparation ("each training and testing curve is re-sampled uniformly such that each curve
-// has the same point number (512 in our case)"): the signals are computed on the track at its own
-// samples (derivatives of the recorded motion, not of an interpolated one: a third derivative of a
-// linearly upsampled curve is spikes), then each signal is resampled linearly, uniformly in time, to
-// 512 frames.
-//
-// Augmentation ("sub-sampling each training curve 16 times"): variant k keeps the first and last
-// sample and each interior sample with probability keep_fraction (drawn from a generator seeded by
-// (seed, example, k), so the variants are the same on every run and platform), then resamples those
-// to 512 frames as above. The thesis's totals (56 curves → 840, 105 per Drive) are 15 per curve, not
-// 16; `variants` sets the count.
-//
-// Standardization: the signals mix units and scales (jerk in the thousands of m/s³, curvature and
-// equi-affine quantities near 1, local components near 0), so the variance floor, one number for all
-// features, would be negligible for some and dominant for others. Each feature is centred and scaled
-// by the mean and standard deviation of all training frames (all variants, all classes pooled) before
-// the HMMs see it; the same transform, stored in the classifier, is applied when classifying. A
-// feature constant over the training data keeps scale 1.
+// Decisions (curve preparation, sub-sampling, standardization): docs/decisions.md#the-drive-and-element-classifiers
 
 #include <smd/laban/dataset.hpp>
 #include <smd/laban/evaluation.hpp>
@@ -62,8 +45,9 @@ struct AugmentParams {
     std::size_t frames = kCurveFrames;
 };
 
-// The `variants` sub-sampled, resampled copies of a curve (see the header comment); `seed` and
-// `example` select the generator.
+// The `variants` sub-sampled, resampled copies of a curve: variant k keeps the first and last sample
+// and each interior sample with probability keep_fraction, drawn from a generator seeded by (seed,
+// example, k) (docs/decisions.md#the-drive-and-element-classifiers).
 std::vector<Sequence> augment(const Curve& curve, const AugmentParams& params, std::uint64_t seed,
                               std::uint64_t example = 0);
 

@@ -1,7 +1,7 @@
 #pragma once
-// Laban model files (DESIGN §4, `*.laban.json`): one trained Effort classifier of any method, with
-// its feature set and training provenance, and what the tools do with it: classify an action
-// segment, or every segment of an action list.
+// Laban model files (smd-laban/1, `*.laban.json`: docs/formats.md#laban-model--smd-laban1-labanjson):
+// one trained Effort classifier of any method, with its feature set and training provenance, and what
+// the tools do with it: classify an action segment, or every segment of an action list.
 //
 // Format smd-laban/1 (JSON):
 //   { "format": "smd-laban/1",

@@ -171,8 +171,8 @@ struct DriveNaiveBayes {
     void validate() const;
 };
 
-// Training data of the three axes: the same rows, one label per axis (−1 / +1, DESIGN §3 signs:
-// Space +1 Direct, Time +1 Sudden, Weight +1 Strong).
+// Training data of the three axes: the same rows, one label per axis (−1 / +1, signs:
+// docs/decisions.md#conventions).
 struct DriveExamples {
     std::vector<std::string> feature_names; // F
     std::vector<double> values;             // rows × F, row-major
