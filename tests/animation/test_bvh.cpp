@@ -46,7 +46,7 @@ double rotation_distance(const glm::dquat& a, const glm::dquat& b) {
 void require_same_motion(const Skeleton& sa, const Clip& a, const Skeleton& sb, const Clip& b,
                          const std::vector<BvhJointLayout>& layout_b, double tolerance) {
     REQUIRE(sa.size() == sb.size());
-    REQUIRE(a.frame_count == b.frame_count);
+    REQUIRE(a.frame_count() == b.frame_count());
     std::vector<std::size_t> map(sa.size());
     for (std::size_t j = 0; j < sa.size(); ++j) {
         const auto found = sb.find(sa.joints[j].name);
@@ -56,7 +56,7 @@ void require_same_motion(const Skeleton& sa, const Clip& a, const Skeleton& sb, 
     }
     double worst_position = 0.0, worst_rotation = 0.0;
     std::string worst_joint;
-    for (std::size_t f = 0; f < a.frame_count; ++f) {
+    for (std::size_t f = 0; f < a.frame_count(); ++f) {
         const std::vector<glm::dvec3> pa = joint_positions(sa, a.frame(f));
         const std::vector<glm::dvec3> pb = joint_positions(sb, b.frame(f));
         for (std::size_t j = 0; j < sa.size(); ++j) {
@@ -111,7 +111,7 @@ TEST_CASE("BVH: a hand-made file reads into skeleton, layout and keys", "[bvh]")
     CHECK(doc.clip.duration() == Approx(0.08));
 
     const Clip clip = to_clip(doc);
-    CHECK(clip.frame_count == 3);
+    CHECK(clip.frame_count() == 3);
     CHECK(clip.rate_hz == Approx(25.0));
     // Frame 1: root at (1, 90, 0) cm turned 90° about Y: the spine tip (0, 15, 0) cm above it stays.
     const std::vector<glm::dvec3> p = joint_positions(doc.skeleton, clip.frame(1));
@@ -216,7 +216,7 @@ TEST_CASE("BVH: the real CMU and Boxing files load with their header counts and 
         CHECK(height < 2.1);
 
         const Clip clip = to_clip(doc);
-        CHECK(clip.frame_count == e.frames);
+        CHECK(clip.frame_count() == e.frames);
         // With the file's own layout and scale, and with the default layout (names kept, End Sites
         // recognised as identity leaves).
         const BvhDocument again = round_trip(doc, clip, doc.layout);
@@ -276,13 +276,8 @@ TEST_CASE("BVH: random skeletons and channel layouts round trip to 1e-6", "[bvh]
         // Poses the layout can carry: each rotation channel its own angle (sometimes a gimbal-locked
         // ±90°), composed in channel order; position channels replace rest components.
         const double scale = std::array<double, 3>{0.01, 0.0254, 1.0}[rng() % 3];
-        Clip clip;
-        clip.name = "random";
-        clip.rate_hz = 30.0;
-        clip.joint_count = n;
-        clip.frame_count = 1 + rng() % 6;
-        clip.frames.resize(clip.frame_count * n);
-        for (std::size_t f = 0; f < clip.frame_count; ++f)
+        Clip clip("random", n, 1 + rng() % 6, 30.0);
+        for (std::size_t f = 0; f < clip.frame_count(); ++f)
             for (std::size_t j = 0; j < n; ++j) {
                 Transform t = skeleton.joints[j].rest;
                 std::size_t rotation_index = 0;
@@ -302,11 +297,11 @@ TEST_CASE("BVH: random skeletons and channel layouts round trip to 1e-6", "[bvh]
         const std::string text = format_bvh(skeleton, clip, {scale, layout});
         const BvhDocument doc = parse_bvh(text, "random.bvh", {scale});
         require_same_motion(skeleton, clip, doc.skeleton, to_clip(doc), doc.layout, 1e-6);
-        CHECK(doc.frame_count == clip.frame_count);
+        CHECK(doc.frame_count == clip.frame_count());
         CHECK(doc.frame_time == Approx(1.0 / 30.0));
 
         // Arbitrary poses with the default layout: every rotation and translation survives.
-        for (Transform& t : clip.frames) {
+        for (Transform& t : clip.frames()) {
             t.rotation = smd::test::random_rotation(rng);
             if (rng() % 2) t.translation += glm::dvec3(unit(rng), unit(rng), unit(rng));
         }
@@ -325,14 +320,12 @@ TEST_CASE("BVH: Euler extraction survives gimbal lock in every order", "[bvh]") 
     for (const std::vector<C>& order : orders)
         for (double middle : {90.0, -90.0, 89.9999999, -90.0000001, 0.0, 180.0})
             for (double first : {-170.0, 0.0, 35.0}) {
-                Clip clip;
-                clip.joint_count = 1;
-                clip.frame_count = 1;
+                Clip clip({}, 1, 1, 30.0);
                 Transform t;
                 t.rotation = axis_rotation(static_cast<int>(order[0]) % 3, first) *
                              axis_rotation(static_cast<int>(order[1]) % 3, middle) *
                              axis_rotation(static_cast<int>(order[2]) % 3, 60.0);
-                clip.frames = {t};
+                clip.at(0, 0) = t;
                 const BvhDocument doc =
                     parse_bvh(format_bvh(skeleton, clip, {1.0, {BvhJointLayout{order, false}}}), "lock.bvh", {1.0});
                 INFO("order " << to_string(order[0]) << " " << to_string(order[1]) << " " << to_string(order[2])

@@ -72,7 +72,7 @@ TEST_CASE("build_clip samples uniformly and sample() interpolates frames", "[cli
     track.rotation.values = {glm::dquat(1, 0, 0, 0), axis_angle(1.0, {0, 0, 1})};
     raw.tracks.push_back(track);
     const Clip clip = build_clip(raw, s, 30.0);
-    CHECK(clip.frame_count == 31);
+    CHECK(clip.frame_count() == 31);
     CHECK(clip.duration() == Approx(1.0));
     CHECK(clip.at(0, 1).translation == glm::dvec3(0, 1, 0));  // untracked joint keeps its rest
     std::vector<Transform> pose(2);
@@ -81,6 +81,56 @@ TEST_CASE("build_clip samples uniformly and sample() interpolates frames", "[cli
     const auto p = joint_positions(s, pose);
     CHECK(p[1].x == Approx(-std::sin(0.5)));
     CHECK(p[1].y == Approx(std::cos(0.5)));
+}
+
+TEST_CASE("a clip's shape is fixed when it is made, its frames stay editable", "[clip]") {
+    const Clip empty;
+    CHECK(empty.joint_count() == 0);
+    CHECK(empty.frame_count() == 0);
+    CHECK(empty.frames().empty());
+    CHECK(empty.duration() == 0.0);
+
+    Clip clip("walk", 3, 4, 2.0);
+    CHECK(clip.name == "walk");
+    CHECK(clip.rate_hz == 2.0);
+    CHECK(clip.joint_count() == 3);
+    CHECK(clip.frame_count() == 4);
+    REQUIRE(clip.frames().size() == 12);
+    CHECK(clip.duration() == Approx(1.5));
+    for (const Transform& t : clip.frames()) { // identity transforms
+        CHECK(t.translation == glm::dvec3(0.0));
+        CHECK(t.rotation == glm::dquat(1, 0, 0, 0));
+        CHECK(t.scale == glm::dvec3(1.0));
+    }
+    clip.at(2, 1).translation = {1, 2, 3};
+    CHECK(clip.frames()[2 * 3 + 1].translation == glm::dvec3(1, 2, 3));
+    CHECK(clip.frame(2)[1].translation == glm::dvec3(1, 2, 3));
+    CHECK(clip.frame(2).size() == 3);
+
+    // Copies are independent; release_frames hands the storage over and leaves an empty clip.
+    Clip copy = clip;
+    copy.at(0, 0).translation = {9, 9, 9};
+    CHECK(clip.at(0, 0).translation == glm::dvec3(0.0));
+    std::vector<Transform> storage = copy.release_frames();
+    CHECK(storage.size() == 12);
+    CHECK(copy.joint_count() == 0);
+    CHECK(copy.frame_count() == 0);
+    CHECK(copy.frames().empty());
+    CHECK(copy.name == "walk");
+
+    // A clip over existing storage keeps its leading values, padded with identity transforms.
+    const Clip shorter("short", 3, 2, 30.0, storage);
+    REQUIRE(shorter.frames().size() == 6);
+    CHECK(shorter.at(0, 0).translation == glm::dvec3(9, 9, 9));
+    const Clip longer("long", 3, 5, 30.0, std::move(storage));
+    REQUIRE(longer.frames().size() == 15);
+    CHECK(longer.at(2, 1).translation == glm::dvec3(1, 2, 3));
+    CHECK(longer.at(4, 2).translation == glm::dvec3(0.0));
+    CHECK(longer.at(4, 2).rotation == glm::dquat(1, 0, 0, 0));
+
+    const Clip uniform = uniform_clip("u", 2, 1.0, 30.0);
+    CHECK(uniform.frame_count() == 31);
+    CHECK(uniform.frames().size() == 62);
 }
 
 TEST_CASE("to_matrix and from_matrix are inverse on random TRS", "[transform]") {

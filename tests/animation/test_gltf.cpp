@@ -161,7 +161,7 @@ void round_trip(const std::string& path, double rate, const std::string& scratch
             REQUIRE(reread != nullptr);
             CHECK(std::abs(reread->duration() - clips[k].duration()) < 1e-6);
             CHECK(std::abs(reread->duration() - ch.clips[k].duration()) < 1e-6);
-            compare_clips(ch.clips[k], *reread, ch.skeleton, clips[k].rate_hz, clips[k].frame_count);
+            compare_clips(ch.clips[k], *reread, ch.skeleton, clips[k].rate_hz, clips[k].frame_count());
         }
         if (path.find("RobotExpressive") != std::string::npos) CHECK(report.repaired_vertices > 0);
     }
@@ -426,7 +426,7 @@ TEST_CASE("a generated skinned character writes, validates and reads back", "[gl
     CHECK(ch.clips[0].name == "bend");
     const Clip clip = bend_clip(s, "bend");
     std::vector<Transform> pose(3);
-    for (std::size_t f = 0; f < clip.frame_count; ++f) {
+    for (std::size_t f = 0; f < clip.frame_count(); ++f) {
         evaluate(ch.clips[0], ch.skeleton, double(f) / clip.rate_hz, pose);
         for (std::size_t j = 0; j < 3; ++j) {
             CHECK(near(pose[j].translation, clip.at(f, j).translation, 1e-6));
@@ -611,8 +611,8 @@ TEST_CASE("bad output is rejected before anything is written", "[gltf]") {
     const Skeleton s = chain_skeleton();
     GltfOutput output;
     output.characters.push_back(output_character("c", s, {box_mesh()}));
-    Clip clip = bend_clip(s, "bend");
-    clip.joint_count = 2;
+    const Clip bend = bend_clip(s, "bend");
+    const Clip clip(bend.name, 2, bend.frame_count(), bend.rate_hz); // the skeleton has 3 joints
     output.characters.back().animations.push_back({clip, ""});
     const std::string out = dir + "/bad.glb";
     CHECK_THAT(error_of([&] { write_glb(output, out); }),

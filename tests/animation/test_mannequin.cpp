@@ -113,12 +113,14 @@ bool is_foot_joint(std::size_t joint) {
 struct Sampled {
     Clip clip;
     std::vector<std::vector<glm::dmat4>> world; // per frame
-    double time(std::size_t f) const { return f + 1 == clip.frame_count ? clip.duration() : double(f) / clip.rate_hz; }
+    double time(std::size_t f) const {
+        return f + 1 == clip.frame_count() ? clip.duration() : double(f) / clip.rate_hz;
+    }
 };
 
 Sampled sample_clip(const KeyframeClip& kc) {
     Sampled s{build_clip(kc.raw, rig().skeleton, sample_rate), {}};
-    for (std::size_t f = 0; f < s.clip.frame_count; ++f)
+    for (std::size_t f = 0; f < s.clip.frame_count(); ++f)
         s.world.push_back(forward_kinematics(rig().skeleton, s.clip.frame(f)));
     return s;
 }
@@ -227,7 +229,7 @@ TEST_CASE("mannequin clips have ordered stages inside the clip", "[mannequin]") 
 TEST_CASE("mannequin clips keep the feet on the ground and out of it", "[mannequin]") {
     for (const KeyframeClip& c : clips()) {
         const Sampled s = sample_clip(c);
-        for (std::size_t f = 0; f < s.clip.frame_count; ++f) {
+        for (std::size_t f = 0; f < s.clip.frame_count(); ++f) {
             INFO("clip " << c.raw.name << ", t = " << s.time(f));
             CHECK(lowest_body_point(s.world[f]) >= -penetration_tolerance);
             if (!c.jumping) CHECK(lowest_foot_point(s.world[f]) <= contact_height);
@@ -243,7 +245,7 @@ TEST_CASE("jumping clips leave the ground during execution and only then", "[man
         INFO("clip " << c.raw.name);
         const Sampled s = sample_clip(c);
         bool airborne = false;
-        for (std::size_t f = 0; f < s.clip.frame_count; ++f) {
+        for (std::size_t f = 0; f < s.clip.frame_count(); ++f) {
             const double t = s.time(f);
             const bool in_air = lowest_body_point(s.world[f]) > contact_height;
             INFO("t = " << t);
@@ -271,7 +273,7 @@ TEST_CASE("flips turn the body a full circle about the X axis", "[mannequin]") {
         double turned = 0.0;
         double previous = 0.0;
         const std::size_t chest = rig().groups.chest;
-        for (std::size_t f = 0; f < s.clip.frame_count; ++f) {
+        for (std::size_t f = 0; f < s.clip.frame_count(); ++f) {
             const glm::dvec3 up = glm::dvec3(s.world[f][chest][1]);
             const double angle = std::atan2(up.z, up.y);
             if (f > 0) {
@@ -348,7 +350,7 @@ TEST_CASE("cyclic mannequin clips loop seamlessly", "[mannequin]") {
         INFO("clip " << c.raw.name);
         const Sampled s = sample_clip(c);
         const auto first = s.clip.frame(0);
-        const auto last = s.clip.frame(s.clip.frame_count - 1);
+        const auto last = s.clip.frame(s.clip.frame_count() - 1);
         for (std::size_t j = 0; j < rig().skeleton.size(); ++j) {
             INFO("joint " << joint_name(j));
             CHECK(std::abs(std::abs(glm::dot(first[j].rotation, last[j].rotation)) - 1.0) < 1e-6);
@@ -357,7 +359,7 @@ TEST_CASE("cyclic mannequin clips loop seamlessly", "[mannequin]") {
         CHECK(glm::length(shift - c.travel * c.stride_m) < 1e-6);
         // Smooth across the seam: the step into the next cycle is like the steps inside it.
         const auto second = s.clip.frame(1);
-        const auto before_last = s.clip.frame(s.clip.frame_count - 2);
+        const auto before_last = s.clip.frame(s.clip.frame_count() - 2);
         for (std::size_t j = 0; j < rig().skeleton.size(); ++j) {
             const double step_in =
                 2 * std::acos(std::min(1.0, std::abs(glm::dot(first[j].rotation, second[j].rotation))));
@@ -400,7 +402,7 @@ TEST_CASE("mannequin feet do not slide while they touch the ground", "[mannequin
                 bool touching = false;
                 glm::dvec3 anchor{0.0};
                 double anchor_t = 0.0;
-                for (std::size_t f = 0; f < s.clip.frame_count; ++f) {
+                for (std::size_t f = 0; f < s.clip.frame_count(); ++f) {
                     const glm::dvec3 x = apply(s.world[f][point.joint], point.point);
                     if (x.y > contact_height) {
                         touching = false;

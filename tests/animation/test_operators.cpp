@@ -103,9 +103,9 @@ const Stages kPunchStages{{0.2, 0.5, 0.7, 1.0, 1.3}};
 
 double rotation_range(const Clip& clip, const SkeletonPartition& p) {
     double range = 0.0;
-    for (std::size_t j = 0; j < clip.joint_count; ++j) {
+    for (std::size_t j = 0; j < clip.joint_count(); ++j) {
         if (p.classes[j] == BoneClass::secondary) continue;
-        for (std::size_t f = 0; f < clip.frame_count; ++f)
+        for (std::size_t f = 0; f < clip.frame_count(); ++f)
             range = std::max(range, glm::angle(clip.at(f, j).rotation * glm::inverse(clip.at(0, j).rotation)));
     }
     return range;
@@ -113,9 +113,9 @@ double rotation_range(const Clip& clip, const SkeletonPartition& p) {
 
 double max_pose_difference(const Clip& a, const Clip& b) {
     double d = 0.0;
-    for (std::size_t i = 0; i < a.frames.size(); ++i) {
-        d = std::max(d, glm::length(a.frames[i].translation - b.frames[i].translation));
-        d = std::max(d, 1.0 - std::abs(glm::dot(a.frames[i].rotation, b.frames[i].rotation)));
+    for (std::size_t i = 0; i < a.frames().size(); ++i) {
+        d = std::max(d, glm::length(a.frames()[i].translation - b.frames()[i].translation));
+        d = std::max(d, 1.0 - std::abs(glm::dot(a.frames()[i].rotation, b.frames()[i].rotation)));
     }
     return d;
 }
@@ -150,18 +150,18 @@ TEST_CASE("motion scale: c = 1 is the identity, c = 0 holds the start pose, cohe
         const double step = glm::angle(held.at(31, j).rotation * glm::inverse(held.at(30, j).rotation));
         const double neutral_step = glm::angle(neutral.at(31, j).rotation * glm::inverse(neutral.at(30, j).rotation));
         CHECK(step < neutral_step + 0.08);
-        CHECK(glm::angle(held.at(held.frame_count - 1, j).rotation *
-                         glm::inverse(neutral.at(neutral.frame_count - 1, j).rotation)) < 1e-9);
+        CHECK(glm::angle(held.at(held.frame_count() - 1, j).rotation *
+                         glm::inverse(neutral.at(neutral.frame_count() - 1, j).rotation)) < 1e-9);
     }
     // Partial: only spine and primary bones change.
     Clip partial = neutral;
-    motion_scale(partial, p, 0, neutral.frame_count - 1, 2.0, ScaleMode::partial);
+    motion_scale(partial, p, 0, neutral.frame_count() - 1, 2.0, ScaleMode::partial);
     const std::size_t forearm = *s.find("RightForeArm"), arm = *s.find("RightArm");
     CHECK(p.classes[forearm] == BoneClass::secondary);
-    for (std::size_t f = 0; f < neutral.frame_count; ++f)
+    for (std::size_t f = 0; f < neutral.frame_count(); ++f)
         CHECK(glm::dot(partial.at(f, forearm).rotation, neutral.at(f, forearm).rotation) == Approx(1.0).margin(1e-12));
     CHECK(rotation_range(partial, p) > 1.5 * rotation_range(neutral, p));
-    CHECK_THROWS_AS(motion_scale(partial, p, 5, neutral.frame_count, 1.0, ScaleMode::full), smd::Error);
+    CHECK_THROWS_AS(motion_scale(partial, p, 5, neutral.frame_count(), 1.0, ScaleMode::full), smd::Error);
     CHECK(glm::angle(partial.at(40, arm).rotation) > glm::angle(neutral.at(40, arm).rotation));
 }
 
@@ -176,13 +176,13 @@ TEST_CASE("contact preservation puts planted feet back on the ground after a mot
     std::size_t planted = 0;
     for (const auto& frame : contacts)
         planted += std::count(frame.begin(), frame.end(), true);
-    CHECK(planted > neutral.frame_count); // both feet stand for most of the punch
+    CHECK(planted > neutral.frame_count()); // both feet stand for most of the punch
 
     Clip scaled = neutral;
-    motion_scale(scaled, p, 0, neutral.frame_count - 1, 2.0, ScaleMode::full); // the crouch doubles: feet sink
+    motion_scale(scaled, p, 0, neutral.frame_count() - 1, 2.0, ScaleMode::full); // the crouch doubles: feet sink
     const std::size_t corrected = preserve_contacts(scaled, neutral, s, legs, contacts);
     CHECK(corrected > 0);
-    for (std::size_t f = 0; f < neutral.frame_count; ++f) {
+    for (std::size_t f = 0; f < neutral.frame_count(); ++f) {
         const auto before = joint_positions(s, neutral.frame(f));
         const auto after = joint_positions(s, scaled.frame(f));
         for (std::size_t l = 0; l < legs.size(); ++l)
@@ -215,8 +215,8 @@ TEST_CASE("stage retiming: forward and inverse agree, keep order and map the sta
     const Clip retimed = retime(neutral, r, 60.0);
     CHECK(retimed.duration() == Approx(out.end(ActionStage::transition)).margin(1e-9));
     for (std::size_t j = 0; j < s.size(); ++j) {
-        CHECK(glm::dot(retimed.at(retimed.frame_count - 1, j).rotation,
-                       neutral.at(neutral.frame_count - 1, j).rotation) == Approx(1.0).margin(1e-12));
+        CHECK(glm::dot(retimed.at(retimed.frame_count() - 1, j).rotation,
+                       neutral.at(neutral.frame_count() - 1, j).rotation) == Approx(1.0).margin(1e-12));
     }
 }
 
@@ -292,7 +292,8 @@ TEST_CASE("Laban modifiers: Strong widens and Light narrows the spine and primar
     const std::size_t arm = *s.find("RightArm");
     const auto wind_back = [&](const StylizedClip& c) {
         double most = 0.0;
-        for (std::size_t f = 0; c.clip.frame_count > 0 && double(f) / c.clip.rate_hz <= c.stages.end(ActionStage::anticipation); ++f)
+        for (std::size_t f = 0;
+             c.clip.frame_count() > 0 && double(f) / c.clip.rate_hz <= c.stages.end(ActionStage::anticipation); ++f)
             most = std::max(most, glm::angle(c.clip.at(f, arm).rotation));
         return most;
     };
@@ -326,7 +327,7 @@ TEST_CASE("Laban modifiers on the mannequin: a Sudden Punch executes faster, a S
     const auto legs = find_legs(rig.skeleton, p);
     REQUIRE(legs.size() == 2);
     double lowest = 1e9;
-    for (std::size_t f = 0; f < strong.clip.frame_count; ++f)
+    for (std::size_t f = 0; f < strong.clip.frame_count(); ++f)
         for (const FootChain& leg : legs)
             lowest = std::min(lowest, joint_positions(rig.skeleton, strong.clip.frame(f))[leg.joints[2]].y);
     CHECK(lowest > 0.08 - 0.02); // ankles at 0.08 m standing
@@ -339,8 +340,8 @@ namespace {
 StylizedClip reference_time(const Clip& clip, const SkeletonPartition& p, const Stages& stages, double time,
                             const StylizeParams& params) {
     Clip scaled = clip;
-    const auto last = static_cast<std::size_t>(
-        std::clamp(std::round(stages.end(ActionStage::anticipation) * clip.rate_hz), 0.0, double(clip.frame_count - 1)));
+    const auto last = static_cast<std::size_t>(std::clamp(
+        std::round(stages.end(ActionStage::anticipation) * clip.rate_hz), 0.0, double(clip.frame_count() - 1)));
     if (last > 0) motion_scale(scaled, p, 0, last, 1.0 / (3.0 * std::abs(time) + 1.0), ScaleMode::full);
     StageRetiming r;
     r.source = stages;
@@ -357,22 +358,22 @@ StylizedClip reference_weight(const Clip& clip, const Skeleton& s, const Skeleto
     const std::vector<FootChain> legs = params.preserve_contacts ? find_legs(s, p) : std::vector<FootChain>{};
     Clip scaled = clip;
     const double c = weight < 0.0 ? 1.0 / (1.0 - weight) : 1.0 + weight;
-    if (scaled.frame_count > 1) motion_scale(scaled, p, 0, scaled.frame_count - 1, c, params.weight_scale);
+    if (scaled.frame_count() > 1) motion_scale(scaled, p, 0, scaled.frame_count() - 1, c, params.weight_scale);
     if (!legs.empty()) preserve_contacts(scaled, clip, s, legs, detect_contacts(clip, s, legs, params.contacts));
     const std::vector<double> speed = mean_joint_speeds(scaled, s);
     const double top = *std::max_element(speed.begin(), speed.end());
-    std::vector<double> gamma(scaled.frame_count, 0.0);
+    std::vector<double> gamma(scaled.frame_count(), 0.0);
     if (top > 0.0)
-        for (std::size_t i = 1; i < scaled.frame_count; ++i) {
+        for (std::size_t i = 1; i < scaled.frame_count(); ++i) {
             double v = speed[i - 1] / top;
             if (weight < 0.0) v = std::max(v, params.light_speed_floor);
             gamma[i] = gamma[i - 1] + std::pow(v, params.weight_alpha * weight) / scaled.rate_hz;
         }
     const double length = gamma.back(), duration = scaled.duration();
     const auto source_time = [&](double t) {
-        if (length <= 0.0 || scaled.frame_count < 2) return t;
-        const double x = std::clamp(t * scaled.rate_hz, 0.0, double(scaled.frame_count - 1));
-        const auto i = std::min(static_cast<std::size_t>(x), scaled.frame_count - 2);
+        if (length <= 0.0 || scaled.frame_count() < 2) return t;
+        const double x = std::clamp(t * scaled.rate_hz, 0.0, double(scaled.frame_count() - 1));
+        const auto i = std::min(static_cast<std::size_t>(x), scaled.frame_count() - 2);
         const double w = x - double(i);
         return ((1.0 - w) * gamma[i] + w * gamma[i + 1]) * duration / length;
     };
@@ -391,11 +392,11 @@ StylizedClip reference_weight(const Clip& clip, const Skeleton& s, const Skeleto
 
 // Bit for bit: same shape, same stage ends, every frame's every number equal.
 bool same_bits(const StylizedClip& a, const StylizedClip& b) {
-    if (a.clip.frame_count != b.clip.frame_count || a.clip.joint_count != b.clip.joint_count ||
-        a.clip.rate_hz != b.clip.rate_hz || a.stages != b.stages || a.clip.frames.size() != b.clip.frames.size())
+    if (a.clip.frame_count() != b.clip.frame_count() || a.clip.joint_count() != b.clip.joint_count() ||
+        a.clip.rate_hz != b.clip.rate_hz || a.stages != b.stages || a.clip.frames().size() != b.clip.frames().size())
         return false;
-    for (std::size_t i = 0; i < a.clip.frames.size(); ++i) {
-        const Transform &x = a.clip.frames[i], &y = b.clip.frames[i];
+    for (std::size_t i = 0; i < a.clip.frames().size(); ++i) {
+        const Transform &x = a.clip.frames()[i], &y = b.clip.frames()[i];
         if (x.translation != y.translation || x.rotation != y.rotation || x.scale != y.scale) return false;
     }
     return true;
@@ -457,7 +458,7 @@ TEST_CASE("a StylizeWorkspace gives the plain calls' results on the mannequin cl
             ++checked;
         }
         const StylizedClip same = stylize(clip, rig.skeleton, p, stages, 0.0, 0.0, {}, workspace);
-        CHECK(same.clip.frame_count == clip.frame_count);
+        CHECK(same.clip.frame_count() == clip.frame_count());
         CHECK(max_pose_difference(same.clip, clip) < 1e-9);
         CHECK(max_pose_difference(stylize(clip, rig.skeleton, p, stages, std::nullopt, std::nullopt).clip, clip) <
               1e-9);

@@ -120,10 +120,10 @@ TEST_CASE("transfer_scene plays every track with actions as transfer_sequence do
     const Sequence direct = transfer_sequence(take.tracks[0], actions.tracks[0].actions, clips.clips, clips.rig,
                                               Ground::plane(), params.sequence);
     const Clip& played = scene.gltf.characters[0].animations.at(0).clip;
-    REQUIRE(played.frame_count == direct.clip.frame_count);
-    for (std::size_t i = 0; i < played.frames.size(); ++i) {
-        CHECK(played.frames[i].translation == direct.clip.frames[i].translation);
-        CHECK(played.frames[i].rotation == direct.clip.frames[i].rotation);
+    REQUIRE(played.frame_count() == direct.clip.frame_count());
+    for (std::size_t i = 0; i < played.frames().size(); ++i) {
+        CHECK(played.frames()[i].translation == direct.clip.frames()[i].translation);
+        CHECK(played.frames()[i].rotation == direct.clip.frames()[i].rotation);
     }
     const std::vector<SegmentRecord> own =
         read_segments_extras(scene.gltf.characters[0].animations[0].extras_json, "", "");

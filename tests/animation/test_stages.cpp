@@ -53,13 +53,8 @@ double smootherstep(double u) { return u * u * u * (u * (6.0 * u - 15.0) + 10.0)
 
 Clip arm_clip(const std::vector<Key>& keys, double rate_hz = 30.0) {
     const Skeleton skeleton = arm_skeleton();
-    Clip clip;
-    clip.name = "Strike";
-    clip.rate_hz = rate_hz;
-    clip.joint_count = skeleton.size();
-    clip.frame_count = static_cast<std::size_t>(std::lround(keys.back().t * rate_hz)) + 1;
-    clip.frames.resize(clip.frame_count * clip.joint_count);
-    for (std::size_t f = 0; f < clip.frame_count; ++f) {
+    Clip clip("Strike", skeleton.size(), static_cast<std::size_t>(std::lround(keys.back().t * rate_hz)) + 1, rate_hz);
+    for (std::size_t f = 0; f < clip.frame_count(); ++f) {
         const double t = double(f) / rate_hz;
         std::size_t k = 0;
         while (k + 2 < keys.size() && t >= keys[k + 1].t)
@@ -68,7 +63,7 @@ Clip arm_clip(const std::vector<Key>& keys, double rate_hz = 30.0) {
         const double s = smootherstep(u);
         const double shoulder = keys[k].shoulder + s * (keys[k + 1].shoulder - keys[k].shoulder);
         const double elbow = keys[k].elbow + s * (keys[k + 1].elbow - keys[k].elbow);
-        for (std::size_t j = 0; j < clip.joint_count; ++j)
+        for (std::size_t j = 0; j < clip.joint_count(); ++j)
             clip.at(f, j) = skeleton.joints[j].rest;
         clip.at(f, 1).rotation = glm::angleAxis(shoulder, glm::dvec3(1, 0, 0));
         clip.at(f, 2).rotation = glm::angleAxis(elbow, glm::dvec3(1, 0, 0));
@@ -136,16 +131,15 @@ TEST_CASE("motion profile: central differences of world joint positions, mean ov
     // Every joint moves with the root at constant velocity: speed is that velocity, acceleration 0.
     const Skeleton skeleton = arm_skeleton();
     Clip clip = arm_clip({{0.0, 0.0, 0.0}, {1.0, 0.0, 0.0}});
-    for (std::size_t f = 0; f < clip.frame_count; ++f)
+    for (std::size_t f = 0; f < clip.frame_count(); ++f)
         clip.at(f, 0).translation = glm::dvec3(0.0, 0.0, 2.0 * double(f) / clip.rate_hz);
     const MotionProfile profile = motion_profile(clip, skeleton);
-    REQUIRE(profile.speed.size() == clip.frame_count);
-    for (std::size_t f = 0; f < clip.frame_count; ++f) {
+    REQUIRE(profile.speed.size() == clip.frame_count());
+    for (std::size_t f = 0; f < clip.frame_count(); ++f) {
         CHECK(profile.speed[f] == Approx(2.0));
         CHECK(profile.acceleration[f] == Approx(0.0).margin(1e-9));
     }
-    Clip wrong = clip;
-    wrong.joint_count = 3;
+    const Clip wrong(clip.name, 3, clip.frame_count(), clip.rate_hz);
     CHECK_THROWS_AS(motion_profile(wrong, skeleton), smd::Error);
 }
 
@@ -224,9 +218,9 @@ TEST_CASE("fallbacks for three, one and no extreme poses", "[stages]") {
     }
     SECTION("clips of one or two frames") {
         for (const std::size_t frames : {1, 2}) {
-            Clip clip = arm_clip({{0.0, 0.0, 0.0}, {1.0, -1.0, 0.0}});
-            clip.frame_count = frames;
-            clip.frames.resize(frames * clip.joint_count);
+            const Clip full = arm_clip({{0.0, 0.0, 0.0}, {1.0, -1.0, 0.0}});
+            const Clip clip(full.name, full.joint_count(), frames, full.rate_hz,
+                            std::vector<Transform>(full.frames().begin(), full.frames().end()));
             const Stages s = extract_stages(clip, skeleton);
             CHECK(s.ends.back() == Approx(clip.duration()));
             CHECK_NOTHROW(s.validate());
@@ -280,7 +274,7 @@ TEST_CASE("RDP stage variant: four most significant keys of the pose curve", "[s
     const Skeleton skeleton = arm_skeleton();
     const Clip clip = arm_clip(strike_keys);
     const std::vector<double> curve = pose_curve(clip, skeleton);
-    CHECK(curve.size() == clip.frame_count * clip.joint_count * 3);
+    CHECK(curve.size() == clip.frame_count() * clip.joint_count() * 3);
     const StageExtraction x = analyze_stages_rdp(clip, skeleton);
     CHECK(x.boundaries.size() == 4);
     check_ends(x.stages, {0.3, 0.6, 0.9, 1.1, 1.6}, 30.0);
@@ -304,7 +298,7 @@ TEST_CASE("extraction is invariant to a rigid motion of the whole clip at the ro
         for (int trial = 0; trial < 20; ++trial) {
             const smd::test::Rigid rigid = smd::test::random_rigid(rng, 50.0);
             Clip moved = clip;
-            for (std::size_t f = 0; f < moved.frame_count; ++f) {
+            for (std::size_t f = 0; f < moved.frame_count(); ++f) {
                 Transform& root = moved.at(f, 0);
                 root.translation = rigid.rotation * root.translation + rigid.translation;
                 root.rotation = rigid.rotation * root.rotation;

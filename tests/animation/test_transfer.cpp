@@ -58,7 +58,7 @@ using smd::test::segment;
 // World joint positions of every frame of a sequence clip.
 std::vector<std::vector<glm::dmat4>> world_frames(const Clip& clip, const SequenceCharacter& rig) {
     std::vector<std::vector<glm::dmat4>> out;
-    for (std::size_t f = 0; f < clip.frame_count; ++f) {
+    for (std::size_t f = 0; f < clip.frame_count(); ++f) {
         std::vector<glm::dmat4> w(rig.skeleton.size());
         forward_kinematics(rig.skeleton, clip.frame(f), w, to_matrix(rig.placement));
         out.push_back(std::move(w));
@@ -391,9 +391,9 @@ TEST_CASE("the sequence plan covers the take with pieces, cycles and transitions
     const Sequence rendered = render_sequence(plan_sequence(track, actions, set.clips, set.rig, Ground::plane(), params),
                                               track, set.rig, params);
     const Sequence direct = transfer_sequence(track, actions, set.clips, set.rig, Ground::plane(), params);
-    REQUIRE(rendered.clip.frames.size() == direct.clip.frames.size());
-    for (std::size_t i = 0; i < direct.clip.frames.size(); ++i)
-        CHECK(rendered.clip.frames[i].rotation == direct.clip.frames[i].rotation);
+    REQUIRE(rendered.clip.frames().size() == direct.clip.frames().size());
+    for (std::size_t i = 0; i < direct.clip.frames().size(); ++i)
+        CHECK(rendered.clip.frames()[i].rotation == direct.clip.frames()[i].rotation);
     CHECK(rendered.segments == plan.segments);
 }
 
@@ -403,10 +403,10 @@ TEST_CASE("editing the action list changes the transferred sequence", "[transfer
     std::vector<smd::ActionSegment> actions{segment("Idle", 0, 89, track), segment("Punch", 90, 269, track)};
     const Sequence base = transfer_sequence(track, actions, set.clips, set.rig, Ground::plane());
     auto differs = [](const Clip& a, const Clip& b) {
-        if (a.frame_count != b.frame_count) return true;
-        for (std::size_t i = 0; i < a.frames.size(); ++i)
-            if (glm::length(a.frames[i].translation - b.frames[i].translation) > 1e-6 ||
-                std::abs(glm::dot(a.frames[i].rotation, b.frames[i].rotation)) < 1 - 1e-9)
+        if (a.frame_count() != b.frame_count()) return true;
+        for (std::size_t i = 0; i < a.frames().size(); ++i)
+            if (glm::length(a.frames()[i].translation - b.frames()[i].translation) > 1e-6 ||
+                std::abs(glm::dot(a.frames()[i].rotation, b.frames()[i].rotation)) < 1 - 1e-9)
                 return true;
         return false;
     };
@@ -424,7 +424,7 @@ TEST_CASE("editing the action list changes the transferred sequence", "[transfer
     sudden[1].effort = smd::Effort{std::nullopt, 1.0, std::nullopt, std::nullopt};
     const Sequence s = transfer_sequence(track, sudden, set.clips, set.rig, Ground::plane());
     CHECK(differs(base.clip, s.clip));
-    CHECK(s.clip.frame_count == base.clip.frame_count); // same take, same length
+    CHECK(s.clip.frame_count() == base.clip.frame_count()); // same take, same length
     // Same input, same output.
     CHECK_FALSE(differs(base.clip, transfer_sequence(track, actions, set.clips, set.rig, Ground::plane()).clip));
 }
@@ -459,7 +459,7 @@ TEST_CASE("strides are measured from the clips", "[transfer]") {
     Clip in_place = set.clips.at("Walk").clip;
     const std::size_t hips = set.rig.partition.pelvis;
     const glm::dvec3 start = in_place.at(0, hips).translation;
-    for (std::size_t f = 0; f < in_place.frame_count; ++f) {
+    for (std::size_t f = 0; f < in_place.frame_count(); ++f) {
         in_place.at(f, hips).translation.x = start.x;
         in_place.at(f, hips).translation.z = start.z;
     }

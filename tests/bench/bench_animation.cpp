@@ -130,15 +130,16 @@ void BM_StylizeTimeWeight(benchmark::State& state) {
     for (auto _ : state) {
         if (workspace) {
             StylizedClip out = stylize(clip, s, p, stages, 0.8, 0.7, params, ws);
-            benchmark::DoNotOptimize(out.clip.frames.data());
+            benchmark::DoNotOptimize(out.clip.frames().data());
             ws.recycle(std::move(out.clip));
         } else {
             StylizedClip out = stylize(clip, s, p, stages, 0.8, 0.7, params);
-            benchmark::DoNotOptimize(out.clip.frames.data());
+            benchmark::DoNotOptimize(out.clip.frames().data());
         }
     }
-    state.counters["frames"] = static_cast<double>(clip.frame_count);
-    state.counters["out_frames"] = static_cast<double>(stylize(clip, s, p, stages, 0.8, 0.7, params).clip.frame_count);
+    state.counters["frames"] = static_cast<double>(clip.frame_count());
+    state.counters["out_frames"] =
+        static_cast<double>(stylize(clip, s, p, stages, 0.8, 0.7, params).clip.frame_count());
 }
 BENCHMARK(BM_StylizeTimeWeight)
     ->ArgsProduct({{0, 1}, {0, 1}})
@@ -155,7 +156,7 @@ void BM_ApplyTimeThenWeight(benchmark::State& state) {
     for (auto _ : state) {
         StylizedClip timed = apply_time(clip, s, p, stages, 0.8, params);
         StylizedClip out = apply_weight(std::move(timed.clip), s, p, timed.stages, 0.7, params);
-        benchmark::DoNotOptimize(out.clip.frames.data());
+        benchmark::DoNotOptimize(out.clip.frames().data());
     }
 }
 BENCHMARK(BM_ApplyTimeThenWeight)->Unit(benchmark::kMillisecond);

@@ -50,9 +50,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         check(second.layout[j].end_site == first.layout[j].end_site);
     }
     const Clip again = to_clip(second);
-    check(again.frame_count == clip.frame_count);
-    for (std::size_t f = 0; f < clip.frame_count; ++f)
-        for (std::size_t j = 0; j < clip.joint_count; ++j) {
+    check(again.frame_count() == clip.frame_count());
+    for (std::size_t f = 0; f < clip.frame_count(); ++f)
+        for (std::size_t j = 0; j < clip.joint_count(); ++j) {
             const Transform& a = clip.at(f, j);
             const Transform& b = again.at(f, j);
             const double dot = std::min(1.0, std::abs(glm::dot(a.rotation, b.rotation)));

@@ -26,7 +26,7 @@ std::string canonical_or_same(const fs::path& p) {
 StrideEstimate estimate_stride(const Clip& clip, const Skeleton& skeleton, const SkeletonPartition& partition,
                                const Transform& placement) {
     StrideEstimate estimate;
-    if (clip.frame_count < 2) {
+    if (clip.frame_count() < 2) {
         estimate.guessed = true;
         return estimate;
     }
@@ -34,7 +34,7 @@ StrideEstimate estimate_stride(const Clip& clip, const Skeleton& skeleton, const
     const std::vector<glm::dvec3> p = world_joint_positions(clip, skeleton);
     const std::size_t joints = skeleton.size();
     auto world = [&](std::size_t f, std::size_t j) { return glm::dvec3(place * glm::dvec4(p[f * joints + j], 1.0)); };
-    const glm::dvec3 a = world(0, partition.pelvis), b = world(clip.frame_count - 1, partition.pelvis);
+    const glm::dvec3 a = world(0, partition.pelvis), b = world(clip.frame_count() - 1, partition.pelvis);
     const glm::dvec3 d(b.x - a.x, 0.0, b.z - a.z);
     if (glm::length(d) >= 0.05) {
         estimate.stride_m = glm::length(d);
@@ -60,11 +60,11 @@ StrideEstimate estimate_stride(const Clip& clip, const Skeleton& skeleton, const
     double slide = 0.0;
     for (const std::size_t foot : feet) {
         double lowest = world(0, foot).y;
-        for (std::size_t f = 1; f < clip.frame_count; ++f)
+        for (std::size_t f = 1; f < clip.frame_count(); ++f)
             lowest = std::min(lowest, world(f, foot).y);
         std::optional<std::size_t> start;
-        for (std::size_t f = 0; f <= clip.frame_count; ++f) {
-            const bool down = f < clip.frame_count && world(f, foot).y <= lowest + 0.025;
+        for (std::size_t f = 0; f <= clip.frame_count(); ++f) {
+            const bool down = f < clip.frame_count() && world(f, foot).y <= lowest + 0.025;
             if (down && !start) start = f;
             if (!down && start) {
                 const glm::dvec3 e = world(f - 1, foot) - world(*start, foot);

@@ -625,19 +625,15 @@ BvhDocument read_bvh(const std::string& path, const BvhReadOptions& options) {
 }
 
 Clip to_clip(const BvhDocument& document) {
-    Clip clip;
-    clip.name = document.clip.name;
-    clip.rate_hz = 1.0 / document.frame_time;
-    clip.joint_count = document.skeleton.size();
-    clip.frame_count = std::max<std::size_t>(document.frame_count, 1);
-    clip.frames.resize(clip.frame_count * clip.joint_count);
-    for (std::size_t f = 0; f < clip.frame_count; ++f)
-        for (std::size_t j = 0; j < clip.joint_count; ++j)
+    Clip clip(document.clip.name, document.skeleton.size(), std::max<std::size_t>(document.frame_count, 1),
+              1.0 / document.frame_time);
+    for (std::size_t f = 0; f < clip.frame_count(); ++f)
+        for (std::size_t j = 0; j < clip.joint_count(); ++j)
             clip.at(f, j) = document.skeleton.joints[j].rest;
     for (const RawJointTrack& track : document.clip.tracks) {
-        for (std::size_t f = 0; f < track.rotation.values.size() && f < clip.frame_count; ++f)
+        for (std::size_t f = 0; f < track.rotation.values.size() && f < clip.frame_count(); ++f)
             clip.at(f, track.joint).rotation = track.rotation.values[f];
-        for (std::size_t f = 0; f < track.translation.values.size() && f < clip.frame_count; ++f)
+        for (std::size_t f = 0; f < track.translation.values.size() && f < clip.frame_count(); ++f)
             clip.at(f, track.joint).translation = track.translation.values[f];
     }
     return clip;
@@ -654,7 +650,7 @@ std::vector<BvhJointLayout> default_bvh_layout(const Skeleton& skeleton, const C
     for (std::size_t j = 0; j < skeleton.size(); ++j) {
         const glm::dvec3 rest = skeleton.joints[j].rest.translation;
         bool moves = false, turns = false;
-        for (std::size_t f = 0; f < clip.frame_count && j < clip.joint_count; ++f) {
+        for (std::size_t f = 0; f < clip.frame_count() && j < clip.joint_count(); ++f) {
             const Transform& t = clip.at(f, j);
             moves = moves || glm::length(t.translation - rest) > 1e-9;
             turns = turns || 2.0 * std::acos(std::min(1.0, std::abs(glm::normalize(t.rotation).w))) > 1e-9;
@@ -672,8 +668,8 @@ std::vector<BvhJointLayout> default_bvh_layout(const Skeleton& skeleton, const C
 std::string format_bvh(const Skeleton& skeleton, const Clip& clip, const BvhWriteOptions& options) {
     skeleton.validate();
     const Location where{{}, {}, {}, "animation '" + clip.name + "'"};
-    if (clip.joint_count != skeleton.size() || clip.frames.size() != clip.frame_count * clip.joint_count)
-        throw Error(where, "clip has " + std::to_string(clip.joint_count) + " joints, the skeleton " +
+    if (clip.joint_count() != skeleton.size())
+        throw Error(where, "clip has " + std::to_string(clip.joint_count()) + " joints, the skeleton " +
                                std::to_string(skeleton.size()));
     if (!(clip.rate_hz > 0.0) || !std::isfinite(clip.rate_hz)) throw Error(where, "clip rate must be positive");
     if (!(options.scale > 0.0) || !std::isfinite(options.scale))
@@ -741,7 +737,7 @@ std::string format_bvh(const Skeleton& skeleton, const Clip& clip, const BvhWrit
         channel_total += layout[j].channels.size();
     // A hierarchy without channels has nothing to say per frame (and an empty frame line would read
     // as a blank one): it is written with no frames.
-    const std::size_t frames = channel_total == 0 ? 0 : clip.frame_count;
+    const std::size_t frames = channel_total == 0 ? 0 : clip.frame_count();
     out += "MOTION\nFrames: " + std::to_string(frames) + "\nFrame Time: ";
     append_number(out, 1.0 / clip.rate_hz);
     out += '\n';

@@ -103,7 +103,7 @@ GltfOutputCharacter output_character(const CharacterFile& file) {
 }
 
 Take joint_take(const CharacterFile& file, const Clip& clip, std::size_t joint) {
-    if (joint >= file.skeleton.size() || clip.joint_count != file.skeleton.size())
+    if (joint >= file.skeleton.size() || clip.joint_count() != file.skeleton.size())
         throw Error(Location{file.file, {}, {}, "animation '" + clip.name + "'"},
                     "joint or clip does not fit the skeleton");
     Take take;
@@ -114,7 +114,7 @@ Take joint_take(const CharacterFile& file, const Clip& clip, std::size_t joint) 
     track.character = file.name;
     const glm::dmat4 placement = to_matrix(file.placement);
     std::vector<glm::dmat4> world(file.skeleton.size());
-    for (std::size_t f = 0; f < clip.frame_count; ++f) {
+    for (std::size_t f = 0; f < clip.frame_count(); ++f) {
         forward_kinematics(file.skeleton, clip.frame(f), world, placement);
         const Transform t = from_matrix(world[joint]);
         Sample s;

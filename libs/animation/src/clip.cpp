@@ -132,6 +132,22 @@ void evaluate(const RawClip& clip, const Skeleton& skeleton, double t, std::span
     }
 }
 
+Clip::Clip(std::string clip_name, std::size_t joint_count, std::size_t frame_count, double rate)
+    : Clip(std::move(clip_name), joint_count, frame_count, rate, {}) {}
+
+Clip::Clip(std::string clip_name, std::size_t joint_count, std::size_t frame_count, double rate,
+           std::vector<Transform> storage)
+    : name(std::move(clip_name)), rate_hz(rate), joint_count_(joint_count), frame_count_(frame_count),
+      frames_(std::move(storage)) {
+    frames_.resize(frame_count * joint_count);
+}
+
+std::vector<Transform> Clip::release_frames() {
+    joint_count_ = 0;
+    frame_count_ = 0;
+    return std::exchange(frames_, {});
+}
+
 Clip build_clip(const RawClip& raw, const Skeleton& skeleton, double rate_hz) {
     if (!(rate_hz > 0.0) || !std::isfinite(rate_hz))
         throw Error(Location{{}, {}, {}, "animation '" + raw.name + "'"}, "sampling rate must be positive");
@@ -139,36 +155,31 @@ Clip build_clip(const RawClip& raw, const Skeleton& skeleton, double rate_hz) {
     const double duration = raw.duration();
     Clip clip = uniform_clip(raw.name, skeleton.joints.size(), duration, rate_hz);
     clip.weights = raw.weights;
-    for (std::size_t f = 0; f < clip.frame_count; ++f) {
-        const double t = f + 1 == clip.frame_count ? duration : double(f) / clip.rate_hz;
+    for (std::size_t f = 0; f < clip.frame_count(); ++f) {
+        const double t = f + 1 == clip.frame_count() ? duration : double(f) / clip.rate_hz;
         evaluate(raw, skeleton, t, clip.frame(f));
     }
     return clip;
 }
 
 Clip uniform_clip(std::string name, std::size_t joint_count, double duration, double rate_hz) {
-    Clip clip;
-    clip.name = std::move(name);
-    clip.joint_count = joint_count;
     const double intervals = std::ceil(duration * rate_hz - 1e-9);
-    clip.frame_count = static_cast<std::size_t>(std::max(intervals, 0.0)) + 1;
-    clip.rate_hz = clip.frame_count > 1 ? double(clip.frame_count - 1) / duration : rate_hz;
-    clip.frames.resize(clip.frame_count * clip.joint_count);
-    return clip;
+    const std::size_t frame_count = static_cast<std::size_t>(std::max(intervals, 0.0)) + 1;
+    return {std::move(name), joint_count, frame_count, frame_count > 1 ? double(frame_count - 1) / duration : rate_hz};
 }
 
 void sample(const Clip& clip, double t, std::span<Transform> pose) {
-    if (clip.frame_count == 0) return;
-    const double x = std::clamp(t * clip.rate_hz, 0.0, double(clip.frame_count - 1));
-    const std::size_t f = std::min(static_cast<std::size_t>(x), clip.frame_count - 1);
+    if (clip.frame_count() == 0) return;
+    const double x = std::clamp(t * clip.rate_hz, 0.0, double(clip.frame_count() - 1));
+    const std::size_t f = std::min(static_cast<std::size_t>(x), clip.frame_count() - 1);
     const double u = x - double(f);
     const std::span<const Transform> a = clip.frame(f);
-    if (f + 1 >= clip.frame_count || u <= 0.0) {
+    if (f + 1 >= clip.frame_count() || u <= 0.0) {
         std::copy(a.begin(), a.end(), pose.begin());
         return;
     }
     const std::span<const Transform> b = clip.frame(f + 1);
-    for (std::size_t j = 0; j < clip.joint_count; ++j)
+    for (std::size_t j = 0; j < clip.joint_count(); ++j)
         pose[j] = interpolate(a[j], b[j], u);
 }
 

@@ -76,16 +76,15 @@ void validate_animation(const GltfOutputCharacter& ch, const GltfAnimation& anim
     const Clip& clip = anim.clip;
     const std::string where = owner + ", animation " + in_quotes(clip.name);
     if (!(clip.rate_hz > 0.0) || !std::isfinite(clip.rate_hz)) fail({}, where, "rate must be positive");
-    if (clip.frame_count == 0) fail({}, where, "no frames");
-    if (clip.joint_count != ch.skeleton.joints.size())
+    if (clip.frame_count() == 0) fail({}, where, "no frames");
+    if (clip.joint_count() != ch.skeleton.joints.size())
         fail({}, where,
-             "the clip has " + std::to_string(clip.joint_count) + " joints, the skeleton " +
+             "the clip has " + std::to_string(clip.joint_count()) + " joints, the skeleton " +
                  std::to_string(ch.skeleton.joints.size()));
-    if (clip.frames.size() != clip.frame_count * clip.joint_count) fail({}, where, "frames do not match frame_count");
-    if (double(clip.frame_count - 1) / clip.rate_hz > double(std::numeric_limits<float>::max()))
+    if (double(clip.frame_count() - 1) / clip.rate_hz > double(std::numeric_limits<float>::max()))
         fail({}, where, "too long");
-    for (std::size_t f = 0; f < clip.frame_count; ++f)
-        for (std::size_t j = 0; j < clip.joint_count; ++j) {
+    for (std::size_t f = 0; f < clip.frame_count(); ++f)
+        for (std::size_t j = 0; j < clip.joint_count(); ++j) {
             const Transform& t = clip.at(f, j);
             const glm::dquat& q = t.rotation;
             if (!finite3(t.translation) || !finite3(t.scale) ||

@@ -100,8 +100,8 @@ bool turned(const glm::dquat& a, const glm::dquat& b) {
 
 int vec3_track(WriteState& glb, const Clip& clip, std::size_t j, bool scale) {
     std::vector<float> v;
-    v.reserve(clip.frame_count * 3);
-    for (std::size_t f = 0; f < clip.frame_count; ++f) {
+    v.reserve(clip.frame_count() * 3);
+    for (std::size_t f = 0; f < clip.frame_count(); ++f) {
         const glm::dvec3& x = scale ? clip.at(f, j).scale : clip.at(f, j).translation;
         v.insert(v.end(), {float(x.x), float(x.y), float(x.z)});
     }
@@ -110,9 +110,9 @@ int vec3_track(WriteState& glb, const Clip& clip, std::size_t j, bool scale) {
 
 int rotation_track(WriteState& glb, const Clip& clip, std::size_t j) {
     std::vector<float> v;
-    v.reserve(clip.frame_count * 4);
+    v.reserve(clip.frame_count() * 4);
     glm::dquat previous(1, 0, 0, 0);
-    for (std::size_t f = 0; f < clip.frame_count; ++f) {
+    for (std::size_t f = 0; f < clip.frame_count(); ++f) {
         glm::dquat q = glm::normalize(clip.at(f, j).rotation);
         if (f > 0 && glm::dot(q, previous) < 0.0) q = -q;
         previous = q;
@@ -143,10 +143,10 @@ void emit_animations(WriteState& glb, std::size_t c) {
     for (std::size_t a = 0; a < ch.animations.size(); ++a) {
         const GltfAnimation& ga = ch.animations[a];
         const Clip& clip = ga.clip;
-        int& time = times[{clip.frame_count, clip.rate_hz}];
+        int& time = times[{clip.frame_count(), clip.rate_hz}];
         if (time == 0) {
-            std::vector<float> t(clip.frame_count);
-            for (std::size_t f = 0; f < clip.frame_count; ++f)
+            std::vector<float> t(clip.frame_count());
+            for (std::size_t f = 0; f < clip.frame_count(); ++f)
                 t[f] = float(double(f) / clip.rate_hz);
             time = add_floats(glb.model, glb.bin, t, 1, TINYGLTF_TYPE_SCALAR, 0) + 1; // +1: 0 means unset
         }
@@ -166,11 +166,11 @@ void emit_animations(WriteState& glb, std::size_t c) {
             chn.target_path = path;
             anim.channels.push_back(chn);
         };
-        for (std::size_t j = 0; j < clip.joint_count; ++j) {
+        for (std::size_t j = 0; j < clip.joint_count(); ++j) {
             const Transform& rest = ch.skeleton.joints[j].rest;
             bool t_moves = glb.options.all_channels, r_moves = glb.options.all_channels,
                  s_moves = glb.options.all_channels;
-            for (std::size_t f = 0; f < clip.frame_count; ++f) {
+            for (std::size_t f = 0; f < clip.frame_count(); ++f) {
                 const Transform& x = clip.at(f, j);
                 t_moves = t_moves || moved(x.translation, rest.translation);
                 r_moves = r_moves || turned(x.rotation, rest.rotation);
@@ -194,7 +194,7 @@ void emit_animations(WriteState& glb, std::size_t c) {
             }
             std::vector<float> values;
             std::vector<double> frame;
-            for (std::size_t f = 0; f < clip.frame_count; ++f) {
+            for (std::size_t f = 0; f < clip.frame_count(); ++f) {
                 evaluate_weights(w, double(f) / clip.rate_hz, frame);
                 for (double v : frame)
                     values.push_back(float(v));

@@ -64,7 +64,8 @@ StylizeWorkspace::StylizeWorkspace(StylizeWorkspace&&) noexcept = default;
 StylizeWorkspace& StylizeWorkspace::operator=(StylizeWorkspace&&) noexcept = default;
 
 void StylizeWorkspace::recycle(Clip&& finished) {
-    if (finished.frames.capacity() > buffers_->spare.capacity()) buffers_->spare = std::move(finished.frames);
+    std::vector<Transform> frames = finished.release_frames();
+    if (frames.capacity() > buffers_->spare.capacity()) buffers_->spare = std::move(frames);
     finished = Clip{};
 }
 
@@ -88,16 +89,20 @@ void check_stages(const Stages& stages, const Clip& clip) {
 
 std::size_t frame_at(const Clip& clip, double t) {
     const double f = std::round(t * clip.rate_hz);
-    return static_cast<std::size_t>(std::clamp(f, 0.0, double(clip.frame_count - 1)));
+    return static_cast<std::size_t>(std::clamp(f, 0.0, double(clip.frame_count() - 1)));
 }
 
-// The clip retime() makes (name, rate, frame count, weights), its frames not yet set.
-Clip retimed_shape(const Clip& clip, double output_duration, double rate_hz) {
+// The frame count and rate of the clip retime() makes.
+struct Shape {
+    std::size_t frame_count = 0;
+    double rate_hz = 30.0;
+};
+
+Shape retimed_shape(const Clip& clip, double output_duration, double rate_hz) {
     if (!(rate_hz > 0.0) || !(output_duration >= 0.0) || !std::isfinite(output_duration))
         throw Error(Location{{}, {}, {}, "animation '" + clip.name + "'"}, "retiming needs a rate and a duration");
-    Clip out = uniform_clip(clip.name, 0, output_duration, rate_hz);
-    out.joint_count = clip.joint_count;
-    return out;
+    const Clip out = uniform_clip({}, 0, output_duration, rate_hz);
+    return {out.frame_count(), out.rate_hz};
 }
 
 // A source clip as sample() sees it.
@@ -107,26 +112,28 @@ struct Source {
     double rate_hz = 30.0;
     double duration = 0.0;
     explicit Source(const Clip& clip)
-        : frame_count(clip.frame_count), joint_count(clip.joint_count), rate_hz(clip.rate_hz),
+        : frame_count(clip.frame_count()), joint_count(clip.joint_count()), rate_hz(clip.rate_hz),
           duration(clip.duration()) {}
 };
 
-// retime()'s loop: output frame g (of `out`, its frames sized) shows the source pose at
-// source_time(τ_g) clamped to the source's duration, sampled as sample() does from the frames
-// load(k, raw k, buffer) returns (raw k itself, or Time's scale of it). With `source` null the
-// source's raw frames are out.frames itself (at least as many as the source has): output frame g
-// overwrites source frame g, which is first kept in the ring when a later output still reads it.
+// retime()'s loop: output frame g (of `shape`, into `out`, at least its frames × the source's
+// joints) shows the source pose at source_time(τ_g) clamped to the source's duration, sampled as
+// sample() does from the frames load(k, raw k, buffer) returns (raw k itself, or Time's scale of
+// it). With `source` null the source's raw frames are `out` itself (at least as many as the source
+// has): output frame g overwrites source frame g, which is first kept in the ring when a later
+// output still reads it.
 template <class SourceTime, class Load>
-void retime_frames(Buffers& b, const Source& src, const Transform* source, Clip& out, double output_duration,
-                   const SourceTime& source_time, const Load& load) {
-    const std::size_t n = src.frame_count, m = out.frame_count, joints = src.joint_count;
+void retime_frames(Buffers& b, const Source& src, const Transform* source, const Shape& shape,
+                   std::vector<Transform>& out, double output_duration, const SourceTime& source_time,
+                   const Load& load) {
+    const std::size_t n = src.frame_count, m = shape.frame_count, joints = src.joint_count;
     if (n == 0) { // sample() leaves the new frames as they are
-        std::fill(out.frames.begin(), out.frames.end(), Transform{});
+        std::fill(out.begin(), out.end(), Transform{});
         return;
     }
     b.at.resize(m);
     for (std::size_t g = 0; g < m; ++g) {
-        const double tau = g + 1 == m ? output_duration : double(g) / out.rate_hz;
+        const double tau = g + 1 == m ? output_duration : double(g) / shape.rate_hz;
         b.at[g] = detail::sample_at(n, src.rate_hz, std::clamp(source_time(tau), 0.0, src.duration));
     }
     const bool in_place = source == nullptr;
@@ -143,11 +150,11 @@ void retime_frames(Buffers& b, const Source& src, const Transform* source, Clip&
     b.pose.resize(joints);
     b.loaded.resize(2 * joints);
     std::size_t loaded_index[2] = {std::numeric_limits<std::size_t>::max(), std::numeric_limits<std::size_t>::max()};
-    std::size_t written = 0; // output frames already in out.frames
+    std::size_t written = 0; // output frames already in out
     const auto raw = [&](std::size_t k) -> const Transform* {
         if (!in_place) return source + k * joints;
         if (k < written) return b.ring.data() + (k % ring_frames) * joints;
-        return out.frames.data() + k * joints;
+        return out.data() + k * joints;
     };
     // Load source frame k, keeping `keep` (the other frame of the bracket) loaded.
     const auto frame = [&](std::size_t k, std::size_t keep) -> std::span<const Transform> {
@@ -170,30 +177,29 @@ void retime_frames(Buffers& b, const Source& src, const Transform* source, Clip&
         const std::span<const Transform> a = frame(at.f, at.copy ? at.f : at.f + 1);
         const std::span<const Transform> c = at.copy ? a : frame(at.f + 1, at.f);
         if (!in_place) {
-            detail::sample_frames(a, c, at, out.frame(g));
+            detail::sample_frames(a, c, at, std::span<Transform>(out.data() + g * joints, joints));
             continue;
         }
         detail::sample_frames(a, c, at, b.pose);
         if (g < n && g + 1 < m && g >= b.needed_from[g + 1])
-            std::copy_n(out.frames.data() + g * joints, joints, b.ring.data() + (g % ring_frames) * joints);
-        std::copy(b.pose.begin(), b.pose.end(), out.frames.data() + g * joints);
+            std::copy_n(out.data() + g * joints, joints, b.ring.data() + (g % ring_frames) * joints);
+        std::copy(b.pose.begin(), b.pose.end(), out.data() + g * joints);
         written = g + 1;
     }
 }
 
-// Frames for an output of `count` transforms: the workspace's recycled storage when it has some.
-std::vector<Transform> output_frames(Buffers& b, std::size_t count) {
+// Storage for an output's frames: the workspace's recycled storage when it has some.
+std::vector<Transform> output_frames(Buffers& b) {
     std::vector<Transform> frames = std::move(b.spare);
     b.spare = {};
-    frames.resize(count);
     return frames;
 }
 
-// apply_time after its checks, time ≠ 0. `source` null: the clip is `clip` itself, retimed in
-// place; else `clip` is a fresh output and `*source` the clip to stylize.
-StylizedClip time_modifier(Clip&& clip, const Clip* source_clip, const SkeletonPartition& partition,
-                           const Stages& stages, double time, const StylizeParams& params, Buffers& b) {
-    const Clip& original = source_clip != nullptr ? *source_clip : clip;
+// apply_time after its checks, time ≠ 0. `owned` non-null: the clip is `*owned`, retimed in place
+// (`original` is it); else the output goes into the workspace's recycled storage and `original`
+// is left as it is.
+StylizedClip time_modifier(const Clip& original, Clip* owned, const SkeletonPartition& partition, const Stages& stages,
+                           double time, const StylizeParams& params, Buffers& b) {
     const Source src(original);
     const std::size_t joints = src.joint_count;
     const double c = 1.0 / (3.0 * std::abs(time) + 1.0);
@@ -212,7 +218,7 @@ StylizedClip time_modifier(Clip&& clip, const Clip* source_clip, const SkeletonP
     retiming.timing_of(ActionStage::execution).a = time >= 0.0 ? 1.0 / (1.0 + 2.0 * time) : 1.0 - 2.0 * time;
     retiming.timing_of(ActionStage::execution).b = 1.0 - 0.4 * time;
     const double output_duration = retiming.forward(retiming.source.duration());
-    Clip shape = retimed_shape(original, output_duration, params.rate_hz);
+    const Shape shape = retimed_shape(original, output_duration, params.rate_hz);
 
     // Eq. 5.1 over preparation and anticipation (frames 0 … last, about frame 0, full), eq. 5.2 after
     // them: motion_scale's arithmetic, applied to each source frame as the retiming reads it.
@@ -252,20 +258,22 @@ StylizedClip time_modifier(Clip&& clip, const Clip* source_clip, const SkeletonP
     }
 
     const auto source_time = [&](double tau) { return retiming.inverse(tau); };
-    const Transform* source = source_clip != nullptr ? source_clip->frames.data() : nullptr;
-    if (source == nullptr) clip.frames.resize(std::max(src.frame_count, shape.frame_count) * joints);
-    shape.frames = std::move(clip.frames);
-    if (source != nullptr) shape.frames.resize(shape.frame_count * joints);
-    if (source_clip != nullptr)
-        shape.weights = source_clip->weights;
+    const Transform* source = owned == nullptr ? original.frames().data() : nullptr;
+    std::string name = original.name;
+    std::vector<RawWeightsTrack> weights;
+    if (owned == nullptr)
+        weights = original.weights;
     else
-        shape.weights = std::move(clip.weights);
+        weights = std::move(owned->weights);
+    std::vector<Transform> frames = owned == nullptr ? output_frames(b) : owned->release_frames();
+    frames.resize((owned == nullptr ? shape.frame_count : std::max(src.frame_count, shape.frame_count)) * joints);
     if (scaled)
-        retime_frames(b, src, source, shape, output_duration, source_time, scale);
+        retime_frames(b, src, source, shape, frames, output_duration, source_time, scale);
     else
-        retime_frames(b, src, source, shape, output_duration, source_time, nullptr);
-    shape.frames.resize(shape.frame_count * joints);
-    StylizedClip out{std::move(shape), retiming.output_ends()};
+        retime_frames(b, src, source, shape, frames, output_duration, source_time, nullptr);
+    Clip retimed(std::move(name), joints, shape.frame_count, shape.rate_hz, std::move(frames));
+    retimed.weights = std::move(weights);
+    StylizedClip out{std::move(retimed), retiming.output_ends()};
     out.stages.ends[stage_index(ActionStage::transition)] = out.clip.duration();
     return out;
 }
@@ -282,15 +290,15 @@ StylizedClip weight_modifier(Clip&& clip, const Skeleton& skeleton, const Skelet
     if (!b.legs.empty()) {
         if (paths) {
             detail::foot_positions(clip, skeleton, b.legs, b.feet, b.foot);
-            detail::contacts_from_feet(b.feet, clip.frame_count, b.legs.size(), clip.rate_hz, params.contacts,
+            detail::contacts_from_feet(b.feet, clip.frame_count(), b.legs.size(), clip.rate_hz, params.contacts,
                                        b.contacts);
         } else {
             before = clip;
         }
     }
     const double c = weight < 0.0 ? 1.0 / (1.0 - weight) : 1.0 + weight;
-    if (clip.frame_count > 1)
-        detail::motion_scale(clip, partition, 0, clip.frame_count - 1, c, params.weight_scale, b.scale_start,
+    if (clip.frame_count() > 1)
+        detail::motion_scale(clip, partition, 0, clip.frame_count() - 1, c, params.weight_scale, b.scale_start,
                              b.scale_end);
     if (!b.legs.empty()) {
         if (paths)
@@ -303,10 +311,10 @@ StylizedClip weight_modifier(Clip&& clip, const Skeleton& skeleton, const Skelet
     const std::vector<double>& speed = b.speed;
     const double top = speed.empty() ? 0.0 : *std::max_element(speed.begin(), speed.end());
     std::vector<double>& gamma = b.gamma;
-    gamma.assign(clip.frame_count, 0.0);
+    gamma.assign(clip.frame_count(), 0.0);
     if (top > 0.0) {
         const double exponent = params.weight_alpha * weight;
-        for (std::size_t i = 1; i < clip.frame_count; ++i) {
+        for (std::size_t i = 1; i < clip.frame_count(); ++i) {
             double v = speed[i - 1] / top;
             if (exponent < 0.0) v = std::max(v, params.light_speed_floor);
             gamma[i] = gamma[i - 1] + std::pow(v, exponent) / clip.rate_hz;
@@ -321,13 +329,13 @@ StylizedClip weight_modifier(Clip&& clip, const Skeleton& skeleton, const Skelet
         const double w = x - double(i);
         return ((1.0 - w) * gamma[i] + w * gamma[i + 1]) * duration / length;
     };
-    Clip shape = retimed_shape(clip, duration, params.rate_hz);
-    clip.frames.resize(std::max(src.frame_count, shape.frame_count) * src.joint_count);
-    shape.frames = std::move(clip.frames);
-    shape.weights = std::move(clip.weights);
-    retime_frames(b, src, nullptr, shape, duration, source_time, nullptr);
-    shape.frames.resize(shape.frame_count * src.joint_count);
-    StylizedClip out{std::move(shape), stages};
+    const Shape shape = retimed_shape(clip, duration, params.rate_hz);
+    std::vector<Transform> frames = clip.release_frames();
+    frames.resize(std::max(src.frame_count, shape.frame_count) * src.joint_count);
+    retime_frames(b, src, nullptr, shape, frames, duration, source_time, nullptr);
+    Clip retimed(clip.name, src.joint_count, shape.frame_count, shape.rate_hz, std::move(frames));
+    retimed.weights = std::move(clip.weights);
+    StylizedClip out{std::move(retimed), stages};
     // Stage ends move with the retiming: the output time at which each source end is shown.
     for (std::size_t k = 0; k < 5; ++k) {
         double lo = 0.0, hi = duration;
@@ -347,7 +355,7 @@ StylizedClip apply_time_with(Clip clip, const SkeletonPartition& partition, cons
     check_effort(time, "Time", clip);
     check_stages(stages, clip);
     if (time == 0.0) return {std::move(clip), stages};
-    return time_modifier(std::move(clip), nullptr, partition, stages, time, params, b);
+    return time_modifier(clip, &clip, partition, stages, time, params, b);
 }
 
 StylizedClip apply_weight_with(Clip clip, const Skeleton& skeleton, const SkeletonPartition& partition,
@@ -364,23 +372,15 @@ StylizedClip stylize_with(const Clip& clip, const Skeleton& skeleton, const Skel
     const bool timed = time && *time != 0.0, weighted = weight && *weight != 0.0;
     if (!timed) {
         if (!weighted) return StylizedClip{clip, stages};
-        Clip copy;
-        copy.name = clip.name;
-        copy.rate_hz = clip.rate_hz;
-        copy.joint_count = clip.joint_count;
-        copy.frame_count = clip.frame_count;
-        copy.frames = output_frames(b, clip.frames.size());
-        std::copy(clip.frames.begin(), clip.frames.end(), copy.frames.begin());
+        Clip copy(clip.name, clip.joint_count(), clip.frame_count(), clip.rate_hz, output_frames(b));
+        std::copy(clip.frames().begin(), clip.frames().end(), copy.frames().begin());
         copy.weights = clip.weights;
         return apply_weight_with(std::move(copy), skeleton, partition, stages, *weight, params, b);
     }
     // Time straight from the caller's clip into the output's frames (no copy of the input).
     check_effort(*time, "Time", clip);
     check_stages(stages, clip);
-    Clip fresh;
-    fresh.frames = std::move(b.spare); // sized by time_modifier
-    b.spare = {};
-    StylizedClip out = time_modifier(std::move(fresh), &clip, partition, stages, *time, params, b);
+    StylizedClip out = time_modifier(clip, nullptr, partition, stages, *time, params, b);
     if (weighted) out = apply_weight_with(std::move(out.clip), skeleton, partition, out.stages, *weight, params, b);
     return out;
 }

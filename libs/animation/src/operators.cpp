@@ -29,10 +29,10 @@ double bone_scale(const SkeletonPartition& partition, std::size_t joint, double 
 }
 
 void check_frames(const Clip& clip, std::size_t first, std::size_t last, const char* what) {
-    if (first > last || last >= clip.frame_count)
+    if (first > last || last >= clip.frame_count())
         throw Error(Location{{}, {}, {}, "animation '" + clip.name + "'"},
                     std::string(what) + ": frames " + std::to_string(first) + "–" + std::to_string(last) +
-                        " are not inside the clip's " + std::to_string(clip.frame_count) + " frames");
+                        " are not inside the clip's " + std::to_string(clip.frame_count()) + " frames");
 }
 
 } // namespace
@@ -46,12 +46,12 @@ void motion_scale(Clip& clip, const SkeletonPartition& partition, std::size_t fi
 void detail::motion_scale(Clip& clip, const SkeletonPartition& partition, std::size_t first, std::size_t last,
                           double c, ScaleMode mode, std::vector<Transform>& start, std::vector<Transform>& old_end) {
     check_frames(clip, first, last, "motion scale");
-    if (partition.classes.size() != clip.joint_count)
+    if (partition.classes.size() != clip.joint_count())
         throw Error(Location{{}, {}, {}, "animation '" + clip.name + "'"}, "the partition is of another skeleton");
     start.assign(clip.frame(first).begin(), clip.frame(first).end());
     old_end.assign(clip.frame(last).begin(), clip.frame(last).end());
     for (std::size_t f = first; f <= last; ++f)
-        for (std::size_t j = 0; j < clip.joint_count; ++j) {
+        for (std::size_t j = 0; j < clip.joint_count(); ++j) {
             const double s = bone_scale(partition, j, c, mode);
             Transform& t = clip.at(f, j);
             const glm::dquat d = start[j].rotation * glm::inverse(t.rotation);
@@ -59,13 +59,13 @@ void detail::motion_scale(Clip& clip, const SkeletonPartition& partition, std::s
             t.translation = start[j].translation + s * (t.translation - start[j].translation);
         }
     // Eq. 5.2: cohesion of the frames after `last` (the delta's angle and axis found once per joint).
-    if (last + 1 >= clip.frame_count) return;
-    const double t_e = double(last) / clip.rate_hz, t_n = double(clip.frame_count - 1) / clip.rate_hz;
-    for (std::size_t j = 0; j < clip.joint_count; ++j) {
+    if (last + 1 >= clip.frame_count()) return;
+    const double t_e = double(last) / clip.rate_hz, t_n = double(clip.frame_count() - 1) / clip.rate_hz;
+    for (std::size_t j = 0; j < clip.joint_count(); ++j) {
         const Transform& now = clip.at(last, j);
         const ScaledRotation delta(now.rotation * glm::inverse(old_end[j].rotation));
         const glm::dvec3 shift = now.translation - old_end[j].translation;
-        for (std::size_t f = last + 1; f < clip.frame_count; ++f) {
+        for (std::size_t f = last + 1; f < clip.frame_count(); ++f) {
             const double w = 1.0 - (double(f) / clip.rate_hz - t_e) / (t_n - t_e);
             Transform& t = clip.at(f, j);
             t.rotation = glm::normalize(delta.at(w) * t.rotation);
@@ -107,12 +107,12 @@ bool detail::legs_are_paths(const Skeleton& skeleton, std::span<const FootChain>
 
 void detail::foot_positions(const Clip& clip, const Skeleton& skeleton, std::span<const FootChain> legs,
                             std::vector<glm::dvec3>& feet, FootScratch& scratch) {
-    feet.resize(clip.frame_count * legs.size());
+    feet.resize(clip.frame_count() * legs.size());
     const glm::dmat4 root(1.0);
     for (std::size_t l = 0; l < legs.size(); ++l) {
         ancestor_path(skeleton, legs[l].joints[2], scratch.path);
         scratch.world.resize(scratch.path.size());
-        for (std::size_t f = 0; f < clip.frame_count; ++f) {
+        for (std::size_t f = 0; f < clip.frame_count(); ++f) {
             path_kinematics(scratch.path, clip.frame(f), scratch.world, root);
             feet[f * legs.size() + l] = glm::dvec3(scratch.world.back()[3]);
         }
@@ -139,9 +139,9 @@ namespace {
 // The general route for legs that are not ancestor paths (solve_chain_ik reports the error).
 std::vector<std::vector<glm::dvec3>> full_foot_positions(const Clip& clip, const Skeleton& skeleton,
                                                          const std::vector<FootChain>& legs) {
-    std::vector<std::vector<glm::dvec3>> out(clip.frame_count);
+    std::vector<std::vector<glm::dvec3>> out(clip.frame_count());
     std::vector<glm::dmat4> world(skeleton.size());
-    for (std::size_t f = 0; f < clip.frame_count; ++f) {
+    for (std::size_t f = 0; f < clip.frame_count(); ++f) {
         forward_kinematics(skeleton, clip.frame(f), world);
         for (const FootChain& leg : legs)
             out[f].emplace_back(world[leg.joints[2]][3]);
@@ -162,9 +162,9 @@ std::vector<std::vector<bool>> detect_contacts(const Clip& clip, const Skeleton&
             feet.insert(feet.end(), frame.begin(), frame.end());
     }
     std::vector<char> flags;
-    detail::contacts_from_feet(feet, clip.frame_count, legs.size(), clip.rate_hz, params, flags);
-    std::vector<std::vector<bool>> contacts(clip.frame_count, std::vector<bool>(legs.size(), false));
-    for (std::size_t f = 0; f < clip.frame_count; ++f)
+    detail::contacts_from_feet(feet, clip.frame_count(), legs.size(), clip.rate_hz, params, flags);
+    std::vector<std::vector<bool>> contacts(clip.frame_count(), std::vector<bool>(legs.size(), false));
+    for (std::size_t f = 0; f < clip.frame_count(); ++f)
         for (std::size_t l = 0; l < legs.size(); ++l)
             contacts[f][l] = flags[f * legs.size() + l] != 0;
     return contacts;
@@ -183,7 +183,7 @@ std::size_t detail::preserve_contacts(Clip& clip, std::span<const glm::dvec3> ol
             std::find(scratch.path.begin(), scratch.path.end(), leg.joints[1]) - scratch.path.begin());
         const auto hip_at = static_cast<std::size_t>(
             std::find(scratch.path.begin(), scratch.path.end(), leg.joints[0]) - scratch.path.begin());
-        for (std::size_t f = 0; f < clip.frame_count; ++f) {
+        for (std::size_t f = 0; f < clip.frame_count(); ++f) {
             if (contacts[f * legs.size() + l] == 0) continue;
             // Leg by leg: IK changes only this frame's pose, and every frame still sees its legs in
             // order, so the result is that of a frame-by-frame loop.
@@ -204,14 +204,14 @@ std::size_t detail::preserve_contacts(Clip& clip, std::span<const glm::dvec3> ol
 
 std::size_t preserve_contacts(Clip& clip, const Clip& before, const Skeleton& skeleton,
                               const std::vector<FootChain>& legs, const std::vector<std::vector<bool>>& contacts) {
-    if (before.frame_count != clip.frame_count || contacts.size() != clip.frame_count)
+    if (before.frame_count() != clip.frame_count() || contacts.size() != clip.frame_count())
         throw Error(Location{{}, {}, {}, "animation '" + clip.name + "'"},
                     "contact preservation needs the clip before and after the operator, frame for frame");
     if (!detail::legs_are_paths(skeleton, legs)) {
         const auto old_feet = full_foot_positions(before, skeleton, legs);
         std::vector<glm::dmat4> world(skeleton.size());
         std::size_t corrected = 0;
-        for (std::size_t f = 0; f < clip.frame_count; ++f)
+        for (std::size_t f = 0; f < clip.frame_count(); ++f)
             for (std::size_t l = 0; l < legs.size(); ++l) {
                 if (!contacts[f][l]) continue;
                 forward_kinematics(skeleton, clip.frame(f), world);
@@ -230,8 +230,8 @@ std::size_t preserve_contacts(Clip& clip, const Clip& before, const Skeleton& sk
     detail::FootScratch scratch;
     std::vector<glm::dvec3> old_feet;
     detail::foot_positions(before, skeleton, legs, old_feet, scratch);
-    std::vector<char> flags(clip.frame_count * legs.size());
-    for (std::size_t f = 0; f < clip.frame_count; ++f)
+    std::vector<char> flags(clip.frame_count() * legs.size());
+    for (std::size_t f = 0; f < clip.frame_count(); ++f)
         for (std::size_t l = 0; l < legs.size(); ++l)
             flags[f * legs.size() + l] = f < contacts.size() && l < contacts[f].size() && contacts[f][l] ? 1 : 0;
     return detail::preserve_contacts(clip, old_feet, skeleton, legs, flags, scratch);
@@ -277,10 +277,10 @@ template <class SourceTime>
 Clip retime_with(const Clip& clip, const SourceTime& source_time, double output_duration, double rate_hz) {
     if (!(rate_hz > 0.0) || !(output_duration >= 0.0) || !std::isfinite(output_duration))
         throw Error(Location{{}, {}, {}, "animation '" + clip.name + "'"}, "retiming needs a rate and a duration");
-    Clip out = uniform_clip(clip.name, clip.joint_count, output_duration, rate_hz);
+    Clip out = uniform_clip(clip.name, clip.joint_count(), output_duration, rate_hz);
     out.weights = clip.weights;
-    for (std::size_t f = 0; f < out.frame_count; ++f) {
-        const double tau = f + 1 == out.frame_count ? output_duration : double(f) / out.rate_hz;
+    for (std::size_t f = 0; f < out.frame_count(); ++f) {
+        const double tau = f + 1 == out.frame_count() ? output_duration : double(f) / out.rate_hz;
         sample(clip, std::clamp(source_time(tau), 0.0, clip.duration()), out.frame(f));
     }
     return out;
@@ -328,11 +328,11 @@ void reshape(Clip& clip, const SkeletonPartition& partition, const Stages& stage
         if (t <= e1) return 1.0;
         return f1 > e1 ? (f1 - t) / (f1 - e1) : 0.0;
     };
-    for (std::size_t f = 0; f < clip.frame_count; ++f) {
+    for (std::size_t f = 0; f < clip.frame_count(); ++f) {
         const double w = weight(double(f) / clip.rate_hz);
         if (w <= 0.0) continue;
         const glm::dquat shift = glm::angleAxis(delta_theta * w, axis);
-        for (std::size_t j = 0; j < clip.joint_count; ++j)
+        for (std::size_t j = 0; j < clip.joint_count(); ++j)
             if (partition.classes[j] == target) clip.at(f, j).rotation = glm::normalize(clip.at(f, j).rotation * shift);
     }
 }
@@ -370,13 +370,13 @@ void world_positions(const Skeleton& skeleton, std::span<const Transform> local,
 
 void detail::mean_joint_speeds(const Clip& clip, const Skeleton& skeleton, std::vector<double>& out,
                                SpeedScratch& scratch) {
-    out.assign(clip.frame_count, 0.0);
-    if (clip.frame_count < 2 || skeleton.size() == 0) return;
+    out.assign(clip.frame_count(), 0.0);
+    if (clip.frame_count() < 2 || skeleton.size() == 0) return;
     scratch.world.resize(skeleton.size());
     scratch.before.resize(skeleton.size());
     scratch.now.resize(skeleton.size());
     world_positions(skeleton, clip.frame(0), scratch.world, scratch.before);
-    for (std::size_t f = 0; f + 1 < clip.frame_count; ++f) {
+    for (std::size_t f = 0; f + 1 < clip.frame_count(); ++f) {
         world_positions(skeleton, clip.frame(f + 1), scratch.world, scratch.now);
         double sum = 0.0;
         for (std::size_t j = 0; j < skeleton.size(); ++j)
@@ -384,7 +384,7 @@ void detail::mean_joint_speeds(const Clip& clip, const Skeleton& skeleton, std::
         out[f] = sum / double(skeleton.size()) * clip.rate_hz;
         std::swap(scratch.before, scratch.now);
     }
-    out.back() = out[clip.frame_count - 2];
+    out.back() = out[clip.frame_count() - 2];
 }
 
 } // namespace smd::animation

@@ -103,10 +103,10 @@ void resolve_clips(SequencePlan& plan, const Track& track, std::span<const Actio
             throw Error(segment_where(where, k) + " (samples " + std::to_string(a.first) + "–" +
                         std::to_string(a.last) + "): no clip for action '" + a.action + "'");
         const ActionClip& c = it->second;
-        if (c.clip.joint_count != joints)
+        if (c.clip.joint_count() != joints)
             throw Error("clip '" + c.clip_name + "' of action '" + c.action + "' has " +
-                        std::to_string(c.clip.joint_count) + " joints, the character " + std::to_string(joints));
-        if (c.clip.frame_count < 2)
+                        std::to_string(c.clip.joint_count()) + " joints, the character " + std::to_string(joints));
+        if (c.clip.frame_count() < 2)
             throw Error("clip '" + c.clip_name + "' of action '" + c.action + "' has fewer than 2 frames");
         if (a.first > a.last || a.last >= track.size())
             throw Error(segment_where(where, k) + " ('" + a.action + "'): samples " + std::to_string(a.first) + "–" +
@@ -284,7 +284,7 @@ void plan_pieces(SequencePlan& plan, const Track& track, const SequenceCharacter
         const Clip* last_clip = clip;
         if (fraction < 1.0) {
             auto scaled = std::make_unique<Clip>(*clip);
-            motion_scale(*scaled, character.partition, 0, scaled->frame_count - 1, fraction, ScaleMode::full);
+            motion_scale(*scaled, character.partition, 0, scaled->frame_count() - 1, fraction, ScaleMode::full);
             last_clip = scaled.get();
             plan.owned.push_back(std::move(scaled));
         }
@@ -374,8 +374,9 @@ void place_jumps(SequencePlan& plan, const Track& track, const Ground& ground, c
         if (!plan.path[p.segment].jumping) continue;
         const Clip& clip = *p.clip;
         const auto f0 = static_cast<std::size_t>(std::floor(p.stages.start(ActionStage::execution) * clip.rate_hz));
-        const auto f1 = std::min(clip.frame_count - 1, static_cast<std::size_t>(std::ceil(
-                                                           p.stages.end(ActionStage::execution) * clip.rate_hz)));
+        const auto f1 =
+            std::min(clip.frame_count() - 1,
+                     static_cast<std::size_t>(std::ceil(p.stages.end(ActionStage::execution) * clip.rate_hz)));
         for (std::size_t f = f0; f <= f1; ++f)
             p.clip_apex = std::max(p.clip_apex, root.at(clip, double(f) / clip.rate_hz).y - p.root0.y);
         const double apex = plan.trajectory.apex[p.segment];
@@ -507,7 +508,7 @@ Sequence render_sequence(SequencePlan plan, const Track& track, const SequenceCh
     const double duration = plan.end_time - plan.start_time;
     out.clip = uniform_clip("sequence", joints, duration, params.fps);
     Clip& result = out.clip;
-    const std::size_t frames = result.frame_count;
+    const std::size_t frames = result.frame_count();
     std::vector<double> times(frames);
     for (std::size_t f = 0; f < frames; ++f)
         times[f] = out.start_time + (frames < 2 ? 0.0 : duration * double(f) / double(frames - 1));

@@ -156,8 +156,8 @@ std::optional<double> displacement_cosine(const std::vector<glm::dvec3>& positio
 Stages label(const Clip& clip, const std::vector<glm::dvec3>& positions, const std::vector<std::size_t>& frames,
              const StageExtractionParams& params) {
     const double duration = clip.duration();
-    const std::size_t joints = clip.joint_count;
-    const std::size_t last = clip.frame_count == 0 ? 0 : clip.frame_count - 1;
+    const std::size_t joints = clip.joint_count();
+    const std::size_t last = clip.frame_count() == 0 ? 0 : clip.frame_count() - 1;
     std::vector<double> t;
     t.reserve(frames.size());
     for (const std::size_t f : frames)
@@ -193,13 +193,13 @@ Stages manual_stages(const KeyframeClip& clip) { return clip.stages; }
 
 std::vector<glm::dvec3> world_joint_positions(const Clip& clip, const Skeleton& skeleton) {
     const std::size_t joints = skeleton.size();
-    if (clip.joint_count != joints)
-        throw Error(Location{{}, {}, {}, clip_where(clip.name)}, "has " + std::to_string(clip.joint_count) +
+    if (clip.joint_count() != joints)
+        throw Error(Location{{}, {}, {}, clip_where(clip.name)}, "has " + std::to_string(clip.joint_count()) +
                                                                      " joints but skeleton '" + skeleton.name +
                                                                      "' has " + std::to_string(joints));
-    std::vector<glm::dvec3> out(clip.frame_count * joints);
+    std::vector<glm::dvec3> out(clip.frame_count() * joints);
     std::vector<glm::dmat4> world(joints);
-    for (std::size_t f = 0; f < clip.frame_count; ++f) {
+    for (std::size_t f = 0; f < clip.frame_count(); ++f) {
         forward_kinematics(skeleton, clip.frame(f), world);
         for (std::size_t j = 0; j < joints; ++j)
             out[f * joints + j] = glm::dvec3(world[j][3]);
@@ -248,15 +248,15 @@ StageExtraction finish(const Clip& clip, const std::vector<glm::dvec3>& position
 } // namespace
 
 MotionProfile motion_profile(const Clip& clip, const Skeleton& skeleton) {
-    return profile_of(world_joint_positions(clip, skeleton), clip.joint_count, clip.frame_count, clip.rate_hz);
+    return profile_of(world_joint_positions(clip, skeleton), clip.joint_count(), clip.frame_count(), clip.rate_hz);
 }
 
 StageExtraction analyze_stages(const Clip& clip, const Skeleton& skeleton, const StageExtractionParams& params) {
     if (params.travelling_cycle) return analyze_gait_stages(clip, skeleton, params);
     const std::vector<glm::dvec3> positions = world_joint_positions(clip, skeleton);
-    const std::size_t n = clip.frame_count;
+    const std::size_t n = clip.frame_count();
     StageExtraction result;
-    result.profile = profile_of(positions, clip.joint_count, n, clip.rate_hz);
+    result.profile = profile_of(positions, clip.joint_count(), n, clip.rate_hz);
     if (n < 3) return finish(clip, positions, std::move(result), params);
     const std::vector<double>& v = result.profile.speed;
     const std::vector<double>& a = result.profile.acceleration;
@@ -296,7 +296,7 @@ StageExtraction analyze_stages(const Clip& clip, const Skeleton& skeleton, const
         i = k;
     }
     result.boundaries = result.extreme_poses.size() > 4
-                            ? most_significant(result.extreme_poses, 4, positions, clip.joint_count, n)
+                            ? most_significant(result.extreme_poses, 4, positions, clip.joint_count(), n)
                             : result.extreme_poses;
     return finish(clip, positions, std::move(result), params);
 }
@@ -304,7 +304,7 @@ StageExtraction analyze_stages(const Clip& clip, const Skeleton& skeleton, const
 StageExtraction analyze_gait_stages(const Clip& clip, const Skeleton& skeleton, const StageExtractionParams& params) {
     const SkeletonPartition partition = partition_skeleton(skeleton);
     const std::vector<FootChain> legs = find_legs(skeleton, partition);
-    const std::size_t n = clip.frame_count, joints = clip.joint_count;
+    const std::size_t n = clip.frame_count(), joints = clip.joint_count();
     if (legs.size() < 2 || n < 3) {
         StageExtractionParams plain = params;
         plain.travelling_cycle = false;
@@ -378,9 +378,9 @@ Stages resolve_stages(const Clip& clip, const Skeleton& skeleton, const std::opt
 StageExtraction analyze_stages_rdp(const Clip& clip, const Skeleton& skeleton, const StageExtractionParams& params) {
     const std::vector<glm::dvec3> positions = world_joint_positions(clip, skeleton);
     StageExtraction result;
-    result.profile = profile_of(positions, clip.joint_count, clip.frame_count, clip.rate_hz);
-    const std::vector<std::size_t> keys =
-        rdp_top_keyframes(detail::pose_curve_of(positions, clip.joint_count), 3 * clip.joint_count, 4, params.rdp_min_error_m);
+    result.profile = profile_of(positions, clip.joint_count(), clip.frame_count(), clip.rate_hz);
+    const std::vector<std::size_t> keys = rdp_top_keyframes(detail::pose_curve_of(positions, clip.joint_count()),
+                                                            3 * clip.joint_count(), 4, params.rdp_min_error_m);
     for (std::size_t i = 1; i + 1 < keys.size(); ++i)
         result.boundaries.push_back(keys[i]);
     result.extreme_poses = result.boundaries;

@@ -132,7 +132,7 @@ std::vector<double> detail::pose_curve_of(const std::vector<glm::dvec3>& positio
 
 
 std::vector<double> pose_curve(const Clip& clip, const Skeleton& skeleton) {
-    return detail::pose_curve_of(world_joint_positions(clip, skeleton), clip.joint_count);
+    return detail::pose_curve_of(world_joint_positions(clip, skeleton), clip.joint_count());
 }
 
 } // namespace smd::animation

@@ -15,7 +15,7 @@ FrameFeatures frame_features(const Clip& clip, const Skeleton& skeleton, std::si
     if (motion_root >= skeleton.size())
         throw Error("clip '" + clip.name + "': motion root " + std::to_string(motion_root) + " is not a joint");
     std::vector<glm::dvec3> p = world_joint_positions(clip, skeleton);
-    const std::size_t n = clip.frame_count, joints = skeleton.size();
+    const std::size_t n = clip.frame_count(), joints = skeleton.size();
     for (std::size_t f = 0; f < n; ++f) {
         const glm::dvec3 root = p[f * joints + motion_root];
         for (std::size_t j = 0; j < joints; ++j) {
@@ -129,7 +129,7 @@ TransitionTimes transition_policy(const Stages& source, const Stages& target) {
 Transition find_transition(const Clip& source, const Stages& source_stages, const Clip& target,
                            const Stages& target_stages, const Skeleton& skeleton, std::size_t motion_root,
                            const TransitionParams& params) {
-    if (source.frame_count == 0 || target.frame_count == 0)
+    if (source.frame_count() == 0 || target.frame_count() == 0)
         throw Error("transition '" + source.name + "' → '" + target.name + "': a clip has no frames");
     return find_transition(source, source_stages, frame_features(source, skeleton, motion_root, params.weights),
                            target, target_stages, frame_features(target, skeleton, motion_root, params.weights));
@@ -137,13 +137,13 @@ Transition find_transition(const Clip& source, const Stages& source_stages, cons
 
 Transition find_transition(const Clip& source, const Stages& source_stages, const FrameFeatures& fs,
                            const Clip& target, const Stages& target_stages, const FrameFeatures& ft) {
-    if (source.frame_count == 0 || target.frame_count == 0)
+    if (source.frame_count() == 0 || target.frame_count() == 0)
         throw Error("transition '" + source.name + "' → '" + target.name + "': a clip has no frames");
-    if (fs.frame_count != source.frame_count || ft.frame_count != target.frame_count)
+    if (fs.frame_count != source.frame_count() || ft.frame_count != target.frame_count())
         throw Error("transition '" + source.name + "' → '" + target.name + "': features of other clips");
     auto frame_of = [](double t, const Clip& clip) {
         const double f = std::round(t * clip.rate_hz);
-        return static_cast<std::size_t>(std::clamp(f, 0.0, double(clip.frame_count - 1)));
+        return static_cast<std::size_t>(std::clamp(f, 0.0, double(clip.frame_count() - 1)));
     };
     Transition result;
     result.policy = transition_policy(source_stages, target_stages);
@@ -155,7 +155,7 @@ Transition find_transition(const Clip& source, const Stages& source_stages, cons
     // Only the window and a ring of neighbours around it are computed: the rest of the map cannot
     // be chosen (a long sequence joins hundreds of clips, and the whole map is most of its cost).
     const std::size_t r0 = row0 > 0 ? row0 - 1 : 0;
-    const std::size_t c1 = std::min(col1 + 1, target.frame_count - 1);
+    const std::size_t c1 = std::min(col1 + 1, target.frame_count() - 1);
     auto slice = [](const FrameFeatures& f, std::size_t first, std::size_t last) {
         FrameFeatures out;
         out.frame_count = last - first + 1;
@@ -164,7 +164,7 @@ Transition find_transition(const Clip& source, const Stages& source_stages, cons
                           f.values.begin() + static_cast<std::ptrdiff_t>((last + 1) * f.dimension));
         return out;
     };
-    const DistanceMap window = distance_map(slice(fs, r0, source.frame_count - 1), slice(ft, 0, c1));
+    const DistanceMap window = distance_map(slice(fs, r0, source.frame_count() - 1), slice(ft, 0, c1));
     auto distance_at = [&](std::size_t i, std::size_t j) { return window.at(i - r0, j); };
     auto minima = local_minima(window, row0 - r0, window.rows - 1, 0, col1);
     for (auto& [i, j] : minima)

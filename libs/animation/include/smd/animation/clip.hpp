@@ -59,20 +59,44 @@ glm::dquat evaluate(const KeyChannel<glm::dquat>& channel, double t);
 // The local pose of the raw clip at time t; joints without a channel keep their rest value.
 void evaluate(const RawClip& clip, const Skeleton& skeleton, double t, std::span<Transform> pose);
 
-// Uniformly sampled clip: frame f is at time f / rate_hz; frames.size() == frame_count × joint_count.
-struct Clip {
+// Uniformly sampled clip: frame f is at time f / rate_hz. Its shape, joint_count() × frame_count(),
+// is fixed when it is made: frames() always holds frame_count() × joint_count() transforms
+// (frame-major), whose values stay editable. Name, rate and morph weights are plain members.
+class Clip {
+public:
     std::string name;
     double rate_hz = 30.0;
-    std::size_t joint_count = 0;
-    std::size_t frame_count = 0;
-    std::vector<Transform> frames; // frame-major
     std::vector<RawWeightsTrack> weights;
 
-    double duration() const { return frame_count < 2 ? 0.0 : double(frame_count - 1) / rate_hz; }
-    std::span<const Transform> frame(std::size_t f) const { return {frames.data() + f * joint_count, joint_count}; }
-    std::span<Transform> frame(std::size_t f) { return {frames.data() + f * joint_count, joint_count}; }
-    const Transform& at(std::size_t f, std::size_t joint) const { return frames[f * joint_count + joint]; }
-    Transform& at(std::size_t f, std::size_t joint) { return frames[f * joint_count + joint]; }
+    // An empty clip: no joints, no frames.
+    Clip() = default;
+    // frame_count × joint_count identity transforms.
+    Clip(std::string name, std::size_t joint_count, std::size_t frame_count, double rate_hz);
+    // The same shape over storage a caller had (say, release_frames() of a clip it is done with),
+    // its allocation reused: its first frame_count × joint_count values are the frames, padded with
+    // identity transforms when it holds fewer.
+    Clip(std::string name, std::size_t joint_count, std::size_t frame_count, double rate_hz,
+         std::vector<Transform> storage);
+
+    std::size_t joint_count() const { return joint_count_; }
+    std::size_t frame_count() const { return frame_count_; }
+    std::span<const Transform> frames() const { return frames_; }
+    std::span<Transform> frames() { return frames_; }
+
+    double duration() const { return frame_count_ < 2 ? 0.0 : double(frame_count_ - 1) / rate_hz; }
+    std::span<const Transform> frame(std::size_t f) const { return {frames_.data() + f * joint_count_, joint_count_}; }
+    std::span<Transform> frame(std::size_t f) { return {frames_.data() + f * joint_count_, joint_count_}; }
+    const Transform& at(std::size_t f, std::size_t joint) const { return frames_[f * joint_count_ + joint]; }
+    Transform& at(std::size_t f, std::size_t joint) { return frames_[f * joint_count_ + joint]; }
+
+    // Hands the frame storage over, for another clip to reuse; the clip is left empty (no joints,
+    // no frames), its name, rate and weights as they were.
+    std::vector<Transform> release_frames();
+
+private:
+    std::size_t joint_count_ = 0;
+    std::size_t frame_count_ = 0;
+    std::vector<Transform> frames_; // frame-major
 };
 
 // Samples the raw clip at rate_hz from 0 to its duration; the last frame is placed exactly at the
