@@ -3,7 +3,7 @@
 // with OFFSET and CHANNELS, then MOTION with "Frames:", "Frame Time:" and one line of numbers per
 // frame, the channels of every joint in file order.
 //
-// Decisions where the format is silent or implementations disagree:
+// Decisions where the format is silent or implementations disagree (summary: docs/decisions.md#bvh):
 //  - Rotation channels multiply in the listed order, applied to column vectors ("Zrotation Xrotation
 //    Yrotation" is R = Rz·Rx·Ry); three.js's BVHLoader multiplies its quaternions in channel order and
 //    Assimp's BVHLoader its matrices, the same product. Angles are degrees.

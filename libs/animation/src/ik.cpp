@@ -2,6 +2,7 @@
 // inverse kinematics problem", Algorithm 1) with the pole-vector constraint the thesis mentions in
 // Appendix 1 and uses in §5.4.2 to put feet back on the ground after motion scaling.
 //
+// Decisions: docs/decisions.md#542-animation-modifier-operators. In detail:
 // The thesis gives no detail of its pole constraint; we chose the one that cannot fight the solver:
 // after convergence the interior joints are rotated rigidly about the root–effector axis until their
 // bend (the sum of their offsets from that axis) points at the pole. Root and effector are on the

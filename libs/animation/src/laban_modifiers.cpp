@@ -1,17 +1,13 @@
 // Laban modifiers, thesis §5.4.3: Time (stage-wise down-scale and retiming) and Weight (motion
 // scale, arc-length retiming, reshaping), and their combination (Time first).
 //
-// Decisions where the text is silent or garbled:
-//  - The Time down-scale of "preparation and anticipation" is one eq. 5.1 application over both
-//    stages, about the clip's first frame, followed by eq. 5.2 cohesion; scaling each stage about
-//    its own start would tear the pose at their boundary.
-//  - The retiming formulas are used as printed, t in seconds from the stage's start; f maps source
-//    time to output time (a near 0 "masks" a stage, as §5.4.2 says), so the output pose at τ is the
-//    source pose at f⁻¹(τ). Stages the formulas do not name keep their timing.
-//  - Eq. 5.4's V̄_e is the mean world joint speed at each frame, normalized by its maximum over the
-//    clip so that V̄^(αL_w) does not depend on units or frame rate ("values between 0 and 1"); for
-//    Light (negative exponent) it is floored at light_speed_floor so the weights stay finite. Eq. 5.5
-//    then maps output time t to source time γ(t) T / L: the duration is unchanged.
+// Decisions where the text is silent or garbled: docs/decisions.md#543-laban-modifiers. In detail:
+//  - Time's one eq. 5.1 over preparation and anticipation scales about the clip's first frame and is
+//    followed by eq. 5.2 cohesion. Its retiming f maps source time to output time (a near 0 "masks" a
+//    stage, as §5.4.2 says), so the output pose at τ is the source pose at f⁻¹(τ); stages the
+//    formulas do not name keep their timing.
+//  - Weight's V̄_e (eq. 5.4) is the mean world joint speed at each frame (Light's floor: light_speed_floor);
+//    eq. 5.5 then maps output time t to source time γ(t) T / L.
 //  - A weight of exactly zero leaves its modifier out entirely, so neutral is bit-for-bit the input.
 //
 // Speed (a 2 s, 43-joint clip in well under a millisecond): the stages are fused without changing

@@ -1,7 +1,8 @@
 // Skeleton partition into spine, primary and secondary bones: thesis §5.4.1 (Fig. 5.4). The spine is
 // the union of the joint paths pelvis → chest and pelvis → head, primary bones are the spine's
 // children off the spine, secondary bones all the others. The thesis lets users give the spine or
-// just the pelvis, chest and head; it finds nothing by itself. What it leaves open we decided so:
+// just the pelvis, chest and head; it finds nothing by itself. Decisions:
+// docs/decisions.md#541-skeleton-partitioning; in detail:
 //
 // - Names. Pelvis, chest and head are looked up by name after normalization (case, namespace and
 //   rig prefixes, separators: normalized_joint_name), in priority order: pelvis "hips", "pelvis",

@@ -6,7 +6,8 @@
 // keyframe reduction §5.3.2 proposes as the alternative, as a stage extraction (stage_rdp.cpp has
 // the reduction itself, stages_io.cpp the smd-stages/1 file).
 //
-// Where the thesis is silent we decided (stages.hpp has the full rules):
+// Decisions: docs/decisions.md#532-extracting-animation-stages (travelling cycles: their bullet below);
+// the full rules are in stages.hpp. Details:
 // - Motion is measured on world joint positions (FK of every frame), per frame the mean over joints
 //   of |v| and |a| by central differences at the clip's rate. Mean, not sum, so the threshold does
 //   not depend on the joint count; positions, not rotations, so it is in metres and invariant to
@@ -28,10 +29,7 @@
 //   concatenated): a mean of joint displacements can cancel (two arms moving apart), the single
 //   most-moving joint ignores the rest of the body; the concatenation weighs joints by how far they
 //   move.
-// - Travelling cycles (a walk) never stop, so they have no extreme pose in the thesis's sense: the
-//   body, or seen from the travelling frame the stance foot, always moves at about stride / period.
-//   Their stages are their support phases, ended by the frames where a foot touches down or lifts
-//   off (analyze_gait_stages). This departs from §5.3.2, which does not consider cycles.
+// - Travelling cycles: analyze_gait_stages (docs/decisions.md#travelling-cycles).
 // - RDP runs on the same positions, concatenated per frame and scaled by 1/√J (errors are RMS joint
 //   distances in metres), with the synchronous (same-time) error a keyframe reduction makes, not
 //   the distance to the chord; the stage variant takes the 4 most significant splits greedily.

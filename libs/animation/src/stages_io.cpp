@@ -1,5 +1,6 @@
-// The smd-stages/1 file (docs/formats.md): stage annotations of clips, read through the reading
-// layer with every error located at its value, and written one clip a line.
+// The smd-stages/1 file (docs/formats.md#stages--smd-stages1-stagesjson): stage annotations of
+// clips, read through the reading layer with every error located at its value, and written one clip
+// a line.
 #include <smd/animation/stages.hpp>
 
 #include <smd/error.hpp>

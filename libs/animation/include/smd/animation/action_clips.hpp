@@ -4,11 +4,8 @@
 // the library's folder); its stages come from the `.stages.json` beside that file when it has the
 // clip, else are extracted (§5.3.2); its stride and travel direction are measured from the clip.
 //
-// Missing clips fall back to the nearest default of the same kind, with a warning (README,
-// "Transfer"): a travelling cyclic action plays the library's Walk clip (else any travelling cyclic
-// clip), a jump the Jump clip (else any jumping clip), anything else the Idle clip (else the first
-// clip there is). "Missing" means no clip in the library entry, an animation the file does not
-// have, or a file of another character than the one being animated.
+// A missing clip falls back to a default clip of the action's kind, with a warning; which one, and
+// what "missing" means: docs/decisions.md#53-animation-sequence-transfer
 
 #include <smd/animation/character_file.hpp>
 #include <smd/animation/sequence_transfer.hpp>

@@ -3,12 +3,9 @@
 // Skeleton and a RawClip, and writing a Skeleton + Clip back as BVH text. Readers throw smd::Error
 // naming the file and the line; writers are atomic (io.hpp).
 //
-// Conventions (see bvh.cpp for the reasons):
-//  - A joint's rotation is the product of its rotation channels in the listed order (column vectors):
-//    "Zrotation Xrotation Yrotation" is R = Rz·Rx·Ry; angles are degrees in the file.
-//  - Position channels replace the matching OFFSET component (as Assimp reads them), they are not added.
-//  - "End Site" blocks become leaf joints named "<parent>_End" ("<parent>_End_2", … if taken).
-//  - Lengths are multiplied by a scale (metres per file unit); without one, guess_bvh_scale decides.
+// Conventions (rotation order: "Zrotation Xrotation Yrotation" is R = Rz·Rx·Ry on column vectors,
+// degrees in the file; position channels; End Sites; units, guess_bvh_scale without a scale; frame
+// counts): docs/decisions.md#bvh; the reasons are in bvh.cpp.
 
 #include <smd/animation/clip.hpp>
 #include <smd/animation/skeleton.hpp>

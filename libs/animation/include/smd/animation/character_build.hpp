@@ -2,7 +2,7 @@
 // Building a character's .glb from its readable sources (data/characters/README.md): the rig's
 // skeleton with a capsule body skinned to it, and every keyframe clip sampled as an animation whose
 // extras say what the transfer needs (cyclic, in place, jumping, stride, travel, stages), plus the
-// stages file of the clips (DESIGN §4, smd-stages/1).
+// stages file of the clips (smd-stages/1, docs/formats.md#stages--smd-stages1-stagesjson).
 
 #include <smd/animation/gltf.hpp>
 #include <smd/animation/rig.hpp>

@@ -7,15 +7,10 @@
 // with SkinnedMesh bodies — into one .glb with their animations sampled uniformly, plus optional
 // debugging polylines.
 //
-// Contracts worth knowing (docs/decisions.md#gltf; details in src/gltf_load.cpp,
-// gltf_characters.cpp and gltf_write.cpp):
-//  - a skin without inverseBindMatrices is an error unless GltfReadOptions says otherwise;
-//  - files whose extensionsRequired name an extension we cannot carry (KHR_draco_mesh_compression,
-//    EXT_meshopt_compression, ...) are rejected naming the file and the extension;
-//  - every character we write hangs under a placement node named after it (marked in its extras);
-//    reading such a file gives the placement back instead of an extra joint, so round trips are
-//    stable;
-//  - skin weights are renormalized on write (WriteReport counts the vertices repaired).
+// Contracts (inverse bind matrices required unless GltfReadOptions allows them, unsupported required
+// extensions refused by name, a placement node above every written character that reading gives back
+// as its placement, skin weights renormalized on write and counted in WriteReport):
+// docs/decisions.md#gltf; details in src/gltf_load.cpp, gltf_characters.cpp and gltf_write.cpp.
 
 #include <smd/animation/clip.hpp>
 #include <smd/animation/mesh.hpp>
@@ -154,7 +149,8 @@ struct GltfOutput {
     // With several characters an animation named "scene" plays every character's first animation
     // together (it reuses their samplers' data); this is its extras ("" for none).
     std::string scene_extras_json;
-    // Write "scene" with a single character too (a sequence file always has one, docs/formats.md).
+    // Write "scene" with a single character too (a sequence file always has one:
+    // docs/formats.md#transferred-scene--glb-written-by-smd-transfer).
     bool always_scene = false;
     std::string generator = "smd";
 };

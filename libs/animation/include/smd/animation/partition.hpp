@@ -5,14 +5,8 @@
 // Spine: the joints on the paths pelvis → chest and pelvis → head. Primary: children of spine joints
 // that are not on the spine (shoulders, hips / upper legs, ...). Secondary: every other joint.
 //
-// Override file (smd-partition/1), one of two forms; joint names are matched exactly, else after the
-// same normalization as the automatic search (case, "mixamorig:"-style prefixes):
-//   {"format": "smd-partition/1", "pelvis": "Hips", "chest": "Spine2", "head": "Head"}
-//       — the thesis's semi-automatic form; "chest" may be left out.
-//   {"format": "smd-partition/1", "spine": ["Hips", "Spine", ..., "Head"], "primary": [...]}
-//       — explicit lists, pelvis first and head last; "primary" may be left out (then: children of
-//       the spine) and may also be given with the first form; "chest" may be added to name it.
-// "format" may be left out; no other member is allowed (a misspelt key is an error, not ignored).
+// Override file: smd-partition/1, docs/formats.md#partition-override--smd-partition1-partitionjson.
+// Decisions: docs/decisions.md#541-skeleton-partitioning
 
 #include <smd/animation/skeleton.hpp>
 

@@ -8,23 +8,10 @@
 // (§5.3.1), blended over a short window; and the clip's root motion is replaced by the transferred
 // trajectory (§5.2), the root's height kept relative to the ground.
 //
-// Choices where the thesis is silent (also in the README):
-//  - Segment k plays over [t(first_k), t(first_{k+1})) in take time (the first from the take's start,
-//    the last to its end), so the sequence covers the take without gaps.
-//  - A cycle covers C = stride of path: cycle i spans the times where the path's arc length passes
-//    i·C and (i + 1)·C, so the clip's feet follow the doodle's speed. A last partial cycle shorter
-//    than `min_cycle_fraction` is merged into the one before (a sliver of scaled motion only pops).
-//  - The blend: over 2h seconds centred on each boundary (h = transition_window / 2, at most a third of
-//    either side's piece), the outgoing clip keeps playing past its transition frame and the incoming
-//    one starts before its own, weights smoothstep; joints slerp, translations lerp. The facing is
-//    smoothed over the same window, so a change of direction between actions turns, not snaps.
-//  - Root motion: the clip's root (the partition's pelvis) keeps its deviation from the clip's own
-//    travel — its sway — turned to the facing; in-place clips keep their whole horizontal motion
-//    about their first frame; jumps drop theirs (the chord carries them). Height: ground (or chord)
-//    height + the clip's root height over its own ground (y = 0); a jump's lift above its first frame
-//    is scaled by k = apex / (the clip's own apex), k within [1, 3] for the α apex (the clip never
-//    jumps lower than authored) and within [0.5, 3] for the doodle's apex; a clip without lift gets
-//    the Hermite arc's lift added instead.
+// Decisions where the thesis is silent: docs/decisions.md#53-animation-sequence-transfer (segment
+// timing, cycles and min_cycle_fraction, root motion and height),
+// docs/decisions.md#531-ensuring-correct-animation-transitions (the blend over transition_window, at
+// most a third of either side's piece) and docs/decisions.md#52-trajectory-transfer (a jump's lift).
 
 #include <smd/action_list.hpp>
 #include <smd/animation/clip.hpp>

@@ -2,15 +2,8 @@
 // The automatic extraction of an action's stages (action_stages.hpp) from the
 // clip's motion (§5.3.2: extreme poses are simultaneous minima of speed and acceleration); the
 // Ramer–Douglas–Peucker keyframe reduction §5.3.2 names as the alternative; and the stage
-// annotation file (DESIGN §4, `*.stages.json`):
-//
-//   { "format": "smd-stages/1",
-//     "clips": [ { "clip": "Punch", "preparation": 0.1, "anticipation": 0.35, "execution": 0.5,
-//                  "follow_through": 0.8, "transition": 1.0, "source": "manual" } ] }
-//
-// Times are seconds from the clip's start, non-decreasing; a stage may be empty (its end equals
-// the previous one). "source" is "manual" (hand-given; the default when left out) or "computed".
-// No other member is allowed (a misspelt key is an error, not ignored).
+// annotation file: smd-stages/1, docs/formats.md#stages--smd-stages1-stagesjson.
+// Decisions: docs/decisions.md#532-extracting-animation-stages
 
 #include <smd/animation/clip.hpp>
 #include <smd/animation/action_stages.hpp>
@@ -40,7 +33,8 @@ struct StageExtractionParams {
     double p = 0.15;
     // s is raised to at least still_fraction × the clip's 90th-percentile speed and to
     // still_floor_mps: with exact stops min_speed is ~0 and (1 + p) · 0 would only admit the one
-    // slowest pause (DESIGN §3: stillness relative to the motion, with an absolute floor).
+    // slowest pause (stillness relative to the motion, with an absolute floor:
+    // docs/decisions.md#532-extracting-animation-stages).
     double still_fraction = 0.10;
     double still_floor_mps = 1e-3;
     // The acceleration minimum may lie this far (at least one frame) from the speed minimum. At

@@ -7,23 +7,7 @@
 // running offset s_off); travelling actions follow the projected curve. Facing comes from the path's
 // tangent or from the prop's heading.
 //
-// Choices where §5.2 is garbled or silent (also in the README):
-//  - s_off is a horizontal vector (the in-place segment's doodle displacement p_n − p_0 in x and z),
-//    not the scalar ‖p_n − p_0‖ the text prints: subtracting a length from a point means nothing, and
-//    the vector is what makes the in-place segment's first and last points coincide, as the text says.
-//  - The offset is applied to the doodle before projection (not to the projected points), so that on
-//    terrain the shifted points still lie on the ground.
-//  - A jump's root travels during its execution stage only, as the prose says; the formula printed
-//    after it (travel until the follow-through's end) contradicts the prose and is not followed.
-//  - With the tangents T_s = −T_e = α‖e − s‖·up, the Hermite arc H(w) is the chord s → e eased by
-//    h01(w) = 3w² − 2w³ plus a vertical lift α‖e − s‖(w − w²), apex α‖e − s‖/4 at w = ½. We keep the
-//    chord point as the character's ground reference and report the lift and apex separately: the
-//    jump's own clip lifts the body (its timing is the animator's), and the sequence transfer scales
-//    that lift to the arc's apex (sequence_transfer.hpp).
-//  - Travelling segments' paths are smoothed (TrajectoryParams::path_smoothing): §5.2 leaves them
-//    as drawn, but a walk's recognition gesture zigzags and a character following it weaves.
-//  - A point whose vertical line misses the ground mesh keeps the height of the previous projected
-//    point (the first projected one for leading misses); the count is reported.
+// Decisions where §5.2 is garbled or silent: docs/decisions.md#52-trajectory-transfer
 
 #include <smd/animation/ground.hpp>
 #include <smd/track.hpp>
