@@ -89,6 +89,11 @@ TEST_CASE("extras.segments decoding names the file, the animation and the segmen
           "f.glb: animation 'walk', extras.segments[0]: ends (t1) before it starts (t0)");
     CHECK_THAT(error(R"({"segments":[{"action":"Walk","t0":0,"t1":1,"effort":{"time":"fast"}}]})"),
                Contains("extras.segments[0]") && Contains("time"));
+    // Efforts are read as action lists read them: in [-1, 1], no other member.
+    CHECK_THAT(error(R"({"segments":[{"action":"Walk","t0":0,"t1":1,"effort":{"weight":1.5}}]})"),
+               Contains("extras.segments[0], member 'effort'") && Contains("outside [-1, 1]"));
+    CHECK_THAT(error(R"({"segments":[{"action":"Walk","t0":0,"t1":1,"effort":{"wieght":1}}]})"),
+               Contains("unknown member"));
 }
 
 TEST_CASE("transfer_scene plays every track with actions as transfer_sequence does", "[scene]") {

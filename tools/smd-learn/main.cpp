@@ -7,8 +7,6 @@
 #include <smd/recognition/calibration.hpp>
 #include <smd/recognition/fewshot.hpp>
 
-#include <unistd.h>
-
 #include <iostream>
 
 namespace {
@@ -64,7 +62,7 @@ int main(int argc, char** argv) {
             options.shots = shots;
             options.recognize.segmenter = segmenter;
             options.recognize.templates.enabled = !no_templates;
-            if (!quiet && isatty(STDERR_FILENO) != 0)
+            if (smd::tools::progress_wanted(quiet))
                 options.progress = [](std::size_t i, std::size_t n) {
                     std::cerr << "\rsmd-learn: learned " << i << " of " << n << " actions" << (i == n ? "\n" : "")
                               << std::flush;

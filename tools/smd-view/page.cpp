@@ -60,14 +60,7 @@ json animation_segments(const json& animation, const std::string& file, const st
     for (const smd::animation::SegmentRecord& s :
          smd::animation::read_segments_extras(animation["extras"].dump(), file, where)) {
         json segment = {{"action", s.action}, {"t0", s.t0}, {"t1", s.t1}};
-        if (s.effort) {
-            json effort = json::object();
-            if (s.effort->space) effort["space"] = *s.effort->space;
-            if (s.effort->time) effort["time"] = *s.effort->time;
-            if (s.effort->weight) effort["weight"] = *s.effort->weight;
-            if (s.effort->flow) effort["flow"] = *s.effort->flow;
-            segment["effort"] = std::move(effort);
-        }
+        if (s.effort) segment["effort"] = json(smd::json::effort_json(*s.effort));
         out.push_back(std::move(segment));
     }
     return out;

@@ -7,27 +7,7 @@
 
 namespace smd::animation {
 
-namespace {
-
 using smd::json::Json;
-
-Json effort_json(const Effort& effort) {
-    Json out = Json::object();
-    if (effort.space) out["space"] = *effort.space;
-    if (effort.time) out["time"] = *effort.time;
-    if (effort.weight) out["weight"] = *effort.weight;
-    if (effort.flow) out["flow"] = *effort.flow;
-    return out;
-}
-
-std::optional<double> effort_value(const Json& effort, const char* key, const json::Context& ctx,
-                                   const std::string& where) {
-    const Json* value = json::find(effort, key);
-    if (!value) return std::nullopt;
-    return json::get_finite(*value, ctx, json::member_where(where, key));
-}
-
-} // namespace
 
 std::string segments_extras_json(std::span<const SegmentRecord> segments, const std::string& take) {
     Json out = Json::object();
@@ -39,7 +19,7 @@ std::string segments_extras_json(std::span<const SegmentRecord> segments, const 
         if (!s.clip.empty()) e["clip"] = s.clip;
         e["t0"] = s.t0;
         e["t1"] = s.t1;
-        if (s.effort && !s.effort->neutral()) e["effort"] = effort_json(*s.effort);
+        if (s.effort && !s.effort->neutral()) e["effort"] = json::effort_json(*s.effort);
         if (s.cycles != 1) e["cycles"] = s.cycles;
         if (s.last_cycle_fraction < 1.0) e["last_cycle_fraction"] = s.last_cycle_fraction;
         if (!s.character.empty()) e["character"] = s.character;
@@ -76,16 +56,8 @@ std::vector<SegmentRecord> read_segments_extras(const std::string& extras_json, 
         if (record.t1 < record.t0) ctx.fail(at, "ends (t1) before it starts (t0)");
         record.clip = json::optional_string(s, "clip", ctx, at);
         record.character = json::optional_string(s, "character", ctx, at);
-        if (const Json* effort = json::find(s, "effort")) {
-            const std::string effort_at = json::member_where(at, "effort");
-            json::expect_object(*effort, ctx, effort_at);
-            Effort e;
-            e.space = effort_value(*effort, "space", ctx, effort_at);
-            e.time = effort_value(*effort, "time", ctx, effort_at);
-            e.weight = effort_value(*effort, "weight", ctx, effort_at);
-            e.flow = effort_value(*effort, "flow", ctx, effort_at);
-            record.effort = e;
-        }
+        if (const Json* effort = json::find(s, "effort"))
+            record.effort = json::read_effort(*effort, ctx, json::member_where(at, "effort"));
         if (const Json* cycles = json::find(s, "cycles"))
             record.cycles = json::get_index(*cycles, ctx, at + ", cycles");
         if (const Json* fraction = json::find(s, "last_cycle_fraction"))

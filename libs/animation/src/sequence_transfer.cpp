@@ -2,6 +2,7 @@
 
 #include <smd/animation/pose.hpp>
 #include <smd/error.hpp>
+#include <smd/validate.hpp>
 
 #include <glm/gtc/quaternion.hpp>
 #include <glm/mat4x4.hpp>
@@ -67,7 +68,6 @@ double time_at_length(const Track& track, const std::vector<double>& cumulative,
     return ta + (tb - ta) * u;
 }
 
-
 // The character's root in the world (character frame, placement applied) for a clip's pose.
 class RootProbe {
 public:
@@ -87,13 +87,16 @@ private:
     std::vector<Transform> m_pose;
 };
 
-std::string segment_where(const std::string& where, std::size_t k) { return where + ", segment " + std::to_string(k); }
+std::string segment_where(const std::string& where, std::size_t k) {
+    return where + ", segment " + std::to_string(k + 1);
+} // counted from 1, as validate_segments does
 
 // 1. Each segment's clip, checked against the track and the character.
 void resolve_clips(SequencePlan& plan, const Track& track, std::span<const ActionSegment> given,
                    const std::map<std::string, ActionClip>& clips, const SequenceCharacter& character,
                    const std::string& where) {
     const std::size_t joints = character.skeleton.size();
+    validate_segments(given, track, Location{{}, {}, {}, where});
     plan.actions.assign(given.begin(), given.end());
     plan.clips.reserve(plan.actions.size());
     for (std::size_t k = 0; k < plan.actions.size(); ++k) {
@@ -108,13 +111,6 @@ void resolve_clips(SequencePlan& plan, const Track& track, std::span<const Actio
                         std::to_string(c.clip.joint_count()) + " joints, the character " + std::to_string(joints));
         if (c.clip.frame_count() < 2)
             throw Error("clip '" + c.clip_name + "' of action '" + c.action + "' has fewer than 2 frames");
-        if (a.first > a.last || a.last >= track.size())
-            throw Error(segment_where(where, k) + " ('" + a.action + "'): samples " + std::to_string(a.first) + "–" +
-                        std::to_string(a.last) + " outside the track's " + std::to_string(track.size()));
-        if (k > 0 && a.first < plan.actions[k - 1].last)
-            throw Error(segment_where(where, k) + " ('" + a.action + "'): starts at sample " +
-                        std::to_string(a.first) + ", before the previous segment ends (" +
-                        std::to_string(plan.actions[k - 1].last) + ")");
         plan.clips.push_back(&c);
     }
 }
@@ -340,9 +336,8 @@ void choose_transitions(SequencePlan& plan, const SequenceCharacter& character, 
         auto found = known.find({a.clip, b.clip});
         if (found == known.end())
             found = known
-                        .emplace(std::pair{a.clip, b.clip},
-                                 find_transition(*a.clip, a.stages, features_of(a.clip), *b.clip, b.stages,
-                                                 features_of(b.clip)))
+                        .emplace(std::pair{a.clip, b.clip}, find_transition(*a.clip, a.stages, features_of(a.clip),
+                                                                            *b.clip, b.stages, features_of(b.clip)))
                         .first;
         for (const Clip* used : {a.clip, b.clip})
             if (last_boundary[used] == i) features.erase(used);
@@ -399,7 +394,8 @@ std::vector<double> facing(const SequencePlan& plan, const Track& track, const s
         std::ptrdiff_t count = 0;
         for (std::ptrdiff_t d = -half; d <= half; ++d) {
             const std::ptrdiff_t g = static_cast<std::ptrdiff_t>(f) + d;
-            sum += yaw[static_cast<std::size_t>(std::clamp<std::ptrdiff_t>(g, 0, static_cast<std::ptrdiff_t>(frames) - 1))];
+            sum += yaw[static_cast<std::size_t>(
+                std::clamp<std::ptrdiff_t>(g, 0, static_cast<std::ptrdiff_t>(frames) - 1))];
             ++count;
         }
         smooth[f] = sum / double(count);

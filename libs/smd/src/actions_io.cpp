@@ -22,16 +22,6 @@ using json::Json;
 constexpr std::string_view kActionsFormat = "smd-actions/1";
 
 
-std::optional<double> read_effort_value(const Json& effort, std::string_view key, const json::Context& ctx,
-                                        const std::string& where) {
-    const Json* value = json::find(effort, key);
-    if (!value) return std::nullopt;
-    const std::string at = json::member_where(where, key);
-    const double x = json::get_finite(*value, ctx, at);
-    if (x < -1.0 || x > 1.0) ctx.fail(at, "effort value " + json::number(x) + " is outside [-1, 1]");
-    return x;
-}
-
 ActionSegment read_segment(const Json& value, const std::string& at, const json::Context& ctx) {
     json::expect_object(value, ctx, at);
     ActionSegment segment;
@@ -64,17 +54,8 @@ ActionSegment read_segment(const Json& value, const std::string& at, const json:
         segment.distance = json::get_finite(*distance, ctx, where);
         if (segment.distance < 0.0) ctx.fail(where, "an edit distance cannot be negative");
     }
-    if (const Json* effort = json::find(value, "effort")) {
-        const std::string effort_at = json::member_where(named, "effort");
-        json::expect_object(*effort, ctx, effort_at);
-        json::reject_unknown(*effort, {"space", "time", "weight", "flow"}, ctx, effort_at);
-        Effort e;
-        e.space = read_effort_value(*effort, "space", ctx, effort_at);
-        e.time = read_effort_value(*effort, "time", ctx, effort_at);
-        e.weight = read_effort_value(*effort, "weight", ctx, effort_at);
-        e.flow = read_effort_value(*effort, "flow", ctx, effort_at);
-        segment.effort = e;
-    }
+    if (const Json* effort = json::find(value, "effort"))
+        segment.effort = json::read_effort(*effort, ctx, json::member_where(named, "effort"));
     if (const Json* tokens = json::find(value, "tokens"))
         segment.tokens = json::get_string(*tokens, ctx, json::member_where(named, "tokens"));
     return segment;
@@ -126,14 +107,7 @@ Json segment_json(const ActionSegment& segment) {
     out["t1"] = segment.t1;
     out["match"] = to_string(segment.match);
     if (segment.match == MatchKind::approximate || segment.distance != 0) out["distance"] = segment.distance;
-    if (segment.effort) {
-        Json effort = Json::object();
-        if (segment.effort->space) effort["space"] = *segment.effort->space;
-        if (segment.effort->time) effort["time"] = *segment.effort->time;
-        if (segment.effort->weight) effort["weight"] = *segment.effort->weight;
-        if (segment.effort->flow) effort["flow"] = *segment.effort->flow;
-        out["effort"] = std::move(effort);
-    }
+    if (segment.effort) out["effort"] = json::effort_json(*segment.effort);
     if (!segment.tokens.empty()) out["tokens"] = segment.tokens;
     return out;
 }

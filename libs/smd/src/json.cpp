@@ -297,6 +297,40 @@ void merge_extras(Json& object, const std::string& extra_json, const std::string
         if (!object.contains(key)) object[key] = value;
 }
 
+namespace {
+
+std::optional<double> effort_value(const Json& effort, std::string_view key, const Context& ctx,
+                                   const std::string& where) {
+    const Json* value = find(effort, key);
+    if (!value) return std::nullopt;
+    const std::string at = member_where(where, key);
+    const double x = get_finite(*value, ctx, at);
+    if (x < -1.0 || x > 1.0) ctx.fail(at, "effort value " + number(x) + " is outside [-1, 1]");
+    return x;
+}
+
+} // namespace
+
+Effort read_effort(const Json& value, const Context& ctx, const std::string& where) {
+    expect_object(value, ctx, where);
+    reject_unknown(value, {"space", "time", "weight", "flow"}, ctx, where);
+    Effort e;
+    e.space = effort_value(value, "space", ctx, where);
+    e.time = effort_value(value, "time", ctx, where);
+    e.weight = effort_value(value, "weight", ctx, where);
+    e.flow = effort_value(value, "flow", ctx, where);
+    return e;
+}
+
+Json effort_json(const Effort& effort) {
+    Json out = Json::object();
+    if (effort.space) out["space"] = *effort.space;
+    if (effort.time) out["time"] = *effort.time;
+    if (effort.weight) out["weight"] = *effort.weight;
+    if (effort.flow) out["flow"] = *effort.flow;
+    return out;
+}
+
 std::string compact(const Json& value) {
     if (value.is_object()) {
         std::string out = "{";

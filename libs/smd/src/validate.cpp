@@ -70,25 +70,30 @@ void validate_take(Take& take, const std::string& source, const ValidateOptions&
     }
 }
 
+void validate_segments(std::span<const ActionSegment> segments, const Track& track, const Location& at) {
+    for (std::size_t k = 0; k < segments.size(); ++k) {
+        const ActionSegment& s = segments[k];
+        Location segment = at;
+        segment.where += (segment.where.empty() ? "" : ", ") + std::string("segment ") + std::to_string(k + 1) + " ('" +
+                         s.action + "')";
+        const std::string range = std::to_string(s.first) + "–" + std::to_string(s.last);
+        if (s.first > s.last) throw Error(segment, "covers samples " + range + ", which end before they start");
+        if (s.last >= track.size())
+            throw Error(segment, "covers samples " + range + ", outside the track's " + std::to_string(track.size()) +
+                                     " samples");
+        if (k > 0 && s.first < segments[k - 1].last)
+            throw Error(segment, "starts at sample " + std::to_string(s.first) +
+                                     ", before the previous segment ends at " + std::to_string(segments[k - 1].last));
+    }
+}
+
 void validate_actions(const ActionList& actions, const Take& take, const std::string& source,
                       const std::string& take_name) {
     for (const TrackActions& list : actions.tracks) {
         const Location at{source, {}, {}, "track '" + list.id + "'"};
         const Track* track = take.find(list.id);
         if (!track) throw Error(at, "is not a track of " + take_name);
-        for (std::size_t k = 0; k < list.actions.size(); ++k) {
-            const ActionSegment& s = list.actions[k];
-            const Location segment{source, {}, {}, at.where + ", segment " + std::to_string(k + 1) + " ('" + s.action + "')"};
-            const std::string range = std::to_string(s.first) + "–" + std::to_string(s.last);
-            if (s.first > s.last) throw Error(segment, "covers samples " + range + ", which end before they start");
-            if (s.last >= track->size())
-                throw Error(segment, "covers samples " + range + ", outside the track's " +
-                                         std::to_string(track->size()) + " samples");
-            if (k > 0 && s.first < list.actions[k - 1].last)
-                throw Error(segment, "starts at sample " + std::to_string(s.first) +
-                                         ", before the previous segment ends at " +
-                                         std::to_string(list.actions[k - 1].last));
-        }
+        validate_segments(list.actions, *track, at);
     }
 }
 

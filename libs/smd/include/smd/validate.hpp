@@ -6,6 +6,7 @@
 #include <smd/error.hpp>
 #include <smd/take.hpp>
 
+#include <span>
 #include <string>
 
 namespace smd {
@@ -31,5 +32,8 @@ void validate_take(Take& take, const std::string& source, const ValidateOptions&
 // = none), the track and the segment counted from 1; `take_name` names the take in the message.
 void validate_actions(const ActionList& actions, const Take& take, const std::string& source,
                       const std::string& take_name = "the take");
+// The per-track part of validate_actions: `segments` against `track`, errors at `at` (its `where`
+// names the track) followed by ", segment k ('Action')".
+void validate_segments(std::span<const ActionSegment> segments, const Track& track, const Location& at);
 
 } // namespace smd

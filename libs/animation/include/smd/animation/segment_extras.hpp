@@ -33,8 +33,8 @@ std::string segments_extras_json(std::span<const SegmentRecord> segments, const 
 
 // The segments of an animation's extras (a JSON object's text; "" = none): an empty list when it
 // has no "segments". Throws Error at `where` ("animation 'scene'") of `file` when a segment lacks an
-// action name or finite t0 <= t1, or an effort value, cycles or fraction is not a finite number.
-// Unknown members are ignored (extras belong to whoever writes them).
+// action name or finite t0 <= t1, its effort is not one (finite values in [-1, 1], as in action
+// lists), or cycles or fraction is not a number. Other members of a segment are ignored.
 std::vector<SegmentRecord> read_segments_extras(const std::string& extras_json, const std::string& file,
                                                 const std::string& where);
 

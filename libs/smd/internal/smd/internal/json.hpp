@@ -3,6 +3,7 @@
 // lexer (json_reader.hpp), typed access that names the place, and the writers' number and layout
 // rules. Internal to the libraries (smd::internal): nothing public includes it (DESIGN §2).
 
+#include <smd/effort.hpp>
 #include <smd/error.hpp>
 #include <smd/internal/json_reader.hpp>
 
@@ -243,6 +244,10 @@ std::string collect_extras(const Json& object, std::initializer_list<std::string
 void reject_unknown(const Json& object, std::initializer_list<std::string_view> known, const Context& ctx,
                     const std::string& where);
 
+// An Effort object {"space"?, "time"?, "weight"?, "flow"?}: each a finite number in [-1, 1], no
+// other member; errors at `where`. The one reading of Efforts in files (action lists, scene extras).
+Effort read_effort(const Json& value, const Context& ctx, const std::string& where);
+
 // --- writing ---------------------------------------------------------------------------------
 // Shortest text that reads back as exactly `value` ("90", "0.011111111111111112", "-0.0", "1e-05");
 // "null" for NaN and infinities, which JSON cannot carry.
@@ -257,6 +262,8 @@ Json parse_extras(const std::string& extra_json, const std::string& where);
 // Human-readable layout: containers of scalars (and objects one level deeper) on one line, the rest
 // expanded one member a line, indented by two spaces. `expand` forces the outer level open.
 std::string pretty(const Json& value, std::size_t indent = 0, bool expand = false);
+// An Effort as the object read_effort reads (absent factors left out).
+Json effort_json(const Effort& effort);
 // One value as compact JSON, numbers as by number().
 std::string compact(const Json& value);
 
