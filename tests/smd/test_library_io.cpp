@@ -21,7 +21,8 @@ using smd::test::slurp;
 
 bool same_constraint(const smd::Constraint& a, const smd::Constraint& b) {
     return a.type == b.type && a.a == b.a && a.b == b.b && a.zone == b.zone && a.max_distance == b.max_distance &&
-           a.min_dot == b.min_dot && a.max_dot == b.max_dot && a.requires_state == b.requires_state;
+           a.min_dot == b.min_dot && a.max_dot == b.max_dot && a.requires_state == b.requires_state &&
+           a.min_speed == b.min_speed && a.max_speed == b.max_speed;
 }
 
 void require_same_library(const smd::Library& x, const smd::Library& y) {
@@ -39,8 +40,12 @@ void require_same_library(const smd::Library& x, const smd::Library& y) {
         CHECK(a.clip == b.clip);
         CHECK(a.requires_state == b.requires_state);
         CHECK(a.sets_state == b.sets_state);
+        REQUIRE(a.constraints.size() == b.constraints.size());
+        for (std::size_t k = 0; k < a.constraints.size(); ++k)
+            CHECK(same_constraint(a.constraints[k], b.constraints[k]));
         CHECK(a.extra_json == b.extra_json);
     }
+    CHECK(x.initial_state == y.initial_state);
     REQUIRE(x.interactions.size() == y.interactions.size());
     for (std::size_t i = 0; i < x.interactions.size(); ++i) {
         const smd::InteractionSpec& a = x.interactions[i];
@@ -52,6 +57,8 @@ void require_same_library(const smd::Library& x, const smd::Library& y) {
         for (std::size_t r = 0; r < a.roles.size(); ++r) {
             CHECK(a.roles[r].action == b.roles[r].action);
             CHECK(a.roles[r].pattern == b.roles[r].pattern);
+            CHECK(a.roles[r].requires_state == b.roles[r].requires_state);
+            CHECK(a.roles[r].sets_state == b.roles[r].sets_state);
         }
         REQUIRE(a.constraints.size() == b.constraints.size());
         for (std::size_t k = 0; k < a.constraints.size(); ++k)
@@ -120,6 +127,11 @@ TEST_CASE("a library built in code round trips") {
     a.loop = true;
     a.clip = smd::ClipRef{"clips/wave.bvh", ""};
     a.requires_state = {{"standing", true}, {"busy", false}};
+    smd::Constraint slow;
+    slow.type = smd::Constraint::Type::speed;
+    slow.a = 0;
+    slow.max_speed = 0.8;
+    a.constraints = {slow};
     a.extra_json = R"({"weight":0.25,"tags":["greeting"]})";
     library.actions.push_back(a);
     smd::ActionSpec b;
@@ -128,7 +140,9 @@ TEST_CASE("a library built in code round trips") {
     library.actions.push_back(b);
     smd::InteractionSpec fight;
     fight.name = "Fight";
-    fight.roles = {{"Punch", "T_Z"}, {"Dodge", "T_N_Z"}, {"Watch", "T_STILL"}};
+    fight.roles = {{"Punch", "T_Z", {{"standing", true}}, {{"angry", false}}},
+                   {"Dodge", "T_N_Z", {}, {}},
+                   {"Watch", "T_STILL", {}, {{"watching", true}}}};
     smd::Constraint d;
     d.type = smd::Constraint::Type::distance;
     d.a = 0;
@@ -143,6 +157,7 @@ TEST_CASE("a library built in code round trips") {
     fight.extra_json = R"({"note":"§6.3"})";
     library.interactions.push_back(fight);
     library.extra_json = R"({"author":"test","version":3})";
+    library.initial_state = {{"standing", true}};
 
     const std::string text = smd::format_library(library);
     const smd::Library back = smd::parse_library(text, "code.library.json");

@@ -65,6 +65,8 @@ std::vector<std::vector<std::array<double, 6>>> read_templates(const Json& objec
     return out;
 }
 
+Constraint read_constraint(const Json& value, const std::string& at, std::size_t roles, const json::Context& ctx);
+
 ActionSpec read_action(const Json& value, std::size_t index, const json::Context& ctx) {
     const std::string at = json::indexed("actions", index);
     json::expect_object(value, ctx, at);
@@ -90,8 +92,19 @@ ActionSpec read_action(const Json& value, std::size_t index, const json::Context
     action.requires_state = read_state(value, "requires", ctx, named);
     action.sets_state = read_state(value, "sets", ctx, named);
     action.templates = read_templates(value, ctx, named);
-    action.extra_json = json::collect_extras(
-        value, {"name", "pattern", "cyclic", "in_place", "jumping", "loop", "clip", "requires", "sets", "templates"});
+    if (const Json* constraints = json::find(value, "constraints")) {
+        json::expect_array(*constraints, ctx, json::member_where(named, "constraints"));
+        for (std::size_t k = 0; k < constraints->size(); ++k) {
+            const std::string c_at = named + ", " + json::indexed("constraints", k);
+            Constraint c = read_constraint((*constraints)[k], c_at, 1, ctx);
+            if (c.type != Constraint::Type::speed && c.type != Constraint::Type::state)
+                ctx.fail(c_at, std::string("an action's own constraints are 'speed' or 'state'; '") +
+                                   to_string(c.type) + "' relates two roles and belongs to an interaction");
+            action.constraints.push_back(std::move(c));
+        }
+    }
+    action.extra_json = json::collect_extras(value, {"name", "pattern", "cyclic", "in_place", "jumping", "loop", "clip",
+                                                     "requires", "sets", "templates", "constraints"});
     return action;
 }
 
@@ -150,9 +163,23 @@ Constraint read_constraint(const Json& value, const std::string& at, std::size_t
         c.a = read_role(value, "role", roles, ctx, at);
         json::require(value, "requires", ctx, at);
         c.requires_state = read_state(value, "requires", ctx, at);
+    } else if (type == "speed") {
+        json::reject_unknown(value, {"type", "role", "min", "max"}, ctx, at);
+        c.type = Constraint::Type::speed;
+        c.a = json::find(value, "role") ? read_role(value, "role", roles, ctx, at) : 0;
+        for (const char* key : {"min", "max"})
+            if (const Json* v = json::find(value, key)) {
+                const std::string v_at = json::member_where(at, key);
+                const double speed = json::get_finite(*v, ctx, v_at);
+                if (speed < 0.0) ctx.fail(v_at, "a speed is not negative (got " + json::number(speed) + ")");
+                (std::string_view(key) == "min" ? c.min_speed : c.max_speed) = speed;
+            }
+        if (!c.min_speed && !c.max_speed) ctx.fail(at, "missing member 'min' or 'max' (m/s)");
+        if (c.min_speed && c.max_speed && *c.min_speed > *c.max_speed)
+            ctx.fail(at, "'min' is above 'max'");
     } else {
         ctx.fail(json::member_where(at, "type"),
-                 "unknown constraint type '" + type + "' (expected distance, view, mutual_view or state)");
+                 "unknown constraint type '" + type + "' (expected distance, view, mutual_view, state or speed)");
     }
     return c;
 }
@@ -171,12 +198,14 @@ InteractionSpec read_interaction(const Json& value, std::size_t index, const jso
     for (std::size_t r = 0; r < roles.size(); ++r) {
         const std::string role_at = named + ", " + json::indexed("roles", r);
         json::expect_object(roles[r], ctx, role_at);
-        json::reject_unknown(roles[r], {"action", "pattern"}, ctx, role_at);
+        json::reject_unknown(roles[r], {"action", "pattern", "requires", "sets"}, ctx, role_at);
         RoleSpec role;
         role.action = json::get_nonempty_string(json::require(roles[r], "action", ctx, role_at), ctx,
                                                 json::member_where(role_at, "action"));
         role.pattern = json::get_nonempty_string(json::require(roles[r], "pattern", ctx, role_at), ctx,
                                                  json::member_where(role_at, "pattern"));
+        role.requires_state = read_state(roles[r], "requires", ctx, role_at);
+        role.sets_state = read_state(roles[r], "sets", ctx, role_at);
         interaction.roles.push_back(std::move(role));
     }
     if (const Json* constraints = json::find(value, "constraints")) {
@@ -226,6 +255,11 @@ Json constraint_json(const Constraint& c) {
         out["role"] = c.a;
         out["requires"] = state_json(c.requires_state);
         break;
+    case Constraint::Type::speed:
+        out["role"] = c.a;
+        if (c.min_speed) out["min"] = *c.min_speed;
+        if (c.max_speed) out["max"] = *c.max_speed;
+        break;
     }
     return out;
 }
@@ -264,7 +298,8 @@ Library parse_library(std::string_view text, const std::string& source) {
             library.interactions.push_back(std::move(interaction));
         }
     }
-    library.extra_json = json::collect_extras(doc, {"format", "actions", "interactions"});
+    library.initial_state = read_state(doc, "initial_state", ctx, "library");
+    library.extra_json = json::collect_extras(doc, {"format", "actions", "interactions", "initial_state"});
     return library;
 }
 
@@ -291,6 +326,12 @@ std::string format_library(const Library& library) {
         }
         if (!action.requires_state.empty()) a["requires"] = state_json(action.requires_state);
         if (!action.sets_state.empty()) a["sets"] = state_json(action.sets_state);
+        if (!action.constraints.empty()) {
+            Json constraints = Json::array();
+            for (const Constraint& c : action.constraints)
+                constraints.push_back(constraint_json(c));
+            a["constraints"] = std::move(constraints);
+        }
         if (!action.templates.empty()) {
             Json templates = Json::array();
             for (const auto& path : action.templates) {
@@ -308,14 +349,19 @@ std::string format_library(const Library& library) {
         actions.push_back(std::move(a));
     }
     doc["actions"] = std::move(actions);
+    if (!library.initial_state.empty()) doc["initial_state"] = state_json(library.initial_state);
     if (!library.interactions.empty()) {
         Json interactions = Json::array();
         for (const InteractionSpec& interaction : library.interactions) {
             Json i = Json::object();
             i["name"] = interaction.name;
             Json roles = Json::array();
-            for (const RoleSpec& role : interaction.roles)
-                roles.push_back(Json{{"action", role.action}, {"pattern", role.pattern}});
+            for (const RoleSpec& role : interaction.roles) {
+                Json r = Json{{"action", role.action}, {"pattern", role.pattern}};
+                if (!role.requires_state.empty()) r["requires"] = state_json(role.requires_state);
+                if (!role.sets_state.empty()) r["sets"] = state_json(role.sets_state);
+                roles.push_back(std::move(r));
+            }
             i["roles"] = std::move(roles);
             if (!interaction.constraints.empty()) {
                 Json constraints = Json::array();

@@ -70,6 +70,7 @@ const char* to_string(Constraint::Type type) noexcept {
     case Constraint::Type::distance: return "distance";
     case Constraint::Type::view: return "view";
     case Constraint::Type::mutual_view: return "mutual_view";
+    case Constraint::Type::speed: return "speed";
     case Constraint::Type::state: return "state";
     }
     return "?";

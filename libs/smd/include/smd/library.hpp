@@ -17,6 +17,30 @@ struct ClipRef {
     friend bool operator==(const ClipRef&, const ClipRef&) = default;
 };
 
+// Hall's proxemic zones (§6.3.1): thresholds are multiples of r_i + r_j (1, 2, 4, 8).
+enum class Zone { intimate, personal, social, public_zone }; // Hall's four ("public" is a keyword)
+
+// One interaction constraint (§6.3). Indices refer to the interaction's roles.
+struct Constraint {
+    enum class Type {
+        distance,    // D(a, b, zone) or D(a, b, max_distance metres)
+        view,        // V(from, to, γ): dot(P_to − P_from, F_from) ≥ min_dot
+        mutual_view, // MV(a, b, β): dot(F_a, F_b) ≤ max_dot
+        state,       // §6.3.3: role `a` must have the boolean state variables in `requires`
+        speed        // §6.2.1: role `a`'s mean ground speed (m/s) over the segment within [min_speed, max_speed]
+    };
+    Type type = Type::distance;
+    int a = 0;                              // Distance, MutualView, State; View: from
+    int b = 1;                              // Distance, MutualView; View: to
+    std::optional<Zone> zone;               // Distance: zone, or
+    std::optional<double> max_distance;     // Distance: explicit metres
+    double min_dot = 0.0;                   // View
+    double max_dot = 0.0;                   // MutualView
+    std::map<std::string, bool> requires_state;  // State
+    std::optional<double> min_speed;             // Speed (m/s, in the scene), at least one of the two
+    std::optional<double> max_speed;
+};
+
 struct ActionSpec {
     std::string name;
     std::string pattern;     // token regular expression (syntax in docs/formats.md), checked by libs/recognition
@@ -27,6 +51,9 @@ struct ActionSpec {
     std::optional<ClipRef> clip;
     std::map<std::string, bool> requires_state;  // §6.3.3 pre-conditions ("requires")
     std::map<std::string, bool> sets_state;      // §6.3.3 post-conditions ("sets")
+    // §6.2.1: constraints on the action's own segment (role 0 = the track performing it): `speed`,
+    // and `state` (the same as `requires`). Distance and view constraints need two roles.
+    std::vector<Constraint> constraints;
     // Example paths of a learned action, for the template check that ranks the actions a segment
     // may be (libs/recognition templates.hpp defines the points: 6 numbers each, position and
     // rotation in the gesture's own frame and size). Empty for hand-written actions.
@@ -37,30 +64,11 @@ struct ActionSpec {
 inline constexpr std::size_t kMaxTemplates = 64;         // per action
 inline constexpr std::size_t kMaxTemplatePoints = 1024;  // per template
 
-// Hall's proxemic zones (§6.3.1): thresholds are multiples of r_i + r_j (1, 2, 4, 8).
-enum class Zone { intimate, personal, social, public_zone }; // Hall's four ("public" is a keyword)
-
-// One interaction constraint (§6.3). Indices refer to the interaction's roles.
-struct Constraint {
-    enum class Type {
-        distance,    // D(a, b, zone) or D(a, b, max_distance metres)
-        view,        // V(from, to, γ): dot(P_to − P_from, F_from) ≥ min_dot
-        mutual_view, // MV(a, b, β): dot(F_a, F_b) ≤ max_dot
-        state        // §6.3.3: role `a` must have the boolean state variables in `requires`
-    };
-    Type type = Type::distance;
-    int a = 0;                              // Distance, MutualView, State; View: from
-    int b = 1;                              // Distance, MutualView; View: to
-    std::optional<Zone> zone;               // Distance: zone, or
-    std::optional<double> max_distance;     // Distance: explicit metres
-    double min_dot = 0.0;                   // View
-    double max_dot = 0.0;                   // MutualView
-    std::map<std::string, bool> requires_state;  // State
-};
-
 struct RoleSpec {
     std::string action;   // the action each role's character performs (animated clip)
     std::string pattern;  // token expression that role's track must match
+    std::map<std::string, bool> requires_state;  // §6.3.3 pre-conditions of the role's character
+    std::map<std::string, bool> sets_state;      // §6.3.3 post-conditions, applied at the interaction's end
 };
 
 struct InteractionSpec {
@@ -74,6 +82,9 @@ struct InteractionSpec {
 struct Library {
     std::vector<ActionSpec> actions;
     std::vector<InteractionSpec> interactions;
+    // §6.3.3: every character's boolean state variables at the start of a take ("initial_state");
+    // a take's track may override some (Track::initial_state). A variable nobody sets is false.
+    std::map<std::string, bool> initial_state;
     std::string extra_json;
 
     const ActionSpec* find_action(const std::string& name) const noexcept;
