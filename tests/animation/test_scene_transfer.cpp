@@ -101,7 +101,7 @@ TEST_CASE("transfer_scene plays every track with actions as transfer_sequence do
     smd::Take take;
     take.rate_hz = 60.0;
     take.tracks = {walker("left", {0, 0, 0}, 0.0), walker("right", {0, 0, 2}, 0.0), walker("idle", {0, 0, 4}, 0.0)};
-    take.tracks[1].character = "left"; // asks for a name that is taken: made unique
+    take.tracks[1].character = "left"; // names its character, not its node: nodes are named after tracks
     smd::ActionList actions;
     actions.tracks = {idle_walk_idle(take.tracks[0]), idle_walk_idle(take.tracks[1])};
     actions.tracks[1].actions[2].match = smd::MatchKind::unknown;
@@ -114,7 +114,7 @@ TEST_CASE("transfer_scene plays every track with actions as transfer_sequence do
 
     REQUIRE(scene.gltf.characters.size() == 2);
     CHECK(scene.gltf.characters[0].name == "left");
-    CHECK(scene.gltf.characters[1].name == "left_2");
+    CHECK(scene.gltf.characters[1].name == "right");
     CHECK(progress == std::vector<std::string>{"left", "right"});
     CHECK(scene.gltf.polylines.size() == 4); // each track's doodle and path
     CHECK(scene.gltf.surfaces.empty());      // the plane is not drawn
@@ -138,9 +138,60 @@ TEST_CASE("transfer_scene plays every track with actions as transfer_sequence do
     const std::vector<SegmentRecord> all = read_segments_extras(scene.gltf.scene_extras_json, "", "");
     REQUIRE(all.size() == 6);
     CHECK(all[0].character == "left");
-    CHECK(all[5].character == "left_2");
+    CHECK(all[5].character == "right");
     CHECK(all[5].action == "Idle");
     CHECK_THAT(scene.gltf.scene_extras_json, Contains(R"("take":"two.smd.json")"));
+}
+
+TEST_CASE("transfer_scene: one clock for tracks that start at different times", "[scene]") {
+    const ActionClipSet& clips = mannequin_clips();
+    smd::Take take;
+    take.rate_hz = 60.0;
+    // The second track is the first moved 2 m and started 3 s later (what two devices give).
+    take.tracks = {walker("first", {0, 0, 0}, 0.0), walker("late", {0, 0, 2}, 3.0)};
+    smd::ActionList actions;
+    actions.tracks = {idle_walk_idle(take.tracks[0]), idle_walk_idle(take.tracks[1])};
+    const Scene scene = transfer_scene(take, actions, clips, Ground::plane(), scene_params());
+    REQUIRE(scene.gltf.characters.size() == 2);
+    const Clip& first = scene.gltf.characters[0].animations.at(0).clip;
+    const Clip& late = scene.gltf.characters[1].animations.at(0).clip;
+    // The scene lasts the take: 0 to 3 + 239/60 s, both characters over all of it.
+    const double take_seconds = 3.0 + 239.0 / 60.0;
+    CHECK(first.duration() == Approx(take_seconds).margin(1e-9));
+    CHECK(late.duration() == Approx(take_seconds).margin(1e-9));
+    REQUIRE(first.frame_count() == late.frame_count());
+
+    // The late character holds its first pose until its track starts, then plays what the first
+    // one played 3 s earlier, 2 m further along +Z: same motion, same relative place.
+    const double rate = late.rate_hz;
+    const std::size_t joints = late.joint_count();
+    const std::size_t before = static_cast<std::size_t>(std::floor(3.0 * rate)); // last frame ≤ 3 s
+    REQUIRE(before > 60);
+    for (std::size_t f = 1; f <= before; ++f)
+        for (std::size_t j = 0; j < joints; ++j) {
+            CHECK(glm::length(late.frame(f)[j].translation - late.frame(0)[j].translation) < 1e-9);
+            CHECK(std::abs(glm::dot(late.frame(f)[j].rotation, late.frame(0)[j].rotation)) > 1.0 - 1e-12);
+        }
+    CHECK(glm::length(late.frame(before + 8)[0].translation - late.frame(0)[0].translation) > 1e-3);
+    const std::size_t pelvis = clips.rig.partition.pelvis;
+    std::vector<Transform> a(joints), b(joints);
+    for (double t = 0.0; t <= 239.0 / 60.0; t += 0.1) {
+        sample(first, t, a);
+        sample(late, t + 3.0, b);
+        INFO("t = " << t);
+        CHECK(b[pelvis].translation.x == Approx(a[pelvis].translation.x).margin(0.01));
+        CHECK(b[pelvis].translation.z - a[pelvis].translation.z == Approx(2.0).margin(0.01));
+    }
+    // After its track ends the first character holds its last pose.
+    const std::size_t end_first = static_cast<std::size_t>(std::ceil(239.0 / 60.0 * rate));
+    for (std::size_t f = end_first; f < first.frame_count(); ++f)
+        CHECK(glm::length(first.frame(f)[pelvis].translation - first.frame(end_first)[pelvis].translation) < 1e-9);
+    // The segments are at take times.
+    const std::vector<SegmentRecord> segments =
+        read_segments_extras(scene.gltf.characters[1].animations[0].extras_json, "", "");
+    REQUIRE(!segments.empty());
+    CHECK(segments.front().t0 == Approx(3.0).margin(1e-9));
+    CHECK(segments.back().t1 == Approx(take_seconds).margin(1e-9));
 }
 
 TEST_CASE("transfer_scene refuses lists that do not fit the take or the library", "[scene]") {
@@ -190,4 +241,16 @@ TEST_CASE("ground_for_take keeps a ground the doodle overhangs and falls back to
     const Ground whole = ground_for_take({height_field(2, -1, 3, -1, 1, flat), {}}, take, "whole.glb", warnings);
     CHECK_FALSE(whole.is_plane());
     CHECK(warnings.empty());
+}
+
+TEST_CASE("rest_bounding_radius: the mannequin's is the recognizers' default", "[scene]") {
+    // The Contexter's Hall zones use r = kDefaultCharacterRadius when no character is given; the
+    // bundled mannequin (the default library's character) must have that radius.
+    const ActionClipSet& clips = mannequin_clips();
+    const double r = rest_bounding_radius(clips);
+    CHECK(r == Approx(smd::kDefaultCharacterRadius).margin(0.005));
+    // T-pose arm span and height both about 1.75 m: the radius lies between half of each and the
+    // half-diagonal of their box.
+    CHECK(r > 0.8);
+    CHECK(r < 1.25);
 }

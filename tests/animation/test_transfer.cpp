@@ -151,10 +151,19 @@ TEST_CASE("trajectory transfer projects onto the ground and merges in-place acti
     // In place: every point is the first one.
     for (std::size_t i = 91; i <= 136; ++i)
         CHECK(glm::length(t.points[i] - t.points[91]) < 1e-12);
-    // The walk after it continues from where the character stood (offset removed the 0.3 m in x).
+    // The walk after it continues from where the character stood (offset removed the 0.3 m in x)
+    // and takes the offset back over its course: it ends where the doodle does (one space).
     CHECK(t.points[137].x == Approx(0.0).margin(1e-9));
-    CHECK(t.points[227].x == Approx(0.0).margin(1e-9));
+    CHECK(t.points[182].x == Approx(0.15).margin(1e-9));
+    CHECK(t.points[227].x == Approx(0.3).margin(1e-9));
     CHECK(t.points[227].z == Approx(2.0).margin(1e-9));
+    // §5.2 as printed: the offset stays to the end.
+    TrajectoryParams printed;
+    printed.absorb_offset = false;
+    const TransferredTrajectory carried = transfer_trajectory(track, segs, Ground::plane(), printed);
+    CHECK(carried.points[137].x == Approx(0.0).margin(1e-9));
+    CHECK(carried.points[227].x == Approx(0.0).margin(1e-9));
+    CHECK(carried.points[227].z == Approx(2.0).margin(1e-9));
     CHECK(glm::length(t.points[137] - t.points[136]) < 0.02);
     // Facing along +Z on the walks (yaw 0), held through the gesture.
     CHECK(t.yaw[45] == Approx(0.0).margin(1e-9));

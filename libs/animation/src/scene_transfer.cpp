@@ -6,6 +6,9 @@
 #include <smd/io.hpp>
 #include <smd/validate.hpp>
 
+#include <algorithm>
+#include <limits>
+#include <optional>
 #include <set>
 
 namespace smd::animation {
@@ -61,6 +64,27 @@ void add_debug_curves(const Track& track, const Sequence& sequence, std::size_t 
 
 } // namespace
 
+double rest_bounding_radius(const ActionClipSet& clips) {
+    const Skeleton& skeleton = clips.rig.skeleton;
+    std::vector<glm::dmat4> world(skeleton.size());
+    glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-std::numeric_limits<double>::infinity());
+    std::vector<glm::dvec3> points;
+    for (std::size_t j = 0; j < skeleton.size(); ++j) {
+        const int parent = skeleton.joints[j].parent;
+        world[j] = (parent < 0 ? to_matrix(clips.rig.placement) : world[static_cast<std::size_t>(parent)]) *
+                   to_matrix(skeleton.joints[j].rest);
+        points.emplace_back(world[j][3]);
+        lo = glm::min(lo, points.back());
+        hi = glm::max(hi, points.back());
+    }
+    if (points.empty()) return 0.0;
+    const glm::dvec3 centre = 0.5 * (lo + hi);
+    double r = 0.0;
+    for (const glm::dvec3& p : points)
+        r = std::max(r, glm::length(p - centre));
+    return r;
+}
+
 Ground ground_for_take(GroundFile file, const Take& take, const std::string& ground_name,
                        std::vector<std::string>& warnings) {
     for (const std::string& w : file.warnings)
@@ -81,11 +105,36 @@ Ground ground_for_take(GroundFile file, const Take& take, const std::string& gro
     return std::move(file.ground);
 }
 
-Scene transfer_scene(const Take& take, const ActionList& actions, const ActionClipSet& clips, const Ground& ground,
+Scene transfer_scene(const Take& take, const ActionList& actions, const SceneCast& cast, const Ground& ground,
                      const SceneParams& params) {
     validate_actions(actions, take, params.actions_source, params.take_name);
+    auto clips_of = [&](const Track& track) -> const ActionClipSet& {
+        const auto it = cast.by_track.find(track.id);
+        const ActionClipSet* set = it != cast.by_track.end() ? it->second : cast.fallback;
+        if (!set) throw Error(params.take_name + ": track '" + track.id + "' has no character to play it");
+        return *set;
+    };
+    // One output rate and one clock: the scene spans every track's samples.
+    std::optional<double> fps;
+    double scene_start = std::numeric_limits<double>::infinity();
+    double scene_end = -std::numeric_limits<double>::infinity();
+    for (const Track& track : take.tracks) {
+        if (!track.samples.empty()) {
+            scene_start = std::min(scene_start, track.samples.front().t);
+            scene_end = std::max(scene_end, track.samples.back().t);
+        }
+        const TrackActions* list = actions.find(track.id);
+        if (!list || list->actions.empty()) continue;
+        const double rate = clips_of(track).fps;
+        if (fps && *fps != rate)
+            throw Error(params.take_name + ": the characters' clips were loaded at different rates (" +
+                        std::to_string(*fps) + " and " + std::to_string(rate) + " fps)");
+        fps = rate;
+    }
     SequenceParams sequence_params = params.sequence;
-    sequence_params.fps = clips.fps; // one output rate: the one the clips were sampled at
+    sequence_params.fps = fps.value_or(30.0); // one output rate: the one the clips were sampled at
+    sequence_params.scene_start = scene_start;
+    sequence_params.scene_end = scene_end;
     Scene scene;
     GltfOutput& gltf = scene.gltf;
     gltf.always_scene = true;
@@ -99,11 +148,12 @@ Scene transfer_scene(const Take& take, const ActionList& actions, const ActionCl
                                      "' has no actions; it is not animated");
             continue;
         }
+        const ActionClipSet& clips = clips_of(track);
         const std::vector<ActionSegment> segments =
             playable_segments(*list, clips, params.actions_source, scene.warnings);
         for (const ActionSegment& s : segments)
             if (const auto it = clips.fallbacks.find(s.action);
-                it != clips.fallbacks.end() && warned.insert(s.action).second)
+                it != clips.fallbacks.end() && warned.insert(it->second).second)
                 scene.warnings.push_back(it->second);
         Sequence sequence = within_file(params.take_name, [&] {
             return transfer_sequence(track, segments, clips.clips, clips.rig, ground, sequence_params);
@@ -112,8 +162,7 @@ Scene transfer_scene(const Take& take, const ActionList& actions, const ActionCl
             scene.warnings.push_back(w);
         GltfOutputCharacter character = output_character(clips.character);
         character.placement = clips.rig.placement; // the sequence's root motion is relative to it
-        const std::string& wanted = track.character.empty() ? track.id : track.character;
-        character.name = unique_name(wanted.empty() ? "character" : wanted, names);
+        character.name = unique_name(track.id.empty() ? "character" : track.id, names);
         Clip clip = std::move(sequence.clip); // the largest thing a transfer holds: moved, not copied
         clip.name = character.name;
         for (SegmentRecord s : sequence.segments) {
@@ -139,6 +188,11 @@ Scene transfer_scene(const Take& take, const ActionList& actions, const ActionCl
                     "no track of " + params.take_name + " has actions to transfer");
     gltf.scene_extras_json = segments_extras_json(scene_segments, params.take_name);
     return scene;
+}
+
+Scene transfer_scene(const Take& take, const ActionList& actions, const ActionClipSet& clips, const Ground& ground,
+                     const SceneParams& params) {
+    return transfer_scene(take, actions, SceneCast{&clips, {}}, ground, params);
 }
 
 } // namespace smd::animation

@@ -500,14 +500,29 @@ Sequence render_sequence(SequencePlan plan, const Track& track, const SequenceCh
     const RootProbe root(character);
     const std::vector<std::size_t>& root_chain = root.chain();
     Sequence out;
-    out.start_time = plan.start_time;
-    const double duration = plan.end_time - plan.start_time;
+    // The span rendered: the scene's when given (one clock for every track), else the track's own.
+    const bool in_scene = std::isfinite(params.scene_start) || std::isfinite(params.scene_end);
+    out.start_time = std::isfinite(params.scene_start) ? params.scene_start : plan.start_time;
+    const double end_time = std::isfinite(params.scene_end) ? params.scene_end : plan.end_time;
+    if (in_scene && !(out.start_time <= plan.start_time + 1e-9 && end_time >= plan.end_time - 1e-9))
+        throw Error("track '" + track.id + "': the scene's span [" + std::to_string(out.start_time) + ", " +
+                    std::to_string(end_time) + "] s does not contain the track's [" +
+                    std::to_string(plan.start_time) + ", " + std::to_string(plan.end_time) + "] s");
+    const double duration = end_time - out.start_time;
     out.clip = uniform_clip("sequence", joints, duration, params.fps);
     Clip& result = out.clip;
     const std::size_t frames = result.frame_count();
+    // Take times of the frames, held at the track's ends outside its samples (first and last pose).
     std::vector<double> times(frames);
     for (std::size_t f = 0; f < frames; ++f)
-        times[f] = out.start_time + (frames < 2 ? 0.0 : duration * double(f) / double(frames - 1));
+        times[f] = std::clamp(out.start_time + (frames < 2 ? 0.0 : duration * double(f) / double(frames - 1)),
+                              plan.start_time, plan.end_time);
+    const double shift = plan.start_time - out.start_time; // the plan's output seconds → the clip's
+    if (shift != 0.0)
+        for (SegmentRecord& s : plan.segments) {
+            s.t0 += shift;
+            s.t1 += shift;
+        }
     const std::vector<double> yaw = facing(plan, track, times, result.rate_hz, params);
 
     std::vector<Transform> pose(joints), pose_b(joints);

@@ -52,29 +52,40 @@ TransferredTrajectory transfer_trajectory(const Track& track, std::span<const Pa
     if (n == 0) return out;
 
     // Pass 1: the doodle shifted by the running offset of the in-place actions before it, projected.
-    std::vector<bool> hit(n, false);
+    // With absorb_offset a travelling segment takes the offset back over its course (linearly in
+    // time), so that the character ends it where the doodle does.
+    std::vector<glm::dvec3> offsets(n, glm::dvec3(0.0));
     {
         glm::dvec3 offset(0.0);
-        std::size_t next = 0; // the next segment whose end changes the offset
-        for (std::size_t i = 0; i < n; ++i) {
-            const glm::dvec3 q = track.samples[i].p - offset;
-            if (const auto p = ground.project(q)) {
-                out.points[i] = *p;
-                hit[i] = true;
-            } else {
-                out.points[i] = q;
-                ++out.missed;
-            }
-            ++out.projected;
-            while (next < segments.size() && segments[next].last <= i) {
-                const PathSegment& s = segments[next];
-                if (s.in_place && s.keep_offset && s.last == i) {
-                    const glm::dvec3 d = track.samples[s.last].p - track.samples[s.first].p;
-                    offset += glm::dvec3(d.x, 0.0, d.z);
-                }
-                ++next;
+        std::size_t i = 0;
+        for (const PathSegment& s : segments) {
+            for (; i < s.first; ++i)
+                offsets[i] = offset;
+            const bool absorbs = params.absorb_offset && !s.in_place && !s.jumping && !s.straight &&
+                                 s.last > s.first && offset != glm::dvec3(0.0);
+            const double t0 = track.samples[s.first].t, t1 = track.samples[s.last].t;
+            for (; i <= s.last; ++i)
+                offsets[i] = absorbs && t1 > t0 ? offset * (1.0 - (track.samples[i].t - t0) / (t1 - t0)) : offset;
+            if (absorbs) offset = glm::dvec3(0.0);
+            if (s.in_place && s.keep_offset) {
+                const glm::dvec3 d = track.samples[s.last].p - track.samples[s.first].p;
+                offset += glm::dvec3(d.x, 0.0, d.z);
             }
         }
+        for (; i < n; ++i)
+            offsets[i] = offset;
+    }
+    std::vector<bool> hit(n, false);
+    for (std::size_t i = 0; i < n; ++i) {
+        const glm::dvec3 q = track.samples[i].p - offsets[i];
+        if (const auto p = ground.project(q)) {
+            out.points[i] = *p;
+            hit[i] = true;
+        } else {
+            out.points[i] = q;
+            ++out.missed;
+        }
+        ++out.projected;
     }
     // Misses keep the previous projected height (leading misses the first projected one's).
     if (out.missed > 0 && out.missed < n) {

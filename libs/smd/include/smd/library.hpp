@@ -20,6 +20,11 @@ struct ClipRef {
 // Hall's proxemic zones (§6.3.1): thresholds are multiples of r_i + r_j (1, 2, 4, 8).
 enum class Zone { intimate, personal, social, public_zone }; // Hall's four ("public" is a keyword)
 
+// The bounding-sphere radius (m) of the bundled mannequin's rest pose (smd::animation::
+// rest_bounding_radius; tests/animation checks the two agree): r_i of a character nobody named, so
+// that recognition without a character reads Hall's zones as smd-transfer's default scene does.
+inline constexpr double kDefaultCharacterRadius = 0.91;
+
 // One interaction constraint (§6.3). Indices refer to the interaction's roles.
 struct Constraint {
     enum class Type {

@@ -11,6 +11,7 @@
 #include <smd/take.hpp>
 
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -25,10 +26,21 @@ struct SceneParams {
     std::function<void(const std::string& track)> on_track;
 };
 
+// The characters of a scene: which clip set (character and its clips) plays each track. All of them
+// must have been loaded at one rate (ActionClipSet::fps): the scene plays at it.
+struct SceneCast {
+    const ActionClipSet* fallback = nullptr;              // tracks not in by_track
+    std::map<std::string, const ActionClipSet*> by_track; // track id → its character's clips
+};
+
 struct Scene {
     GltfOutput gltf; // characters in take order, the `scene` animation, the ground's surface
     std::vector<std::string> warnings;
 };
+
+// The radius (m, in the scene) of the sphere about the character's rest-pose bounding box centre
+// that holds every joint: r_i of Hall's zones (thesis §6.3.1) for the Contexter's constraints.
+double rest_bounding_radius(const ActionClipSet& clips);
 
 // The ground a take is transferred onto: `file`'s ground, or the plane y = 0 (with a warning) when
 // the doodle overhangs it nowhere; a warning counts the samples outside it, which keep the last
@@ -38,10 +50,20 @@ Ground ground_for_take(GroundFile file, const Take& take, const std::string& gro
 
 // Checks the list against the take (validate_actions) and the library (every action has a clip;
 // "unknown" segments play Idle, with a warning), then transfers each track with actions
-// (transfer_sequence) to a character named after the track (`track.character` when set, made
-// unique). Tracks without actions are not animated, with a warning. The scene's extras name the take
-// and list every segment with its character (segment_extras.hpp). Throws Error naming the file and
-// the segment for a list that does not fit, and when no track has actions.
+// (transfer_sequence) to its character (the cast's), whose node and animation are named after the
+// track id (made unique). Tracks without actions are not animated, with a warning. The scene's extras
+// name the take and list every segment with its character (segment_extras.hpp). Throws Error naming
+// the file and the segment for a list that does not fit, and when no track has actions.
+//
+// One clock, one space (thesis §6.1: the tracks are synchronized and share one space): every
+// character's animation covers the whole take, from its earliest to its latest sample over all
+// tracks, at take times; before its own first sample a character holds its first pose, after its
+// last sample its last one. Positions are the doodle's own (the trajectory transfer's in-place offset
+// is taken back by the next travelling segment, TrajectoryParams::absorb_offset), so characters stand
+// where their props were relative to each other.
+Scene transfer_scene(const Take& take, const ActionList& actions, const SceneCast& cast, const Ground& ground,
+                     const SceneParams& params);
+// Every track played by the one character of `clips`.
 Scene transfer_scene(const Take& take, const ActionList& actions, const ActionClipSet& clips, const Ground& ground,
                      const SceneParams& params);
 

@@ -26,6 +26,7 @@
 #include <smd/track.hpp>
 
 #include <cstddef>
+#include <limits>
 #include <map>
 #include <memory>
 #include <optional>
@@ -70,6 +71,11 @@ struct SequenceParams {
     bool enforce_positioning = false;
     std::string enforce_travel = "Walk";
     double enforce_min_distance = 0.15;
+    // The take seconds the rendered clip covers (a scene's span over all its tracks); NaN: the
+    // track's own first and last sample. Outside the track's samples the character holds its first
+    // (before) or last (after) pose. Must contain the track's span.
+    double scene_start = std::numeric_limits<double>::quiet_NaN();
+    double scene_end = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct SequenceTransition {
@@ -78,9 +84,9 @@ struct SequenceTransition {
 };
 
 struct Sequence {
-    Clip clip;               // the character's animation, frames over [0, track duration]
-    double start_time = 0.0; // take time of output time 0
-    std::vector<SegmentRecord> segments; // t0, t1: output seconds (0 = the track's first sample)
+    Clip clip;               // the character's animation, frames over [0, scene_end − scene_start]
+    double start_time = 0.0; // take time of output time 0 (scene_start, else the track's first sample)
+    std::vector<SegmentRecord> segments; // t0, t1: output seconds (0 = start_time)
     std::vector<SequenceTransition> transitions;
     TransferredTrajectory trajectory; // per take sample
     std::vector<glm::dvec3> root_path; // the root's ground point per output frame (debug curve)

@@ -54,6 +54,11 @@ struct TrajectoryParams {
     double path_smoothing = 0.25;
     // Horizontal motion below this (m) gives no direction: the facing is held.
     double min_direction = 0.02;
+    // The next travelling (not in-place, not jumping) segment takes the running offset back over its
+    // course, so that characters end their walks where the doodle does and several characters keep
+    // the places their props had relative to each other (thesis §6.1). Off: §5.2 as printed, the
+    // offset carried to the end of the take.
+    bool absorb_offset = true;
 };
 
 struct TransferredTrajectory {
