@@ -108,7 +108,11 @@ TEST_CASE("default library: the 28 actions of Table 7.1 in table order", "[defau
         INFO("index " << i);
         CHECK(lib.actions[i].name == kTableOrder[i]);
     }
-    CHECK(lib.interactions.empty());
+    // §6.5's two interactions.
+    REQUIRE(lib.interactions.size() == 2);
+    CHECK(lib.interactions[0].name == "Kiss");
+    CHECK(lib.interactions[1].name == "Slap");
+    CHECK(lib.interactions[1].roles.at(1).pattern == "(T_STILL)+");
 }
 
 TEST_CASE("default library: every pattern compiles", "[default-library]") {

@@ -181,7 +181,7 @@ TEST_CASE("overlap: interaction roles and looping actions", "[overlap]") {
     smd::Library lib = library_of({{"Greet", "T_X T_N_X"}, {"Wave", "T_X T_N_X T_X"}, {"Bow", "T_N_Y T_Y"}});
     smd::InteractionSpec meet;
     meet.name = "Meet";
-    meet.roles = {{"Greet", "T_X T_N_X"}, {"Greet", "T_X T_N_X"}};
+    meet.roles = {{"Greet", "T_X T_N_X", {}, {}}, {"Greet", "T_X T_N_X", {}, {}}};
     lib.interactions.push_back(meet);
     const auto f = check_library(lib);
     // The roles are neither compared with Greet (the action they perform) nor with each other; each is a
@@ -332,7 +332,9 @@ TEST_CASE("overlap: the default library has only the documented prefix relations
     REQUIRE(lib.actions.size() == 28);
     // Its speed is measured by BM_CheckAllPairs30 (tests/bench/bench_learn.cpp), not here: a wall-clock
     // bound fails under the sanitizers and on a loaded machine.
-    const std::vector<Finding> findings = check_library(lib);
+    OverlapOptions actions_only;
+    actions_only.roles = false;
+    const std::vector<Finding> findings = check_library(lib, actions_only);
 
     std::set<std::tuple<std::string, std::string, std::string>> got;
     for (const Finding& f : findings) {
@@ -354,4 +356,18 @@ TEST_CASE("overlap: the default library has only the documented prefix relations
     CHECK(findings.size() == 9);
     CHECK(got == expected);
     WARN(format_report(findings));
+
+    // With the interactions' roles (§6.5's Kiss and Slap/Slapped): Slapped reads stillness as Idle
+    // does (the Contexter gives the interaction priority), and Slap's gesture begins Punch's and
+    // the Kiss's; nothing else shares words.
+    const std::vector<Finding> with_roles = check_library(lib);
+    std::size_t equal = 0;
+    for (const Finding& f : with_roles) {
+        INFO(format_report({f}));
+        if (f.kind == Finding::Kind::prefix) continue;
+        ++equal;
+        CHECK(((f.a == "Idle" && f.b == "Slap/role 1") || (f.b == "Idle" && f.a == "Slap/role 1")));
+    }
+    CHECK(equal == 1);
+    CHECK(with_roles.size() > findings.size());
 }

@@ -187,7 +187,7 @@ TEST_CASE("script reader: a member the format does not know is refused at its pl
     };
     const Case cases[] = {
         {"\"effort\": {\"time\": 1}", "\"efort\": {\"time\": 1}", "{\"time\": 1}", "unknown member 'efort'"},
-        {"\"yaw\": 0}", "\"yw\": 0}", "0}", "unknown member 'yw' (expected p, yaw)"},
+        {"\"yaw\": 0}", "\"yw\": 0}", "0}", "unknown member 'yw' (expected p, yaw, face, t)"},
         {"\"id\": \"hero\"", "\"id\": \"hero\", \"colour\": \"red\"", "\"red\"", "unknown member 'colour'"},
         {"\"rate_hz\": 90", "\"rate_hz\": 90, \"bogus\": true", "true", "unknown member 'bogus'"},
     };

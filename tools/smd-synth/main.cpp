@@ -1,7 +1,8 @@
-// smd-synth: a story script (smd-script/1: per track, actions with durations, optional targets and
-// Efforts) in, a take that performs it out (thesis §6.4) — for drafting scenes and for testing
-// recognition. `dataset` writes labelled gestures of simulated users for few-shot evaluation;
-// `--effort DIR` writes an Effort-labelled gesture set for the Laban classifiers (thesis §4.4.2).
+// smd-synth: a story script (smd-script/1: per track, actions or interaction roles with durations,
+// optional targets and Efforts) in, a take that performs it out (thesis §6.4) — for drafting scenes
+// and for testing recognition; `--truth` also writes what recognition should find in it. `dataset`
+// writes labelled gestures of simulated users for few-shot evaluation; `--effort DIR` writes an
+// Effort-labelled gesture set for the Laban classifiers (thesis §4.4.2).
 #include "tool_support.hpp"
 
 #include <smd/io.hpp>
@@ -12,13 +13,14 @@
 #include <filesystem>
 #include <functional>
 #include <iostream>
+#include <vector>
 
 int main(int argc, char** argv) {
     CLI::App app{"Synthesize a take (smd-take/1) from a story script (smd-script/1).\n"
                  "Exit 0 ok, 1 bad input, 2 usage.",
                  "smd-synth"};
     smd::tools::add_common_flags(app, SMD_VERSION);
-    std::string script_path, library_path, output = "-";
+    std::string script_path, library_path, output = "-", truth;
     bool stream = false;
     smd::recognition::SynthParams params;
     app.add_option("SCRIPT", script_path, "story script; - reads standard input");
@@ -35,6 +37,10 @@ int main(int argc, char** argv) {
         ->capture_default_str()
         ->check(CLI::PositiveNumber);
     app.add_flag("--stream", stream, "write a capture stream (smd-stream/1) instead of a take");
+    app.add_option("--truth", truth,
+                   "also write the script's actions and interactions as an action list (smd-actions/1): what "
+                   "recognition should find in the take")
+        ->type_name("ACTIONS");
 
     std::string effort_dir;
     smd::laban::EffortDatasetParams effort;
@@ -70,6 +76,10 @@ int main(int argc, char** argv) {
     dataset->add_option("-l,--library", library_path, "action library (default: the bundled default library)");
 
     return smd::tools::run(app, argc, argv, [&] {
+        if (!truth.empty() && (!effort_dir.empty() || dataset->parsed())) {
+            std::cerr << "smd-synth: error: --truth goes with a SCRIPT, not with --effort or dataset\n";
+            return smd::tools::kExitUsage;
+        }
         if (!effort_dir.empty()) {
             if (!script_path.empty() || dataset->parsed()) {
                 std::cerr << "smd-synth: error: --effort writes a dataset: give no SCRIPT and no subcommand\n";
@@ -109,9 +119,17 @@ int main(int argc, char** argv) {
         if (library_path.empty()) library_path = smd::tools::bundled_data("actions/default.library.json");
         params.rate_hz = script.rate_hz;
         const smd::Library library = smd::read_library(library_path);
+        std::vector<smd::recognition::SynthesizedAction> placed;
         const smd::Take take = smd::tools::within_file(
-            source, [&] { return smd::recognition::synthesize_script(script, library, params); });
+            source, [&] { return smd::recognition::synthesize_script(script, library, params, &placed); });
         stream ? smd::write_stream(take, output) : smd::write_take(take, output);
+        if (!truth.empty()) {
+            smd::ActionList list = smd::recognition::truth_actions(take, placed, library);
+            // File names only: the list is informative, and must not carry this machine's folders.
+            if (output != "-") list.take = std::filesystem::path(output).filename().string();
+            list.library = std::filesystem::path(library_path).filename().string();
+            smd::write_actions(list, truth);
+        }
         return smd::tools::kExitOk;
     });
 }

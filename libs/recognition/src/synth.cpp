@@ -270,6 +270,7 @@ struct TrackState {
     Tremor angular_tremor;
     Track track;
     Pose pose;
+    double t0 = 0.0;  // s: the time of the track's first sample (a script's start.t)
 };
 
 double safe_ratio(double limit, double bound) { return bound > 0.0 ? std::min(1.0, limit / bound) : 1.0; }
@@ -551,7 +552,7 @@ void append(TrackState& state, std::vector<Increment> incs, const std::optional<
     for (std::size_t i = 0; i < n; ++i) {
         p += scale * (q0[i] * incs[i].d);
         Sample sample;
-        sample.t = static_cast<double>(base + i) * dt;
+        sample.t = state.t0 + static_cast<double>(base + i) * dt;
         sample.p = p;
         sample.q = q0[i];
         state.track.samples.push_back(sample);
@@ -640,7 +641,16 @@ std::string place(std::size_t track, std::optional<std::size_t> action = std::nu
 // Errors at a value of the script: file, line and column of where the value starts, and `where`.
 class ScriptReader {
 public:
-    explicit ScriptReader(const json::Document& document) : m_ctx(document) {}
+    explicit ScriptReader(const json::Document& document) : m_doc(document), m_ctx(document) {}
+
+    // Where `value` is (file, line, column), for errors found later against the library.
+    Location locate(const Json& value, const std::string& where) const {
+        const auto it = m_doc.offsets.of.find(&value);
+        Location at = it == m_doc.offsets.of.end() ? Location{m_doc.source, {}, {}, {}}
+                                                   : text_location(m_doc.source, m_doc.text, it->second);
+        at.where = where;
+        return at;
+    }
 
     [[noreturn]] void fail(const Json& value, const std::string& where, const std::string& message) const {
         m_ctx.fail_at(value, where, message);
@@ -704,6 +714,7 @@ public:
     }
 
 private:
+    const json::Document& m_doc;
     json::Context m_ctx;
 };
 
@@ -736,6 +747,12 @@ Script parse_script(std::string_view text, const std::string& source) {
         r.fail(tracks == doc.end() ? doc : *tracks, "", "'tracks' must be a non-empty array");
     // Samples the whole script asks for, counted as the actions are read (see kMaxScriptSamples).
     double script_samples = 0.0;
+    // start.face values, resolved once every track's start is known (a track may face a later one).
+    struct Face {
+        std::size_t track;
+        const Json* value;
+    };
+    std::vector<Face> faces;
     for (std::size_t ti = 0; ti < tracks->size(); ++ti) {
         const Json& jt = (*tracks)[ti];
         const std::string at = place(ti);
@@ -750,11 +767,24 @@ Script parse_script(std::string_view text, const std::string& source) {
         if (const auto start = jt.find("start"); start != jt.end()) {
             const std::string sat = place(ti) + ", start";
             if (!start->is_object()) r.fail(*start, sat, "'start' must be an object");
-            r.only(*start, {"p", "yaw"}, sat);
+            r.only(*start, {"p", "yaw", "face", "t"}, sat);
             glm::dvec3 p{0.0};
             double yaw = 0.0;
             if (const auto jp = start->find("p"); jp != start->end()) p = r.vec3(*jp, sat, "'p'");
-            if (const auto jy = start->find("yaw"); jy != start->end()) yaw = r.number(*jy, "yaw", sat);
+            const auto jy = start->find("yaw");
+            if (jy != start->end()) yaw = r.number(*jy, "yaw", sat);
+            if (const auto jf = start->find("face"); jf != start->end()) {
+                if (jy != start->end()) r.fail(*jf, sat, "give either 'yaw' or 'face', not both");
+                if (!jf->is_string() || jf->get<std::string>().empty())
+                    r.fail(*jf, sat, "'face' must be the id of another track");
+                faces.push_back({ti, &*jf});
+            }
+            if (const auto jt0 = start->find("t"); jt0 != start->end()) {
+                track.start_time = r.number(*jt0, "t", sat);
+                if (track.start_time < 0.0 || track.start_time > kMaxTrackSeconds)
+                    r.fail(*jt0, sat, "'t' must lie in [0, " + seconds_text(kMaxTrackSeconds) + "] (got " +
+                                          seconds_text(track.start_time) + ")");
+            }
             track.start = pose_from_yaw(p, yaw);
         }
         const auto actions = jt.find("actions");
@@ -765,9 +795,29 @@ Script parse_script(std::string_view text, const std::string& source) {
             const Json& ja = (*actions)[ai];
             const std::string aat = place(ti, ai);
             if (!ja.is_object()) r.fail(ja, aat, "an action must be an object");
-            r.only(ja, {"action", "duration", "target", "effort", "repeat"}, aat);
+            r.only(ja, {"action", "interaction", "role", "duration", "target", "effort", "repeat"}, aat);
             ScriptAction action;
-            action.action = r.string(ja, "action", aat, true);
+            const auto jaction = ja.find("action");
+            const auto jinteraction = ja.find("interaction");
+            const auto jrole = ja.find("role");
+            if (jinteraction == ja.end()) {
+                if (jrole != ja.end()) r.fail(*jrole, aat, "'role' belongs with an 'interaction'");
+                if (jaction == ja.end()) r.fail(ja, aat, "missing 'action' (or 'interaction' and its 'role')");
+                action.action = r.string(ja, "action", aat, true);
+                action.at = r.locate(*jaction, aat);
+            } else {
+                if (jaction != ja.end())
+                    r.fail(*jinteraction, aat, "give either 'action' or 'interaction' (with its 'role'), not both");
+                action.interaction = r.string(ja, "interaction", aat, true);
+                if (action.interaction.empty()) r.fail(*jinteraction, aat, "'interaction' must not be empty");
+                action.at = r.locate(*jinteraction, aat);
+                if (jrole == ja.end()) r.fail(ja, aat, "missing 'role' (the index of the role this track performs)");
+                // The reading layer stores every non-negative integer as unsigned.
+                if (!jrole->is_number_unsigned())
+                    r.fail(*jrole, aat, "'role' must be a role index (an integer from 0)");
+                action.role = static_cast<std::size_t>(jrole->get<std::uint64_t>());
+                action.role_at = r.locate(*jrole, aat);
+            }
             const Json& duration = r.member(ja, "duration", aat);
             action.duration = r.number(duration, "duration", aat);
             if (!(action.duration > 0.0))
@@ -800,8 +850,45 @@ Script parse_script(std::string_view text, const std::string& source) {
         }
         script.tracks.push_back(std::move(track));
     }
+    for (const Face& face : faces) {
+        const std::string sat = place(face.track) + ", start";
+        const std::string id = face.value->get<std::string>();
+        ScriptTrack& track = script.tracks[face.track];
+        const auto other = std::find_if(script.tracks.begin(), script.tracks.end(),
+                                        [&](const ScriptTrack& t) { return t.id == id; });
+        if (other == script.tracks.end()) {
+            std::string ids;
+            for (const ScriptTrack& t : script.tracks)
+                if (t.id != track.id) ids += (ids.empty() ? "'" : ", '") + t.id + "'";
+            r.fail(*face.value, sat,
+                   "'face' names no track: '" + id + "' (" + (ids.empty() ? "no other track" : "tracks " + ids) + ")");
+        }
+        if (other->id == track.id) r.fail(*face.value, sat, "a track cannot face itself");
+        const glm::dvec3 d = other->start.p - track.start.p;
+        if (std::hypot(d.x, d.z) < 1e-9)
+            r.fail(*face.value, sat, "track '" + id + "' starts right above or below this one: no direction to face");
+        track.start = pose_from_yaw(track.start.p, std::atan2(d.x, d.z));
+    }
     return script;
 }
+
+namespace {
+
+// "the library has 'Kiss', 'Slap'" (or "no interactions"), and "0 (Slap), 1 (Slapped)": for errors.
+std::string interaction_names(const Library& library) {
+    std::string names;
+    for (const InteractionSpec& i : library.interactions) names += (names.empty() ? "'" : ", '") + i.name + "'";
+    return names.empty() ? "the library has no interactions" : "the library has " + names;
+}
+
+std::string role_names(const InteractionSpec& interaction) {
+    std::string names;
+    for (std::size_t k = 0; k < interaction.roles.size(); ++k)
+        names += (k == 0 ? "" : ", ") + std::to_string(k) + " (" + interaction.roles[k].action + ")";
+    return names;
+}
+
+} // namespace
 
 Take synthesize_script(const Script& script, const Library& library, const SynthParams& base,
                        std::vector<SynthesizedAction>* placed) {
@@ -811,35 +898,66 @@ Take synthesize_script(const Script& script, const Library& library, const Synth
     Take take;
     take.rate_hz = script.rate_hz;
     take.device = "smd-synth";
+    // Compiled patterns by action name, and by (interaction, role) for roles.
     std::map<std::string, Pattern> patterns;
+    std::map<std::pair<std::string, std::size_t>, Pattern> role_patterns;
     for (std::size_t ti = 0; ti < script.tracks.size(); ++ti) {
         const ScriptTrack& st = script.tracks[ti];
-        // Resolve every action first: its spec, compiled pattern and minimal word.
+        // Resolve every action first: what it performs, its compiled pattern and minimal word.
         struct Resolved {
-            const ActionSpec* spec;
+            std::string performs;  // the action's name, or the role's action
+            bool cyclic;
             const Pattern* pattern;
             std::vector<Token> word;
         };
         std::vector<Resolved> resolved;
         for (std::size_t ai = 0; ai < st.actions.size(); ++ai) {
-            const std::string& name = st.actions[ai].action;
-            const ActionSpec* spec = library.find_action(name);
-            if (spec == nullptr)
-                throw Error(Location{{}, {}, {}, place(ti, ai) + " ('" + st.id + "')"}, "unknown action '" + name + "'");
-            auto it = patterns.find(name);
-            if (it == patterns.end()) it = patterns.emplace(name, Pattern::compile(spec->pattern, name)).first;
-            resolved.push_back({spec, &it->second, levenshtein_word(it->second)});
+            const ScriptAction& sa = st.actions[ai];
+            // Located at the script's value when parse_script read it; else "track 1, action 2 ('id')".
+            const auto located = [&](const Location& given) {
+                Location at = given;
+                at.where = place(ti, ai) + " ('" + st.id + "')";
+                return at;
+            };
+            if (sa.interaction.empty()) {
+                const std::string& name = sa.action;
+                const ActionSpec* spec = library.find_action(name);
+                if (spec == nullptr) throw Error(located(sa.at), "unknown action '" + name + "'");
+                auto it = patterns.find(name);
+                if (it == patterns.end()) it = patterns.emplace(name, Pattern::compile(spec->pattern, name)).first;
+                resolved.push_back({name, spec->cyclic, &it->second, levenshtein_word(it->second)});
+                continue;
+            }
+            const auto interaction = std::find_if(library.interactions.begin(), library.interactions.end(),
+                                                  [&](const InteractionSpec& i) { return i.name == sa.interaction; });
+            if (interaction == library.interactions.end())
+                throw Error(located(sa.at),
+                            "unknown interaction '" + sa.interaction + "' (" + interaction_names(library) + ")");
+            if (sa.role >= interaction->roles.size())
+                throw Error(located(sa.role_at), "interaction '" + sa.interaction + "' has no role " +
+                                                     std::to_string(sa.role) + " (its roles: " +
+                                                     role_names(*interaction) + ")");
+            const RoleSpec& role = interaction->roles[sa.role];
+            const std::string name = sa.interaction + "/role " + std::to_string(sa.role);
+            const auto key = std::make_pair(sa.interaction, sa.role);
+            auto it = role_patterns.find(key);
+            if (it == role_patterns.end()) it = role_patterns.emplace(key, Pattern::compile(role.pattern, name)).first;
+            resolved.push_back({role.action, false, &it->second, levenshtein_word(it->second)});
         }
         TrackState state = start_track(params, params.seed + ti, st.start);
+        state.t0 = st.start_time;
         for (std::size_t ai = 0; ai < st.actions.size(); ++ai) {
             const ScriptAction& sa = st.actions[ai];
             const Resolved& r = resolved[ai];
-            const std::string where = place(ti, ai) + " ('" + st.id + "'), action '" + sa.action + "'";
+            const std::string where =
+                place(ti, ai) + " ('" + st.id + "'), " +
+                (sa.interaction.empty() ? "action '" + sa.action + "'"
+                                        : "interaction '" + sa.interaction + "' role " + std::to_string(sa.role));
             ActionRequest request;
             request.duration = sa.duration;
             request.target = sa.target;
             request.repeat = sa.repeat;
-            request.cyclic = r.spec->cyclic;
+            request.cyclic = r.cyclic;
             request.effort = sa.effort;
             PlanContext context;
             context.share_left = ai > 0 && resolved[ai - 1].word.back() == r.word.front();
@@ -857,13 +975,76 @@ Take synthesize_script(const Script& script, const Library& library, const Synth
                 throw Error(Location{{}, {}, {}, where}, e.message());
             }
             if (placed != nullptr)
-                placed->push_back({ti, sa.action, first, state.track.samples.size() - 1, plan.emissions, sa.effort});
+                placed->push_back({ti, r.performs, first, state.track.samples.size() - 1, plan.emissions, sa.effort,
+                                   sa.interaction, sa.role});
         }
         state.track.id = st.id;
         state.track.character = st.character;
         take.tracks.push_back(std::move(state.track));
     }
     return take;
+}
+
+ActionList truth_actions(const Take& take, const std::vector<SynthesizedAction>& placed, const Library& library) {
+    ActionList list;
+    for (const Track& track : take.tracks) list.tracks.push_back({track.id, {}, {}});
+    struct RoleSegment {
+        std::size_t track;
+        double t0, t1;
+        bool used;
+    };
+    std::map<std::string, std::vector<std::vector<RoleSegment>>> roles;  // interaction → role → segments
+    for (const SynthesizedAction& a : placed) {
+        if (a.track >= take.tracks.size() || a.last >= take.tracks[a.track].size() || a.first > a.last)
+            throw Error("truth_actions: a placed action lies outside its take");
+        const std::vector<Sample>& samples = take.tracks[a.track].samples;
+        ActionSegment segment;
+        segment.action = a.action;
+        segment.first = a.first;
+        segment.last = a.last;
+        segment.t0 = samples[a.first].t;
+        segment.t1 = samples[a.last].t;
+        if (!a.effort.neutral()) segment.effort = a.effort;
+        list.tracks[a.track].actions.push_back(segment);
+        if (a.interaction.empty()) continue;
+        auto& by_role = roles[a.interaction];
+        if (by_role.size() <= a.role) by_role.resize(a.role + 1);
+        by_role[a.role].push_back({a.track, segment.t0, segment.t1, false});
+    }
+    for (const InteractionSpec& interaction : library.interactions) {
+        const auto found = roles.find(interaction.name);
+        if (found == roles.end()) continue;
+        auto& by_role = found->second;
+        if (by_role.size() < interaction.roles.size()) continue;  // a role nobody performs
+        for (auto& segments : by_role)
+            std::stable_sort(segments.begin(), segments.end(),
+                             [](const RoleSegment& x, const RoleSegment& y) { return x.t0 < y.t0; });
+        for (RoleSegment& lead : by_role[0]) {
+            InteractionOccurrence occurrence{interaction.name, {take.tracks[lead.track].id}, lead.t0, lead.t1};
+            std::vector<RoleSegment*> chosen{&lead};
+            for (std::size_t k = 1; k < interaction.roles.size(); ++k) {
+                RoleSegment* pick = nullptr;
+                for (RoleSegment& s : by_role[k]) {
+                    const bool taken = std::any_of(chosen.begin(), chosen.end(),
+                                                   [&](const RoleSegment* c) { return c->track == s.track; });
+                    if (s.used || taken || s.t0 > occurrence.t1 || s.t1 < occurrence.t0) continue;
+                    pick = &s;
+                    break;
+                }
+                if (pick == nullptr) break;
+                chosen.push_back(pick);
+                occurrence.tracks.push_back(take.tracks[pick->track].id);
+                occurrence.t0 = std::max(occurrence.t0, pick->t0);
+                occurrence.t1 = std::min(occurrence.t1, pick->t1);
+            }
+            if (chosen.size() < interaction.roles.size()) continue;
+            for (RoleSegment* c : chosen) c->used = true;
+            list.interactions.push_back(std::move(occurrence));
+        }
+    }
+    std::stable_sort(list.interactions.begin(), list.interactions.end(),
+                     [](const InteractionOccurrence& x, const InteractionOccurrence& y) { return x.t0 < y.t0; });
+    return list;
 }
 
 } // namespace smd::recognition

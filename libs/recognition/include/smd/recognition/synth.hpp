@@ -17,11 +17,24 @@
 // Script format (JSON, "format": "smd-script/1"):
 //   { "format": "smd-script/1", "rate_hz": 90, "library": "optional/path.library.json",
 //     "tracks": [ { "id": "hero", "character": "knight",
-//                   "start": { "p": [x, y, z], "yaw": radians },
+//                   "start": { "p": [x, y, z], "yaw": radians, "t": seconds },
 //                   "actions": [ { "action": "Walk", "duration": 2.0, "target": [x, y, z], "repeat": 3,
 //                                  "effort": { "time": 1, "weight": -0.5 } },
-//                                { "action": "Idle", "duration": 0.5 } ] } ] }
+//                                { "interaction": "Kiss", "role": 0, "duration": 0.6 },
+//                                { "action": "Idle", "duration": 0.5 } ] },
+//                 { "id": "witch", "start": { "p": [x, y, z], "face": "hero" }, "actions": [ ... ] } ] }
 // Consecutive actions follow each other directly: nothing is inserted unless the script says Idle.
+//  - start.t (default 0, at most kMaxTrackSeconds): the time of the track's first sample; its samples
+//    are t + i / rate_hz, so tracks of one take may start at different times (an Idle at the start
+//    of a track delays it too, but the prop is then on stage, still).
+//  - start.face: the id of another track; the yaw that turns the prop's forward (+Z) horizontally
+//    towards that track's start position (yaw = atan2(dx, dz)). Not with "yaw"; an unknown id, the
+//    track itself, or a track starting at the same horizontal place is an error.
+//  - "interaction" + "role" instead of "action": the action performs that role of a library
+//    interaction (thesis §6.2.1): its samples are synthesized from the role's pattern exactly as an
+//    action's (minimal word stretched to the duration; roles are never cyclic) and the action
+//    performed is the role's "action". Which tracks perform an interaction together is not written:
+//    give its roles to the tracks at overlapping times (an Idle before one pads it).
 //
 // Effort (optional, each of "space", "time", "weight", "flow" a number in [-1, 1], absent = neutral;
 // signs: docs/decisions.md#conventions) renders the action with smd/effort_profile.hpp's law, within
@@ -42,6 +55,7 @@
 //    label is carried to the action list only.
 // An action without "effort" is synthesized exactly as before (same samples).
 
+#include <smd/action_list.hpp>
 #include <smd/effort.hpp>
 #include <smd/error.hpp>
 #include <smd/library.hpp>
@@ -156,16 +170,23 @@ Track synthesize_word(std::span<const Token> word, double duration_s, const Synt
 
 // --- scripts -----------------------------------------------------------------------------------
 struct ScriptAction {
-    std::string action;
+    std::string action;  // an action of the library; "" when the action performs a role
     double duration = 0.0;
     std::optional<glm::dvec3> target;
     std::optional<std::size_t> repeat;
     Effort effort{};  // absent members stay absent
+    std::string interaction{};  // "" for an action; else the library interaction whose role it performs
+    std::size_t role = 0;       // that role's index in the interaction
+    // Where the script names the action or interaction, and gives the role: synthesize_script's
+    // errors against the library (unknown name, role out of range) point there (file, line, column).
+    Location at{};
+    Location role_at{};
 };
 struct ScriptTrack {
     std::string id;
     std::string character;
     Pose start;
+    double start_time = 0.0;  // s: the time of the first sample ("start": {"t"})
     std::vector<ScriptAction> actions;
 };
 struct Script {
@@ -199,11 +220,13 @@ Script parse_script(std::string_view text, const std::string& source);
 // Where each synthesized action lies in its track (what recognition should report).
 struct SynthesizedAction {
     std::size_t track = 0;
-    std::string action;
+    std::string action;     // the action performed (for a role: the role's action, e.g. "Slapped")
     std::size_t first = 0;  // sample indices, inclusive
     std::size_t last = 0;
     std::vector<Token> emissions;
     Effort effort{};  // the script's, as given: what an Effort classifier should report
+    std::string interaction{};  // "" for an action; the interaction whose role this performs
+    std::size_t role = 0;       // that role's index
 };
 
 // Every track of the script, actions resolved against `library` (unknown action → smd::Error naming
@@ -211,5 +234,14 @@ struct SynthesizedAction {
 // uses the seed params.seed + track index. `placed`, when given, receives every action's samples.
 Take synthesize_script(const Script& script, const Library& library, const SynthParams& params,
                        std::vector<SynthesizedAction>* placed = nullptr);
+
+// What recognition should report for a synthesized script (smd-synth --truth): per track, every
+// placed action as an exact segment (times from the take's samples, the script's effort when it has
+// one), and one interaction occurrence per set of role segments of one interaction, one segment per
+// role on distinct tracks, whose times all overlap: tracks in role order, t0 / t1 the intersection
+// of their times (thesis §6.2.2: where the roles are performed together). Role segments are paired
+// in time order, each role's earliest segment that still overlaps; one that pairs with none is
+// still in its track's segments. `take` and `placed` are synthesize_script's results.
+ActionList truth_actions(const Take& take, const std::vector<SynthesizedAction>& placed, const Library& library);
 
 } // namespace smd::recognition
