@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# smd-info as a user meets it: help and version, exit codes, stdin, JSON output, and for every bad
-# input file of tests/data/bad a non-zero exit with a message naming the file and the place.
+# smd-info as a user meets it: help and version, exit codes, stdin, JSON output, an action list's
+# interactions, and for every bad input file of tests/data/bad a non-zero exit with a message naming
+# the file and the place.
 #   test_smd_info.sh TOOLS_DIR DATA_DIR
 set -uo pipefail
 tools=$1
@@ -34,6 +35,35 @@ if [[ -f "$take" ]]; then
 else
   fail "missing $take"
 fi
+
+# An action list with an interaction: each track's actions, then each interaction found with its
+# span and its tracks in role order (here not the order of the tracks in the file).
+cat >"$scratch/kiss.actions.json" <<'JSON'
+{"format": "smd-actions/1", "take": "kiss.smd.json",
+ "tracks": [
+  {"id": "knight", "actions": [
+    {"action": "Walk", "first": 0, "last": 89, "t0": 0.0, "t1": 1.0, "match": "exact"},
+    {"action": "Kiss", "first": 90, "last": 224, "t0": 1.0, "t1": 2.5, "match": "approximate", "distance": 1.5}]},
+  {"id": "witch", "actions": [
+    {"action": "Kiss", "first": 90, "last": 224, "t0": 1.0, "t1": 2.5, "match": "exact"}]}],
+ "interactions": [{"interaction": "Kiss", "tracks": ["witch", "knight"], "t0": 1.0, "t1": 2.5}]}
+JSON
+"$info" "$scratch/kiss.actions.json" >"$scratch/out" 2>"$scratch/err" || fail "action list rejected: $(cat "$scratch/err")"
+cat >"$scratch/expected" <<'TEXT'
+actions: 2 track(s), 1 interaction(s), from kiss.smd.json
+track 'knight': 2 segment(s)
+  0.000–1.000 s  Walk (exact)
+  1.000–2.500 s  Kiss (approximate, distance 1.500)
+track 'witch': 1 segment(s)
+  1.000–2.500 s  Kiss (exact)
+interaction 'Kiss' 1.000–2.500 s: role 0 'witch', role 1 'knight'
+TEXT
+diff "$scratch/expected" "$scratch/out" >"$scratch/diff" || fail "action list summary differs: $(cat "$scratch/diff")"
+"$info" --json "$scratch/kiss.actions.json" >"$scratch/out.json" || fail "action list --json rejected"
+jq -e '.kind == "actions" and .interactions == [{"interaction": "Kiss", "tracks": ["witch", "knight"], "t0": 1.0, "t1": 2.5}]
+       and ([.tracks[] | {id, segments, actions}] == [{"id": "knight", "segments": 2, "actions": {"Kiss": 1, "Walk": 1}},
+                                                       {"id": "witch", "segments": 1, "actions": {"Kiss": 1}}])' \
+  "$scratch/out.json" >/dev/null || fail "action list --json: $(cat "$scratch/out.json")"
 
 "$info" "$scratch/does-not-exist.json" >/dev/null 2>"$scratch/err"; rc=$?
 [[ $rc -eq 1 ]] || fail "missing file should exit 1, got $rc"

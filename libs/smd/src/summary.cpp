@@ -200,10 +200,12 @@ std::string report_text(const ActionList& list) {
             out += ")\n";
         }
     }
+    // Each interaction found: its name, its span and its tracks in role order (role k is the k-th).
     for (const InteractionOccurrence& i : list.interactions) {
-        std::string who;
-        for (const std::string& id : i.tracks) who += (who.empty() ? "" : ", ") + id;
-        out += "interaction " + i.interaction + " [" + who + "] " + fixed(i.t0) + "–" + fixed(i.t1) + " s\n";
+        out += "interaction '" + i.interaction + "' " + fixed(i.t0) + "–" + fixed(i.t1) + " s:";
+        for (std::size_t k = 0; k < i.tracks.size(); ++k)
+            out += (k == 0 ? " role " : ", role ") + std::to_string(k) + " '" + i.tracks[k] + "'";
+        out += "\n";
     }
     return out;
 }
