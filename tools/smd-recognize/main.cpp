@@ -48,6 +48,11 @@ int main(int argc, char** argv) {
     app.add_option("--rho", options.segmenter.rho, "translation/rotation ratio, m per rad")
         ->capture_default_str()
         ->check(CLI::PositiveNumber);
+    app.add_option("--radius", options.context.default_radius,
+                   "interactions: the characters' bounding-sphere radius, m, for Hall's distance zones "
+                   "(default: the bundled mannequin's; smd-transfer uses each track's character's)")
+        ->capture_default_str()
+        ->check(CLI::Range(0.01, 100.0));
 
     std::string translation, rotation, slow, track_id, user;
     CLI::App* calibrate = app.add_subcommand("calibrate", "measure a user's profile from three minimal gestures");

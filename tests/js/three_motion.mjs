@@ -1,0 +1,110 @@
+// Plays a .glb's animation with three.js's own AnimationMixer (the release smd-view embeds) inside
+// headless Chromium and prints where each character's skeleton root is at the given times, in world
+// space, as JSON on stdout:
+//   { "file", "animation", "duration",
+//     "samples": [{ "t": seconds, "roots": { "<character node name>": [x, y, z] } }],
+//     "error": null | "why", "console_errors", "page_errors" }
+// Characters are the nodes with extras {"smd":"character"}; a character's skeleton root is the
+// first bone found under it. Exits 1 when the file does not load or has no such animation.
+//   node tests/js/three_motion.mjs FILE.glb [--animation scene] [--step 0.25]
+import fs from 'node:fs';
+import path from 'node:path';
+import { launch, threeFiles, watch, missing } from './chromium.mjs';
+
+const tool = 'three_motion.mjs';
+const args = process.argv.slice(2);
+const usage = 'usage: node three_motion.mjs FILE.glb [--animation NAME] [--step SECONDS]';
+if (args.includes('--help') || args.includes('-h')) {
+  console.log(usage);
+  process.exit(0);
+}
+let file = null;
+let animationName = 'scene';
+let step = 0.25;
+for (let i = 0; i < args.length; ++i) {
+  if (args[i] === '--animation' && i + 1 < args.length) animationName = args[++i];
+  else if (args[i] === '--step' && i + 1 < args.length) step = Number(args[++i]);
+  else if (file === null) file = args[i];
+  else {
+    console.error(usage);
+    process.exit(2);
+  }
+}
+if (file === null || !(step > 0)) {
+  console.error(usage);
+  process.exit(2);
+}
+for (const f of Object.values(threeFiles))
+  if (!fs.existsSync(f)) missing(tool, `${f} is missing; run scripts/js-deps`);
+let bytes;
+try {
+  bytes = fs.readFileSync(file);
+} catch (e) {
+  missing(tool, `${file}: cannot read: ${e.message}`);
+}
+
+const browser = await launch(tool);
+let result;
+let report;
+try {
+  const page = await browser.newPage();
+  report = watch(page);
+  await page.setContent('<!DOCTYPE html><html><head><meta charset="utf-8"></head><body></body></html>');
+  await page.addScriptTag({ path: threeFiles.three });
+  await page.addScriptTag({ path: threeFiles.gltfLoader });
+  result = await page.evaluate(
+    async ({ base64, name, dt }) => {
+      const binary = atob(base64);
+      const data = new Uint8Array(binary.length);
+      for (let i = 0; i < binary.length; ++i) data[i] = binary.charCodeAt(i);
+      let gltf;
+      try {
+        gltf = await new Promise((resolve, reject) => new THREE.GLTFLoader().parse(data.buffer, '', resolve, reject));
+      } catch (e) {
+        return { error: String(e && e.message ? e.message : e) };
+      }
+      const root = gltf.scene || (gltf.scenes && gltf.scenes[0]);
+      if (!root) return { error: 'no scene' };
+      const clip = gltf.animations.find((a) => a.name === name);
+      if (!clip) return { error: `no animation '${name}' (has ${gltf.animations.map((a) => a.name).join(', ')})` };
+      const characters = [];
+      root.traverse((o) => {
+        if (o.userData && o.userData.smd === 'character') {
+          let bone = null;
+          o.traverse((c) => {
+            if (!bone && c.isBone) bone = c;
+          });
+          if (bone) characters.push({ name: o.name, bone });
+        }
+      });
+      const mixer = new THREE.AnimationMixer(root);
+      mixer.clipAction(clip).play();
+      const samples = [];
+      const v = new THREE.Vector3();
+      for (let t = 0; t <= clip.duration + 1e-9; t += dt) {
+        mixer.setTime(Math.min(t, clip.duration));
+        root.updateMatrixWorld(true);
+        const roots = {};
+        for (const c of characters) {
+          c.bone.getWorldPosition(v);
+          roots[c.name] = [v.x, v.y, v.z];
+        }
+        samples.push({ t, roots });
+      }
+      return { animation: name, duration: clip.duration, samples, error: null };
+    },
+    { base64: bytes.toString('base64'), name: animationName, dt: step },
+  );
+} catch (e) {
+  result = { error: String(e && e.message ? e.message : e) };
+} finally {
+  await browser.close();
+}
+const out = {
+  file: path.resolve(file),
+  ...result,
+  console_errors: report ? report.console_errors : [],
+  page_errors: report ? report.page_errors : [],
+};
+console.log(JSON.stringify(out));
+process.exit(out.error || out.console_errors.length || out.page_errors.length ? 1 : 0);

@@ -1,0 +1,81 @@
+#!/usr/bin/env bash
+# Takes with several props as scenes (thesis ch. 6):
+#  - one clock: two tracks, the second the first moved 2 m and started 3 s later, transferred; in
+#    three.js's own playback of the `scene` animation the scene lasts the whole take, the late
+#    character stands still until its track starts and then moves as the first did 3 s earlier,
+#    2 m away (checked in headless Chromium; skipped, saying so, without it);
+#  - the Contexter on the bundled examples: the Kiss and the Slap found with their tracks in role
+#    order, each track's list holding the role's action; none in the Don Juan scene;
+#  - the Contexter on random scenes (tests/tools/interaction_scenes.py): ≥ 90 % of the Kisses and
+#    Slaps performed close and facing found, none when far apart, turned away or seconds apart.
+#   test_scenes.sh TOOLS_DIR DATA_DIR
+set -uo pipefail
+tools=$1
+data=$2
+examples=$data/../../data/examples
+source "$(dirname "${BASH_SOURCE[0]}")/tool_support.sh"
+need_python
+
+# --- the Contexter on the bundled examples -------------------------------------------------------
+check_example() { # NAME INTERACTION TRACK0 ACTION0 TRACK1 ACTION1
+  "$tools/smd-recognize" "$examples/$1.smd.json" -o "$scratch/$1.actions.json" 2>"$scratch/err" ||
+    { fail "$1: smd-recognize failed: $(cat "$scratch/err")"; return; }
+  jq -e --arg i "$2" --arg a "$3" --arg b "$5" \
+    '[.interactions[] | select(.interaction == $i and .tracks == [$a, $b])] | length == 1' \
+    "$scratch/$1.actions.json" >/dev/null || fail "$1: no $2 of [$3, $5]: $(jq -c .interactions "$scratch/$1.actions.json")"
+  for pair in "$3=$4" "$5=$6"; do
+    jq -e --arg t "${pair%%=*}" --arg x "${pair#*=}" '[.tracks[] | select(.id == $t) | .actions[] | select(.action == $x)] | length == 1' \
+      "$scratch/$1.actions.json" >/dev/null || fail "$1: track ${pair%%=*} does not hold one '${pair#*=}'"
+  done
+  "$tools/smd-info" "$scratch/$1.actions.json" >"$scratch/info.txt" 2>&1 || fail "$1: smd-info failed"
+  grep -q "interaction '$2'" "$scratch/info.txt" || fail "$1: smd-info does not show the $2: $(head -5 "$scratch/info.txt")"
+}
+check_example kiss Kiss knight Kiss witch Kiss
+check_example slap Slap colombine Slap pierrot Slapped
+"$tools/smd-recognize" "$examples/donjuan.smd.json" -o "$scratch/donjuan.actions.json" 2>"$scratch/err" ||
+  fail "donjuan: smd-recognize failed: $(cat "$scratch/err")"
+jq -e '(.interactions // []) | length == 0' "$scratch/donjuan.actions.json" >/dev/null ||
+  fail "donjuan: an interaction was found in two independent characters"
+
+# --- the Contexter on random scenes ---------------------------------------------------------------
+"$py" "$(dirname "${BASH_SOURCE[0]}")/interaction_scenes.py" "$tools" "$scratch/scenes" --scenes 10 \
+  >"$scratch/rates.txt" 2>&1 || fail "interaction rates: $(cat "$scratch/rates.txt")"
+cat "$scratch/rates.txt"
+
+# --- one clock, one space (three.js) --------------------------------------------------------------
+cat >"$scratch/late.script.json" <<'EOF'
+{ "format": "smd-script/1", "rate_hz": 90, "tracks": [
+  { "id": "first", "start": { "p": [0, 1, 0], "yaw": 1.5708 },
+    "actions": [ { "action": "Idle", "duration": 1.0 }, { "action": "Walk", "duration": 2.0, "target": [1.5, 1, 0] },
+                 { "action": "Idle", "duration": 1.0 } ] },
+  { "id": "late", "start": { "p": [0, 1, 2], "yaw": 1.5708, "t": 3.0 },
+    "actions": [ { "action": "Idle", "duration": 1.0 }, { "action": "Walk", "duration": 2.0, "target": [1.5, 1, 2] },
+                 { "action": "Idle", "duration": 1.0 } ] } ] }
+EOF
+"$tools/smd-synth" "$scratch/late.script.json" -o "$scratch/late.smd.json" 2>"$scratch/err" ||
+  fail "smd-synth on the two-track script: $(cat "$scratch/err")"
+"$tools/smd-transfer" -q "$scratch/late.smd.json" -o "$scratch/late.glb" 2>"$scratch/err" ||
+  fail "smd-transfer on the two-track take: $(cat "$scratch/err")"
+span=$(jq '[.tracks[].samples[][0]] | max - min' "$scratch/late.smd.json")
+if [[ -x /usr/bin/chromium || -n ${SMD_CHROMIUM:-} ]] && [[ -d $data/../js/node_modules/playwright-core ]]; then
+  timeout 180 node "$data/../js/three_motion.mjs" "$scratch/late.glb" --step 0.1 >"$scratch/motion.json" 2>"$scratch/err" ||
+    fail "three.js could not play late.glb: $(tail -3 "$scratch/err") $(head -c 300 "$scratch/motion.json")"
+  jq -e --argjson d "$span" '.duration - $d | fabs < 0.05' "$scratch/motion.json" >/dev/null ||
+    fail "three.js: the scene lasts $(jq .duration "$scratch/motion.json") s, the take $span s"
+  # The late character holds still until 3 s, then moves as the first did 3 s earlier, 2 m along +Z.
+  jq -e '[.samples[] | select(.t < 2.95) | .roots.late] as $before
+         | ([$before[] | (.[0] - $before[0][0]) | fabs] | max) < 0.02' "$scratch/motion.json" >/dev/null ||
+    fail "three.js: the late character moves before its track starts"
+  jq -e '(.samples | map({key: (.t * 10 | round | tostring), value: .roots}) | from_entries) as $at
+         | [range(0; 40) | tostring as $k | (. + 30 | tostring) as $l | select($at[$l] != null)
+            | ($at[$l].late[0] - $at[$k].first[0] | fabs) < 0.05 and (($at[$l].late[2] - $at[$k].first[2]) - 2 | fabs) < 0.05]
+         | all and length > 30' "$scratch/motion.json" >/dev/null ||
+    fail "three.js: the late character does not play the first one's motion 3 s later, 2 m away"
+  jq -e '[.samples[] | .roots.first[0]] | (max - min) > 1.0' "$scratch/motion.json" >/dev/null ||
+    fail "three.js: the first character does not walk"
+else
+  echo "SKIP (part): chromium or playwright-core missing (scripts/js-deps): the three.js clock check did not run"
+fi
+
+[[ $failures -eq 0 ]] || { echo "$failures failure(s)"; exit 1; }
+echo "ok"
