@@ -3,8 +3,10 @@
 # one character, its sequence and a "scene" animation lasting as long as the take, segments in the
 # extras; recognizing inline and from a written action list give the same file; editing the list
 # (renaming an action, moving a boundary, changing an effort) changes the output; bad input names
-# the file and leaves nothing behind. With ../shared/data present, RobotExpressive plays a library
-# that maps some actions to its own clips (the others fall back, with warnings).
+# the file and leaves nothing behind. A take whose tracks name different characters (the mannequin
+# and the puppet) plays each on its own, and --character TRACK=FILE overrides one track's. With
+# ../shared/data present, RobotExpressive plays a library that maps some actions to its own clips
+# (the others fall back, with warnings).
 #   test_smd_transfer.sh TOOLS_DIR DATA_DIR
 set -uo pipefail
 tools=$1
@@ -63,7 +65,7 @@ else
   echo "SKIP (part): chromium or playwright-core missing (scripts/deps, scripts/js-deps): three.js loading not checked"
 fi
 
-# Two tracks: two characters (named after the tracks' characters, made unique), "scene" plays both.
+# Two tracks of the same character: two characters (named after the tracks), "scene" plays both.
 jq '.tracks += [.tracks[0] | .id = "sidekick" | .samples |= map(.[1] += 2)]' "$take" >"$scratch/two.smd.json"
 "$transfer" "$scratch/two.smd.json" -o "$scratch/two.glb" 2>/dev/null || fail "two-track transfer failed"
 validate "$scratch/two.glb"
@@ -170,6 +172,100 @@ head -c 300 "$take" >"$scratch/cut.smd.json"
 EXPECT="cut.smd.json" bad "truncated take" "$scratch/cut.smd.json"
 jq '.actions[0].clip.file = "nowhere.glb"' "$root/data/actions/default.library.json" >"$scratch/lib.json"
 EXPECT="nowhere.glb" bad "missing character file" "$take" --library "$scratch/lib.json"
+
+# A character per track. A two-track script whose tracks name different characters, the mannequin
+# and the bundled puppet (by name, as data/characters/<name>.glb): two characters named after the
+# tracks, each with its own body — three.js finds the mannequin's one skinned mesh and the puppet's
+# three — and the puppet plays the default library (whose clips name mannequin.glb) with no fallback.
+synth=$tools/smd-synth
+characters=$root/data/characters
+cat >"$scratch/duet.script.json" <<'JSON'
+{ "format": "smd-script/1", "rate_hz": 90,
+  "tracks": [
+    { "id": "mime", "character": "mannequin", "start": { "p": [0.0, 1.0, 0.0], "yaw": 0.0 },
+      "actions": [ { "action": "Idle", "duration": 0.6 },
+                   { "action": "Walk", "duration": 2.0, "target": [0.0, 1.0, 1.5] },
+                   { "action": "Idle", "duration": 0.6 } ] },
+    { "id": "judy", "character": "puppet", "start": { "p": [1.2, 1.0, 0.0], "yaw": 0.0 },
+      "actions": [ { "action": "Idle", "duration": 0.6 },
+                   { "action": "Walk", "duration": 2.0, "target": [1.2, 1.0, 1.5] },
+                   { "action": "Idle", "duration": 0.6 } ] } ] }
+JSON
+"$synth" "$scratch/duet.script.json" -o "$scratch/duet.smd.json" 2>"$scratch/log" ||
+  fail "smd-synth of the two-track script failed: $(cat "$scratch/log")"
+[[ $(jq -c '[.tracks[].character]' "$scratch/duet.smd.json") == '["mannequin","puppet"]' ]] ||
+  fail "the synthesized take does not keep the tracks' characters: $(jq -c '[.tracks[].character]' "$scratch/duet.smd.json")"
+# The body mesh of each mesh node of a written scene, by the character file it came from, in node
+# order: "mannequin puppet puppet puppet" (two characters of one file share its meshes).
+body_meshes() { gltf_json "$1" | jq -r '.meshes as $m | [.nodes[] | select(.mesh != null) | $m[.mesh].name |
+  select(test("_body")) | sub("_body.*"; "")] | join(" ")'; }
+character_nodes() { gltf_json "$1" | jq -r '[.nodes[] | select(.extras.smd == "character") | .name] | join(" ")'; }
+three_characters() { # FILE: "name:skinned_meshes:joints ..." as three.js sees the characters
+  timeout 180 node "$data/../js/three_load.mjs" "$1" >"$scratch/three3.json" 2>"$scratch/three.err" ||
+    { echo "three.js could not load $1: $(tail -3 "$scratch/three.err")"; return; }
+  jq -r '[.characters[] | "\(.name):\(.skinned_meshes):\(.joints)"] | join(" ")' "$scratch/three3.json"; }
+"$transfer" "$scratch/duet.smd.json" -o "$scratch/duet.glb" 2>"$scratch/log" ||
+  fail "transfer of the two-character take failed: $(cat "$scratch/log")"
+if [[ -f $scratch/duet.glb ]]; then
+  validate "$scratch/duet.glb"
+  [[ $(character_nodes "$scratch/duet.glb") == "mime judy" ]] ||
+    fail "the characters should be named after the tracks: $(character_nodes "$scratch/duet.glb")"
+  [[ $(gltf_json "$scratch/duet.glb" | jq -r '[.animations[].name] | sort | join(" ")') == "judy mime scene" ]] ||
+    fail "expected the animations judy, mime and scene: $(gltf_json "$scratch/duet.glb" | jq -c '[.animations[].name]')"
+  [[ $(body_meshes "$scratch/duet.glb") == "mannequin puppet puppet puppet" ]] ||
+    fail "track mime should be the mannequin and judy the puppet: meshes $(body_meshes "$scratch/duet.glb")"
+  grep -q "default for its kind" "$scratch/log" && fail "the puppet fell back to default clips: $(cat "$scratch/log")"
+  [[ $(gltf_json "$scratch/duet.glb" | jq '[.animations[] | select(.name == "scene") | .extras.segments[] | select(.character == "judy" and .clip == "Walk")] | length') -ge 1 ]] ||
+    fail "the puppet does not play its Walk: $(gltf_json "$scratch/duet.glb" | jq -c '[.animations[] | select(.name == "scene") | .extras.segments[]]')"
+  if ((three_ok)); then
+    [[ $(three_characters "$scratch/duet.glb") == "mime:1:25 judy:3:25" ]] ||
+      fail "three.js should see the mannequin's one mesh and the puppet's three: $(three_characters "$scratch/duet.glb")"
+  fi
+fi
+# --character TRACK=FILE overrides one track; --character FILE is every track's, TRACK=FILE still wins.
+"$transfer" "$scratch/duet.smd.json" --character "judy=$characters/mannequin.glb" -o "$scratch/duet-m.glb" 2>"$scratch/log" ||
+  fail "--character judy=mannequin.glb failed: $(cat "$scratch/log")"
+[[ -f $scratch/duet-m.glb ]] && [[ $(body_meshes "$scratch/duet-m.glb") != "mannequin mannequin" ]] &&
+  fail "--character judy=mannequin.glb: meshes $(body_meshes "$scratch/duet-m.glb")"
+[[ -f $scratch/duet-m.glb && $(character_nodes "$scratch/duet-m.glb") != "mime judy" ]] &&
+  fail "an override must not rename the track's character: $(character_nodes "$scratch/duet-m.glb")"
+if ((three_ok)) && [[ -f $scratch/duet-m.glb ]]; then
+  [[ $(three_characters "$scratch/duet-m.glb") == "mime:1:25 judy:1:25" ]] ||
+    fail "three.js after --character judy=mannequin.glb: $(three_characters "$scratch/duet-m.glb")"
+fi
+"$transfer" "$scratch/duet.smd.json" --character "$characters/puppet.glb" --character "judy=$characters/mannequin.glb" \
+  -o "$scratch/duet-p.glb" 2>"$scratch/log" || fail "--character FILE with TRACK=FILE failed: $(cat "$scratch/log")"
+[[ -f $scratch/duet-p.glb ]] && [[ $(body_meshes "$scratch/duet-p.glb") != "puppet puppet puppet mannequin" ]] &&
+  fail "--character puppet.glb --character judy=mannequin.glb: meshes $(body_meshes "$scratch/duet-p.glb")"
+# A character file relative to the take's folder, and a name that is no character (a story's
+# "knight"): a warning, and the track plays the library's character.
+mkdir -p "$scratch/stage/cast"
+cp "$characters/puppet.glb" "$characters/puppet.stages.json" "$scratch/stage/cast/"
+jq '.tracks[0].character = "cast/puppet.glb" | .tracks[1].character = "knight"' "$scratch/duet.smd.json" >"$scratch/stage/duet.smd.json"
+"$transfer" "$scratch/stage/duet.smd.json" -o "$scratch/stage.glb" 2>"$scratch/log" ||
+  fail "a take naming a file beside it and a non-character failed: $(cat "$scratch/log")"
+[[ -f $scratch/stage.glb ]] && [[ $(body_meshes "$scratch/stage.glb") != "puppet puppet puppet mannequin" ]] &&
+  fail "cast/puppet.glb beside the take, knight: meshes $(body_meshes "$scratch/stage.glb")"
+grep -q "warning: .*'knight'.*neither a bundled character" "$scratch/log" ||
+  fail "no warning for a character that names nothing: $(cat "$scratch/log")"
+# Errors: an unknown TRACK, a missing file (named on the command line or by the take), a second
+# FILE for every track (a usage error).
+EXPECT="'nobody'" bad "--character for a track the take does not have" "$scratch/duet.smd.json" \
+  --character "nobody=$characters/puppet.glb"
+grep -q "'mime', 'judy'" "$scratch/out" || fail "the unknown track's error should list the take's tracks: $(cat "$scratch/out")"
+EXPECT="missing.glb" bad "--character TRACK=FILE with a missing file" "$scratch/duet.smd.json" \
+  --character "judy=$scratch/missing.glb"
+grep -q "track 'judy'" "$scratch/out" || fail "the missing file's error should name the track: $(cat "$scratch/out")"
+head -c 2000 "$characters/puppet.glb" >"$scratch/stage/cast/cut.glb"
+jq '.tracks[1].character = "cast/cut.glb"' "$scratch/duet.smd.json" >"$scratch/stage/cut.smd.json"
+EXPECT="cut.glb" bad "a take naming a character file that cannot be read" "$scratch/stage/cut.smd.json"
+jq '.tracks[1].character = "cast/nowhere.glb"' "$scratch/duet.smd.json" >"$scratch/stage/nowhere.smd.json"
+EXPECT="nowhere.glb" bad "a take naming a missing character file" "$scratch/stage/nowhere.smd.json"
+rm -f "$scratch/bad.glb"
+"$transfer" "$scratch/duet.smd.json" --character "$characters/puppet.glb" --character "$characters/mannequin.glb" \
+  -o "$scratch/bad.glb" >"$scratch/out" 2>&1; rc=$?
+[[ $rc -eq 2 ]] || fail "two --character FILEs should be a usage error (2), got $rc: $(cat "$scratch/out")"
+[[ -e $scratch/bad.glb ]] && fail "two --character FILEs left an output"
 
 # A third-party character with its own clip names; actions without a clip fall back with a warning.
 robot=$data/../../../shared/data/gltf/threejs_RobotExpressive/RobotExpressive.glb

@@ -1,11 +1,10 @@
-// smd-character: builds one of the project's characters (data/characters/<name>/: rig.json and
-// clips/*.clip.json, readable keyframe data) into the .glb the action library points at, and the
-// stages file of its clips.
+// smd-character: builds one of the project's characters (data/characters/<name>/: rig.json and the
+// *.clip.json keyframe clips of the folder it names, clips/ by default) into the .glb the action
+// library points at, and the stages file of its clips.
 #include "tool_support.hpp"
 
 #include <smd/animation/character_build.hpp>
 
-#include <filesystem>
 #include <iostream>
 
 int main(int argc, char** argv) {
@@ -15,7 +14,7 @@ int main(int argc, char** argv) {
     smd::tools::add_common_flags(app, SMD_VERSION);
     std::string folder, output, stages;
     smd::animation::CharacterBuildParams params;
-    app.add_option("FOLDER", folder, "character folder holding rig.json and clips/")
+    app.add_option("FOLDER", folder, "character folder: rig.json, and clips/ or the folder the rig names")
         ->required()
         ->check(CLI::ExistingDirectory);
     app.add_option("-o,--output", output, ".glb to write")->required();
@@ -26,14 +25,12 @@ int main(int argc, char** argv) {
 
     return smd::tools::run(app, argc, argv, [&] {
         namespace a = smd::animation;
-        const std::filesystem::path dir(folder);
-        const a::RigFile rig = a::read_rig((dir / "rig.json").string());
-        const auto clips = a::read_keyframe_clips((dir / "clips").string(), rig.skeleton);
-        const std::string name = std::filesystem::absolute(dir).lexically_normal().filename().string();
-        const a::BuiltCharacter built = a::build_character(name.empty() ? "character" : name, rig, clips, params);
+        const a::CharacterSources sources = a::read_character_sources(folder);
+        const a::BuiltCharacter built = a::build_character(sources.name, sources.rig, sources.clips, params);
         const a::WriteReport report = a::write_glb(built.gltf, output);
         if (!stages.empty()) a::write_stages(built.stages, stages);
-        std::cerr << "smd-character: " << output << ": " << clips.size() << " clips, " << report.bytes << " bytes\n";
+        std::cerr << "smd-character: " << output << ": " << sources.clips.size() << " clips, " << report.bytes
+                  << " bytes\n";
         return smd::tools::kExitOk;
     });
 }

@@ -1,6 +1,8 @@
 // smd-transfer: a doodle in, an animated scene out (thesis ch. 5). Each track of the take becomes a
 // character playing the sequence of its recognized actions along the doodle's ground-projected path
-// (smd::animation::transfer_scene); this file reads the options and the inputs.
+// (smd::animation::transfer_scene); this file reads the options and the inputs, cast.cpp chooses
+// each track's character.
+#include "cast.hpp"
 #include "tool_support.hpp"
 
 #include <smd/animation/scene_transfer.hpp>
@@ -24,6 +26,7 @@ int main(int argc, char** argv) {
     a::SceneParams scene; // what transfer_scene is asked for
     a::SequenceParams& params = scene.sequence;
     a::ActionClipOptions clip_options;
+    std::vector<std::string> character_values;
     app.add_option("TAKE", take_path, "take or stream (smd-take/1, smd-stream/1); - reads standard input")->required();
     app.add_option("-a,--actions", actions_path, "action list (smd-actions/1); default: recognize the take");
     app.add_option("-l,--library", library_path, "action library (default: the bundled default library)");
@@ -51,16 +54,24 @@ int main(int argc, char** argv) {
                    "without --actions: the Laban model that reads each recognized segment's Effort (smd-laban/1); "
                    "'default' is the bundled data/laban/default.laban.json, 'none' leaves the segments neutral")
         ->capture_default_str();
-    app.add_option("--character", clip_options.character_file,
-                   "character file to animate (default: the library's clips' file)");
-    app.add_option("--character-name", clip_options.character_name, "glTF character within it (default: the first)");
-    app.add_option("--partition", clip_options.partition_file, "spine override (smd-partition/1)");
-    app.add_option("--scale", clip_options.scale, "the character's size in the scene (its file's units times this)")
+    app.add_option("--character", character_values,
+                   "FILE: the character file every track plays (default: each track's \"character\", a bundled "
+                   "name or a file beside the take, else the library's clips' file); TRACK=FILE: the one "
+                   "track's (repeatable)")
+        ->allow_extra_args(false);
+    app.add_option("--character-name", clip_options.character_name,
+                   "glTF character within each character file (default: the first)");
+    app.add_option("--partition", clip_options.partition_file, "spine override (smd-partition/1), every character");
+    app.add_option("--scale", clip_options.scale, "the characters' size in the scene (their files' units times this)")
         ->capture_default_str()
         ->check(CLI::PositiveNumber);
     app.add_flag("--debug-curves", scene.debug_curves, "also write the doodle and the transferred path as line strips");
     app.add_flag("-q,--quiet", quiet, "no progress or timing on stderr");
     app.add_option("-o,--output", output, ".glb to write")->required();
+
+    smd::tools::CharacterChoices choices;
+    // At the end of parsing, so that a malformed --character is a usage error (exit 2).
+    app.callback([&] { choices = smd::tools::parse_character_choices(character_values); });
 
     return smd::tools::run(app, argc, argv, [&] {
         const smd::tools::Stopwatch watch("smd-transfer", smd::tools::progress_wanted(quiet));
@@ -71,10 +82,17 @@ int main(int argc, char** argv) {
         const smd::Take take = smd::read_any_take(take_path);
         if (library_path.empty()) library_path = smd::tools::bundled_data("actions/default.library.json");
         const smd::Library library = smd::read_library(library_path);
+        const smd::tools::Cast cast({&take, take_path, &library, library_path, choices, clip_options});
+        std::vector<std::string> warnings = cast.warnings();
+        watch.stamp("clips loaded (" + std::to_string(cast.character_count()) + " character file" +
+                    (cast.character_count() == 1 ? ")" : "s)"));
         smd::ActionList actions;
         std::string actions_file = actions_path;
         if (actions_path.empty()) {
-            actions = smd::recognition::recognize(take, library);
+            // Interactions' distances are read in the scene: each track's character's own size.
+            smd::recognition::RecognizeOptions recognize_options;
+            recognize_options.context.radius = cast.radii(take);
+            actions = smd::recognition::recognize(take, library, recognize_options);
             actions_file = "(recognized from " + smd::display_name(take_path) + ")";
             watch.stamp("recognized");
             if (laban_path != "none" && !neutral) {
@@ -87,10 +105,6 @@ int main(int argc, char** argv) {
         } else {
             actions = smd::read_actions(actions_path);
         }
-        const a::ActionClipSet clips = smd::tools::within_file(
-            library_path, [&] { return a::load_action_clips(library, library_path, clip_options); });
-        std::vector<std::string> warnings = clips.warnings;
-        watch.stamp("clips loaded");
 
         a::Ground ground;
         if (!ground_path.empty())
@@ -98,7 +112,7 @@ int main(int argc, char** argv) {
         scene.take_name = smd::display_name(take_path);
         scene.actions_source = actions_file;
         scene.on_track = [&](const std::string& id) { watch.stamp("track '" + id + "' transferred"); };
-        const a::Scene out = a::transfer_scene(take, actions, clips, ground, scene);
+        const a::Scene out = a::transfer_scene(take, actions, cast.scene_cast(), ground, scene);
         warnings.insert(warnings.end(), out.warnings.begin(), out.warnings.end());
         for (const std::string& w : warnings)
             std::cerr << "smd-transfer: warning: " << w << "\n";

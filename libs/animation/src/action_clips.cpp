@@ -124,16 +124,36 @@ ActionClipSet load_action_clips(const Library& library, const std::string& libra
     set.rig.placement.translation *= options.scale;
     std::vector<const ActionSpec*> missing;
     std::map<std::string, std::string> why_missing;
-    for (const ActionSpec& action : library.actions) {
+    // The actions the interactions' roles perform (Kiss, Slap, Slapped, §6.5) are played like in-place
+    // actions by the character's animation of their name.
+    std::vector<ActionSpec> actions = library.actions;
+    std::map<std::string, std::string> role_of;
+    for (const InteractionSpec& interaction : library.interactions)
+        for (const RoleSpec& role : interaction.roles)
+            if (!library.find_action(role.action) && role_of.emplace(role.action, interaction.name).second) {
+                ActionSpec a;
+                a.name = role.action;
+                a.pattern = role.pattern;
+                a.in_place = true;
+                a.clip = ClipRef{character_id, role.action};
+                actions.push_back(std::move(a));
+            }
+    for (const ActionSpec& action : actions) {
+        // The entry's animation is looked up by name in the character being animated, whether or not
+        // it is the file the entry names: a character carrying clips of the library's names plays them.
         std::string why;
         if (!action.clip)
             why = "has no clip";
-        else if (clip_path(*action.clip) != character_id)
-            why = "names a clip of another file (" + action.clip->file + ")";
         else if (std::none_of(file.clips.begin(), file.clips.end(),
                               [&](const RawClip& c) { return c.name == action.clip->animation; }))
-            why = "names animation '" + action.clip->animation + "', which " + display_name(file.file) +
-                  " does not have";
+            why = clip_path(*action.clip) == character_id
+                      ? "names animation '" + action.clip->animation + "', which " + display_name(file.file) +
+                            " does not have"
+                      : "names animation '" + action.clip->animation + "' of " + action.clip->file +
+                            ", which the character being animated (" + display_name(file.file) + ") does not have";
+        if (!why.empty() && role_of.count(action.name))
+            why = "(a role of interaction '" + role_of[action.name] + "') has no animation of its name in " +
+                  display_name(file.file);
         if (!why.empty()) {
             why_missing[action.name] = why;
             missing.push_back(&action);

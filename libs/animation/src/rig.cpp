@@ -68,6 +68,18 @@ public:
         if (!value.is_array() || value.size() != 3) fail(value, where, "expected [x, y, z]");
         return {number(value[0], where) * scale, number(value[1], where) * scale, number(value[2], where) * scale};
     }
+    // [r, g, b] or [r, g, b, a], each in [0, 1] (linear, as glTF's baseColorFactor); alpha 1 when absent.
+    glm::vec4 color(const Json& value, const std::string& where) const {
+        if (!value.is_array() || (value.size() != 3 && value.size() != 4))
+            fail(value, where, "expected [r, g, b] or [r, g, b, a]");
+        glm::vec4 c{1.0f};
+        for (std::size_t i = 0; i < value.size(); ++i) {
+            const double x = number(value[i], where);
+            if (x < 0.0 || x > 1.0) fail(value[i], where, "colour components lie in [0, 1], not " + std::to_string(x));
+            c[static_cast<glm::length_t>(i)] = static_cast<float>(x);
+        }
+        return c;
+    }
     const Json& array(const Json& value, const std::string& where, std::size_t max_size) const {
         if (!value.is_array()) fail(value, where, "expected an array");
         if (value.size() > max_size)
@@ -144,6 +156,27 @@ void read_capsules(const Reader& r, const Json& document, double scale, RigFile&
         c.radius = r.number(radius, where + ", \"radius\"") * scale;
         if (!(c.radius > 0.0)) r.fail(radius, where + ", \"radius\"", "radius must be positive");
         rig.capsules.push_back(c);
+        const Json* color = r.optional_member(item, "color", where);
+        rig.capsule_colors.push_back(color == nullptr ? std::nullopt
+                                                      : std::optional(r.color(*color, where + ", \"color\"")));
+    }
+}
+
+// "color" and "clips": how smd-character builds the character (its body's colour, its clips).
+void read_build_members(const Reader& r, const Json& document, RigFile& rig) {
+    if (const Json* color = r.optional_member(document, "color", "document")) rig.color = r.color(*color, "\"color\"");
+    const Json* clips = r.optional_member(document, "clips", "document");
+    if (clips == nullptr) return;
+    const std::string where = "\"clips\"";
+    if (!clips->is_object()) r.fail(*clips, where, "expected an object {\"folder\", \"root_scale\"}");
+    if (const Json* folder = r.optional_member(*clips, "folder", where)) {
+        rig.clips_folder = r.string(*folder, where + ", \"folder\"");
+        if (rig.clips_folder.empty()) r.fail(*folder, where + ", \"folder\"", "the clips folder must not be empty");
+    }
+    if (const Json* root_scale = r.optional_member(*clips, "root_scale", where)) {
+        rig.clip_root_scale = r.number(*root_scale, where + ", \"root_scale\"");
+        if (!(rig.clip_root_scale > 0.0) || rig.clip_root_scale > 100.0)
+            r.fail(*root_scale, where + ", \"root_scale\"", "root_scale must be positive and at most 100");
     }
 }
 
@@ -352,6 +385,7 @@ RigFile parse_rig(std::string_view text, const std::string& source) {
     compute_inverse_bind_matrices(rig.skeleton);
     read_capsules(r, document, scale, rig);
     read_groups(r, document, scale, rig);
+    read_build_members(r, document, rig);
     if (const Json* height = r.optional_member(document, "height", "document")) {
         rig.height = r.number(*height, "\"height\"") * scale;
         if (!(rig.height > 0.0)) r.fail(*height, "\"height\"", "height must be positive");
@@ -481,6 +515,18 @@ KeyframeClip parse_keyframe_clip(std::string_view text, const std::string& sourc
 
 KeyframeClip read_keyframe_clip(const std::string& path, const Skeleton& skeleton) {
     return parse_keyframe_clip(read_text(path), display_name(path), skeleton);
+}
+
+void scale_root_motion(KeyframeClip& clip, double factor) {
+    if (!(factor > 0.0) || !std::isfinite(factor))
+        throw Error(Location{{}, {}, {}, "clip " + single_quoted(clip.raw.name)},
+                    "root motion scale must be positive, not " + std::to_string(factor));
+    // Positions, and the tangents of smooth channels, are linear in the keyed positions.
+    for (RawJointTrack& track : clip.raw.tracks)
+        if (track.joint == 0)
+            for (glm::dvec3& v : track.translation.values)
+                v *= factor;
+    clip.stride_m *= factor;
 }
 
 std::vector<KeyframeClip> read_keyframe_clips(const std::string& folder, const Skeleton& skeleton) {

@@ -1,11 +1,16 @@
 #pragma once
 // The clips a library's actions are played with, for one character: what smd-transfer hands to the
-// sequence transfer. Each action's clip is read from the file its library entry names (relative to
-// the library's folder); its stages come from the `.stages.json` beside that file when it has the
-// clip, else are extracted (§5.3.2); its stride and travel direction are measured from the clip.
+// sequence transfer (one set per character of a scene). Each action's clip is the animation its
+// library entry names, looked up by name in the character being animated: the file the entry names
+// (relative to the library's folder) when that is the character, and otherwise the character's own
+// file all the same, so a character carrying clips of the same names (the bundled puppet, built from
+// the mannequin's clips) plays the library the mannequin's file is named in. Its stages come from the
+// `.stages.json` beside the character's file when it has the clip, else are extracted (§5.3.2); its
+// stride and travel direction are measured from the clip.
 //
-// A missing clip falls back to a default clip of the action's kind, with a warning; which one, and
-// what "missing" means: docs/decisions.md#53-animation-sequence-transfer
+// A missing clip (no clip in the entry, or no animation of that name in the character) falls back to
+// a default clip of the action's kind, with a warning; which one:
+// docs/decisions.md#53-animation-sequence-transfer
 
 #include <smd/animation/character_file.hpp>
 #include <smd/animation/sequence_transfer.hpp>
@@ -20,7 +25,9 @@ namespace smd::animation {
 struct ActionClipSet {
     CharacterFile character;
     SequenceCharacter rig; // skeleton, partition, placement
-    std::map<std::string, ActionClip> clips; // by action name, every action of the library
+    // By action name: every action of the library, and every action its interactions' roles perform
+    // (played by the character's animation of that name, else the default for in-place actions).
+    std::map<std::string, ActionClip> clips;
     // Actions that play another action's clip: why, and which ("action 'Stomp' has no clip; plays
     // 'Idle'"). Callers warn about the ones they use.
     std::map<std::string, std::string> fallbacks;

@@ -10,6 +10,7 @@
 
 #include <array>
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -46,6 +47,15 @@ struct RigFile {
     std::vector<Capsule> capsules; // body shapes: the mannequin's mesh and collision capsules
     RigGroups groups;
     double height = 0.0; // declared standing height (metres)
+    // "color": the body's base colour (linear RGBA; absent: the builder's default), and each
+    // capsule's own "color" (index-aligned with `capsules`; absent, or a shorter list: the body's).
+    std::optional<glm::vec4> color;
+    std::vector<std::optional<glm::vec4>> capsule_colors;
+    // "clips": where the character's keyframe clips are (relative to the rig's folder; default
+    // "clips") and the factor their root translations and strides are scaled by (a character whose
+    // legs are the clips' rig's scaled by k plays them with k).
+    std::string clips_folder = "clips";
+    double clip_root_scale = 1.0;
 };
 
 // What a rig or clip file may ask for; more is refused with an error at the value. The readers'
@@ -88,5 +98,10 @@ KeyframeClip parse_keyframe_clip(std::string_view text, const std::string& sourc
 KeyframeClip read_keyframe_clip(const std::string& path, const Skeleton& skeleton);
 // Every *.clip.json in a folder, sorted by clip name.
 std::vector<KeyframeClip> read_keyframe_clips(const std::string& folder, const Skeleton& skeleton);
+
+// Scales a clip's root motion by `factor` > 0: its root translation keys (and their tangents) and
+// its stride, so that a rig whose legs are `factor` times the clip's rig's plays it with the same
+// footing. Rotations and times are unchanged.
+void scale_root_motion(KeyframeClip& clip, double factor);
 
 } // namespace smd::animation

@@ -1,0 +1,134 @@
+// load_action_clips on a character that is not the file the library names: a library entry's
+// animation is looked up by name in the character being animated, so the bundled puppet (built from
+// the mannequin's clips) plays every action of the default library — whose entries name
+// mannequin.glb — with its own clip and no fallback; only an animation the character lacks falls back.
+
+#include "transfer_fixture.hpp"
+
+#include <smd/animation/action_clips.hpp>
+#include <smd/io.hpp>
+
+#include <catch2/catch.hpp>
+
+#include <map>
+#include <set>
+
+#include <filesystem>
+#include <string>
+
+using namespace smd::animation;
+
+namespace {
+
+std::string project_data(const std::string& name) {
+    return (std::filesystem::path(SMD_TEST_DATA_DIR) / ".." / ".." / "data" / name).lexically_normal().string();
+}
+
+ActionClipOptions on_character(const std::string& file) {
+    ActionClipOptions options;
+    options.character_file = file;
+    return options;
+}
+
+const ActionClipSet& puppet_clips() {
+    static const ActionClipSet set = [] {
+        const smd::Library library = smd::read_library(smd::test::default_library_path());
+        return load_action_clips(library, smd::test::default_library_path(),
+                                 on_character(project_data("characters/puppet.glb")));
+    }();
+    return set;
+}
+
+// The actions the default library's interactions' roles perform (Kiss, Slap, Slapped, §6.5): no
+// bundled character has their clips yet, so they play Idle with a message naming the interaction.
+std::set<std::string> role_actions() { return {"Kiss", "Slap", "Slapped"}; }
+
+// The fallbacks other than the role actions'.
+std::map<std::string, std::string> other_fallbacks(const ActionClipSet& set) {
+    std::map<std::string, std::string> out;
+    for (const auto& [action, why] : set.fallbacks) {
+        if (role_actions().count(action)) {
+            CHECK(why.find("a role of interaction") != std::string::npos);
+            CHECK(set.clips.at(action).clip_name == "Idle");
+            continue;
+        }
+        out.emplace(action, why);
+    }
+    return out;
+}
+
+} // namespace
+
+TEST_CASE("the puppet plays every action of the default library with its own clip", "[action-clips]") {
+    const smd::Library library = smd::read_library(smd::test::default_library_path());
+    const ActionClipSet& set = puppet_clips();
+    CHECK(set.character.name == "puppet");
+    for (const auto& [action, why] : other_fallbacks(set))
+        FAIL_CHECK(action << ": " << why);
+    REQUIRE(set.clips.size() == library.actions.size() + role_actions().size());
+    for (const smd::ActionSpec& action : library.actions) {
+        INFO("action " << action.name);
+        REQUIRE(action.clip);
+        // The library names the mannequin's file; the clip played is the puppet's of that name.
+        CHECK(action.clip->file.find("mannequin") != std::string::npos);
+        const auto it = set.clips.find(action.name);
+        REQUIRE(it != set.clips.end());
+        const ActionClip& c = it->second;
+        CHECK(c.clip_name == action.clip->animation);
+        CHECK(c.cyclic == action.cyclic);
+        CHECK(c.clip.joint_count() == set.rig.skeleton.size());
+        CHECK(c.clip.frame_count() > 10);
+        // Stages from puppet.stages.json, beside the character's file.
+        CHECK(c.stages.source == StageSource::manual);
+    }
+}
+
+TEST_CASE("the puppet's clips are its own: its walk strides shorter than the mannequin's", "[action-clips]") {
+    const ActionClipSet& puppet = puppet_clips();
+    const ActionClipSet& mannequin = smd::test::mannequin_clips();
+    CHECK(other_fallbacks(mannequin).empty());
+    CHECK(mannequin.character.name == "mannequin");
+    CHECK(puppet.rig.skeleton.size() == mannequin.rig.skeleton.size());
+    // Its legs are the mannequin's scaled by 0.8, and so are the strides of its travelling clips.
+    for (const char* name : {"Walk", "Walk Back", "Side Walk Left"}) {
+        INFO(name);
+        const double p = puppet.clips.at(name).stride_m, m = mannequin.clips.at(name).stride_m;
+        CHECK(p == Approx(0.8 * m).epsilon(0.02));
+    }
+    // Its hips stand lower: the root's height in the first frame of Idle.
+    const double puppet_hips = puppet.clips.at("Idle").clip.frame(0)[0].translation.y;
+    const double mannequin_hips = mannequin.clips.at("Idle").clip.frame(0)[0].translation.y;
+    CHECK(puppet_hips == Approx(0.8 * mannequin_hips).epsilon(0.01));
+}
+
+TEST_CASE("an animation the character lacks still falls back, naming the file and the animation", "[action-clips]") {
+    smd::Library library = smd::read_library(smd::test::default_library_path());
+    for (smd::ActionSpec& action : library.actions)
+        if (action.name == "Stomp") action.clip->animation = "Stamp";
+    const ActionClipSet set = load_action_clips(library, smd::test::default_library_path(),
+                                                on_character(project_data("characters/puppet.glb")));
+    REQUIRE(other_fallbacks(set).size() == 1);
+    const std::string& why = set.fallbacks.at("Stomp");
+    INFO(why);
+    CHECK(why.find("'Stamp'") != std::string::npos);
+    CHECK(why.find("puppet.glb") != std::string::npos);
+    CHECK(why.find("plays 'Idle'") != std::string::npos);
+    CHECK(set.clips.at("Stomp").clip_name == "Idle");
+    CHECK(set.clips.size() == library.actions.size() + role_actions().size());
+
+    // On the library's own file the message is the one it always was.
+    const ActionClipSet own = load_action_clips(library, smd::test::default_library_path());
+    REQUIRE(own.fallbacks.count("Stomp") == 1);
+    CHECK(own.fallbacks.at("Stomp").find("names animation 'Stamp', which") != std::string::npos);
+}
+
+TEST_CASE("a library entry naming another file plays the animation of that name in the character", "[action-clips]") {
+    // One entry names a file that does not even exist: the character being animated (the
+    // mannequin, the file of the first entry) has the animation, so it plays it.
+    smd::Library library = smd::read_library(smd::test::default_library_path());
+    for (smd::ActionSpec& action : library.actions)
+        if (action.name == "Punch") action.clip->file = "elsewhere/boxer.glb";
+    const ActionClipSet set = load_action_clips(library, smd::test::default_library_path());
+    CHECK(other_fallbacks(set).empty());
+    CHECK(set.clips.at("Punch").clip_name == "Punch");
+}
