@@ -2,7 +2,7 @@
 """Two-prop scenes performing the thesis's Kiss and Slap/Slapped (§6.5), and what recognition finds.
 
 For each interaction and each variant — `close` (the props walk up to each other and perform their
-parts together, facing), `far` (the same, metres apart), `turned` (close, but turned away from each
+parts together, facing; with or without a pause before, at 60, 90 or 120 Hz), `far` (the same, metres apart), `turned` (close, but turned away from each
 other), `apart` (close and facing, the parts performed seconds apart) — `--scenes` random scenes
 (placement, heading of the pair, distances, durations) are written as smd-script/1, performed with
 `smd-synth --human --seed N` and read by `smd-recognize` with the default library. Prints one line
@@ -40,9 +40,12 @@ def scene(interaction, variant, rng):
             (centre[0] + axis[0] * gap / 2, centre[1] + axis[1] * gap / 2)]
     starts = [(ends[0][0] - axis[0] * approach, ends[0][1] - axis[1] * approach),
               (ends[1][0] + axis[0] * approach, ends[1][1] + axis[1] * approach)]
+    rate = rng.choice([60, 90, 120])   # devices differ
+    pause = rng.random() < 0.5         # a still moment between the approach and the part, or none
+    settle = 0.3 if pause else 0.0
     lead = rng.uniform(0.4, 0.8)
     walk = [rng.uniform(1.3, 1.7), rng.uniform(1.3, 1.7)]
-    arrive = lead + max(walk) + 0.3  # both are ready then
+    arrive = lead + max(walk) + settle  # both are ready then
     role_time = round(rng.uniform(0.6, 0.8), 3) if interaction == "Kiss" else 0.6
     jitter = rng.uniform(-0.1, 0.1)  # the second starts its part a little before or after the first
     delay = rng.uniform(2.5, 4.0)    # variant "apart": seconds between the parts
@@ -56,20 +59,22 @@ def scene(interaction, variant, rng):
             actions = [{"action": "Idle", "duration": round(arrive, 3)}]
         else:
             start = {"p": [starts[k][0], 1.0, starts[k][1]], "yaw": face}
-            actions = [{"action": "Idle", "duration": round(arrive - walk[k] - 0.3, 3)},
+            actions = [{"action": "Idle", "duration": round(arrive - walk[k] - settle, 3)},
                        walk_to(starts[k], ends[k], round(walk[k], 3)),
-                       {"action": "Idle", "duration": 0.3}]
+                       {"action": "Idle", "duration": settle}]
         part = {"interaction": interaction, "role": k, "duration": role_time}
         if k == 0:
-            actions += [{"action": "Idle", "duration": 0.2 + max(0.0, -jitter)}, part,
+            actions += [{"action": "Idle", "duration": (0.2 if pause else 0.0) + max(0.0, -jitter)}, part,
                         {"action": "Idle", "duration": round(1.0 + (delay if variant == "apart" else 0.0), 3)}]
         elif variant == "apart" and interaction == "Slap":
             # Pierrot is busy (Greet) while Colombine slaps, and stands still seconds later.
             actions += [{"action": "Greet", "duration": 1.0}, {"action": "Idle", "duration": round(delay, 3)},
                         part, {"action": "Idle", "duration": 1.0}]
         else:
-            wait = 0.2 + max(0.0, jitter) + (delay if variant == "apart" else 0.0)
+            wait = (0.2 if pause else 0.0) + max(0.0, jitter) + (delay if variant == "apart" else 0.0)
             actions += [{"action": "Idle", "duration": round(wait, 3)}, part, {"action": "Idle", "duration": 1.0}]
+        # Idles too short to hold a still token are left out (the part follows the walk directly).
+        actions = [a for a in actions if not (a.get("action") == "Idle" and a["duration"] < 0.12)]
         merged = []
         for a in actions:  # consecutive Idles are one (they share their still runs)
             if merged and a.get("action") == "Idle" and merged[-1].get("action") == "Idle":
@@ -80,7 +85,7 @@ def scene(interaction, variant, rng):
             a["duration"] = round(a["duration"], 3)
         actions = merged
         tracks.append({"id": names[k], "start": start, "actions": actions})
-    script = {"format": "smd-script/1", "rate_hz": 90, "tracks": tracks}
+    script = {"format": "smd-script/1", "rate_hz": rate, "tracks": tracks}
     return script, (list(names) if variant == "close" else None)
 
 

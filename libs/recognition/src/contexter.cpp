@@ -4,6 +4,7 @@
 #include <smd/recognition/contexter.hpp>
 
 #include <smd/error.hpp>
+#include <smd/recognition/pattern.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -132,6 +133,9 @@ struct Contexter::Impl {
     std::map<std::string, std::unique_ptr<Matcher>> plain;
     // Per interaction and role: a Matcher of the role's pattern (action 0) before the library's.
     std::vector<std::vector<std::unique_ptr<Matcher>>> role_matchers;
+    // ... and the role's pattern alone, for its exact readings (a role performed right after another
+    // gesture, whose remnants an action would have swallowed with it).
+    std::vector<std::vector<Pattern>> role_patterns;
 
     struct TrackState {
         std::vector<TokenEvent> pending; // events not decided yet
@@ -152,6 +156,7 @@ struct Contexter::Impl {
             per_track[i].state = initial_state(library, *tracks[i]);
         matcher_without(std::string(library.actions.size(), '0')); // compiles (and checks) every pattern
         role_matchers.resize(library.interactions.size());
+        role_patterns.resize(library.interactions.size());
         for (std::size_t x = 0; x < library.interactions.size(); ++x)
             for (const RoleSpec& role : library.interactions[x].roles) {
                 Library with = library;
@@ -161,6 +166,7 @@ struct Contexter::Impl {
                 with.actions.insert(with.actions.begin(), spec);
                 try {
                     role_matchers[x].push_back(std::make_unique<Matcher>(with, params.matcher, params.limits));
+                    role_patterns[x].push_back(Pattern::compile(role.pattern, role.action, params.limits));
                 } catch (const Error& e) {
                     throw Error("interaction '" + library.interactions[x].name + "', role '" + role.action +
                                 "': " + e.what());
@@ -237,6 +243,51 @@ struct Contexter::Impl {
                 s.action_index.reset();
                 out.push_back(std::move(s));
             }
+        for (MatchedSegment& s : exact_readings(role_patterns[x][r], events)) {
+            const bool known = std::any_of(out.begin(), out.end(), [&](const MatchedSegment& c) {
+                return overlaps(c.segment, s.segment) && c.segment.distance == 0.0;
+            });
+            if (!known) out.push_back(std::move(s));
+        }
+        std::sort(out.begin(), out.end(),
+                  [](const MatchedSegment& a, const MatchedSegment& b) { return a.segment.first < b.segment.first; });
+        return out;
+    }
+
+    // The longest exact matches of a pattern in a token stream, left to right, each starting where
+    // a run of one token starts (a stroke) and not overlapping the previous one.
+    std::vector<MatchedSegment> exact_readings(const Pattern& pattern, const std::vector<TokenEvent>& events) const {
+        std::vector<MatchedSegment> out;
+        const Dfa& dfa = pattern.dfa();
+        std::size_t s = 0;
+        while (s < events.size()) {
+            if (s > 0 && events[s].token == events[s - 1].token) {
+                ++s;
+                continue;
+            }
+            Dfa::State state = dfa.start();
+            std::optional<std::size_t> end;
+            for (std::size_t e = s; e < events.size() && e < s + params.matcher.max_lookahead_tokens; ++e) {
+                state = dfa.next(state, events[e].token);
+                if (dfa.is_dead(state)) break;
+                if (dfa.accepting(state)) end = e;
+            }
+            if (!end) {
+                ++s;
+                continue;
+            }
+            MatchedSegment m;
+            m.segment.action = pattern.action();
+            m.segment.first = events[s].first;
+            m.segment.last = events[*end].last;
+            m.segment.t0 = events[s].t0;
+            m.segment.t1 = events[*end].t1;
+            m.segment.match = MatchKind::exact;
+            for (std::size_t k = s; k <= *end; ++k)
+                m.tokens.push_back(events[k].token);
+            out.push_back(std::move(m));
+            s = *end + 1;
+        }
         return out;
     }
 

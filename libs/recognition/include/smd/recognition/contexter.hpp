@@ -6,7 +6,9 @@
 //    tracks to roles (k!·C(n,k) of them, n, k ≤ 4 in practice) is tried. A role's candidates on a
 //    track are the segments a global parse of that track reads as the role's pattern when the pattern
 //    competes with the library's actions (and wins ties): the role is read with the same tolerance
-//    as an action, and a gesture an action explains better is not the role. An assignment matches
+//    as an action, and a gesture an action explains better is not the role; and the exact readings
+//    of the role's pattern alone (a role performed straight after another gesture, whose remnants an
+//    action would swallow with it). An assignment matches
 //    when each role has a candidate on its track, the candidates' time intervals share a common
 //    interval (synchronicity, §6.2.2), and the interaction's constraints hold over that interval;
 //    among overlapping matches the earliest, then the closest (Σ edits), then the longest (Σ role
