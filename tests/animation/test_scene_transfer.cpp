@@ -175,7 +175,8 @@ TEST_CASE("transfer_scene: one clock for tracks that start at different times", 
     CHECK(glm::length(late.frame(before + 8)[0].translation - late.frame(0)[0].translation) > 1e-3);
     const std::size_t pelvis = clips.rig.partition.pelvis;
     std::vector<Transform> a(joints), b(joints);
-    for (double t = 0.0; t <= 239.0 / 60.0; t += 0.1) {
+    for (int k = 0; k <= 39; ++k) {
+        const double t = 0.1 * k;
         sample(first, t, a);
         sample(late, t + 3.0, b);
         INFO("t = " << t);

@@ -126,6 +126,7 @@ ContextOutput run(const smd::Library& lib, const std::vector<Performer>& perform
 
 std::vector<std::string> actions_of(const std::vector<MatchedSegment>& segments) {
     std::vector<std::string> out;
+    out.reserve(segments.size());
     for (const MatchedSegment& s : segments)
         out.push_back(s.segment.action);
     return out;
@@ -219,6 +220,37 @@ TEST_CASE("Contexter: a gesture that is one role whole is not read as pieces of 
     CHECK(actions_of(slapped.tracks[1]) == std::vector<std::string>{"Idle", "Slapped", "Idle"});
     CHECK(slapped.tracks[1][1].segment.first == slapped.tracks[0][1].segment.first); // cut to the slap
     CHECK(slapped.tracks[1][1].segment.last == slapped.tracks[0][1].segment.last);
+}
+
+TEST_CASE("Contexter: an action that begins with a role's gesture is not the role", "[contexter]") {
+    // Stop is (T_N_Z)+ (T_Z)+ (T_Y)+ (T_N_Y)+: it begins with Slap's gesture. Performed close to a
+    // still, facing partner it stays a Stop; a Slap performed straight after a walk (whose last
+    // strokes run into it) is still a Slap.
+    smd::Library lib = thesis_library();
+    lib.actions.push_back(action("Stop", "(T_N_Z)+ (T_Z)+ (T_Y)+ (T_N_Y)+"));
+    lib.actions.push_back(action("Walk", "(T_Z T_X_Z T_N_X_Z)+", true));
+    const std::vector<std::string> stop = join({still(6), repeat("T_N_Z", 3), repeat("T_Z", 3), repeat("T_Y", 3),
+                                                repeat("T_N_Y", 3), still(6)});
+    const Performer partner = perform("b", {0, 0.8}, std::numbers::pi, still(stop.size()));
+    const ContextOutput out = run(lib, {perform("a", {0, 0}, 0.0, stop), partner}, params());
+    INFO(describe(out));
+    CHECK(out.interactions.empty());
+    CHECK(actions_of(out.tracks[0]) == std::vector<std::string>{"Idle", "Stop", "Idle"});
+
+    std::vector<std::string> walk_slap = still(6);
+    for (int cycle = 0; cycle < 3; ++cycle)
+        for (const char* t : {"T_Z", "T_X_Z", "T_N_X_Z"})
+            walk_slap.emplace_back(t);
+    for (const char* t : {"T_Z", "T_X_Z"}) // an unfinished step
+        walk_slap.emplace_back(t);
+    const std::vector<std::string> rest = join({slap(), still(6)});
+    walk_slap.insert(walk_slap.end(), rest.begin(), rest.end());
+    const ContextOutput walked = run(
+        lib, {perform("a", {0, 0}, 0.0, walk_slap), perform("b", {0, 0.8}, std::numbers::pi, still(walk_slap.size()))},
+        params());
+    INFO(describe(walked));
+    REQUIRE(walked.interactions.size() == 1);
+    CHECK(walked.interactions[0].interaction == "Slap");
 }
 
 TEST_CASE("Contexter: each constraint kind on and off its threshold", "[contexter]") {
@@ -380,6 +412,7 @@ TEST_CASE("Contexter: three roles among four tracks try every k!·C(n,k) assignm
     std::vector<int> order = {0, 1, 2, 3};
     do {
         std::vector<Performer> scene;
+        scene.reserve(order.size());
         for (int i : order)
             scene.push_back(perform("g" + std::to_string(i), {0, 0}, 0.0,
                                     join({still(3), gesture[static_cast<std::size_t>(i)], still(3)})));

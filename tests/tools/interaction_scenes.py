@@ -41,7 +41,9 @@ def scene(interaction, variant, rng):
     starts = [(ends[0][0] - axis[0] * approach, ends[0][1] - axis[1] * approach),
               (ends[1][0] + axis[0] * approach, ends[1][1] + axis[1] * approach)]
     rate = rng.choice([60, 90, 120])   # devices differ
-    pause = rng.random() < 0.5         # a still moment between the approach and the part, or none
+    # A still moment between the approach and the part, or none. Not for `other`: an action begun
+    # straight out of a walk is misread by the Matcher itself (the walk's last strokes join it).
+    pause = rng.random() < 0.5 or variant == "other"
     settle = 0.3 if pause else 0.0
     lead = rng.uniform(0.4, 0.8)
     walk = [rng.uniform(1.3, 1.7), rng.uniform(1.3, 1.7)]
@@ -63,6 +65,9 @@ def scene(interaction, variant, rng):
                        walk_to(starts[k], ends[k], round(walk[k], 3)),
                        {"action": "Idle", "duration": settle}]
         part = {"interaction": interaction, "role": k, "duration": role_time}
+        if variant == "other" and (k == 0 or interaction == "Kiss"):
+            # Close and facing, but an action whose gesture begins like the part (Stop, Punch).
+            part = {"action": rng.choice(["Stop", "Punch"]), "duration": 1.0}
         if k == 0:
             actions += [{"action": "Idle", "duration": (0.2 if pause else 0.0) + max(0.0, -jitter)}, part,
                         {"action": "Idle", "duration": round(1.0 + (delay if variant == "apart" else 0.0), 3)}]
@@ -102,7 +107,7 @@ def main():
     summary = {}
     failed = False
     for interaction in ("Kiss", "Slap"):
-        for variant in ("close", "far", "turned", "apart"):
+        for variant in ("close", "far", "turned", "apart", "other"):
             found = right = 0
             misses = []
             for n in range(args.scenes):

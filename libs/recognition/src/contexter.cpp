@@ -238,16 +238,24 @@ struct Contexter::Impl {
     // The candidates of role r of interaction x on a track's events.
     std::vector<MatchedSegment> candidates(std::size_t x, std::size_t r, const std::vector<TokenEvent>& events) {
         std::vector<MatchedSegment> out;
-        for (MatchedSegment& s : run(*role_matchers[x][r], events, 0, events.size()))
+        const std::vector<MatchedSegment> parse = run(*role_matchers[x][r], events, 0, events.size());
+        for (const MatchedSegment& s : parse)
             if (s.action_index && *s.action_index == 0 && s.segment.distance <= params.max_role_distance) {
-                s.action_index.reset();
-                out.push_back(std::move(s));
+                out.push_back(s);
+                out.back().action_index.reset();
             }
         for (MatchedSegment& s : exact_readings(role_patterns[x][r], events)) {
             const bool known = std::any_of(out.begin(), out.end(), [&](const MatchedSegment& c) {
                 return overlaps(c.segment, s.segment) && c.segment.distance == 0.0;
             });
-            if (!known) out.push_back(std::move(s));
+            // Within a longer exact reading of an action (Slap's gesture begins Stop's and Punch's):
+            // a piece of that action, not the role.
+            const bool piece = std::any_of(parse.begin(), parse.end(), [&](const MatchedSegment& m) {
+                return m.action_index && *m.action_index != 0 && m.segment.match == MatchKind::exact &&
+                       m.segment.first <= s.segment.first && s.segment.last <= m.segment.last &&
+                       m.segment.last - m.segment.first > s.segment.last - s.segment.first;
+            });
+            if (!known && !piece) out.push_back(std::move(s));
         }
         std::sort(out.begin(), out.end(),
                   [](const MatchedSegment& a, const MatchedSegment& b) { return a.segment.first < b.segment.first; });

@@ -8,7 +8,8 @@
 //    competes with the library's actions (and wins ties): the role is read with the same tolerance
 //    as an action, and a gesture an action explains better is not the role; and the exact readings
 //    of the role's pattern alone (a role performed straight after another gesture, whose remnants an
-//    action would swallow with it). An assignment matches
+//    action would swallow with it), unless an action reads a longer stretch around it exactly (Slap's
+//    gesture begins Stop's: a Stop is not a Slap). An assignment matches
 //    when each role has a candidate on its track, the candidates' time intervals share a common
 //    interval (synchronicity, §6.2.2), and the interaction's constraints hold over that interval;
 //    among overlapping matches the earliest, then the closest (Σ edits), then the longest (Σ role
