@@ -3,6 +3,8 @@
 // the ground and not through it, airborne jumps, no self-intersection of the body capsules,
 // seamless cycles, stance feet that do not slide — plus the readers' error messages.
 
+#include "transfer_fixture.hpp"
+
 #include <smd/animation/pose.hpp>
 #include <smd/animation/rig.hpp>
 #include <smd/error.hpp>
@@ -89,20 +91,8 @@ double segment_distance(const glm::dvec3& p0, const glm::dvec3& p1, const glm::d
 double gap(const Shape& p, const Shape& q) { return segment_distance(p.a, p.b, q.a, q.b) - p.radius - q.radius; }
 double lowest(const Shape& s) { return std::min(s.a.y, s.b.y) - s.radius; }
 
-// Joints within two hops of each other in the tree meet at a joint by construction (a limb and its
-// parent, an upper arm and the chest through the clavicle, the two thighs at the pelvis): their
-// capsules may touch. Everything else must keep apart.
-bool adjacent(std::size_t i, std::size_t j) {
-    const Skeleton& sk = rig().skeleton;
-    auto parent = [&](std::size_t k) { return sk.joints[k].parent; };
-    if (i == j) return true;
-    const int parent_i = parent(i), parent_j = parent(j);
-    if (parent_i == static_cast<int>(j) || parent_j == static_cast<int>(i)) return true;
-    if (parent_i >= 0 && parent_i == parent_j) return true;
-    if (parent_i >= 0 && parent(static_cast<std::size_t>(parent_i)) == static_cast<int>(j)) return true;
-    if (parent_j >= 0 && parent(static_cast<std::size_t>(parent_j)) == static_cast<int>(i)) return true;
-    return false;
-}
+// Capsules of joints within two hops may touch (transfer_fixture.hpp).
+bool adjacent(std::size_t i, std::size_t j) { return smd::test::joints_adjacent(rig().skeleton, i, j); }
 
 bool is_foot_joint(std::size_t joint) {
     for (const FootGroup& foot : rig().groups.feet)

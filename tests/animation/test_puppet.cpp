@@ -5,6 +5,7 @@
 // puppet.glb and puppet.stages.json are what building its sources gives, byte for byte.
 
 #include "test_support.hpp"
+#include "transfer_fixture.hpp"
 
 #include <smd/animation/character_build.hpp>
 #include <smd/animation/pose.hpp>
@@ -44,18 +45,8 @@ const RigFile& rig() { return puppet().rig; }
 
 const std::string& joint_name(std::size_t j) { return rig().skeleton.joints[j].name; }
 
-// As the mannequin's test: joints within two hops meet at a joint by construction.
-bool adjacent(std::size_t i, std::size_t j) {
-    const Skeleton& sk = rig().skeleton;
-    auto parent = [&](std::size_t k) { return sk.joints[k].parent; };
-    if (i == j) return true;
-    const int parent_i = parent(i), parent_j = parent(j);
-    if (parent_i == static_cast<int>(j) || parent_j == static_cast<int>(i)) return true;
-    if (parent_i >= 0 && parent_i == parent_j) return true;
-    if (parent_i >= 0 && parent(static_cast<std::size_t>(parent_i)) == static_cast<int>(j)) return true;
-    if (parent_j >= 0 && parent(static_cast<std::size_t>(parent_j)) == static_cast<int>(i)) return true;
-    return false;
-}
+// Capsules of joints within two hops may touch (transfer_fixture.hpp).
+bool adjacent(std::size_t i, std::size_t j) { return smd::test::joints_adjacent(rig().skeleton, i, j); }
 
 bool is_foot_joint(std::size_t joint) {
     return std::any_of(rig().groups.feet.begin(), rig().groups.feet.end(),

@@ -39,4 +39,18 @@ inline smd::ActionSegment segment(const std::string& action, std::size_t first, 
     return s;
 }
 
+// Joints within two hops of each other in the tree meet at a joint by construction (a limb and its
+// parent, an upper arm and the chest through the clavicle, the two thighs at the pelvis): their
+// capsules may touch. Everything else must keep apart.
+inline bool joints_adjacent(const smd::animation::Skeleton& sk, std::size_t i, std::size_t j) {
+    auto parent = [&](std::size_t k) { return sk.joints[k].parent; };
+    if (i == j) return true;
+    const int parent_i = parent(i), parent_j = parent(j);
+    if (parent_i == static_cast<int>(j) || parent_j == static_cast<int>(i)) return true;
+    if (parent_i >= 0 && parent_i == parent_j) return true;
+    if (parent_i >= 0 && parent(static_cast<std::size_t>(parent_i)) == static_cast<int>(j)) return true;
+    if (parent_j >= 0 && parent(static_cast<std::size_t>(parent_j)) == static_cast<int>(i)) return true;
+    return false;
+}
+
 } // namespace smd::test

@@ -11,7 +11,10 @@
 //   node tests/js/three_load.mjs FILE.glb        e.g. | jq '.characters[] | .skinned_meshes'
 import fs from 'node:fs';
 import path from 'node:path';
+import { fileURLToPath } from 'node:url';
 import { launch, threeFiles, watch, missing } from './chromium.mjs';
+
+const pageGlb = path.join(path.dirname(fileURLToPath(import.meta.url)), 'page_glb.js');
 
 const tool = 'three_load.mjs';
 const args = process.argv.slice(2);
@@ -58,18 +61,11 @@ try {
   await page.setContent('<!DOCTYPE html><html><head><meta charset="utf-8"></head><body></body></html>');
   await page.addScriptTag({ path: threeFiles.three });
   await page.addScriptTag({ path: threeFiles.gltfLoader });
+  await page.addScriptTag({ path: pageGlb });
   result = await page.evaluate(async (base64) => {
-    const binary = atob(base64);
-    const data = new Uint8Array(binary.length);
-    for (let i = 0; i < binary.length; ++i) data[i] = binary.charCodeAt(i);
-    let gltf;
-    try {
-      gltf = await new Promise((resolve, reject) => new THREE.GLTFLoader().parse(data.buffer, '', resolve, reject));
-    } catch (e) {
-      return { error: String(e && e.message ? e.message : e) };
-    }
-    const root = gltf.scene || (gltf.scenes && gltf.scenes[0]);
-    if (!root) return { error: 'no scene' };
+    const loaded = await window.smdLoadGlb(base64);
+    if (loaded.error) return { error: loaded.error };
+    const { gltf, root } = loaded;
     root.updateMatrixWorld(true);
     const skinned = [];
     let meshes = 0;

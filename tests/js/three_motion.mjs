@@ -9,7 +9,10 @@
 //   node tests/js/three_motion.mjs FILE.glb [--animation scene] [--step 0.25]
 import fs from 'node:fs';
 import path from 'node:path';
+import { fileURLToPath } from 'node:url';
 import { launch, threeFiles, watch, missing } from './chromium.mjs';
+
+const pageGlb = path.join(path.dirname(fileURLToPath(import.meta.url)), 'page_glb.js');
 
 const tool = 'three_motion.mjs';
 const args = process.argv.slice(2);
@@ -52,19 +55,12 @@ try {
   await page.setContent('<!DOCTYPE html><html><head><meta charset="utf-8"></head><body></body></html>');
   await page.addScriptTag({ path: threeFiles.three });
   await page.addScriptTag({ path: threeFiles.gltfLoader });
+  await page.addScriptTag({ path: pageGlb });
   result = await page.evaluate(
     async ({ base64, name, dt }) => {
-      const binary = atob(base64);
-      const data = new Uint8Array(binary.length);
-      for (let i = 0; i < binary.length; ++i) data[i] = binary.charCodeAt(i);
-      let gltf;
-      try {
-        gltf = await new Promise((resolve, reject) => new THREE.GLTFLoader().parse(data.buffer, '', resolve, reject));
-      } catch (e) {
-        return { error: String(e && e.message ? e.message : e) };
-      }
-      const root = gltf.scene || (gltf.scenes && gltf.scenes[0]);
-      if (!root) return { error: 'no scene' };
+      const loaded = await window.smdLoadGlb(base64);
+      if (loaded.error) return { error: loaded.error };
+      const { gltf, root } = loaded;
       const clip = gltf.animations.find((a) => a.name === name);
       if (!clip) return { error: `no animation '${name}' (has ${gltf.animations.map((a) => a.name).join(', ')})` };
       const characters = [];

@@ -2,6 +2,9 @@
 // How the recognition tests read synthesized doodles.
 
 #include <smd/recognition/recognize.hpp>
+#include <smd/recognition/segmenter.hpp>
+
+#include <vector>
 
 namespace smd::test {
 
@@ -11,6 +14,16 @@ inline smd::recognition::RecognizeOptions per_sample_tokens() {
     smd::recognition::RecognizeOptions options;
     options.segmenter.velocity_window_seconds = 0.0;
     return options;
+}
+
+// The tokens the Segmenter emits on a synthesized track, read the way the synthesizer plans them.
+inline std::vector<smd::recognition::Token> segment_tokens(const smd::Track& track, double rate) {
+    std::vector<smd::recognition::Token> out;
+    smd::recognition::SegmenterParams per_sample; // the synthesizer plans for per-sample velocities
+    per_sample.velocity_window_seconds = 0.0;
+    for (const smd::recognition::TokenEvent& e : smd::recognition::segment(track, rate, per_sample))
+        out.push_back(e.token);
+    return out;
 }
 
 } // namespace smd::test

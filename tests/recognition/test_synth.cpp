@@ -2,6 +2,7 @@
 // planned local directions with the planned sample counts, targets are reached exactly without
 // changing local directions (eq. 6.8–6.9), scripts parse with located errors, human mode is seeded,
 // and the Segmenter reads back exactly the planned tokens for every default-library action.
+#include "synth_fixture.hpp"
 #include <smd/io.hpp>
 #include <smd/moving_frame.hpp>
 #include <smd/recognition/pattern.hpp>
@@ -27,13 +28,7 @@ glm::dvec3 unit(Token token) {
     return glm::normalize(glm::dvec3{static_cast<double>(s[0]), static_cast<double>(s[1]), static_cast<double>(s[2])});
 }
 
-std::vector<Token> segment_tokens(const smd::Track& track, double rate) {
-    std::vector<Token> out;
-    SegmenterParams per_sample;  // the synthesizer plans for the thesis's per-sample velocities
-    per_sample.velocity_window_seconds = 0.0;
-    for (const TokenEvent& e : segment(track, rate, per_sample)) out.push_back(e.token);
-    return out;
-}
+using smd::test::segment_tokens;
 
 // A duration giving each emission about `per` samples at `rate` (inside the α window).
 double duration_for(const std::vector<Token>& word, double rate, double per) {

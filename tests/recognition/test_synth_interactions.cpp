@@ -4,6 +4,7 @@
 // interaction's role (synthesized from the role's pattern like an action, reported with the
 // interaction and role); the errors are located at the script's value; truth_actions pairs the role
 // segments into occurrences; the bundled examples parse and perform.
+#include "synth_fixture.hpp"
 #include <smd/io.hpp>
 #include <smd/recognition/pattern.hpp>
 #include <smd/recognition/segmenter.hpp>
@@ -29,13 +30,7 @@ const smd::Library& library() {
     return lib;
 }
 
-std::vector<Token> segment_tokens(const smd::Track& track, double rate) {
-    std::vector<Token> out;
-    SegmenterParams per_sample;  // the synthesizer plans for the thesis's per-sample velocities
-    per_sample.velocity_window_seconds = 0.0;
-    for (const TokenEvent& e : segment(track, rate, per_sample)) out.push_back(e.token);
-    return out;
-}
+using smd::test::segment_tokens;
 
 // The prop's horizontal forward (+Z of its rotation), normalized.
 glm::dvec2 forward(const smd::Sample& s) {
