@@ -325,7 +325,7 @@ struct Contexter::Impl {
             }
             case Constraint::Type::view: {
                 const glm::dvec2 to = place(c.b).p - place(c.a).p;
-                if (glm::length(to) < 1e-9) return true;
+                if (glm::length(to) < 1e-9) return false; // one inside the other: nobody to see
                 return glm::dot(glm::normalize(to), place(c.a).forward) >= c.min_dot;
             }
             case Constraint::Type::mutual_view: return glm::dot(place(c.a).forward, place(c.b).forward) <= c.max_dot;
