@@ -286,8 +286,9 @@ TEST_CASE("synth interactions: truth_actions lists the segments and pairs overla
     const smd::InteractionOccurrence& kiss = truth.interactions[0];
     CHECK(kiss.interaction == "Kiss");
     CHECK(kiss.tracks == std::vector<std::string>{"knight", "witch"});
-    CHECK(kiss.t0 == witch.t0);  // the intersection of the two role segments
-    CHECK(kiss.t1 == knight.t1);
+    CHECK(kiss.t0 == knight.t0);  // the span of the two role segments, as the Contexter writes it
+    CHECK(kiss.t1 == witch.t1);
+    REQUIRE(knight.t1 < witch.t1);
     // It is a valid action list.
     CHECK_NOTHROW(smd::parse_actions(smd::format_actions(truth), "truth.json"));
 

@@ -38,9 +38,9 @@ for name in kiss slap donjuan; do
 done
 
 truth=$scratch/kiss.truth.json
-jq -e '.interactions == [{"interaction": "Kiss", "tracks": ["knight", "witch"], "t0": 4.5, "t1": .interactions[0].t1}]
-  and (.interactions[0].t1 > 4.9 and .interactions[0].t1 < 5.0)' "$truth" >/dev/null ||
-  fail "kiss: expected one Kiss of knight and witch from 4.5 s: $(jq -c .interactions "$truth")"
+jq -e '.interactions == [{"interaction": "Kiss", "tracks": ["knight", "witch"], "t0": 4.4, "t1": .interactions[0].t1}]
+  and (.interactions[0].t1 > 5.0 and .interactions[0].t1 < 5.1)' "$truth" >/dev/null ||
+  fail "kiss: expected one Kiss of knight and witch from 4.4 s: $(jq -c .interactions "$truth")"
 jq -e '[.tracks[] | .actions[] | select(.action == "Kiss")] | length == 2' "$truth" >/dev/null ||
   fail "kiss: expected one Kiss segment per track"
 truth=$scratch/slap.truth.json

@@ -1021,21 +1021,24 @@ ActionList truth_actions(const Take& take, const std::vector<SynthesizedAction>&
                              [](const RoleSegment& x, const RoleSegment& y) { return x.t0 < y.t0; });
         for (RoleSegment& lead : by_role[0]) {
             InteractionOccurrence occurrence{interaction.name, {take.tracks[lead.track].id}, lead.t0, lead.t1};
+            double common0 = lead.t0, common1 = lead.t1; // where all chosen roles are performed together
             std::vector<RoleSegment*> chosen{&lead};
             for (std::size_t k = 1; k < interaction.roles.size(); ++k) {
                 RoleSegment* pick = nullptr;
                 for (RoleSegment& s : by_role[k]) {
                     const bool taken = std::any_of(chosen.begin(), chosen.end(),
                                                    [&](const RoleSegment* c) { return c->track == s.track; });
-                    if (s.used || taken || s.t0 > occurrence.t1 || s.t1 < occurrence.t0) continue;
+                    if (s.used || taken || s.t0 > common1 || s.t1 < common0) continue;
                     pick = &s;
                     break;
                 }
                 if (pick == nullptr) break;
                 chosen.push_back(pick);
                 occurrence.tracks.push_back(take.tracks[pick->track].id);
-                occurrence.t0 = std::max(occurrence.t0, pick->t0);
-                occurrence.t1 = std::min(occurrence.t1, pick->t1);
+                common0 = std::max(common0, pick->t0);
+                common1 = std::min(common1, pick->t1);
+                occurrence.t0 = std::min(occurrence.t0, pick->t0); // the span, as the Contexter writes it
+                occurrence.t1 = std::max(occurrence.t1, pick->t1);
             }
             if (chosen.size() < interaction.roles.size()) continue;
             for (RoleSegment* c : chosen) c->used = true;

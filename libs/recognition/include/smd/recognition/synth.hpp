@@ -238,8 +238,8 @@ Take synthesize_script(const Script& script, const Library& library, const Synth
 // What recognition should report for a synthesized script (smd-synth --truth): per track, every
 // placed action as an exact segment (times from the take's samples, the script's effort when it has
 // one), and one interaction occurrence per set of role segments of one interaction, one segment per
-// role on distinct tracks, whose times all overlap: tracks in role order, t0 / t1 the intersection
-// of their times (thesis §6.2.2: where the roles are performed together). Role segments are paired
+// role on distinct tracks, whose times all overlap (thesis §6.2.2: the roles are performed together):
+// tracks in role order, t0 / t1 the span of their times, as the Contexter writes it. Role segments are paired
 // in time order, each role's earliest segment that still overlaps; one that pairs with none is
 // still in its track's segments. `take` and `placed` are synthesize_script's results.
 ActionList truth_actions(const Take& take, const std::vector<SynthesizedAction>& placed, const Library& library);
