@@ -39,23 +39,12 @@ const ActionClipSet& puppet_clips() {
     return set;
 }
 
-// The actions the default library's interactions' roles perform (Kiss, Slap, Slapped, §6.5): no
-// bundled character has their clips yet, so they play Idle with a message naming the interaction.
+// The actions the default library's interactions' roles perform (Kiss, Slap, Slapped, §6.5): played
+// by the character's animation of their name.
 std::set<std::string> role_actions() { return {"Kiss", "Slap", "Slapped"}; }
 
-// The fallbacks other than the role actions'.
-std::map<std::string, std::string> other_fallbacks(const ActionClipSet& set) {
-    std::map<std::string, std::string> out;
-    for (const auto& [action, why] : set.fallbacks) {
-        if (role_actions().count(action)) {
-            CHECK(why.find("a role of interaction") != std::string::npos);
-            CHECK(set.clips.at(action).clip_name == "Idle");
-            continue;
-        }
-        out.emplace(action, why);
-    }
-    return out;
-}
+// Every fallback (none expected but those a test makes).
+const std::map<std::string, std::string>& other_fallbacks(const ActionClipSet& set) { return set.fallbacks; }
 
 } // namespace
 
@@ -65,6 +54,11 @@ TEST_CASE("the puppet plays every action of the default library with its own cli
     CHECK(set.character.name == "puppet");
     for (const auto& [action, why] : other_fallbacks(set))
         FAIL_CHECK(action << ": " << why);
+    for (const std::string& role : role_actions()) {
+        INFO("role action " << role);
+        CHECK(set.clips.at(role).clip_name == role);
+        CHECK(set.clips.at(role).in_place);
+    }
     REQUIRE(set.clips.size() == library.actions.size() + role_actions().size());
     for (const smd::ActionSpec& action : library.actions) {
         INFO("action " << action.name);

@@ -1,5 +1,5 @@
-// The project's default character (data/characters/mannequin): the rig and the 28 keyframe clips of
-// the default action library, checked for plausibility with forward kinematics at 60 Hz — feet on
+// The project's default character (data/characters/mannequin): the rig and the keyframe clips of
+// the default action library's 28 actions and 3 interaction roles, checked for plausibility with forward kinematics at 60 Hz — feet on
 // the ground and not through it, airborne jumps, no self-intersection of the body capsules,
 // seamless cycles, stance feet that do not slide — plus the readers' error messages.
 
@@ -195,7 +195,21 @@ TEST_CASE("every action of the default library has a mannequin clip with its fla
         CHECK(it->in_place == action.in_place);
         CHECK(it->jumping == action.jumping);
     }
-    CHECK(clips().size() == library.actions.size());
+    // And one clip per action the interactions' roles perform (§6.5: Kiss, Slap, Slapped), in place.
+    std::set<std::string> roles;
+    for (const smd::InteractionSpec& interaction : library.interactions)
+        for (const smd::RoleSpec& role : interaction.roles)
+            if (!library.find_action(role.action)) roles.insert(role.action);
+    CHECK(roles == std::set<std::string>{"Kiss", "Slap", "Slapped"});
+    for (const std::string& role : roles) {
+        INFO("role action " << role);
+        const auto it = std::find_if(clips().begin(), clips().end(),
+                                     [&](const KeyframeClip& c) { return c.raw.name == role; });
+        REQUIRE(it != clips().end());
+        CHECK(it->in_place);
+        CHECK(!it->cyclic);
+    }
+    CHECK(clips().size() == library.actions.size() + roles.size());
 }
 
 TEST_CASE("mannequin clips have ordered stages inside the clip", "[mannequin]") {

@@ -122,7 +122,7 @@ TEST_CASE("the puppet's clips are the mannequin's, their root motion scaled by i
     const std::vector<KeyframeClip> originals =
         read_keyframe_clips(project_data("characters/mannequin/clips"), mannequin.skeleton);
     const smd::Library library = smd::read_library(project_data("actions/default.library.json"));
-    REQUIRE(puppet().clips.size() == library.actions.size());
+    REQUIRE(puppet().clips.size() == library.actions.size() + 3); // and Kiss, Slap, Slapped
     REQUIRE(originals.size() == puppet().clips.size());
     for (std::size_t i = 0; i < originals.size(); ++i) {
         const KeyframeClip& p = puppet().clips[i];

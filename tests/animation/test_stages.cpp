@@ -451,7 +451,7 @@ TEST_CASE("extracted stages match the mannequin's annotations within 2 frames", 
         INFO(keyframes.raw.name << ": annotated and extracted stages differ by up to " << worst << " frames");
         CHECK(worst <= 2.0 + 1e-6);
     }
-    CHECK(clips.size() == 28);
+    CHECK(clips.size() == 31); // the library's 28 actions and the Kiss, Slap and Slapped roles
     CHECK(travelling == 4);
     CHECK(agree == clips.size());
     INFO(table.str() << "within 2 frames: " << agree << " of " << clips.size() << " (RDP: " << agree_rdp << ")");

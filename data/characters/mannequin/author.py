@@ -1000,6 +1000,50 @@ def gestures():
                      "cyclic in the library, but it ends in its first pose and repeats seamlessly.")
 
 
+def interaction_clips():
+    """The thesis's interactions (§6.5): each character's own part, played in place where the
+    characters stand (Kiss by both; Slap by one, Slapped by the other)."""
+    # Kiss: lean in with the hands towards the partner's shoulders, hold, lean back.
+    reach = ([0.22, -0.75, 0.55], [0.05, -0.3, 1])
+    keys = [stand(0.0),
+            stand(0.3, bend=(3, 0, 0), L=reach, R=reach),
+            stand(0.6, dz=0.02, bend=(9, 0, 0), head=(4, 0, 0), L=reach, R=reach),
+            stand(0.95, dz=0.04, dy=-0.01, bend=(15, 0, 0), head=(8, 0, 0), L=reach, R=reach),
+            stand(1.25, dz=0.01, bend=(5, 0, 0), head=(2, 0, 0)),
+            stand(1.7)]
+    write_clip("kiss.clip.json", "Kiss", keys, [0.3, 0.6, 0.95, 1.25, 1.7],
+               notes="Interaction Kiss (both roles): hands raised towards the partner (preparation), leaning in "
+                     "(anticipation), the kiss, leaning forward with the head tilted (execution), leaning back "
+                     "(follow-through), rest.")
+
+    # Slap: the right hand swings from out and up across the partner's cheek at face height.
+    keys = [stand(0.0),
+            stand(0.25, dy=-0.01, bend=(3, -6, 0), R=([0.55, 0.05, 0.25], [0.35, 0.6, 0.5])),
+            stand(0.45, dy=-0.02, hips=(0, -8, 0), bend=(4, -16, 0), R=([0.7, 0.3, -0.1], [0.25, 0.7, 0.6]),
+                  head=(0, 8, 0)),
+            stand(0.62, dy=-0.02, dz=0.02, hips=(0, 8, 0), bend=(6, 16, 0), R=([0.1, 0.2, 1], [-0.5, 0.2, 0.85]),
+                  head=(0, -6, 0)),
+            stand(0.9, dy=-0.01, hips=(0, 4, 0), bend=(4, 8, 0), R=([0.1, -0.5, 0.8], [-0.3, -0.4, 0.8])),
+            stand(1.4)]
+    write_clip("slap.clip.json", "Slap", keys, [0.25, 0.45, 0.62, 0.9, 1.4],
+               notes="Interaction Slap, the slapping role: the right hand raised (preparation), drawn back and out "
+                     "with the torso turning away (anticipation), swung across at face height (execution), "
+                     "carried through and lowered (follow-through), rest.")
+
+    # Slapped: the head snaps to the side, the torso recoils, the hand comes up towards the cheek.
+    cheek = ([0.35, -0.45, 0.35], [-0.2, 0.8, 0.45])
+    keys = [stand(0.0),
+            stand(0.15, bend=(1, 0, 0)),
+            stand(0.3, dy=-0.01, bend=(-2, -6, 0), head=(0, -12, -4)),
+            stand(0.45, dy=-0.02, dz=-0.02, bend=(-6, -14, -4), head=(-4, -32, -10), L=cheek),
+            stand(0.85, dy=-0.01, dz=-0.01, bend=(-3, -6, -2), head=(-2, -14, -4), L=cheek),
+            stand(1.4)]
+    write_clip("slapped.clip.json", "Slapped", keys, [0.15, 0.3, 0.45, 0.85, 1.4],
+               notes="Interaction Slap, the slapped role: standing (preparation), the blow lands (anticipation), "
+                     "head snapped to its right and torso recoiling, the left hand up to the cheek (execution), "
+                     "recovering (follow-through), rest.")
+
+
 if __name__ == "__main__":
     main_locomotion()
     keys, stride = side_step_clip(1)
@@ -1018,3 +1062,4 @@ if __name__ == "__main__":
     main_actions()
     jump_family()
     gestures()
+    interaction_clips()
