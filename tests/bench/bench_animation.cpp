@@ -3,6 +3,7 @@
 // clip at 30 fps, target < 1 ms (BM_StylizeTimeWeight, in ms). The skeleton is a humanoid with fingers (43 joints, Mixamo-like names so
 // that the partition finds its spine), keyed every 0.1 s with random rotations.
 #include <smd/animation/clip.hpp>
+#include <smd/animation/contact_deform.hpp>
 #include <smd/animation/laban_modifiers.hpp>
 #include <smd/animation/partition.hpp>
 #include <smd/animation/pose.hpp>
@@ -10,8 +11,10 @@
 #include <benchmark/benchmark.h>
 #include <glm/gtc/quaternion.hpp>
 
+#include <cmath>
 #include <random>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -162,3 +165,50 @@ void BM_ApplyTimeThenWeight(benchmark::State& state) {
 BENCHMARK(BM_ApplyTimeThenWeight)->Unit(benchmark::kMillisecond);
 
 } // namespace
+
+// Contact deformation (thesis §6.2.2, eq. 6.7) of a 61-frame hand swing pulled 8 cm onto a cheek:
+// damped Gauss–Newton with a sparse solve against the thesis's fixed-step gradient descent at its
+// largest stable step. Counters: iterations, the cost reached and the contact error (m).
+namespace {
+std::vector<glm::dvec3> hand_swing() {
+    std::vector<glm::dvec3> p;
+    for (int i = 0; i <= 60; ++i) {
+        const double a = -1.2 + 2.4 * i / 60.0;
+        p.emplace_back(0.6 * std::sin(a), 1.4 + 0.1 * std::sin(2.0 * a), 0.6 * std::cos(a) - 0.3);
+    }
+    return p;
+}
+
+void report(benchmark::State& state, const smd::animation::ContactDeformResult& r) {
+    state.counters["iterations"] = static_cast<double>(r.iterations);
+    state.counters["cost"] = r.cost;
+    state.counters["contact_m"] = r.contact_error;
+}
+} // namespace
+
+void BM_ContactDeformGaussNewton(benchmark::State& state) {
+    const std::vector<glm::dvec3> p = hand_swing();
+    const std::vector<smd::animation::ContactTarget> contact = {{36, p[36] + glm::dvec3(0.03, 0.05, 0.06)}};
+    smd::animation::ContactDeformResult r;
+    for (auto _ : state) {
+        r = smd::animation::deform_to_contacts(p, contact);
+        benchmark::DoNotOptimize(r.points.data());
+    }
+    report(state, r);
+}
+BENCHMARK(BM_ContactDeformGaussNewton)->Unit(benchmark::kMillisecond);
+
+void BM_ContactDeformDescent(benchmark::State& state) {
+    const std::vector<glm::dvec3> p = hand_swing();
+    const std::vector<smd::animation::ContactTarget> contact = {{36, p[36] + glm::dvec3(0.03, 0.05, 0.06)}};
+    smd::animation::ContactDeformParams params;
+    params.max_iterations = static_cast<std::size_t>(state.range(0));
+    params.step = 0.002;
+    smd::animation::ContactDeformResult r;
+    for (auto _ : state) {
+        r = smd::animation::deform_to_contacts_descent(p, contact, params);
+        benchmark::DoNotOptimize(r.points.data());
+    }
+    report(state, r);
+}
+BENCHMARK(BM_ContactDeformDescent)->Arg(200)->Arg(2000)->Unit(benchmark::kMillisecond);
