@@ -58,3 +58,15 @@ export function watch(page) {
   });
   return report;
 }
+
+// A blank page in `browser` with three.js, its GLTFLoader and page_glb.js (window.smdLoadGlb)
+// loaded, watched for errors: { page, report }.
+export async function threePage(browser) {
+  const page = await browser.newPage();
+  const report = watch(page);
+  await page.setContent('<!DOCTYPE html><html><head><meta charset="utf-8"></head><body></body></html>');
+  await page.addScriptTag({ path: threeFiles.three });
+  await page.addScriptTag({ path: threeFiles.gltfLoader });
+  await page.addScriptTag({ path: path.join(here, 'page_glb.js') });
+  return { page, report };
+}

@@ -11,10 +11,7 @@
 //   node tests/js/three_load.mjs FILE.glb        e.g. | jq '.characters[] | .skinned_meshes'
 import fs from 'node:fs';
 import path from 'node:path';
-import { fileURLToPath } from 'node:url';
-import { launch, threeFiles, watch, missing } from './chromium.mjs';
-
-const pageGlb = path.join(path.dirname(fileURLToPath(import.meta.url)), 'page_glb.js');
+import { launch, threeFiles, threePage, missing } from './chromium.mjs';
 
 const tool = 'three_load.mjs';
 const args = process.argv.slice(2);
@@ -56,12 +53,9 @@ const browser = await launch(tool);
 let result;
 let report;
 try {
-  const page = await browser.newPage();
-  report = watch(page);
-  await page.setContent('<!DOCTYPE html><html><head><meta charset="utf-8"></head><body></body></html>');
-  await page.addScriptTag({ path: threeFiles.three });
-  await page.addScriptTag({ path: threeFiles.gltfLoader });
-  await page.addScriptTag({ path: pageGlb });
+  const opened = await threePage(browser);
+  const page = opened.page;
+  report = opened.report;
   result = await page.evaluate(async (base64) => {
     const loaded = await window.smdLoadGlb(base64);
     if (loaded.error) return { error: loaded.error };

@@ -9,10 +9,7 @@
 //   node tests/js/three_motion.mjs FILE.glb [--animation scene] [--step 0.25]
 import fs from 'node:fs';
 import path from 'node:path';
-import { fileURLToPath } from 'node:url';
-import { launch, threeFiles, watch, missing } from './chromium.mjs';
-
-const pageGlb = path.join(path.dirname(fileURLToPath(import.meta.url)), 'page_glb.js');
+import { launch, threeFiles, threePage, missing } from './chromium.mjs';
 
 const tool = 'three_motion.mjs';
 const args = process.argv.slice(2);
@@ -50,12 +47,9 @@ const browser = await launch(tool);
 let result;
 let report;
 try {
-  const page = await browser.newPage();
-  report = watch(page);
-  await page.setContent('<!DOCTYPE html><html><head><meta charset="utf-8"></head><body></body></html>');
-  await page.addScriptTag({ path: threeFiles.three });
-  await page.addScriptTag({ path: threeFiles.gltfLoader });
-  await page.addScriptTag({ path: pageGlb });
+  const opened = await threePage(browser);
+  const page = opened.page;
+  report = opened.report;
   result = await page.evaluate(
     async ({ base64, name, dt }) => {
       const loaded = await window.smdLoadGlb(base64);
