@@ -255,3 +255,41 @@ TEST_CASE("rest_bounding_radius: the mannequin's is the recognizers' default", "
     CHECK(r > 0.8);
     CHECK(r < 1.25);
 }
+
+TEST_CASE("transfer_scene records the list's interactions in the scene's extras", "[scene]") {
+    const ActionClipSet& clips = mannequin_clips();
+    smd::Take take;
+    take.rate_hz = 60.0;
+    take.tracks = {walker("knight", {0, 0, 0}, 1.0), walker("witch", {0, 0, 0.6}, 0.0)};
+    smd::ActionList actions;
+    actions.tracks = {idle_walk_idle(take.tracks[0]), idle_walk_idle(take.tracks[1])};
+    actions.tracks[0].actions[2].action = "Kiss"; // the role's action: the mannequin's Kiss clip
+    actions.tracks[1].actions[2].action = "Kiss";
+    actions.interactions.push_back({"Kiss", {"witch", "knight"}, 3.0, 3.9});
+    const Scene scene = transfer_scene(take, actions, clips, Ground::plane(), scene_params());
+    const std::vector<InteractionRecord> played = read_interaction_extras(scene.gltf.scene_extras_json, "", "");
+    REQUIRE(played.size() == 1);
+    CHECK(played[0].interaction == "Kiss");
+    CHECK(played[0].characters == std::vector<std::string>{"witch", "knight"}); // node names, role order
+    CHECK(played[0].t0 == Approx(3.0)); // output seconds: the scene starts at the witch's 0 s
+    CHECK(played[0].t1 == Approx(3.9));
+    CHECK(played[0].method == "synchronized");
+    CHECK_THAT(scene.gltf.scene_extras_json, Contains(R"("contacts":[])"));
+    // The Kiss plays the character's own clip, not a fallback.
+    const std::vector<SegmentRecord> segments =
+        read_segments_extras(scene.gltf.characters[0].animations[0].extras_json, "", "");
+    CHECK(segments.back().clip == "Kiss");
+
+    // An interaction of a track that is not animated is left out, with a warning.
+    smd::ActionList partial = actions;
+    partial.tracks.pop_back();
+    const Scene alone = transfer_scene(take, partial, clips, Ground::plane(), scene_params());
+    CHECK(read_interaction_extras(alone.gltf.scene_extras_json, "", "").empty());
+    CHECK_THAT(alone.warnings.back(), Contains("interaction 'Kiss' names a track that is not animated"));
+    // Malformed records are refused at their place.
+    CHECK_THAT(smd::test::error_of([] {
+                   read_interaction_extras(R"({"interactions":[{"interaction":"Kiss","tracks":[],"t0":0,"t1":1}]})",
+                                           "s.glb", "animation 'scene'");
+               }),
+               Contains("s.glb: animation 'scene', extras.interactions[0]: needs 'tracks'"));
+}

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <map>
 #include <optional>
 #include <set>
 
@@ -139,6 +140,7 @@ Scene transfer_scene(const Take& take, const ActionList& actions, const SceneCas
     GltfOutput& gltf = scene.gltf;
     gltf.always_scene = true;
     std::set<std::string> names, warned;
+    std::map<std::string, std::string> character_of; // track id → its character's node name
     std::vector<SegmentRecord> scene_segments; // every character's, each naming its character
     std::size_t index = 0;
     for (const Track& track : take.tracks) {
@@ -163,6 +165,7 @@ Scene transfer_scene(const Take& take, const ActionList& actions, const SceneCas
         GltfOutputCharacter character = output_character(clips.character);
         character.placement = clips.rig.placement; // the sequence's root motion is relative to it
         character.name = unique_name(track.id.empty() ? "character" : track.id, names);
+        character_of[track.id] = character.name;
         Clip clip = std::move(sequence.clip); // the largest thing a transfer holds: moved, not copied
         clip.name = character.name;
         for (SegmentRecord s : sequence.segments) {
@@ -186,7 +189,22 @@ Scene transfer_scene(const Take& take, const ActionList& actions, const SceneCas
     if (gltf.characters.empty())
         throw Error(Location{params.actions_source, {}, {}, {}},
                     "no track of " + params.take_name + " has actions to transfer");
-    gltf.scene_extras_json = segments_extras_json(scene_segments, params.take_name);
+    // The interactions the list holds, between characters of the scene, at output times.
+    std::vector<InteractionRecord> played;
+    for (const InteractionOccurrence& o : actions.interactions) {
+        InteractionRecord r;
+        r.interaction = o.interaction;
+        r.t0 = o.t0 - scene_start;
+        r.t1 = o.t1 - scene_start;
+        for (const std::string& id : o.tracks)
+            if (const auto it = character_of.find(id); it != character_of.end()) r.characters.push_back(it->second);
+        if (r.characters.size() == o.tracks.size())
+            played.push_back(std::move(r));
+        else
+            scene.warnings.push_back(params.actions_source + ": interaction '" + o.interaction +
+                                     "' names a track that is not animated; it is not recorded");
+    }
+    gltf.scene_extras_json = segments_extras_json(scene_segments, params.take_name, played);
     return scene;
 }
 

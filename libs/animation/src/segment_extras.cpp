@@ -9,7 +9,8 @@ namespace smd::animation {
 
 using smd::json::Json;
 
-std::string segments_extras_json(std::span<const SegmentRecord> segments, const std::string& take) {
+std::string segments_extras_json(std::span<const SegmentRecord> segments, const std::string& take,
+                                 std::span<const InteractionRecord> interactions) {
     Json out = Json::object();
     if (!take.empty()) out["take"] = take;
     Json list = Json::array();
@@ -26,7 +27,56 @@ std::string segments_extras_json(std::span<const SegmentRecord> segments, const 
         list.push_back(std::move(e));
     }
     out["segments"] = std::move(list);
+    if (!interactions.empty()) {
+        Json played = Json::array();
+        for (const InteractionRecord& i : interactions)
+            played.push_back(Json{{"interaction", i.interaction},
+                                  {"tracks", i.characters},
+                                  {"t0", i.t0},
+                                  {"t1", i.t1},
+                                  {"method", i.method},
+                                  {"contacts", Json::array()}});
+        out["interactions"] = std::move(played);
+    }
     return out.dump();
+}
+
+std::vector<InteractionRecord> read_interaction_extras(const std::string& extras_json, const std::string& file,
+                                                       const std::string& where) {
+    std::vector<InteractionRecord> out;
+    if (extras_json.empty()) return out;
+    const json::Context ctx(file);
+    const Json extras = json::parse_document(extras_json, file);
+    if (!extras.is_object()) return out;
+    const Json* list = json::find(extras, "interactions");
+    if (!list) return out;
+    if (!list->is_array()) ctx.fail(where + ", extras.interactions", "is not an array");
+    for (std::size_t k = 0; k < list->size(); ++k) {
+        const Json& x = (*list)[k];
+        const std::string at = where + ", extras.interactions[" + std::to_string(k) + "]";
+        if (!x.is_object()) ctx.fail(at, "is not an object");
+        InteractionRecord r;
+        const Json* name = json::find(x, "interaction");
+        if (!name || !name->is_string()) ctx.fail(at, "needs an 'interaction' name");
+        r.interaction = name->get<std::string>();
+        const Json* tracks = json::find(x, "tracks");
+        if (!tracks || !tracks->is_array() || tracks->empty()) ctx.fail(at, "needs 'tracks', the characters in role order");
+        for (const Json& t : *tracks) {
+            if (!t.is_string()) ctx.fail(at, "'tracks' holds a non-string");
+            r.characters.push_back(t.get<std::string>());
+        }
+        for (const char* key : {"t0", "t1"}) {
+            const Json* t = json::find(x, key);
+            if (!t || !t->is_number() || !std::isfinite(t->get<double>()))
+                ctx.fail(at, std::string("needs a finite number '") + key + "'");
+        }
+        r.t0 = json::find(x, "t0")->get<double>();
+        r.t1 = json::find(x, "t1")->get<double>();
+        if (r.t1 < r.t0) ctx.fail(at, "ends (t1) before it starts (t0)");
+        r.method = json::optional_string(x, "method", ctx, at);
+        out.push_back(std::move(r));
+    }
+    return out;
 }
 
 std::vector<SegmentRecord> read_segments_extras(const std::string& extras_json, const std::string& file,

@@ -28,8 +28,29 @@ struct SegmentRecord {
     friend bool operator==(const SegmentRecord&, const SegmentRecord&) = default;
 };
 
-// {"take"?: take, "segments": [...]} as compact JSON (`take` empty = left out).
-std::string segments_extras_json(std::span<const SegmentRecord> segments, const std::string& take = {});
+// One interaction as the scene plays it (thesis §6.2.2), in the `scene` animation's extras:
+// {"interaction", "tracks": [character node names, in role order], "t0", "t1" (output seconds),
+//  "method", "contacts": [...]}. `method` is "synchronized" while neither placement nor contact
+// adaptation is applied: each role's clip plays where its character stands, as the thesis's §6.5
+// results were made ("well adapted animations which are assumed to be synchronized").
+struct InteractionRecord {
+    std::string interaction;
+    std::vector<std::string> characters;
+    double t0 = 0.0, t1 = 0.0;
+    std::string method = "synchronized";
+
+    friend bool operator==(const InteractionRecord&, const InteractionRecord&) = default;
+};
+
+// {"take"?: take, "segments": [...], "interactions"?: [...]} as compact JSON (`take` empty and
+// `interactions` empty = left out).
+std::string segments_extras_json(std::span<const SegmentRecord> segments, const std::string& take = {},
+                                 std::span<const InteractionRecord> interactions = {});
+
+// The interactions of a scene's extras ("" or none: empty). Throws Error at `where` of `file` for a
+// record without an interaction name, tracks, or finite t0 <= t1.
+std::vector<InteractionRecord> read_interaction_extras(const std::string& extras_json, const std::string& file,
+                                                       const std::string& where);
 
 // The segments of an animation's extras (a JSON object's text; "" = none): an empty list when it
 // has no "segments". Throws Error at `where` ("animation 'scene'") of `file` when a segment lacks an
