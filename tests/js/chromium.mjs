@@ -70,3 +70,15 @@ export async function threePage(browser) {
   await page.addScriptTag({ path: path.join(here, 'page_glb.js') });
   return { page, report };
 }
+
+// The bytes of the .glb a test page loads, once three.js is known to be installed; exits (through
+// `missing`) naming what is absent.
+export function readGlb(tool, file) {
+  for (const f of Object.values(threeFiles))
+    if (!fs.existsSync(f)) missing(tool, `${f} is missing; run scripts/js-deps`);
+  try {
+    return fs.readFileSync(file);
+  } catch (e) {
+    return missing(tool, `${file}: cannot read: ${e.message}`);
+  }
+}

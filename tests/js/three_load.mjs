@@ -9,9 +9,8 @@
 // skinned mesh nodes at the scene root, their skeleton under the character's placement node).
 // Exits 1 when the file does not load or the page logs an error, 2 on usage errors.
 //   node tests/js/three_load.mjs FILE.glb        e.g. | jq '.characters[] | .skinned_meshes'
-import fs from 'node:fs';
 import path from 'node:path';
-import { launch, threeFiles, threePage, missing } from './chromium.mjs';
+import { launch, readGlb, threePage } from './chromium.mjs';
 
 const tool = 'three_load.mjs';
 const args = process.argv.slice(2);
@@ -24,14 +23,7 @@ if (args.length !== 1) {
   process.exit(2);
 }
 const file = args[0];
-for (const f of Object.values(threeFiles))
-  if (!fs.existsSync(f)) missing(tool, `${f} is missing; run scripts/js-deps`);
-let bytes;
-try {
-  bytes = fs.readFileSync(file);
-} catch (e) {
-  missing(tool, `${file}: cannot read: ${e.message}`);
-}
+const bytes = readGlb(tool, file);
 
 // extras.segments per animation, from the file's own JSON chunk (three.js does not keep them).
 function segmentCounts(buffer) {

@@ -7,9 +7,8 @@
 // Characters are the nodes with extras {"smd":"character"}; a character's skeleton root is the
 // first bone found under it. Exits 1 when the file does not load or has no such animation.
 //   node tests/js/three_motion.mjs FILE.glb [--animation scene] [--step 0.25]
-import fs from 'node:fs';
 import path from 'node:path';
-import { launch, threeFiles, threePage, missing } from './chromium.mjs';
+import { launch, readGlb, threePage } from './chromium.mjs';
 
 const tool = 'three_motion.mjs';
 const args = process.argv.slice(2);
@@ -34,14 +33,7 @@ if (file === null || !(step > 0)) {
   console.error(usage);
   process.exit(2);
 }
-for (const f of Object.values(threeFiles))
-  if (!fs.existsSync(f)) missing(tool, `${f} is missing; run scripts/js-deps`);
-let bytes;
-try {
-  bytes = fs.readFileSync(file);
-} catch (e) {
-  missing(tool, `${file}: cannot read: ${e.message}`);
-}
+const bytes = readGlb(tool, file);
 
 const browser = await launch(tool);
 let result;

@@ -4,10 +4,28 @@
 #include <smd/internal/json.hpp>
 
 #include <cmath>
+#include <tuple>
+#include <utility>
 
 namespace smd::animation {
 
 using smd::json::Json;
+
+namespace {
+
+// A record's "t0" and "t1": finite, t0 <= t1.
+std::pair<double, double> read_times(const Json& record, const json::Context& ctx, const std::string& at) {
+    for (const char* key : {"t0", "t1"}) {
+        const Json* t = json::find(record, key);
+        if (!t || !t->is_number() || !std::isfinite(t->get<double>()))
+            ctx.fail(at, std::string("needs a finite number '") + key + "'");
+    }
+    const double t0 = json::find(record, "t0")->get<double>(), t1 = json::find(record, "t1")->get<double>();
+    if (t1 < t0) ctx.fail(at, "ends (t1) before it starts (t0)");
+    return {t0, t1};
+}
+
+} // namespace
 
 std::string segments_extras_json(std::span<const SegmentRecord> segments, const std::string& take,
                                  std::span<const InteractionRecord> interactions) {
@@ -65,14 +83,7 @@ std::vector<InteractionRecord> read_interaction_extras(const std::string& extras
             if (!t.is_string()) ctx.fail(at, "'tracks' holds a non-string");
             r.characters.push_back(t.get<std::string>());
         }
-        for (const char* key : {"t0", "t1"}) {
-            const Json* t = json::find(x, key);
-            if (!t || !t->is_number() || !std::isfinite(t->get<double>()))
-                ctx.fail(at, std::string("needs a finite number '") + key + "'");
-        }
-        r.t0 = json::find(x, "t0")->get<double>();
-        r.t1 = json::find(x, "t1")->get<double>();
-        if (r.t1 < r.t0) ctx.fail(at, "ends (t1) before it starts (t0)");
+        std::tie(r.t0, r.t1) = read_times(x, ctx, at);
         r.method = json::optional_string(x, "method", ctx, at);
         out.push_back(std::move(r));
     }
@@ -96,14 +107,7 @@ std::vector<SegmentRecord> read_segments_extras(const std::string& extras_json, 
         const Json* action = s.is_object() ? json::find(s, "action") : nullptr;
         if (!action || !action->is_string()) ctx.fail(at, "needs an 'action' name");
         record.action = action->get<std::string>();
-        for (const char* key : {"t0", "t1"}) {
-            const Json* t = json::find(s, key);
-            if (!t || !t->is_number() || !std::isfinite(t->get<double>()))
-                ctx.fail(at, std::string("needs a finite number '") + key + "'");
-        }
-        record.t0 = json::find(s, "t0")->get<double>();
-        record.t1 = json::find(s, "t1")->get<double>();
-        if (record.t1 < record.t0) ctx.fail(at, "ends (t1) before it starts (t0)");
+        std::tie(record.t0, record.t1) = read_times(s, ctx, at);
         record.clip = json::optional_string(s, "clip", ctx, at);
         record.character = json::optional_string(s, "character", ctx, at);
         if (const Json* effort = json::find(s, "effort"))

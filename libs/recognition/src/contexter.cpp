@@ -401,9 +401,17 @@ struct Contexter::Impl {
             const std::size_t k = library.interactions[x].roles.size();
             if (k > n) continue;
             all[x].assign(k, std::vector<std::vector<MatchedSegment>>(n));
-            for (std::size_t r = 0; r < k; ++r)
+            for (std::size_t r = 0; r < k; ++r) {
+                // Roles of one pattern (the Kiss's two) have the same candidates: read them once.
+                const auto same = std::find_if(library.interactions[x].roles.begin(),
+                                               library.interactions[x].roles.begin() + static_cast<std::ptrdiff_t>(r),
+                                               [&](const RoleSpec& other) {
+                                                   return other.pattern == library.interactions[x].roles[r].pattern;
+                                               });
+                const auto earlier = static_cast<std::size_t>(same - library.interactions[x].roles.begin());
                 for (std::size_t i = 0; i < n; ++i)
-                    all[x][r][i] = candidates(x, r, events[i]);
+                    all[x][r][i] = earlier < r ? all[x][earlier][i] : candidates(x, r, events[i]);
+            }
         }
         // A candidate inside a longer one of another role on the same track is a piece of it.
         auto inside = [](const ActionSegment& a, const ActionSegment& b) {
