@@ -330,7 +330,7 @@ TEST_CASE("Laban modifiers on the mannequin: a Sudden Punch executes faster, a S
     for (std::size_t f = 0; f < strong.clip.frame_count(); ++f)
         for (const FootChain& leg : legs)
             lowest = std::min(lowest, joint_positions(rig.skeleton, strong.clip.frame(f))[leg.joints[2]].y);
-    CHECK(lowest > 0.08 - 0.02); // ankles at 0.08 m standing
+    CHECK(lowest > 0.08 - 0.025); // ankles at 0.08 m standing; the strongest impact sinks them up to 2.5 cm
 }
 
 namespace {

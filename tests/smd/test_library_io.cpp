@@ -63,6 +63,7 @@ void require_same_library(const smd::Library& x, const smd::Library& y) {
         REQUIRE(a.constraints.size() == b.constraints.size());
         for (std::size_t k = 0; k < a.constraints.size(); ++k)
             CHECK(same_constraint(a.constraints[k], b.constraints[k]));
+        CHECK(a.contacts == b.contacts);
     }
 }
 
@@ -153,6 +154,14 @@ TEST_CASE("a library built in code round trips") {
     s.a = 2;
     s.requires_state = {{"angry", true}};
     fight.constraints = {d, s};
+    smd::ContactSpec touch;
+    touch.a = {0, {"RightPalm", "RightHand"}};
+    touch.b = {1, {"Head"}};
+    touch.stage = "anticipation";
+    touch.phase = 0.25;
+    touch.target = smd::ContactSpec::Target::b;
+    fight.contacts = {touch, smd::ContactSpec{{2, {"Lips"}}, {0, {"Lips"}}, "execution", 1.0,
+                                              smd::ContactSpec::Target::mean}};
     fight.any_constraint = true;
     fight.extra_json = R"({"note":"§6.3"})";
     library.interactions.push_back(fight);
@@ -255,6 +264,40 @@ TEST_CASE("bad library: constraints") {
 
 // Templates are written rounded to 5 decimals (a learned library stays readable and diffable), so
 // they come back within 5e-6; a bad template is refused with its place in the file.
+TEST_CASE("library contacts: defaults, and bad contacts are located") {
+    const auto with = [](const std::string& contact) {
+        return library_with_interaction("", R"(, "contacts": [)" + contact + "]");
+    };
+    const smd::Library ok =
+        smd::parse_library(with(R"({"a": {"role": 0, "joint": "Lips"}, "b": {"role": 1, "joint": ["Lips", "Head"]}})"),
+                           "k.json");
+    REQUIRE(ok.interactions[0].contacts.size() == 1);
+    const smd::ContactSpec& c = ok.interactions[0].contacts[0];
+    CHECK(c.a.joints == std::vector<std::string>{"Lips"});
+    CHECK(c.b.joints == std::vector<std::string>{"Lips", "Head"});
+    CHECK(c.stage == "execution");
+    CHECK(c.phase == 0.5);
+    CHECK(c.target == smd::ContactSpec::Target::mean);
+    const std::string a = R"("a": {"role": 0, "joint": "Lips"}, )";
+    CHECK_THROWS_WITH(smd::parse_library(with("{" + a + R"("b": {"role": 0, "joint": "Lips"}})"), "k.json"),
+                      Contains("k.json: interactions[0] 'Hug', contacts[0]: a contact joins two different roles"));
+    CHECK_THROWS_WITH(smd::parse_library(with("{" + a + R"("b": {"role": 3, "joint": "Lips"}})"), "k.json"),
+                      Contains("contacts[0], member 'b', member 'role': role index 3 out of range"));
+    CHECK_THROWS_WITH(smd::parse_library(with("{" + a + R"("b": {"role": 1, "joint": []}})"), "k.json"),
+                      Contains("contacts[0], member 'b', member 'joint': needs at least one joint name"));
+    CHECK_THROWS_WITH(
+        smd::parse_library(with("{" + a + R"("b": {"role": 1, "joint": "Lips"}, "stage": "climax"})"), "k.json"),
+        Contains("contacts[0], member 'stage': unknown stage 'climax'"));
+    CHECK_THROWS_WITH(
+        smd::parse_library(with("{" + a + R"("b": {"role": 1, "joint": "Lips"}, "phase": 1.5})"), "k.json"),
+        Contains("contacts[0], member 'phase': must be within [0, 1]"));
+    CHECK_THROWS_WITH(
+        smd::parse_library(with("{" + a + R"("b": {"role": 1, "joint": "Lips"}, "target": "both"})"), "k.json"),
+        Contains("contacts[0], member 'target': unknown target 'both' (expected mean, a or b"));
+    CHECK_THROWS_WITH(smd::parse_library(with("{" + a + R"("b": {"role": 1, "joint": "Lips"}, "when": 1})"), "k.json"),
+                      Contains("contacts[0]: unknown member 'when'"));
+}
+
 TEST_CASE("library templates: round trip to 5 decimals, and bad templates are located") {
     std::mt19937_64 rng(41);
     std::uniform_real_distribution<double> u(-3.0, 3.0);

@@ -218,7 +218,7 @@ if [[ -f $scratch/duet.glb ]]; then
   [[ $(gltf_json "$scratch/duet.glb" | jq '[.animations[] | select(.name == "scene") | .extras.segments[] | select(.character == "judy" and .clip == "Walk")] | length') -ge 1 ]] ||
     fail "the puppet does not play its Walk: $(gltf_json "$scratch/duet.glb" | jq -c '[.animations[] | select(.name == "scene") | .extras.segments[]]')"
   if ((three_ok)); then
-    [[ $(three_characters "$scratch/duet.glb") == "mime:1:25 judy:3:25" ]] ||
+    [[ $(three_characters "$scratch/duet.glb") == "mime:1:30 judy:3:30" ]] ||
       fail "three.js should see the mannequin's one mesh and the puppet's three: $(three_characters "$scratch/duet.glb")"
   fi
 fi
@@ -230,7 +230,7 @@ fi
 [[ -f $scratch/duet-m.glb && $(character_nodes "$scratch/duet-m.glb") != "mime judy" ]] &&
   fail "an override must not rename the track's character: $(character_nodes "$scratch/duet-m.glb")"
 if ((three_ok)) && [[ -f $scratch/duet-m.glb ]]; then
-  [[ $(three_characters "$scratch/duet-m.glb") == "mime:1:25 judy:1:25" ]] ||
+  [[ $(three_characters "$scratch/duet-m.glb") == "mime:1:30 judy:1:30" ]] ||
     fail "three.js after --character judy=mannequin.glb: $(three_characters "$scratch/duet-m.glb")"
 fi
 "$transfer" "$scratch/duet.smd.json" --character "$characters/puppet.glb" --character "judy=$characters/mannequin.glb" \

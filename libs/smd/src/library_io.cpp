@@ -9,6 +9,8 @@
 #include <smd/internal/file_text.hpp>
 #include <smd/internal/json.hpp>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 
@@ -184,6 +186,57 @@ Constraint read_constraint(const Json& value, const std::string& at, std::size_t
     return c;
 }
 
+ContactSpec::End read_contact_end(const Json& value, const std::string& at, std::size_t roles,
+                                  const json::Context& ctx) {
+    json::expect_object(value, ctx, at);
+    json::reject_unknown(value, {"role", "joint"}, ctx, at);
+    ContactSpec::End end;
+    end.role = read_role(value, "role", roles, ctx, at);
+    const Json& joint = json::require(value, "joint", ctx, at);
+    const std::string joint_at = json::member_where(at, "joint");
+    if (joint.is_array()) {
+        if (joint.empty()) ctx.fail(joint_at, "needs at least one joint name");
+        for (std::size_t k = 0; k < joint.size(); ++k)
+            end.joints.push_back(json::get_nonempty_string(joint[k], ctx, joint_at + "[" + std::to_string(k) + "]"));
+    } else {
+        end.joints.push_back(json::get_nonempty_string(joint, ctx, joint_at));
+    }
+    return end;
+}
+
+ContactSpec read_contact(const Json& value, const std::string& at, std::size_t roles, const json::Context& ctx) {
+    json::expect_object(value, ctx, at);
+    json::reject_unknown(value, {"a", "b", "stage", "phase", "target"}, ctx, at);
+    ContactSpec c;
+    c.a = read_contact_end(json::require(value, "a", ctx, at), json::member_where(at, "a"), roles, ctx);
+    c.b = read_contact_end(json::require(value, "b", ctx, at), json::member_where(at, "b"), roles, ctx);
+    if (c.a.role == c.b.role) ctx.fail(at, "a contact joins two different roles ('a' and 'b' are both role " +
+                                               std::to_string(c.a.role) + ")");
+    c.stage = json::optional_string(value, "stage", ctx, at, "execution");
+    static constexpr std::array<std::string_view, 5> kStages{"preparation", "anticipation", "execution",
+                                                             "follow_through", "transition"};
+    if (std::find(kStages.begin(), kStages.end(), c.stage) == kStages.end())
+        ctx.fail(json::member_where(at, "stage"), "unknown stage '" + c.stage +
+                                                      "' (expected preparation, anticipation, execution, "
+                                                      "follow_through or transition)");
+    if (const Json* phase = json::find(value, "phase")) {
+        c.phase = json::get_finite(*phase, ctx, json::member_where(at, "phase"));
+        if (c.phase < 0.0 || c.phase > 1.0)
+            ctx.fail(json::member_where(at, "phase"), "must be within [0, 1] (0 = the stage's start, 1 = its end)");
+    }
+    const std::string target = json::optional_string(value, "target", ctx, at, "mean");
+    if (target == "mean")
+        c.target = ContactSpec::Target::mean;
+    else if (target == "a")
+        c.target = ContactSpec::Target::a;
+    else if (target == "b")
+        c.target = ContactSpec::Target::b;
+    else
+        ctx.fail(json::member_where(at, "target"),
+                 "unknown target '" + target + "' (expected mean, a or b: where the two joints meet)");
+    return c;
+}
+
 InteractionSpec read_interaction(const Json& value, std::size_t index, const json::Context& ctx) {
     const std::string at = json::indexed("interactions", index);
     json::expect_object(value, ctx, at);
@@ -214,11 +267,17 @@ InteractionSpec read_interaction(const Json& value, std::size_t index, const jso
             interaction.constraints.push_back(
                 read_constraint((*constraints)[k], named + ", " + json::indexed("constraints", k), roles.size(), ctx));
     }
+    if (const Json* contacts = json::find(value, "contacts")) {
+        json::expect_array(*contacts, ctx, json::member_where(named, "contacts"));
+        for (std::size_t k = 0; k < contacts->size(); ++k)
+            interaction.contacts.push_back(
+                read_contact((*contacts)[k], named + ", " + json::indexed("contacts", k), roles.size(), ctx));
+    }
     const std::string combine = json::optional_string(value, "combine", ctx, named, "all");
     if (combine != "all" && combine != "any")
         ctx.fail(json::member_where(named, "combine"), "unknown combination '" + combine + "' (expected all or any)");
     interaction.any_constraint = combine == "any";
-    interaction.extra_json = json::collect_extras(value, {"name", "roles", "constraints", "combine"});
+    interaction.extra_json = json::collect_extras(value, {"name", "roles", "constraints", "contacts", "combine"});
     return interaction;
 }
 
@@ -368,6 +427,21 @@ std::string format_library(const Library& library) {
                 for (const Constraint& c : interaction.constraints)
                     constraints.push_back(constraint_json(c));
                 i["constraints"] = std::move(constraints);
+            }
+            if (!interaction.contacts.empty()) {
+                Json contacts = Json::array();
+                for (const ContactSpec& c : interaction.contacts) {
+                    auto end = [](const ContactSpec::End& e) {
+                        return Json{{"role", e.role},
+                                    {"joint", e.joints.size() == 1 ? Json(e.joints.front()) : Json(e.joints)}};
+                    };
+                    contacts.push_back(Json{{"a", end(c.a)},
+                                            {"b", end(c.b)},
+                                            {"stage", c.stage},
+                                            {"phase", c.phase},
+                                            {"target", to_string(c.target)}});
+                }
+                i["contacts"] = std::move(contacts);
             }
             if (interaction.any_constraint) i["combine"] = "any";
             json::merge_extras(i, interaction.extra_json, "interaction '" + interaction.name + "' extra_json");

@@ -76,6 +76,15 @@ const char* to_string(Constraint::Type type) noexcept {
     return "?";
 }
 
+const char* to_string(ContactSpec::Target target) noexcept {
+    switch (target) {
+    case ContactSpec::Target::mean: return "mean";
+    case ContactSpec::Target::a: return "a";
+    case ContactSpec::Target::b: return "b";
+    }
+    return "?";
+}
+
 const char* to_string(MatchKind kind) noexcept {
     switch (kind) {
     case MatchKind::exact: return "exact";

@@ -23,7 +23,7 @@ enum class Zone { intimate, personal, social, public_zone }; // Hall's four ("pu
 // The bounding-sphere radius (m) of the bundled mannequin's rest pose (smd::animation::
 // rest_bounding_radius; tests/animation checks the two agree): r_i of a character nobody named, so
 // that recognition without a character reads Hall's zones as smd-transfer's default scene does.
-inline constexpr double kDefaultCharacterRadius = 0.91;
+inline constexpr double kDefaultCharacterRadius = 0.95;
 
 // One interaction constraint (§6.3). Indices refer to the interaction's roles.
 struct Constraint {
@@ -76,10 +76,30 @@ struct RoleSpec {
     std::map<std::string, bool> sets_state;      // §6.3.3 post-conditions, applied at the interaction's end
 };
 
+// §6.2.2: a joint of one role's character touches a joint of another's while the interaction plays
+// (Kiss: lips on lips; Slap: the slapping palm on the slapped cheek). The time is a point within a
+// stage of role `a`'s clip; the target both joints are brought to lies on the segment between them
+// where they are at that time: `target` says where (linked constraints, §6.2.2: their mean, or the
+// one role's joint the other reaches), moved towards the other end when that is out of reach.
+struct ContactSpec {
+    struct End {
+        int role = 0;
+        std::vector<std::string> joints; // the first of these the character has (e.g. "Lips", "Head")
+        friend bool operator==(const End&, const End&) = default;
+    };
+    enum class Target { mean, a, b };
+    End a, b;
+    std::string stage = "execution"; // of role a's clip: preparation ... transition
+    double phase = 0.5;              // 0 = the stage's start, 1 = its end
+    Target target = Target::mean;
+    friend bool operator==(const ContactSpec&, const ContactSpec&) = default;
+};
+
 struct InteractionSpec {
     std::string name;
     std::vector<RoleSpec> roles;
     std::vector<Constraint> constraints;
+    std::vector<ContactSpec> contacts; // §6.2.2, played by smd-transfer
     bool any_constraint = false;  // §6.2: constraints combined by intersection (default) or union
     std::string extra_json;
 };
@@ -97,5 +117,6 @@ struct Library {
 
 const char* to_string(Zone zone) noexcept;
 const char* to_string(Constraint::Type type) noexcept;
+const char* to_string(ContactSpec::Target target) noexcept;
 
 } // namespace smd
