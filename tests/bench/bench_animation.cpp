@@ -4,6 +4,7 @@
 // that the partition finds its spine), keyed every 0.1 s with random rotations.
 #include <smd/animation/clip.hpp>
 #include <smd/animation/contact_deform.hpp>
+#include <smd/animation/interaction_contacts.hpp>
 #include <smd/animation/laban_modifiers.hpp>
 #include <smd/animation/partition.hpp>
 #include <smd/animation/pose.hpp>
@@ -11,6 +12,7 @@
 #include <benchmark/benchmark.h>
 #include <glm/gtc/quaternion.hpp>
 
+#include <array>
 #include <cmath>
 #include <random>
 #include <string>
@@ -212,3 +214,55 @@ void BM_ContactDeformDescent(benchmark::State& state) {
     report(state, r);
 }
 BENCHMARK(BM_ContactDeformDescent)->Arg(200)->Arg(2000)->Unit(benchmark::kMillisecond);
+
+// A contact held between two characters (thesis §6.2.2 method 2, apply_contact): two spines of
+// seven joints (hips to lips) 0.45 m apart, facing, swaying over a 3 s clip at 30 fps; the lips meet
+// at 1.5 s, each mover's path over its 3 s window deformed and followed by FABRIK frame by frame.
+// Counter: the distance left at the contact (m).
+namespace {
+smd::animation::Skeleton spine_skeleton() {
+    smd::animation::Skeleton s;
+    const char* names[] = {"Hips", "Spine", "Spine1", "Spine2", "Neck", "Head", "Lips"};
+    const double up[] = {0.98, 0.10, 0.12, 0.13, 0.15, 0.10, 0.03};
+    for (int j = 0; j < 7; ++j) {
+        smd::animation::Joint joint;
+        joint.name = names[j];
+        joint.parent = j - 1;
+        joint.rest.translation = glm::dvec3(0.0, up[j], j == 6 ? 0.105 : 0.0);
+        s.joints.push_back(joint);
+    }
+    return s;
+}
+} // namespace
+
+void BM_ApplyContact(benchmark::State& state) {
+    const smd::animation::Skeleton skeleton = spine_skeleton();
+    smd::animation::Clip sway("sway", skeleton.size(), 91, 30.0);
+    for (std::size_t f = 0; f < sway.frame_count(); ++f)
+        for (std::size_t j = 0; j < skeleton.size(); ++j) {
+            smd::animation::Transform t = skeleton.joints[j].rest;
+            if (j > 0 && j < 6) t.rotation = glm::angleAxis(0.05 * std::sin(0.2 * double(f)), glm::dvec3(1, 0, 0));
+            sway.frame(f)[j] = t;
+        }
+    const glm::dmat4 face_back =
+        glm::dmat4(glm::dmat3(-1, 0, 0, 0, 1, 0, 0, 0, -1)) * glm::dmat4(1.0);
+    glm::dmat4 b_place = face_back;
+    b_place[3] = glm::dvec4(0.0, 0.0, 0.45, 1.0);
+    smd::animation::ContactOutcome out;
+    for (auto _ : state) {
+        state.PauseTiming();
+        smd::animation::Clip a = sway, b = sway;
+        const std::array<smd::animation::ContactActor, 2> actors{
+            smd::animation::ContactActor{&skeleton, glm::dmat4(1.0), &a},
+            smd::animation::ContactActor{&skeleton, b_place, &b}};
+        smd::animation::ContactRequest r;
+        r.a = {0, 6, 0.0, 3.0};
+        r.b = {1, 6, 0.0, 3.0};
+        r.t = 1.5;
+        state.ResumeTiming();
+        out = smd::animation::apply_contact(actors, r);
+        benchmark::DoNotOptimize(a.frames().data());
+    }
+    state.counters["distance_m"] = out.distance_after;
+}
+BENCHMARK(BM_ApplyContact)->Unit(benchmark::kMillisecond);

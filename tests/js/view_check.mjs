@@ -5,21 +5,24 @@
 // Prints a JSON report on stdout: { page, screenshot, ready, error, stats (the page's
 // window.smdView.stats), non_background_fraction, blank, console_errors, page_errors, requests }.
 // Exits 1 when any check fails, 2 on usage errors.
-//   node tests/js/view_check.mjs [--timeout SECONDS] [--play SECONDS] PAGE.html OUT.png
+//   node tests/js/view_check.mjs [--timeout SECONDS] [--play SECONDS] [--at SECONDS] PAGE.html OUT.png
+// (--at: the screenshot shows the animation paused at that time instead of after playing)
 import fs from 'node:fs';
 import path from 'node:path';
 import zlib from 'node:zlib';
 import { pathToFileURL } from 'node:url';
 import { launch, watch } from './chromium.mjs';
 
-const usage = 'usage: node view_check.mjs [--timeout SECONDS] [--play SECONDS] PAGE.html OUT.png';
+const usage = 'usage: node view_check.mjs [--timeout SECONDS] [--play SECONDS] [--at SECONDS] PAGE.html OUT.png';
 const args = process.argv.slice(2);
 let timeout = 120;
 let play = 1.5;
+let at = null;
 const files = [];
 for (let i = 0; i < args.length; ++i) {
   if (args[i] === '--timeout') timeout = Number(args[++i]);
   else if (args[i] === '--play') play = Number(args[++i]);
+  else if (args[i] === '--at') at = Number(args[++i]);
   else if (args[i] === '--help' || args[i] === '-h') {
     console.log(usage);
     process.exit(0);
@@ -115,7 +118,10 @@ try {
   }
   report.error = (await page.evaluate(() => window.smdViewError || null)) || report.error;
   report.ready = await page.evaluate(() => window.smdViewReady === true);
-  if (report.ready) await page.waitForTimeout(play * 1000);
+  if (report.ready && at !== null) {
+    await page.evaluate((t) => window.smdView.seek(t), at);
+    await page.waitForTimeout(500);
+  } else if (report.ready) await page.waitForTimeout(play * 1000);
   report.stats = await page.evaluate(() => (window.smdView ? window.smdView.stats : null));
   // The 3D view is what lies above the timeline panel.
   const panelTop = await page.evaluate(() => {

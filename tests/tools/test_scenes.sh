@@ -7,14 +7,21 @@
 #  - the Contexter on the bundled examples: the Kiss and the Slap found with their tracks in role
 #    order, each track's list holding the role's action; none in the Don Juan scene;
 #  - the Contexter on random scenes (tests/tools/interaction_scenes.py): ≥ 90 % of the Kisses and
-#    Slaps performed close and facing found, none when far apart, turned away or seconds apart.
+#    Slaps performed close and facing found, none when far apart, turned away or seconds apart;
+#  - contacts (thesis §6.2.2 method 2): the bundled Kiss and Slap and the first random close scenes
+#    transferred with the default library give valid files (Khronos validator) whose `scene` extras
+#    record each interaction with its contacts, and in three.js's own evaluation of the animation
+#    the two contact nodes are within 3 cm of each other at every contact time; the bundled ones
+#    have two skinned characters in three.js.
 #   test_scenes.sh TOOLS_DIR DATA_DIR
 set -uo pipefail
 tools=$1
 data=$2
 examples=$data/../../data/examples
-source "$(dirname "${BASH_SOURCE[0]}")/tool_support.sh"
+source "$(dirname "${BASH_SOURCE[0]}")/glb_support.sh"
 need_python
+have_three=0
+[[ -x /usr/bin/chromium || -n ${SMD_CHROMIUM:-} ]] && [[ -d $data/../js/node_modules/playwright-core ]] && have_three=1
 
 # --- the Contexter on the bundled examples -------------------------------------------------------
 check_example() { # NAME INTERACTION TRACK0 ACTION0 TRACK1 ACTION1
@@ -42,6 +49,43 @@ jq -e '(.interactions // []) | length == 0' "$scratch/donjuan.actions.json" >/de
   >"$scratch/rates.txt" 2>&1 || fail "interaction rates: $(cat "$scratch/rates.txt")"
 cat "$scratch/rates.txt"
 
+# --- contacts held (method 2), checked in three.js ------------------------------------------------
+contact_check() { # TAKE ACTIONS NAME CHARACTERS(or 'any')
+  "$tools/smd-transfer" -q "$1" -a "$2" -o "$scratch/$3.glb" 2>"$scratch/err" ||
+    { fail "$3: smd-transfer failed: $(cat "$scratch/err")"; return; }
+  validate "$scratch/$3.glb"
+  gltf_json "$scratch/$3.glb" | jq -e '[.animations[] | select(.name == "scene") | .extras.interactions[]
+      | select(.method == "contacts" and (.contacts | length) > 0)] | length > 0' >/dev/null ||
+    fail "$3: the scene's extras record no interaction played with contacts"
+  [[ $have_three == 1 ]] || return
+  timeout 180 node "$data/../js/three_contacts.mjs" "$scratch/$3.glb" --max 0.03 >"$scratch/contacts.json" 2>"$scratch/err" ||
+    { fail "$3: three.js: $(jq -r .error "$scratch/contacts.json" 2>/dev/null) $(tail -2 "$scratch/err")"; return; }
+  echo "$3: contacts $(jq -c '[.contacts[] | {(.a + "-" + .b): (.distance * 1000 | round / 1000)}]' "$scratch/contacts.json") m apart in three.js"
+  if [[ $4 != any ]]; then
+    timeout 180 node "$data/../js/three_load.mjs" "$scratch/$3.glb" >"$scratch/three.json" 2>"$scratch/err" ||
+      { fail "$3: three.js could not load it: $(tail -2 "$scratch/err")"; return; }
+    [[ $(jq '[.characters[] | select(.skinned_meshes > 0)] | length' "$scratch/three.json") == "$4" ]] ||
+      fail "$3: three.js finds $(jq -c '[.characters[] | {name, skinned_meshes}]' "$scratch/three.json") skinned characters, expected $4"
+    # smd-view: both characters, each track's doodle, a timeline row per character and the interaction's.
+    "$tools/smd-view" "$scratch/$3.glb" --take "$1" -o "$scratch/$3.html" 2>"$scratch/err" ||
+      { fail "$3: smd-view failed: $(cat "$scratch/err")"; return; }
+    timeout 180 node "$data/../js/view_check.mjs" "$scratch/$3.html" "$scratch/$3.png" >"$scratch/view.json" 2>"$scratch/err" ||
+      { fail "$3: view_check: $(cat "$scratch/err") $(head -c 400 "$scratch/view.json")"; return; }
+    jq -e --argjson n "$4" '.stats.doodle_tracks == $n and .stats.trajectories == $n and .stats.timeline_rows == $n + 1'       "$scratch/view.json" >/dev/null || fail "$3: the viewer shows $(jq -c .stats "$scratch/view.json")"
+  fi
+}
+contact_check "$examples/kiss.smd.json" "$scratch/kiss.actions.json" kiss 2
+contact_check "$examples/slap.smd.json" "$scratch/slap.actions.json" slap 2
+for n in 0 1 2; do
+  for i in Kiss Slap; do
+    base=$scratch/scenes/$i-close-$n
+    jq -e --arg i "$i" '[.interactions // [] | .[] | select(.interaction == $i)] | length > 0' "$base.actions.json" >/dev/null ||
+      continue # a miss is counted by the rates above
+    contact_check "$base.smd.json" "$base.actions.json" "$i-close-$n" any
+  done
+done
+[[ $have_three == 1 ]] || echo "SKIP (part): chromium or playwright-core missing (scripts/js-deps): contact distances not checked in three.js"
+
 # --- one clock, one space (three.js) --------------------------------------------------------------
 cat >"$scratch/late.script.json" <<'EOF'
 { "format": "smd-script/1", "rate_hz": 90, "tracks": [
@@ -57,7 +101,7 @@ EOF
 "$tools/smd-transfer" -q "$scratch/late.smd.json" -o "$scratch/late.glb" 2>"$scratch/err" ||
   fail "smd-transfer on the two-track take: $(cat "$scratch/err")"
 span=$(jq '[.tracks[].samples[][0]] | max - min' "$scratch/late.smd.json")
-if [[ -x /usr/bin/chromium || -n ${SMD_CHROMIUM:-} ]] && [[ -d $data/../js/node_modules/playwright-core ]]; then
+if [[ $have_three == 1 ]]; then
   timeout 180 node "$data/../js/three_motion.mjs" "$scratch/late.glb" --step 0.1 >"$scratch/motion.json" 2>"$scratch/err" ||
     fail "three.js could not play late.glb: $(tail -3 "$scratch/err") $(head -c 300 "$scratch/motion.json")"
   jq -e --argjson d "$span" '.duration - $d | fabs < 0.05' "$scratch/motion.json" >/dev/null ||

@@ -21,7 +21,7 @@ int main(int argc, char** argv) {
                  "smd-transfer"};
     smd::tools::add_common_flags(app, SMD_VERSION);
     std::string take_path, actions_path, library_path, ground_path, output, facing = "path", apex = "alpha";
-    std::string laban_path = "default";
+    std::string laban_path = "default", interactions = "contacts";
     bool neutral = false, quiet = false;
     a::SceneParams scene; // what transfer_scene is asked for
     a::SequenceParams& params = scene.sequence;
@@ -49,6 +49,11 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(0.0, 2.0));
     app.add_flag("--enforce-positioning", params.enforce_positioning,
                  "in-place actions end with a walk to where the doodle went (5.2), instead of shifting the rest back");
+    app.add_option("--interactions", interactions,
+                   "how the list's interactions play (6.2.2): contacts (the clips adapted so that each "
+                   "interaction's contacts hold) or synchronized (each role's clip as it is)")
+        ->capture_default_str()
+        ->check(CLI::IsMember({"contacts", "synchronized"}));
     app.add_flag("--neutral", neutral, "ignore the efforts (no Laban stylization)");
     app.add_option("--laban", laban_path,
                    "without --actions: the Laban model that reads each recognized segment's Effort (smd-laban/1); "
@@ -109,6 +114,9 @@ int main(int argc, char** argv) {
         a::Ground ground;
         if (!ground_path.empty())
             ground = a::ground_for_take(a::read_ground(ground_path), take, smd::display_name(ground_path), warnings);
+        scene.interactions = library.interactions;
+        scene.interaction_method =
+            interactions == "synchronized" ? a::InteractionMethod::synchronized : a::InteractionMethod::contacts;
         scene.take_name = smd::display_name(take_path);
         scene.actions_source = actions_file;
         scene.on_track = [&](const std::string& id) { watch.stamp("track '" + id + "' transferred"); };

@@ -61,7 +61,28 @@ json animation_segments(const json& animation, const std::string& file, const st
          smd::animation::read_segments_extras(animation["extras"].dump(), file, where)) {
         json segment = {{"action", s.action}, {"t0", s.t0}, {"t1", s.t1}};
         if (s.effort) segment["effort"] = json(smd::json::effort_json(*s.effort));
+        if (!s.character.empty()) segment["character"] = s.character;
         out.push_back(std::move(segment));
+    }
+    return out;
+}
+
+// extras.interactions of an animation (a scene's), as the page draws them:
+// [{"interaction", "tracks", "t0", "t1", "method", "contacts": [{"t", "a", "b"}]}].
+json animation_interactions(const json& animation, const std::string& file, const std::string& where) {
+    json out = json::array();
+    if (!animation.is_object() || !animation.contains("extras") || !animation["extras"].is_object()) return out;
+    for (const smd::animation::InteractionRecord& i :
+         smd::animation::read_interaction_extras(animation["extras"].dump(), file, where)) {
+        json contacts = json::array();
+        for (const smd::animation::ContactRecord& c : i.contacts)
+            contacts.push_back({{"t", c.t}, {"a", c.a}, {"b", c.b}});
+        out.push_back({{"interaction", i.interaction},
+                       {"tracks", i.characters},
+                       {"t0", i.t0},
+                       {"t1", i.t1},
+                       {"method", i.method},
+                       {"contacts", std::move(contacts)}});
     }
     return out;
 }
@@ -176,6 +197,7 @@ json animation_data(const json& document, const std::string& wanted, const std::
             a.is_object() && a.contains("name") && a["name"].is_string() ? a["name"].get<std::string>() : "";
         data["animation"] = name;
         data["segments"] = animation_segments(a, file, "animation " + quoted(name));
+        data["interactions"] = animation_interactions(a, file, "animation " + quoted(name));
     }
     return data;
 }

@@ -78,8 +78,19 @@
   scene.add(sun);
 
   // --- timeline rows: the played animation's segments, then each track of the action list -------
+  // A scene's segments name their character: one row each, then one row per interaction played
+  // (its span, with a tick at each contact).
   const rows = [];
-  if (data.segments && data.segments.length) rows.push({ label: 'animation ' + data.animation, segments: data.segments });
+  if (data.segments && data.segments.length) {
+    const characters = [...new Set(data.segments.map((s) => s.character).filter((c) => c))];
+    if (characters.length === 0) rows.push({ label: 'animation ' + data.animation, segments: data.segments });
+    for (const c of characters)
+      rows.push({ label: c, segments: data.segments.filter((s) => s.character === c) });
+  }
+  for (const i of data.interactions || [])
+    rows.push({ label: i.interaction + ' (' + i.tracks.join(', ') + ')', interaction: true,
+                contacts: (i.contacts || []).map((c) => c.t),
+                segments: [{ action: i.interaction + (i.method === 'contacts' ? ' \u00b7 contacts' : ''), t0: i.t0, t1: i.t1 }] });
   if (data.actions) {
     for (const track of data.actions.tracks) rows.push({ label: 'track ' + track.id, segments: track.segments });
   }
@@ -192,13 +203,17 @@
       g.fillText(row.label, 8, y + rowHeight / 2 - 1, labelWidth - 14);
       for (const s of row.segments) {
         const a = x(s.t0), b = Math.max(x(s.t1), a + 1);
-        g.fillStyle = actionColour(s.action);
+        g.fillStyle = row.interaction ? '#f2a7c3' : actionColour(s.action);
         g.fillRect(a, y + 1, b - a, rowHeight - 4);
         if (b - a > 40) {
           g.fillStyle = '#111';
           g.fillText(s.action, a + 3, y + rowHeight / 2 - 1, b - a - 6);
         }
       }
+    });
+    rows.forEach((row, r) => { // contact ticks
+      g.fillStyle = '#ffffff';
+      for (const t of row.contacts || []) g.fillRect(x(t) - 1, 4 + r * rowHeight, 3, rowHeight - 2);
     });
     const axis = 4 + Math.max(1, rows.length) * rowHeight + 8;
     g.fillStyle = '#8b949e';
@@ -264,6 +279,7 @@
     for (const character of characterRoots(root)) {
       const hips = hipsOf(character, skinned);
       if (!hips) continue;
+      const own = (data.segments || []).filter((s) => !s.character || s.character === character.name);
       const positions = new Float32Array(3 * samples);
       const colours = new Float32Array(3 * samples);
       const v = new THREE.Vector3();
@@ -273,7 +289,7 @@
         root.updateMatrixWorld(true);
         hips.getWorldPosition(v);
         positions.set([v.x, 0.004, v.z], 3 * i);
-        const s = segmentAt(data.segments || [], t);
+        const s = segmentAt(own, t);
         threeColour(s ? actionColour(s.action) : '#f0f0f0').toArray(colours, 3 * i);
       }
       addColouredLine(positions, colours, 'trajectory ' + (character.name || 'character'));
@@ -368,7 +384,8 @@
     drawTimeline();
     updateNow();
     if (loaded && !window.smdViewReady) {
-      window.smdView = { stats };
+      // seek(t): pause at t seconds (tests/js/view_check.mjs --at).
+      window.smdView = { stats, seek: (t) => { clock = Math.max(0, Math.min(Number(t) || 0, duration)); paused = true; } };
       window.smdViewReady = true;
     }
   }

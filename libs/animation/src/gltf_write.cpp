@@ -188,6 +188,21 @@ std::string glb_bytes(const GltfOutput& output, const GltfWriteOptions& options,
 
 } // namespace
 
+std::vector<std::vector<std::string>> written_joint_names(const GltfOutput& output) {
+    const GltfWriteOptions options;
+    WriteReport report;
+    gltf::WriteState glb{output, options, report, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}};
+    gltf::plan_nodes(glb);
+    std::vector<std::vector<std::string>> out;
+    for (const gltf::CharacterPlan& p : glb.plans) {
+        std::vector<std::string> names;
+        for (const int node : p.joint_nodes)
+            names.push_back(p.nodes[std::size_t(node)].name);
+        out.push_back(std::move(names));
+    }
+    return out;
+}
+
 GltfOutputCharacter output_character(const GltfCharacter& character) {
     GltfOutputCharacter out;
     out.name = character.name;

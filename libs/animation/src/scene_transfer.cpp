@@ -3,10 +3,12 @@
 
 #include "unique_name.hpp"
 
+#include <smd/animation/pose.hpp>
 #include <smd/io.hpp>
 #include <smd/validate.hpp>
 
 #include <algorithm>
+#include <array>
 #include <limits>
 #include <map>
 #include <optional>
@@ -61,6 +63,170 @@ void add_debug_curves(const Track& track, const Sequence& sequence, std::size_t 
     path.color.a = 1.0f;
     if (doodle.points.size() >= 2) gltf.polylines.push_back(std::move(doodle));
     if (path.points.size() >= 2) gltf.polylines.push_back(std::move(path));
+}
+
+// What the interactions need of a track as it was played: its segments (take seconds) and, per
+// piece, which segment it plays and how source seconds map to take seconds.
+struct PieceTiming {
+    std::size_t segment = 0;
+    double s0 = 0.0, s1 = 0.0, o0 = 0.0, o1 = 0.0;
+    Stages stages;
+};
+
+struct PlayedTrack {
+    std::size_t character = 0; // index into the scene's characters
+    std::vector<ActionSegment> actions;
+    std::vector<PieceTiming> pieces;
+};
+
+constexpr std::array<std::string_view, action_stage_count> kStageNames{"preparation", "anticipation", "execution",
+                                                                       "follow_through", "transition"};
+
+// The track's segment playing `action` that overlaps [t0, t1] (take seconds) most, if any.
+std::optional<std::size_t> role_segment(const PlayedTrack& track, const std::string& action, double t0, double t1) {
+    std::optional<std::size_t> best;
+    double most = -1.0;
+    for (std::size_t k = 0; k < track.actions.size(); ++k) {
+        if (track.actions[k].action != action) continue;
+        const double overlap = std::min(t1, track.actions[k].t1) - std::max(t0, track.actions[k].t0);
+        if (overlap > most) {
+            most = overlap;
+            best = k;
+        }
+    }
+    return best;
+}
+
+// The take seconds segment k is played over, and the take time of `stage` at `phase` in its clip.
+struct SegmentTiming {
+    double t0 = 0.0, t1 = 0.0, contact = 0.0;
+    double stage0 = 0.0, stage1 = 0.0; // the stage's take seconds
+};
+std::optional<SegmentTiming> segment_timing(const PlayedTrack& track, std::size_t segment, std::string_view stage,
+                                            double phase) {
+    std::optional<SegmentTiming> out;
+    const std::size_t k = std::size_t(std::find(kStageNames.begin(), kStageNames.end(), stage) - kStageNames.begin());
+    for (const PieceTiming& p : track.pieces) {
+        if (p.segment != segment) continue;
+        if (!out) {
+            out = SegmentTiming{p.o0, p.o1, p.o0};
+            const double start = k == 0 ? 0.0 : p.stages.ends[std::min(k, action_stage_count) - 1];
+            const double end = p.stages.ends[std::min(k, action_stage_count - 1)];
+            auto take_time = [&](double source) {
+                const double c = std::clamp(source, p.s0, p.s1);
+                return p.s1 > p.s0 ? p.o0 + (c - p.s0) * (p.o1 - p.o0) / (p.s1 - p.s0) : p.o0;
+            };
+            out->contact = take_time(start + phase * (end - start));
+            out->stage0 = take_time(start);
+            out->stage1 = take_time(end);
+        }
+        out->t0 = std::min(out->t0, p.o0);
+        out->t1 = std::max(out->t1, p.o1);
+    }
+    return out;
+}
+
+std::optional<std::size_t> find_joint(const Skeleton& skeleton, const std::vector<std::string>& names) {
+    for (const std::string& name : names)
+        for (std::size_t j = 0; j < skeleton.size(); ++j)
+            if (skeleton.joints[j].name == name) return j;
+    return std::nullopt;
+}
+
+std::string joined(const std::vector<std::string>& names) {
+    std::string out;
+    for (const std::string& n : names)
+        out += (out.empty() ? "'" : ", '") + n + "'";
+    return out;
+}
+
+// The time within `stage` (output seconds) at which the request's two joints are closest as the
+// clips play them, the nominal time winning ties: the contact is made where the clips come nearest
+// to making it, so the adaptation moves them least (§6.2.2 gives no time).
+double closest_time(std::span<const ContactActor> actors, const ContactRequest& r, double nominal,
+                    std::pair<double, double> stage) {
+    const ContactActor& a = actors[r.a.actor];
+    const ContactActor& b = actors[r.b.actor];
+    const double rate = a.clip->rate_hz;
+    const long long last = static_cast<long long>(a.clip->frame_count()) - 2;
+    const long long f0 = std::clamp(std::llround(stage.first * rate), 1LL, last);
+    const long long f1 = std::clamp(std::llround(stage.second * rate), f0, last);
+    std::vector<glm::dmat4> wa(a.skeleton->size()), wb(b.skeleton->size());
+    double best_t = nominal, best = std::numeric_limits<double>::infinity();
+    for (long long f = f0; f <= f1; ++f) {
+        forward_kinematics(*a.skeleton, a.clip->frame(std::size_t(f)), wa, a.placement);
+        forward_kinematics(*b.skeleton, b.clip->frame(std::size_t(f)), wb, b.placement);
+        const double d = glm::length(glm::dvec3(wa[r.a.joint][3]) - glm::dvec3(wb[r.b.joint][3]));
+        const double t = double(f) / rate;
+        if (d < best - 1e-6 || (std::abs(d - best) <= 1e-6 && std::abs(t - nominal) < std::abs(best_t - nominal))) {
+            best = d;
+            best_t = t;
+        }
+    }
+    return best_t;
+}
+
+// Holds the occurrence's contacts (§6.2.2 method 2) on the scene's clips; the record gets them.
+void play_contacts(const InteractionOccurrence& o, const InteractionSpec& spec,
+                   const std::map<std::string, PlayedTrack>& played, GltfOutput& gltf, double scene_start,
+                   const SceneParams& params, InteractionRecord& record, std::vector<std::string>& warnings) {
+    const std::string what = params.actions_source + ": interaction '" + o.interaction + "' at " +
+                             std::to_string(o.t0) + " s";
+    std::vector<ContactActor> actors;
+    for (GltfOutputCharacter& c : gltf.characters)
+        actors.push_back({&c.skeleton, to_matrix(c.placement), &c.animations.front().clip});
+    const std::vector<std::vector<std::string>> names = written_joint_names(gltf);
+    for (std::size_t n = 0; n < spec.contacts.size(); ++n) {
+        const ContactSpec& c = spec.contacts[n];
+        const std::string which = what + ", contact " + std::to_string(n + 1);
+        ContactRequest request;
+        std::optional<double> time;
+        std::pair<double, double> stage;
+        bool ok = true;
+        for (const auto* end : {&c.a, &c.b}) {
+            const std::size_t role = std::size_t(end->role);
+            if (role >= o.tracks.size() || role >= spec.roles.size()) {
+                ok = false;
+                break;
+            }
+            const PlayedTrack& track = played.at(o.tracks[role]);
+            const Skeleton& skeleton = gltf.characters[track.character].skeleton;
+            const std::optional<std::size_t> joint = find_joint(skeleton, end->joints);
+            const std::optional<std::size_t> segment = role_segment(track, spec.roles[role].action, o.t0, o.t1);
+            const std::optional<SegmentTiming> timing =
+                segment ? segment_timing(track, *segment, c.stage, c.phase) : std::nullopt;
+            if (!joint || !timing) {
+                warnings.push_back(which + ": " +
+                                   (!joint ? "character '" + gltf.characters[track.character].name +
+                                                 "' has no joint " + joined(end->joints)
+                                           : "track '" + o.tracks[role] + "' plays no '" + spec.roles[role].action +
+                                                 "' there") +
+                                   "; the contact is not held");
+                ok = false;
+                break;
+            }
+            ContactEnd& e = end == &c.a ? request.a : request.b;
+            e.actor = track.character;
+            e.joint = *joint;
+            e.window0 = timing->t0 - scene_start;
+            e.window1 = timing->t1 - scene_start;
+            if (end == &c.a) {
+                time = timing->contact - scene_start;
+                stage = {timing->stage0 - scene_start, timing->stage1 - scene_start};
+            }
+        }
+        if (!ok || !time) continue;
+        request.t = closest_time(actors, request, *time, stage);
+        request.lambda = c.target == ContactSpec::Target::a ? 0.0 : c.target == ContactSpec::Target::b ? 1.0 : 0.5;
+        const ContactOutcome outcome = apply_contact(actors, request, params.contact);
+        if (!outcome.reachable || outcome.distance_after > 0.01)
+            warnings.push_back(which + ": the characters cannot reach each other (" +
+                               std::to_string(outcome.distance_after) + " m apart at " + std::to_string(outcome.t) +
+                               " s); stand them closer");
+        record.contacts.push_back(
+            {outcome.t, names[request.a.actor][request.a.joint], names[request.b.actor][request.b.joint]});
+    }
+    if (!record.contacts.empty()) record.method = "contacts";
 }
 
 } // namespace
@@ -142,6 +308,7 @@ Scene transfer_scene(const Take& take, const ActionList& actions, const SceneCas
     std::set<std::string> names, warned;
     std::map<std::string, std::string> character_of; // track id → its character's node name
     std::vector<SegmentRecord> scene_segments; // every character's, each naming its character
+    std::map<std::string, PlayedTrack> played_tracks;
     std::size_t index = 0;
     for (const Track& track : take.tracks) {
         const TrackActions* list = actions.find(track.id);
@@ -157,9 +324,16 @@ Scene transfer_scene(const Take& take, const ActionList& actions, const SceneCas
             if (const auto it = clips.fallbacks.find(s.action);
                 it != clips.fallbacks.end() && warned.insert(it->second).second)
                 scene.warnings.push_back(it->second);
+        PlayedTrack timing;
+        timing.character = gltf.characters.size();
         Sequence sequence = within_file(params.take_name, [&] {
-            return transfer_sequence(track, segments, clips.clips, clips.rig, ground, sequence_params);
+            SequencePlan plan = plan_sequence(track, segments, clips.clips, clips.rig, ground, sequence_params);
+            timing.actions = plan.actions;
+            for (const SequencePiece& p : plan.pieces)
+                timing.pieces.push_back({p.segment, p.s0, p.s1, p.o0, p.o1, p.stages});
+            return render_sequence(std::move(plan), track, clips.rig, sequence_params);
         });
+        played_tracks[track.id] = std::move(timing);
         for (const std::string& w : sequence.warnings)
             scene.warnings.push_back(w);
         GltfOutputCharacter character = output_character(clips.character);
@@ -198,9 +372,13 @@ Scene transfer_scene(const Take& take, const ActionList& actions, const SceneCas
         r.t1 = o.t1 - scene_start;
         for (const std::string& id : o.tracks)
             if (const auto it = character_of.find(id); it != character_of.end()) r.characters.push_back(it->second);
-        if (r.characters.size() == o.tracks.size())
+        if (r.characters.size() == o.tracks.size()) {
+            const auto spec = std::find_if(params.interactions.begin(), params.interactions.end(),
+                                           [&](const InteractionSpec& i) { return i.name == o.interaction; });
+            if (params.interaction_method == InteractionMethod::contacts && spec != params.interactions.end())
+                play_contacts(o, *spec, played_tracks, gltf, scene_start, params, r, scene.warnings);
             played.push_back(std::move(r));
-        else
+        } else
             scene.warnings.push_back(params.actions_source + ": interaction '" + o.interaction +
                                      "' names a track that is not animated; it is not recorded");
     }

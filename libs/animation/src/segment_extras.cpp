@@ -47,13 +47,17 @@ std::string segments_extras_json(std::span<const SegmentRecord> segments, const 
     out["segments"] = std::move(list);
     if (!interactions.empty()) {
         Json played = Json::array();
-        for (const InteractionRecord& i : interactions)
+        for (const InteractionRecord& i : interactions) {
+            Json contacts = Json::array();
+            for (const ContactRecord& c : i.contacts)
+                contacts.push_back(Json{{"t", c.t}, {"a", Json{{"node", c.a}}}, {"b", Json{{"node", c.b}}}});
             played.push_back(Json{{"interaction", i.interaction},
                                   {"tracks", i.characters},
                                   {"t0", i.t0},
                                   {"t1", i.t1},
                                   {"method", i.method},
-                                  {"contacts", Json::array()}});
+                                  {"contacts", std::move(contacts)}});
+        }
         out["interactions"] = std::move(played);
     }
     return out.dump();
@@ -85,6 +89,28 @@ std::vector<InteractionRecord> read_interaction_extras(const std::string& extras
         }
         std::tie(r.t0, r.t1) = read_times(x, ctx, at);
         r.method = json::optional_string(x, "method", ctx, at);
+        if (const Json* contacts = json::find(x, "contacts")) {
+            if (!contacts->is_array()) ctx.fail(at + ", contacts", "is not an array");
+            for (std::size_t c = 0; c < contacts->size(); ++c) {
+                const Json& y = (*contacts)[c];
+                const std::string cat = at + ", contacts[" + std::to_string(c) + "]";
+                if (!y.is_object()) ctx.fail(cat, "is not an object");
+                ContactRecord record;
+                const Json* t = json::find(y, "t");
+                if (!t || !t->is_number() || !std::isfinite(t->get<double>())) ctx.fail(cat, "needs a finite 't'");
+                record.t = t->get<double>();
+                auto node = [&](const char* end) {
+                    const Json* e = json::find(y, end);
+                    const Json* n = e && e->is_object() ? json::find(*e, "node") : nullptr;
+                    if (!n || !n->is_string() || n->get<std::string>().empty())
+                        ctx.fail(cat, std::string("needs '") + end + "': {\"node\": NAME}");
+                    return n->get<std::string>();
+                };
+                record.a = node("a");
+                record.b = node("b");
+                r.contacts.push_back(std::move(record));
+            }
+        }
         out.push_back(std::move(r));
     }
     return out;

@@ -171,6 +171,10 @@ struct WriteReport {
 // The .glb bytes for the output (validates everything first: throws smd::Error naming the
 // character / animation / joint).
 std::string format_glb(const GltfOutput& output, const GltfWriteOptions& options = {}, WriteReport* report = nullptr);
+// The node names write_glb gives the output's characters' joints: per character, per skeleton joint
+// (joint names several characters share get the character's name in front, "knight_Head").
+std::vector<std::vector<std::string>> written_joint_names(const GltfOutput& output);
+
 // format_glb, then written atomically (temp file + rename, see smd::write_text_atomic).
 WriteReport write_glb(const GltfOutput& output, const std::string& path, const GltfWriteOptions& options = {});
 

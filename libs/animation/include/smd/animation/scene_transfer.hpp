@@ -7,7 +7,9 @@
 #include <smd/animation/action_clips.hpp>
 #include <smd/animation/gltf.hpp>
 #include <smd/animation/ground.hpp>
+#include <smd/animation/interaction_contacts.hpp>
 #include <smd/animation/sequence_transfer.hpp>
+#include <smd/library.hpp>
 #include <smd/take.hpp>
 
 #include <functional>
@@ -17,8 +19,18 @@
 
 namespace smd::animation {
 
+// How an interaction of the action list is played (thesis §6.2.2).
+enum class InteractionMethod {
+    synchronized, // each role's clip as it is, where its character stands
+    contacts      // method 2: the clips adapted so that the interaction's contacts hold
+};
+
 struct SceneParams {
     SequenceParams sequence; // its fps is not read: a scene plays at the rate its clips were loaded at
+    // The library's interactions (their roles and contacts), to play the list's interactions by.
+    std::vector<InteractionSpec> interactions;
+    InteractionMethod interaction_method = InteractionMethod::contacts;
+    InteractionContactParams contact;
     std::string take_name;      // the take as the user named it: in the scene's extras and in errors
     std::string actions_source; // the action list's file (or what it came from), in errors
     bool debug_curves = false;  // also each track's doodle and transferred root path as line strips
@@ -61,6 +73,12 @@ Ground ground_for_take(GroundFile file, const Take& take, const std::string& gro
 // last sample its last one. Positions are the doodle's own (the trajectory transfer's in-place offset
 // is taken back by the next travelling segment, TrajectoryParams::absorb_offset), so characters stand
 // where their props were relative to each other.
+//
+// Interactions (§6.2.2): each of the list's interactions between animated characters is recorded in
+// the scene's extras; with InteractionMethod::contacts, each contact of its spec (found by name in
+// params.interactions) is held by apply_contact at the time its stage gives in role a's clip as
+// played, editing the two role segments (a warning when a joint is missing or out of reach), and
+// recorded with the written node names.
 Scene transfer_scene(const Take& take, const ActionList& actions, const SceneCast& cast, const Ground& ground,
                      const SceneParams& params);
 // Every track played by the one character of `clips`.

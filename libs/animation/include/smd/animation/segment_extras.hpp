@@ -28,16 +28,26 @@ struct SegmentRecord {
     friend bool operator==(const SegmentRecord&, const SegmentRecord&) = default;
 };
 
+// A contact the scene holds: at output time `t` the two nodes (as named in the written file) touch.
+// Written as {"t", "a": {"node"}, "b": {"node"}}.
+struct ContactRecord {
+    double t = 0.0;
+    std::string a, b;
+    friend bool operator==(const ContactRecord&, const ContactRecord&) = default;
+};
+
 // One interaction as the scene plays it (thesis §6.2.2), in the `scene` animation's extras:
 // {"interaction", "tracks": [character node names, in role order], "t0", "t1" (output seconds),
-//  "method", "contacts": [...]}. `method` is "synchronized" while neither placement nor contact
-// adaptation is applied: each role's clip plays where its character stands, as the thesis's §6.5
-// results were made ("well adapted animations which are assumed to be synchronized").
+//  "method", "contacts": [...]}. `method` is "contacts" when the characters' clips were adapted so
+// that the interaction's contacts hold (§6.2.2 method 2), "synchronized" when not: each role's clip
+// plays where its character stands, as the thesis's §6.5 results were made ("well adapted
+// animations which are assumed to be synchronized").
 struct InteractionRecord {
     std::string interaction;
     std::vector<std::string> characters;
     double t0 = 0.0, t1 = 0.0;
     std::string method = "synchronized";
+    std::vector<ContactRecord> contacts;
 
     friend bool operator==(const InteractionRecord&, const InteractionRecord&) = default;
 };
@@ -48,7 +58,8 @@ std::string segments_extras_json(std::span<const SegmentRecord> segments, const 
                                  std::span<const InteractionRecord> interactions = {});
 
 // The interactions of a scene's extras ("" or none: empty). Throws Error at `where` of `file` for a
-// record without an interaction name, tracks, or finite t0 <= t1.
+// record without an interaction name, tracks, or finite t0 <= t1, or a contact without a finite
+// time and two node names.
 std::vector<InteractionRecord> read_interaction_extras(const std::string& extras_json, const std::string& file,
                                                        const std::string& where);
 
