@@ -148,6 +148,7 @@ double closest_time(std::span<const ContactActor> actors, const ContactRequest& 
     const ContactActor& a = actors[r.a.actor];
     const ContactActor& b = actors[r.b.actor];
     const double rate = a.clip->rate_hz;
+    if (a.clip->frame_count() < 3 || b.clip->frame_count() != a.clip->frame_count()) return nominal;
     const long long last = static_cast<long long>(a.clip->frame_count()) - 2;
     const long long f0 = std::clamp(std::llround(stage.first * rate), 1LL, last);
     const long long f1 = std::clamp(std::llround(stage.second * rate), f0, last);
