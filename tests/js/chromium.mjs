@@ -71,6 +71,29 @@ export async function threePage(browser) {
   return { page, report };
 }
 
+// Runs `fn(arg)` in a fresh threePage and closes the browser: the function's result (an object;
+// { error } when it threw) with the page's console_errors, console_warnings and page_errors.
+export async function inThreePage(tool, fn, arg) {
+  const browser = await launch(tool);
+  let result;
+  let report;
+  try {
+    const opened = await threePage(browser);
+    report = opened.report;
+    result = await opened.page.evaluate(fn, arg);
+  } catch (e) {
+    result = { error: String(e && e.message ? e.message : e) };
+  } finally {
+    await browser.close();
+  }
+  return {
+    ...result,
+    console_errors: report ? report.console_errors : [],
+    console_warnings: report ? report.console_warnings : [],
+    page_errors: report ? report.page_errors : [],
+  };
+}
+
 // The bytes of the .glb a test page loads, once three.js is known to be installed; exits (through
 // `missing`) naming what is absent.
 export function readGlb(tool, file) {

@@ -9,7 +9,7 @@
 // the file does not have, or a distance exceeds --max (metres; default 0.03).
 //   node tests/js/three_contacts.mjs FILE.glb [--max 0.03]
 import path from 'node:path';
-import { launch, readGlb, threePage } from './chromium.mjs';
+import { inThreePage, readGlb } from './chromium.mjs';
 
 const tool = 'three_contacts.mjs';
 const args = process.argv.slice(2);
@@ -63,14 +63,9 @@ for (const i of interactions)
     wanted.push({ interaction: i.interaction, t: c.t, a: c.a && c.a.node, b: c.b && c.b.node });
 if (wanted.length === 0) fail(`${file}: the scene's extras record no contact`);
 
-const browser = await launch(tool);
-let result;
-let report;
-try {
-  const opened = await threePage(browser);
-  const page = opened.page;
-  report = opened.report;
-  result = await page.evaluate(
+const result = await inThreePage(
+  tool,
+  
     async ({ base64, contacts }) => {
       const loaded = await window.smdLoadGlb(base64);
       if (loaded.error) return { error: loaded.error };
@@ -96,18 +91,11 @@ try {
     },
     { base64: bytes.toString('base64'), contacts: wanted },
   );
-} catch (e) {
-  result = { error: String(e && e.message ? e.message : e) };
-} finally {
-  await browser.close();
-}
 const distances = (result.contacts || []).map((c) => c.distance);
 const out = {
   file: path.resolve(file),
   ...result,
   max_distance: distances.length ? Math.max(...distances) : null,
-  console_errors: report ? report.console_errors : [],
-  page_errors: report ? report.page_errors : [],
 };
 if (!out.error && out.max_distance > max)
   out.error = `contact nodes ${out.max_distance.toFixed(4)} m apart (more than ${max} m)`;

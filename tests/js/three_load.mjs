@@ -10,7 +10,7 @@
 // Exits 1 when the file does not load or the page logs an error, 2 on usage errors.
 //   node tests/js/three_load.mjs FILE.glb        e.g. | jq '.characters[] | .skinned_meshes'
 import path from 'node:path';
-import { launch, readGlb, threePage } from './chromium.mjs';
+import { inThreePage, readGlb } from './chromium.mjs';
 
 const tool = 'three_load.mjs';
 const args = process.argv.slice(2);
@@ -41,14 +41,9 @@ function segmentCounts(buffer) {
   }
 }
 
-const browser = await launch(tool);
-let result;
-let report;
-try {
-  const opened = await threePage(browser);
-  const page = opened.page;
-  report = opened.report;
-  result = await page.evaluate(async (base64) => {
+const result = await inThreePage(
+  tool,
+  async (base64) => {
     const loaded = await window.smdLoadGlb(base64);
     if (loaded.error) return { error: loaded.error };
     const { gltf, root } = loaded;
@@ -96,19 +91,11 @@ try {
       error: null,
     };
   }, bytes.toString('base64'));
-} catch (e) {
-  result = { error: String(e && e.message ? e.message : e) };
-} finally {
-  await browser.close();
-}
 const segments = segmentCounts(bytes);
 for (const a of result.animations || []) a.segments = segments[a.name] || 0;
 const out = {
   file: path.resolve(file),
   ...result,
-  console_errors: report ? report.console_errors : [],
-  console_warnings: report ? report.console_warnings : [],
-  page_errors: report ? report.page_errors : [],
 };
 console.log(JSON.stringify(out, null, 2));
 process.exit(out.error || out.console_errors.length || out.page_errors.length ? 1 : 0);

@@ -8,7 +8,7 @@
 // first bone found under it. Exits 1 when the file does not load or has no such animation.
 //   node tests/js/three_motion.mjs FILE.glb [--animation scene] [--step 0.25]
 import path from 'node:path';
-import { launch, readGlb, threePage } from './chromium.mjs';
+import { inThreePage, readGlb } from './chromium.mjs';
 
 const tool = 'three_motion.mjs';
 const args = process.argv.slice(2);
@@ -35,14 +35,9 @@ if (file === null || !(step > 0)) {
 }
 const bytes = readGlb(tool, file);
 
-const browser = await launch(tool);
-let result;
-let report;
-try {
-  const opened = await threePage(browser);
-  const page = opened.page;
-  report = opened.report;
-  result = await page.evaluate(
+const result = await inThreePage(
+  tool,
+  
     async ({ base64, name, dt }) => {
       const loaded = await window.smdLoadGlb(base64);
       if (loaded.error) return { error: loaded.error };
@@ -77,16 +72,9 @@ try {
     },
     { base64: bytes.toString('base64'), name: animationName, dt: step },
   );
-} catch (e) {
-  result = { error: String(e && e.message ? e.message : e) };
-} finally {
-  await browser.close();
-}
 const out = {
   file: path.resolve(file),
   ...result,
-  console_errors: report ? report.console_errors : [],
-  page_errors: report ? report.page_errors : [],
 };
 console.log(JSON.stringify(out));
 process.exit(out.error || out.console_errors.length || out.page_errors.length ? 1 : 0);
