@@ -12,13 +12,16 @@
 #    transferred with the default library give valid files (Khronos validator) whose `scene` extras
 #    record each interaction with its contacts, and in three.js's own evaluation of the animation
 #    the two contact nodes are within 3 cm of each other at every contact time; the bundled ones
-#    have two skinned characters in three.js.
+#    have two skinned characters in three.js and import into Blender as two armatures whose contact
+#    bones are within 3 cm at the contact times in Blender's evaluation (tests/tools/blender_check.py;
+#    skipped, saying so, without blender).
 #   test_scenes.sh TOOLS_DIR DATA_DIR
 set -uo pipefail
 tools=$1
 data=$2
 examples=$data/../../data/examples
-source "$(dirname "${BASH_SOURCE[0]}")/glb_support.sh"
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+source "$here/glb_support.sh"
 need_python
 have_three=0
 [[ -x /usr/bin/chromium || -n ${SMD_CHROMIUM:-} ]] && [[ -d $data/../js/node_modules/playwright-core ]] && have_three=1
@@ -72,6 +75,14 @@ contact_check() { # TAKE ACTIONS NAME CHARACTERS(or 'any')
     timeout 180 node "$data/../js/view_check.mjs" "$scratch/$3.html" "$scratch/$3.png" >"$scratch/view.json" 2>"$scratch/err" ||
       { fail "$3: view_check: $(cat "$scratch/err") $(head -c 400 "$scratch/view.json")"; return; }
     jq -e --argjson n "$4" '.stats.doodle_tracks == $n and .stats.trajectories == $n and .stats.timeline_rows == $n + 1'       "$scratch/view.json" >/dev/null || fail "$3: the viewer shows $(jq -c .stats "$scratch/view.json")"
+    # Blender: one armature per character, and the contacts hold in its own evaluation too.
+    if command -v blender >/dev/null; then
+      timeout 300 blender -b --factory-startup --python "$here/blender_check.py" -- "$scratch/$3.glb" "$4" 0.03 \
+        >"$scratch/blender.out" 2>&1 || fail "$3: Blender: $(grep '^{' "$scratch/blender.out" | tail -1) $(grep -i error "$scratch/blender.out" | head -3)"
+      echo "$3: Blender $(grep '^{"armatures' "$scratch/blender.out" | jq -c '{armatures, contacts: [.contacts[] | .distance * 1000 | round / 1000]}')"
+    else
+      echo "SKIP (part): blender missing (scripts/deps installs it): $3 not imported in Blender"
+    fi
   fi
 }
 contact_check "$examples/kiss.smd.json" "$scratch/kiss.actions.json" kiss 2
