@@ -26,6 +26,7 @@ add_subdirectory(libs/recognition)
 add_subdirectory(libs/animation)
 add_subdirectory(libs/laban)
 add_subdirectory(libs/devices)
+add_subdirectory(libs/story)
 
 if(SMD_BUILD_TOOLS)
   add_subdirectory(tools)

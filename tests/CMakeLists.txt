@@ -70,6 +70,13 @@ smd_target_warnings(smd_animation_tests)
 catch_discover_tests(smd_animation_tests TEST_PREFIX "animation: " WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
   PROPERTIES SKIP_REGULAR_EXPRESSION "SMD-SKIPPED: ")
 
+file(GLOB SMD_STORY_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/story/test_*.cpp)
+add_executable(smd_story_tests ${SMD_STORY_TESTS})
+target_link_libraries(smd_story_tests PRIVATE smd_test_main smd::story)
+smd_target_warnings(smd_story_tests)
+catch_discover_tests(smd_story_tests TEST_PREFIX "story: " WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+  PROPERTIES SKIP_REGULAR_EXPRESSION "SMD-SKIPPED: ")
+
 file(GLOB SMD_LABAN_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/laban/test_*.cpp)
 add_executable(smd_laban_tests ${SMD_LABAN_TESTS})
 target_link_libraries(smd_laban_tests PRIVATE smd_test_main smd::laban)

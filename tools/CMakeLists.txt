@@ -24,7 +24,7 @@ smd_add_tool(smd-learn smd::recognition)
 smd_add_tool(smd-stylize smd::animation)
 smd_add_tool(smd-extract smd::animation)
 smd_add_tool(smd-character smd::animation)
-smd_add_tool(smd-transfer smd::animation smd::recognition smd::laban)
+smd_add_tool(smd-transfer smd::animation smd::recognition smd::laban smd::story)
 smd_add_tool(smd-laban smd::laban nlohmann_json::nlohmann_json)
 smd_add_tool(smd-record smd::devices)
 include(smd-view/assets.cmake) # three.js and the page, embedded at build time: sets SMD_VIEW_ASSETS

@@ -64,6 +64,8 @@ void require_same_library(const smd::Library& x, const smd::Library& y) {
         for (std::size_t k = 0; k < a.constraints.size(); ++k)
             CHECK(same_constraint(a.constraints[k], b.constraints[k]));
         CHECK(a.contacts == b.contacts);
+        CHECK(a.placement == b.placement);
+        CHECK(a.method == b.method);
     }
 }
 
@@ -162,6 +164,8 @@ TEST_CASE("a library built in code round trips") {
     touch.target = smd::ContactSpec::Target::b;
     fight.contacts = {touch, smd::ContactSpec{{2, {"Lips"}}, {0, {"Lips"}}, "execution", 1.0,
                                               smd::ContactSpec::Target::mean}};
+    fight.placement = {{2, {-0.25, 0.0, 0.5}, 3.0}, {1, {0.0, 0.1, 0.49}, -3.14159}};
+    fight.method = "placement";
     fight.any_constraint = true;
     fight.extra_json = R"({"note":"§6.3"})";
     library.interactions.push_back(fight);
@@ -260,6 +264,32 @@ TEST_CASE("bad library: constraints") {
         Contains("r.json: interactions[0] 'X', member 'roles': an interaction needs at least one role"));
     CHECK_THROWS_WITH(smd::parse_library(R"({"format": "smd-library/2"})", "v.json"),
                       Contains("v.json: line 1, column 12: unknown format version 'smd-library/2' (this build reads smd-library/1)"));
+}
+
+TEST_CASE("library placement (method 1): read, and bad placements are located") {
+    const auto with = [](const std::string& members) { return library_with_interaction("", members); };
+    const smd::Library ok = smd::parse_library(
+        with(R"(, "placement": [{"role": 1, "offset": [0.1, 0, 0.49], "yaw": 3.1}], "method": "placement")"), "p.json");
+    REQUIRE(ok.interactions[0].placement.size() == 1);
+    CHECK(ok.interactions[0].placement[0] == smd::RolePlacement{1, {0.1, 0.0, 0.49}, 3.1});
+    CHECK(ok.interactions[0].method == "placement");
+    CHECK(smd::parse_library(with(R"(, "placement": [{"role": 1, "offset": [0, 0, 1]}])"), "p.json")
+              .interactions[0].placement[0].yaw == 0.0);
+    CHECK(smd::parse_library(with(""), "p.json").interactions[0].method.empty());
+    CHECK_THROWS_WITH(smd::parse_library(with(R"(, "placement": [{"role": 0, "offset": [0, 0, 1]}])"), "p.json"),
+                      Contains("p.json: interactions[0] 'Hug', placement[0], member 'role': role 0 is the reference"));
+    CHECK_THROWS_WITH(smd::parse_library(with(R"(, "placement": [{"role": 1, "offset": [0, 1]}])"), "p.json"),
+                      Contains("placement[0], member 'offset': expected [x, y, z]"));
+    CHECK_THROWS_WITH(
+        smd::parse_library(with(R"(, "placement": [{"role": 1, "offset": [0, 0, 1]}, {"role": 1, "offset": [0, 0, 1]}])"),
+                           "p.json"),
+        Contains("placement[1]: role 1 is placed twice"));
+    CHECK_THROWS_WITH(smd::parse_library(with(R"(, "placement": [])"), "p.json"),
+                      Contains("member 'placement': places 0 of the 1 roles after role 0"));
+    CHECK_THROWS_WITH(smd::parse_library(with(R"(, "method": "placement")"), "p.json"),
+                      Contains("member 'method': method 'placement' needs the interaction's 'placement'"));
+    CHECK_THROWS_WITH(smd::parse_library(with(R"(, "method": "teleport")"), "p.json"),
+                      Contains("member 'method': unknown method 'teleport' (expected contacts or placement)"));
 }
 
 // Templates are written rounded to 5 decimals (a learned library stays readable and diffable), so

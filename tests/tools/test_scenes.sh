@@ -87,6 +87,18 @@ contact_check() { # TAKE ACTIONS NAME CHARACTERS(or 'any')
 }
 contact_check "$examples/kiss.smd.json" "$scratch/kiss.actions.json" kiss 2
 contact_check "$examples/slap.smd.json" "$scratch/slap.actions.json" slap 2
+# Method 1 (§6.2.2 placement): the bundled Kiss with the Witch walked to the Kiss's relative place
+# first; the scene records it as placed, and the contacts still meet in three.js.
+"$tools/smd-transfer" -q "$examples/kiss.smd.json" -a "$scratch/kiss.actions.json" --interactions placement \
+  -o "$scratch/kiss-placed.glb" 2>"$scratch/err" || fail "kiss --interactions placement: $(cat "$scratch/err")"
+validate "$scratch/kiss-placed.glb"
+gltf_json "$scratch/kiss-placed.glb" | jq -e '[.animations[] | select(.name == "scene") | .extras.interactions[]
+    | select(.method == "placement" and (.contacts | length) > 0)] | length == 1' >/dev/null ||
+  fail "kiss --interactions placement: the scene's extras do not record the Kiss as placed"
+if [[ $have_three == 1 ]]; then
+  timeout 180 node "$data/../js/three_contacts.mjs" "$scratch/kiss-placed.glb" --max 0.03 >"$scratch/contacts.json" 2>"$scratch/err" ||
+    fail "kiss --interactions placement: three.js: $(jq -r .error "$scratch/contacts.json" 2>/dev/null) $(tail -2 "$scratch/err")"
+fi
 for n in 0 1 2; do
   for i in Kiss Slap; do
     base=$scratch/scenes/$i-close-$n

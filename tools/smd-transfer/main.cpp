@@ -9,6 +9,7 @@
 #include <smd/io.hpp>
 #include <smd/laban/model.hpp>
 #include <smd/recognition/recognize.hpp>
+#include <smd/story/placement.hpp>
 
 #include <iostream>
 
@@ -21,7 +22,7 @@ int main(int argc, char** argv) {
                  "smd-transfer"};
     smd::tools::add_common_flags(app, SMD_VERSION);
     std::string take_path, actions_path, library_path, ground_path, output, facing = "path", apex = "alpha";
-    std::string laban_path = "default", interactions = "contacts";
+    std::string laban_path = "default", interactions = "default", placement_time = "wait";
     bool neutral = false, quiet = false;
     a::SceneParams scene; // what transfer_scene is asked for
     a::SequenceParams& params = scene.sequence;
@@ -50,10 +51,17 @@ int main(int argc, char** argv) {
     app.add_flag("--enforce-positioning", params.enforce_positioning,
                  "in-place actions end with a walk to where the doodle went (5.2), instead of shifting the rest back");
     app.add_option("--interactions", interactions,
-                   "how the list's interactions play (6.2.2): contacts (the clips adapted so that each "
-                   "interaction's contacts hold) or synchronized (each role's clip as it is)")
+                   "how the list's interactions play (6.2.2): contacts (method 2: the clips adapted so that each "
+                   "interaction's contacts hold), placement (method 1: the other roles first walk to where the "
+                   "library places them by role 0, then contacts), synchronized (each role's clip as it is), or "
+                   "default (each interaction's library method, else contacts)")
         ->capture_default_str()
-        ->check(CLI::IsMember({"contacts", "synchronized"}));
+        ->check(CLI::IsMember({"default", "contacts", "placement", "synchronized"}));
+    app.add_option("--placement-time", placement_time,
+                   "method 1's walks: wait (inserted; every later action starts 2 x the walk later, the other "
+                   "tracks wait) or shorten (the walks take the start and end of the interaction itself)")
+        ->capture_default_str()
+        ->check(CLI::IsMember({"wait", "shorten"}));
     app.add_flag("--neutral", neutral, "ignore the efforts (no Laban stylization)");
     app.add_option("--laban", laban_path,
                    "without --actions: the Laban model that reads each recognized segment's Effort (smd-laban/1); "
@@ -119,8 +127,32 @@ int main(int argc, char** argv) {
             interactions == "synchronized" ? a::InteractionMethod::synchronized : a::InteractionMethod::contacts;
         scene.take_name = smd::display_name(take_path);
         scene.actions_source = actions_file;
+        const smd::Take* played_take = &take;
+        const smd::ActionList* played_actions = &actions;
+        smd::story::Placement placed;
+        if (interactions == "default" || interactions == "placement") {
+            // Method 1 (6.2.2): the interactions to place walk their movers into place first.
+            smd::story::PlacementParams placement;
+            placement.all = interactions == "placement";
+            placement.time =
+                placement_time == "shorten" ? smd::story::PlacementTime::shorten : smd::story::PlacementTime::wait;
+            placed = smd::tools::within_file(actions_file, [&] {
+                return smd::story::place_interactions(take, actions, library, cast.scene_cast(), ground, scene,
+                                                      placement);
+            });
+            warnings.insert(warnings.end(), placed.warnings.begin(), placed.warnings.end());
+            for (const smd::story::PlacedInteraction& p : placed.placed) {
+                scene.placed.emplace_back(p.interaction, p.t0);
+                watch.stamp("placed '" + p.interaction + "': walks of " + std::to_string(p.delta) +
+                            " s, later actions " + std::to_string(p.t_off) + " s later");
+            }
+            if (!placed.placed.empty()) {
+                played_take = &placed.take;
+                played_actions = &placed.actions;
+            }
+        }
         scene.on_track = [&](const std::string& id) { watch.stamp("track '" + id + "' transferred"); };
-        const a::Scene out = a::transfer_scene(take, actions, cast.scene_cast(), ground, scene);
+        const a::Scene out = a::transfer_scene(*played_take, *played_actions, cast.scene_cast(), ground, scene);
         warnings.insert(warnings.end(), out.warnings.begin(), out.warnings.end());
         for (const std::string& w : warnings)
             std::cerr << "smd-transfer: warning: " << w << "\n";

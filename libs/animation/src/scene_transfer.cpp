@@ -378,6 +378,8 @@ Scene transfer_scene(const Take& take, const ActionList& actions, const SceneCas
                                            [&](const InteractionSpec& i) { return i.name == o.interaction; });
             if (params.interaction_method == InteractionMethod::contacts && spec != params.interactions.end())
                 play_contacts(o, *spec, played_tracks, gltf, scene_start, params, r, scene.warnings);
+            for (const auto& [name, t0] : params.placed)
+                if (name == o.interaction && std::abs(t0 - o.t0) < 1e-9) r.method = "placement";
             played.push_back(std::move(r));
         } else
             scene.warnings.push_back(params.actions_source + ": interaction '" + o.interaction +

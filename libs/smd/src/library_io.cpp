@@ -237,6 +237,23 @@ ContactSpec read_contact(const Json& value, const std::string& at, std::size_t r
     return c;
 }
 
+RolePlacement read_placement(const Json& value, const std::string& at, std::size_t roles, const json::Context& ctx) {
+    json::expect_object(value, ctx, at);
+    json::reject_unknown(value, {"role", "offset", "yaw"}, ctx, at);
+    RolePlacement p;
+    p.role = read_role(value, "role", roles, ctx, at);
+    if (p.role == 0)
+        ctx.fail(json::member_where(at, "role"), "role 0 is the reference the others are placed by; place roles 1 and up");
+    const Json& offset = json::require(value, "offset", ctx, at);
+    const std::string offset_at = json::member_where(at, "offset");
+    if (!offset.is_array() || offset.size() != 3)
+        ctx.fail(offset_at, "expected [x, y, z] (metres, in role 0's frame: +X left, +Y up, +Z front)");
+    for (std::size_t k = 0; k < 3; ++k)
+        p.offset[k] = json::get_finite(offset[k], ctx, offset_at + "[" + std::to_string(k) + "]");
+    if (const Json* yaw = json::find(value, "yaw")) p.yaw = json::get_finite(*yaw, ctx, json::member_where(at, "yaw"));
+    return p;
+}
+
 InteractionSpec read_interaction(const Json& value, std::size_t index, const json::Context& ctx) {
     const std::string at = json::indexed("interactions", index);
     json::expect_object(value, ctx, at);
@@ -273,11 +290,33 @@ InteractionSpec read_interaction(const Json& value, std::size_t index, const jso
             interaction.contacts.push_back(
                 read_contact((*contacts)[k], named + ", " + json::indexed("contacts", k), roles.size(), ctx));
     }
+    if (const Json* placement = json::find(value, "placement")) {
+        const std::string placement_at = json::member_where(named, "placement");
+        json::expect_array(*placement, ctx, placement_at);
+        for (std::size_t k = 0; k < placement->size(); ++k) {
+            const std::string place_at = named + ", " + json::indexed("placement", k);
+            RolePlacement p = read_placement((*placement)[k], place_at, roles.size(), ctx);
+            for (const RolePlacement& q : interaction.placement)
+                if (q.role == p.role) ctx.fail(place_at, "role " + std::to_string(p.role) + " is placed twice");
+            interaction.placement.push_back(p);
+        }
+        if (interaction.placement.size() + 1 != roles.size())
+            ctx.fail(placement_at, "places " + std::to_string(interaction.placement.size()) + " of the " +
+                                       std::to_string(roles.size() - 1) +
+                                       " roles after role 0 (each of them needs its place)");
+    }
+    interaction.method = json::optional_string(value, "method", ctx, named, "");
+    if (!interaction.method.empty() && interaction.method != "contacts" && interaction.method != "placement")
+        ctx.fail(json::member_where(named, "method"),
+                 "unknown method '" + interaction.method + "' (expected contacts or placement)");
+    if (interaction.method == "placement" && interaction.placement.empty())
+        ctx.fail(json::member_where(named, "method"), "method 'placement' needs the interaction's 'placement'");
     const std::string combine = json::optional_string(value, "combine", ctx, named, "all");
     if (combine != "all" && combine != "any")
         ctx.fail(json::member_where(named, "combine"), "unknown combination '" + combine + "' (expected all or any)");
     interaction.any_constraint = combine == "any";
-    interaction.extra_json = json::collect_extras(value, {"name", "roles", "constraints", "contacts", "combine"});
+    interaction.extra_json =
+        json::collect_extras(value, {"name", "roles", "constraints", "contacts", "placement", "method", "combine"});
     return interaction;
 }
 
@@ -443,6 +482,13 @@ std::string format_library(const Library& library) {
                 }
                 i["contacts"] = std::move(contacts);
             }
+            if (!interaction.placement.empty()) {
+                Json placement = Json::array();
+                for (const RolePlacement& p : interaction.placement)
+                    placement.push_back(Json{{"role", p.role}, {"offset", p.offset}, {"yaw", p.yaw}});
+                i["placement"] = std::move(placement);
+            }
+            if (!interaction.method.empty()) i["method"] = interaction.method;
             if (interaction.any_constraint) i["combine"] = "any";
             json::merge_extras(i, interaction.extra_json, "interaction '" + interaction.name + "' extra_json");
             interactions.push_back(std::move(i));

@@ -95,11 +95,26 @@ struct ContactSpec {
     friend bool operator==(const ContactSpec&, const ContactSpec&) = default;
 };
 
+// §6.2.2 method 1: where one role's character stands at the interaction's first frame relative to
+// role 0's (the reference), as a multi-character animation of the interaction holds it: `offset`
+// (m) from role 0's root ground point in role 0's character frame (+X left, +Y up, +Z front), and
+// its facing `yaw` (rad about +Y) relative to role 0's. smd-transfer walks the other roles there.
+struct RolePlacement {
+    int role = 1;
+    std::array<double, 3> offset{0.0, 0.0, 0.0};
+    double yaw = 0.0;
+    friend bool operator==(const RolePlacement&, const RolePlacement&) = default;
+};
+
 struct InteractionSpec {
     std::string name;
     std::vector<RoleSpec> roles;
     std::vector<Constraint> constraints;
     std::vector<ContactSpec> contacts; // §6.2.2, played by smd-transfer
+    std::vector<RolePlacement> placement; // §6.2.2 method 1: every role but 0, or none
+    // How smd-transfer plays it by default: "" (its own default), "contacts" (method 2) or
+    // "placement" (method 1, needs `placement`).
+    std::string method;
     bool any_constraint = false;  // §6.2: constraints combined by intersection (default) or union
     std::string extra_json;
 };

@@ -15,6 +15,7 @@
 #include <functional>
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace smd::animation {
@@ -31,6 +32,9 @@ struct SceneParams {
     std::vector<InteractionSpec> interactions;
     InteractionMethod interaction_method = InteractionMethod::contacts;
     InteractionContactParams contact;
+    // The list's interactions placed by method 1 before the transfer (smd/story/placement.hpp), by
+    // name and t0: recorded with method "placement" (their contacts are still held as above).
+    std::vector<std::pair<std::string, double>> placed;
     std::string take_name;      // the take as the user named it: in the scene's extras and in errors
     std::string actions_source; // the action list's file (or what it came from), in errors
     bool debug_curves = false;  // also each track's doodle and transferred root path as line strips

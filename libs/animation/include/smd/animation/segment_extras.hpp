@@ -41,7 +41,8 @@ struct ContactRecord {
 //  "method", "contacts": [...]}. `method` is "contacts" when the characters' clips were adapted so
 // that the interaction's contacts hold (§6.2.2 method 2), "synchronized" when not: each role's clip
 // plays where its character stands, as the thesis's §6.5 results were made ("well adapted
-// animations which are assumed to be synchronized").
+// animations which are assumed to be synchronized"), "placement" when method 1 walked the movers
+// to the interaction's relative placement first (smd/story/placement.hpp; contacts then held too).
 struct InteractionRecord {
     std::string interaction;
     std::vector<std::string> characters;
