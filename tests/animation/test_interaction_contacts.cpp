@@ -48,33 +48,18 @@ std::vector<glm::dvec3> world_at(const ContactActor& a, std::size_t frame) {
     return out;
 }
 
-// Fastest joint turn (rad/s) between consecutive frames over [f0, f1].
-double fastest_turn(const ContactActor& a, std::size_t f0, std::size_t f1) {
-    double fastest = 0.0;
-    std::vector<glm::dmat4> prev(a.skeleton->size()), cur(a.skeleton->size());
-    forward_kinematics(*a.skeleton, a.clip->frame(f0), prev, a.placement);
-    for (std::size_t f = f0 + 1; f <= f1; ++f) {
-        forward_kinematics(*a.skeleton, a.clip->frame(f), cur, a.placement);
-        for (std::size_t j = 0; j < cur.size(); ++j) {
-            const glm::dquat p = glm::normalize(glm::quat_cast(glm::dmat3(prev[j])));
-            const glm::dquat c = glm::normalize(glm::quat_cast(glm::dmat3(cur[j])));
-            fastest = std::max(fastest, 2.0 * std::acos(std::min(1.0, std::abs(glm::dot(p, c)))) * a.clip->rate_hz);
-        }
-        std::swap(prev, cur);
-    }
-    return fastest;
+std::vector<double> turn_speeds(const ContactActor& a) {
+    return smd::test::turn_speeds(*a.skeleton, a.placement, *a.clip);
 }
 
 // The largest change of the fastest joint turn (rad/s) from one frame to the next: a pop.
-double largest_kink(const ContactActor& a) {
-    double kink = 0.0, previous = 0.0;
-    for (std::size_t f = 1; f < a.clip->frame_count(); ++f) {
-        const double turn = fastest_turn(a, f - 1, f);
-        if (f >= 2) kink = std::max(kink, std::abs(turn - previous));
-        previous = turn;
-    }
+double largest_kink(const std::vector<double>& turn) {
+    double kink = 0.0;
+    for (std::size_t f = 2; f < turn.size(); ++f)
+        kink = std::max(kink, std::abs(turn[f] - turn[f - 1]));
     return kink;
 }
+double largest_kink(const ContactActor& a) { return largest_kink(turn_speeds(a)); }
 
 struct Pair {
     Clip a, b;
@@ -323,33 +308,16 @@ TEST_CASE("transfer_scene holds a Kiss's and a Slap's contacts on random two-cha
             const std::vector<SegmentRecord> segments =
                 read_segments_extras(with.gltf.characters[k].animations[0].extras_json, "", "");
             const double rate = actors[k].clip->rate_hz;
-            std::vector<double> turn(actors[k].clip->frame_count(), 0.0), turn0(turn);
-            for (std::size_t f = 1; f < turn.size(); ++f) {
-                turn[f] = fastest_turn(actors[k], f - 1, f);
-                turn0[f] = fastest_turn(plain[k], f - 1, f);
-            }
+            const std::vector<double> turn = turn_speeds(actors[k]), turn0 = turn_speeds(plain[k]);
             for (std::size_t s = 0; s + 1 < segments.size(); ++s) {
-                const double boundary = segments[s].t1, half = 0.15;
-                double inside = 0.0, around = 0.0, inside0 = 0.0, around0 = 0.0;
-                for (std::size_t f = 1; f < turn.size(); ++f) {
-                    const double t = double(f) / rate;
-                    if (t < segments[s].t0 || t > segments[s + 1].t1) continue;
-                    const bool in = std::abs(t - boundary) <= half + 1.0 / rate;
-                    double& m = in ? inside : around;
-                    m = std::max(m, turn[f]);
-                    double& m0 = in ? inside0 : around0;
-                    m0 = std::max(m0, turn0[f]);
-                }
+                const smd::test::BoundaryTurn x = smd::test::boundary_turn(turn, rate, segments[s], segments[s + 1]);
+                const smd::test::BoundaryTurn x0 = smd::test::boundary_turn(turn0, rate, segments[s], segments[s + 1]);
                 INFO("character " << k << ", " << segments[s].action << " -> " << segments[s + 1].action << " at "
-                                  << boundary << " s: " << inside << " rad/s inside, " << around
-                                  << " around (unadapted " << inside0 << ", " << around0 << ")");
-                CHECK(inside <= 1.5 * around + 1.0);
+                                  << segments[s].t1 << " s: " << x.inside << " rad/s inside, " << x.around
+                                  << " around (unadapted " << x0.inside << ", " << x0.around << ")");
+                CHECK(x.inside <= 1.5 * x.around + 1.0);
             }
-            double kink = 0.0, kink0 = 0.0;
-            for (std::size_t f = 2; f < turn.size(); ++f) {
-                kink = std::max(kink, std::abs(turn[f] - turn[f - 1]));
-                kink0 = std::max(kink0, std::abs(turn0[f] - turn0[f - 1]));
-            }
+            const double kink = largest_kink(turn), kink0 = largest_kink(turn0);
             INFO("character " << k << ": largest change of turn speed between frames " << kink << " rad/s, unadapted "
                               << kink0);
             CHECK(kink <= 1.5 * kink0 + 1.0);

@@ -118,22 +118,6 @@ std::size_t role_segment(const smd::TrackActions& t, const std::string& action) 
     return 0;
 }
 
-// Fastest joint turn (rad/s) from frame f − 1 to f of a written character.
-double fastest_turn(const an::GltfOutputCharacter& c, std::size_t f) {
-    const an::Clip& clip = c.animations.front().clip;
-    const glm::dmat4 place = an::to_matrix(c.placement);
-    std::vector<glm::dmat4> prev(c.skeleton.size()), cur(c.skeleton.size());
-    an::forward_kinematics(c.skeleton, clip.frame(f - 1), prev, place);
-    an::forward_kinematics(c.skeleton, clip.frame(f), cur, place);
-    double fastest = 0.0;
-    for (std::size_t j = 0; j < cur.size(); ++j) {
-        const glm::dquat p = glm::normalize(glm::quat_cast(glm::dmat3(prev[j])));
-        const glm::dquat q = glm::normalize(glm::quat_cast(glm::dmat3(cur[j])));
-        fastest = std::max(fastest, 2.0 * std::acos(std::min(1.0, std::abs(glm::dot(p, q)))) * clip.rate_hz);
-    }
-    return fastest;
-}
-
 } // namespace
 
 TEST_CASE("placement (method 1): movers stand where the interaction wants them, later actions start t_off later, "
@@ -261,21 +245,12 @@ TEST_CASE("placement (method 1): the transfer's joint-speed bound across walks, 
             const std::vector<an::SegmentRecord> segments =
                 an::read_segments_extras(c.animations.front().extras_json, "", "");
             const an::Clip& clip = c.animations.front().clip;
-            std::vector<double> turn(clip.frame_count(), 0.0);
-            for (std::size_t f = 1; f < turn.size(); ++f)
-                turn[f] = fastest_turn(c, f);
+            const std::vector<double> turn = smd::test::turn_speeds(c.skeleton, an::to_matrix(c.placement), clip);
             for (std::size_t s = 0; s + 1 < segments.size(); ++s) {
-                const double boundary = segments[s].t1, half = 0.15;
-                double inside = 0.0, around = 0.0;
-                for (std::size_t f = 1; f < turn.size(); ++f) {
-                    const double t = double(f) / clip.rate_hz;
-                    if (t < segments[s].t0 || t > segments[s + 1].t1) continue;
-                    double& m = std::abs(t - boundary) <= half + 1.0 / clip.rate_hz ? inside : around;
-                    m = std::max(m, turn[f]);
-                }
-                INFO(c.name << ": " << segments[s].action << " -> " << segments[s + 1].action << " at " << boundary
-                            << " s: " << inside << " rad/s inside, " << around << " around");
-                CHECK(inside <= 1.5 * around + 1.0);
+                const smd::test::BoundaryTurn x = smd::test::boundary_turn(turn, clip.rate_hz, segments[s], segments[s + 1]);
+                INFO(c.name << ": " << segments[s].action << " -> " << segments[s + 1].action << " at " << segments[s].t1
+                            << " s: " << x.inside << " rad/s inside, " << x.around << " around");
+                CHECK(x.inside <= 1.5 * x.around + 1.0);
             }
         }
     }

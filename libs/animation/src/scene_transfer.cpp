@@ -82,20 +82,6 @@ struct PlayedTrack {
 constexpr std::array<std::string_view, action_stage_count> kStageNames{"preparation", "anticipation", "execution",
                                                                        "follow_through", "transition"};
 
-// The track's segment playing `action` that overlaps [t0, t1] (take seconds) most, if any.
-std::optional<std::size_t> role_segment(const PlayedTrack& track, const std::string& action, double t0, double t1) {
-    std::optional<std::size_t> best;
-    double most = -1.0;
-    for (std::size_t k = 0; k < track.actions.size(); ++k) {
-        if (track.actions[k].action != action) continue;
-        const double overlap = std::min(t1, track.actions[k].t1) - std::max(t0, track.actions[k].t0);
-        if (overlap > most) {
-            most = overlap;
-            best = k;
-        }
-    }
-    return best;
-}
 
 // The take seconds segment k is played over, and the take time of `stage` at `phase` in its clip.
 struct SegmentTiming {
@@ -193,7 +179,7 @@ void play_contacts(const InteractionOccurrence& o, const InteractionSpec& spec,
             const PlayedTrack& track = played.at(o.tracks[role]);
             const Skeleton& skeleton = gltf.characters[track.character].skeleton;
             const std::optional<std::size_t> joint = find_joint(skeleton, end->joints);
-            const std::optional<std::size_t> segment = role_segment(track, spec.roles[role].action, o.t0, o.t1);
+            const std::optional<std::size_t> segment = role_segment(track.actions, spec.roles[role].action, o.t0, o.t1);
             const std::optional<SegmentTiming> timing =
                 segment ? segment_timing(track, *segment, c.stage, c.phase) : std::nullopt;
             if (!joint || !timing) {
@@ -231,6 +217,21 @@ void play_contacts(const InteractionOccurrence& o, const InteractionSpec& spec,
 }
 
 } // namespace
+
+std::optional<std::size_t> role_segment(std::span<const ActionSegment> segments, const std::string& action, double t0,
+                                        double t1) {
+    std::optional<std::size_t> best;
+    double most = -1.0;
+    for (std::size_t k = 0; k < segments.size(); ++k) {
+        if (segments[k].action != action) continue;
+        const double overlap = std::min(t1, segments[k].t1) - std::max(t0, segments[k].t0);
+        if (overlap > most) {
+            most = overlap;
+            best = k;
+        }
+    }
+    return best;
+}
 
 double rest_bounding_radius(const ActionClipSet& clips) {
     const Skeleton& skeleton = clips.rig.skeleton;

@@ -57,21 +57,6 @@ an::TransferredTrajectory where_it_stands(const Track& track, const TrackActions
     return std::move(plan.trajectory);
 }
 
-// The track's segment playing `action` that overlaps [t0, t1] most (as transfer_scene finds it).
-std::optional<std::size_t> role_segment(const TrackActions& track, const std::string& action, double t0, double t1) {
-    std::optional<std::size_t> best;
-    double most = -std::numeric_limits<double>::infinity();
-    for (std::size_t k = 0; k < track.actions.size(); ++k) {
-        const ActionSegment& s = track.actions[k];
-        if (s.action != action) continue;
-        const double overlap = std::min(t1, s.t1) - std::max(t0, s.t0);
-        if (overlap > most) {
-            most = overlap;
-            best = k;
-        }
-    }
-    return best;
-}
 
 // One implicit walk leg (§6.4): the pattern's minimal word stretched over the leg's duration (its
 // length at `speed`, else the least the pattern can fill), aimed and scaled at `to` (eq. 6.8), the
@@ -381,17 +366,20 @@ void replace_block(Track& track, TrackActions& actions, std::size_t first, const
     actions.token_stream.clear();
 }
 
-// Moves samples [first, last] rigidly: turned by `yaw` about +Y through `pivot`, then by `shift`.
-void move_rigidly(Track& track, std::size_t first, std::size_t last, const glm::dvec3& pivot, double yaw,
-                  const glm::dvec3& shift) {
-    const glm::dquat r = turn(yaw);
+// Moves a part, samples [first, last], rigidly to where the walk left the prop (`at`): turned about
+// +Y through its first sample so that its first prop heading is the walk's last, and translated
+// horizontally there, so the doodle stays continuous.
+void move_part(Track& track, std::size_t first, std::size_t last, const Sample& at) {
+    const auto heading = [](const glm::dquat& q) { return an::heading_of(q * glm::dvec3(0.0, 0.0, 1.0)); };
+    const glm::dquat r = turn(wrap(heading(at.q) - heading(track.samples[first].q)));
+    const glm::dvec3 pivot = track.samples[first].p;
+    const glm::dvec3 shift = horizontal(at.p - pivot);
     for (std::size_t i = first; i <= last; ++i) {
         Sample& s = track.samples[i];
         s.p = pivot + r * (s.p - pivot) + shift;
         s.q = glm::normalize(r * s.q);
     }
 }
-
 
 // Where the character of `track` stands and faces once `walk` has been played from sample `a` (the
 // trajectory transfer's own reading: path smoothing, tangent window and the clip's travel all count).
@@ -477,7 +465,7 @@ Placement place_interactions(const Take& take, const ActionList& actions, const 
                                             [&](const TrackActions& t) { return t.id == o.tracks[r]; });
             const std::optional<std::size_t> seg =
                 track != nullptr && found != out.actions.tracks.end()
-                    ? role_segment(*found, spec->roles[r].action, o.t0, o.t1)
+                    ? an::role_segment(found->actions, spec->roles[r].action, o.t0, o.t1)
                     : std::nullopt;
             if (!seg) {
                 out.warnings.push_back(what + ": track '" + o.tracks[r] + "' plays no '" + spec->roles[r].action +
@@ -585,12 +573,7 @@ Placement place_interactions(const Take& take, const ActionList& actions, const 
                     // The part that still plays, moved to the place.
                     const std::size_t keep0 = role.first + m, keep1 = role.last - m;
                     const bool moves = r > 0 && !walks[r].samples.empty();
-                    if (moves) {
-                        const double yaw = wrap(an::heading_of(rest.q * glm::dvec3(0, 0, 1)) -
-                                                an::heading_of(track.samples[keep0].q * glm::dvec3(0, 0, 1)));
-                        const glm::dvec3 pivot = track.samples[keep0].p;
-                        move_rigidly(track, keep0, keep1, pivot, yaw, horizontal(rest.p - pivot));
-                    }
+                    if (moves) move_part(track, keep0, keep1, rest);
                     Block back;
                     if (moves)
                         add_run(back,
@@ -631,12 +614,7 @@ Placement place_interactions(const Take& take, const ActionList& actions, const 
             // The part, moved to the place (turned so the prop faces as the walk left it).
             const Sample role_end = track.samples[role.last]; // where the return ends: the part's own end
             const bool moves = r > 0 && !walks[r].samples.empty();
-            if (moves) {
-                const double yaw = wrap(an::heading_of(rest.q * glm::dvec3(0, 0, 1)) -
-                                        an::heading_of(track.samples[role.first].q * glm::dvec3(0, 0, 1)));
-                const glm::dvec3 pivot = track.samples[role.first].p;
-                move_rigidly(track, role.first, role.last, pivot, yaw, horizontal(rest.p - pivot));
-            }
+            if (moves) move_part(track, role.first, role.last, rest);
             insert_block(track, *role.actions, a, outward, delta);
             if (moves) {
                 placed.roles[r].walk_first = a + 1;

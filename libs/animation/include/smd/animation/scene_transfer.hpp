@@ -12,8 +12,11 @@
 #include <smd/library.hpp>
 #include <smd/take.hpp>
 
+#include <cstddef>
 #include <functional>
 #include <map>
+#include <optional>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -53,6 +56,12 @@ struct Scene {
     GltfOutput gltf; // characters in take order, the `scene` animation, the ground's surface
     std::vector<std::string> warnings;
 };
+
+// The segment of a track's `segments` that plays a role performing `action` in an interaction
+// occurrence over [t0, t1] (take seconds): the one of that action overlapping it most, not more than
+// 1 s apart; none when there is none. How transfer_scene (and the placement) find a role's part.
+std::optional<std::size_t> role_segment(std::span<const ActionSegment> segments, const std::string& action, double t0,
+                                        double t1);
 
 // The radius (m, in the scene) of the sphere about the character's rest-pose bounding box centre
 // that holds every joint: r_i of Hall's zones (thesis §6.3.1) for the Contexter's constraints.
