@@ -343,6 +343,62 @@ TEST_CASE("sequence transfer on the mannequin covers the take and follows the pa
     }
 }
 
+TEST_CASE("a character standing one way that walks off another turns on the spot no faster than max_turn_rate",
+          "[transfer]") {
+    const ActionClipSet& set = mannequin_clips();
+    // Walk 1.5 m along +Z, stand 1.5 s, walk 1.5 m at 150° from +Z (90 Hz): the facing steps by 150°.
+    const double turn = 150.0 * std::numbers::pi / 180.0;
+    const glm::dvec3 a(0, 1, 0), b(0, 1, 1.5), c = b + 1.5 * glm::dvec3(std::sin(turn), 0.0, std::cos(turn));
+    std::vector<glm::dvec3> pts = line(a, b, 135);
+    pts = concat(pts, line(b, b, 135));
+    pts = concat(pts, line(b, c, 135));
+    const smd::Track track = track_of(pts);
+    const std::vector<smd::ActionSegment> actions{segment("Walk", 0, 134, track), segment("Idle", 135, 269, track),
+                                                  segment("Walk", 270, 404, track)};
+    const double boundary = actions[1].t1;
+    // The hips' heading per output frame, unwrapped.
+    const auto headings = [&](const SequenceParams& params) {
+        const Sequence seq = transfer_sequence(track, actions, set.clips, set.rig, Ground::plane(), params);
+        const std::vector<std::vector<glm::dmat4>> world = world_frames(seq.clip, set.rig);
+        std::vector<double> h;
+        h.reserve(world.size());
+        for (const std::vector<glm::dmat4>& w : world) {
+            const glm::dvec3 f(w[set.rig.partition.pelvis] * glm::dvec4(0, 0, 1, 0));
+            double y = std::atan2(f.x, f.z);
+            if (!h.empty()) y -= 2.0 * std::numbers::pi * std::round((y - h.back()) / (2.0 * std::numbers::pi));
+            h.push_back(y);
+        }
+        return std::make_pair(h, seq.clip.rate_hz);
+    };
+    // The fastest heading change over the second boundary's window and a second before it.
+    const auto fastest = [&](const std::vector<double>& h, double rate) {
+        double m = 0.0;
+        for (std::size_t f = 1; f < h.size(); ++f) {
+            const double t = double(f) / rate;
+            if (t > boundary - 1.0 && t < boundary + 0.15) m = std::max(m, std::abs(h[f] - h[f - 1]) * rate);
+        }
+        return m;
+    };
+    SequenceParams limited;
+    SequenceParams box;
+    box.max_turn_rate = 0.0;
+    const auto [hl, rate] = headings(limited);
+    const auto [hb, rate_box] = headings(box);
+    INFO("fastest turn before the walk: " << fastest(hl, rate) << " rad/s limited, " << fastest(hb, rate_box)
+                                          << " over the window alone");
+    // The Idle's own sway turns the hips by well under 1 rad/s.
+    CHECK(fastest(hl, rate) <= limited.max_turn_rate + 1.0);
+    CHECK(fastest(hb, rate_box) > turn / limited.transition_window * 0.8); // the box alone pops
+    // The turn starts earlier (on the spot) and ends where the window's does: from the window's end on
+    // the two agree, and before the turn they agree too.
+    const std::size_t end = std::size_t(std::lround((boundary + 0.2) * rate)), before = std::size_t(std::lround((boundary - 1.2) * rate));
+    REQUIRE(hl.size() == hb.size());
+    for (std::size_t f = end; f < std::min(hl.size(), end + 30); ++f)
+        CHECK(hl[f] == Approx(hb[f]).margin(1e-6));
+    CHECK(hl[before] == Approx(hb[before]).margin(1e-6));
+    CHECK(std::abs(hl[end] - hl[before]) == Approx(turn).margin(0.35)); // the hips turned the walk's way
+}
+
 TEST_CASE("the sequence plan covers the take with pieces, cycles and transitions before any frame is rendered",
           "[transfer]") {
     const ActionClipSet& set = mannequin_clips();

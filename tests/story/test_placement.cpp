@@ -6,7 +6,7 @@
 //    parts δt later, and nothing before moves;
 //  - the implicit walks are read back as the walk they play by recognition (§6.4);
 //  - no pops: the transfer's joint-speed bound across every transition of the placed scene (walks,
-//    waits, interactions and contact-deformed clips) is run and reported, not yet required (below);
+//    waits, interactions and contact-deformed clips);
 //  - with PlacementTime::shorten nothing moves in time and the parts are 2δt shorter.
 #include <smd/animation/pose.hpp>
 #include <smd/animation/scene_transfer.hpp>
@@ -219,11 +219,10 @@ TEST_CASE("placement (method 1): movers stand where the interaction wants them, 
     CHECK(walked >= 4); // most scenes need the mover to walk
 }
 
-// Known open part (issue 19): a mover that turns into its walk (the round path) turns its root within
-// the transition window faster than the bound allows at 3 of the ~60 boundaries of these scenes (by
-// 3–50 %). The property is run and reported, not yet required.
+// The movers stand one way and walk off another (a straight leg towards their place, or the scripted
+// walk after a return): the sequence turns them on the spot over as long as max_turn_rate needs.
 TEST_CASE("placement (method 1): the transfer's joint-speed bound across walks, waits and interactions",
-          "[story][placement][!mayfail]") {
+          "[story][placement]") {
     const smd::Library library = smd::read_library(smd::test::default_library_path());
     const an::ActionClipSet& set = smd::test::mannequin_clips();
     std::mt19937_64 rng(61);

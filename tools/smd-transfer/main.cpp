@@ -48,6 +48,11 @@ int main(int argc, char** argv) {
     app.add_option("--transition", params.transition_window, "blend window at each action boundary, s")
         ->capture_default_str()
         ->check(CLI::Range(0.0, 2.0));
+    app.add_option("--max-turn-rate", params.max_turn_rate,
+                   "fastest a character turns on the spot where its facing steps at a boundary, rad/s (0: the "
+                   "blend window's pace, however fast)")
+        ->capture_default_str()
+        ->check(CLI::Range(0.0, 100.0));
     app.add_flag("--enforce-positioning", params.enforce_positioning,
                  "in-place actions end with a walk to where the doodle went (5.2), instead of shifting the rest back");
     app.add_option("--interactions", interactions,

@@ -400,6 +400,46 @@ std::vector<double> facing(const SequencePlan& plan, const Track& track, const s
         }
         smooth[f] = sum / double(count);
     }
+    // Steps (frame-to-frame changes over twice max_turn_rate, a run of them taken as one, as where a
+    // take sample's step falls between frames) that the box filter above turns faster than
+    // max_turn_rate are turned over a longer ramp ending where the box's ends: the box's ramp (width
+    // 2·half+1 frames) is swapped for the longer one, the rest of the facing unchanged (the filter
+    // is linear). The ramp starts earlier: the character turns on the spot, then goes.
+    if (params.max_turn_rate > 0.0 && frames > 1) {
+        const double box = double(2 * half + 1);
+        const double fast = 2.0 * params.max_turn_rate / rate_hz;
+        const auto frame_count = static_cast<std::ptrdiff_t>(frames);
+        for (std::size_t f = 1; f < frames;) {
+            std::size_t g = f;
+            double step = 0.0;
+            while (g < frames && std::abs(yaw[g] - yaw[g - 1]) > fast &&
+                   (step == 0.0 || (yaw[g] - yaw[g - 1] > 0.0) == (step > 0.0))) {
+                step += yaw[g] - yaw[g - 1];
+                ++g;
+            }
+            if (g == f) {
+                ++f;
+                continue;
+            }
+            const std::size_t run0 = f, run1 = g; // the deltas yaw[j] − yaw[j−1], j in [run0, run1)
+            f = g;
+            const double wide = std::ceil(std::abs(step) / params.max_turn_rate * rate_hz);
+            if (wide <= box) continue;
+            // The box's ramp of the delta at frame j reaches it at j + half; the wide ramp of the whole
+            // step ends with the last one's.
+            const double end = double(run1 - 1) + double(half);
+            const auto first = static_cast<std::ptrdiff_t>(std::floor(end - wide)) - 1;
+            const auto last = static_cast<std::ptrdiff_t>(std::ceil(end)) + 1;
+            for (std::ptrdiff_t k = std::max<std::ptrdiff_t>(first, 0); k <= std::min(last, frame_count - 1); ++k) {
+                double boxed = 0.0;
+                for (std::size_t j = run0; j < run1; ++j)
+                    boxed += (yaw[j] - yaw[j - 1]) *
+                             std::clamp((double(k) - double(j) + double(half) + 1.0) / box, 0.0, 1.0);
+                smooth[static_cast<std::size_t>(k)] +=
+                    step * std::clamp((double(k) - (end - wide)) / wide, 0.0, 1.0) - boxed;
+            }
+        }
+    }
     return smooth;
 }
 

@@ -60,6 +60,10 @@ struct SequenceParams {
     double fps = 30.0; // the output rate: the sequence's, and the stylized clips' (stylize_params.rate_hz is not read)
     TrajectoryParams trajectory;
     double transition_window = 0.3; // s, the blend's full width at a boundary
+    // A facing that steps at a boundary (a character standing one way that walks off another) turns
+    // over the transition window, or longer where that would turn it faster than this (rad/s): the
+    // turn then starts earlier, on the spot, and ends where the window's would. 0: no limit.
+    double max_turn_rate = 3.14159265358979;
     TransitionParams transitions;
     bool stylize = true; // apply the segments' efforts
     StylizeParams stylize_params;
