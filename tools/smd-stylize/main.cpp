@@ -2,6 +2,7 @@
 // .glb with the character's body (carried from glTF, or bone capsules for BVH).
 #include "tool_support.hpp"
 
+#include <smd/animation/attachments.hpp>
 #include <smd/animation/character_file.hpp>
 #include <smd/animation/laban_modifiers.hpp>
 #include <smd/animation/partition.hpp>
@@ -56,10 +57,11 @@ int main(int argc, char** argv) {
         }
         const a::Stages stages =
             smd::tools::within_file(file.file, [&] { return a::resolve_stages(neutral, file.skeleton, manual); });
-        const a::SkeletonPartition partition =
+        a::SkeletonPartition partition =
             partition_path.empty()
                 ? smd::tools::within_file(file.file, [&] { return a::partition_skeleton(file.skeleton); })
                 : a::partition_skeleton(file.skeleton, a::read_partition_override(partition_path));
+        partition.attachments = a::find_attachments(file, partition); // helpers follow the reshaped body
         params.weight_scale = full ? a::ScaleMode::full : a::ScaleMode::partial;
         const a::StylizedClip out = smd::tools::within_file(file.file, [&] {
             return a::stylize(neutral, file.skeleton, partition, stages, time, weight, params);

@@ -1,5 +1,6 @@
 #include <smd/animation/action_clips.hpp>
 
+#include <smd/animation/attachments.hpp>
 #include <smd/animation/stages.hpp>
 #include <smd/error.hpp>
 #include <smd/io.hpp>
@@ -110,6 +111,7 @@ ActionClipSet load_action_clips(const Library& library, const std::string& libra
                             ? partition_skeleton(file.skeleton)
                             : partition_skeleton(file.skeleton, read_partition_override(options.partition_file));
     set.rig.placement = file.placement;
+    set.rig.partition.attachments = find_attachments(file, set.rig.partition);
     const std::string character_id = canonical_or_same(character_path);
 
     std::optional<StageFile> beside;

@@ -20,6 +20,7 @@
 // keeps from one call to the next (with the frames of a recycled output).
 
 #include <smd/animation/laban_modifiers.hpp>
+#include <smd/animation/attachments.hpp>
 
 #include "operators_internal.hpp"
 
@@ -303,7 +304,7 @@ StylizedClip weight_modifier(Clip&& clip, const Skeleton& skeleton, const Skelet
             preserve_contacts(clip, before, skeleton, b.legs, detect_contacts(before, skeleton, b.legs, params.contacts));
     }
     // 2. Arc-length retiming with speeds raised to α L_w (eq. 5.4–5.5), duration kept.
-    detail::mean_joint_speeds(clip, skeleton, b.speed, b.speeds);
+    detail::mean_joint_speeds(clip, skeleton, b.speed, b.speeds, partition.pelvis);
     const std::vector<double>& speed = b.speed;
     const double top = speed.empty() ? 0.0 : *std::max_element(speed.begin(), speed.end());
     std::vector<double>& gamma = b.gamma;
@@ -359,7 +360,9 @@ StylizedClip apply_weight_with(Clip clip, const Skeleton& skeleton, const Skelet
     check_effort(weight, "Weight", clip);
     check_stages(stages, clip);
     if (weight == 0.0) return {std::move(clip), stages};
-    return weight_modifier(std::move(clip), skeleton, partition, stages, weight, params, b);
+    StylizedClip out = weight_modifier(std::move(clip), skeleton, partition, stages, weight, params, b);
+    keep_attached(skeleton, partition.attachments, out.clip); // the helpers follow the reshaped body
+    return out;
 }
 
 StylizedClip stylize_with(const Clip& clip, const Skeleton& skeleton, const SkeletonPartition& partition,
@@ -377,7 +380,10 @@ StylizedClip stylize_with(const Clip& clip, const Skeleton& skeleton, const Skel
     check_effort(*time, "Time", clip);
     check_stages(stages, clip);
     StylizedClip out = time_modifier(clip, nullptr, partition, stages, *time, params, b);
-    if (weighted) out = apply_weight_with(std::move(out.clip), skeleton, partition, out.stages, *weight, params, b);
+    if (weighted)
+        out = apply_weight_with(std::move(out.clip), skeleton, partition, out.stages, *weight, params, b);
+    else
+        keep_attached(skeleton, partition.attachments, out.clip);
     return out;
 }
 
@@ -385,16 +391,18 @@ StylizedClip stylize_with(const Clip& clip, const Skeleton& skeleton, const Skel
 
 StylizedClip apply_time(Clip clip, const Skeleton& skeleton, const SkeletonPartition& partition,
                         const Stages& stages, double time, const StylizeParams& params) {
-    (void)skeleton;
     Buffers b;
-    return apply_time_with(std::move(clip), partition, stages, time, params, b);
+    StylizedClip out = apply_time_with(std::move(clip), partition, stages, time, params, b);
+    keep_attached(skeleton, partition.attachments, out.clip);
+    return out;
 }
 
 StylizedClip apply_time(Clip clip, const Skeleton& skeleton, const SkeletonPartition& partition,
                         const Stages& stages, double time, const StylizeParams& params,
                         StylizeWorkspace& workspace) {
-    (void)skeleton;
-    return apply_time_with(std::move(clip), partition, stages, time, params, workspace.buffers());
+    StylizedClip out = apply_time_with(std::move(clip), partition, stages, time, params, workspace.buffers());
+    keep_attached(skeleton, partition.attachments, out.clip);
+    return out;
 }
 
 StylizedClip apply_weight(Clip clip, const Skeleton& skeleton, const SkeletonPartition& partition,

@@ -369,9 +369,21 @@ void world_positions(const Skeleton& skeleton, std::span<const Transform> local,
 } // namespace
 
 void detail::mean_joint_speeds(const Clip& clip, const Skeleton& skeleton, std::vector<double>& out,
-                               SpeedScratch& scratch) {
+                               SpeedScratch& scratch, std::optional<std::size_t> body) {
     out.assign(clip.frame_count(), 0.0);
     if (clip.frame_count() < 2 || skeleton.size() == 0) return;
+    // The joints averaged: all, or the body's (the pelvis and its descendants, parents first).
+    std::vector<bool>& counted = scratch.counted;
+    counted.assign(skeleton.size(), !body);
+    std::size_t count = skeleton.size();
+    if (body && *body < skeleton.size()) {
+        counted[*body] = true;
+        for (std::size_t j = *body + 1; j < skeleton.size(); ++j) {
+            const int parent = skeleton.joints[j].parent;
+            counted[j] = parent >= 0 && counted[static_cast<std::size_t>(parent)];
+        }
+        count = std::size_t(std::count(counted.begin(), counted.end(), true));
+    }
     scratch.world.resize(skeleton.size());
     scratch.before.resize(skeleton.size());
     scratch.now.resize(skeleton.size());
@@ -380,8 +392,8 @@ void detail::mean_joint_speeds(const Clip& clip, const Skeleton& skeleton, std::
         world_positions(skeleton, clip.frame(f + 1), scratch.world, scratch.now);
         double sum = 0.0;
         for (std::size_t j = 0; j < skeleton.size(); ++j)
-            sum += glm::length(scratch.now[j] - scratch.before[j]);
-        out[f] = sum / double(skeleton.size()) * clip.rate_hz;
+            if (counted[j]) sum += glm::length(scratch.now[j] - scratch.before[j]);
+        out[f] = sum / double(count) * clip.rate_hz;
         std::swap(scratch.before, scratch.now);
     }
     out.back() = out[clip.frame_count() - 2];

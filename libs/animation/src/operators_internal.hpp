@@ -16,6 +16,7 @@
 #include <cmath>
 #include <cstddef>
 #include <span>
+#include <optional>
 #include <vector>
 
 namespace smd::animation::detail {
@@ -90,11 +91,15 @@ struct Affine {
 struct SpeedScratch {
     std::vector<Affine> world;
     std::vector<glm::dvec3> before, now;
+    std::vector<bool> counted;
 };
 // mean_joint_speeds into `out` (resized). Forward kinematics drops the matrices' last row: every
 // product it leaves out is a zero added to a sum (or a one times the translation), so positions,
 // and with them the speeds, are those of forward_kinematics bit for bit.
-void mean_joint_speeds(const Clip& clip, const Skeleton& skeleton, std::vector<double>& out, SpeedScratch& scratch);
+// With `body` (the partition's pelvis), the mean is over the pelvis and what hangs from it: joints
+// above it and helpers beside it (attachments.hpp) are left out.
+void mean_joint_speeds(const Clip& clip, const Skeleton& skeleton, std::vector<double>& out, SpeedScratch& scratch,
+                       std::optional<std::size_t> body = std::nullopt);
 
 // Eq. 5.1 without cohesion scratch: motion_scale with its two saved frames in caller buffers.
 void motion_scale(Clip& clip, const SkeletonPartition& partition, std::size_t first, std::size_t last, double c,

@@ -3,6 +3,7 @@
 
 #include "unique_name.hpp"
 
+#include <smd/animation/attachments.hpp>
 #include <smd/animation/pose.hpp>
 #include <smd/io.hpp>
 #include <smd/validate.hpp>
@@ -75,6 +76,7 @@ struct PieceTiming {
 
 struct PlayedTrack {
     std::size_t character = 0; // index into the scene's characters
+    const std::vector<Attachment>* attachments = nullptr; // its rig's helpers
     std::vector<ActionSegment> actions;
     std::vector<PieceTiming> pieces;
 };
@@ -328,6 +330,7 @@ Scene transfer_scene(const Take& take, const ActionList& actions, const SceneCas
                 scene.warnings.push_back(it->second);
         PlayedTrack timing;
         timing.character = gltf.characters.size();
+        timing.attachments = &clips.rig.partition.attachments;
         Sequence sequence = within_file(params.take_name, [&] {
             SequencePlan plan = plan_sequence(track, segments, clips.clips, clips.rig, ground, sequence_params);
             timing.actions = plan.actions;
@@ -386,6 +389,11 @@ Scene transfer_scene(const Take& take, const ActionList& actions, const SceneCas
             scene.warnings.push_back(params.actions_source + ": interaction '" + o.interaction +
                                      "' names a track that is not animated; it is not recorded");
     }
+    // The contacts' IK bent the characters' chains: their helpers follow (attachments.hpp).
+    for (const auto& [id, t] : played_tracks)
+        if (t.attachments && !t.attachments->empty())
+            keep_attached(gltf.characters[t.character].skeleton, *t.attachments,
+                          gltf.characters[t.character].animations.front().clip);
     gltf.scene_extras_json = segments_extras_json(scene_segments, params.take_name, played);
     return scene;
 }

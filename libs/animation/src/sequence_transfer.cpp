@@ -1,5 +1,6 @@
 #include <smd/animation/sequence_transfer.hpp>
 
+#include <smd/animation/attachments.hpp>
 #include <smd/animation/pose.hpp>
 #include <smd/error.hpp>
 #include <smd/validate.hpp>
@@ -593,13 +594,24 @@ Sequence render_sequence(SequencePlan plan, const Track& track, const SequenceCh
             glm::translate(glm::dmat4(1.0), glm::dvec3(ground_point.x + horizontal.x, ground_point.y + offset.y,
                                                        ground_point.z + horizontal.z)) *
             glm::mat4_cast(facing_rotation * glm::normalize(clip_rotation));
-        // Back to the root's local transform: undo the placement and the root's ancestors.
-        glm::dmat4 parent = root.placement();
-        for (std::size_t i = 0; i + 1 < root_chain.size(); ++i)
-            parent = parent * to_matrix(pose[root_chain[i]]);
-        Transform local = from_matrix(glm::inverse(parent) * desired);
-        local.scale = pose[root_joint].scale;
-        pose[root_joint] = local;
+        // The whole skeleton moves rigidly so that the pelvis lands there: the move (a turn about +Y
+        // and a translation) goes on the topmost joint above the pelvis, so that helpers hanging
+        // from it beside the body (root-level IK feet, pole targets) move with the body. For a
+        // skeleton whose root is the pelvis that is the pelvis's own local transform.
+        const double clip_scale = glm::length(glm::dvec3(clip_root[0])); // the placement's, and the chain's
+        const glm::dmat4 move = desired * glm::scale(glm::dmat4(1.0), glm::dvec3(clip_scale)) * glm::inverse(clip_root);
+        const std::size_t top = root_chain.front();
+        if (top == root_joint) {
+            Transform local = from_matrix(glm::inverse(root.placement()) * desired);
+            local.scale = pose[root_joint].scale;
+            pose[root_joint] = local;
+        } else {
+            Transform local =
+                from_matrix(glm::inverse(root.placement()) * move * root.placement() * to_matrix(pose[top]));
+            local.scale = pose[top].scale;
+            pose[top] = local;
+        }
+        keep_attached(character.skeleton, character.partition.attachments, pose);
         std::span<Transform> frame = result.frame(f);
         std::copy(pose.begin(), pose.end(), frame.begin());
     }

@@ -40,10 +40,19 @@ FrameFeatures frame_features(const Clip& clip, const Skeleton& skeleton, std::si
     const std::vector<glm::dvec3> a = derivative(v);
     const std::vector<glm::dvec3> jerk = derivative(a);
 
+    // The body is compared: the motion root and what hangs from it. Joints above it and helpers
+    // beside it (root-level IK targets, attachments.hpp) add zeros: they repeat the body or carry
+    // the clip's travel.
+    std::vector<bool> body(joints, false);
+    body[motion_root] = true;
+    for (std::size_t j = motion_root + 1; j < joints; ++j) {
+        const int parent = skeleton.joints[j].parent;
+        body[j] = parent >= 0 && body[static_cast<std::size_t>(parent)];
+    }
     FrameFeatures features;
     features.frame_count = n;
     features.dimension = 12 * joints;
-    features.values.resize(n * features.dimension);
+    features.values.assign(n * features.dimension, 0.0);
     const std::vector<glm::dvec3>* parts[4] = {&p, &v, &a, &jerk};
     for (std::size_t f = 0; f < n; ++f) {
         double* out = features.values.data() + f * features.dimension;
@@ -51,7 +60,7 @@ FrameFeatures frame_features(const Clip& clip, const Skeleton& skeleton, std::si
             for (std::size_t k = 0; k < 4; ++k) {
                 const glm::dvec3& x = (*parts[k])[f * joints + j];
                 for (int c = 0; c < 3; ++c)
-                    *out++ = weights[k] * x[c];
+                    *out++ = body[j] ? weights[k] * x[c] : 0.0;
             }
     }
     return features;

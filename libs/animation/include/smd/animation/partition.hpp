@@ -21,11 +21,24 @@ enum class BoneClass : std::uint8_t { spine, primary, secondary };
 
 const char* to_string(BoneClass bone_class) noexcept;
 
+// A helper joint outside the body (not the pelvis, one of its ancestors or one of its descendants:
+// a root-level IK foot target, say) that stays with a body joint in the character's own clips, found
+// by find_attachments (attachments.hpp). Every pose the transfer writes puts it back there.
+struct Attachment {
+    std::size_t joint = 0;  // the helper
+    std::size_t anchor = 0; // the body joint it stays with
+    glm::dvec3 offset{0.0}; // its place in the anchor's frame (median over the clips, anchor's units)
+    double spread = 0.0;    // its median distance from there over the clips, in the character's units
+};
+
 struct SkeletonPartition {
     std::size_t pelvis = 0;
     std::size_t chest = 0;
     std::size_t head = 0;
     std::vector<BoneClass> classes; // one per skeleton joint
+    // Helpers held by body joints (parents first). Empty unless find_attachments filled it: the
+    // character loaders do, from its clips.
+    std::vector<Attachment> attachments;
 
     bool is(std::size_t joint, BoneClass bone_class) const { return classes[joint] == bone_class; }
 };
