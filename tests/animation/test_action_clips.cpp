@@ -4,12 +4,16 @@
 // mannequin.glb — with its own clip and no fallback; only an animation the character lacks falls back.
 
 #include "transfer_fixture.hpp"
+#include "test_support.hpp"
 
 #include <smd/animation/action_clips.hpp>
+#include <smd/animation/attachments.hpp>
+#include <smd/animation/gltf.hpp>
 #include <smd/io.hpp>
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <map>
 #include <set>
 
@@ -125,4 +129,52 @@ TEST_CASE("a library entry naming another file plays the animation of that name 
     const ActionClipSet set = load_action_clips(library, smd::test::default_library_path());
     CHECK(other_fallbacks(set).empty());
     CHECK(set.clips.at("Punch").clip_name == "Punch");
+}
+
+TEST_CASE("the scale rule: a person-sized character keeps its units, an implausible one is sized to a person",
+          "[action-clips][scale]") {
+    const smd::Library library = smd::read_library(smd::test::default_library_path());
+    const std::string mannequin = project_data("characters/mannequin.glb");
+    // The mannequin (its joints span 1.72 m): automatic keeps it, with no warning about its size.
+    ActionClipOptions automatic = on_character(mannequin);
+    automatic.scale = 0.0;
+    const ActionClipSet kept = load_action_clips(library, smd::test::default_library_path(), automatic);
+    CHECK(kept.scale == 1.0);
+    for (const std::string& w : kept.warnings)
+        CHECK(w.find("tall") == std::string::npos);
+    // The mannequin written at twice its size (a file in other units): 3.44 m of joints.
+    const CharacterFile file = read_character_file(mannequin);
+    GltfOutput out;
+    out.characters.push_back(output_character(file));
+    out.characters.back().placement.scale *= 2.0;
+    for (const RawClip& raw : file.clips)
+        if (raw.name == "Idle" || raw.name == "Walk") out.characters.back().animations.push_back({build_clip(raw, file.skeleton, 30.0), ""});
+    const std::string big = (std::filesystem::path(smd::test::scratch_dir("scale_rule")) / "giant.glb").string();
+    write_glb(out, big);
+    ActionClipOptions on_big = on_character(big);
+    on_big.scale = 0.0;
+    const ActionClipSet sized = load_action_clips(library, smd::test::default_library_path(), on_big);
+    const double height = rest_height(sized.character.skeleton, to_matrix(sized.character.placement));
+    CHECK(height == Approx(2.0 * 1.72).margin(0.01));
+    CHECK(sized.scale == Approx(1.7 / height));
+    CHECK(rest_height(sized.rig.skeleton, to_matrix(sized.rig.placement)) == Approx(1.7));
+    const auto said = [](const ActionClipSet& s, const std::string& what) {
+        return std::count_if(s.warnings.begin(), s.warnings.end(), [&](const std::string& w) { return w == what; });
+    };
+    CHECK(said(sized, big + ": its skeleton is 3.44 m tall in its file's units (a person's, about 1.70 m): "
+                      "scaled by 0.494 (--scale 1 keeps its units, --scale S sets its size)") == 1);
+    // A given scale is applied as is, and warned about when the result is implausible.
+    ActionClipOptions given = on_character(big);
+    given.scale = 1.0;
+    const ActionClipSet as_is = load_action_clips(library, smd::test::default_library_path(), given);
+    CHECK(as_is.scale == 1.0);
+    CHECK(said(as_is, big + ": its skeleton is 3.44 m tall at --scale 1, beside a person-sized doodle "
+                      "(--scale auto sizes it to a person's 1.70 m)") == 1);
+    given.scale = 0.5;
+    const ActionClipSet halved = load_action_clips(library, smd::test::default_library_path(), given);
+    for (const std::string& w : halved.warnings)
+        CHECK(w.find("tall") == std::string::npos);
+    given.scale = -1.0;
+    CHECK_THROWS_WITH(load_action_clips(library, smd::test::default_library_path(), given),
+                      Catch::Contains("scale must be positive (or 0: automatic)"));
 }

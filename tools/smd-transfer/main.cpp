@@ -11,6 +11,7 @@
 #include <smd/recognition/recognize.hpp>
 #include <smd/story/placement.hpp>
 
+#include <cmath>
 #include <iostream>
 
 namespace a = smd::animation;
@@ -80,16 +81,31 @@ int main(int argc, char** argv) {
     app.add_option("--character-name", clip_options.character_name,
                    "glTF character within each character file (default: the first)");
     app.add_option("--partition", clip_options.partition_file, "spine override (smd-partition/1), every character");
-    app.add_option("--scale", clip_options.scale, "the characters' size in the scene (their files' units times this)")
+    std::string scale = "auto";
+    app.add_option("--scale", scale,
+                   "the characters' size in the scene: their files' units times S, or auto (kept when "
+                   "its joints span 0.3-2.2 m, else sized to 1.7 m, with a warning)")
         ->capture_default_str()
-        ->check(CLI::PositiveNumber);
+        ->check([](const std::string& v) -> std::string {
+            if (v == "auto") return "";
+            try {
+                std::size_t used = 0;
+                const double x = std::stod(v, &used);
+                if (used == v.size() && x > 0.0 && std::isfinite(x)) return "";
+            } catch (const std::exception&) {
+            }
+            return "'" + v + "' is neither auto nor a positive number";
+        });
     app.add_flag("--debug-curves", scene.debug_curves, "also write the doodle and the transferred path as line strips");
     app.add_flag("-q,--quiet", quiet, "no progress or timing on stderr");
     app.add_option("-o,--output", output, ".glb to write")->required();
 
     smd::tools::CharacterChoices choices;
     // At the end of parsing, so that a malformed --character is a usage error (exit 2).
-    app.callback([&] { choices = smd::tools::parse_character_choices(character_values); });
+    app.callback([&] {
+        choices = smd::tools::parse_character_choices(character_values);
+        clip_options.scale = scale == "auto" ? 0.0 : std::stod(scale);
+    });
 
     return smd::tools::run(app, argc, argv, [&] {
         const smd::tools::Stopwatch watch("smd-transfer", smd::tools::progress_wanted(quiet));

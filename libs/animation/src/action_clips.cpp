@@ -9,6 +9,7 @@
 #include <cmath>
 #include <filesystem>
 #include <optional>
+#include <sstream>
 
 namespace smd::animation {
 
@@ -120,10 +121,43 @@ ActionClipSet load_action_clips(const Library& library, const std::string& libra
         if (fs::exists(stages_path)) beside = read_stages(stages_path.string());
     }
 
-    if (!(options.scale > 0.0) || !std::isfinite(options.scale))
-        throw Error("character scale must be positive, not " + std::to_string(options.scale));
-    set.rig.placement.scale *= options.scale;
-    set.rig.placement.translation *= options.scale;
+    if (!(options.scale >= 0.0) || !std::isfinite(options.scale))
+        throw Error("character scale must be positive (or 0: automatic), not " + std::to_string(options.scale));
+    {
+        // The scale rule (ActionClipOptions::scale).
+        const double height = rest_height(file.skeleton, to_matrix(file.placement));
+        const auto metres = [](double m) {
+            std::ostringstream out;
+            out.setf(std::ios::fixed);
+            out.precision(2);
+            out << m << " m";
+            return out.str();
+        };
+        const auto factor = [](double x) {
+            std::ostringstream out;
+            out.precision(3);
+            out << x;
+            return out.str();
+        };
+        const bool plausible = height >= options.min_height && height <= options.max_height;
+        set.scale = options.scale;
+        if (options.scale == 0.0) {
+            set.scale = plausible ? 1.0 : options.human_height / height;
+            if (!plausible)
+                set.warnings.push_back(display_name(file.file) + ": its skeleton is " + metres(height) +
+                                       " tall in its file's units (a person's, about " +
+                                       metres(options.human_height) + "): scaled by " + factor(set.scale) +
+                                       " (--scale 1 keeps its units, --scale S sets its size)");
+        } else if (const double scaled = height * options.scale;
+                   scaled < options.min_height || scaled > options.max_height) {
+            set.warnings.push_back(display_name(file.file) + ": its skeleton is " + metres(scaled) +
+                                   " tall at --scale " + factor(options.scale) +
+                                   ", beside a person-sized doodle (--scale auto sizes it to a person's " +
+                                   metres(options.human_height) + ")");
+        }
+    }
+    set.rig.placement.scale *= set.scale;
+    set.rig.placement.translation *= set.scale;
     std::vector<const ActionSpec*> missing;
     std::map<std::string, std::string> why_missing;
     // The actions the interactions' roles perform (Kiss, Slap, Slapped, §6.5) are played like in-place

@@ -33,6 +33,7 @@ struct ActionClipSet {
     std::map<std::string, std::string> fallbacks;
     std::vector<std::string> warnings; // about clips that are used as they are (e.g. a guessed stride)
     double fps = 30.0; // the output rate the clips were sampled at (ActionClipOptions::fps)
+    double scale = 1.0; // the scale applied (ActionClipOptions::scale, or the automatic one)
 };
 
 struct ActionClipOptions {
@@ -41,7 +42,13 @@ struct ActionClipOptions {
     std::string character_file;
     std::string character_name; // glTF character within it ("" = the first)
     std::string partition_file; // smd-partition/1 override ("" = found by name)
-    double scale = 1.0;         // the character's size in the scene (multiplies its placement)
+    // The character's size in the scene (multiplies its placement); 0: automatic. Automatic keeps a
+    // character whose rest height (its joints' vertical extent in its file's units, taken as metres)
+    // is within [min_height, max_height] m and sizes any other to human_height, with a warning (the
+    // mannequin's joints span 1.72 m; RobotExpressive's 2.98 units, its mesh 4.5). A given scale is applied as is, with a warning when it
+    // makes the character implausibly small or large.
+    double scale = 1.0;
+    double min_height = 0.3, max_height = 2.2, human_height = 1.7;
 };
 
 // Throws smd::Error naming the library (and action) when no action has a clip to fall back on, or
