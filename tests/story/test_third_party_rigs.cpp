@@ -2,11 +2,15 @@
 // (../shared/data/gltf, CC0; skipped with a message when absent) keep their feet as IK bones under
 // the root, beside the legs. The bundled doodle (data/examples/main.smd.json), recognized with the
 // default library and played through a hand-written mapping of its actions to each character's own
-// clips, must keep every attachment (a helper that stays with a body joint in the character's own
-// clips) within 3 % of the character's height of what its own clips show.
+// clips, and by the default library alone (the character's own clips matched by name, the others
+// retargeted from the mannequin's), must keep every attachment (a helper that stays with a body
+// joint in the character's own clips) within 3 % of the character's height of what its own clips
+// show, and move a limb in every action segment.
 #include <smd/animation/action_clips.hpp>
 #include <smd/animation/attachments.hpp>
+#include <smd/animation/retarget.hpp>
 #include <smd/animation/scene_transfer.hpp>
+#include <smd/animation/segment_extras.hpp>
 #include <smd/io.hpp>
 #include <smd/recognition/recognize.hpp>
 
@@ -38,6 +42,68 @@ std::optional<std::string> own_clip(const an::CharacterFile& file, const std::st
     return std::nullopt;
 }
 
+
+// The scene of the doodle played by `set`: each attachment within 3 % of the height of what the
+// character's own clips show, and every action segment moving a limb.
+void check_scene(const an::ActionClipSet& set, const an::CharacterFile& file, const smd::Take& take,
+                 const smd::ActionList& actions, double min_turn_degrees) {
+    const std::vector<an::Attachment>& attached = set.rig.partition.attachments;
+    const glm::dmat4 placement = an::to_matrix(set.rig.placement);
+    const double height = an::rest_height(set.rig.skeleton, placement);
+    std::string which;
+    for (const an::Attachment& a : attached)
+        which += set.rig.skeleton.joints[a.joint].name + " on " + set.rig.skeleton.joints[a.anchor].name + ", ";
+    INFO("attachments: " << which << "height " << height);
+    // Both feet, on their shins; the pole targets swing free (1.5–12 % of the height from any joint).
+    REQUIRE(attached.size() == 2);
+    for (const an::Attachment& a : attached) {
+        const std::string helper = set.rig.skeleton.joints[a.joint].name;
+        const std::string anchor = set.rig.skeleton.joints[a.anchor].name;
+        CHECK(helper.starts_with("Foot."));
+        CHECK(anchor == "LowerLeg." + helper.substr(5));
+    }
+    // What the character's own clips show: each attachment's largest distance from its place.
+    std::vector<double> own_error(attached.size(), 0.0);
+    for (const an::RawClip& raw : file.clips) {
+        const std::vector<double> e =
+            an::attachment_errors(set.rig.skeleton, attached, an::build_clip(raw, file.skeleton, 30.0), placement);
+        for (std::size_t k = 0; k < e.size(); ++k)
+            own_error[k] = std::max(own_error[k], e[k]);
+    }
+    an::SceneParams params;
+    const an::Scene scene = an::transfer_scene(take, actions, set, an::Ground::plane(), params);
+    REQUIRE(scene.gltf.characters.size() == 1);
+    const an::GltfOutputCharacter& c = scene.gltf.characters[0];
+    const an::Clip& clip = c.animations.front().clip;
+    const std::vector<double> out = an::attachment_errors(c.skeleton, attached, clip, an::to_matrix(c.placement));
+    for (std::size_t k = 0; k < attached.size(); ++k) {
+        INFO(set.rig.skeleton.joints[attached[k].joint].name << ": " << out[k] / height * 100.0
+                                                             << " % of the height off, own clips "
+                                                             << own_error[k] / height * 100.0 << " %");
+        CHECK(out[k] <= own_error[k] + 0.03 * height);
+    }
+    // Every action segment moves a limb: some limb joint turns by min_turn_degrees or more within it
+    // (10° for the library played alone; 1° through the mapping, whose Stomp falls back to Idle).
+    const auto map = an::find_humanoid(c.skeleton, set.rig.partition);
+    REQUIRE(map);
+    std::vector<std::size_t> limbs;
+    for (const auto& side : map->limbs)
+        for (const auto& j : side)
+            if (j) limbs.push_back(*j);
+    for (const an::SegmentRecord& s : an::read_segments_extras(c.animations.front().extras_json, "", "")) {
+        const auto f0 = std::size_t(std::lround(s.t0 * clip.rate_hz));
+        const auto f1 = std::min(clip.frame_count() - 1, std::size_t(std::lround(s.t1 * clip.rate_hz)));
+        double most = 0.0;
+        for (const std::size_t j : limbs)
+            for (std::size_t f = f0; f <= f1; ++f) {
+                const double d = std::abs(glm::dot(clip.at(f0, j).rotation, clip.at(f, j).rotation));
+                most = std::max(most, 2.0 * std::acos(std::min(1.0, d)));
+            }
+        INFO(s.action << " at " << s.t0 << " s: limbs turn up to " << most * 180.0 / 3.14159265 << "°");
+        CHECK(most >= min_turn_degrees * 3.14159265 / 180.0);
+    }
+}
+
 } // namespace
 
 TEST_CASE("third-party rigs keep their IK feet on their legs through the transfer of the bundled doodle",
@@ -58,53 +124,31 @@ TEST_CASE("third-party rigs keep their IK feet on their legs through the transfe
         }
         INFO(name);
         const an::CharacterFile file = an::read_character_file(*path);
-        smd::Library mapped = library;
-        int own = 0;
-        for (smd::ActionSpec& a : mapped.actions) {
-            a.clip.reset();
-            if (const auto clip = own_clip(file, a.name)) {
-                a.clip = smd::ClipRef{*path, *clip};
-                ++own;
+        for (const bool alone : {false, true}) {
+            INFO((alone ? "the default library alone (its clips retargeted, the character's own matched by name)"
+                        : "a hand-written mapping to the character's own clips"));
+            smd::Library mapped = library;
+            if (!alone) {
+                int own = 0;
+                for (smd::ActionSpec& a : mapped.actions) {
+                    a.clip.reset();
+                    if (const auto clip = own_clip(file, a.name)) {
+                        a.clip = smd::ClipRef{*path, *clip};
+                        ++own;
+                    }
+                }
+                REQUIRE(own >= 4);
             }
-        }
-        REQUIRE(own >= 4);
-        an::ActionClipOptions options;
-        options.character_file = *path;
-        const an::ActionClipSet set = an::load_action_clips(mapped, library_path, options);
-        const std::vector<an::Attachment>& attached = set.rig.partition.attachments;
-        const glm::dmat4 placement = an::to_matrix(set.rig.placement);
-        const double height = an::rest_height(set.rig.skeleton, placement);
-        std::string which;
-        for (const an::Attachment& a : attached)
-            which += set.rig.skeleton.joints[a.joint].name + " on " + set.rig.skeleton.joints[a.anchor].name + ", ";
-        INFO("attachments: " << which << "height " << height);
-        // Both feet, on their shins; the pole targets swing free (1.5–12 % of the height from any joint).
-        REQUIRE(attached.size() == 2);
-        for (const an::Attachment& a : attached) {
-            const std::string helper = set.rig.skeleton.joints[a.joint].name;
-            const std::string anchor = set.rig.skeleton.joints[a.anchor].name;
-            CHECK(helper.starts_with("Foot."));
-            CHECK(anchor == "LowerLeg." + helper.substr(5));
-        }
-        // What the character's own clips show: each attachment's largest distance from its mean place.
-        std::vector<double> own_error(attached.size(), 0.0);
-        for (const an::RawClip& raw : file.clips) {
-            const std::vector<double> e =
-                an::attachment_errors(set.rig.skeleton, attached, an::build_clip(raw, file.skeleton, 30.0), placement);
-            for (std::size_t k = 0; k < e.size(); ++k)
-                own_error[k] = std::max(own_error[k], e[k]);
-        }
-        an::SceneParams params;
-        const an::Scene scene = an::transfer_scene(take, actions, set, an::Ground::plane(), params);
-        REQUIRE(scene.gltf.characters.size() == 1);
-        const an::GltfOutputCharacter& c = scene.gltf.characters[0];
-        const std::vector<double> out = an::attachment_errors(c.skeleton, attached, c.animations.front().clip,
-                                                              an::to_matrix(c.placement));
-        for (std::size_t k = 0; k < attached.size(); ++k) {
-            INFO(set.rig.skeleton.joints[attached[k].joint].name << ": " << out[k] / height * 100.0
-                                                                 << " % of the height off, own clips "
-                                                                 << own_error[k] / height * 100.0 << " %");
-            CHECK(out[k] <= own_error[k] + 0.03 * height);
+            an::ActionClipOptions options;
+            options.character_file = *path;
+            options.scale = 0.0;
+            const an::ActionClipSet set = an::load_action_clips(mapped, library_path, options);
+            if (alone) {
+                // Every action of the library has a clip: none falls back.
+                for (const auto& [action, why] : set.fallbacks)
+                    if (library.find_action(action)) FAIL_CHECK(action << " falls back: " << why);
+            }
+            check_scene(set, file, take, actions, alone ? 10.0 : 1.0);
         }
         ++checked;
     }

@@ -95,6 +95,7 @@ Cast::Cast(const CastRequest& request) {
         request.library_path, [&] { return a::load_action_clips(*request.library, request.library_path, options); });
     const std::string fallback_name = fallback.character.file;
     m_warnings = fallback.warnings;
+    m_notes = fallback.notes;
     m_cast.fallback = &m_sets.emplace(canonical_or_same(fallback_name), std::move(fallback)).first->second;
 
     const fs::path take_dir = request.take_path == "-" ? fs::path() : fs::path(request.take_path).parent_path();
@@ -145,6 +146,7 @@ const a::ActionClipSet& Cast::load(const std::string& file, const std::string& t
             return a::load_action_clips(*request.library, request.library_path, options);
         });
         m_warnings.insert(m_warnings.end(), set.warnings.begin(), set.warnings.end());
+        m_notes.insert(m_notes.end(), set.notes.begin(), set.notes.end());
         return m_sets.emplace(key, std::move(set)).first->second;
     } catch (const Error& e) {
         throw Error(e.location(),

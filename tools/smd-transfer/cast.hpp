@@ -50,6 +50,8 @@ public:
     // The clip warnings of every character loaded, and those about tracks' `character` members that
     // name nothing (they play the library's character).
     const std::vector<std::string>& warnings() const { return m_warnings; }
+    // What each character plays without a name for it (ActionClipSet::notes).
+    const std::vector<std::string>& notes() const { return m_notes; }
     std::size_t character_count() const { return m_sets.size(); }
     // Each track's character's bounding-sphere radius in the scene (rest_bounding_radius), by
     // track id: what the Contexter reads Hall's zones with.
@@ -62,6 +64,7 @@ private:
     std::map<std::string, animation::ActionClipSet> m_sets; // by canonical character file
     animation::SceneCast m_cast;
     std::vector<std::string> m_warnings;
+    std::vector<std::string> m_notes;
 };
 
 } // namespace smd::tools

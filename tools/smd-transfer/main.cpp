@@ -177,6 +177,9 @@ int main(int argc, char** argv) {
         warnings.insert(warnings.end(), out.warnings.begin(), out.warnings.end());
         for (const std::string& w : warnings)
             std::cerr << "smd-transfer: warning: " << w << "\n";
+        if (!quiet)
+            for (const std::string& n : cast.notes())
+                std::cerr << "smd-transfer: " << n << "\n";
         const a::WriteReport report = a::write_glb(out.gltf, output);
         watch.stamp("written");
         const std::size_t characters = out.gltf.characters.size();

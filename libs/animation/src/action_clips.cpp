@@ -1,13 +1,16 @@
 #include <smd/animation/action_clips.hpp>
 
 #include <smd/animation/attachments.hpp>
+#include <smd/animation/retarget.hpp>
 #include <smd/animation/stages.hpp>
 #include <smd/error.hpp>
 #include <smd/io.hpp>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <sstream>
 
@@ -21,6 +24,31 @@ std::string canonical_or_same(const fs::path& p) {
     std::error_code ec;
     const fs::path c = fs::weakly_canonical(p, ec);
     return ec ? p.lexically_normal().string() : c.string();
+}
+
+// A clip of the character whose name obviously is the action's: the action's own name, or a
+// usual name for it, compared without case, separators or a rig prefix ("CharacterArmature|Walk").
+const RawClip* obvious_clip(const CharacterFile& file, const std::string& action) {
+    const auto plain = [](std::string n) {
+        if (const auto cut = n.find_last_of(":|"); cut != std::string::npos) n = n.substr(cut + 1);
+        std::string out;
+        for (const char ch : n)
+            if (std::isalnum(static_cast<unsigned char>(ch))) out += char(std::tolower(static_cast<unsigned char>(ch)));
+        return out;
+    };
+    static const std::map<std::string, std::vector<std::string>> usual{
+        {"walk", {"walking", "walkforward"}}, {"idle", {"idleneutral", "idling", "breathingidle"}},
+        {"jump", {"jumping"}},                {"punch", {"punchright", "punching", "jab"}},
+        {"kick", {"kickright", "kicking"}},   {"greet", {"wave", "waving", "hello"}},
+        {"dance", {"dancing"}},               {"run", {"running"}},
+        {"walkback", {"walkbackward", "walkingbackward", "runback"}}};
+    std::vector<std::string> wanted{plain(action)};
+    if (const auto it = usual.find(wanted.front()); it != usual.end())
+        wanted.insert(wanted.end(), it->second.begin(), it->second.end());
+    for (const std::string& w : wanted)
+        for (const RawClip& c : file.clips)
+            if (plain(c.name) == w) return &c;
+    return nullptr;
 }
 
 } // namespace
@@ -174,22 +202,111 @@ ActionClipSet load_action_clips(const Library& library, const std::string& libra
                 a.clip = ClipRef{character_id, role.action};
                 actions.push_back(std::move(a));
             }
+    // Retargeting (retarget.hpp): the library's clips authored on another humanoid (the file an
+    // entry names) play on this one when it has no clip of its own for the action.
+    std::optional<HumanoidMap> target_map;
+    std::string target_why;
+    bool target_tried = false;
+    struct Source {
+        CharacterFile file;
+        std::optional<Retargeter> retargeter;
+        std::optional<StageFile> stages;
+        std::string why;
+    };
+    std::map<std::string, Source> sources; // by canonical path
+    const auto source_for = [&](const std::string& path) -> Source& {
+        auto it = sources.find(path);
+        if (it != sources.end()) return it->second;
+        Source& src = sources[path]; // filled in place: the retargeter points into its file
+        if (!target_tried) {
+            target_tried = true;
+            target_map = find_humanoid(file.skeleton, set.rig.partition, &target_why);
+        }
+        std::error_code ec;
+        if (!fs::exists(path, ec)) {
+            src.why = "its file " + display_name(path) + " does not exist";
+        } else if (!target_map) {
+            src.why = display_name(file.file) + " is not a humanoid to retarget onto: " + target_why;
+        } else {
+            src.file = read_character_file(path);
+            const SkeletonPartition partition = partition_skeleton(src.file.skeleton);
+            std::string why;
+            if (const auto map = find_humanoid(src.file.skeleton, partition, &why)) {
+                src.retargeter.emplace(RetargetCharacter{&src.file.skeleton, to_matrix(src.file.placement), *map},
+                                       RetargetCharacter{&file.skeleton, to_matrix(file.placement), *target_map});
+                const fs::path stages_path = fs::path(path).replace_extension(".stages.json");
+                if (fs::exists(stages_path, ec)) src.stages = read_stages(stages_path.string());
+            } else {
+                src.why = display_name(path) + " is not a humanoid: " + why;
+            }
+        }
+        return src;
+    };
+    // The library's character: where the interactions' roles are retargeted from.
+    std::string library_character;
+    for (const ActionSpec& a : library.actions)
+        if (a.clip) {
+            library_character = clip_path(*a.clip);
+            break;
+        }
+    std::vector<std::string> retargeted, matched;
+    std::string retargeted_from;
     for (const ActionSpec& action : actions) {
         // The entry's animation is looked up by name in the character being animated, whether or not
         // it is the file the entry names: a character carrying clips of the library's names plays them.
+        // Failing that, a clip of the character's whose name obviously is the action's (Walking for
+        // Walk, Wave for Greet); failing that, the entry's clip retargeted from the file it names.
         std::string why;
-        if (!action.clip)
-            why = "has no clip";
-        else if (std::none_of(file.clips.begin(), file.clips.end(),
-                              [&](const RawClip& c) { return c.name == action.clip->animation; }))
-            why = clip_path(*action.clip) == character_id
-                      ? "names animation '" + action.clip->animation + "', which " + display_name(file.file) +
-                            " does not have"
-                      : "names animation '" + action.clip->animation + "' of " + action.clip->file +
-                            ", which the character being animated (" + display_name(file.file) + ") does not have";
-        if (!why.empty() && role_of.count(action.name))
-            why = "(a role of interaction '" + role_of[action.name] + "') has no animation of its name in " +
-                  display_name(file.file);
+        const RawClip* raw = nullptr;
+        std::optional<Clip> prepared;
+        const StageFile* stage_file = beside ? &*beside : nullptr;
+        std::string clip_name;
+        if (action.clip) {
+            const auto it = std::find_if(file.clips.begin(), file.clips.end(),
+                                         [&](const RawClip& c) { return c.name == action.clip->animation; });
+            if (it != file.clips.end()) raw = &*it;
+        }
+        if (!raw)
+            if (const RawClip* own = obvious_clip(file, action.name)) {
+                raw = own;
+                matched.push_back(action.name + " '" + own->name + "'");
+            }
+        if (raw) {
+            clip_name = raw->name;
+        } else {
+            if (!action.clip)
+                why = "has no clip";
+            else
+                why = clip_path(*action.clip) == character_id
+                          ? "names animation '" + action.clip->animation + "', which " + display_name(file.file) +
+                                " does not have"
+                          : "names animation '" + action.clip->animation + "' of " + action.clip->file +
+                                ", which the character being animated (" + display_name(file.file) + ") does not have";
+            if (role_of.count(action.name))
+                why = "(a role of interaction '" + role_of[action.name] + "') has no animation of its name in " +
+                      display_name(file.file);
+            const std::string from = !action.clip ? std::string()
+                                     : role_of.count(action.name) ? library_character
+                                                                  : clip_path(*action.clip);
+            if (!from.empty() && from != character_id) {
+                Source& src = source_for(from);
+                const auto it = src.retargeter ? std::find_if(src.file.clips.begin(), src.file.clips.end(),
+                                                              [&](const RawClip& c) { return c.name == action.clip->animation; })
+                                               : src.file.clips.end();
+                if (src.retargeter && it != src.file.clips.end()) {
+                    Clip clip = src.retargeter->retarget(build_clip(*it, src.file.skeleton, options.fps));
+                    keep_attached(file.skeleton, set.rig.partition.attachments, clip);
+                    prepared = std::move(clip);
+                    clip_name = it->name;
+                    stage_file = src.stages ? &*src.stages : nullptr;
+                    retargeted.push_back(action.name);
+                    retargeted_from = display_name(src.file.file);
+                    why.clear();
+                } else if (!src.why.empty()) {
+                    why += " (no retarget: " + src.why + ")";
+                }
+            }
+        }
         if (!why.empty()) {
             why_missing[action.name] = why;
             missing.push_back(&action);
@@ -197,28 +314,41 @@ ActionClipSet load_action_clips(const Library& library, const std::string& libra
         }
         ActionClip c;
         c.action = action.name;
-        c.clip_name = action.clip->animation;
+        c.clip_name = clip_name;
         c.cyclic = action.cyclic;
         c.in_place = action.in_place;
         c.jumping = action.jumping;
-        c.clip = build_clip(find_clip(file, c.clip_name), file.skeleton, options.fps);
+        c.clip = prepared ? std::move(*prepared) : build_clip(*raw, file.skeleton, options.fps);
         std::optional<Stages> manual;
-        if (beside)
-            if (const Stages* s = beside->find(c.clip_name)) manual = *s;
+        if (stage_file)
+            if (const Stages* st = stage_file->find(c.clip_name)) manual = *st;
         StageExtractionParams extraction;
         extraction.travelling_cycle = c.cyclic && !c.in_place;
         c.stages = resolve_stages(c.clip, file.skeleton, manual, extraction);
         if (c.cyclic && !c.in_place) {
-            const StrideEstimate s = estimate_stride(c.clip, file.skeleton, set.rig.partition, set.rig.placement);
-            c.stride_m = s.stride_m;
-            c.travel = s.travel;
-            if (s.guessed)
+            const StrideEstimate st = estimate_stride(c.clip, file.skeleton, set.rig.partition, set.rig.placement);
+            c.stride_m = st.stride_m;
+            c.travel = st.travel;
+            if (st.guessed)
                 set.warnings.push_back(display_name(file.file) + ": clip '" + c.clip_name +
                                        "' shows no stride (no root travel, no planted foot): using 1.5 × hip height");
         } else {
             c.travel = glm::dvec3(0.0, 0.0, 1.0);
         }
         set.clips.emplace(action.name, std::move(c));
+    }
+    if (!matched.empty() || !retargeted.empty()) {
+        std::string note = display_name(file.file) + ":";
+        if (!matched.empty()) {
+            note += " plays its own clips for";
+            for (std::size_t k = 0; k < matched.size(); ++k)
+                note += (k ? ", " : " ") + matched[k];
+            note += ";";
+        }
+        if (!retargeted.empty())
+            note += " plays " + std::to_string(retargeted.size()) + " actions with " + retargeted_from +
+                    "'s clips retargeted onto it";
+        set.notes.push_back(note);
     }
     if (set.clips.empty())
         throw Error(Location{library_path, {}, {}, {}},

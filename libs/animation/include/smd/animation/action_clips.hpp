@@ -8,9 +8,12 @@
 // `.stages.json` beside the character's file when it has the clip, else are extracted (§5.3.2); its
 // stride and travel direction are measured from the clip.
 //
-// A missing clip (no clip in the entry, or no animation of that name in the character) falls back to
-// a default clip of the action's kind, with a warning; which one:
-// docs/decisions.md#53-animation-sequence-transfer
+// A character without an animation of the entry's name plays, in this order: its own clip whose
+// name obviously is the action's (Walking or Walk for Walk, Wave for Greet, "CharacterArmature|Idle"
+// for Idle); the entry's clip retargeted from the file the entry names (retarget.hpp) when both are
+// humanoids — so any humanoid plays the default library; else a default clip of the action's kind,
+// with a warning; which one: docs/decisions.md#53-animation-sequence-transfer. What was matched and
+// retargeted is listed in `notes`.
 
 #include <smd/animation/character_file.hpp>
 #include <smd/animation/sequence_transfer.hpp>
@@ -32,6 +35,9 @@ struct ActionClipSet {
     // 'Idle'"). Callers warn about the ones they use.
     std::map<std::string, std::string> fallbacks;
     std::vector<std::string> warnings; // about clips that are used as they are (e.g. a guessed stride)
+    // What was chosen without being named: the character's own clips matched to actions by name
+    // (Walking for Walk), the actions played by clips retargeted from the library's character.
+    std::vector<std::string> notes;
     double fps = 30.0; // the output rate the clips were sampled at (ActionClipOptions::fps)
     double scale = 1.0; // the scale applied (ActionClipOptions::scale, or the automatic one)
 };

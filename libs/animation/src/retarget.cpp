@@ -1,0 +1,280 @@
+// Humanoid retargeting (retarget.hpp): the map found by partition and names, and each frame played
+// by turning the target's joints in the world as the source's turn from their rests.
+
+#include <smd/animation/retarget.hpp>
+
+#include <smd/animation/pose.hpp>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <map>
+#include <numbers>
+
+namespace smd::animation {
+
+namespace {
+
+// A joint name's words, lower case: namespaces ("mixamorig:", "Armature|") dropped, split at
+// separators, at lower→upper case changes and before digits ("LeftForeArm" → left fore arm,
+// "upper_arm.L" → upper arm l, "Palm2.L" → palm 2 l).
+std::vector<std::string> words_of(const std::string& name) {
+    std::string s = name;
+    if (const auto cut = s.find_last_of(":|"); cut != std::string::npos) s = s.substr(cut + 1);
+    std::vector<std::string> out;
+    std::string word;
+    const auto flush = [&] {
+        if (!word.empty()) out.push_back(word);
+        word.clear();
+    };
+    for (std::size_t i = 0; i < s.size(); ++i) {
+        const auto c = static_cast<unsigned char>(s[i]);
+        if (!std::isalnum(c)) {
+            flush();
+            continue;
+        }
+        if (i > 0) {
+            const auto p = static_cast<unsigned char>(s[i - 1]);
+            if ((std::isupper(c) && std::islower(p)) || (std::isdigit(c) && !std::isdigit(p)) ||
+                (!std::isdigit(c) && std::isdigit(p)))
+                flush();
+        }
+        word += static_cast<char>(std::tolower(c));
+    }
+    flush();
+    // Rig prefixes carry nothing.
+    static const char* const prefixes[] = {"mixamorig", "bip", "bip01", "bip001", "def", "org", "mch", "valvebiped"};
+    while (!out.empty() && std::find(std::begin(prefixes), std::end(prefixes), out.front()) != std::end(prefixes))
+        out.erase(out.begin());
+    while (!out.empty() && !out.front().empty() && std::isdigit(static_cast<unsigned char>(out.front()[0])))
+        out.erase(out.begin()); // "Bip01" split as bip 01
+    return out;
+}
+
+const std::map<std::string, LimbBone>& limb_names() {
+    static const std::map<std::string, LimbBone> names{
+        {"shoulder", LimbBone::shoulder},   {"clavicle", LimbBone::shoulder},  {"collar", LimbBone::shoulder},
+        {"collarbone", LimbBone::shoulder}, {"arm", LimbBone::upper_arm},      {"upperarm", LimbBone::upper_arm},
+        {"uparm", LimbBone::upper_arm},     {"forearm", LimbBone::lower_arm},  {"lowerarm", LimbBone::lower_arm},
+        {"elbow", LimbBone::lower_arm},     {"hand", LimbBone::hand},          {"wrist", LimbBone::hand},
+        {"palm", LimbBone::hand},           {"fist", LimbBone::hand},          {"upleg", LimbBone::upper_leg},
+        {"upperleg", LimbBone::upper_leg},  {"thigh", LimbBone::upper_leg},    {"hip", LimbBone::upper_leg},
+        {"leg", LimbBone::lower_leg},       {"lowerleg", LimbBone::lower_leg}, {"lowleg", LimbBone::lower_leg},
+        {"shin", LimbBone::lower_leg},      {"calf", LimbBone::lower_leg},     {"knee", LimbBone::lower_leg},
+        {"foot", LimbBone::foot},           {"ankle", LimbBone::foot},         {"toe", LimbBone::toe},
+        {"toes", LimbBone::toe},            {"toebase", LimbBone::toe},        {"ball", LimbBone::toe}};
+    return names;
+}
+
+glm::dquat rotation_of(const glm::dmat4& m) {
+    glm::dmat3 r(m);
+    for (int c = 0; c < 3; ++c)
+        r[c] /= std::max(glm::length(r[c]), 1e-300);
+    return glm::normalize(glm::quat_cast(r));
+}
+
+// The shortest rotation taking direction a onto b (identity for degenerate ones).
+glm::dquat arc(glm::dvec3 a, glm::dvec3 b) {
+    const double la = glm::length(a), lb = glm::length(b);
+    if (la < 1e-9 || lb < 1e-9) return {1.0, 0.0, 0.0, 0.0};
+    a /= la;
+    b /= lb;
+    const double d = glm::dot(a, b);
+    if (d > 1.0 - 1e-12) return {1.0, 0.0, 0.0, 0.0};
+    if (d < -1.0 + 1e-12) {
+        glm::dvec3 axis = glm::cross(a, glm::dvec3(1, 0, 0));
+        if (glm::length(axis) < 1e-6) axis = glm::cross(a, glm::dvec3(0, 1, 0));
+        return glm::angleAxis(std::numbers::pi, glm::normalize(axis));
+    }
+    return glm::normalize(glm::dquat(1.0 + d, glm::cross(a, b)));
+}
+
+// The joint whose rest the bone of `joint` points to: the role's next joint, else its first child.
+std::optional<std::size_t> next_of(const Skeleton& skeleton, const HumanoidMap& map, std::size_t joint) {
+    const auto first_child = [&](std::size_t j) -> std::optional<std::size_t> {
+        const std::vector<std::size_t> c = skeleton.children(j);
+        if (c.empty()) return std::nullopt;
+        return c.front();
+    };
+    if (joint == map.pelvis) return map.spine.empty() ? std::optional<std::size_t>(map.head) : map.spine.front();
+    for (std::size_t i = 0; i < map.spine.size(); ++i)
+        if (map.spine[i] == joint) return i + 1 < map.spine.size() ? map.spine[i + 1] : map.head;
+    if (joint == map.head) return std::nullopt; // the head keeps its own frame (no aim)
+    for (const auto& side : map.limbs)
+        for (std::size_t b = 0; b < limb_bone_count; ++b)
+            if (side[b] == joint) {
+                // The chain: shoulder → upper arm → lower arm → hand; upper leg → lower leg → foot → toe.
+                const std::size_t last = b <= std::size_t(LimbBone::hand) ? std::size_t(LimbBone::hand)
+                                                                          : std::size_t(LimbBone::toe);
+                for (std::size_t n = b + 1; n <= last; ++n)
+                    if (side[n]) return side[n];
+                return first_child(joint);
+            }
+    return first_child(joint);
+}
+
+} // namespace
+
+const char* to_string(LimbBone bone) noexcept {
+    switch (bone) {
+    case LimbBone::shoulder: return "shoulder";
+    case LimbBone::upper_arm: return "upper arm";
+    case LimbBone::lower_arm: return "lower arm";
+    case LimbBone::hand: return "hand";
+    case LimbBone::upper_leg: return "upper leg";
+    case LimbBone::lower_leg: return "lower leg";
+    case LimbBone::foot: return "foot";
+    case LimbBone::toe: return "toe";
+    }
+    return "?";
+}
+
+std::optional<std::pair<std::size_t, LimbBone>> limb_of_name(const std::string& name) {
+    std::vector<std::string> words = words_of(name);
+    std::optional<std::size_t> side;
+    std::vector<std::string> rest;
+    for (const std::string& w : words) {
+        if (w == "l" || w == "left") {
+            if (side && *side != 0) return std::nullopt;
+            side = 0;
+        } else if (w == "r" || w == "right") {
+            if (side && *side != 1) return std::nullopt;
+            side = 1;
+        } else if (!std::isdigit(static_cast<unsigned char>(w[0]))) {
+            rest.push_back(w);
+        }
+    }
+    if (!side || rest.empty()) return std::nullopt;
+    std::string base;
+    for (const std::string& w : rest)
+        base += w;
+    const auto it = limb_names().find(base);
+    if (it != limb_names().end()) return std::pair{*side, it->second};
+    // One-letter suffixes name a hand's parts ("PalmP.L", "PalmI.L"): a palm all the same.
+    if (base.size() == 5 && base.starts_with("palm")) return std::pair{*side, LimbBone::hand};
+    return std::nullopt;
+}
+
+std::optional<HumanoidMap> find_humanoid(const Skeleton& skeleton, const SkeletonPartition& partition,
+                                         std::string* why) {
+    HumanoidMap map;
+    map.pelvis = partition.pelvis;
+    map.head = partition.head;
+    for (int j = skeleton.joints[partition.head].parent; j >= 0 && std::size_t(j) != partition.pelvis;
+         j = skeleton.joints[std::size_t(j)].parent)
+        map.spine.insert(map.spine.begin(), std::size_t(j));
+    // Limbs by name; where a role matches several joints (a hand's palms), the one whose parent is the
+    // role before it wins, else the first.
+    std::array<std::array<std::vector<std::size_t>, limb_bone_count>, 2> found;
+    for (std::size_t j = 0; j < skeleton.size(); ++j)
+        if (const auto limb = limb_of_name(skeleton.joints[j].name))
+            found[limb->first][std::size_t(limb->second)].push_back(j);
+    std::string missing;
+    for (std::size_t side = 0; side < 2; ++side)
+        for (std::size_t b = 0; b < limb_bone_count; ++b) {
+            const std::vector<std::size_t>& c = found[side][b];
+            if (c.empty()) {
+                const bool required = b == std::size_t(LimbBone::upper_arm) || b == std::size_t(LimbBone::lower_arm) ||
+                                      b == std::size_t(LimbBone::upper_leg) || b == std::size_t(LimbBone::lower_leg);
+                if (required)
+                    missing += std::string(missing.empty() ? "" : ", ") + (side == 0 ? "left " : "right ") +
+                               to_string(LimbBone(b));
+                continue;
+            }
+            std::size_t pick = c.front();
+            if (b > 0 && map.limbs[side][b - 1])
+                for (const std::size_t j : c)
+                    if (skeleton.joints[j].parent == int(*map.limbs[side][b - 1])) {
+                        pick = j;
+                        break;
+                    }
+            map.limbs[side][b] = pick;
+        }
+    if (!missing.empty()) {
+        if (why) *why = "no joint named as a " + missing + " (e.g. LeftForeArm, LowerArm.L, leftLowerArm, forearm.L)";
+        return std::nullopt;
+    }
+    return map;
+}
+
+Retargeter::Retargeter(RetargetCharacter source, RetargetCharacter target)
+    : m_source(std::move(source)), m_target(std::move(target)) {
+    const HumanoidMap& s = m_source.map;
+    const HumanoidMap& t = m_target.map;
+    m_pairs.emplace_back(t.pelvis, s.pelvis);
+    for (std::size_t i = 0; i < t.spine.size(); ++i) {
+        if (s.spine.empty()) break;
+        const double u = double(i + 1) / double(t.spine.size() + 1);
+        const auto k = std::size_t(std::clamp(std::lround(u * double(s.spine.size() + 1)) - 1, 0L,
+                                              long(s.spine.size()) - 1));
+        m_pairs.emplace_back(t.spine[i], s.spine[k]);
+    }
+    m_pairs.emplace_back(t.head, s.head);
+    for (std::size_t side = 0; side < 2; ++side)
+        for (std::size_t b = 0; b < limb_bone_count; ++b)
+            if (t.limbs[side][b] && s.limbs[side][b]) m_pairs.emplace_back(*t.limbs[side][b], *s.limbs[side][b]);
+    std::sort(m_pairs.begin(), m_pairs.end()); // target parents first
+
+    std::vector<glm::dmat4> sw(m_source.skeleton->size()), tw(m_target.skeleton->size());
+    forward_kinematics(*m_source.skeleton, rest_pose(*m_source.skeleton), sw, m_source.placement);
+    forward_kinematics(*m_target.skeleton, rest_pose(*m_target.skeleton), tw, m_target.placement);
+    const auto position = [](const std::vector<glm::dmat4>& w, std::size_t j) { return glm::dvec3(w[j][3]); };
+    for (const auto& [tj, sj] : m_pairs) {
+        m_source_rest.push_back(rotation_of(sw[sj]));
+        m_target_rest.push_back(rotation_of(tw[tj]));
+        const auto sn = next_of(*m_source.skeleton, s, sj), tn = next_of(*m_target.skeleton, t, tj);
+        m_align.push_back(sn && tn ? arc(position(tw, *tn) - position(tw, tj), position(sw, *sn) - position(sw, sj))
+                                   : glm::dquat(1.0, 0.0, 0.0, 0.0));
+    }
+    m_source_pelvis = position(sw, s.pelvis);
+    m_target_pelvis = position(tw, t.pelvis);
+    m_ratio = m_source_pelvis.y > 1e-9 ? m_target_pelvis.y / m_source_pelvis.y : 1.0;
+}
+
+Clip Retargeter::retarget(const Clip& source) const {
+    const Skeleton& ts = *m_target.skeleton;
+    const std::size_t n = ts.size();
+    Clip out(source.name, n, source.frame_count(), source.rate_hz);
+    std::vector<glm::dmat4> sw(m_source.skeleton->size()), tw(n);
+    std::vector<std::optional<std::size_t>> pair_of(n);
+    for (std::size_t k = 0; k < m_pairs.size(); ++k)
+        pair_of[m_pairs[k].first] = k;
+    // Unmapped joints the source has by the same name (fingers, a jaw) turn locally as it turns
+    // them from its rest; the others keep their rest.
+    std::vector<std::optional<std::size_t>> same(n);
+    for (std::size_t j = 0; j < n; ++j)
+        if (!pair_of[j]) same[j] = m_source.skeleton->find(ts.joints[j].name);
+    for (std::size_t f = 0; f < source.frame_count(); ++f) {
+        forward_kinematics(*m_source.skeleton, source.frame(f), sw, m_source.placement);
+        std::span<Transform> local = out.frame(f);
+        for (std::size_t j = 0; j < n; ++j) {
+            const int parent = ts.joints[j].parent;
+            const glm::dmat4 up = parent < 0 ? m_target.placement : tw[std::size_t(parent)];
+            Transform x = ts.joints[j].rest;
+            if (same[j]) {
+                const glm::dquat& from = m_source.skeleton->joints[*same[j]].rest.rotation;
+                x.rotation = glm::normalize(source.at(f, *same[j]).rotation * glm::inverse(from) * x.rotation);
+            }
+            if (const auto k = pair_of[j]) {
+                const std::size_t sj = m_pairs[*k].second;
+                // Turned in the world as the source joint turned from its rest, the rest aligned first.
+                const glm::dquat turn = rotation_of(sw[sj]) * glm::inverse(m_source_rest[*k]);
+                const glm::dquat world = glm::normalize(turn * m_align[*k] * m_target_rest[*k]);
+                x.rotation = glm::normalize(glm::inverse(rotation_of(up)) * world);
+                if (j == m_target.map.pelvis) {
+                    // The pelvis travels and rises in proportion to the hip heights.
+                    const glm::dvec3 p = glm::dvec3(sw[sj][3]);
+                    const glm::dvec3 d = p - m_source_pelvis;
+                    const glm::dvec3 want(m_target_pelvis.x + d.x * m_ratio, p.y * m_ratio,
+                                          m_target_pelvis.z + d.z * m_ratio);
+                    x.translation = glm::dvec3(glm::inverse(up) * glm::dvec4(want, 1.0));
+                }
+            }
+            local[j] = x;
+            tw[j] = up * to_matrix(x);
+        }
+    }
+    return out;
+}
+
+} // namespace smd::animation
