@@ -102,22 +102,39 @@ TEST_CASE("the puppet's clips are its own: its walk strides shorter than the man
 TEST_CASE("an animation the character lacks still falls back, naming the file and the animation", "[action-clips]") {
     smd::Library library = smd::read_library(smd::test::default_library_path());
     for (smd::ActionSpec& action : library.actions)
-        if (action.name == "Stomp") action.clip->animation = "Stamp";
+        if (action.name == "Stomp") {
+            action.name = "Stamp Hard"; // no clip of this name or of its entry's anywhere
+            action.clip->animation = "Stamp";
+        }
     const ActionClipSet set = load_action_clips(library, smd::test::default_library_path(),
                                                 on_character(project_data("characters/puppet.glb")));
     REQUIRE(other_fallbacks(set).size() == 1);
-    const std::string& why = set.fallbacks.at("Stomp");
+    const std::string& why = set.fallbacks.at("Stamp Hard");
     INFO(why);
     CHECK(why.find("'Stamp'") != std::string::npos);
     CHECK(why.find("puppet.glb") != std::string::npos);
     CHECK(why.find("plays 'Idle'") != std::string::npos);
-    CHECK(set.clips.at("Stomp").clip_name == "Idle");
+    CHECK(set.clips.at("Stamp Hard").clip_name == "Idle");
     CHECK(set.clips.size() == library.actions.size() + role_actions().size());
 
     // On the library's own file the message is the one it always was.
     const ActionClipSet own = load_action_clips(library, smd::test::default_library_path());
-    REQUIRE(own.fallbacks.count("Stomp") == 1);
-    CHECK(own.fallbacks.at("Stomp").find("names animation 'Stamp', which") != std::string::npos);
+    REQUIRE(own.fallbacks.count("Stamp Hard") == 1);
+    CHECK(own.fallbacks.at("Stamp Hard").find("names animation 'Stamp', which") != std::string::npos);
+}
+
+TEST_CASE("an entry's missing animation gives way to the character's clip named like the action", "[action-clips]") {
+    smd::Library library = smd::read_library(smd::test::default_library_path());
+    for (smd::ActionSpec& action : library.actions)
+        if (action.name == "Stomp") action.clip->animation = "Stamp";
+        else if (action.name == "Greet") action.clip->animation = "Hello there";
+    const ActionClipSet set = load_action_clips(library, smd::test::default_library_path(),
+                                                on_character(project_data("characters/puppet.glb")));
+    CHECK(other_fallbacks(set).empty());
+    CHECK(set.clips.at("Stomp").clip_name == "Stomp");
+    CHECK(set.clips.at("Greet").clip_name == "Greet");
+    REQUIRE(set.notes.size() == 1);
+    CHECK(set.notes[0] == project_data("characters/puppet.glb") + ": plays its own clips for Stomp 'Stomp', Greet 'Greet'");
 }
 
 TEST_CASE("a library entry naming another file plays the animation of that name in the character", "[action-clips]") {

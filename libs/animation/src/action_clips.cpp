@@ -343,11 +343,10 @@ ActionClipSet load_action_clips(const Library& library, const std::string& libra
             note += " plays its own clips for";
             for (std::size_t k = 0; k < matched.size(); ++k)
                 note += (k ? ", " : " ") + matched[k];
-            note += ";";
         }
         if (!retargeted.empty())
-            note += " plays " + std::to_string(retargeted.size()) + " actions with " + retargeted_from +
-                    "'s clips retargeted onto it";
+            note += std::string(matched.empty() ? "" : ";") + " plays " + std::to_string(retargeted.size()) +
+                    " actions with " + retargeted_from + "'s clips retargeted onto it";
         set.notes.push_back(note);
     }
     if (set.clips.empty())
