@@ -1,6 +1,7 @@
 // Stage extraction (thesis §5.3.2) on synthetic clips with known extreme poses, the two-pose rule,
 // manual override, RDP keyframe reduction, the smd-stages/1 file, and invariance to rigid motion.
 
+#include <smd/animation/character_file.hpp>
 #include <smd/animation/pose.hpp>
 #include <smd/animation/rig.hpp>
 #include <smd/animation/stages.hpp>
@@ -12,6 +13,7 @@
 #include <glm/gtc/quaternion.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <functional>
@@ -456,4 +458,18 @@ TEST_CASE("extracted stages match the mannequin's annotations within 2 frames", 
     CHECK(agree == clips.size());
     INFO(table.str() << "within 2 frames: " << agree << " of " << clips.size() << " (RDP: " << agree_rdp << ")");
     SUCCEED();
+}
+
+TEST_CASE("a clip that never comes to rest is staged by its speed, not all execution", "[stages]") {
+    // The test punch (tests/data/bvh) winds up, strikes (frames 15–20 at 30 Hz, above half its
+    // top speed) and comes back without ever stopping: no extreme pose in §5.3.2's sense.
+    const CharacterFile file = read_character_file(smd::test::data_path("bvh/humanoid_punch.bvh"));
+    const Clip clip = build_clip(find_clip(file, "humanoid_punch"), file.skeleton, 30.0);
+    REQUIRE(analyze_stages(clip, file.skeleton).extreme_poses.empty());
+    const Stages s = extract_stages(clip, file.skeleton);
+    // Preparation to the slowest frame before the strike (13), anticipation into it (15), execution
+    // while at half the top speed or more (to 20), follow-through to the slowest frame after (22).
+    const std::array<double, 5> expected{13.0 / 30.0, 15.0 / 30.0, 20.0 / 30.0, 22.0 / 30.0, clip.duration()};
+    for (std::size_t k = 0; k < 5; ++k)
+        CHECK(s.ends[k] == Approx(expected[k]).margin(1e-9));
 }

@@ -24,17 +24,26 @@ bvh=$data/bvh/humanoid_punch.bvh
 "$stylize" "$bvh" -a humanoid_punch -o "$scratch/neutral.glb" || fail "neutral stylize failed"
 "$stylize" "$bvh" -a humanoid_punch -t 1 -w 1 -o "$scratch/sudden_strong.glb" || fail "sudden strong failed"
 "$stylize" "$bvh" -a humanoid_punch -t -1 -o "$scratch/sustained.glb" || fail "sustained failed"
+"$stylize" "$bvh" -a humanoid_punch -t 1 -o "$scratch/sudden.glb" || fail "sudden failed"
 "$stylize" "$bvh" -a humanoid_punch -w -1 -o "$scratch/light.glb" || fail "light failed"
 "$stylize" "$bvh" -a humanoid_punch -w 1 -o "$scratch/strong.glb" || fail "strong failed"
-for f in neutral sudden_strong sustained light strong; do validate "$scratch/$f.glb"; done
+for f in neutral sudden sudden_strong sustained light strong; do validate "$scratch/$f.glb"; done
 n=$(duration "$scratch/neutral.glb")
 [[ $n == 1.3000 ]] || fail "neutral duration $n, expected the BVH's 1.3 s"
 [[ $(duration "$scratch/light.glb") == "$n" ]] || fail "Weight must keep the duration: $(duration "$scratch/light.glb")"
-# Time's direction: Sustained (-1) lasts longer than the neutral clip, Sudden (+1) less.
-awk -v s="$(duration "$scratch/sustained.glb")" -v n="$n" 'BEGIN { exit !(s > n) }' ||
-  fail "Sustained must last longer than neutral: $(duration "$scratch/sustained.glb") vs $n"
-awk -v s="$(duration "$scratch/sudden_strong.glb")" -v n="$n" 'BEGIN { exit !(s < n) }' ||
-  fail "Sudden must last less than neutral: $(duration "$scratch/sudden_strong.glb") vs $n"
+# Time's direction (§5.4.3): Sudden (+1) shortens the execution and lengthens the anticipation,
+# Sustained (-1) the reverse; the stage lengths are read from the extras' stage ends.
+stage_length() { # GLB STAGE-INDEX (1 anticipation, 2 execution)
+  gltf_json "$1" | jq --argjson k "$2" '.animations[0].extras.stylized.stages as $e | $e[$k] - $e[$k - 1]'; }
+for k in 1 2; do
+  declare "neutral_$k=$(stage_length "$scratch/neutral.glb" $k)"
+  declare "sudden_$k=$(stage_length "$scratch/sudden.glb" $k)"
+  declare "sustained_$k=$(stage_length "$scratch/sustained.glb" $k)"
+done
+awk -v s="$sudden_2" -v n="$neutral_2" -v t="$sustained_2" 'BEGIN { exit !(s < n && t > n) }' ||
+  fail "execution: Sudden $sudden_2 s, neutral $neutral_2 s, Sustained $sustained_2 s (Sudden shorter, Sustained longer)"
+awk -v s="$sudden_1" -v n="$neutral_1" -v t="$sustained_1" 'BEGIN { exit !(s > n && t < n) }' ||
+  fail "anticipation: Sudden $sudden_1 s, neutral $neutral_1 s, Sustained $sustained_1 s (Sudden longer, Sustained shorter)"
 cmp -s "$scratch/neutral.glb" "$scratch/light.glb" && fail "Weight -1 left the clip unchanged"
 # Weight's direction (§5.4.3: the motion scaled about the first frame by 1/2 for Light, 2 for
 # Strong): Light moves the joints less far from their first pose than neutral, Strong farther.

@@ -352,7 +352,35 @@ StageExtraction analyze_gait_stages(const Clip& clip, const Skeleton& skeleton, 
 }
 
 Stages extract_stages(const Clip& clip, const Skeleton& skeleton, const StageExtractionParams& params) {
-    return analyze_stages(clip, skeleton, params).stages;
+    StageExtraction found = analyze_stages(clip, skeleton, params);
+    // A clip that never comes to rest (game clips blend through their poses: RobotExpressive's
+    // Punch) has fewer than two extreme poses, and would be all execution: the Time and Weight
+    // modifiers would then have no anticipation or follow-through to work on. Its keyframe
+    // reduction's stages (§5.3.2's alternative) are taken instead.
+    if (!params.travelling_cycle && found.extreme_poses.empty() && clip.frame_count() >= 8) {
+        // Execution is the fast part: the run of frames about the fastest one moving at half its
+        // speed or more; anticipation leads into it from the slowest frame before, follow-through
+        // leads out of it to the slowest frame after, the rest is preparation and transition.
+        const std::vector<double>& v = found.profile.speed;
+        const std::size_t n = v.size();
+        const std::size_t peak = std::size_t(std::max_element(v.begin() + 1, v.end() - 1) - v.begin());
+        std::size_t e0 = peak, e1 = peak;
+        while (e0 > 1 && v[e0 - 1] >= 0.5 * v[peak])
+            --e0;
+        while (e1 + 2 < n && v[e1 + 1] >= 0.5 * v[peak])
+            ++e1;
+        const std::size_t a0 = std::size_t(std::min_element(v.begin(), v.begin() + std::ptrdiff_t(e0) + 1) - v.begin());
+        const std::size_t f1 = std::size_t(std::min_element(v.begin() + std::ptrdiff_t(e1), v.end()) - v.begin());
+        // Only a clip whose fastest part stands out (twice its median speed) has that shape.
+        if (v[peak] >= 2.0 * percentile(v, 0.5) && e0 > a0 && f1 > e1 && e1 > e0) {
+            const double rate = clip.rate_hz, D = clip.duration();
+            Stages s;
+            s.source = StageSource::computed;
+            s.ends = {double(a0) / rate, double(e0) / rate, double(e1) / rate, std::min(double(f1) / rate, D), D};
+            return s;
+        }
+    }
+    return found.stages;
 }
 
 Stages resolve_stages(const Clip& clip, const Skeleton& skeleton, const std::optional<Stages>& manual,

@@ -127,6 +127,13 @@ StageExtraction analyze_stages(const Clip& clip, const Skeleton& skeleton, const
 // legs falls back to the §5.3.2 extraction.
 StageExtraction analyze_gait_stages(const Clip& clip, const Skeleton& skeleton,
                                     const StageExtractionParams& params = {});
+// analyze_stages' (or analyze_gait_stages') stages; a clip (8 frames or more, not a travelling
+// cycle) in which no extreme pose is found — it never comes to rest, as game clips that blend
+// through their poses — is staged by its speed instead of being all execution (which would leave
+// the Time and Weight modifiers no anticipation or follow-through to shape): execution is the run
+// about its fastest frame at half that speed or more, anticipation runs from the slowest frame
+// before it, follow-through to the slowest frame after it. A clip whose speed has no such shape
+// (its top speed under twice its median: a steady motion) stays all execution.
 Stages extract_stages(const Clip& clip, const Skeleton& skeleton, const StageExtractionParams& params = {});
 
 // Manual annotations win: returns `manual` (source manual, the last end snapped to the clip's
