@@ -65,6 +65,66 @@ jq -e '.kind == "actions" and .interactions == [{"interaction": "Kiss", "tracks"
                                                        {"id": "witch", "segments": 1, "actions": {"Kiss": 1}}])' \
   "$scratch/out.json" >/dev/null || fail "action list --json: $(cat "$scratch/out.json")"
 
+# With --take, the list as smd-transfer reads it: times from the samples (a boundary moved by `last`
+# and the next `first` alone is a warning per stale time), ranges checked against the take.
+cat >"$scratch/ten.smd.json" <<'JSON'
+{"format": "smd-take/1", "rate_hz": 10, "tracks": [{"id": "pen", "samples": [
+  [0.0, 0, 1, 0, 1, 0, 0, 0], [0.1, 0.1, 1, 0, 1, 0, 0, 0], [0.2, 0.2, 1, 0, 1, 0, 0, 0], [0.3, 0.3, 1, 0, 1, 0, 0, 0],
+  [0.4, 0.4, 1, 0, 1, 0, 0, 0], [0.5, 0.5, 1, 0, 1, 0, 0, 0], [0.6, 0.6, 1, 0, 1, 0, 0, 0], [0.7, 0.7, 1, 0, 1, 0, 0, 0]]}]}
+JSON
+cat >"$scratch/moved.actions.json" <<'JSON'
+{"format": "smd-actions/1", "take": "ten.smd.json", "tracks": [{"id": "pen", "actions": [
+  {"action": "Idle", "first": 0, "last": 5, "t0": 0.0, "t1": 0.3},
+  {"action": "Walk", "first": 5, "last": 7, "t0": 0.3, "t1": 0.7}]}]}
+JSON
+"$info" "$scratch/moved.actions.json" --take "$scratch/ten.smd.json" >"$scratch/out" 2>"$scratch/err" ||
+  fail "--take rejected the list: $(cat "$scratch/err")"
+cat >"$scratch/expected" <<TEXT
+smd-info: warning: $scratch/moved.actions.json: track 'pen', segment 1 ('Idle'): t1 is 0.3 s, but its last sample (5) is at 0.5 s: using 0.5 s (the samples decide; edit first / last to move a boundary)
+smd-info: warning: $scratch/moved.actions.json: track 'pen', segment 2 ('Walk'): t0 is 0.3 s, but its first sample (5) is at 0.5 s: using 0.5 s (the samples decide; edit first / last to move a boundary)
+TEXT
+diff "$scratch/expected" "$scratch/err" >"$scratch/diff" || fail "--take warnings differ: $(cat "$scratch/diff")"
+cat >"$scratch/expected" <<'TEXT'
+actions: 1 track(s), 0 interaction(s), from ten.smd.json
+track 'pen': 2 segment(s)
+  0.000–0.500 s  Idle (exact)
+  0.500–0.700 s  Walk (exact)
+TEXT
+diff "$scratch/expected" "$scratch/out" >"$scratch/diff" || fail "--take summary differs: $(cat "$scratch/diff")"
+"$info" "$scratch/moved.actions.json" >"$scratch/out" 2>"$scratch/err" && grep -q "0.000–0.300 s  Idle" "$scratch/out" &&
+  [[ ! -s $scratch/err ]] || fail "without --take the list is shown as written, quietly"
+jq '.tracks[0].actions[1].last = 8' "$scratch/moved.actions.json" >"$scratch/long.actions.json"
+"$info" "$scratch/long.actions.json" --take "$scratch/ten.smd.json" >"$scratch/out" 2>"$scratch/err"; rc=$?
+[[ $rc -eq 1 && ! -s $scratch/out && $(cat "$scratch/err") == "smd-info: error: $scratch/long.actions.json: track 'pen', \
+segment 2 ('Walk'): covers samples 5–8, outside the track's 8 samples" ]] || fail "--take, range outside: $rc $(cat "$scratch/err")"
+"$info" "$scratch/ten.smd.json" --take "$scratch/ten.smd.json" >/dev/null 2>"$scratch/err"; rc=$?
+[[ $rc -eq 1 ]] && grep -qF "ten.smd.json: --take goes with an action list (smd-actions/1), and this is not one" "$scratch/err" ||
+  fail "--take with a take: $rc $(cat "$scratch/err")"
+
+# A file that is not JSON says what it is, what was expected and what reads it.
+printf 'glTF\002\000\000\000' >"$scratch/scene.glb"
+printf 'HIERARCHY\nROOT Hips\n' >"$scratch/walk.bvh"
+printf '\211PNG\r\n' >"$scratch/picture.png"
+expected_of() {
+  local what="an smd file (a JSON take, stream, library or action list)"
+  case $1 in
+  scene.glb) echo "smd-info: error: $scratch/scene.glb: is a binary glTF (.glb), not $what; a .glb holds characters or \
+an animated scene (smd-view shows it; smd-stylize, smd-extract and smd-transfer --character read it)" ;;
+  walk.bvh) echo "smd-info: error: $scratch/walk.bvh: is a BVH motion capture, not $what; smd-stylize and smd-extract \
+read BVH (smd-extract FILE --joint NAME writes a joint's path as a take)" ;;
+  picture.png) echo "smd-info: error: $scratch/picture.png: is binary data, not $what; byte 0x89 at offset 0 is not \
+UTF-8 text (is this the file you meant?)" ;;
+  esac
+}
+for name in scene.glb walk.bvh picture.png; do
+  "$info" "$scratch/$name" >"$scratch/out" 2>"$scratch/err"; rc=$?
+  [[ $rc -eq 1 && ! -s $scratch/out && $(cat "$scratch/err") == "$(expected_of $name)" ]] ||
+    fail "$name: exit $rc, message $(cat "$scratch/err")"
+done
+message=$("$info" "$data/../../data/characters/mannequin.glb" 2>&1)
+[[ $message == *"mannequin.glb: is a binary glTF (.glb), not "* ]] ||
+  fail "the bundled mannequin.glb is not recognized as a binary glTF: $message"
+
 "$info" "$scratch/does-not-exist.json" >/dev/null 2>"$scratch/err"; rc=$?
 [[ $rc -eq 1 ]] || fail "missing file should exit 1, got $rc"
 grep -q "does-not-exist.json" "$scratch/err" || fail "missing file not named: $(cat "$scratch/err")"

@@ -235,6 +235,22 @@ jq -e '[.tracks[0].actions[] | select(.action == "Jump") | .effort] | .[0].time 
 "$laban" classify "$take" --actions "$scratch/main.actions.json" --model "$scratch/missing.laban.json" \
   -o "$scratch/never.json" 2>"$scratch/err"; rc=$?
 [[ $rc -eq 1 ]] && grep -q "missing.laban.json" "$scratch/err" || fail "missing model: $rc $(cat "$scratch/err")"
+[[ $(cat "$scratch/err") == "smd-laban: error: --model '$scratch/missing.laban.json': neither a file nor a model name \
+(the names are 'default'; a model file is an smd-laban/1 model, as 'smd-laban train' writes)" ]] ||
+  fail "missing model message: $(cat "$scratch/err")"
+"$laban" classify "$take" --actions "$scratch/main.actions.json" --model Default -o "$scratch/never.json" 2>"$scratch/err"
+[[ $(cat "$scratch/err") == *"--model 'Default': neither a file nor a model name; did you mean 'default'? (the names"* ]] ||
+  fail "--model near miss: $(cat "$scratch/err")"
+# The samples decide the times: a boundary moved by its samples alone is corrected, with a warning, in
+# the list written.
+jq '.tracks[0].actions[0].last += 9 | .tracks[0].actions[1].first += 9' "$scratch/main.actions.json" >"$scratch/moved.json"
+"$laban" classify "$take" --actions "$scratch/moved.json" -q -o "$scratch/moved.classified.json" 2>"$scratch/err" ||
+  fail "classify of a moved boundary failed: $(cat "$scratch/err")"
+[[ $(grep -c "^smd-laban: warning: $scratch/moved.json: track 'hero', segment [12] ('[A-Za-z ]*'): t[01] is " "$scratch/err") == 2 ]] ||
+  fail "moved boundary: expected two warnings, got $(cat "$scratch/err")"
+jq -e --slurpfile t "$take" '.tracks[0].actions[0:2] | all(.t0 == $t[0].tracks[0].samples[.first][0] and
+  .t1 == $t[0].tracks[0].samples[.last][0])' "$scratch/moved.classified.json" >/dev/null ||
+  fail "classify should write the samples' times"
 "$laban" classify "$take" --actions "$seqs" -o "$scratch/never.json" 2>"$scratch/err"; rc=$?
 [[ $rc -eq 1 ]] || fail "classify with a non-action-list should exit 1, got $rc"
 [[ -e "$scratch/never.json" ]] && fail "a failed classify left its output"

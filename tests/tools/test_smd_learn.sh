@@ -90,6 +90,10 @@ done
   2>"$scratch/err"; rc=$?
 [[ $rc -eq 1 ]] && grep -q "two1.smd.json: has 2 tracks ('pen', 'other'); name one with --track" "$scratch/err" ||
   fail "two tracks without --track: $rc $(cat "$scratch/err")"
+"$learn" --name Z2 "$scratch/two1.smd.json" "$scratch/two2.smd.json" --track pn --library "$library" -o "$scratch/never" \
+  2>"$scratch/err"; rc=$?
+[[ $rc -eq 1 && ! -e $scratch/never && $(cat "$scratch/err") == "smd-learn: error: $scratch/two1.smd.json: no track 'pn' \
+(did you mean 'pen'? its tracks are 'pen', 'other')" ]] || fail "a misspelt --track: $rc $(cat "$scratch/err")"
 "$learn" --name Z2 "$scratch/two1.smd.json" "$scratch/two2.smd.json" --track pen --library "$library" \
   -o "$scratch/z2.json" 2>/dev/null || fail "--track pen should work"
 "$learn" --name Z2 "${zigzag[1]}" "${zigzag[2]}" --library "$library" -o "$scratch/z1.json" 2>/dev/null ||
@@ -124,6 +128,24 @@ JSON
 [[ $rc -eq 1 ]] && grep -q "action '../../escaped'" "$scratch/err" ||
   fail "a path as an action name should be refused (1, naming it): $rc $(cat "$scratch/err")"
 [[ -z $(find "$scratch/escape" -name '*.smd.json') ]] || fail "takes were written: $(find "$scratch/escape" -name '*.smd.json')"
+
+# A library written into another folder keeps naming the same clip files (relative paths rebased), so
+# smd-transfer plays it; on standard output, the paths are relative to the working folder.
+mkdir -p "$scratch/elsewhere"
+mannequin=$(realpath "$data/../../data/characters/mannequin.glb")
+(cd "$scratch" && "$learn" --name Spin "${zigzag[0]}" "${zigzag[1]}" --library "$library" \
+  -o elsewhere/my.library.json 2>/dev/null) || fail "learning into elsewhere/ failed"
+files=$(jq -r '[.actions[].clip.file // empty] | unique | .[]' "$scratch/elsewhere/my.library.json")
+[[ $files == "$(realpath -m --relative-to="$scratch/elsewhere" "$mannequin")" ]] ||
+  fail "clip files not rebased to elsewhere/: $files"
+[[ $(realpath -m "$scratch/elsewhere/$files") == "$mannequin" ]] || fail "rebased clip $files does not name the mannequin"
+"$tools/smd-transfer" "${zigzag[2]}" --library "$scratch/elsewhere/my.library.json" -o "$scratch/spin.glb" -q \
+  2>"$scratch/err" || fail "smd-transfer with the library learned elsewhere failed: $(cat "$scratch/err")"
+[[ -s "$scratch/spin.glb" ]] || fail "smd-transfer wrote no .glb with the library learned elsewhere"
+(cd "$scratch/elsewhere" && "$learn" --name Spin "${zigzag[0]}" "${zigzag[1]}" --library "$library" \
+  >stdout.library.json 2>/dev/null) || fail "learning to standard output failed"
+[[ $(jq -r '.actions[0].clip.file' "$scratch/elsewhere/stdout.library.json") == "$files" ]] ||
+  fail "standard output: clip files not relative to the working folder"
 
 echo "smd-learn: $failures failure(s)"
 [[ $failures -eq 0 ]]

@@ -58,10 +58,17 @@ jq '.rate_hz = 250' "$scratch/me.profile.json" >"$scratch/fast.profile.json"
   fail "recognize with profile failed: $(cat "$scratch/err")"
 grep -q "warning: .* 90 Hz but profile .* 250 Hz" "$scratch/err" || fail "no rate warning: $(cat "$scratch/err")"
 
-# A take too short to hold a token: an empty action list, exit 0.
-jq '.tracks[0].samples |= .[0:3]' "$scratch/one.smd.json" >"$scratch/short.smd.json"
-"$recognize" "$scratch/short.smd.json" -o "$scratch/short.actions.json" || fail "short take should exit 0"
-jq -e '.tracks[0].actions == []' "$scratch/short.actions.json" >/dev/null || fail "short take gave actions"
+# A take too short to hold a token: an empty action list, exit 0, and a warning saying why.
+for n in 1 3; do
+  jq ".tracks[0].samples |= .[0:$n]" "$scratch/one.smd.json" >"$scratch/short.smd.json"
+  "$recognize" "$scratch/short.smd.json" -o "$scratch/short.actions.json" 2>"$scratch/err" || fail "short take should exit 0"
+  jq -e '.tracks[0].actions == []' "$scratch/short.actions.json" >/dev/null || fail "short take gave actions"
+  if ((n == 1)); then span="1 sample (0 s) holds"; else span="3 samples ($(printf '%.4g' "$(jq '.tracks[0].samples |
+    .[-1][0] - .[0][0]' "$scratch/short.smd.json")") s) hold"; fi
+  [[ $(cat "$scratch/err") == "smd-recognize: warning: $scratch/short.smd.json: track 'hero': no actions: its $span no \
+motion token (a run of more than 5 samples, 0.05556 s at 90 Hz, moving one way or still)" ]] ||
+    fail "$n-sample take: the warning does not say why the list is empty: $(cat "$scratch/err")"
+done
 
 # Bad input: exit 1, the message names the file and place, and no output file is left.
 jq '.actions[0].pattern = "(T_Z T_W)+"' "$data/../../data/actions/default.library.json" >"$scratch/bad.library.json"
@@ -69,6 +76,30 @@ jq '.actions[0].pattern = "(T_Z T_W)+"' "$data/../../data/actions/default.librar
 [[ $rc -eq 1 ]] || fail "bad pattern should exit 1, got $rc"
 grep -q "action 'Walk'.*unknown token 'T_W' at column 6" "$scratch/err" || fail "bad pattern message: $(cat "$scratch/err")"
 [[ -e "$scratch/never.json" ]] && fail "a failed run left its output file"
+# A token typo names the library file, the action and the column, the near tokens and how tokens are written.
+tokens="(a token is T_STILL, or T_ (a translation) or R_ (a rotation) followed by the moving axes in X, Y, Z order, \
+each N_-prefixed when negative: T_Z, T_N_X_Z, R_X_N_Y_Z)"
+jq '.actions[1].pattern = "(T_N_Z T_X_NZ T_N_X_N_Z)+"' "$data/../../data/actions/default.library.json" >"$scratch/typo.library.json"
+"$recognize" --library "$scratch/typo.library.json" "$scratch/one.smd.json" -o "$scratch/never.json" 2>"$scratch/err"; rc=$?
+[[ $rc -eq 1 && ! -e $scratch/never.json && $(cat "$scratch/err") == "smd-recognize: error: $scratch/typo.library.json: \
+action 'Walk Back': unknown token 'T_X_NZ' at column 8; did you mean 'T_X_N_Z', 'T_X_Z' or 'T_N_Z'? $tokens" ]] ||
+  fail "token typo: exit $rc, $(cat "$scratch/err")"
+# --laban: a file, 'default' or 'none'; anything else is named with the names and the near misses.
+"$recognize" "$scratch/one.smd.json" --laban none -o "$scratch/none.actions.json" || fail "--laban none failed"
+"$recognize" "$scratch/one.smd.json" --laban defualt -o "$scratch/never.json" 2>"$scratch/err"; rc=$?
+[[ $rc -eq 1 && ! -e $scratch/never.json && $(cat "$scratch/err") == "smd-recognize: error: --laban 'defualt': neither a \
+file nor a model name; did you mean 'default'? (the names are 'default', 'none'; a model file is an smd-laban/1 model, \
+as 'smd-laban train' writes)" ]] || fail "--laban typo: exit $rc, $(cat "$scratch/err")"
+"$recognize" "$scratch/one.smd.json" --laban nosuch -o "$scratch/never.json" 2>"$scratch/err"; rc=$?
+[[ $rc -eq 1 && $(cat "$scratch/err") == "smd-recognize: error: --laban 'nosuch': neither a file nor a model name (the \
+names are 'default', 'none'; a model file is an smd-laban/1 model, as 'smd-laban train' writes)" ]] ||
+  fail "--laban nosuch: exit $rc, $(cat "$scratch/err")"
+# A .glb given as the take says what it is and what reads it.
+printf 'glTF\002\000\000\000' >"$scratch/scene.glb"
+"$recognize" "$scratch/scene.glb" -o "$scratch/never.json" 2>"$scratch/err"; rc=$?
+[[ $rc -eq 1 && ! -e $scratch/never.json && $(cat "$scratch/err") == "smd-recognize: error: $scratch/scene.glb: is a \
+binary glTF (.glb), not a take (smd-take/1 or smd-stream/1 JSON); a .glb holds characters or an animated scene (smd-view \
+shows it; smd-stylize, smd-extract and smd-transfer --character read it)" ]] || fail "a .glb take: exit $rc, $(cat "$scratch/err")"
 "$recognize" "$data/bad/nonmonotonic_time.smd.json" -o "$scratch/never.json" 2>"$scratch/err"; rc=$?
 [[ $rc -eq 1 ]] || fail "bad take should exit 1, got $rc"
 grep -q "nonmonotonic_time.smd.json.*sample 2" "$scratch/err" || fail "bad take message: $(cat "$scratch/err")"
@@ -77,6 +108,13 @@ jq '.tracks[0].actions[1].action = "Fly"' "$script" >"$scratch/fly.script.json"
 [[ $rc -eq 1 ]] || fail "unknown action in script should exit 1, got $rc"
 grep -q "fly.script.json.*unknown action 'Fly'" "$scratch/err" || fail "unknown action message: $(cat "$scratch/err")"
 [[ -e "$scratch/never.json" ]] && fail "a failed run left its output file"
+# A near miss of an action's name: the library's actions, and the one it may have meant.
+sed 's/"Jump"/"jmup"/' "$script" >"$scratch/jmup.script.json"
+"$synth" "$scratch/jmup.script.json" -o "$scratch/never.json" 2>"$scratch/err"; rc=$?
+names=$(jq -r '[.actions[].name | "'"'"'" + . + "'"'"'"] | join(", ")' "$data/../../data/actions/default.library.json")
+[[ $rc -eq 1 && ! -e $scratch/never.json && $(cat "$scratch/err") == "smd-synth: error: $scratch/jmup.script.json: \
+line 15, column 21: track 1, action 6 ('hero'): unknown action 'jmup' (did you mean 'Jump'? the library has $names)" ]] ||
+  fail "near-miss action: exit $rc, $(cat "$scratch/err")"
 
 echo "smd-synth/smd-recognize: $failures failure(s)"
 [[ $failures -eq 0 ]]

@@ -68,6 +68,12 @@ rc=$?
 grep -q "hug.script.json: line 2, column 19: track 1, action 1 ('a'): unknown interaction 'Hug' (the library has 'Kiss', 'Slap')" \
   "$scratch/err" || fail "unknown interaction message: $(cat "$scratch/err")"
 [[ -e "$scratch/never.smd.json" || -e "$scratch/never.truth.json" ]] && fail "a failed run wrote a file"
+# A near miss of an interaction's name says which it may be.
+sed 's/"Hug"/"kis"/' "$scratch/hug.script.json" >"$scratch/kis.script.json"
+"$synth" "$scratch/kis.script.json" -o "$scratch/never.smd.json" 2>"$scratch/err"; rc=$?
+[[ $rc -eq 1 && ! -e $scratch/never.smd.json && $(cat "$scratch/err") == "smd-synth: error: $scratch/kis.script.json: \
+line 2, column 19: track 1, action 1 ('a'): unknown interaction 'kis' (did you mean 'Kiss'? the library has 'Kiss', 'Slap')" ]] ||
+  fail "near-miss interaction: exit $rc, $(cat "$scratch/err")"
 # --truth belongs to a script.
 "$synth" --effort "$scratch/effort" --truth "$scratch/t.json" -q >/dev/null 2>&1
 rc=$?

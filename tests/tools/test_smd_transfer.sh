@@ -104,6 +104,33 @@ moved=$(scene_segments | jq '.[1].t0')
 original=$(gltf_json "$scratch/main.glb" | jq '[.animations[] | select(.name == "scene") | .extras.segments[1].t0][0]')
 jq -n --argjson m "$moved" --argjson o "$original" '($m - $o - 20 / 90) | fabs < 0.02' | grep -q true ||
   fail "moving the boundary by 20 samples moved segment 1 from $original s to $moved s"
+# The samples decide a segment's times (docs/formats.md): the boundary moved above left t1 of segment 1
+# and t0 of segment 2 stale, which is corrected with a warning naming the file, the track, the segment
+# and both values, and plays as the list with the right times does.
+secs() { printf '%.4f' "$1" | sed -E 's/0+$//; s/\.$//'; }
+jq '.tracks[0].actions[1].first += 20 | .tracks[0].actions[0].last += 20' "$scratch/main.actions.json" >"$scratch/stale.json"
+jq --slurpfile t "$take" '.tracks[0].actions |= map(.t0 = $t[0].tracks[0].samples[.first][0] |
+  .t1 = $t[0].tracks[0].samples[.last][0])' "$scratch/stale.json" >"$scratch/fresh.json"
+"$transfer" "$take" --actions "$scratch/stale.json" -o "$scratch/stale.glb" -q 2>"$scratch/err" ||
+  fail "transfer of a list with stale times failed: $(cat "$scratch/err")"
+"$transfer" "$take" --actions "$scratch/fresh.json" -o "$scratch/fresh.glb" -q 2>"$scratch/fresh.err" ||
+  fail "transfer of the list with the samples' times failed"
+cmp -s "$scratch/stale.glb" "$scratch/fresh.glb" || fail "stale t0 / t1 changed the output: the samples must decide"
+[[ ! -s $scratch/fresh.err ]] || fail "a list whose times agree with its samples warned: $(cat "$scratch/fresh.err")"
+stale_warning() { # SEGMENT(from 0) t0|t1 first|last
+  local k=$1 name=$2 which=$3 sample written actual
+  sample=$(jq ".tracks[0].actions[$k].$which" "$scratch/stale.json")
+  written=$(jq ".tracks[0].actions[$k].$name" "$scratch/stale.json")
+  actual=$(jq ".tracks[0].samples[$sample][0]" "$take")
+  echo "smd-transfer: warning: $scratch/stale.json: track 'hero', segment $((k + 1)) ('$(jq -r ".tracks[0].actions[$k].action" \
+"$scratch/stale.json")'): $name is $(secs "$written") s, but its $which sample ($sample) is at $(secs "$actual") s: using \
+$(secs "$actual") s (the samples decide; edit first / last to move a boundary)"
+}
+expected=$(stale_warning 0 t1 last; stale_warning 1 t0 first)
+[[ $(cat "$scratch/err") == "$expected" ]] || fail "stale times: expected
+$expected
+got
+$(cat "$scratch/err")"
 edit '.tracks[0].actions[1].effort = {"time": 1, "weight": 1}'
 [[ $(scene_segments | jq '.[1].effort.time == 1 and .[1].effort.weight == 1') == true ]] || fail "the effort is not in the segments: $(scene_segments | jq -c '.[1]')"
 [[ $(duration_of "$scratch/edited.glb" scene) == $(duration_of "$scratch/main.glb" scene) ]] ||
@@ -172,6 +199,26 @@ head -c 300 "$take" >"$scratch/cut.smd.json"
 EXPECT="cut.smd.json" bad "truncated take" "$scratch/cut.smd.json"
 jq '.actions[0].clip.file = "nowhere.glb"' "$root/data/actions/default.library.json" >"$scratch/lib.json"
 EXPECT="nowhere.glb" bad "missing character file" "$take" --library "$scratch/lib.json"
+[[ $(cat "$scratch/out") == "smd-transfer: error: $scratch/lib.json: action 'Walk', clip file 'nowhere.glb': not found: \
+clip files are relative to the library's folder, and this one resolves to $(realpath -m "$scratch/nowhere.glb") (fix the \
+path in the library, or give the character with --character FILE)" ]] ||
+  fail "a missing clip file should be said to come from the library: $(cat "$scratch/out")"
+# --laban: a file, 'default' or 'none'; anything else is named with the names and the near misses.
+for value in nosuch defualt; do
+  rm -f "$scratch/bad.glb"
+  "$transfer" "$take" --laban "$value" -o "$scratch/bad.glb" >"$scratch/out" 2>&1; rc=$?
+  [[ $rc -eq 1 && ! -e $scratch/bad.glb ]] || fail "--laban $value: exit $rc (expected 1), or output written"
+  near=""; [[ $value == defualt ]] && near="; did you mean 'default'?"
+  [[ $(cat "$scratch/out") == "smd-transfer: error: --laban '$value': neither a file nor a model name$near (the names \
+are 'default', 'none'; a model file is an smd-laban/1 model, as 'smd-laban train' writes)" ]] ||
+    fail "--laban $value message: $(cat "$scratch/out")"
+done
+# A .glb given as the take says what it is.
+rm -f "$scratch/bad.glb"
+"$transfer" "$scratch/main.glb" -o "$scratch/bad.glb" >"$scratch/out" 2>&1; rc=$?
+[[ $rc -eq 1 && $(cat "$scratch/out") == "smd-transfer: error: $scratch/main.glb: is a binary glTF (.glb), not a take \
+(smd-take/1 or smd-stream/1 JSON); a .glb holds characters or an animated scene (smd-view shows it; smd-stylize, \
+smd-extract and smd-transfer --character read it)" ]] || fail "a .glb as the take: exit $rc, $(cat "$scratch/out")"
 
 # A character per track. A two-track script whose tracks name different characters, the mannequin
 # and the bundled puppet (by name, as data/characters/<name>.glb): two characters named after the

@@ -4,6 +4,7 @@
 #include "tool_support.hpp"
 
 #include <smd/error.hpp>
+#include <smd/suggest.hpp>
 
 #include <cstdio>
 #include <cstdlib>
@@ -69,6 +70,17 @@ std::string bundled_data(const std::string& relative) {
     }
     throw smd::Error("bundled data '" + relative + "' not found (looked in " + tried +
                      "); set SMD_DATA_DIR to the data folder");
+}
+
+std::string laban_model_file(const std::string& option, const std::string& value,
+                             const std::vector<std::string>& names) {
+    if (value == "default") return bundled_data("laban/default.laban.json");
+    std::error_code ec;
+    if (std::filesystem::is_regular_file(value, ec) || value == "-") return value;
+    const std::string near = smd::did_you_mean(value, names);
+    throw smd::Error(option + " '" + value + "': neither a file nor a model name" + (near.empty() ? "" : "; " + near) +
+                     " (the names are " + smd::quoted_list(names) +
+                     "; a model file is an smd-laban/1 model, as 'smd-laban train' writes)");
 }
 
 } // namespace smd::tools

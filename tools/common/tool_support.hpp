@@ -10,6 +10,7 @@
 #include <chrono>
 #include <functional>
 #include <string>
+#include <vector>
 
 namespace smd::tools {
 
@@ -30,6 +31,13 @@ int run(CLI::App& app, int argc, char** argv, const std::function<int()>& body);
 std::string bundled_data(const std::string& relative);
 
 using smd::within_file;
+
+// The Laban model file a model option (`option`: "--laban", "--model") names by `value`: a bundled
+// model's name ("default": laban/default.laban.json) or a file. `names` are every name the option
+// takes ("default", and "none" where the caller reads it). Throws smd::Error when `value` is neither
+// a file nor one of them, listing the names and the near misses (docs/tools.md#messages).
+std::string laban_model_file(const std::string& option, const std::string& value,
+                             const std::vector<std::string>& names);
 
 // True when progress belongs on stderr: not --quiet, and stderr is a terminal (not a log or a pipe).
 bool progress_wanted(bool quiet);

@@ -3,11 +3,13 @@
 #include "commands.hpp"
 #include "tool_support.hpp"
 
+#include <smd/action_times.hpp>
 #include <smd/io.hpp>
 #include <smd/laban/model.hpp>
 
 #include <iostream>
 #include <memory>
+#include <utility>
 
 namespace smd::laban_tool {
 
@@ -16,15 +18,19 @@ namespace {
 using namespace smd::laban;
 
 struct ClassifyCommand {
-    std::string model, take, actions, output = "-";
+    std::string model = "default", take, actions, output = "-";
     bool keep = false, quiet = false, space = false;
 };
 
 int classify_take(const ClassifyCommand& o) {
-    const std::string model_path = o.model.empty() ? smd::tools::bundled_data("laban/default.laban.json") : o.model;
-    const LabanModel model = read_laban_model(model_path);
+    const LabanModel model = read_laban_model(smd::tools::laban_model_file("--model", o.model, {"default"}));
     const smd::Take take = smd::read_any_take(o.take);
-    smd::ActionList actions = smd::read_actions(o.actions);
+    // Segments are their samples: stale t0 / t1 are corrected, with a warning, in the list written.
+    smd::AlignedActions aligned = smd::align_action_times(smd::read_actions(o.actions), take,
+                                                          smd::display_name(o.actions), smd::display_name(o.take));
+    for (const std::string& w : aligned.warnings)
+        std::cerr << "smd-laban: warning: " << w << "\n";
+    smd::ActionList actions = std::move(aligned.actions);
     smd::laban::ClassifyOptions options;
     options.overwrite = !o.keep;
     options.space = o.space;
@@ -44,7 +50,8 @@ Subcommand add_classify(CLI::App& app) {
     CLI::App* cmd = app.add_subcommand("classify", "write the Effort of every action segment into an action list");
     cmd->add_option("TAKE", o->take, "take or stream the action list was recognized from")->required();
     cmd->add_option("--actions", o->actions, "action list (smd-recognize's output); - reads stdin")->required();
-    cmd->add_option("--model", o->model, "Laban model (default: the bundled data/laban/default.laban.json)");
+    cmd->add_option("--model", o->model, "Laban model, or 'default': the bundled data/laban/default.laban.json")
+        ->capture_default_str();
     cmd->add_flag("--keep", o->keep, "keep efforts already in the list");
     cmd->add_flag("--space", o->space,
                   "also write Space (left out by default: §4.4.3, drawing an action Direct or Indirect "

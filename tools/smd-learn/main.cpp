@@ -3,6 +3,7 @@
 #include "tool_support.hpp"
 
 #include <smd/io.hpp>
+#include <smd/library_paths.hpp>
 #include <smd/recognition/authoring.hpp>
 #include <smd/recognition/calibration.hpp>
 #include <smd/recognition/fewshot.hpp>
@@ -99,7 +100,8 @@ int main(int argc, char** argv) {
             std::cerr << "smd-learn: refused: nothing written (use --force to write it anyway)\n";
             return kExitRefused;
         }
-        smd::write_library(result.library, output);
+        // Clip files are relative to the library's folder: written elsewhere, they must still name them.
+        smd::write_library(smd::rebase_library_paths(result.library, library_path, output), output);
         return smd::tools::kExitOk;
     });
 }

@@ -1,5 +1,6 @@
 // smd-recognize: a take (or capture stream) in, the actions it shows out (smd-actions/1).
 // Thesis §4.2; `calibrate` measures a user's profile from three minimal gestures (§4.2.2).
+#include "recognition_support.hpp"
 #include "tool_support.hpp"
 
 #include <smd/io.hpp>
@@ -25,7 +26,8 @@ int main(int argc, char** argv) {
     app.add_option("-o,--output", output, "action list to write; - is standard output")->capture_default_str();
     app.add_option("--laban", laban_path,
                    "also classify each segment's Laban Effort with this model (smd-laban/1); "
-                   "'default' is the bundled data/laban/default.laban.json");
+                   "'default' is the bundled data/laban/default.laban.json; 'none' classifies nothing (as "
+                   "without --laban)");
     app.add_flag("--tokens", tokens, "also write each track's token stream");
     app.add_flag("--smooth", smooth, "Laplacian-smooth positions before tokenizing");
     std::string mode = "global";
@@ -83,6 +85,7 @@ int main(int argc, char** argv) {
         const smd::Take take = smd::read_any_take(take_path);
         if (library_path.empty()) library_path = smd::tools::bundled_data("actions/default.library.json");
         const smd::Library library = smd::read_library(library_path);
+        smd::tools::check_library_patterns(library, library_path);
         if (!profile_path.empty()) {
             const auto profile = smd::recognition::read_profile(profile_path);
             if (std::abs(take.rate_hz - profile.rate_hz) > 0.2 * profile.rate_hz)
@@ -98,10 +101,13 @@ int main(int argc, char** argv) {
         options.record_tokens = tokens;
         // Read the model before the work, so a bad one fails fast.
         std::optional<smd::laban::LabanModel> laban;
-        if (!laban_path.empty())
+        if (!laban_path.empty() && laban_path != "none")
             laban = smd::laban::read_laban_model(
-                laban_path == "default" ? smd::tools::bundled_data("laban/default.laban.json") : laban_path);
+                smd::tools::laban_model_file("--laban", laban_path, {"default", "none"}));
         smd::ActionList actions = smd::recognition::recognize(take, library, options);
+        for (const std::string& w : smd::tools::empty_track_warnings(take, actions, smd::display_name(take_path),
+                                                                     options.segmenter.alpha_seconds))
+            std::cerr << "smd-recognize: warning: " << w << "\n";
         if (laban)
             smd::tools::within_file(smd::display_name(take_path),
                                     [&] { return smd::laban::classify_actions(*laban, take, actions); });

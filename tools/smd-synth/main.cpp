@@ -3,6 +3,7 @@
 // and for testing recognition; `--truth` also writes what recognition should find in it. `dataset`
 // writes labelled gestures of simulated users for few-shot evaluation; `--effort DIR` writes an
 // Effort-labelled gesture set for the Laban classifiers (thesis §4.4.2).
+#include "recognition_support.hpp"
 #include "tool_support.hpp"
 
 #include <smd/io.hpp>
@@ -101,8 +102,9 @@ int main(int argc, char** argv) {
         }
         if (dataset->parsed()) {
             if (library_path.empty()) library_path = smd::tools::bundled_data("actions/default.library.json");
-            smd::recognition::write_dataset(smd::read_library(library_path), smd::display_name(library_path), data,
-                                            dir);
+            const smd::Library library = smd::read_library(library_path);
+            smd::tools::check_library_patterns(library, library_path);
+            smd::recognition::write_dataset(library, smd::display_name(library_path), data, dir);
             return smd::tools::kExitOk;
         }
         if (script_path.empty()) {
@@ -119,6 +121,7 @@ int main(int argc, char** argv) {
         if (library_path.empty()) library_path = smd::tools::bundled_data("actions/default.library.json");
         params.rate_hz = script.rate_hz;
         const smd::Library library = smd::read_library(library_path);
+        smd::tools::check_library_patterns(library, library_path);
         std::vector<smd::recognition::SynthesizedAction> placed;
         const smd::Take take = smd::tools::within_file(
             source, [&] { return smd::recognition::synthesize_script(script, library, params, &placed); });

@@ -5,6 +5,7 @@
 #include "cast.hpp"
 #include "tool_support.hpp"
 
+#include <smd/action_times.hpp>
 #include <smd/animation/scene_transfer.hpp>
 #include <smd/io.hpp>
 #include <smd/laban/model.hpp>
@@ -13,6 +14,7 @@
 
 #include <cmath>
 #include <iostream>
+#include <utility>
 
 namespace a = smd::animation;
 
@@ -131,13 +133,17 @@ int main(int argc, char** argv) {
             watch.stamp("recognized");
             if (laban_path != "none" && !neutral) {
                 const smd::laban::LabanModel model = smd::laban::read_laban_model(
-                    laban_path == "default" ? smd::tools::bundled_data("laban/default.laban.json") : laban_path);
+                    smd::tools::laban_model_file("--laban", laban_path, {"default", "none"}));
                 smd::tools::within_file(smd::display_name(take_path),
                                         [&] { return smd::laban::classify_actions(model, take, actions); });
                 watch.stamp("classified efforts");
             }
         } else {
-            actions = smd::read_actions(actions_path);
+            // The samples decide a segment's times (docs/formats.md): stale t0 / t1 are corrected, with a warning.
+            smd::AlignedActions aligned = smd::align_action_times(
+                smd::read_actions(actions_path), take, smd::display_name(actions_path), smd::display_name(take_path));
+            actions = std::move(aligned.actions);
+            warnings.insert(warnings.end(), aligned.warnings.begin(), aligned.warnings.end());
         }
 
         a::Ground ground;

@@ -122,14 +122,21 @@ ActionClipSet load_action_clips(const Library& library, const std::string& libra
         return canonical_or_same(p.is_absolute() ? p : library_dir / p);
     };
     std::string character_path = options.character_file;
+    const ActionSpec* named_by = nullptr; // the library's action whose clip file is the character
     if (character_path.empty())
         for (const ActionSpec& a : library.actions)
             if (a.clip) {
                 character_path = clip_path(*a.clip);
+                named_by = &a;
                 break;
             }
     if (character_path.empty())
         throw Error(Location{library_path, {}, {}, {}}, "no action names a clip, so there is no character to animate");
+    if (std::error_code ec; named_by && !fs::exists(character_path, ec))
+        throw Error(Location{library_path, {}, {},
+                             "action '" + named_by->name + "', clip file '" + named_by->clip->file + "'"},
+                    "not found: clip files are relative to the library's folder, and this one resolves to " +
+                        character_path + " (fix the path in the library, or give the character with --character FILE)");
 
     ActionClipSet set;
     set.fps = options.fps;

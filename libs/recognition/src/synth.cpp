@@ -13,6 +13,7 @@
 
 #include <smd/effort_profile.hpp>
 #include <smd/rotation.hpp>
+#include <smd/suggest.hpp>
 #include <smd/tremor.hpp>
 
 #include <algorithm>
@@ -875,10 +876,25 @@ Script parse_script(std::string_view text, const std::string& source) {
 namespace {
 
 // "the library has 'Kiss', 'Slap'" (or "no interactions"), and "0 (Slap), 1 (Slapped)": for errors.
-std::string interaction_names(const Library& library) {
-    std::string names;
-    for (const InteractionSpec& i : library.interactions) names += (names.empty() ? "'" : ", '") + i.name + "'";
-    return names.empty() ? "the library has no interactions" : "the library has " + names;
+// "did you mean 'Kiss'? the library has 'Kiss', 'Slap'": the near misses of `wanted`, then every name.
+std::string known_names(const std::string& wanted, const std::vector<std::string>& names, const char* none) {
+    if (names.empty()) return none;
+    const std::string near = did_you_mean(wanted, names);
+    return (near.empty() ? "" : near + " ") + "the library has " + quoted_list(names);
+}
+
+std::string interaction_names(const Library& library, const std::string& wanted) {
+    std::vector<std::string> names;
+    names.reserve(library.interactions.size());
+    for (const InteractionSpec& i : library.interactions) names.push_back(i.name);
+    return known_names(wanted, names, "the library has no interactions");
+}
+
+std::string action_names(const Library& library, const std::string& wanted) {
+    std::vector<std::string> names;
+    names.reserve(library.actions.size());
+    for (const ActionSpec& a : library.actions) names.push_back(a.name);
+    return known_names(wanted, names, "the library has no actions");
 }
 
 std::string role_names(const InteractionSpec& interaction) {
@@ -922,7 +938,8 @@ Take synthesize_script(const Script& script, const Library& library, const Synth
             if (sa.interaction.empty()) {
                 const std::string& name = sa.action;
                 const ActionSpec* spec = library.find_action(name);
-                if (spec == nullptr) throw Error(located(sa.at), "unknown action '" + name + "'");
+                if (spec == nullptr)
+                    throw Error(located(sa.at), "unknown action '" + name + "' (" + action_names(library, name) + ")");
                 auto it = patterns.find(name);
                 if (it == patterns.end()) it = patterns.emplace(name, Pattern::compile(spec->pattern, name)).first;
                 resolved.push_back({name, spec->cyclic, &it->second, levenshtein_word(it->second)});
@@ -932,7 +949,8 @@ Take synthesize_script(const Script& script, const Library& library, const Synth
                                                   [&](const InteractionSpec& i) { return i.name == sa.interaction; });
             if (interaction == library.interactions.end())
                 throw Error(located(sa.at),
-                            "unknown interaction '" + sa.interaction + "' (" + interaction_names(library) + ")");
+                            "unknown interaction '" + sa.interaction + "' (" +
+                                interaction_names(library, sa.interaction) + ")");
             if (sa.role >= interaction->roles.size())
                 throw Error(located(sa.role_at), "interaction '" + sa.interaction + "' has no role " +
                                                      std::to_string(sa.role) + " (its roles: " +

@@ -5,6 +5,7 @@
 // before transfer, so the reader rejects unknown members (a misspelt "efort" would otherwise vanish
 // silently).
 #include <smd/error.hpp>
+#include <smd/file_kind.hpp>
 #include <smd/io.hpp>
 
 #include <smd/internal/file_text.hpp>
@@ -115,6 +116,7 @@ Json segment_json(const ActionSegment& segment) {
 } // namespace
 
 ActionList parse_actions(std::string_view text, const std::string& source) {
+    reject_foreign_file(text, source, "an smd-actions/1 action list (JSON)");
     const json::Document document = json::parse_located(text, source);
     const json::Context ctx(document);
     const Json& doc = document.root;

@@ -4,6 +4,8 @@
 #include <smd/internal/file_text.hpp>
 #include <smd/internal/json_reader.hpp>
 
+#include <smd/file_kind.hpp>
+
 #include <bit>
 #include <charconv>
 #include <cmath>
@@ -204,6 +206,9 @@ void Reader::fail_at(std::size_t offset, const std::string& message, const std::
     // A syntax error is about the text at a line and column; the pointer of the last value read
     // would mislead there, so it stays in the Location only.
     const bool syntax = message.rfind("syntax error", 0) == 0;
+    // Not JSON from the first byte: say what the file is instead (a .glb, a BVH, binary data).
+    if (syntax && m_stack.empty() && !m_source.empty() && (!m_line || *m_line == 1))
+        reject_foreign_file(m_text, m_source, "JSON");
     at.where = where ? *where : syntax ? std::string() : at.pointer;
     throw Error(std::move(at), message);
 }

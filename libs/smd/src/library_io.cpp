@@ -4,6 +4,7 @@
 // (§6.3.3), and the interactions between characters with their constraints (§6.2, §6.3: proxemic
 // distance, view, mutual view, state). Pattern syntax is checked by libs/recognition.
 #include <smd/error.hpp>
+#include <smd/file_kind.hpp>
 #include <smd/io.hpp>
 
 #include <smd/internal/file_text.hpp>
@@ -365,6 +366,7 @@ Json constraint_json(const Constraint& c) {
 } // namespace
 
 Library parse_library(std::string_view text, const std::string& source) {
+    reject_foreign_file(text, source, "an smd-library/1 action library (JSON)");
     const json::Document document = json::parse_located(text, source);
     const json::Context ctx(document);
     const Json& doc = document.root;

@@ -3,12 +3,14 @@
 #include <smd/action_list.hpp>
 #include <smd/error.hpp>
 #include <smd/library.hpp>
+#include <smd/suggest.hpp>
 #include <smd/take.hpp>
 
 #include <smd/internal/json.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace smd {
 
@@ -26,7 +28,12 @@ Track* Take::find(const std::string& id) noexcept { return find_by(tracks, id, &
 const Track& select_track(const Take& take, const std::string& id, const std::string& source) {
     if (!id.empty()) {
         if (const Track* track = take.find(id)) return *track;
-        throw Error(Location{source, {}, {}, {}}, "no track '" + id + "'");
+        std::vector<std::string> ids;
+        ids.reserve(take.tracks.size());
+        for (const Track& track : take.tracks) ids.push_back(track.id);
+        const std::string near = did_you_mean(id, ids);
+        throw Error(Location{source, {}, {}, {}}, "no track '" + id + "' (" + (near.empty() ? "" : near + " ") +
+                                                      "its tracks are " + quoted_list(ids) + ")");
     }
     if (take.tracks.size() == 1) return take.tracks.front();
     if (take.tracks.empty()) throw Error(Location{source, {}, {}, {}}, "has no track");

@@ -3,6 +3,7 @@
 // write them while capturing. A cut last line: docs/decisions.md#conventions.
 // Also read_any_take, which reads either a take or a stream by the format it declares.
 #include <smd/error.hpp>
+#include <smd/file_kind.hpp>
 #include <smd/io.hpp>
 #include <smd/units.hpp>
 
@@ -149,6 +150,7 @@ void append_header_fields(std::string& out, const Take& take) {
 } // namespace
 
 StreamReadResult parse_stream(std::string_view text, const std::string& source, const ValidateOptions& options) {
+    reject_foreign_file(text, source, "an smd-stream/1 capture stream (JSON Lines)");
     const std::vector<Line> lines = non_blank_lines(text);
     if (lines.empty()) throw Error(Location{source, {}, {}, {}}, "empty stream: no header line");
 
@@ -275,6 +277,7 @@ Take read_any_take(const std::string& path, const ValidateOptions& options) {
     const std::string source = display_name(path);
     const internal::FileText file(path);
     const std::string_view text = file.view();
+    reject_foreign_file(text, source, "a take (smd-take/1 or smd-stream/1 JSON)");
     const std::optional<std::string> declared = json::declared_format(text);
     if (declared && declared->rfind("smd-take/", 0) == 0) return parse_take(text, source, options);
     if (declared && declared->rfind("smd-stream/", 0) == 0) return parse_stream(text, source, options).take;

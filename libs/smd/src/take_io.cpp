@@ -4,6 +4,7 @@
 // are kept verbatim.
 // The writer emits one sample row a line so that takes stay readable and diffable.
 #include <smd/error.hpp>
+#include <smd/file_kind.hpp>
 #include <smd/io.hpp>
 #include <smd/rotation.hpp>
 #include <smd/units.hpp>
@@ -274,6 +275,7 @@ Track read_track(json::Reader& reader, std::size_t index, std::optional<RowSpecu
 std::uint64_t internal::rows_read_ahead() noexcept { return g_rows_read_ahead.load(std::memory_order_relaxed); }
 
 Take parse_take(std::string_view text, const std::string& source, const ValidateOptions& options) {
+    reject_foreign_file(text, source, "an smd-take/1 take (JSON)");
     json::Reader reader(text, source, {}, json::Limits{json::kMaxDepth});
     std::optional<RowSpeculation> speculation; // a second thread for a large take's rows
     if (reader.peek() != json::Kind::object)
