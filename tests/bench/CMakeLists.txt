@@ -23,6 +23,12 @@ else()
   message(STATUS "GHMM not found (libghmm-dev): bench_hmm_ghmm is not built")
 endif()
 
+# Baum–Welch on a fit-hmm data file and an smd-hmm/1 model, timed without the reading: what
+# hmmlearn_compare.py runs beside hmmlearn (not a Google Benchmark binary).
+add_executable(fit_hmm_timed fit_hmm_timed.cpp)
+target_link_libraries(fit_hmm_timed PRIVATE smd::laban)
+smd_target_warnings(fit_hmm_timed)
+
 # The recorder's ingestion and latency: only smd::devices (and a thread for its UDP sender).
 find_package(Threads REQUIRED)
 add_executable(bench_devices bench_devices.cpp)

@@ -20,7 +20,13 @@
 // Full covariances go through Eigen, over the flat buffers of GaussianHmm and Statistics: LLT for the
 // Cholesky factors (positive definiteness, log det Σ), one triangular solve per state over all of a
 // sequence's frames for the emissions, and one product Δ W Δᵀ per state and sequence for the second
-// moments. The diagonal path (the classifiers', timed by bench_hmm) is plain loops.
+// moments. The diagonal path (the classifiers', timed by bench_hmm) runs on the kernels of
+// hmm_kernels.hpp (AVX2 + FMA when the processor has them): the log-densities of a whole sequence,
+// the exponentials of its rescaled emissions, and its γ-weighted sums, each over contiguous arrays.
+// The scaled recursions between them are specialised for up to 8 states (the per-frame vectors in
+// registers) and for left-to-right models (two diagonals). Sequences are split into blocks fixed by
+// their number, taken by threads, and the blocks' sums are added in block order: the statistics do
+// not depend on the number of threads. Its cost against the arithmetic floor: docs/benchmarks.md.
 
 #include <smd/laban/hmm.hpp>
 
@@ -29,16 +35,21 @@
 #include "messages.hpp"
 
 #include "hmm_detail.hpp"
+#include "hmm_kernels.hpp"
 
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <exception>
 #include <numbers>
 #include <optional>
 #include <sstream>
 #include <string>
+#include <system_error>
+#include <thread>
 
 namespace smd::laban {
 
@@ -53,6 +64,11 @@ inline double exp_or_zero(double x) { return x < -745.2 ? 0.0 : std::exp(x); }
 
 using detail::fail;
 using detail::num;
+
+// Unrolls the loops over a compile-time number of states also at -O2 (RelWithDebInfo, the default
+// build), where GCC would keep the per-frame vectors in memory and each frame would wait on the
+// previous one's stores.
+#define SMD_UNROLL _Pragma("GCC unroll 8")
 
 // Views of the flat buffers: a state's D × D covariance or second-moment sums (row-major, as
 // GaussianHmm and Statistics store them), a D-vector, and a sequence as D × T (frame t is column t).
@@ -84,18 +100,20 @@ std::optional<Cholesky> cholesky(const Eigen::Ref<const RowMatrix>& a) {
     return llt;
 }
 
-// Per-state constants of the emission densities, computed once per model.
+// Per-state constants of the emission densities, computed once per model; read-only, so that the
+// E-step's threads share one.
 struct EmissionCache {
     std::size_t states = 0, dimension = 0;
     Covariance covariance = Covariance::diag;
-    std::vector<double> means;            // N × D
-    std::vector<double> inv_var;          // N × D (diag)
-    std::vector<Cholesky> factors;        // N (full)
-    std::vector<double> constant;         // N: −½ (D log 2π + log det Σ)
-    mutable std::vector<double> whitened; // D × T scratch (full)
+    std::vector<double> means;     // N × D
+    std::vector<double> inv_var;   // N × D (diag)
+    std::vector<Cholesky> factors; // N (full)
+    std::vector<double> constant;  // N: −½ (D log 2π + log det Σ)
+    const detail::DiagKernels* kernels = nullptr;
 
-    explicit EmissionCache(const GaussianHmm& m)
-        : states(m.states), dimension(m.dimension), covariance(m.covariance), means(m.means), constant(m.states) {
+    EmissionCache(const GaussianHmm& m, const detail::DiagKernels& set)
+        : states(m.states), dimension(m.dimension), covariance(m.covariance), means(m.means), constant(m.states),
+          kernels(&set) {
         const std::size_t n = m.states, d = m.dimension;
         if (covariance == Covariance::diag) {
             inv_var.resize(n * d);
@@ -119,41 +137,28 @@ struct EmissionCache {
             }
         }
     }
+    explicit EmissionCache(const GaussianHmm& m)
+        : EmissionCache(m, detail::diag_kernels(detail::KernelSet::automatic)) {}
 
-    // Scratch for sequences of up to `frames` frames, so that evaluate does not allocate for them.
-    void reserve(std::size_t frames) const {
-        if (covariance == Covariance::full && whitened.size() < dimension * frames) whitened.resize(dimension * frames);
-    }
-
-    // out[t * N + i] for t in [0, T).
-    void evaluate(const Sequence& s, double* out) const {
+    // out[t * N + i] for t in [0, T). whitened: D × T scratch for full covariances (unused for diag).
+    void evaluate(const Sequence& s, double* out, double* whitened) const {
         if (covariance == Covariance::full) {
-            evaluate_full(s, out);
+            evaluate_full(s, out, whitened);
             return;
         }
-        const std::size_t n = states, d = dimension;
-        for (std::size_t t = 0; t < s.frames; ++t) {
-            const double* x = s.frame(t);
-            for (std::size_t i = 0; i < n; ++i) {
-                const double* mu = means.data() + i * d;
-                const double* iv = inv_var.data() + i * d;
-                double q = 0.0;
-                for (std::size_t k = 0; k < d; ++k) {
-                    const double e = x[k] - mu[k];
-                    q += e * e * iv[k];
-                }
-                out[t * n + i] = constant[i] - 0.5 * q;
-            }
-        }
+        kernels->emissions(s.values.data(), s.frames, dimension, states, means.data(), inv_var.data(), constant.data(),
+                           out);
+    }
+    void evaluate(const Sequence& s, double* out) const {
+        std::vector<double> whitened(covariance == Covariance::full ? dimension * s.frames : 0);
+        evaluate(s, out, whitened.data());
     }
 
     // (x − μ)ᵀ Σ⁻¹ (x − μ) = ‖z‖² with L z = x − μ: one triangular solve per state over all the
     // sequence's frames. Out of line, like add_second_moments and for its reason.
-    [[gnu::noinline]] void evaluate_full(const Sequence& s, double* out) const {
+    [[gnu::noinline]] void evaluate_full(const Sequence& s, double* out, double* whitened) const {
         const std::size_t n = states, d = dimension;
-        reserve(s.frames);
-        Eigen::Map<Eigen::MatrixXd> z(whitened.data(), static_cast<Eigen::Index>(d),
-                                      static_cast<Eigen::Index>(s.frames));
+        Eigen::Map<Eigen::MatrixXd> z(whitened, static_cast<Eigen::Index>(d), static_cast<Eigen::Index>(s.frames));
         for (std::size_t i = 0; i < n; ++i) {
             z = frames_of(s).colwise() - vector_view(means.data() + i * d, d);
             factors[i].matrixL().solveInPlace(z);
@@ -185,6 +190,16 @@ struct EmissionCache {
     }
 }
 
+// v[0] + … + v[N − 1] as a balanced tree: log2 N additions deep instead of N − 1.
+template <std::size_t N>
+double tree_sum(const double* v) {
+    if constexpr (N == 1) {
+        return v[0];
+    } else {
+        return tree_sum<N / 2>(v) + tree_sum<N - N / 2>(v + N / 2);
+    }
+}
+
 // Transitions as probabilities plus, per destination, the list of predecessors with a_ij > 0.
 struct Lattice {
     std::size_t n = 0;
@@ -196,10 +211,15 @@ struct Lattice {
     std::vector<std::size_t> pred_at; // N + 1
     std::vector<std::size_t> succ;    // CSR by source i: successors j
     std::vector<std::size_t> succ_at;
+    // Up to 8 states the scaled pass runs over the dense N × N transitions (scaled_lanes),
+    // or over the two diagonals of a banded (left-to-right) model.
+    static constexpr std::size_t kDenseStates = 8;
+    bool dense = false;
+    bool banded = true; // every a_ij > 0 has j = i or j = i + 1
 
     Lattice(std::span<const double> start_log, std::span<const double> trans_log, std::size_t states)
         : n(states), log_start(start_log.begin(), start_log.end()), start(states), trans(states * states),
-          log_trans(trans_log.begin(), trans_log.end()) {
+          log_trans(trans_log.begin(), trans_log.end()), dense(states <= kDenseStates) {
         for (std::size_t i = 0; i < n; ++i)
             start[i] = std::exp(log_start[i]);
         for (std::size_t k = 0; k < n * n; ++k)
@@ -216,6 +236,9 @@ struct Lattice {
                 if (trans[i * n + j] > 0.0) succ.push_back(j);
             succ_at[i + 1] = succ.size();
         }
+        for (std::size_t i = 0; i < n; ++i)
+            for (std::size_t j = 0; j < n; ++j)
+                if (trans[i * n + j] > 0.0 && j != i && j != i + 1) banded = false;
     }
 
     static Lattice of(const GaussianHmm& m) {
@@ -331,88 +354,311 @@ struct Lattice {
         return ll;
     }
 
-    // Below this a frame's probability mass, relative to its likeliest emission, leaves too few
-    // significant digits in the scaled pass; above kMaxScaledBeta a backward value could multiply
-    // a forward value that has lost its precision to underflow (or overflow itself).
+    // Below kMinScale a frame's probability mass, relative to its likeliest emission, leaves too
+    // few significant digits in the scaled pass (the forward mass cannot reach the states the frame
+    // looks like: a frame that rescaled by its likeliest reachable term instead could not tell a
+    // state it underflowed on the way from one it never reached); above kMaxScaledBeta a backward
+    // value could multiply a forward value that has lost its precision to underflow (or overflow
+    // itself).
     static constexpr double kMinScale = 1e-250;
     static constexpr double kMaxScaledBeta = 1e250;
 
-    // The same posteriors by Rabiner's scaled recursions (1989, §V-A): each frame's emissions
-    // relative to its likeliest, exp(log b_t(i) − max_k log b_t(k)), forward probabilities
-    // normalised to sum 1 per frame (the scale s_t), backward ones divided by the same scales, so
-    // that γ_t(i) = α̂_t(i) β̂_t(i) and ξ_t(i, j) = α̂_t(i) a_ij b̂_{t+1}(j) β̂_{t+1}(j) / s_{t+1}, and
-    // log P(O) = Σ_t (log s_t + max_k log b_t(k)). One exponential per frame and state and one
-    // logarithm per frame, instead of the log lattice's seven per frame and state. log_b is
-    // overwritten, and xi is added to. Returns false (xi then holds partial sums) when a scale falls below kMinScale or
-    // a backward value exceeds kMaxScaledBeta (the sequence is near-impossible under the model, or its states separate
-    // by hundreds of nats): the caller then takes the log lattice.
-    bool scaled_posteriors(double* log_b, std::size_t frames, double* alpha, double* scale, double* beta, double* w,
-                           double* xi, double& ll) const {
-        if (frames == 0) return false;
-        double log_p = 0.0;
-        for (std::size_t t = 0; t < frames; ++t) {
-            double* b = log_b + t * n;
-            const double c = *std::max_element(b, b + n);
-            if (c == neg_inf) return false;
-            log_p += c;
+    // One sequence in the scaled pass: its log emissions (T × N, kept), and what the pass writes —
+    // the rescaled emissions b (T × N), γ in alpha (T × N), the scales (T), Σ_t ξ_t added into xi
+    // (N × N) and Σ_t γ_t (its positive terms) into occupancy (N), both from 0, and log P(O).
+    struct ScaledLane {
+        const double* log_b = nullptr;
+        double* b = nullptr;
+        double* alpha = nullptr;
+        double* scale = nullptr;
+        double* xi = nullptr;
+        double* occupancy = nullptr;
+        double ll = 0.0;
+        bool ok = false;
+    };
+
+    // Each frame's emissions relative to its likeliest into b, then their exponentials (the
+    // kernels', over the whole sequence at once); ll gets Σ_t c_t. ok: no frame is −∞ everywhere.
+    void rescale_emissions(ScaledLane& lane, std::size_t frames, const detail::DiagKernels& kernels) const {
+        lane.ll = 0.0;
+        lane.ok = frames > 0;
+        for (std::size_t t = 0; t < frames && lane.ok; ++t) {
+            const double* row = lane.log_b + t * n;
+            double* bt = lane.b + t * n;
+            const double c = *std::max_element(row, row + n);
+            lane.ok = c != neg_inf;
+            lane.ll += c;
             for (std::size_t i = 0; i < n; ++i)
-                b[i] = exp_or_zero(b[i] - c);
+                bt[i] = row[i] - c;
         }
-        const double* pb = log_b;
+        if (lane.ok) kernels.exp_nonpositive(lane.b, frames * n);
+    }
+
+    // The forward and backward passes of the scaled pass for up to 8 states, over L sequences of as
+    // many frames at once. The state count is a constant, so the per-frame vectors live in registers
+    // and the loops unroll (through memory, each frame's sums would wait on the previous frame's
+    // stores); the L sequences' recursions are independent chains the processor runs side by side
+    // (one frame's products wait on the previous frame's, so one sequence alone leaves the units
+    // idle). Structural zeros are skipped by their value, or by the band of a left-to-right model
+    // (Banded), in the order of the lists. Each lane is computed as it would be alone. A lane that
+    // fails (kMinScale, kMaxScaledBeta) runs on with benign numbers and ends with ok false.
+    template <std::size_t States, bool Banded, std::size_t L>
+    void scaled_lanes(ScaledLane* lane, std::size_t frames) const {
+        constexpr std::size_t ns = States;
+        double wv[L][States] = {}, bv[L][States] = {}, inv_prev[L], product[L];
+        for (std::size_t l = 0; l < L; ++l) {
+            inv_prev[l] = 1.0;
+            product[l] = 1.0; // Π s_t since the last logarithm taken
+        }
+        // Forward. wv holds the previous frame's values before their normalisation by 1 / s_{t−1}:
+        // the products over the transitions run on them while the division is computed, and are
+        // scaled after, which takes the division off the frame-to-frame path.
         for (std::size_t t = 0; t < frames; ++t) {
-            double* cur = alpha + t * n;
-            const double* bt = pb + t * n;
+            SMD_UNROLL
+            for (std::size_t l = 0; l < L; ++l) {
+                double* cur = lane[l].alpha + t * ns;
+                const double* bt = lane[l].b + t * ns;
+                if (t == 0) {
+                    SMD_UNROLL
+                    for (std::size_t j = 0; j < ns; ++j)
+                        wv[l][j] = start[j] * bt[j];
+                } else {
+                    double p[States];
+                    if constexpr (Banded) {
+                        // Predecessors j − 1 and j only: the dense sum's nonzero terms, in its order.
+                        p[0] = wv[l][0] * trans[0];
+                        SMD_UNROLL
+                        for (std::size_t j = 1; j < ns; ++j)
+                            p[j] = wv[l][j - 1] * trans[(j - 1) * ns + j] + wv[l][j] * trans[j * ns + j];
+                    } else {
+                        SMD_UNROLL
+                        for (std::size_t j = 0; j < ns; ++j)
+                            p[j] = 0.0;
+                        SMD_UNROLL
+                        for (std::size_t i = 0; i < ns; ++i) {
+                            const double a = wv[l][i];
+                            const double* row = trans.data() + i * ns;
+                            SMD_UNROLL
+                            for (std::size_t j = 0; j < ns; ++j)
+                                p[j] += a * row[j];
+                        }
+                    }
+                    SMD_UNROLL
+                    for (std::size_t j = 0; j < ns; ++j)
+                        wv[l][j] = p[j] * inv_prev[l] * bt[j];
+                }
+                double s = tree_sum<States>(wv[l]);
+                if (!(s >= kMinScale)) {
+                    lane[l].ok = false;
+                    SMD_UNROLL
+                    for (std::size_t j = 0; j < ns; ++j)
+                        wv[l][j] = 1.0;
+                    s = 1.0;
+                }
+                const double inv = 1.0 / s;
+                SMD_UNROLL
+                for (std::size_t j = 0; j < ns; ++j)
+                    cur[j] = wv[l][j] * inv;
+                inv_prev[l] = inv;
+                lane[l].scale[t] = s;
+                // s in [kMinScale, 1] and the product above 1e-50 before it: no underflow.
+                product[l] *= s;
+                if (product[l] < 1e-50) {
+                    lane[l].ll += std::log(product[l]);
+                    product[l] = 1.0;
+                }
+            }
+        }
+        // Backward, from β̂_{T−1} = 1: w = b̂_{t+1} β̂_{t+1} / s_{t+1}, β̂_t(i) = Σ_j a_ij w_j; ξ_t needs α̂_t
+        // and w, then α̂_t becomes γ_t in the same loop (a second pass over β̂_t would load what was
+        // just stored, a store-forwarding stall per frame).
+        for (std::size_t l = 0; l < L; ++l) {
+            lane[l].ll += std::log(product[l]);
+            SMD_UNROLL
+            for (std::size_t j = 0; j < ns; ++j) {
+                bv[l][j] = 1.0;
+                const double g = lane[l].alpha[(frames - 1) * ns + j];
+                if (g > 0.0) lane[l].occupancy[j] += g;
+            }
+        }
+        for (std::size_t t = frames - 1; t-- > 0;) {
+            SMD_UNROLL
+            for (std::size_t l = 0; l < L; ++l) {
+                const double* b1 = lane[l].b + (t + 1) * ns;
+                const double inv = 1.0 / lane[l].scale[t + 1];
+                double* at = lane[l].alpha + t * ns;
+                double w[States];
+                SMD_UNROLL
+                for (std::size_t j = 0; j < ns; ++j)
+                    w[j] = b1[j] * bv[l][j] * inv;
+                double top = 0.0;
+                SMD_UNROLL
+                for (std::size_t i = 0; i < ns; ++i) {
+                    const double* row = trans.data() + i * ns;
+                    double* xi_row = lane[l].xi + i * ns;
+                    const double a = at[i];
+                    double sum = 0.0;
+                    if constexpr (Banded) {
+                        // Successors i and i + 1 only (a zero transition adds an exact 0).
+                        const double stay = row[i] * w[i];
+                        xi_row[i] += a * stay;
+                        sum = stay;
+                        if (i + 1 < ns) {
+                            const double leave = row[i + 1] * w[i + 1];
+                            xi_row[i + 1] += a * leave;
+                            sum += leave;
+                        }
+                    } else {
+                        SMD_UNROLL
+                        for (std::size_t j = 0; j < ns; ++j) {
+                            if (row[j] == 0.0) continue;
+                            const double tj = row[j] * w[j];
+                            xi_row[j] += a * tj;
+                            sum += tj;
+                        }
+                    }
+                    bv[l][i] = sum;
+                    top = std::max(top, sum);
+                    const double g = a * sum;
+                    at[i] = g;
+                    if (g > 0.0) lane[l].occupancy[i] += g;
+                }
+                if (!(top <= kMaxScaledBeta)) {
+                    lane[l].ok = false;
+                    SMD_UNROLL
+                    for (std::size_t j = 0; j < ns; ++j)
+                        bv[l][j] = 1.0;
+                }
+            }
+        }
+    }
+
+    // The same passes for any number of states, one sequence, through the lists of predecessors
+    // and successors. beta and w are N scratch.
+    void scaled_sparse(ScaledLane& lane, std::size_t frames, double* beta, double* w) const {
+        double product = 1.0; // Π s_t since the last logarithm taken
+        for (std::size_t t = 0; t < frames; ++t) {
+            double* cur = lane.alpha + t * n;
+            const double* bt = lane.b + t * n;
             if (t == 0) {
-                for (std::size_t i = 0; i < n; ++i)
-                    cur[i] = start[i] * bt[i];
+                std::copy(start.begin(), start.end(), w);
             } else {
-                const double* prev = alpha + (t - 1) * n;
+                const double* prev = lane.alpha + (t - 1) * n;
                 for (std::size_t j = 0; j < n; ++j) {
                     double a = 0.0;
                     for (std::size_t k = pred_at[j]; k < pred_at[j + 1]; ++k)
                         a += prev[pred[k]] * trans[pred[k] * n + j];
-                    cur[j] = a * bt[j];
+                    w[j] = a;
                 }
             }
             double s = 0.0;
-            for (std::size_t i = 0; i < n; ++i)
-                s += cur[i];
-            if (!(s >= kMinScale)) return false;
+            for (std::size_t j = 0; j < n; ++j) {
+                cur[j] = w[j] * bt[j];
+                s += cur[j];
+            }
+            if (!(s >= kMinScale)) {
+                lane.ok = false;
+                return;
+            }
             const double inv = 1.0 / s;
             for (std::size_t i = 0; i < n; ++i)
                 cur[i] *= inv;
-            scale[t] = s;
-            log_p += std::log(s);
+            lane.scale[t] = s;
+            product *= s;
+            if (product < 1e-50) {
+                lane.ll += std::log(product);
+                product = 1.0;
+            }
         }
-        // Backward, from β̂_{T−1} = 1: w = b̂_{t+1} β̂_{t+1} / s_{t+1}, β̂_t(i) = Σ_j a_ij w_j; ξ_t needs α̂_t
-        // and w, then α̂_t becomes γ_t.
+        lane.ll += std::log(product);
         std::fill(beta, beta + n, 1.0);
-        for (std::size_t i = 0; i < n; ++i)
-            alpha[(frames - 1) * n + i] *= beta[i];
+        for (std::size_t i = 0; i < n; ++i) {
+            const double g = lane.alpha[(frames - 1) * n + i];
+            if (g > 0.0) lane.occupancy[i] += g;
+        }
         for (std::size_t t = frames - 1; t-- > 0;) {
-            const double* b1 = pb + (t + 1) * n;
-            const double inv = 1.0 / scale[t + 1];
+            const double* b1 = lane.b + (t + 1) * n;
+            const double inv = 1.0 / lane.scale[t + 1];
+            double* at = lane.alpha + t * n;
             for (std::size_t j = 0; j < n; ++j)
                 w[j] = b1[j] * beta[j] * inv;
             double top = 0.0;
-            double* at = alpha + t * n;
             for (std::size_t i = 0; i < n; ++i) {
                 double sum = 0.0;
                 for (std::size_t k = succ_at[i]; k < succ_at[i + 1]; ++k) {
                     const std::size_t j = succ[k];
-                    const double term = trans[i * n + j] * w[j];
-                    xi[i * n + j] += at[i] * term;
-                    sum += term;
+                    const double tj = trans[i * n + j] * w[j];
+                    lane.xi[i * n + j] += at[i] * tj;
+                    sum += tj;
                 }
                 beta[i] = sum;
                 top = std::max(top, sum);
+                const double g = at[i] * sum;
+                at[i] = g;
+                if (g > 0.0) lane.occupancy[i] += g;
             }
-            if (!(top <= kMaxScaledBeta)) return false;
-            for (std::size_t i = 0; i < n; ++i)
-                at[i] *= beta[i];
+            if (!(top <= kMaxScaledBeta)) {
+                lane.ok = false;
+                return;
+            }
         }
-        ll = log_p;
-        return true;
+    }
+
+    template <std::size_t States>
+    void scaled_fixed(ScaledLane* lane, std::size_t count, std::size_t frames) const {
+        if (count == 2)
+            banded ? scaled_lanes<States, true, 2>(lane, frames) : scaled_lanes<States, false, 2>(lane, frames);
+        else
+            banded ? scaled_lanes<States, true, 1>(lane, frames) : scaled_lanes<States, false, 1>(lane, frames);
+    }
+
+    // Four lanes measured no faster than two (the baseline target's 16 registers hold two).
+    static constexpr std::size_t kMaxLanes = 2;
+
+    // The posteriors of `count` (1, or up to kMaxLanes with up to 8 states) sequences of `frames` frames by
+    // Rabiner's scaled recursions (1989, §V-A): each frame's emissions relative to its likeliest,
+    // exp(log b_t(i) − c_t) with c_t = max_k log b_t(k), forward probabilities normalised to sum 1
+    // per frame (the scale s_t), backward ones divided by the same scales, so that
+    // γ_t(i) = α̂_t(i) β̂_t(i) and ξ_t(i, j) = α̂_t(i) a_ij b̂_{t+1}(j) β̂_{t+1}(j) / s_{t+1}, and
+    // log P(O) = Σ_t (log s_t + c_t). One exponential per frame and state and a logarithm every few
+    // dozen frames (of the scales' running product), instead of the log lattice's seven per frame
+    // and state. A lane ends with ok false when a scale falls below kMinScale or a backward value
+    // exceeds kMaxScaledBeta (the sequence is near-impossible under the model, or its states
+    // separate by hundreds of nats): the caller then takes the log lattice for it. beta and w are N
+    // scratch.
+    void scaled_posteriors(ScaledLane* lane, std::size_t count, std::size_t frames, const detail::DiagKernels& kernels,
+                           double* beta, double* w) const {
+        ScaledLane group[kMaxLanes];
+        std::size_t ready[kMaxLanes], m = 0;
+        for (std::size_t l = 0; l < count; ++l) {
+            rescale_emissions(lane[l], frames, kernels);
+            if (lane[l].ok) ready[m++] = l;
+        }
+        // The lanes that can go on, two at a time.
+        for (std::size_t k = 0; k < m;) {
+            const std::size_t g = m - k >= 2 ? 2 : 1;
+            for (std::size_t l = 0; l < g; ++l)
+                group[l] = lane[ready[k + l]];
+            recursions(group, g, frames, beta, w);
+            for (std::size_t l = 0; l < g; ++l)
+                lane[ready[k + l]] = group[l];
+            k += g;
+        }
+    }
+
+    // count > 1 only with up to 8 states (dense).
+    void recursions(ScaledLane* lane, std::size_t count, std::size_t frames, double* beta, double* w) const {
+        switch (dense ? n : 0) {
+        case 1: scaled_fixed<1>(lane, count, frames); break;
+        case 2: scaled_fixed<2>(lane, count, frames); break;
+        case 3: scaled_fixed<3>(lane, count, frames); break;
+        case 4: scaled_fixed<4>(lane, count, frames); break;
+        case 5: scaled_fixed<5>(lane, count, frames); break;
+        case 6: scaled_fixed<6>(lane, count, frames); break;
+        case 7: scaled_fixed<7>(lane, count, frames); break;
+        case 8: scaled_fixed<8>(lane, count, frames); break;
+        default: scaled_sparse(lane[0], frames, beta, w); break;
+        }
     }
 
     ViterbiPath viterbi(const double* log_b, std::size_t frames) const {
@@ -517,16 +763,18 @@ namespace {
 
 // One sequence of check_data, checked in place (the single-sequence calls must not copy it).
 void check_sequence(const Sequence& q, std::size_t s, std::size_t dimension) {
-    const std::string where = "sequence " + std::to_string(s);
+    auto where = [s] { return "sequence " + std::to_string(s); };
     if (q.dimension != dimension)
-        fail(where, "has " + std::to_string(q.dimension) + " features, expected " + std::to_string(dimension));
-    if (q.frames == 0) fail(where, "has no frames");
+        fail(where(), "has " + std::to_string(q.dimension) + " features, expected " + std::to_string(dimension));
+    if (q.frames == 0) fail(where(), "has no frames");
     if (q.values.size() != q.frames * q.dimension)
-        fail(where, "holds " + std::to_string(q.values.size()) +
-                        " values, not frames × features = " + std::to_string(q.frames * q.dimension));
+        fail(where(), "holds " + std::to_string(q.values.size()) +
+                          " values, not frames × features = " + std::to_string(q.frames * q.dimension));
+    // The E-step checks every value of every sequence: a kernel first, the place only on failure.
+    if (detail::diag_kernels(detail::KernelSet::automatic).all_finite(q.values.data(), q.values.size())) return;
     for (std::size_t k = 0; k < q.values.size(); ++k)
         if (!std::isfinite(q.values[k]))
-            fail(where + ", frame " + std::to_string(k / dimension) + ", feature " + std::to_string(k % dimension),
+            fail(where() + ", frame " + std::to_string(k / dimension) + ", feature " + std::to_string(k % dimension),
                  "value is not finite (" + num(q.values[k]) + ")");
 }
 
@@ -730,17 +978,18 @@ ViterbiPath viterbi(const GaussianHmm& model, const Sequence& sequence) {
     return Lattice::of(model).viterbi(b.data(), sequence.frames);
 }
 
-Statistics e_step(const GaussianHmm& model, const std::vector<Sequence>& data) {
-    return detail::e_step_with(model, data, detail::EStepMethod::scaled);
-}
+namespace {
 
-Statistics detail::e_step_with(const GaussianHmm& model, const std::vector<Sequence>& data, EStepMethod method) {
-    model.validate();
-    check_data(data, model.dimension);
+// At most this many blocks of consecutive sequences: the E-step's units of work and of summation.
+// The blocks depend on the number of sequences alone and their sums are added in block order, so
+// the statistics are the same bits whatever the number of threads.
+constexpr std::size_t kMaxBlocks = 64;
+// Below this many frame × state products a second thread costs more than it saves.
+constexpr std::size_t kMinParallelWork = std::size_t{1} << 16;
+
+Statistics empty_statistics(const GaussianHmm& model) {
     const std::size_t n = model.states, d = model.dimension;
-    const bool full = model.covariance == Covariance::full;
-    const std::size_t per_state = full ? d * d : d;
-
+    const std::size_t per_state = model.covariance == Covariance::full ? d * d : d;
     Statistics st;
     st.states = n;
     st.dimension = d;
@@ -751,71 +1000,219 @@ Statistics detail::e_step_with(const GaussianHmm& model, const std::vector<Seque
     st.shift = model.means;
     st.sum.assign(n * d, 0.0);
     st.sum_square.assign(n * per_state, 0.0);
+    return st;
+}
 
-    const EmissionCache emission(model);
+void add_to(std::vector<double>& total, const std::vector<double>& part) {
+    for (std::size_t k = 0; k < total.size(); ++k)
+        total[k] += part[k];
+}
+
+// One worker's buffers, sized for the longest sequence: nothing in the E-step's loop allocates
+// (but Eigen's products, for full covariances, when D is so large that their blocks outgrow its
+// stack limit).
+// One sequence's buffers (a lane of the scaled pass), sized for the longest sequence.
+struct SequenceBuffers {
+    std::vector<double> log_b, b, alpha, scale, xi, occupancy;
+
+    SequenceBuffers(std::size_t n, std::size_t max_frames)
+        : log_b(max_frames * n), b(log_b.size()), alpha(log_b.size()), scale(max_frames), xi(n * n), occupancy(n) {}
+};
+
+// One worker's buffers: nothing in the E-step's loop allocates (but Eigen's products, for full
+// covariances, when D is so large that their blocks outgrow its stack limit).
+struct Workspace {
+    SequenceBuffers lane[Lattice::kMaxLanes];
+    std::vector<double> beta, v, q;
+    // Full covariances: the whitened frames (D × T), a state's deviations x_t − shift_i (D × T), the
+    // same weighted by γ_t(i), and the weights.
+    std::vector<double> whitened, deviation, weighted, weight;
+
+    Workspace(std::size_t n, std::size_t d, bool full, std::size_t max_frames)
+        : lane{SequenceBuffers(n, max_frames), SequenceBuffers(n, max_frames)}, beta(max_frames * n), v(n), q(n),
+          whitened(full ? d * max_frames : 0), deviation(whitened.size()), weighted(whitened.size()),
+          weight(full ? max_frames : 0) {}
+};
+
+struct EStepContext {
+    const EmissionCache& emission;
+    const Lattice& lattice;
+    const detail::DiagKernels& kernels;
+    detail::EStepMethod method;
+    bool pair_sequences;
+};
+
+// One sequence's statistics added into st, its posteriors in `buffers` from the scaled pass (ok)
+// or, when its scaling cannot be trusted, from the log-space lattice computed here.
+void add_sequence(const EStepContext& c, const Sequence& seq, SequenceBuffers& buffers, bool ok, double ll,
+                  Workspace& w, Statistics& st) {
+    const std::size_t n = st.states, d = st.dimension, frames = seq.frames;
+    const double* gamma = buffers.alpha.data();
+    if (ok) {
+        ++st.scaled_sequences;
+    } else {
+        std::fill(buffers.xi.begin(), buffers.xi.end(), 0.0); // the scaled pass may have begun both
+        std::fill(buffers.occupancy.begin(), buffers.occupancy.end(), 0.0);
+        ll = c.lattice.log_posteriors(buffers.log_b.data(), frames, buffers.alpha.data(), w.beta.data(), w.v.data(),
+                                      w.q.data(), buffers.xi.data());
+        for (std::size_t t = 0; t < frames; ++t)
+            for (std::size_t i = 0; i < n; ++i)
+                if (gamma[t * n + i] > 0.0) buffers.occupancy[i] += gamma[t * n + i];
+    }
+    if (ll == neg_inf) {
+        // The sequence is impossible under the model (structural zeros): it carries no
+        // statistics, and the total log-likelihood says so.
+        st.log_likelihood = neg_inf;
+        return;
+    }
+    st.log_likelihood += ll;
+    add_to(st.trans, buffers.xi);
+    add_to(st.occupancy, buffers.occupancy);
+    for (std::size_t i = 0; i < n; ++i)
+        if (gamma[i] > 0.0) st.start[i] += gamma[i];
+    if (st.covariance == Covariance::diag) {
+        c.kernels.accumulate(seq.values.data(), frames, d, n, gamma, st.shift.data(), st.sum.data(),
+                             st.sum_square.data());
+        return;
+    }
+    for (std::size_t t = 0; t < frames; ++t) {
+        const double* x = seq.frame(t);
+        for (std::size_t i = 0; i < n; ++i) {
+            const double g = gamma[t * n + i];
+            if (!(g > 0.0)) continue;
+            const double* mu = st.shift.data() + i * d;
+            double* s1 = st.sum.data() + i * d;
+            for (std::size_t k = 0; k < d; ++k)
+                s1[k] += g * (x[k] - mu[k]);
+        }
+    }
+    add_second_moments(seq, gamma, st, w.deviation.data(), w.weighted.data(), w.weight.data());
+}
+
+// The statistics of sequences [first, last) added into st, in order. Two consecutive sequences of
+// as many frames go through the scaled pass together (up to 8 states: Lattice::scaled_lanes); each
+// is computed, and added, as it would be alone.
+void e_step_range(const EStepContext& c, const std::vector<Sequence>& data, std::size_t first, std::size_t last,
+                  Workspace& w, Statistics& st) {
+    const bool scaled = c.method == detail::EStepMethod::scaled;
+    for (std::size_t s = first; s < last;) {
+        const std::size_t frames = data[s].frames;
+        std::size_t count = 1;
+        if (scaled && c.pair_sequences && c.lattice.dense)
+            while (count < Lattice::kMaxLanes && s + count < last && data[s + count].frames == frames)
+                ++count;
+        Lattice::ScaledLane lanes[Lattice::kMaxLanes];
+        for (std::size_t l = 0; l < count; ++l) {
+            SequenceBuffers& buffers = w.lane[l];
+            c.emission.evaluate(data[s + l], buffers.log_b.data(), w.whitened.data());
+            std::fill(buffers.xi.begin(), buffers.xi.end(), 0.0);
+            std::fill(buffers.occupancy.begin(), buffers.occupancy.end(), 0.0);
+            lanes[l].log_b = buffers.log_b.data();
+            lanes[l].b = buffers.b.data();
+            lanes[l].alpha = buffers.alpha.data();
+            lanes[l].scale = buffers.scale.data();
+            lanes[l].xi = buffers.xi.data();
+            lanes[l].occupancy = buffers.occupancy.data();
+        }
+        if (scaled) c.lattice.scaled_posteriors(lanes, count, frames, c.kernels, w.beta.data(), w.v.data());
+        for (std::size_t l = 0; l < count; ++l)
+            add_sequence(c, data[s + l], w.lane[l], scaled && lanes[l].ok, lanes[l].ll, w, st);
+        s += count;
+    }
+}
+
+std::size_t worker_count(std::size_t requested, std::size_t blocks, std::size_t work) {
+    std::size_t threads = requested > 0 ? requested : std::thread::hardware_concurrency();
+    if (work < kMinParallelWork) threads = 1;
+    return std::clamp<std::size_t>(threads, 1, blocks);
+}
+
+// The E-step over checked data: blocks of sequences taken by `threads` workers (the calling thread
+// among them), their sums added in block order.
+Statistics run_e_step(const GaussianHmm& model, const std::vector<Sequence>& data, const detail::EStepOptions& o) {
+    const std::size_t n = model.states, d = model.dimension;
+    const bool full = model.covariance == Covariance::full;
+    const detail::DiagKernels& kernels = detail::diag_kernels(o.kernels);
+    const EmissionCache emission(model, kernels);
     const Lattice lattice = Lattice::of(model);
-    std::size_t max_frames = 0;
-    for (const Sequence& q : data)
+    const EStepContext context{emission, lattice, kernels, o.method, o.pair_sequences};
+    std::size_t max_frames = 0, total_frames = 0;
+    for (const Sequence& q : data) {
         max_frames = std::max(max_frames, q.frames);
-    // Buffers sized once for the longest sequence; nothing below allocates or throws (but Eigen's
-    // products, for full covariances, when D is so large that their blocks outgrow its stack limit).
-    emission.reserve(max_frames);
-    std::vector<double> b(max_frames * n), alpha(b.size()), beta(b.size()), scale(max_frames), v(n), q(n), diff(d),
-        xi(n * n);
-    // Full covariances: a state's deviations x_t − shift_i (D × T), the same weighted by γ_t(i), and
-    // the weights.
-    std::vector<double> deviation(full ? d * max_frames : 0), weighted(deviation.size()), weight(full ? max_frames : 0);
+        total_frames += q.frames;
+    }
+    const std::size_t sequences = data.size();
+    const std::size_t blocks = std::min(sequences, kMaxBlocks);
+    std::vector<Statistics> parts(blocks, empty_statistics(model));
+    const std::size_t threads = worker_count(o.threads, blocks, total_frames * n);
+    std::vector<Workspace> spaces;
+    spaces.reserve(threads);
+    for (std::size_t k = 0; k < threads; ++k)
+        spaces.emplace_back(n, d, full, max_frames);
 
-    for (const Sequence& seq : data) {
-        const std::size_t frames = seq.frames;
-        emission.evaluate(seq, b.data());
-        // γ replaces α in `alpha`, ξ is summed into `xi`, both by the scaled pass or, when its
-        // scaling cannot be trusted for this sequence, by the log-space lattice.
-        std::fill(xi.begin(), xi.end(), 0.0);
-        double ll = 0.0;
-        if (method == EStepMethod::scaled && lattice.scaled_posteriors(b.data(), frames, alpha.data(), scale.data(),
-                                                                       v.data(), q.data(), xi.data(), ll)) {
-            ++st.scaled_sequences;
-        } else {
-            if (method == EStepMethod::scaled) { // the scaled pass overwrote b and began xi
-                emission.evaluate(seq, b.data());
-                std::fill(xi.begin(), xi.end(), 0.0);
-            }
-            ll = lattice.log_posteriors(b.data(), frames, alpha.data(), beta.data(), v.data(), q.data(), xi.data());
+    std::atomic<std::size_t> next{0};
+    std::vector<std::exception_ptr> errors(threads);
+    auto work = [&](std::size_t worker) {
+        try {
+            for (std::size_t b = next++; b < blocks; b = next++)
+                e_step_range(context, data, b * sequences / blocks, (b + 1) * sequences / blocks, spaces[worker],
+                             parts[b]);
+        } catch (...) {
+            errors[worker] = std::current_exception();
+            next = blocks;
         }
-        if (ll == neg_inf) {
-            // The sequence is impossible under the model (structural zeros): it carries no
-            // statistics, and the total log-likelihood says so.
-            st.log_likelihood = neg_inf;
-            continue;
-        }
-        st.log_likelihood += ll;
-        for (std::size_t k = 0; k < n * n; ++k)
-            st.trans[k] += xi[k];
-        for (std::size_t t = 0; t < frames; ++t) {
-            const double* x = seq.frame(t);
-            const double* gt = alpha.data() + t * n;
-            for (std::size_t i = 0; i < n; ++i) {
-                const double g = gt[i];
-                if (!(g > 0.0)) continue;
-                if (t == 0) st.start[i] += g;
-                st.occupancy[i] += g;
-                const double* mu = st.shift.data() + i * d;
-                double* s1 = st.sum.data() + i * d;
-                for (std::size_t k = 0; k < d; ++k) {
-                    diff[k] = x[k] - mu[k];
-                    s1[k] += g * diff[k];
-                }
-                if (!full) {
-                    double* s2 = st.sum_square.data() + i * d;
-                    for (std::size_t k = 0; k < d; ++k)
-                        s2[k] += g * diff[k] * diff[k];
-                }
-            }
-        }
-        if (full) add_second_moments(seq, alpha.data(), st, deviation.data(), weighted.data(), weight.data());
+    };
+    std::vector<std::thread> pool;
+    pool.reserve(threads - 1);
+    try {
+        for (std::size_t k = 1; k < threads; ++k)
+            pool.emplace_back(work, k);
+    } catch (const std::system_error&) {
+        // No more threads to be had: the ones running (and this one) take every block.
+    }
+    work(0);
+    for (std::thread& t : pool)
+        t.join();
+    for (const std::exception_ptr& e : errors)
+        if (e) std::rethrow_exception(e);
+
+    Statistics st = std::move(parts[0]);
+    for (std::size_t b = 1; b < blocks; ++b) {
+        const Statistics& p = parts[b];
+        st.log_likelihood += p.log_likelihood;
+        add_to(st.start, p.start);
+        add_to(st.trans, p.trans);
+        add_to(st.occupancy, p.occupancy);
+        add_to(st.sum, p.sum);
+        add_to(st.sum_square, p.sum_square);
+        st.scaled_sequences += p.scaled_sequences;
     }
     return st;
+}
+
+} // namespace
+
+Statistics e_step(const GaussianHmm& model, const std::vector<Sequence>& data) {
+    return detail::e_step_with(model, data, detail::EStepOptions{});
+}
+
+Statistics e_step(const GaussianHmm& model, const std::vector<Sequence>& data, std::size_t threads) {
+    detail::EStepOptions options;
+    options.threads = threads;
+    return detail::e_step_with(model, data, options);
+}
+
+Statistics detail::e_step_with(const GaussianHmm& model, const std::vector<Sequence>& data, EStepMethod method) {
+    EStepOptions options;
+    options.method = method;
+    return e_step_with(model, data, options);
+}
+
+Statistics detail::e_step_with(const GaussianHmm& model, const std::vector<Sequence>& data,
+                               const EStepOptions& options) {
+    model.validate();
+    check_data(data, model.dimension);
+    return run_e_step(model, data, options);
 }
 
 GaussianHmm m_step(const GaussianHmm& model, const Statistics& st, double min_var) {
@@ -891,8 +1288,11 @@ FitResult fit(GaussianHmm initial, const std::vector<Sequence>& data, const FitP
     ConvergenceMonitor monitor(params.max_iterations, params.tolerance);
     FitResult result;
     result.model = std::move(initial);
+    detail::EStepOptions options;
+    options.threads = params.threads;
     for (;;) {
-        const Statistics st = e_step(result.model, data);
+        result.model.validate(); // the data were checked above, once
+        const Statistics st = run_e_step(result.model, data, options);
         if (params.progress) params.progress(result.iterations, st.log_likelihood);
         if (!monitor.report(st.log_likelihood)) break;
         result.model = m_step(result.model, st, params.min_var);
@@ -902,5 +1302,7 @@ FitResult fit(GaussianHmm initial, const std::vector<Sequence>& data, const FitP
     result.converged = monitor.converged();
     return result;
 }
+
+#undef SMD_UNROLL
 
 } // namespace smd::laban

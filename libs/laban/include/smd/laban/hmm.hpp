@@ -104,15 +104,23 @@ struct Statistics {
     std::vector<double> shift;      // N × D: the means the sums below are centred on
     std::vector<double> sum;        // N × D: Σ γ_t(i) (x_t − shift_i)
     std::vector<double> sum_square; // N × D: Σ γ_t(i) (x_t − shift_i)² (diag) or N × D × D products (full)
-    // How many sequences the scaled recursions served; the others (near-impossible under the model,
-    // or with states hundreds of nats apart) went through the log-space lattice.
+    // How many sequences the scaled recursions served; the others (near-impossible under the model:
+    // a frame no forward mass reaches, or a backward value past 1e250, as when the data jump between
+    // states hundreds of nats apart faster than the transitions allow) went through the log-space
+    // lattice.
     std::size_t scaled_sequences = 0;
 };
 
-// Posteriors by Rabiner's scaled recursions, one exponential per frame and state; a sequence whose
-// scaling would lose precision is recomputed in log space (DESIGN §6.5), so the statistics are the
-// log-space ones to rounding either way.
+// Posteriors by Rabiner's scaled recursions over emissions rescaled per frame, one exponential per
+// frame and state; a frame whose likeliest emission the forward mass cannot reach is rescaled by
+// its likeliest reachable term, and a sequence whose scaling would still lose precision is
+// recomputed in log space (DESIGN §6.5), so the statistics are the log-space ones to rounding
+// either way. Diagonal emissions and sums run on AVX2 + FMA kernels when the processor has them.
+// Sequences are split into at most 64 blocks, fixed by their number, which `threads` workers take
+// in turn (0: std::thread::hardware_concurrency(); one for small data); the blocks' sums are added
+// in block order, so the statistics do not depend on the number of threads, to the bit.
 Statistics e_step(const GaussianHmm& model, const std::vector<Sequence>& data);
+Statistics e_step(const GaussianHmm& model, const std::vector<Sequence>& data, std::size_t threads);
 // New parameters from the statistics: structural zeros of start and trans stay zero (they collect
 // no mass), variances are floored at min_var; a state with no occupancy keeps its emission and a
 // row with no outgoing mass keeps its transitions.
@@ -140,6 +148,7 @@ struct FitParams {
     std::size_t max_iterations = 100;
     double tolerance = 1e-4; // on the total log-likelihood; negative: run every iteration
     double min_var = 1e-6;
+    std::size_t threads = 0; // the E-step's (e_step); 0: std::thread::hardware_concurrency()
     // Called after each E-step with (updates so far, total log-likelihood of the current model).
     std::function<void(std::size_t, double)> progress;
 };
