@@ -150,6 +150,9 @@ jq -e --arg first "${animations[0]}" '.ready and .blank == false and .stats.skin
        and .stats.doodle_tracks == 1 and .stats.trajectories == 1 and .stats.timeline_rows == 1
        and .stats.segments > 5' "$scratch/check.json" >/dev/null ||
   fail "the page reported: $(cat "$scratch/check.json")"
+# Every action the page shows has a colour of its own (two actions once hashed to one hue).
+jq -e '.stats.colours | [.[]] | length >= 5 and length == (unique | length)' "$scratch/check.json" >/dev/null ||
+  fail "actions share a colour: $(jq -c .stats.colours "$scratch/check.json")"
 [[ -s $scratch/page.png ]] || fail "no screenshot"
 node "$js/three_load.mjs" "$scratch/scene.glb" >"$scratch/load.json" 2>"$scratch/err" ||
   fail "three_load.mjs on scene.glb: $(cat "$scratch/err")"

@@ -25,19 +25,18 @@
     status.className = 'error';
   }
 
-  // A stable colour per action name: FNV-1a of the name picks the hue (golden-ratio spread).
+  // One colour per action of the page, distinct for every action it shows: the k-th action met
+  // takes hue k × the golden ratio (a new hue always lands in the widest gap left), lightness
+  // cycling over three steps. (Hashing names to hues gave two actions of one scene the same
+  // colour.) The timeline's rows are read first, so the colours follow their order.
   const colourCache = new Map();
   function actionColour(name) {
     if (!name) return neutralColour;
     let colour = colourCache.get(name);
     if (colour) return colour;
-    let h = 0x811c9dc5;
-    for (let i = 0; i < name.length; ++i) {
-      h ^= name.charCodeAt(i);
-      h = Math.imul(h, 0x01000193) >>> 0;
-    }
-    const hue = ((h * 0.618033988749895) % 1) * 360;
-    const lightness = 52 + ((h >>> 8) % 3) * 8;
+    const k = colourCache.size;
+    const hue = ((k * 0.618033988749895 + 0.08) % 1) * 360;
+    const lightness = 52 + (k % 3) * 8;
     colour = 'hsl(' + hue.toFixed(1) + ', 70%, ' + lightness + '%)';
     colourCache.set(name, colour);
     return colour;
@@ -94,6 +93,21 @@
   if (data.actions) {
     for (const track of data.actions.tracks) rows.push({ label: 'track ' + track.id, segments: track.segments });
   }
+  // Segments that name no character but overlap in time (several characters' animations without
+  // their names) are split into rows, each segment on the first row it does not overlap.
+  for (let r = 0; r < rows.length; ++r) {
+    const row = rows[r];
+    if (row.interaction || !row.label.startsWith('animation ')) continue;
+    const lanes = [];
+    for (const s of [...row.segments].sort((a, b) => a.t0 - b.t0)) {
+      let lane = lanes.find((l) => l[l.length - 1].t1 <= s.t0 + 1e-6);
+      if (!lane) lanes.push(lane = []);
+      lane.push(s);
+    }
+    if (lanes.length > 1)
+      rows.splice(r, 1, ...lanes.map((l, i) => ({ label: row.label + ' ' + (i + 1), segments: l })));
+  }
+  for (const row of rows) for (const s of row.segments) if (!row.interaction) actionColour(s.action);
 
   const title = document.getElementById('title');
   title.textContent = data.title;
@@ -322,7 +336,8 @@
   // --- load ----------------------------------------------------------------------------------------
   const stats = { skinned_meshes: 0, meshes: 0, lines: 0, animation: null, duration: 0,
                   doodle_tracks: doodleTracks, trajectories: 0, timeline_rows: rows.length,
-                  segments: rows.reduce((n, r) => n + r.segments.length, 0) };
+                  segments: rows.reduce((n, r) => n + r.segments.length, 0),
+                  colours: Object.fromEntries(colourCache) };
   let loaded = false;
   const glbText = document.getElementById('smd-glb').textContent;
   const loader = new THREE.GLTFLoader();
