@@ -43,6 +43,18 @@ for file in threejs_RobotExpressive/RobotExpressive.glb quaternius_showcase/cybe
       grep -q "m tall" "$scratch/out" && fail "$name: a person-sized character got a scale warning" ;;
   esac
   echo "$name: $(grep -o 'plays .*' "$scratch/out" | head -1 | cut -c1-160)"
+  # smd-character map prints the choices as a library to edit; played as it is, it gives the same.
+  "$tools/smd-character" map "$character" -o "$scratch/$name.library.json" 2>"$scratch/map" ||
+    { fail "$name: smd-character map failed: $(cat "$scratch/map")"; continue; }
+  grep -q "^  Walk: its own '" "$scratch/map" || fail "$name: map does not say Walk plays its own clip: $(head -3 "$scratch/map")"
+  grep -q "^  Stomp: 'Stomp' retargeted from .*mannequin.glb$" "$scratch/map" ||
+    fail "$name: map does not say Stomp is retargeted: $(grep Stomp "$scratch/map")"
+  grep -q "^  bones: pelvis .*left upper arm .*right lower leg " "$scratch/map" || fail "$name: map lists no bones"
+  jq -e --arg f "$(basename "$character")" '[.actions[] | select(.name == "Walk") | .clip.file | endswith($f)] == [true]' \
+    "$scratch/$name.library.json" >/dev/null || fail "$name: the mapped Walk does not name the character's file"
+  "$tools/smd-transfer" -q "$examples/main.smd.json" --library "$scratch/$name.library.json" --character "$character" \
+    -o "$scratch/$name-mapped.glb" >"$scratch/out2" 2>&1 || fail "$name: the mapped library does not play: $(cat "$scratch/out2")"
+  grep -q "has no clip" "$scratch/out2" && fail "$name: with the mapped library an action fell back: $(grep 'has no clip' "$scratch/out2")"
   if ((have_three)); then
     timeout 180 node "$data/../js/three_load.mjs" "$scratch/$name.glb" >"$scratch/three.json" 2>"$scratch/err" ||
       { fail "$name: three.js could not load it: $(tail -2 "$scratch/err")"; continue; }

@@ -277,6 +277,7 @@ ActionClipSet load_action_clips(const Library& library, const std::string& libra
             if (const RawClip* own = obvious_clip(file, action.name)) {
                 raw = own;
                 matched.push_back(action.name + " '" + own->name + "'");
+                set.origin[action.name] = "own";
             }
         if (raw) {
             clip_name = raw->name;
@@ -308,6 +309,7 @@ ActionClipSet load_action_clips(const Library& library, const std::string& libra
                     stage_file = src.stages ? &*src.stages : nullptr;
                     retargeted.push_back(action.name);
                     retargeted_from = display_name(src.file.file);
+                    set.origin[action.name] = from;
                     why.clear();
                 } else if (!src.why.empty()) {
                     why += " (no retarget: " + src.why + ")";

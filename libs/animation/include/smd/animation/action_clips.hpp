@@ -38,6 +38,9 @@ struct ActionClipSet {
     // What was chosen without being named: the character's own clips matched to actions by name
     // (Walking for Walk), the actions played by clips retargeted from the library's character.
     std::vector<std::string> notes;
+    // By action, where its clip came from when the library entry's animation is not the
+    // character's: "own" (its clip named like the action) or the file it was retargeted from.
+    std::map<std::string, std::string> origin;
     double fps = 30.0; // the output rate the clips were sampled at (ActionClipOptions::fps)
     double scale = 1.0; // the scale applied (ActionClipOptions::scale, or the automatic one)
 };
