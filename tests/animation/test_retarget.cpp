@@ -27,7 +27,7 @@ RetargetCharacter character_of(const CharacterFile& file, const SkeletonPartitio
     const auto map = find_humanoid(file.skeleton, partition, &why);
     INFO(file.file << ": " << why);
     REQUIRE(map);
-    return {&file.skeleton, to_matrix(file.placement), *map};
+    return {&file.skeleton, to_matrix(file.placement), *map, {}};
 }
 
 } // namespace

@@ -147,6 +147,29 @@ TEST_CASE("third-party rigs keep their IK feet on their legs through the transfe
                 // Every action of the library has a clip: none falls back.
                 for (const auto& [action, why] : set.fallbacks)
                     if (library.find_action(action)) FAIL_CHECK(action << " falls back: " << why);
+                // The retargeted clips stand on the ground as the character's own do: their lowest
+                // foot within 1 % of the height of its own Idle's.
+                const auto map = an::find_humanoid(set.rig.skeleton, set.rig.partition);
+                REQUIRE(map);
+                const glm::dmat4 placement = an::to_matrix(set.rig.placement);
+                std::vector<glm::dmat4> world(set.rig.skeleton.size());
+                const auto lowest_foot = [&](const an::Clip& clip) {
+                    double y = 1e9;
+                    for (std::size_t f = 0; f < clip.frame_count(); ++f) {
+                        an::forward_kinematics(set.rig.skeleton, clip.frame(f), world, placement);
+                        for (const auto& side : map->limbs)
+                            y = std::min(y, world[*side[std::size_t(an::LimbBone::foot)]][3].y);
+                    }
+                    return y;
+                };
+                const double own = lowest_foot(set.clips.at("Idle").clip);
+                const double height = an::rest_height(set.rig.skeleton, placement);
+                for (const auto& [action, from] : set.origin) {
+                    if (from == "own") continue;
+                    INFO(action << ": lowest foot at " << lowest_foot(set.clips.at(action).clip) << " m, own Idle's "
+                                << own << " m");
+                    CHECK(std::abs(lowest_foot(set.clips.at(action).clip) - own) < 0.01 * height);
+                }
             }
             check_scene(set, file, take, actions, alone ? 10.0 : 1.0);
         }

@@ -239,8 +239,9 @@ ActionClipSet load_action_clips(const Library& library, const std::string& libra
             const SkeletonPartition partition = partition_skeleton(src.file.skeleton);
             std::string why;
             if (const auto map = find_humanoid(src.file.skeleton, partition, &why)) {
-                src.retargeter.emplace(RetargetCharacter{&src.file.skeleton, to_matrix(src.file.placement), *map},
-                                       RetargetCharacter{&file.skeleton, to_matrix(file.placement), *target_map});
+                src.retargeter.emplace(RetargetCharacter{&src.file.skeleton, to_matrix(src.file.placement), *map, {}},
+                                       RetargetCharacter{&file.skeleton, to_matrix(file.placement), *target_map,
+                                                         set.rig.partition.attachments});
                 const fs::path stages_path = fs::path(path).replace_extension(".stages.json");
                 if (fs::exists(stages_path, ec)) src.stages = read_stages(stages_path.string());
             } else {
@@ -302,9 +303,7 @@ ActionClipSet load_action_clips(const Library& library, const std::string& libra
                                                               [&](const RawClip& c) { return c.name == action.clip->animation; })
                                                : src.file.clips.end();
                 if (src.retargeter && it != src.file.clips.end()) {
-                    Clip clip = src.retargeter->retarget(build_clip(*it, src.file.skeleton, options.fps));
-                    keep_attached(file.skeleton, set.rig.partition.attachments, clip);
-                    prepared = std::move(clip);
+                    prepared = src.retargeter->retarget(build_clip(*it, src.file.skeleton, options.fps));
                     clip_name = it->name;
                     stage_file = src.stages ? &*src.stages : nullptr;
                     retargeted.push_back(action.name);

@@ -3,12 +3,14 @@
 
 #include <smd/animation/retarget.hpp>
 
+#include <smd/animation/attachments.hpp>
 #include <smd/animation/pose.hpp>
 
 #include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <map>
+#include <limits>
 #include <numbers>
 
 namespace smd::animation {
@@ -228,6 +230,22 @@ Retargeter::Retargeter(RetargetCharacter source, RetargetCharacter target)
     }
     m_source_pelvis = position(sw, s.pelvis);
     m_target_pelvis = position(tw, t.pelvis);
+    // The rest feet's height (the lowest foot joint; the ground when there is none).
+    const auto rest_feet = [&](const HumanoidMap& m, const std::vector<glm::dmat4>& w) {
+        double y = std::numeric_limits<double>::infinity();
+        for (const auto& side : m.limbs)
+            if (const auto foot = side[std::size_t(LimbBone::foot)]) y = std::min(y, w[*foot][3].y);
+        return std::isfinite(y) ? y : 0.0;
+    };
+    m_source_feet = rest_feet(s, sw);
+    {
+        // The target's feet at rest as its helpers are held (a root-level IK foot sits at its place).
+        std::vector<Transform> rest = rest_pose(*m_target.skeleton);
+        keep_attached(*m_target.skeleton, m_target.attachments, rest);
+        forward_kinematics(*m_target.skeleton, rest, tw, m_target.placement);
+        m_target_feet = rest_feet(t, tw);
+        forward_kinematics(*m_target.skeleton, rest_pose(*m_target.skeleton), tw, m_target.placement);
+    }
     m_ratio = m_source_pelvis.y > 1e-9 ? m_target_pelvis.y / m_source_pelvis.y : 1.0;
 }
 
@@ -273,6 +291,42 @@ Clip Retargeter::retarget(const Clip& source) const {
             local[j] = x;
             tw[j] = up * to_matrix(x);
         }
+        keep_attached(ts, m_target.attachments, local);
+    }
+    // Feet on the ground: the clip moves vertically so that its lowest foot is as high above the
+    // target's rest feet as the source's lowest is above its rest feet (scaled by the hip ratio).
+    const auto feet_of = [](const HumanoidMap& m) {
+        std::vector<std::size_t> feet;
+        for (const auto& side : m.limbs)
+            if (side[std::size_t(LimbBone::foot)]) feet.push_back(*side[std::size_t(LimbBone::foot)]);
+        return feet;
+    };
+    const std::vector<std::size_t> source_feet = feet_of(m_source.map), target_feet = feet_of(m_target.map);
+    if (source_feet.empty() || target_feet.empty() || out.frame_count() == 0) return out;
+    const auto lowest = [](const Skeleton& skeleton, const glm::dmat4& placement, std::span<const Transform> pose,
+                           const std::vector<std::size_t>& feet, std::vector<glm::dmat4>& world) {
+        forward_kinematics(skeleton, pose, world, placement);
+        double y = std::numeric_limits<double>::infinity();
+        for (const std::size_t f : feet)
+            y = std::min(y, world[f][3].y);
+        return y;
+    };
+    double source_low = std::numeric_limits<double>::infinity(), target_low = source_low;
+    for (std::size_t f = 0; f < out.frame_count(); ++f) {
+        source_low = std::min(source_low, lowest(*m_source.skeleton, m_source.placement, source.frame(f), source_feet, sw));
+        target_low = std::min(target_low, lowest(ts, m_target.placement, out.frame(f), target_feet, tw));
+    }
+    const double wanted = m_target_feet + (source_low - m_source_feet) * m_ratio;
+    const double lift = wanted - target_low;
+    if (std::abs(lift) < 1e-12) return out;
+    const std::size_t pelvis = m_target.map.pelvis;
+    for (std::size_t f = 0; f < out.frame_count(); ++f) {
+        forward_kinematics(ts, out.frame(f), tw, m_target.placement);
+        const int parent = ts.joints[pelvis].parent;
+        const glm::dmat4 up = parent < 0 ? m_target.placement : tw[std::size_t(parent)];
+        const glm::dvec3 p = glm::dvec3(tw[pelvis][3]) + glm::dvec3(0.0, lift, 0.0);
+        out.at(f, pelvis).translation = glm::dvec3(glm::inverse(up) * glm::dvec4(p, 1.0));
+        keep_attached(ts, m_target.attachments, out.frame(f));
     }
     return out;
 }

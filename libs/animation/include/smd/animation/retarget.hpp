@@ -4,9 +4,11 @@
 // (Mixamo "LeftForeArm", Quaternius / RobotExpressive "LowerArm.L", Unity / VRM "leftLowerArm",
 // Blender "forearm.L", the mannequin's). Each mapped joint turns, in the world, as its source joint
 // turns from its rest, after the target's rest bone is aligned on the source's (so an A-pose plays a
-// T-pose's clips); the pelvis travels and rises in proportion to the hip heights; every other joint
-// keeps its rest. Decisions: docs/decisions.md#retargeting.
+// T-pose's clips); the pelvis travels and rises in proportion to the hip heights, then the whole
+// clip is lifted or lowered so that its lowest foot stands as the source's does (legs of other
+// proportions); every other joint keeps its rest. Decisions: docs/decisions.md#retargeting.
 
+#include <smd/animation/attachments.hpp>
 #include <smd/animation/clip.hpp>
 #include <smd/animation/partition.hpp>
 #include <smd/animation/skeleton.hpp>
@@ -43,6 +45,7 @@ struct RetargetCharacter {
     const Skeleton* skeleton = nullptr;
     glm::dmat4 placement{1.0};
     HumanoidMap map;
+    std::vector<Attachment> attachments; // the target's helpers (attachments.hpp), put back every frame
 };
 
 class Retargeter {
@@ -62,6 +65,7 @@ private:
     std::vector<glm::dquat> m_target_rest; // per pair: the target joint's rest world rotation
     glm::dvec3 m_source_pelvis{0.0}, m_target_pelvis{0.0}; // rest world positions
     double m_ratio = 1.0; // target hip height over the source's
+    double m_source_feet = 0.0, m_target_feet = 0.0; // rest heights of the lowest foot joint
 };
 
 } // namespace smd::animation
