@@ -92,7 +92,7 @@ TEST_CASE("the mannequin's humanoid map", "[retarget]") {
     CHECK_FALSE(find_humanoid(stick, partition_skeleton(stick), &why));
     CHECK(why == "no joint named as a left upper arm, left lower arm, left upper leg, left lower leg, right upper arm, "
                  "right lower arm, right upper leg, right lower leg (e.g. LeftForeArm, LowerArm.L, leftLowerArm, "
-                 "forearm.L)");
+                 "forearm.L; or name them in a partition override's \"limbs\", smd-partition/1)");
 }
 
 TEST_CASE("retargeting the mannequin onto itself is the identity", "[retarget]") {
@@ -142,4 +142,54 @@ TEST_CASE("the mannequin's clips retargeted onto the puppet agree with the puppe
                   << "puppet's own clip");
         CHECK(worst < 0.03 * height);
     }
+}
+
+TEST_CASE("a partition override names the limbs of a rig whose names say nothing", "[retarget][partition]") {
+    const CharacterFile file = read_character_file(project_character("mannequin.glb"));
+    // The mannequin with its arms and legs renamed bone_1, bone_2, …: no name says what they are.
+    Skeleton renamed = file.skeleton;
+    const char* const limbs[] = {"LeftArm", "LeftForeArm", "RightArm", "RightForeArm",
+                                 "LeftUpLeg", "LeftLeg", "RightUpLeg", "RightLeg"};
+    for (std::size_t k = 0; k < std::size(limbs); ++k)
+        renamed.joints[*renamed.find(limbs[k])].name = "bone_" + std::to_string(k + 1);
+    std::string why;
+    CHECK_FALSE(find_humanoid(renamed, partition_skeleton(renamed), &why));
+    CHECK(why.find("no joint named as a left upper arm, left lower arm") == 0);
+    const PartitionOverride spec = parse_partition_override(
+        R"({"format": "smd-partition/1", "pelvis": "Hips", "head": "Head", "limbs": {
+              "left upper arm": "bone_1", "left lower arm": "bone_2", "right upper arm": "bone_3",
+              "right lower arm": "bone_4", "left upper leg": "bone_5", "left lower leg": "bone_6",
+              "right upper leg": "bone_7", "right lower leg": "bone_8"}})",
+        "rig.partition.json");
+    const SkeletonPartition partition = partition_skeleton(renamed, spec);
+    const auto map = find_humanoid(renamed, partition);
+    REQUIRE(map);
+    CHECK(renamed.joints[*map->limbs[1][std::size_t(LimbBone::lower_arm)]].name == "bone_4");
+    CHECK(renamed.joints[*map->limbs[0][std::size_t(LimbBone::hand)]].name == "LeftHand"); // the rest by name
+    // The mannequin's clips on it: the identity.
+    const SkeletonPartition original = partition_skeleton(file.skeleton);
+    const Retargeter r(character_of(file, original), {&renamed, to_matrix(file.placement), *map, {}});
+    const Clip walk = build_clip(find_clip(file, "Walk"), file.skeleton, 30.0);
+    const Clip out = r.retarget(walk);
+    std::vector<glm::dmat4> a(file.skeleton.size()), b(renamed.size());
+    double worst = 0.0;
+    for (std::size_t f = 0; f < walk.frame_count(); ++f) {
+        forward_kinematics(file.skeleton, walk.frame(f), a);
+        forward_kinematics(renamed, out.frame(f), b);
+        for (std::size_t j = 0; j < a.size(); ++j)
+            worst = std::max(worst, glm::length(glm::dvec3(a[j][3]) - glm::dvec3(b[j][3])));
+    }
+    CHECK(worst < 1e-9);
+    // A misspelt role and a joint that does not exist are named.
+    CHECK(smd::test::error_of([] {
+              (void)parse_partition_override(R"({"pelvis": "Hips", "head": "Head", "limbs": {"left uper arm": "x"}})",
+                                             "rig.partition.json");
+          }) == "rig.partition.json: line 1, column 63: limbs/left uper arm: unknown limb role 'left uper arm' (did you "
+                "mean 'left upper arm', 'left lower arm' or 'left upper leg'?); the roles are left or right, then shoulder, upper arm, lower arm, hand, "
+                "upper leg, lower leg, foot or toe");
+    CHECK(smd::test::error_of([&] {
+              (void)partition_skeleton(renamed, parse_partition_override(
+                                                    R"({"pelvis": "Hips", "head": "Head", "limbs": {"left hand": "Paw"}})",
+                                                    "rig.partition.json"));
+          }).find("limbs/left hand: no joint named 'Paw'") != std::string::npos);
 }

@@ -21,6 +21,8 @@
 // - Children of the head (ears, "HeadTop_End") are primary: the thesis's rule, applied literally.
 
 #include <smd/animation/partition.hpp>
+
+#include <smd/suggest.hpp>
 #include <smd/error.hpp>
 
 #include <smd/internal/json.hpp>
@@ -259,8 +261,9 @@ PartitionOverride parse_partition_override(std::string_view json_text, const std
     if (!doc.is_object()) ctx.fail_at(doc, {}, "a partition override is a JSON object");
     for (auto it = doc.begin(); it != doc.end(); ++it) {
         const std::string& key = it.key();
-        if (key != "format" && key != "pelvis" && key != "chest" && key != "head" && key != "spine" && key != "primary")
-            ctx.fail_at(it.value(), key, "unknown member (expected format, pelvis, chest, head, spine, primary)");
+        if (key != "format" && key != "pelvis" && key != "chest" && key != "head" && key != "spine" &&
+            key != "primary" && key != "limbs")
+            ctx.fail_at(it.value(), key, "unknown member (expected format, pelvis, chest, head, spine, primary, limbs)");
     }
     if (const auto format = doc.find("format"); format != doc.end() && *format != "smd-partition/1")
         ctx.fail_at(*format, "format", "expected \"smd-partition/1\", found " + format->dump());
@@ -272,6 +275,27 @@ PartitionOverride parse_partition_override(std::string_view json_text, const std
     spec.head = string_member(doc, "head", ctx);
     spec.spine = list_member(doc, "spine", ctx);
     spec.primary = list_member(doc, "primary", ctx);
+    if (const auto limbs = doc.find("limbs"); limbs != doc.end()) {
+        if (!limbs->is_object()) ctx.fail_at(*limbs, "limbs", "expected an object of limb role → joint name");
+        static const char* const bones[] = {"shoulder", "upper arm", "lower arm", "hand",
+                                            "upper leg", "lower leg", "foot",      "toe"};
+        std::vector<std::string> roles;
+        for (const char* side : {"left ", "right "})
+            for (const char* bone : bones)
+                roles.push_back(std::string(side) + bone);
+        for (auto it = limbs->begin(); it != limbs->end(); ++it) {
+            if (std::find(roles.begin(), roles.end(), it.key()) == roles.end()) {
+                const std::string near = did_you_mean(it.key(), roles);
+                ctx.fail_at(it.value(), "limbs/" + it.key(),
+                            "unknown limb role '" + it.key() + "'" + (near.empty() ? "" : " (" + near + ")") +
+                                "; the roles are left or right, then shoulder, upper arm, lower arm, hand, upper leg, "
+                                "lower leg, foot or toe");
+            }
+            if (!it.value().is_string() || it.value().get<std::string>().empty())
+                ctx.fail_at(it.value(), "limbs/" + it.key(), "expected a joint name");
+            spec.limbs.emplace_back(it.key(), it.value().get<std::string>());
+        }
+    }
     if (const auto spine = doc.find("spine"); spine != doc.end()) {
         if (spec.spine.empty()) ctx.fail_at(*spine, "spine", "the spine list is empty");
         if (!spec.pelvis.empty() || !spec.head.empty())
@@ -375,6 +399,8 @@ SkeletonPartition partition_skeleton(const Skeleton& skeleton, const PartitionOv
             out.classes[j] = BoneClass::primary;
         }
     }
+    for (const auto& [role, name] : spec.limbs)
+        out.limbs.emplace_back(role, resolve(skeleton, names, name, spec, "limbs/" + role));
     return out;
 }
 

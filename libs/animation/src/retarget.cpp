@@ -168,9 +168,18 @@ std::optional<HumanoidMap> find_humanoid(const Skeleton& skeleton, const Skeleto
     // Limbs by name; where a role matches several joints (a hand's palms), the one whose parent is the
     // role before it wins, else the first.
     std::array<std::array<std::vector<std::size_t>, limb_bone_count>, 2> found;
+    std::array<std::array<bool, limb_bone_count>, 2> given{};
+    // An override's roles (partition.limbs, from smd-partition/1) win over names.
+    for (const auto& [role, joint] : partition.limbs)
+        for (std::size_t side = 0; side < 2; ++side)
+            for (std::size_t b = 0; b < limb_bone_count; ++b)
+                if (role == std::string(side == 0 ? "left " : "right ") + to_string(LimbBone(b))) {
+                    found[side][b] = {joint};
+                    given[side][b] = true;
+                }
     for (std::size_t j = 0; j < skeleton.size(); ++j)
         if (const auto limb = limb_of_name(skeleton.joints[j].name))
-            found[limb->first][std::size_t(limb->second)].push_back(j);
+            if (!given[limb->first][std::size_t(limb->second)]) found[limb->first][std::size_t(limb->second)].push_back(j);
     std::string missing;
     for (std::size_t side = 0; side < 2; ++side)
         for (std::size_t b = 0; b < limb_bone_count; ++b) {
@@ -193,7 +202,10 @@ std::optional<HumanoidMap> find_humanoid(const Skeleton& skeleton, const Skeleto
             map.limbs[side][b] = pick;
         }
     if (!missing.empty()) {
-        if (why) *why = "no joint named as a " + missing + " (e.g. LeftForeArm, LowerArm.L, leftLowerArm, forearm.L)";
+        if (why)
+            *why = "no joint named as a " + missing +
+                   " (e.g. LeftForeArm, LowerArm.L, leftLowerArm, forearm.L; or name them in a partition override's "
+                   "\"limbs\", smd-partition/1)";
         return std::nullopt;
     }
     return map;

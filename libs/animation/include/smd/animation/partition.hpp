@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace smd::animation {
@@ -39,6 +40,9 @@ struct SkeletonPartition {
     // Helpers held by body joints (parents first). Empty unless find_attachments filled it: the
     // character loaders do, from its clips.
     std::vector<Attachment> attachments;
+    // Limb roles an override names ("left upper arm" → joint), for the retargeting's humanoid map
+    // (retarget.hpp), which finds the others by name.
+    std::vector<std::pair<std::string, std::size_t>> limbs;
 
     bool is(std::size_t joint, BoneClass bone_class) const { return classes[joint] == bone_class; }
 };
@@ -53,6 +57,9 @@ struct PartitionOverride {
     std::string head;
     std::vector<std::string> spine;   // explicit list; when set, pelvis/head are its ends
     std::vector<std::string> primary; // explicit list; empty: children of the spine
+    // Limb roles for retargeting, by role: "left|right shoulder|upper arm|lower arm|hand|upper
+    // leg|lower leg|foot|toe" → joint name.
+    std::vector<std::pair<std::string, std::string>> limbs;
 };
 
 // Throws smd::Error naming the source (with line and column for JSON syntax errors) for bad JSON, a
