@@ -467,3 +467,34 @@ TEST_CASE("a StylizeWorkspace gives the plain calls' results on the mannequin cl
     }
     CHECK(checked == 6 * clips.size());
 }
+
+TEST_CASE("reshape bends a spine of any length by the same total angle as a six-joint one", "[operators]") {
+    // A straight spine of n joints (pelvis to head, 10 cm apart), all execution: the Horizontal
+    // reshape turns the head's frame by 6δθ whatever n (n δθ before the bound, for n > 6).
+    const double delta = 0.1;
+    const auto head_turn = [&](std::size_t n) {
+        Skeleton s;
+        s.name = "spine";
+        for (std::size_t j = 0; j < n; ++j) {
+            Joint joint{j == 0 ? "Hips" : j + 1 == n ? "Head" : "Spine" + std::to_string(j), int(j) - 1, {}, glm::dmat4(1.0)};
+            if (j > 0) joint.rest.translation = {0.0, 0.1, 0.0};
+            s.joints.push_back(joint);
+        }
+        PartitionOverride spec;
+        spec.source = "test";
+        for (const Joint& j : s.joints)
+            spec.spine.push_back(j.name);
+        const SkeletonPartition partition = partition_skeleton(s, spec);
+        Clip clip("still", n, 10, 30.0);
+        Stages stages;
+        stages.ends = {0.0, 0.0, clip.duration(), clip.duration(), clip.duration()};
+        reshape(clip, partition, stages, ReshapeFeature::horizontal, delta);
+        const std::vector<glm::dmat4> world = forward_kinematics(s, clip.frame(5));
+        const glm::dquat q = glm::normalize(glm::quat_cast(glm::dmat3(world[n - 1])));
+        return 2.0 * std::acos(std::min(1.0, std::abs(q.w)));
+    };
+    CHECK(head_turn(6) == Approx(6.0 * delta));
+    CHECK(head_turn(9) == Approx(6.0 * delta));
+    CHECK(head_turn(12) == Approx(6.0 * delta));
+    CHECK(head_turn(4) == Approx(4.0 * delta)); // a shorter spine keeps the thesis's δθ a bone
+}

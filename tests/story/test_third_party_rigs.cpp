@@ -8,8 +8,10 @@
 // show, and move a limb in every action segment.
 #include <smd/animation/action_clips.hpp>
 #include <smd/animation/attachments.hpp>
+#include <smd/animation/laban_modifiers.hpp>
 #include <smd/animation/retarget.hpp>
 #include <smd/animation/scene_transfer.hpp>
+#include <smd/animation/stages.hpp>
 #include <smd/animation/segment_extras.hpp>
 #include <smd/io.hpp>
 #include <smd/recognition/recognize.hpp>
@@ -19,6 +21,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <cctype>
 #include <filesystem>
 
 namespace an = smd::animation;
@@ -174,6 +177,68 @@ TEST_CASE("third-party rigs keep their IK feet on their legs through the transfe
             check_scene(set, file, take, actions, alone ? 10.0 : 1.0);
         }
         ++checked;
+    }
+    if (checked == 0) SMD_SKIP("no third-party character in ../shared/data/gltf; nothing checked");
+}
+
+TEST_CASE("stylizing third-party clips: stages that are not all execution, the feet kept, the bend bounded",
+          "[story][rigs][shared][laban]") {
+    int checked = 0;
+    for (const char* name : {"gltf/threejs_RobotExpressive/RobotExpressive.glb",
+                             "gltf/quaternius_showcase/cyberpunk_pack_Character.glb",
+                             "gltf/quaternius_showcase/platformer_game_pack_Character.glb"}) {
+        const auto path = smd::test::shared_data_path(name);
+        if (!path) {
+            WARN("not checked: ../shared/data/" << name << " is not present");
+            continue;
+        }
+        ++checked;
+        const an::CharacterFile file = an::read_character_file(*path);
+        an::SkeletonPartition partition = an::partition_skeleton(file.skeleton);
+        partition.attachments = an::find_attachments(file, partition);
+        const glm::dmat4 placement = an::to_matrix(file.placement);
+        const double height = an::rest_height(file.skeleton, placement);
+        std::vector<glm::dmat4> world(file.skeleton.size());
+        // The largest lean of the pelvis → head line from the vertical over a clip, degrees.
+        const auto lean = [&](const an::Clip& clip) {
+            double most = 0.0;
+            for (std::size_t f = 0; f < clip.frame_count(); ++f) {
+                an::forward_kinematics(file.skeleton, clip.frame(f), world, placement);
+                const glm::dvec3 d = glm::dvec3(world[partition.head][3]) - glm::dvec3(world[partition.pelvis][3]);
+                most = std::max(most, std::acos(std::clamp(d.y / glm::length(d), -1.0, 1.0)) * 180.0 / 3.14159265358979);
+            }
+            return most;
+        };
+        for (const an::RawClip& raw : file.clips) {
+            const an::Clip clip = an::build_clip(raw, file.skeleton, 30.0);
+            if (clip.duration() < 0.4) continue;
+            INFO(name << ", clip '" << raw.name << "'");
+            const an::Stages stages = an::extract_stages(clip, file.skeleton);
+            // A one-shot action has some stage besides execution: Time and Weight have an
+            // anticipation or a follow-through to shape (RobotExpressive's Punch was all execution).
+            std::string plain;
+            for (const char ch : raw.name.substr(raw.name.find('|') == std::string::npos ? 0 : raw.name.find('|') + 1))
+                if (std::isalpha(static_cast<unsigned char>(ch))) plain += char(std::tolower(static_cast<unsigned char>(ch)));
+            for (const char* one_shot : {"punch", "wave", "kick", "thumbsup", "jump", "death", "hitrecieve", "interact"})
+                if (plain.starts_with(one_shot) && plain.find("idle") == std::string::npos) {
+                    INFO("stages " << stages.ends[0] << " " << stages.ends[1] << " " << stages.ends[2] << " "
+                                   << stages.ends[3] << " " << stages.ends[4]);
+                    CHECK((stages.ends[2] - stages.ends[1]) < clip.duration() - 1e-9);
+                }
+            const double neutral = lean(clip);
+            for (const double weight : {-1.0, 1.0}) {
+                an::StylizeParams params;
+                const an::StylizedClip out = an::stylize(clip, file.skeleton, partition, stages, std::nullopt, weight, params);
+                INFO("Weight " << weight << ": lean " << lean(out.clip) << "°, neutral " << neutral << "°");
+                // A clip that stays upright leans at most 40° further: the reshape (0.1 rad a bone
+                // over a six-joint spine, 34°, shared by a longer one) and Strong's doubled motion.
+                // (Clips that lie down or crouch, Death and Duck, double their own lean by the thesis's
+                // Weight.)
+                if (neutral < 20.0) CHECK(lean(out.clip) <= neutral + 40.0);
+                for (const double e : an::attachment_errors(file.skeleton, partition.attachments, out.clip, placement))
+                    CHECK(e < 1e-9 * height);
+            }
+        }
     }
     if (checked == 0) SMD_SKIP("no third-party character in ../shared/data/gltf; nothing checked");
 }

@@ -328,10 +328,14 @@ void reshape(Clip& clip, const SkeletonPartition& partition, const Stages& stage
         if (t <= e1) return 1.0;
         return f1 > e1 ? (f1 - t) / (f1 - e1) : 0.0;
     };
+    // Bounded by the rig's spine: the thesis's δθ per bone is for its six-joint spine (pelvis to
+    // head, as the mannequin's); a longer spine shares the same total bend instead of adding to it.
+    const auto spine_joints = static_cast<double>(std::count(partition.classes.begin(), partition.classes.end(), BoneClass::spine));
+    const double per_bone = target == BoneClass::spine && spine_joints > 6.0 ? delta_theta * 6.0 / spine_joints : delta_theta;
     for (std::size_t f = 0; f < clip.frame_count(); ++f) {
         const double w = weight(double(f) / clip.rate_hz);
         if (w <= 0.0) continue;
-        const glm::dquat shift = glm::angleAxis(delta_theta * w, axis);
+        const glm::dquat shift = glm::angleAxis(per_bone * w, axis);
         for (std::size_t j = 0; j < clip.joint_count(); ++j)
             if (partition.classes[j] == target) clip.at(f, j).rotation = glm::normalize(clip.at(f, j).rotation * shift);
     }

@@ -87,7 +87,9 @@ Clip retime_to_gesture(const Clip& clip, const Track& gesture, ArcLength kind, d
 // feature) or each primary ("articulation") bone's local z axis (Vertical), q ← q · R(axis, δθ·w(t)),
 // on the frames where the weight w(t) > 0: 1 during the execution stage, ramping linearly from 0
 // across the anticipation and back to 0 across the follow-through, so the posture changes without a
-// pop. (The printed q_i(δθ, 0, 0, δθ) is read as this axis–angle shift.)
+// pop. (The printed q_i(δθ, 0, 0, δθ) is read as this axis–angle shift.) A spine of more than six
+// joints (the thesis's and the mannequin's, pelvis to head) shares the same total bend: each of its
+// n bones turns by 6δθ/n, so a rig's longer spine does not bend it further.
 enum class ReshapeFeature { horizontal, vertical };
 void reshape(Clip& clip, const SkeletonPartition& partition, const Stages& stages, ReshapeFeature feature,
              double delta_theta);
