@@ -242,3 +242,36 @@ TEST_CASE("stylizing third-party clips: stages that are not all execution, the f
     }
     if (checked == 0) SMD_SKIP("no third-party character in ../shared/data/gltf; nothing checked");
 }
+
+TEST_CASE("the bundled Kiss played by two RobotExpressives: the contacts' IK keeps the IK feet on the shins",
+          "[story][rigs][shared][contacts]") {
+    const auto path = smd::test::shared_data_path("gltf/threejs_RobotExpressive/RobotExpressive.glb");
+    if (!path) SMD_SKIP("../shared/data/gltf/threejs_RobotExpressive/RobotExpressive.glb is not present");
+    const std::string library_path = smd::test::default_library_path();
+    const smd::Library library = smd::read_library(library_path);
+    const std::filesystem::path examples = std::filesystem::path(library_path).parent_path().parent_path() / "examples";
+    const smd::Take take = smd::read_take((examples / "kiss.smd.json").string());
+    const smd::ActionList actions = smd::recognition::recognize(take, library);
+    REQUIRE(actions.interactions.size() == 1);
+    an::ActionClipOptions options;
+    options.character_file = *path;
+    options.scale = 0.0;
+    const an::ActionClipSet set = an::load_action_clips(library, library_path, options);
+    REQUIRE(set.clips.count("Kiss") == 1); // retargeted from the mannequin's
+    an::SceneParams params;
+    params.interactions = library.interactions;
+    const an::Scene scene = an::transfer_scene(take, actions, an::SceneCast{&set, {}}, an::Ground::plane(), params);
+    const std::vector<an::InteractionRecord> played = an::read_interaction_extras(scene.gltf.scene_extras_json, "", "");
+    REQUIRE(played.size() == 1);
+    CHECK(played[0].method == "contacts");
+    CHECK(!played[0].contacts.empty());
+    const double height = an::rest_height(set.rig.skeleton, an::to_matrix(set.rig.placement));
+    REQUIRE(scene.gltf.characters.size() == 2);
+    REQUIRE(set.rig.partition.attachments.size() == 2);
+    for (const an::GltfOutputCharacter& c : scene.gltf.characters)
+        for (const double e : an::attachment_errors(c.skeleton, set.rig.partition.attachments, c.animations.front().clip,
+                                                    an::to_matrix(c.placement))) {
+            INFO(c.name << ": a foot " << e / height * 100.0 << " % of the height off its shin");
+            CHECK(e < 1e-9 * height);
+        }
+}
