@@ -10,6 +10,7 @@
 #include <smd/laban/hmm_io.hpp>
 
 #include "hmm_detail.hpp"
+#include "hmm_sampling.hpp"
 #include "test_support.hpp"
 
 #include <catch2/catch.hpp>
@@ -98,22 +99,7 @@ GaussianHmm random_model(std::mt19937_64& rng, std::size_t n, std::size_t d, boo
     return m;
 }
 
-// Samples one sequence (diagonal models).
-Sequence sample(const GaussianHmm& m, std::size_t frames, std::mt19937_64& rng) {
-    Sequence s{frames, m.dimension, {}};
-    std::discrete_distribution<std::size_t> first(m.start.begin(), m.start.end());
-    std::size_t state = first(rng);
-    std::normal_distribution<double> z(0.0, 1.0);
-    for (std::size_t t = 0; t < frames; ++t) {
-        for (std::size_t k = 0; k < m.dimension; ++k)
-            s.values.push_back(m.means[state * m.dimension + k] + std::sqrt(m.vars[state * m.dimension + k]) * z(rng));
-        std::discrete_distribution<std::size_t> next(m.trans.begin() + static_cast<std::ptrdiff_t>(state * m.states),
-                                                     m.trans.begin() +
-                                                         static_cast<std::ptrdiff_t>((state + 1) * m.states));
-        state = next(rng);
-    }
-    return s;
-}
+using smd::test::sample;
 
 Sequence random_sequence(std::mt19937_64& rng, std::size_t frames, std::size_t d) {
     std::normal_distribution<double> z(0.0, 1.5);

@@ -107,6 +107,20 @@ void check_scene(const an::ActionClipSet& set, const an::CharacterFile& file, co
     }
 }
 
+// The third-party rigs present beside the project (name, path), a warning for each one absent.
+std::vector<std::pair<std::string, std::string>> present_rigs() {
+    std::vector<std::pair<std::string, std::string>> out;
+    for (const char* name : {"gltf/threejs_RobotExpressive/RobotExpressive.glb",
+                             "gltf/quaternius_showcase/cyberpunk_pack_Character.glb",
+                             "gltf/quaternius_showcase/platformer_game_pack_Character.glb"}) {
+        if (const auto path = smd::test::shared_data_path(name))
+            out.emplace_back(name, *path);
+        else
+            WARN("not checked: ../shared/data/" << name << " is not present");
+    }
+    return out;
+}
+
 } // namespace
 
 TEST_CASE("third-party rigs keep their IK feet on their legs through the transfer of the bundled doodle",
@@ -116,15 +130,10 @@ TEST_CASE("third-party rigs keep their IK feet on their legs through the transfe
     const std::filesystem::path examples = std::filesystem::path(library_path).parent_path().parent_path() / "examples";
     const smd::Take take = smd::read_take((examples / "main.smd.json").string());
     const smd::ActionList actions = smd::recognition::recognize(take, library);
-    int checked = 0;
-    for (const char* name : {"gltf/threejs_RobotExpressive/RobotExpressive.glb",
-                             "gltf/quaternius_showcase/cyberpunk_pack_Character.glb",
-                             "gltf/quaternius_showcase/platformer_game_pack_Character.glb"}) {
-        const auto path = smd::test::shared_data_path(name);
-        if (!path) {
-            WARN("not checked: ../shared/data/" << name << " is not present");
-            continue;
-        }
+    const auto rigs = present_rigs();
+    if (rigs.empty()) SMD_SKIP("no third-party character in ../shared/data/gltf; nothing checked");
+    for (const auto& [name, found] : rigs) {
+        const std::string* path = &found;
         INFO(name);
         const an::CharacterFile file = an::read_character_file(*path);
         for (const bool alone : {false, true}) {
@@ -176,23 +185,15 @@ TEST_CASE("third-party rigs keep their IK feet on their legs through the transfe
             }
             check_scene(set, file, take, actions, alone ? 10.0 : 1.0);
         }
-        ++checked;
     }
-    if (checked == 0) SMD_SKIP("no third-party character in ../shared/data/gltf; nothing checked");
 }
 
 TEST_CASE("stylizing third-party clips: stages that are not all execution, the feet kept, the bend bounded",
           "[story][rigs][shared][laban]") {
-    int checked = 0;
-    for (const char* name : {"gltf/threejs_RobotExpressive/RobotExpressive.glb",
-                             "gltf/quaternius_showcase/cyberpunk_pack_Character.glb",
-                             "gltf/quaternius_showcase/platformer_game_pack_Character.glb"}) {
-        const auto path = smd::test::shared_data_path(name);
-        if (!path) {
-            WARN("not checked: ../shared/data/" << name << " is not present");
-            continue;
-        }
-        ++checked;
+    const auto rigs = present_rigs();
+    if (rigs.empty()) SMD_SKIP("no third-party character in ../shared/data/gltf; nothing checked");
+    for (const auto& [name, found] : rigs) {
+        const std::string* path = &found;
         const an::CharacterFile file = an::read_character_file(*path);
         an::SkeletonPartition partition = an::partition_skeleton(file.skeleton);
         partition.attachments = an::find_attachments(file, partition);
@@ -240,7 +241,6 @@ TEST_CASE("stylizing third-party clips: stages that are not all execution, the f
             }
         }
     }
-    if (checked == 0) SMD_SKIP("no third-party character in ../shared/data/gltf; nothing checked");
 }
 
 TEST_CASE("the bundled Kiss played by two RobotExpressives: the contacts' IK keeps the IK feet on the shins",
