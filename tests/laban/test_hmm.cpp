@@ -10,7 +10,7 @@
 #include <smd/laban/hmm_io.hpp>
 
 #include "hmm_detail.hpp"
-#include "hmm_sampling.hpp"
+#include "hmm_fixture.hpp"
 #include "test_support.hpp"
 
 #include <catch2/catch.hpp>
@@ -330,21 +330,7 @@ TEST_CASE("forward and backward stay exact when a state's terms underflow the fr
 
 // Every statistic of the scaled E-step (e_step) against the log-space lattice's: relative 1e-9, or
 // both below 1e-290 (one path's underflow is the other's subnormal).
-void check_same_statistics(const Statistics& a, const Statistics& b) {
-    auto same = [](const std::vector<double>& x, const std::vector<double>& y, const char* what) {
-        REQUIRE(x.size() == y.size());
-        for (std::size_t k = 0; k < x.size(); ++k) {
-            INFO(what << "[" << k << "]: " << x[k] << " vs " << y[k]);
-            CHECK(std::abs(x[k] - y[k]) <= 1e-9 * std::abs(y[k]) + 1e-290);
-        }
-    };
-    CHECK(std::abs(a.log_likelihood - b.log_likelihood) <= 1e-12 * std::abs(b.log_likelihood));
-    same(a.start, b.start, "start");
-    same(a.trans, b.trans, "trans");
-    same(a.occupancy, b.occupancy, "occupancy");
-    same(a.sum, b.sum, "sum");
-    same(a.sum_square, b.sum_square, "sum_square");
-}
+void check_same_statistics(const Statistics& a, const Statistics& b) { smd::test::check_close(a, b, 1e-9); }
 
 TEST_CASE("the scaled E-step gives the log-space statistics, and hands over what it cannot scale", "[hmm]") {
     using smd::laban::detail::e_step_with;

@@ -9,7 +9,7 @@
 
 #include "hmm_detail.hpp"
 #include "hmm_kernels.hpp"
-#include "hmm_sampling.hpp"
+#include "hmm_fixture.hpp"
 #include "test_support.hpp"
 
 #include <catch2/catch.hpp>
@@ -127,21 +127,7 @@ Statistics reference_statistics(const GaussianHmm& m, const std::vector<Sequence
 }
 
 // Relative `tolerance`, or both below 1e-290 (one computation's underflow is the other's subnormal).
-void check_close(const Statistics& a, const Statistics& b, double tolerance) {
-    auto same = [tolerance](const std::vector<double>& x, const std::vector<double>& y, const char* what) {
-        REQUIRE(x.size() == y.size());
-        for (std::size_t k = 0; k < x.size(); ++k) {
-            INFO(what << "[" << k << "]: " << x[k] << " vs " << y[k]);
-            CHECK(std::abs(x[k] - y[k]) <= tolerance * std::abs(y[k]) + 1e-290);
-        }
-    };
-    CHECK(std::abs(a.log_likelihood - b.log_likelihood) <= 1e-12 * std::abs(b.log_likelihood));
-    same(a.start, b.start, "start");
-    same(a.trans, b.trans, "trans");
-    same(a.occupancy, b.occupancy, "occupancy");
-    same(a.sum, b.sum, "sum");
-    same(a.sum_square, b.sum_square, "sum_square");
-}
+using smd::test::check_close;
 
 bool same_bits(const std::vector<double>& x, const std::vector<double>& y) {
     return x.size() == y.size() && std::memcmp(x.data(), y.data(), x.size() * sizeof(double)) == 0;

@@ -7,7 +7,6 @@
 #include <smd/io.hpp>
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -27,15 +26,10 @@ std::string canonical_or_same(const fs::path& p) {
 }
 
 // A clip of the character whose name obviously is the action's: the action's own name, or a
-// usual name for it, compared without case, separators or a rig prefix ("CharacterArmature|Walk").
+// usual name for it, compared as joint names are (normalized_joint_name: no case, separators or
+// prefix, "CharacterArmature|Walk" is "walk").
 const RawClip* obvious_clip(const CharacterFile& file, const std::string& action) {
-    const auto plain = [](std::string n) {
-        if (const auto cut = n.find_last_of(":|"); cut != std::string::npos) n = n.substr(cut + 1);
-        std::string out;
-        for (const char ch : n)
-            if (std::isalnum(static_cast<unsigned char>(ch))) out += char(std::tolower(static_cast<unsigned char>(ch)));
-        return out;
-    };
+    const auto plain = [](const std::string& n) { return normalized_joint_name(n); }; // same rules as joints
     static const std::map<std::string, std::vector<std::string>> usual{
         {"walk", {"walking", "walkforward"}}, {"idle", {"idleneutral", "idling", "breathingidle"}},
         {"jump", {"jumping"}},                {"punch", {"punchright", "punching", "jab"}},

@@ -16,13 +16,11 @@ namespace {
 std::vector<int> roles_of(const Skeleton& skeleton, std::size_t pelvis) {
     std::vector<int> role(skeleton.size(), 0);
     if (pelvis >= skeleton.size()) return role;
+    const std::vector<bool> body = subtree_of(skeleton, pelvis);
+    for (std::size_t j = 0; j < skeleton.size(); ++j)
+        if (body[j] && j != pelvis) role[j] = 2;
     for (int j = static_cast<int>(pelvis); j >= 0; j = skeleton.joints[static_cast<std::size_t>(j)].parent)
         role[static_cast<std::size_t>(j)] = 1;
-    for (std::size_t j = pelvis + 1; j < skeleton.size(); ++j) {
-        const int parent = skeleton.joints[j].parent;
-        if (parent >= 0 && (static_cast<std::size_t>(parent) == pelvis || role[static_cast<std::size_t>(parent)] == 2))
-            role[j] = 2;
-    }
     return role;
 }
 

@@ -378,15 +378,12 @@ void detail::mean_joint_speeds(const Clip& clip, const Skeleton& skeleton, std::
     if (clip.frame_count() < 2 || skeleton.size() == 0) return;
     // The joints averaged: all, or the body's (the pelvis and its descendants, parents first).
     std::vector<bool>& counted = scratch.counted;
-    counted.assign(skeleton.size(), !body);
     std::size_t count = skeleton.size();
     if (body && *body < skeleton.size()) {
-        counted[*body] = true;
-        for (std::size_t j = *body + 1; j < skeleton.size(); ++j) {
-            const int parent = skeleton.joints[j].parent;
-            counted[j] = parent >= 0 && counted[static_cast<std::size_t>(parent)];
-        }
+        counted = subtree_of(skeleton, *body);
         count = std::size_t(std::count(counted.begin(), counted.end(), true));
+    } else {
+        counted.assign(skeleton.size(), true);
     }
     scratch.world.resize(skeleton.size());
     scratch.before.resize(skeleton.size());

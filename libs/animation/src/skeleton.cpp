@@ -52,4 +52,15 @@ void compute_inverse_bind_matrices(Skeleton& skeleton) {
     for (std::size_t j = 0; j < skeleton.joints.size(); ++j) skeleton.joints[j].inverse_bind = glm::inverse(world[j]);
 }
 
+std::vector<bool> subtree_of(const Skeleton& skeleton, std::size_t root) {
+    std::vector<bool> in(skeleton.size(), false);
+    if (root >= skeleton.size()) return in;
+    in[root] = true;
+    for (std::size_t j = root + 1; j < skeleton.size(); ++j) {
+        const int parent = skeleton.joints[j].parent;
+        in[j] = parent >= 0 && in[static_cast<std::size_t>(parent)];
+    }
+    return in;
+}
+
 } // namespace smd::animation

@@ -43,12 +43,7 @@ FrameFeatures frame_features(const Clip& clip, const Skeleton& skeleton, std::si
     // The body is compared: the motion root and what hangs from it. Joints above it and helpers
     // beside it (root-level IK targets, attachments.hpp) add zeros: they repeat the body or carry
     // the clip's travel.
-    std::vector<bool> body(joints, false);
-    body[motion_root] = true;
-    for (std::size_t j = motion_root + 1; j < joints; ++j) {
-        const int parent = skeleton.joints[j].parent;
-        body[j] = parent >= 0 && body[static_cast<std::size_t>(parent)];
-    }
+    const std::vector<bool> body = subtree_of(skeleton, motion_root);
     FrameFeatures features;
     features.frame_count = n;
     features.dimension = 12 * joints;

@@ -32,6 +32,10 @@ struct Skeleton {
     void validate() const;
 };
 
+// Per joint: whether it is `root` or one of its descendants (false for every joint when `root` is
+// not a joint). Parents come first, so one pass from `root` finds them.
+std::vector<bool> subtree_of(const Skeleton& skeleton, std::size_t root);
+
 // Inverse bind matrices of the rest pose (inverse of each joint's rest world matrix).
 void compute_inverse_bind_matrices(Skeleton& skeleton);
 
