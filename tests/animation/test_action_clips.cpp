@@ -195,3 +195,22 @@ TEST_CASE("the scale rule: a person-sized character keeps its units, an implausi
     CHECK_THROWS_WITH(load_action_clips(library, smd::test::default_library_path(), given),
                       Catch::Contains("scale must be positive (or 0: automatic)"));
 }
+
+TEST_CASE("a missing animation's message says which near one was meant, by its name after an armature prefix too",
+          "[clips][messages]") {
+    smd::animation::CharacterFile file;
+    file.file = "hero.glb";
+    for (const char* name : {"CharacterArmature|Walk", "CharacterArmature|Idle", "Wave"}) {
+        smd::animation::RawClip clip;
+        clip.name = name;
+        file.clips.push_back(clip);
+    }
+    CHECK(smd::test::error_of([&] { (void)smd::animation::find_clip(file, "Wvae"); }) ==
+          "hero.glb: has no animation 'Wvae' (did you mean 'Wave'?) (it has 'CharacterArmature|Walk', "
+          "'CharacterArmature|Idle', 'Wave')");
+    CHECK(smd::test::error_of([&] { (void)smd::animation::find_clip(file, "Walk"); }) ==
+          "hero.glb: has no animation 'Walk' (did you mean 'CharacterArmature|Walk'?) (it has "
+          "'CharacterArmature|Walk', 'CharacterArmature|Idle', 'Wave')");
+    CHECK(smd::test::error_of([&] { (void)smd::animation::find_clip(file, "Jump"); }) ==
+          "hero.glb: has no animation 'Jump' (it has 'CharacterArmature|Walk', 'CharacterArmature|Idle', 'Wave')");
+}

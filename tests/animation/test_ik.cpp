@@ -6,6 +6,7 @@
 
 #include <catch2/catch.hpp>
 #include <glm/geometric.hpp>
+#include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 
 #include <cmath>
@@ -99,6 +100,12 @@ Skeleton leg_skeleton() {
     toe.rest.translation = {0.0, -0.05, 0.12};
     s.joints.push_back(toe);
     return s;
+}
+
+std::vector<glm::dmat4> fk_at(const Skeleton& skeleton, const std::vector<Transform>& pose, const glm::dmat4& root) {
+    std::vector<glm::dmat4> world(skeleton.size());
+    forward_kinematics(skeleton, pose, world, root);
+    return world;
 }
 
 glm::dvec3 position(const std::vector<glm::dmat4>& world, std::size_t joint) { return glm::dvec3(world[joint][3]); }
@@ -393,6 +400,56 @@ TEST_CASE("solve_chain_ik moves the foot to the target and keeps it flat", "[ik]
     CHECK(position(after, 2).z > position(before, 2).z); // knee went forward, towards the pole
     CHECK(glm::length(position(after, 2) - position(after, 1)) ==
           Approx(glm::length(position(before, 2) - position(before, 1))).epsilon(1e-12));
+}
+
+TEST_CASE("an end effector fixed in the last joint's frame: the joint chain's solution, and any offset reached",
+          "[ik]") {
+    // {UpLeg, Leg} with the foot's place in the shin's frame as the effector solves exactly as
+    // {UpLeg, Leg, Foot} does (the same FABRIK positions, the same turns), under a root placement.
+    const Skeleton skeleton = leg_skeleton();
+    const glm::dmat4 root = glm::translate(glm::dmat4(1.0), glm::dvec3(0.3, 0.0, -2.0)) *
+                            glm::mat4_cast(glm::angleAxis(0.7, glm::dvec3(0, 1, 0)));
+    std::mt19937_64 rng(21);
+    std::uniform_real_distribution<double> u(-0.25, 0.25);
+    for (int trial = 0; trial < 50; ++trial) {
+        std::vector<Transform> joints = rest_pose(skeleton), point = joints;
+        const std::vector<glm::dmat4> before = fk_at(skeleton, joints, root);
+        const glm::dvec3 target = position(before, 3) + glm::dvec3(u(rng), u(rng) + 0.35, u(rng));
+        FabrikOptions options;
+        options.pole = position(before, 2) + glm::dvec3(root * glm::dvec4(0, 0, 1, 0));
+        ChainIkOptions chain_options;
+        chain_options.fabrik = options;
+        const std::vector<std::size_t> leg{1, 2, 3}, shin{1, 2};
+        const IkResult a = solve_chain_ik(skeleton, joints, leg, target, chain_options, root);
+        const IkResult b = solve_chain_ik_to_point(skeleton, point, shin, skeleton.joints[3].rest.translation, target,
+                                                   options, root);
+        CHECK(a.converged);
+        CHECK(b.converged);
+        const std::vector<glm::dmat4> wa = fk_at(skeleton, joints, root);
+        const std::vector<glm::dmat4> wb = fk_at(skeleton, point, root);
+        for (std::size_t j = 0; j < 4; ++j)
+            CHECK(glm::length(position(wa, j) - position(wb, j)) < 1e-12);
+    }
+    // A helper's place beside the shin's end (a root-level IK foot): reached, bones kept.
+    const glm::dvec3 offset{0.04, -0.41, 0.03};
+    for (int trial = 0; trial < 50; ++trial) {
+        std::vector<Transform> pose = rest_pose(skeleton);
+        const std::vector<glm::dmat4> before = fk_at(skeleton, pose, root);
+        const glm::dvec3 end = glm::dvec3(before[2] * glm::dvec4(offset, 1.0));
+        const glm::dvec3 target = end + glm::dvec3(u(rng), u(rng) + 0.35, u(rng));
+        const IkResult r = solve_chain_ik_to_point(skeleton, pose, std::vector<std::size_t>{1, 2}, offset, target, {}, root);
+        INFO("trial " << trial);
+        CHECK(r.converged);
+        const std::vector<glm::dmat4> after = fk_at(skeleton, pose, root);
+        CHECK(glm::length(glm::dvec3(after[2] * glm::dvec4(offset, 1.0)) - target) < 1e-5);
+        CHECK(position(after, 1) == position(before, 1));
+        CHECK(glm::length(position(after, 2) - position(after, 1)) ==
+              Approx(glm::length(position(before, 2) - position(before, 1))).epsilon(1e-12));
+    }
+    // An empty chain does nothing; a chain that is not a path is rejected.
+    std::vector<Transform> pose = rest_pose(skeleton);
+    CHECK_FALSE(solve_chain_ik_to_point(skeleton, pose, std::vector<std::size_t>{}, offset, {}, {}).converged);
+    CHECK_THROWS_AS(solve_chain_ik_to_point(skeleton, pose, std::vector<std::size_t>{2, 1}, offset, {}, {}), smd::Error);
 }
 
 TEST_CASE("chains that are not ancestor paths are rejected", "[ik]") {

@@ -130,6 +130,34 @@ TEST_CASE("scale_rotation scales the angle about the same axis", "[operators]") 
     CHECK(glm::angle(scale_rotation(-q, 0.5)) == Approx(0.4)); // the shorter arc of a sign-flipped q
 }
 
+TEST_CASE("Time then Weight on clips whose transition is empty: the stages stay in order", "[operators][stages]") {
+    // The transition's end is set to the output clip's duration, (n − 1) / rate, which can fall an
+    // ulp below the follow-through's retimed end when the transition is empty (Boxing_Toes.bvh's
+    // windows did): Weight then refused Time's stages.
+    const Skeleton s = humanoid();
+    const SkeletonPartition partition = partition_skeleton(s);
+    std::mt19937_64 rng(20);
+    std::uniform_real_distribution<double> u(0.05, 0.3);
+    for (int trial = 0; trial < 300; ++trial) {
+        const double rate = 24.0 + double(trial % 17);
+        const Clip neutral = punch(s, rate);
+        const double d = neutral.duration();
+        Stages stages;
+        stages.ends = {u(rng) * d, 0.0, 0.0, d, d};
+        stages.ends[1] = stages.ends[0] + u(rng) * d;
+        stages.ends[2] = std::min(d, stages.ends[1] + u(rng) * d);
+        StylizeParams params;
+        params.rate_hz = rate;
+        for (const double time : {-1.0, -0.5, 0.5, 1.0}) {
+            INFO("trial " << trial << ", Time " << time);
+            StylizedClip out;
+            REQUIRE_NOTHROW(out = stylize(neutral, s, partition, stages, time, 1.0, params));
+            for (std::size_t k = 1; k < action_stage_count; ++k)
+                CHECK(out.stages.ends[k] >= out.stages.ends[k - 1]);
+        }
+    }
+}
+
 TEST_CASE("motion scale: c = 1 is the identity, c = 0 holds the start pose, cohesion keeps continuity", "[operators]") {
     const Skeleton s = humanoid();
     const SkeletonPartition p = partition_skeleton(s);

@@ -8,6 +8,7 @@
 #include <smd/animation/retarget.hpp>
 
 #include "test_support.hpp"
+#include "contact_slide.hpp"
 #include "transfer_fixture.hpp"
 
 #include <catch2/catch.hpp>
@@ -192,4 +193,58 @@ TEST_CASE("a partition override names the limbs of a rig whose names say nothing
                                                     R"({"pelvis": "Hips", "head": "Head", "limbs": {"left hand": "Paw"}})",
                                                     "rig.partition.json"));
           }).find("limbs/left hand: no joint named 'Paw'") != std::string::npos);
+}
+
+TEST_CASE("retargeted feet stay planted where the source's are: legs of other proportions", "[retarget][contacts]") {
+    // The mannequin with short thighs and long shins (hip height about the same): turned joint by
+    // joint, its planted feet slide; the legs' IK keeps each contact doing what the source foot does.
+    const CharacterFile from = read_character_file(project_character("mannequin.glb"));
+    Skeleton odd = from.skeleton;
+    for (const char* side : {"Left", "Right"}) {
+        odd.joints[*odd.find(std::string(side) + "Leg")].rest.translation *= 0.7;
+        odd.joints[*odd.find(std::string(side) + "Foot")].rest.translation *= 1.3;
+    }
+    const SkeletonPartition pf = partition_skeleton(from.skeleton), pt = partition_skeleton(odd);
+    const RetargetCharacter source = character_of(from, pf);
+    const auto odd_map = find_humanoid(odd, pt);
+    REQUIRE(odd_map);
+    const RetargetCharacter target{&odd, to_matrix(from.placement), *odd_map, {}};
+    RetargetParams off;
+    off.keep_contacts = false;
+    const Retargeter plain(source, target, off), kept(source, target);
+    const double height = rest_height(odd, target.placement);
+    const auto feet = [](const HumanoidMap& m) {
+        return std::array<std::size_t, 2>{*m.limbs[0][std::size_t(LimbBone::foot)],
+                                          *m.limbs[1][std::size_t(LimbBone::foot)]};
+    };
+    std::size_t runs = 0, unreached = 0, corrected = 0;
+    double worst_before = 0.0;
+    for (const RawClip& raw : from.clips) {
+        const Clip clip = build_clip(raw, from.skeleton, 30.0);
+        RetargetReport report;
+        const Clip before = plain.retarget(clip), after = kept.retarget(clip, &report);
+        const smd::test::FootedClip s{&from.skeleton, source.placement, &clip, feet(source.map)};
+        const auto slide = [&](const Clip& c) {
+            return smd::test::contact_slide(s, {&odd, target.placement, &c, feet(target.map)}, kept.hip_ratio());
+        };
+        const smd::test::ContactSlide b = slide(before), a = slide(after);
+        runs += a.runs;
+        worst_before = std::max(worst_before, b.worst);
+        INFO(raw.name << ": " << a.runs << " contacts; feet slide up to " << b.worst * 1000.0 << " mm turned joint by "
+                      << "joint, " << a.worst * 1000.0 << " mm with the contacts kept (the source's own: "
+                      << a.source_worst * 1000.0 << " mm); IK on " << report.corrected << " frames × legs, up to "
+                      << report.largest_correction * 1000.0 << " mm, " << report.unreached << " out of reach");
+        // A crouch (Duck, Pick up) asks the short-thighed leg to fold its foot nearer the hip than
+        // shin − thigh: those frames stop as near as the leg folds.
+        if (report.unreached == 0)
+            CHECK(a.worst <= 1e-4 * height);
+        else
+            CHECK(a.worst <= 0.05 * b.worst);
+        unreached += report.unreached;
+        corrected += report.corrected;
+    }
+    INFO(unreached << " of " << corrected << " frames × legs out of reach");
+    CHECK(double(unreached) < 0.03 * double(corrected));
+    CHECK(runs > 20);
+    CHECK(worst_before > 0.01 * height); // the proportions did make them slide
 }

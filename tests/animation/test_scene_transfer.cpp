@@ -213,6 +213,10 @@ TEST_CASE("transfer_scene refuses lists that do not fit the take or the library"
     CHECK_THAT(smd::test::error_of([&] { transfer_scene(take, unknown_action, clips, Ground::plane(), params); }),
                Contains("two.actions.json: track 'left', segment 2 ('Moonwalk'): the library has no action "
                         "'Moonwalk' (it has "));
+    unknown_action.tracks[0].actions[1].action = "Wlak";
+    CHECK_THAT(smd::test::error_of([&] { transfer_scene(take, unknown_action, clips, Ground::plane(), params); }),
+               Contains("segment 2 ('Wlak'): the library has no action 'Wlak' (did you mean 'Walk'?) (it has 'Back "
+                        "Flip', "));
     smd::ActionList empty = actions;
     empty.tracks[0].actions.clear();
     CHECK(smd::test::error_of([&] { transfer_scene(take, empty, clips, Ground::plane(), params); }) ==

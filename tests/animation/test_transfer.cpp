@@ -6,6 +6,7 @@
 #include <smd/animation/action_clips.hpp>
 #include <smd/animation/character_file.hpp>
 #include <smd/animation/pose.hpp>
+#include <smd/animation/laban_modifiers.hpp>
 #include <smd/animation/sequence_transfer.hpp>
 #include <smd/animation/trajectory_transfer.hpp>
 #include <smd/animation/transitions.hpp>
@@ -448,6 +449,27 @@ TEST_CASE("the sequence plan covers the take with pieces, cycles and transitions
     CHECK(stomp->clip != &set.clips.at("Stomp").clip);
     CHECK(std::any_of(plan.owned.begin(), plan.owned.end(),
                       [&](const std::unique_ptr<Clip>& c) { return c.get() == stomp->clip; }));
+    // §5.4.3: the default library's Stomp is stylized with Weight's full motion scale (every bone:
+    // the knee carries a stomp), not the partial one; the other actions with the partial one.
+    CHECK(set.clips.at("Stomp").full_weight_scale);
+    CHECK_FALSE(set.clips.at("Punch").full_weight_scale);
+    {
+        const ActionClip& c = set.clips.at("Stomp");
+        StylizeParams sp = params.stylize_params;
+        sp.rate_hz = params.fps;
+        sp.weight_scale = ScaleMode::full;
+        const Clip full = stylize(c.clip, set.rig.skeleton, set.rig.partition, c.stages, std::nullopt, 1.0, sp).clip;
+        sp.weight_scale = ScaleMode::partial;
+        const Clip partial = stylize(c.clip, set.rig.skeleton, set.rig.partition, c.stages, std::nullopt, 1.0, sp).clip;
+        REQUIRE(stomp->clip->frames().size() == full.frames().size());
+        bool same_as_full = true, same_as_partial = true;
+        for (std::size_t i = 0; i < full.frames().size(); ++i) {
+            same_as_full = same_as_full && stomp->clip->frames()[i].rotation == full.frames()[i].rotation;
+            same_as_partial = same_as_partial && stomp->clip->frames()[i].rotation == partial.frames()[i].rotation;
+        }
+        CHECK(same_as_full);
+        CHECK_FALSE(same_as_partial);
+    }
     const auto walk = std::find_if(plan.pieces.begin(), plan.pieces.end(),
                                    [](const SequencePiece& p) { return p.segment == 1; });
     CHECK(walk->clip == &set.clips.at("Walk").clip); // a full cycle, neither stylized nor scaled

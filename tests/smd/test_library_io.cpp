@@ -37,6 +37,7 @@ void require_same_library(const smd::Library& x, const smd::Library& y) {
         CHECK(a.in_place == b.in_place);
         CHECK(a.jumping == b.jumping);
         CHECK(a.loop == b.loop);
+        CHECK(a.full_weight_scale == b.full_weight_scale);
         CHECK(a.clip == b.clip);
         CHECK(a.requires_state == b.requires_state);
         CHECK(a.sets_state == b.sets_state);
@@ -128,6 +129,7 @@ TEST_CASE("a library built in code round trips") {
     a.pattern = "(R_Z R_N_Z)+";
     a.cyclic = true;
     a.loop = true;
+    a.full_weight_scale = true;
     a.clip = smd::ClipRef{"clips/wave.bvh", ""};
     a.requires_state = {{"standing", true}, {"busy", false}};
     smd::Constraint slow;
@@ -191,6 +193,7 @@ TEST_CASE("library defaults: flags false, combine all, no clip") {
     CHECK(!a.in_place);
     CHECK(!a.jumping);
     CHECK(!a.loop);
+    CHECK(!a.full_weight_scale);
     CHECK(!a.clip);
     CHECK(a.extra_json.empty());
     CHECK(library.interactions.empty());
@@ -228,6 +231,17 @@ TEST_CASE("bad library: duplicate and missing names, missing or empty pattern") 
         smd::parse_library(R"({"format": "smd-library/1", "actions": [{"name": "A", "pattern": "T_Z", "cyclic": 1}]})",
                            "b.json"),
         Contains("b.json: line 1, column 83: actions[0] 'A', member 'cyclic': expected true or false"));
+    CHECK(smd::test::error_of([] {
+              (void)smd::parse_library(
+                  R"({"format": "smd-library/1", "actions": [{"name": "A", "pattern": "T_Z", "weight_scale": "all"}]})",
+                  "w.json");
+          }) == "w.json: line 1, column 89: actions[0] 'A', member 'weight_scale': is 'all'; Weight's motion scale is "
+                "\"partial\" (spine and primary bones, the default) or \"full\" (every bone, §5.4.3)");
+    CHECK(smd::parse_library(
+              R"({"format": "smd-library/1", "actions": [{"name": "A", "pattern": "T_Z", "weight_scale": "full"}]})",
+              "w.json")
+              .actions[0]
+              .full_weight_scale);
     const std::string twice = R"({"format": "smd-library/1", "interactions": [)"
                               R"({"name": "X", "roles": [{"action": "A", "pattern": "T_Z"}]},)"
                               R"({"name": "X", "roles": [{"action": "A", "pattern": "T_Z"}]}]})";

@@ -17,6 +17,7 @@
 #include <smd/recognition/recognize.hpp>
 
 #include "../animation/transfer_fixture.hpp"
+#include "../animation/contact_slide.hpp"
 #include "test_support.hpp"
 
 #include <catch2/catch.hpp>
@@ -274,4 +275,64 @@ TEST_CASE("the bundled Kiss played by two RobotExpressives: the contacts' IK kee
             INFO(c.name << ": a foot " << e / height * 100.0 << " % of the height off its shin");
             CHECK(e < 1e-9 * height);
         }
+}
+
+TEST_CASE("the mannequin's clips retargeted onto third-party rigs keep their planted feet and the IK feet on the shins",
+          "[story][rigs][shared][retarget][contacts]") {
+    const auto rigs = present_rigs();
+    if (rigs.empty()) SMD_SKIP("no third-party character in ../shared/data/gltf; nothing checked");
+    const an::CharacterFile from = an::read_character_file(
+        (std::filesystem::path(smd::test::default_library_path()).parent_path().parent_path() / "characters" /
+         "mannequin.glb")
+            .string());
+    const an::SkeletonPartition pf = an::partition_skeleton(from.skeleton);
+    const auto source_map = an::find_humanoid(from.skeleton, pf);
+    REQUIRE(source_map);
+    const an::RetargetCharacter source{&from.skeleton, an::to_matrix(from.placement), *source_map, {}};
+    const auto feet = [](const an::HumanoidMap& m) {
+        return std::array<std::size_t, 2>{*m.limbs[0][std::size_t(an::LimbBone::foot)],
+                                          *m.limbs[1][std::size_t(an::LimbBone::foot)]};
+    };
+    for (const auto& [name, path] : rigs) {
+        const an::CharacterFile file = an::read_character_file(path);
+        an::SkeletonPartition partition = an::partition_skeleton(file.skeleton);
+        partition.attachments = an::find_attachments(file, partition);
+        const auto map = an::find_humanoid(file.skeleton, partition);
+        REQUIRE(map);
+        const an::RetargetCharacter target{&file.skeleton, an::to_matrix(file.placement), *map, partition.attachments};
+        const double height = an::rest_height(file.skeleton, target.placement);
+        an::RetargetParams off;
+        off.keep_contacts = false;
+        const an::Retargeter plain(source, target, off), kept(source, target);
+        double before_worst = 0.0, after_worst = 0.0;
+        std::size_t corrected = 0, unreached = 0;
+        for (const an::RawClip& raw : from.clips) {
+            const an::Clip clip = an::build_clip(raw, from.skeleton, 30.0);
+            an::RetargetReport report;
+            const an::Clip before = plain.retarget(clip), after = kept.retarget(clip, &report);
+            const smd::test::FootedClip s{&from.skeleton, source.placement, &clip, feet(source.map)};
+            const auto slide = [&](const an::Clip& c) {
+                return smd::test::contact_slide(s, {&file.skeleton, target.placement, &c, feet(*map)}, kept.hip_ratio());
+            };
+            const smd::test::ContactSlide b = slide(before), a = slide(after);
+            INFO(name << ", " << raw.name << ": feet slide up to " << b.worst / height * 100.0 << " % of the height "
+                      << "turned joint by joint, " << a.worst / height * 100.0 << " % with the contacts kept; "
+                      << report.unreached << " of " << report.corrected << " IK frames × legs out of reach");
+            if (report.unreached == 0)
+                CHECK(a.worst <= 1e-4 * height);
+            else
+                CHECK(a.worst <= 0.1 * b.worst + 1e-4 * height);
+            // The IK moved the shins; the IK feet went with them.
+            for (const double e : an::attachment_errors(file.skeleton, partition.attachments, after, target.placement))
+                CHECK(e < 1e-9 * height);
+            before_worst = std::max(before_worst, b.worst);
+            after_worst = std::max(after_worst, a.worst);
+            corrected += report.corrected;
+            unreached += report.unreached;
+        }
+        WARN(name << ": planted feet slide up to " << before_worst / height * 100.0 << " % of the height → "
+                  << after_worst / height * 100.0 << " %; IK on " << corrected << " frames × legs, " << unreached
+                  << " out of reach");
+        CHECK(double(unreached) < 0.03 * double(corrected));
+    }
 }

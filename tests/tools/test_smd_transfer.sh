@@ -300,6 +300,8 @@ grep -q "warning: .*'knight'.*neither a bundled character" "$scratch/log" ||
 EXPECT="'nobody'" bad "--character for a track the take does not have" "$scratch/duet.smd.json" \
   --character "nobody=$characters/puppet.glb"
 grep -q "'mime', 'judy'" "$scratch/out" || fail "the unknown track's error should list the take's tracks: $(cat "$scratch/out")"
+EXPECT="the take has no track 'jduy' (did you mean 'judy'?) (its tracks: 'mime', 'judy')" \
+  bad "--character for a misspelt track" "$scratch/duet.smd.json" --character "jduy=$characters/puppet.glb"
 EXPECT="missing.glb" bad "--character TRACK=FILE with a missing file" "$scratch/duet.smd.json" \
   --character "judy=$scratch/missing.glb"
 grep -q "track 'judy'" "$scratch/out" || fail "the missing file's error should name the track: $(cat "$scratch/out")"

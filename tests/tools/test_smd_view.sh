@@ -45,6 +45,16 @@ grep -qiE '<(script|link|img)[^>]* (src|href)=' "$scratch/page.html" && fail "th
 grep -q 'three.js 0.147.0' "$scratch/page.html" || fail "the page does not name its three.js"
 b64=$(base64 -w0 "$mannequin")
 grep -qF "${b64:0:4000}" "$scratch/page.html" || fail "the page does not hold the glb as base64"
+# Times from the samples, as smd-transfer reads them: a boundary moved by its samples alone is
+# drawn where its samples are, with a warning naming the segment.
+jq '.tracks[0].actions[0].last += 9 | .tracks[0].actions[1].first += 9' "$scratch/main.actions.json" >"$scratch/moved.json"
+"$view" "$mannequin" --take "$take" --actions "$scratch/moved.json" -o "$scratch/moved.html" 2>"$scratch/err" ||
+  fail "smd-view of a moved boundary failed: $(cat "$scratch/err")"
+[[ $(grep -c "^smd-view: warning: $scratch/moved.json: track 'hero', segment [12] ('[A-Za-z ]*'): t[01] is " "$scratch/err") == 2 ]] ||
+  fail "moved boundary: expected two warnings, got $(cat "$scratch/err")"
+t1=$(jq --slurpfile a "$scratch/moved.json" '.tracks[0].samples[$a[0].tracks[0].actions[0].last][0]' "$take")
+grep -qE "\"first\":0,\"last\":[0-9]+,\"match\":\"[a-z]+\",\"t0\":[-0-9.e]+,\"t1\":${t1}[,}]" "$scratch/moved.html" ||
+  fail "moved boundary: the page's first segment does not end at its last sample's time ($t1)"
 "$view" "$mannequin" -o - >"$scratch/stdout.html" || fail "-o - failed"
 "$view" "$mannequin" -o "$scratch/file.html" || fail "-o FILE failed"
 cmp -s "$scratch/stdout.html" "$scratch/file.html" || fail "-o - and -o FILE differ"

@@ -4,6 +4,7 @@
 #include "tool_support.hpp"
 
 #include <smd/io.hpp>
+#include <smd/suggest.hpp>
 
 #include <algorithm>
 #include <cctype>
@@ -81,10 +82,16 @@ Cast::Cast(const CastRequest& request) {
     for (const auto& [track, file] : request.choices.by_track)
         if (!take.find(track)) {
             std::string ids;
-            for (const Track& t : take.tracks)
+            std::vector<std::string> known;
+            known.reserve(take.tracks.size());
+            for (const Track& t : take.tracks) {
                 ids += (ids.empty() ? "" : ", ") + quoted(t.id);
+                known.push_back(t.id);
+            }
+            const std::string hint = did_you_mean(track, known);
             throw Error(Location{take_name, {}, {}, {}}, "--character " + track + "=" + file +
                                                              ": the take has no track " + quoted(track) +
+                                                             (hint.empty() ? "" : " (" + hint + ")") +
                                                              " (its tracks: " + ids + ")");
         }
 

@@ -11,6 +11,7 @@
 #include "page.hpp"
 #include "tool_support.hpp"
 
+#include <smd/action_times.hpp>
 #include <smd/io.hpp>
 
 #include <filesystem>
@@ -52,9 +53,19 @@ int main(int argc, char** argv) {
             data["take"] = smd::view::take_data(*take, smd::display_name(take_path));
         }
         data["actions"] = nullptr;
-        if (!actions_path.empty())
-            data["actions"] = smd::view::actions_data(smd::read_actions(actions_path), smd::display_name(actions_path),
-                                                      take ? &*take : nullptr, smd::display_name(take_path));
+        if (!actions_path.empty()) {
+            smd::ActionList actions = smd::read_actions(actions_path);
+            if (take) {
+                // The samples decide the times, as smd-transfer reads them (stale t0 / t1: a warning).
+                smd::AlignedActions aligned = smd::align_action_times(actions, *take, smd::display_name(actions_path),
+                                                                      smd::display_name(take_path));
+                for (const std::string& w : aligned.warnings)
+                    std::cerr << "smd-view: warning: " << w << "\n";
+                actions = std::move(aligned.actions);
+            }
+            data["actions"] = smd::view::actions_data(actions, smd::display_name(actions_path), take ? &*take : nullptr,
+                                                      smd::display_name(take_path));
+        }
         const std::string page = smd::view::page_html(data, title, bytes);
         if (smd::view::large_page(page))
             std::cerr << "smd-view: warning: the page is " << (page.size() + 500000) / 1000000

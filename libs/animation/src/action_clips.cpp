@@ -29,19 +29,18 @@ std::string canonical_or_same(const fs::path& p) {
 // usual name for it, compared as joint names are (normalized_joint_name: no case, separators or
 // prefix, "CharacterArmature|Walk" is "walk").
 const RawClip* obvious_clip(const CharacterFile& file, const std::string& action) {
-    const auto plain = [](const std::string& n) { return normalized_joint_name(n); }; // same rules as joints
     static const std::map<std::string, std::vector<std::string>> usual{
         {"walk", {"walking", "walkforward"}}, {"idle", {"idleneutral", "idling", "breathingidle"}},
         {"jump", {"jumping"}},                {"punch", {"punchright", "punching", "jab"}},
         {"kick", {"kickright", "kicking"}},   {"greet", {"wave", "waving", "hello"}},
         {"dance", {"dancing"}},               {"run", {"running"}},
         {"walkback", {"walkbackward", "walkingbackward", "runback"}}};
-    std::vector<std::string> wanted{plain(action)};
+    std::vector<std::string> wanted{normalized_joint_name(action)};
     if (const auto it = usual.find(wanted.front()); it != usual.end())
         wanted.insert(wanted.end(), it->second.begin(), it->second.end());
     for (const std::string& w : wanted)
         for (const RawClip& c : file.clips)
-            if (plain(c.name) == w) return &c;
+            if (normalized_joint_name(c.name) == w) return &c;
     return nullptr;
 }
 
@@ -253,6 +252,8 @@ ActionClipSet load_action_clips(const Library& library, const std::string& libra
         }
     std::vector<std::string> retargeted, matched;
     std::string retargeted_from;
+    double planted_moved = 0.0;       // the contacts' IK on retargeted clips: its largest foot move
+    std::size_t planted_unreached = 0; // and the frames × legs it could not reach
     for (const ActionSpec& action : actions) {
         // The entry's animation is looked up by name in the character being animated, whether or not
         // it is the file the entry names: a character carrying clips of the library's names plays them.
@@ -297,7 +298,10 @@ ActionClipSet load_action_clips(const Library& library, const std::string& libra
                                                               [&](const RawClip& c) { return c.name == action.clip->animation; })
                                                : src.file.clips.end();
                 if (src.retargeter && it != src.file.clips.end()) {
-                    prepared = src.retargeter->retarget(build_clip(*it, src.file.skeleton, options.fps));
+                    RetargetReport report;
+                    prepared = src.retargeter->retarget(build_clip(*it, src.file.skeleton, options.fps), &report);
+                    planted_moved = std::max(planted_moved, report.largest_correction);
+                    planted_unreached += report.unreached;
                     clip_name = it->name;
                     stage_file = src.stages ? &*src.stages : nullptr;
                     retargeted.push_back(action.name);
@@ -320,6 +324,7 @@ ActionClipSet load_action_clips(const Library& library, const std::string& libra
         c.cyclic = action.cyclic;
         c.in_place = action.in_place;
         c.jumping = action.jumping;
+        c.full_weight_scale = action.full_weight_scale;
         c.clip = prepared ? std::move(*prepared) : build_clip(*raw, file.skeleton, options.fps);
         std::optional<Stages> manual;
         if (stage_file)
@@ -349,6 +354,15 @@ ActionClipSet load_action_clips(const Library& library, const std::string& libra
         if (!retargeted.empty())
             note += std::string(matched.empty() ? "" : ";") + " plays " + std::to_string(retargeted.size()) +
                     " actions with " + retargeted_from + "'s clips retargeted onto it";
+        if (planted_moved > 0.0) {
+            const double metres = planted_moved * set.scale; // the file's placement is in the move already
+            char buffer[64];
+            std::snprintf(buffer, sizeof buffer, "%.1f cm", metres * 100.0);
+            note += std::string(", their planted feet held by the legs' IK (moved up to ") + buffer + ")";
+            if (planted_unreached > 0)
+                note += "; on " + std::to_string(planted_unreached) +
+                        " frames × legs a planted foot was out of its leg's reach and stops as near as it goes";
+        }
         set.notes.push_back(note);
     }
     if (set.clips.empty())

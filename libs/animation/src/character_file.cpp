@@ -8,6 +8,7 @@
 
 #include <smd/error.hpp>
 #include <smd/io.hpp>
+#include <smd/suggest.hpp>
 
 #include <algorithm>
 #include <cctype>
@@ -69,11 +70,28 @@ CharacterFile read_character_file(const std::string& path, const std::string& ch
 const RawClip& find_clip(const CharacterFile& file, const std::string& name) {
     for (const RawClip& clip : file.clips)
         if (clip.name == name) return clip;
-    std::string names;
+    std::vector<std::string> names;
+    names.reserve(file.clips.size());
     for (const RawClip& clip : file.clips)
-        names += (names.empty() ? "'" : ", '") + clip.name + "'";
+        names.push_back(clip.name);
+    // Near misses of the whole name, else of the name after an armature prefix ("Walk" for
+    // "CharacterArmature|Walk").
+    std::string hint = did_you_mean(name, names);
+    if (hint.empty()) {
+        std::vector<std::string> near;
+        for (const std::string& n : names) {
+            const std::size_t bar = n.find('|');
+            const std::string tail = bar == std::string::npos ? n : n.substr(bar + 1);
+            if (edit_distance(tail, name) <= std::max<std::size_t>(1, name.size() / 3) && near.size() < 3)
+                near.push_back(n);
+        }
+        for (std::size_t k = 0; k < near.size(); ++k)
+            hint += (k == 0 ? "did you mean '" : k + 1 == near.size() ? " or '" : ", '") + near[k] + "'";
+        if (!hint.empty()) hint += "?";
+    }
     throw Error(Location{file.file, {}, {}, {}},
-                "has no animation '" + name + "'" + (names.empty() ? " (it has none)" : " (it has " + names + ")"));
+                "has no animation '" + name + "'" + (hint.empty() ? "" : " (" + hint + ")") +
+                    (names.empty() ? " (it has none)" : " (it has " + quoted_list(names) + ")"));
 }
 
 std::size_t find_joint(const CharacterFile& file, const std::string& name) {

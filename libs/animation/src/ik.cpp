@@ -205,10 +205,7 @@ void check_chain(const Skeleton& skeleton, std::size_t pose_size, std::span<cons
             throw Error(at, "joint index " + std::to_string(chain[k]) + " is outside the skeleton (" +
                                 std::to_string(skeleton.size()) + " joints)");
         if (k == 0) continue;
-        int up = skeleton.joints[chain[k]].parent;
-        while (up >= 0 && static_cast<std::size_t>(up) != chain[k - 1])
-            up = skeleton.joints[up].parent;
-        if (up < 0)
+        if (!is_ancestor(skeleton, chain[k - 1], chain[k]))
             throw Error(at, "'" + skeleton.joints[chain[k - 1]].name + "' is not an ancestor of '" +
                                 skeleton.joints[chain[k]].name + "'");
     }
@@ -295,6 +292,39 @@ void with_path_fk(const Skeleton& skeleton, std::size_t end, Body&& body) {
 
 } // namespace
 
+namespace {
+
+// Turns chain[k] (k in order) by the shortest world arc that takes the next point of the chain onto
+// positions[k + 1]: the next joint's origin, or for the last joint with an end offset, that point in
+// its frame. fk's path runs to the chain's last joint.
+void turn_chain(std::span<Transform> local_pose, std::span<const std::size_t> chain,
+                std::span<const glm::dvec3> positions, const glm::dvec3* end_offset, const PathFk& fk,
+                const glm::dmat4& root) {
+    const auto parent_rotation = [&](std::size_t k) {
+        return k == 0 ? rotation_of(root) : rotation_of(fk.world[k - 1]);
+    };
+    const std::size_t turned = end_offset != nullptr ? chain.size() : chain.size() - 1;
+    for (std::size_t k = 0; k < turned; ++k) {
+        const std::size_t joint = chain[k];
+        const std::size_t joint_at = fk.at(joint);
+        const glm::dvec3 at(fk.world[joint_at][3]);
+        const glm::dvec3 next = k + 1 < chain.size() ? glm::dvec3(fk.world[fk.at(chain[k + 1])][3])
+                                                     : glm::dvec3(fk.world[joint_at] * glm::dvec4(*end_offset, 1.0));
+        const glm::dvec3 now = next - at;
+        const glm::dvec3 wanted = positions[k + 1] - at;
+        const double now_length = glm::length(now);
+        const double wanted_length = glm::length(wanted);
+        if (!(now_length > 0.0) || !(wanted_length > 0.0) || !finite(wanted)) continue;
+        const glm::dquat turn = shortest_arc(now / now_length, wanted / wanted_length);
+        // The world-space turn, expressed in the parent's frame (exact for uniform parent scale).
+        const glm::dquat parent = parent_rotation(joint_at);
+        local_pose[joint].rotation = glm::normalize(glm::inverse(parent) * turn * parent * local_pose[joint].rotation);
+        detail::path_kinematics(fk.path, local_pose, fk.world, root, joint_at); // below the turned joint
+    }
+}
+
+} // namespace
+
 void apply_chain_positions(const Skeleton& skeleton, std::span<Transform> local_pose,
                            std::span<const std::size_t> chain, std::span<const glm::dvec3> positions,
                            bool keep_end_orientation, const glm::dmat4& root) {
@@ -306,39 +336,42 @@ void apply_chain_positions(const Skeleton& skeleton, std::span<Transform> local_
 
     const std::size_t end = chain.back();
     with_path_fk(skeleton, end, [&](const PathFk& fk) {
-        // World rotation of a joint's parent (the root placement for a root joint); the joint is on
-        // the path at index k, its parent at k − 1.
-        const auto parent_rotation = [&](std::size_t k) {
-            return k == 0 ? rotation_of(root) : rotation_of(fk.world[k - 1]);
-        };
         detail::path_kinematics(fk.path, local_pose, fk.world, root);
         const std::size_t end_at = fk.path.size() - 1;
-        const glm::dquat end_parent_before = parent_rotation(end_at);
+        const glm::dquat end_parent_before = end_at == 0 ? rotation_of(root) : rotation_of(fk.world[end_at - 1]);
         const glm::dquat end_local_before = local_pose[end].rotation;
-
-        for (std::size_t k = 0; k + 1 < chain.size(); ++k) {
-            const std::size_t joint = chain[k];
-            const std::size_t joint_at = fk.at(joint), next_at = fk.at(chain[k + 1]);
-            const glm::dvec3 at(fk.world[joint_at][3]);
-            const glm::dvec3 now = glm::dvec3(fk.world[next_at][3]) - at;
-            const glm::dvec3 wanted = positions[k + 1] - at;
-            const double now_length = glm::length(now);
-            const double wanted_length = glm::length(wanted);
-            if (!(now_length > 0.0) || !(wanted_length > 0.0) || !finite(wanted)) continue;
-            const glm::dquat turn = shortest_arc(now / now_length, wanted / wanted_length);
-            // The world-space turn, expressed in the parent's frame (exact for uniform parent scale).
-            const glm::dquat parent = parent_rotation(joint_at);
-            local_pose[joint].rotation =
-                glm::normalize(glm::inverse(parent) * turn * parent * local_pose[joint].rotation);
-            detail::path_kinematics(fk.path, local_pose, fk.world, root, joint_at); // below the turned joint
-        }
-
+        turn_chain(local_pose, chain, positions, nullptr, fk, root);
         if (keep_end_orientation) {
-            const glm::dquat parent_after = parent_rotation(end_at);
+            const glm::dquat parent_after = end_at == 0 ? rotation_of(root) : rotation_of(fk.world[end_at - 1]);
             local_pose[end].rotation =
                 glm::normalize(glm::inverse(parent_after) * end_parent_before * end_local_before);
         }
     });
+}
+
+IkResult solve_chain_ik_to_point(const Skeleton& skeleton, std::span<Transform> local_pose,
+                                 std::span<const std::size_t> chain, const glm::dvec3& end_offset,
+                                 const glm::dvec3& target, const FabrikOptions& options, const glm::dmat4& root) {
+    check_chain(skeleton, local_pose.size(), chain);
+    if (chain.empty()) return {};
+    std::array<glm::dvec3, 9> stack_positions;
+    std::vector<glm::dvec3> heap_positions;
+    std::span<glm::dvec3> positions =
+        std::span(stack_positions).first(std::min(chain.size() + 1, stack_positions.size()));
+    if (chain.size() + 1 > stack_positions.size()) {
+        heap_positions.resize(chain.size() + 1);
+        positions = heap_positions;
+    }
+    IkResult result;
+    with_path_fk(skeleton, chain.back(), [&](const PathFk& fk) {
+        detail::path_kinematics(fk.path, local_pose, fk.world, root);
+        for (std::size_t k = 0; k < chain.size(); ++k)
+            positions[k] = glm::dvec3(fk.world[fk.at(chain[k])][3]);
+        positions[chain.size()] = glm::dvec3(fk.world.back() * glm::dvec4(end_offset, 1.0));
+        result = solve_fabrik(positions, target, options);
+        turn_chain(local_pose, chain, positions, &end_offset, fk, root);
+    });
+    return result;
 }
 
 IkResult solve_chain_ik(const Skeleton& skeleton, std::span<Transform> local_pose, std::span<const std::size_t> chain,

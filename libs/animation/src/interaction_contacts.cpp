@@ -2,6 +2,8 @@
 // each mover's joint trajectory (deform_to_contacts) and following it by IK.
 #include <smd/animation/interaction_contacts.hpp>
 
+#include "operators_internal.hpp"
+
 #include <smd/animation/ik.hpp>
 #include <smd/animation/pose.hpp>
 #include <smd/error.hpp>
@@ -113,8 +115,8 @@ std::size_t move_joint(const ContactActor& actor, const Mover& m, std::size_t fr
     for (std::size_t f = f0; f <= f1; ++f) {
         const double in = std::min(1.0, double(f - f0) / std::min(ramp, std::max(1.0, double(frame - f0))));
         const double out = std::min(1.0, double(f1 - f) / std::min(ramp, std::max(1.0, double(f1 - frame))));
-        const double w = std::min(in, out);
-        deformed.points[f - f0] = path[f - f0] + (w * w * (3.0 - 2.0 * w)) * (deformed.points[f - f0] - path[f - f0]);
+        deformed.points[f - f0] =
+            path[f - f0] + detail::smoothstep(std::min(in, out)) * (deformed.points[f - f0] - path[f - f0]);
     }
     // Exact at the contact: what the deformation left (within its tolerance) is added back as a
     // smooth bump, 1 at the contact and 0 at the window's ends, so the path keeps no kink.

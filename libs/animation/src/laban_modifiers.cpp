@@ -76,6 +76,15 @@ void check_effort(double value, const char* what, const Clip& clip) {
                     std::string(what) + " must be in [-1, 1], got " + std::to_string(value));
 }
 
+// The last stage ends with the output clip, (n − 1) / rate: the stages before it end no later (a
+// retimed end can exceed that duration by an ulp when the transition is empty).
+void end_at_duration(StylizedClip& out) {
+    const double duration = out.clip.duration();
+    for (double& end : out.stages.ends)
+        end = std::min(end, duration);
+    out.stages.ends[stage_index(ActionStage::transition)] = duration;
+}
+
 void check_stages(const Stages& stages, const Clip& clip) {
     const Location at{{}, {}, {}, "animation '" + clip.name + "', stages"};
     stages.validate(at);
@@ -271,7 +280,7 @@ StylizedClip time_modifier(const Clip& original, Clip* owned, const SkeletonPart
     Clip retimed(std::move(name), joints, shape.frame_count, shape.rate_hz, std::move(frames));
     retimed.weights = std::move(weights);
     StylizedClip out{std::move(retimed), retiming.output_ends()};
-    out.stages.ends[stage_index(ActionStage::transition)] = out.clip.duration();
+    end_at_duration(out);
     return out;
 }
 
@@ -340,8 +349,9 @@ StylizedClip weight_modifier(Clip&& clip, const Skeleton& skeleton, const Skelet
             const double mid = 0.5 * (lo + hi);
             (source_time(mid) < stages.ends[k] ? lo : hi) = mid;
         }
-        out.stages.ends[k] = k == stage_index(ActionStage::transition) ? out.clip.duration() : hi;
+        out.stages.ends[k] = hi;
     }
+    end_at_duration(out);
     // 3. Reshape: rising posture for Light, sinking for Strong.
     reshape(out.clip, partition, out.stages, ReshapeFeature::horizontal, params.reshape_factor * weight);
     return out;

@@ -96,11 +96,7 @@ bool detail::legs_are_paths(const Skeleton& skeleton, std::span<const FootChain>
     for (const FootChain& leg : legs)
         for (std::size_t k = 0; k < 3; ++k) {
             if (leg.joints[k] >= skeleton.size()) return false;
-            if (k == 0) continue;
-            int up = skeleton.joints[leg.joints[k]].parent;
-            while (up >= 0 && static_cast<std::size_t>(up) != leg.joints[k - 1])
-                up = skeleton.joints[static_cast<std::size_t>(up)].parent;
-            if (up < 0) return false;
+            if (k > 0 && !is_ancestor(skeleton, leg.joints[k - 1], leg.joints[k])) return false;
         }
     return true;
 }

@@ -21,6 +21,12 @@
 
 namespace smd::animation::detail {
 
+// 3x² − 2x³ of x clamped to [0, 1]: the ease in and out of fades and blends.
+inline double smoothstep(double x) {
+    x = std::clamp(x, 0.0, 1.0);
+    return x * x * (3.0 - 2.0 * x);
+}
+
 // scale_rotation(q, s) for many s: the angle and axis of q (shorter arc) computed once.
 struct ScaledRotation {
     bool identity = true;

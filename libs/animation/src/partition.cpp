@@ -78,12 +78,6 @@ bool strip_rig_prefix(std::string& s, std::string_view word) {
 
 bool contains(std::string_view haystack, std::string_view needle) { return haystack.find(needle) != std::string::npos; }
 
-bool is_ancestor(const Skeleton& skeleton, std::size_t ancestor, std::size_t joint) {
-    for (int up = skeleton.joints[joint].parent; up >= 0; up = skeleton.joints[static_cast<std::size_t>(up)].parent)
-        if (static_cast<std::size_t>(up) == ancestor) return true;
-    return false;
-}
-
 // from, its ancestors up to and including `to`, listed from `to` down (to must be an ancestor of
 // from, or from itself).
 std::vector<std::size_t> path_down(const Skeleton& skeleton, std::size_t to, std::size_t from) {

@@ -3,7 +3,10 @@
 
 #include <smd/animation/retarget.hpp>
 
+#include "operators_internal.hpp"
+
 #include <smd/animation/attachments.hpp>
+#include <smd/animation/ik.hpp>
 #include <smd/animation/pose.hpp>
 
 #include <algorithm>
@@ -211,8 +214,8 @@ std::optional<HumanoidMap> find_humanoid(const Skeleton& skeleton, const Skeleto
     return map;
 }
 
-Retargeter::Retargeter(RetargetCharacter source, RetargetCharacter target)
-    : m_source(std::move(source)), m_target(std::move(target)) {
+Retargeter::Retargeter(RetargetCharacter source, RetargetCharacter target, RetargetParams params)
+    : m_source(std::move(source)), m_target(std::move(target)), m_params(params) {
     const HumanoidMap& s = m_source.map;
     const HumanoidMap& t = m_target.map;
     m_pairs.emplace_back(t.pelvis, s.pelvis);
@@ -261,7 +264,10 @@ Retargeter::Retargeter(RetargetCharacter source, RetargetCharacter target)
     m_ratio = m_source_pelvis.y > 1e-9 ? m_target_pelvis.y / m_source_pelvis.y : 1.0;
 }
 
-Clip Retargeter::retarget(const Clip& source) const {
+Clip Retargeter::retarget(const Clip& source, RetargetReport* report) const {
+    RetargetReport local_report;
+    RetargetReport& r = report != nullptr ? *report : local_report;
+    r = {};
     const Skeleton& ts = *m_target.skeleton;
     const std::size_t n = ts.size();
     Clip out(source.name, n, source.frame_count(), source.rate_hz);
@@ -314,7 +320,10 @@ Clip Retargeter::retarget(const Clip& source) const {
         return feet;
     };
     const std::vector<std::size_t> source_feet = feet_of(m_source.map), target_feet = feet_of(m_target.map);
-    if (source_feet.empty() || target_feet.empty() || out.frame_count() == 0) return out;
+    if (source_feet.empty() || target_feet.empty() || out.frame_count() == 0) {
+        keep_contacts(source, out, r);
+        return out;
+    }
     const auto lowest = [](const Skeleton& skeleton, const glm::dmat4& placement, std::span<const Transform> pose,
                            const std::vector<std::size_t>& feet, std::vector<glm::dmat4>& world) {
         forward_kinematics(skeleton, pose, world, placement);
@@ -330,17 +339,165 @@ Clip Retargeter::retarget(const Clip& source) const {
     }
     const double wanted = m_target_feet + (source_low - m_source_feet) * m_ratio;
     const double lift = wanted - target_low;
-    if (std::abs(lift) < 1e-12) return out;
-    const std::size_t pelvis = m_target.map.pelvis;
-    for (std::size_t f = 0; f < out.frame_count(); ++f) {
-        forward_kinematics(ts, out.frame(f), tw, m_target.placement);
-        const int parent = ts.joints[pelvis].parent;
-        const glm::dmat4 up = parent < 0 ? m_target.placement : tw[std::size_t(parent)];
-        const glm::dvec3 p = glm::dvec3(tw[pelvis][3]) + glm::dvec3(0.0, lift, 0.0);
-        out.at(f, pelvis).translation = glm::dvec3(glm::inverse(up) * glm::dvec4(p, 1.0));
-        keep_attached(ts, m_target.attachments, out.frame(f));
+    if (std::abs(lift) >= 1e-12) {
+        const std::size_t pelvis = m_target.map.pelvis;
+        for (std::size_t f = 0; f < out.frame_count(); ++f) {
+            forward_kinematics(ts, out.frame(f), tw, m_target.placement);
+            const int parent = ts.joints[pelvis].parent;
+            const glm::dmat4 up = parent < 0 ? m_target.placement : tw[std::size_t(parent)];
+            const glm::dvec3 p = glm::dvec3(tw[pelvis][3]) + glm::dvec3(0.0, lift, 0.0);
+            out.at(f, pelvis).translation = glm::dvec3(glm::inverse(up) * glm::dvec4(p, 1.0));
+            keep_attached(ts, m_target.attachments, out.frame(f));
+        }
     }
+    keep_contacts(source, out, r);
     return out;
+}
+
+namespace {
+
+// How a target leg is solved: the chain and, when its foot is a helper, the foot's point in the
+// last chain joint's frame.
+struct TargetLeg {
+    std::vector<std::size_t> chain; // upper leg, lower leg[, foot]
+    std::optional<glm::dvec3> end_offset;
+    std::size_t foot = 0;
+};
+
+std::optional<TargetLeg> target_leg(const Skeleton& skeleton, const HumanoidMap& map,
+                                    std::span<const Attachment> attachments, std::size_t side) {
+    const auto upper = map.limbs[side][std::size_t(LimbBone::upper_leg)];
+    const auto lower = map.limbs[side][std::size_t(LimbBone::lower_leg)];
+    const auto foot = map.limbs[side][std::size_t(LimbBone::foot)];
+    if (!upper || !lower || !foot || !is_ancestor(skeleton, *upper, *lower)) return std::nullopt;
+    TargetLeg leg;
+    leg.foot = *foot;
+    if (is_ancestor(skeleton, *lower, *foot)) {
+        leg.chain = {*upper, *lower, *foot};
+        return leg;
+    }
+    for (const Attachment& a : attachments)
+        if (a.joint == *foot && a.anchor == *lower) {
+            leg.chain = {*upper, *lower};
+            leg.end_offset = a.offset;
+            return leg;
+        }
+    return std::nullopt; // a foot the leg does not carry
+}
+
+} // namespace
+
+void Retargeter::keep_contacts(const Clip& source, Clip& out, RetargetReport& report) const {
+    if (!m_params.keep_contacts || out.frame_count() < 2) return;
+    const Skeleton& ss = *m_source.skeleton;
+    const Skeleton& ts = *m_target.skeleton;
+    std::vector<std::size_t> source_feet;
+    std::vector<TargetLeg> legs;
+    for (std::size_t side = 0; side < 2; ++side) {
+        const auto sf = m_source.map.limbs[side][std::size_t(LimbBone::foot)];
+        auto leg = target_leg(ts, m_target.map, m_target.attachments, side);
+        if (!sf || !leg) continue;
+        source_feet.push_back(*sf);
+        legs.push_back(std::move(*leg));
+    }
+    if (legs.empty()) return;
+    const std::size_t n = out.frame_count(), L = legs.size();
+    // The feet, world space, frame-major (as contacts_from_feet reads them).
+    std::vector<glm::dvec3> s(n * L), t(n * L);
+    std::vector<glm::dmat4> sw(ss.size()), tw(ts.size());
+    for (std::size_t f = 0; f < n; ++f) {
+        forward_kinematics(ss, source.frame(f), sw, m_source.placement);
+        forward_kinematics(ts, out.frame(f), tw, m_target.placement);
+        for (std::size_t l = 0; l < L; ++l) {
+            s[f * L + l] = glm::dvec3(sw[source_feet[l]][3]);
+            t[f * L + l] = glm::dvec3(tw[legs[l].foot][3]);
+        }
+    }
+    // Contacts by the source's size: the thresholds are for a 1.7 m person.
+    ContactParams params = m_params.contacts;
+    const double size = rest_height(ss, m_source.placement) / 1.7;
+    params.height *= size;
+    params.speed *= size;
+    std::vector<char> contact;
+    detail::contacts_from_feet(s, n, L, source.rate_hz, params, contact);
+    const double tiny = 1e-9 * rest_height(ts, m_target.placement);
+    const auto blend = std::max<std::ptrdiff_t>(1, std::lround(m_params.blend_seconds * source.rate_hz));
+    std::vector<glm::dvec3> offset(n);
+    for (std::size_t l = 0; l < L; ++l) {
+        // The offsets on the contacts' frames.
+        std::vector<char> in(n, 0);
+        std::fill(offset.begin(), offset.end(), glm::dvec3(0.0));
+        for (std::size_t a = 0; a < n;) {
+            if (contact[a * L + l] == 0) {
+                ++a;
+                continue;
+            }
+            std::size_t b = a;
+            while (b + 1 < n && contact[(b + 1) * L + l] != 0)
+                ++b;
+            glm::dvec3 mean_s(0.0), mean_t(0.0);
+            for (std::size_t f = a; f <= b; ++f) {
+                mean_s += s[f * L + l];
+                mean_t += t[f * L + l];
+            }
+            const double count = double(b - a + 1);
+            mean_s /= count;
+            mean_t /= count;
+            for (std::size_t f = a; f <= b; ++f) {
+                offset[f] = mean_t + (s[f * L + l] - mean_s) * m_ratio - t[f * L + l];
+                offset[f].y = 0.0; // heights are the lift's: a slide is horizontal
+                in[f] = 1;
+            }
+            report.contact_frames += b - a + 1;
+            a = b + 1;
+        }
+        // The fades: each free frame takes the nearest contact frames' offsets on either side,
+        // weighted by how near they are (at most a whole offset in all).
+        std::vector<glm::dvec3> faded = offset;
+        std::ptrdiff_t last_in = -1;
+        std::vector<std::ptrdiff_t> next_in(n, -1);
+        for (std::ptrdiff_t f = std::ptrdiff_t(n) - 1, next = -1; f >= 0; --f) {
+            if (in[std::size_t(f)] != 0) next = f;
+            next_in[std::size_t(f)] = next;
+        }
+        for (std::size_t f = 0; f < n; ++f) {
+            if (in[f] != 0) {
+                last_in = std::ptrdiff_t(f);
+                continue;
+            }
+            const auto at = std::ptrdiff_t(f);
+            const double wp = last_in >= 0 ? detail::smoothstep(1.0 - double(at - last_in) / double(blend + 1)) : 0.0;
+            const double wn =
+                next_in[f] >= 0 ? detail::smoothstep(1.0 - double(next_in[f] - at) / double(blend + 1)) : 0.0;
+            const double sum = wp + wn;
+            if (sum <= 0.0) continue;
+            const double scale = sum > 1.0 ? 1.0 / sum : 1.0;
+            faded[f] = (wp > 0.0 ? offset[std::size_t(last_in)] * wp : glm::dvec3(0.0)) * scale +
+                       (wn > 0.0 ? offset[std::size_t(next_in[f])] * wn : glm::dvec3(0.0)) * scale;
+        }
+        const TargetLeg& leg = legs[l];
+        for (std::size_t f = 0; f < n; ++f) {
+            if (!(glm::length(faded[f]) > tiny)) continue;
+            std::span<Transform> pose = out.frame(f);
+            forward_kinematics(ts, pose, tw, m_target.placement);
+            FabrikOptions options;
+            options.pole = glm::dvec3(tw[leg.chain[1]][3]);
+            const glm::dvec3 target = glm::dvec3(tw[leg.foot][3]) + faded[f];
+            IkResult result;
+            if (leg.end_offset) {
+                result =
+                    solve_chain_ik_to_point(ts, pose, leg.chain, *leg.end_offset, target, options, m_target.placement);
+                keep_attached(ts, m_target.attachments, pose);
+            } else {
+                ChainIkOptions chain_options;
+                chain_options.fabrik = options;
+                result = solve_chain_ik(ts, pose, leg.chain, target, chain_options, m_target.placement);
+            }
+            if (result.error > std::max(tiny, options.tolerance)) ++report.unreached;
+            report.largest_correction = std::max(report.largest_correction, glm::length(faded[f]));
+            ++report.corrected;
+        }
+    }
 }
 
 } // namespace smd::animation

@@ -6,6 +6,7 @@
 #include <smd/animation/attachments.hpp>
 #include <smd/animation/pose.hpp>
 #include <smd/io.hpp>
+#include <smd/suggest.hpp>
 #include <smd/validate.hpp>
 
 #include <algorithm>
@@ -35,12 +36,13 @@ std::vector<ActionSegment> playable_segments(const TrackActions& list, const Act
                                " s) was not recognized: playing Idle");
             s.action = "Idle";
         } else if (clips.clips.count(s.action) == 0) {
-            std::string known;
-            std::size_t n = 0;
+            std::vector<std::string> known;
+            known.reserve(clips.clips.size());
             for (const auto& [name, clip] : clips.clips)
-                if (n++ < 8) known += (known.empty() ? "" : ", ") + name;
-            throw Error(at, "the library has no action '" + s.action + "' (it has " + known +
-                                (clips.clips.size() > 8 ? ", ..." : "") + ")");
+                known.push_back(name);
+            const std::string hint = did_you_mean(s.action, known);
+            throw Error(at, "the library has no action '" + s.action + "'" + (hint.empty() ? "" : " (" + hint + ")") +
+                                " (it has " + quoted_list(known, 8) + ")");
         }
         out.push_back(std::move(s));
     }

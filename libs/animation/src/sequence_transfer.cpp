@@ -1,5 +1,7 @@
 #include <smd/animation/sequence_transfer.hpp>
 
+#include "operators_internal.hpp"
+
 #include <smd/animation/attachments.hpp>
 #include <smd/animation/pose.hpp>
 #include <smd/error.hpp>
@@ -17,11 +19,6 @@
 namespace smd::animation {
 
 namespace {
-
-double smoothstep(double x) {
-    x = std::clamp(x, 0.0, 1.0);
-    return x * x * (3.0 - 2.0 * x);
-}
 
 glm::dquat yaw_rotation(double yaw) { return glm::angleAxis(yaw, glm::dvec3(0.0, 1.0, 0.0)); }
 
@@ -197,6 +194,7 @@ public:
         if (const auto it = m_known.find(key); it != m_known.end()) return it->second;
         StylizeParams sp = m_params.stylize_params;
         sp.rate_hz = m_params.fps;
+        if (c.full_weight_scale) sp.weight_scale = ScaleMode::full;
         StylizedClip s = stylize(c.clip, m_character.skeleton, m_character.partition, c.stages, time, weight, sp);
         m_plan.owned.push_back(std::make_unique<Clip>(std::move(s.clip)));
         return m_known[key] = {m_plan.owned.back().get(), s.stages};
@@ -462,7 +460,7 @@ Blend blend_at(const std::vector<SequencePiece>& pieces, std::size_t current, do
         const double h = half_window(*out.a, next);
         if (h > 0.0 && t > out.a->o1 - h) {
             out.b = &next;
-            out.w = smoothstep((t - (out.a->o1 - h)) / (2.0 * h));
+            out.w = detail::smoothstep((t - (out.a->o1 - h)) / (2.0 * h));
         }
     }
     if (!out.b && current > 0 && pieces[current - 1].segment != out.a->segment) {
@@ -471,7 +469,7 @@ Blend blend_at(const std::vector<SequencePiece>& pieces, std::size_t current, do
         if (h > 0.0 && t < out.a->o0 + h) {
             out.b = out.a;
             out.a = &previous;
-            out.w = smoothstep((t - (out.b->o0 - h)) / (2.0 * h));
+            out.w = detail::smoothstep((t - (out.b->o0 - h)) / (2.0 * h));
         }
     }
     return out;

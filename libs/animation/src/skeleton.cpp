@@ -52,6 +52,12 @@ void compute_inverse_bind_matrices(Skeleton& skeleton) {
     for (std::size_t j = 0; j < skeleton.joints.size(); ++j) skeleton.joints[j].inverse_bind = glm::inverse(world[j]);
 }
 
+bool is_ancestor(const Skeleton& skeleton, std::size_t ancestor, std::size_t joint) {
+    for (int up = skeleton.joints[joint].parent; up >= 0; up = skeleton.joints[static_cast<std::size_t>(up)].parent)
+        if (static_cast<std::size_t>(up) == ancestor) return true;
+    return false;
+}
+
 std::vector<bool> subtree_of(const Skeleton& skeleton, std::size_t root) {
     std::vector<bool> in(skeleton.size(), false);
     if (root >= skeleton.size()) return in;

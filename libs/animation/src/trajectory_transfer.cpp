@@ -36,11 +36,11 @@ TransferredTrajectory transfer_trajectory(const Track& track, std::span<const Pa
     for (std::size_t k = 0; k < segments.size(); ++k) {
         const PathSegment& s = segments[k];
         if (s.first > s.last || s.last >= n)
-            throw Error("track '" + track.id + "': segment " + std::to_string(k) + " covers samples " +
+            throw Error("track '" + track.id + "': segment " + std::to_string(k + 1) + " covers samples " +
                         std::to_string(s.first) + "–" + std::to_string(s.last) + " but the track has " +
                         std::to_string(n));
         if (k > 0 && s.first < segments[k - 1].last)
-            throw Error("track '" + track.id + "': segment " + std::to_string(k) + " starts at sample " +
+            throw Error("track '" + track.id + "': segment " + std::to_string(k + 1) + " starts at sample " +
                         std::to_string(s.first) + ", before the previous one ends (" +
                         std::to_string(segments[k - 1].last) + ")");
     }

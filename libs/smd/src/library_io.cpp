@@ -82,6 +82,14 @@ ActionSpec read_action(const Json& value, std::size_t index, const json::Context
     action.in_place = json::optional_bool(value, "in_place", ctx, named);
     action.jumping = json::optional_bool(value, "jumping", ctx, named);
     action.loop = json::optional_bool(value, "loop", ctx, named);
+    if (const Json* member = json::find(value, "weight_scale")) {
+        const std::string scale = json::optional_string(value, "weight_scale", ctx, named);
+        if (scale != "full" && scale != "partial")
+            ctx.fail_at(*member, json::member_where(named, "weight_scale"),
+                     "is '" + scale + "'; Weight's motion scale is \"partial\" (spine and primary bones, the "
+                     "default) or \"full\" (every bone, §5.4.3)");
+        action.full_weight_scale = scale == "full";
+    }
     if (const Json* clip = json::find(value, "clip")) {
         const std::string clip_at = json::member_where(named, "clip");
         json::expect_object(*clip, ctx, clip_at);
@@ -107,7 +115,7 @@ ActionSpec read_action(const Json& value, std::size_t index, const json::Context
         }
     }
     action.extra_json = json::collect_extras(value, {"name", "pattern", "cyclic", "in_place", "jumping", "loop", "clip",
-                                                     "requires", "sets", "templates", "constraints"});
+                                                     "weight_scale", "requires", "sets", "templates", "constraints"});
     return action;
 }
 
@@ -418,6 +426,7 @@ std::string format_library(const Library& library) {
         a["in_place"] = action.in_place;
         a["jumping"] = action.jumping;
         if (action.loop) a["loop"] = true;
+        if (action.full_weight_scale) a["weight_scale"] = "full";
         if (action.clip) {
             Json clip = Json::object();
             clip["file"] = action.clip->file;

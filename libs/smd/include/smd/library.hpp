@@ -53,6 +53,10 @@ struct ActionSpec {
     bool in_place = false;
     bool jumping = false;
     bool loop = false;       // §4.5: the pattern may start at any cyclic shift
+    // §5.4.3: Weight's motion scale is partial (spine and primary bones) except for actions whose
+    // motion those bones do not carry — "the Stomp animation as well as the Raise One Arm, Point,
+    // Dismiss" — which scale every bone ("weight_scale": "full" in the library).
+    bool full_weight_scale = false;
     std::optional<ClipRef> clip;
     std::map<std::string, bool> requires_state;  // §6.3.3 pre-conditions ("requires")
     std::map<std::string, bool> sets_state;      // §6.3.3 post-conditions ("sets")

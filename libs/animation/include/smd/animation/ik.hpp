@@ -67,4 +67,13 @@ IkResult solve_chain_ik(const Skeleton& skeleton, std::span<Transform> local_pos
                         const glm::dvec3& target, const ChainIkOptions& options,
                         const glm::dmat4& root = glm::dmat4(1.0));
 
+// The same for a chain whose end effector is not a joint but a point fixed in its last joint's frame
+// (`end_offset`, in that joint's local units): e.g. {UpperLeg, LowerLeg} and the place at the shin's
+// end where a game rig's root-level IK foot is attached (attachments.hpp). Every joint of the chain
+// turns, the last one to aim that point. Throws like apply_chain_positions.
+IkResult solve_chain_ik_to_point(const Skeleton& skeleton, std::span<Transform> local_pose,
+                                 std::span<const std::size_t> chain, const glm::dvec3& end_offset,
+                                 const glm::dvec3& target, const FabrikOptions& options,
+                                 const glm::dmat4& root = glm::dmat4(1.0));
+
 } // namespace smd::animation

@@ -6,10 +6,14 @@
 // turns from its rest, after the target's rest bone is aligned on the source's (so an A-pose plays a
 // T-pose's clips); the pelvis travels and rises in proportion to the hip heights, then the whole
 // clip is lifted or lowered so that its lowest foot stands as the source's does (legs of other
-// proportions); every other joint keeps its rest. Decisions: docs/decisions.md#retargeting.
+// proportions); every other joint keeps its rest. Last, foot contacts are kept with the legs' IK:
+// where a source foot is planted, the target's foot does what the source's does there (scaled by the
+// hip ratio) instead of sliding with its legs' other proportions. Decisions:
+// docs/decisions.md#retargeting.
 
 #include <smd/animation/attachments.hpp>
 #include <smd/animation/clip.hpp>
+#include <smd/animation/operators.hpp>
 #include <smd/animation/partition.hpp>
 #include <smd/animation/skeleton.hpp>
 
@@ -48,17 +52,43 @@ struct RetargetCharacter {
     std::vector<Attachment> attachments; // the target's helpers (attachments.hpp), put back every frame
 };
 
+struct RetargetParams {
+    // Foot contacts kept (§5.4.2's contact IK, FABRIK with the knee as pole): on the frames where a
+    // source foot is planted (detect_contacts' rule, its thresholds scaled by the source's rest height
+    // over 1.7 m), the target's foot is put, by its leg's IK, where the source foot's own motion over
+    // the contact (scaled by the hip ratio) puts it about the target foot's mean place there
+    // (horizontally: its height stays what the turns and the feet's lift give it); the
+    // correction fades in and out over `blend_seconds` around the contact. A rig whose foot is a
+    // root-level IK helper is solved for the point on the shin where the foot is attached.
+    bool keep_contacts = true;
+    ContactParams contacts;
+    double blend_seconds = 0.15;
+};
+
+struct RetargetReport {
+    std::size_t contact_frames = 0; // frames × legs where a source foot was planted
+    std::size_t corrected = 0;      // frames × legs the IK moved (the contacts and their fades)
+    double largest_correction = 0.0; // the largest foot move, in the target's units (placement applied)
+    // Of those, the frames × legs whose IK could not put the foot there (a leg too short, or one whose
+    // thigh and shin differ so much that it cannot fold the foot that near the hip): the foot stops
+    // as near as the leg reaches.
+    std::size_t unreached = 0;
+};
+
 class Retargeter {
 public:
-    Retargeter(RetargetCharacter source, RetargetCharacter target);
+    Retargeter(RetargetCharacter source, RetargetCharacter target, RetargetParams params = {});
     // The source clip played by the target: same frames, same rate, the target's joints.
-    Clip retarget(const Clip& source) const;
+    Clip retarget(const Clip& source, RetargetReport* report = nullptr) const;
     // The (target joint, source joint) pairs it drives.
     const std::vector<std::pair<std::size_t, std::size_t>>& pairs() const { return m_pairs; }
     double hip_ratio() const { return m_ratio; }
 
 private:
+    void keep_contacts(const Clip& source, Clip& out, RetargetReport& report) const;
+
     RetargetCharacter m_source, m_target;
+    RetargetParams m_params;
     std::vector<std::pair<std::size_t, std::size_t>> m_pairs;
     std::vector<glm::dquat> m_align;       // per pair: target rest bone onto the source's (world)
     std::vector<glm::dquat> m_source_rest; // per pair: the source joint's rest world rotation

@@ -43,6 +43,7 @@ struct ActionClip {
     bool cyclic = false;
     bool in_place = false;
     bool jumping = false;
+    bool full_weight_scale = false; // §5.4.3: Weight scales every bone (Stomp, Raise One Arm, …)
     Clip clip;         // at the output rate, in the character's frame (faces +Z, ground y = 0)
     Stages stages; // of `clip`
     double stride_m = 0.0;             // root travel per clip (per cycle), 0 in place

@@ -36,6 +36,10 @@ struct Skeleton {
 // not a joint). Parents come first, so one pass from `root` finds them.
 std::vector<bool> subtree_of(const Skeleton& skeleton, std::size_t root);
 
+// Whether `ancestor` is a strict ancestor of `joint` (its parent, or its parent's, …); both must
+// be joints of the skeleton.
+bool is_ancestor(const Skeleton& skeleton, std::size_t ancestor, std::size_t joint);
+
 // Inverse bind matrices of the rest pose (inverse of each joint's rest world matrix).
 void compute_inverse_bind_matrices(Skeleton& skeleton);
 
