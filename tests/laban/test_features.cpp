@@ -162,6 +162,62 @@ TEST_CASE("features do not change when the whole take is moved rigidly", "[featu
     }
 }
 
+TEST_CASE("per-size features do not change when the take is scaled, and are the plain ones over its size",
+          "[features]") {
+    const auto curve = [](double k) {
+        return test::make_track("prop", 300, 1.0 / 90.0, [k](double t) {
+            Sample s;
+            s.p = glm::dvec3{0.4 * std::sin(1.3 * t), 0.2 * std::cos(2.1 * t) + 0.1 * t, 0.3 * std::sin(0.7 * t + 1.0)} * k;
+            s.q = glm::angleAxis(0.9 * t, glm::normalize(glm::dvec3(0.2, 1, 0.4))) *
+                  glm::angleAxis(0.5 * std::sin(t), glm::dvec3(1, 0, 0));
+            return s;
+        });
+    };
+    const unsigned sets = kAllFeatures | kPerSize;
+    const Sequence base = feature_sequence(curve(1.0), 10, 280, sets);
+    for (const double k : {0.1, 0.37, 2.5, 40.0}) {
+        const Sequence scaled = feature_sequence(curve(k), 10, 280, sets);
+        REQUIRE(scaled.values.size() == base.values.size());
+        double worst = 0.0;
+        for (std::size_t i = 0; i < base.values.size(); ++i)
+            worst = std::max(worst, std::abs(scaled.values[i] - base.values[i]) / std::max(1.0, std::abs(base.values[i])));
+        INFO("scaled by " << k);
+        CHECK(worst < 1e-6);
+    }
+    // Without per-size, the same curve at 40× reads 40× the speed: the rule is what removes it.
+    const Sequence plain = feature_sequence(curve(1.0), 10, 280, kMovingFrame),
+                   big = feature_sequence(curve(40.0), 10, 280, kMovingFrame);
+    const auto linear_speed = [](const Sequence& q, std::size_t t) {
+        return std::sqrt(q.at(t, 0) * q.at(t, 0) + q.at(t, 1) * q.at(t, 1) + q.at(t, 2) * q.at(t, 2));
+    };
+    CHECK(linear_speed(big, 100) == Approx(40.0 * linear_speed(plain, 100)).epsilon(1e-6));
+    // Curvature times the size: a whole circle of radius r (its radius of gyration) reads 1.
+    const double period = 3.14159265358979 * 200.0; // samples of one turn at 2 rad/s, 200 Hz
+    const Sequence circle =
+        feature_sequence(helix(0.3, 0.0, 2.0, 700), 0, std::size_t(std::lround(period)) - 1, kEquiAffine | kPerSize);
+    CHECK(circle.at(300, 2) == Approx(1.0).epsilon(2e-3));
+    CHECK(parse_feature_sets("all+per-size") == (kAllFeatures | kPerSize));
+    CHECK(parse_feature_sets("euclidean+per-size") == (kEuclidean | kPerSize));
+    CHECK(format_feature_sets(kAllFeatures | kPerSize) == "euclidean+equi-affine+moving-frame+per-size");
+    CHECK(signal_names(kAllFeatures | kPerSize) == signal_names(kAllFeatures));
+    // +log: the 50 statistics, then log(|x| + 1e-6) of each, named after them.
+    CHECK(parse_feature_sets("all+log") == (kAllFeatures | kLogStatistics));
+    CHECK(format_feature_sets(kEuclidean | kLogStatistics) == "euclidean+log");
+    const std::vector<std::string> names = statistic_names(kEuclidean | kLogStatistics);
+    REQUIRE(names.size() == 12);
+    CHECK(names[6] == "log_abs_speed_mean");
+    const Track track = curve(1.0);
+    const std::vector<double> unlogged = segment_statistics(track, 10, 280, kEuclidean);
+    const std::vector<double> logged = segment_statistics(track, 10, 280, kEuclidean | kLogStatistics);
+    REQUIRE(logged.size() == 12);
+    for (std::size_t k = 0; k < 6; ++k) {
+        CHECK(logged[k] == unlogged[k]);
+        CHECK(logged[6 + k] == Approx(std::log(std::abs(unlogged[k]) + 1e-6)).epsilon(1e-14));
+    }
+    CHECK(test::error_of([] { parse_feature_sets("per-size"); }) ==
+          "feature sets 'per-size': per-size and log are rules on feature sets, name some");
+}
+
 TEST_CASE("a feature set's sequence is its columns of the full sequence", "[features]") {
     const Track track = helix(0.2, 0.05, 3.0, 120);
     const Sequence all = feature_sequence(track, 5, 100, kAllFeatures);

@@ -3,7 +3,7 @@
 // naively), on random models with close, far-apart and sharply separated states and on sequences
 // the model makes near-impossible; the AVX2 kernels against the portable ones (exponential,
 // emissions, weighted sums, the whole E-step); and the statistics and fits the same bits whatever
-// the number of threads, and whether sequences share the scaled pass two at a time.
+// the number of threads, and whether sequences share the scaled pass four at a time.
 
 #include <smd/laban/hmm.hpp>
 
@@ -14,8 +14,10 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <bit>
 #include <cmath>
-#include <cstring>
+#include <cstdint>
 #include <limits>
 #include <random>
 #include <vector>
@@ -129,12 +131,16 @@ Statistics reference_statistics(const GaussianHmm& m, const std::vector<Sequence
 // Relative `tolerance`, or both below 1e-290 (one computation's underflow is the other's subnormal).
 using smd::test::check_close;
 
+bool same_bits(double x, double y) { return std::bit_cast<std::uint64_t>(x) == std::bit_cast<std::uint64_t>(y); }
+
 bool same_bits(const std::vector<double>& x, const std::vector<double>& y) {
-    return x.size() == y.size() && std::memcmp(x.data(), y.data(), x.size() * sizeof(double)) == 0;
+    return x.size() == y.size() && std::equal(x.begin(), x.end(), y.begin(), [](double a, double b) {
+               return same_bits(a, b);
+           });
 }
 
 bool same_bits(const Statistics& a, const Statistics& b) {
-    return std::memcmp(&a.log_likelihood, &b.log_likelihood, sizeof(double)) == 0 && same_bits(a.start, b.start) &&
+    return same_bits(a.log_likelihood, b.log_likelihood) && same_bits(a.start, b.start) &&
            same_bits(a.trans, b.trans) && same_bits(a.occupancy, b.occupancy) && same_bits(a.sum, b.sum) &&
            same_bits(a.sum_square, b.sum_square) && a.scaled_sequences == b.scaled_sequences;
 }
@@ -208,6 +214,7 @@ TEST_CASE("the AVX2 kernels give the portable kernels' numbers", "[hmm][hmm-fast
 
     // exp over [−760, 0]: subnormal results, the cut to 0 below −745.2, and −∞.
     std::vector<double> x;
+    x.reserve(20006);
     std::uniform_real_distribution<double> arg(-760.0, 0.0);
     for (int k = 0; k < 20003; ++k)
         x.push_back(k < 3 ? -0.0 - k : arg(rng));
@@ -248,23 +255,78 @@ TEST_CASE("the AVX2 kernels give the portable kernels' numbers", "[hmm][hmm-fast
         for (double& v : gamma)
             v = std::max(0.0, g(rng)); // zero weights among them
         std::vector<double> la(frames * n), lb(frames * n);
-        fast.emissions(values.data(), frames, d, n, mean.data(), inv_var.data(), constant.data(), la.data());
-        plain.emissions(values.data(), frames, d, n, mean.data(), inv_var.data(), constant.data(), lb.data());
+        bool bad_a = true, bad_b = true;
+        fast.emissions(values.data(), frames, d, n, mean.data(), inv_var.data(), constant.data(), la.data(), n, 1,
+                       &bad_a);
+        plain.emissions(values.data(), frames, d, n, mean.data(), inv_var.data(), constant.data(), lb.data(), n, 1,
+                        &bad_b);
+        CHECK(!bad_a);
+        CHECK(!bad_b);
         for (std::size_t k = 0; k < la.size(); ++k)
             CHECK(std::abs(la[k] - lb[k]) <= 1e-13 * std::max(1.0, std::abs(lb[k])));
+        // Interleaved by lane (the scaled pass's layout): lane 2 of 4, the same values.
+        std::vector<double> lanes(frames * n * 4, -1.0);
+        fast.emissions(values.data(), frames, d, n, mean.data(), inv_var.data(), constant.data(), lanes.data() + 2,
+                       4 * n, 4, nullptr);
+        for (std::size_t k = 0; k < la.size(); ++k) {
+            CHECK(lanes[4 * k + 2] == la[k]);
+            CHECK(lanes[4 * k] == -1.0);
+        }
         std::vector<double> s1a(n * d, 1.0), s2a(n * d, 2.0), s1b = s1a, s2b = s2a;
-        fast.accumulate(values.data(), frames, d, n, gamma.data(), mean.data(), s1a.data(), s2a.data());
-        plain.accumulate(values.data(), frames, d, n, gamma.data(), mean.data(), s1b.data(), s2b.data());
+        fast.accumulate(values.data(), frames, d, n, gamma.data(), n, 1, nullptr, mean.data(), s1a.data(),
+                        s2a.data());
+        plain.accumulate(values.data(), frames, d, n, gamma.data(), n, 1, nullptr, mean.data(), s1b.data(),
+                         s2b.data());
         for (std::size_t k = 0; k < s1a.size(); ++k) {
             CHECK(std::abs(s1a[k] - s1b[k]) <= 1e-12 * std::max(1.0, std::abs(s1b[k])));
             CHECK(std::abs(s2a[k] - s2b[k]) <= 1e-13 * std::abs(s2b[k]));
         }
+        // The weights interleaved (lane 1 of 3): the same sums, to the bit.
+        std::vector<double> spread(frames * n * 3, 5.0);
+        for (std::size_t k = 0; k < gamma.size(); ++k)
+            spread[3 * k + 1] = gamma[k];
+        std::vector<double> s1c(n * d, 1.0), s2c(n * d, 2.0);
+        fast.accumulate(values.data(), frames, d, n, spread.data() + 1, 3 * n, 3, nullptr, mean.data(), s1c.data(),
+                        s2c.data());
+        CHECK(s1c == s1a);
+        CHECK(s2c == s2a);
+        // Given the frames outside which the weights are 0 (here: the whole sequence, and ranges of
+        // states whose weights were zeroed outside them): the same sums, to the bit.
+        std::vector<double> cut = gamma;
+        std::vector<std::size_t> range(2 * n);
+        for (std::size_t i = 0; i < n; ++i) {
+            range[2 * i] = std::min(frames, i + 2);
+            range[2 * i + 1] = std::max(range[2 * i], frames - i);
+            for (std::size_t t = 0; t < frames; ++t)
+                if (t < range[2 * i] || t >= range[2 * i + 1]) cut[t * n + i] = 0.0;
+        }
+        for (const detail::DiagKernels* set : {&fast, &plain}) {
+            std::vector<double> s1d(n * d, 1.0), s2d(n * d, 2.0), s1e = s1d, s2e = s2d;
+            set->accumulate(values.data(), frames, d, n, cut.data(), n, 1, nullptr, mean.data(), s1d.data(),
+                            s2d.data());
+            set->accumulate(values.data(), frames, d, n, cut.data(), n, 1, range.data(), mean.data(), s1e.data(),
+                            s2e.data());
+            CHECK(s1d == s1e);
+            CHECK(s2d == s2e);
+        }
         CHECK(fast.all_finite(values.data(), values.size()));
         values[d / 2] = std::numeric_limits<double>::quiet_NaN();
         CHECK(!fast.all_finite(values.data(), values.size()));
+        for (const detail::DiagKernels* set : {&fast, &plain}) {
+            bool bad = false;
+            set->emissions(values.data(), frames, d, n, mean.data(), inv_var.data(), constant.data(), la.data(), n, 1,
+                           &bad);
+            CHECK(bad);
+        }
         values[d / 2] = -std::numeric_limits<double>::infinity();
         CHECK(!fast.all_finite(values.data(), values.size()));
         CHECK(!plain.all_finite(values.data(), values.size()));
+        for (const detail::DiagKernels* set : {&fast, &plain}) {
+            bool bad = false;
+            set->emissions(values.data(), frames, d, n, mean.data(), inv_var.data(), constant.data(), la.data(), n, 1,
+                           &bad);
+            CHECK(bad);
+        }
     }
 }
 
@@ -284,7 +346,7 @@ TEST_CASE("the E-step's statistics and a fit are the same bits whatever the numb
     // The baseline kernels agree with the dispatched ones to rounding.
     check_close(e_step_on(m, data, KernelSet::baseline, 2), one, 1e-9);
 
-    // Sequences of as many frames go through the scaled pass two at a time: each as it would alone,
+    // Sequences of as many frames go through the scaled pass four at a time: each as it would alone,
     // a near-impossible one beside a sampled one included.
     std::vector<Sequence> even;
     for (std::size_t k = 0; k < 140; ++k)
@@ -294,6 +356,13 @@ TEST_CASE("the E-step's statistics and a fit are the same bits whatever the numb
     const Statistics paired = e_step(m, even, 1);
     CHECK(same_bits(paired, detail::e_step_with(m, even, unpaired)));
     CHECK(paired.scaled_sequences > 0);
+    // The same with the portable kernels.
+    EStepOptions portable;
+    portable.kernels = KernelSet::baseline;
+    portable.threads = 1;
+    EStepOptions portable_unpaired = portable;
+    portable_unpaired.pair_sequences = false;
+    CHECK(same_bits(detail::e_step_with(m, even, portable), detail::e_step_with(m, even, portable_unpaired)));
 
     FitParams params;
     params.max_iterations = 4;
@@ -306,4 +375,27 @@ TEST_CASE("the E-step's statistics and a fit are the same bits whatever the numb
     CHECK(same_bits(serial.model.means, parallel.model.means));
     CHECK(same_bits(serial.model.vars, parallel.model.vars));
     CHECK(same_bits(serial.model.trans, parallel.model.trans));
+}
+
+TEST_CASE("the E-step reports a value that is not finite with its place, whatever the threads", "[hmm][hmm-fast]") {
+    std::mt19937_64 rng(23);
+    for (const bool left_right : {true, false}) {
+        const GaussianHmm m = random_model(rng, 5, 7, left_right, 2.0, 1.0);
+        std::vector<Sequence> data;
+        for (std::size_t k = 0; k < 70; ++k)
+            data.push_back(sample(m, 200, rng));
+        data[41].values[13 * 7 + 3] = std::numeric_limits<double>::quiet_NaN();
+        data[57].values[2] = std::numeric_limits<double>::infinity();
+        for (std::size_t threads : {1, 2, 0}) {
+            INFO(threads << " threads");
+            CHECK_THAT(smd::test::error_of([&] { e_step(m, data, threads); }),
+                       Catch::Contains("sequence 41, frame 13, feature 3") && Catch::Contains("not finite"));
+        }
+        // Finite values whose log-densities overflow: no error, the sequence is impossible.
+        data[41].values[13 * 7 + 3] = 1e200;
+        data[57].values[2] = 0.0;
+        const Statistics st = e_step(m, data, 2);
+        CHECK(st.log_likelihood == -std::numeric_limits<double>::infinity());
+        CHECK(st.scaled_sequences == data.size() - 1);
+    }
 }

@@ -52,6 +52,24 @@ LabanModel naive_bayes_model(unsigned sets) {
     return m;
 }
 
+// A logistic model of the gestures; with `half_space`, every other row leaves Space unlabelled.
+LabanModel logistic_model(unsigned sets, bool half_space) {
+    std::vector<double> values;
+    std::vector<int> space, time, weight;
+    for (const Gesture& g : gestures()) {
+        const auto stats = segment_statistics(g.track, g.first, g.last, sets);
+        values.insert(values.end(), stats.begin(), stats.end());
+        space.push_back(half_space && space.size() % 2 == 0 ? 0 : static_cast<int>(*g.effort.space));
+        time.push_back(static_cast<int>(*g.effort.time));
+        weight.push_back(static_cast<int>(*g.effort.weight));
+    }
+    LabanModel m;
+    m.method = LabanMethod::logistic;
+    m.feature_sets = sets;
+    m.classifier = train_drive_logistic(statistic_names(sets), values, space, time, weight);
+    return m;
+}
+
 LabanModel hmm_model(HmmMethod method) {
     std::vector<LabelledCurve> curves;
     for (const Gesture& g : gestures()) {
@@ -120,12 +138,144 @@ TEST_CASE("a naive Bayes model file round-trips and classifies", "[laban-model]"
     CHECK(time_accuracy(model) >= 0.9);
 }
 
+TEST_CASE("a logistic model file round-trips and classifies; its errors are located", "[laban-model][logistic]") {
+    // Space left unlabelled on half the rows: that axis trains on the others.
+    const unsigned sets = kAllFeatures | kPerSize;
+    const LabanModel model = logistic_model(sets, true);
+    CHECK(std::get<DriveLogistic>(model.classifier).space.rows == gestures().size() / 2);
+    CHECK(std::get<DriveLogistic>(model.classifier).time.rows == gestures().size());
+    check_round_trip(model);
+    CHECK_THAT(format_laban_model(model), Catch::Contains("\"method\": \"logistic\"") &&
+                                              Catch::Contains("\"features\": \"euclidean+equi-affine+moving-frame+per-size\""));
+    CHECK(time_accuracy(model) >= 0.9);
+    // The margins are the axes' log-odds; their signs are the classification.
+    const Gesture& g = gestures()[5];
+    const EffortMargins m = effort_margins(model, g.track, g.first, g.last);
+    const Effort e = classify_segment(model, g.track, g.first, g.last);
+    CHECK((m.time >= 0.0 ? 1.0 : -1.0) == *e.time);
+    CHECK((m.weight >= 0.0 ? 1.0 : -1.0) == *e.weight);
+    // A damaged file names the member.
+    std::string text = format_laban_model(model);
+    const auto at = text.find("\"bias\"");
+    REQUIRE(at != std::string::npos);
+    text.replace(at, 6, "\"bais\"");
+    CHECK_THAT(test::error_of([&] { (void)parse_laban_model(text, "lr.laban.json"); }),
+               Catch::Contains("lr.laban.json: line ") && Catch::Contains("space.bias: missing member"));
+}
+
+TEST_CASE("adapting a logistic model to a performer: the neutral on the boundary, margins recalibrated",
+          "[laban-model][logistic]") {
+    const LabanModel model = logistic_model(kAllFeatures, false);
+    const auto example = [](const Gesture& g) { return ExampleTrack{g.track, g.first, g.last}; };
+    // "Neutral": three gestures of one performer; afterwards their mean margin is 0 on every axis.
+    std::vector<ExampleTrack> neutral;
+    for (std::size_t k = 0; k < 3; ++k)
+        neutral.push_back(example(gestures()[k * 7]));
+    AdaptReport report;
+    const LabanModel moved = adapt_laban_model(model, neutral, {}, {}, &report);
+    CHECK(report.neutral == 3);
+    EffortMargins mean;
+    for (const ExampleTrack& e : neutral) {
+        const EffortMargins m = effort_margins(moved, e.track, e.first, e.last);
+        mean.time += m.time / 3.0;
+        mean.weight += m.weight / 3.0;
+        const EffortMargins before = effort_margins(model, e.track, e.first, e.last);
+        CHECK(m.time - before.time == Approx(report.shift.time).margin(1e-9));
+    }
+    CHECK(std::abs(mean.time) < 1e-9);
+    CHECK(std::abs(mean.weight) < 1e-9);
+    CHECK_THAT(moved.provenance_json, Catch::Contains("\"adapted\""));
+    // Labelled: each margin becomes a·m + b with a > 0 (the order of the examples is kept).
+    std::vector<ExampleTrack> labelled;
+    std::vector<EffortLabel> labels;
+    for (std::size_t k = 0; k < 12; ++k) {
+        const Gesture& g = gestures()[k * 5 + 1];
+        labelled.push_back(example(g));
+        labels.push_back({0, static_cast<int>(*g.effort.time), static_cast<int>(*g.effort.weight)});
+    }
+    const LabanModel platt = adapt_laban_model(model, {}, labelled, labels, &report);
+    CHECK(report.gain.time > 0.0);
+    CHECK(report.gain.space == 1.0); // no Space label: unchanged
+    for (std::size_t k = 0; k < gestures().size(); k += 9) {
+        const Gesture& g = gestures()[k];
+        const EffortMargins a = effort_margins(model, g.track, g.first, g.last);
+        const EffortMargins b = effort_margins(platt, g.track, g.first, g.last);
+        CHECK(b.time == Approx(report.gain.time * a.time + report.shift.time).margin(1e-7));
+        CHECK(b.space == Approx(a.space).margin(1e-12));
+    }
+    // Only logistic models adapt.
+    CHECK(test::error_of([&] { (void)adapt_laban_model(naive_bayes_model(kEuclidean), neutral, {}, {}); }) ==
+          "adapting a model to a performer needs a logistic model (smd-laban train --method logistic); this one is nb");
+    CHECK(test::error_of([&] { (void)adapt_laban_model(model, {}, {}, {}); }) ==
+          "adapt: no neutral and no labelled example to adapt to");
+}
+
 TEST_CASE("HMM model files round-trip and classify", "[laban-model]") {
     for (HmmMethod method : {HmmMethod::drive, HmmMethod::element}) {
         const LabanModel model = hmm_model(method);
         check_round_trip(model);
         CHECK(time_accuracy(model) >= 0.8);
     }
+}
+
+TEST_CASE("the per-action reading: each Factor's margin against the action performed neutrally", "[laban-model]") {
+    const LabanModel model = naive_bayes_model(kEuclidean | kEquiAffine);
+    // Two gestures of opposite Time: each read against the other.
+    const Gesture* sudden = nullptr;
+    const Gesture* sustained = nullptr;
+    for (const Gesture& g : gestures()) {
+        if (*g.effort.time > 0 && !sudden) sudden = &g;
+        if (*g.effort.time < 0 && !sustained) sustained = &g;
+    }
+    REQUIRE(sudden);
+    REQUIRE(sustained);
+    // Each gesture cut out of its take (features near a segment's ends read its neighbours).
+    const auto cut = [](const Gesture& g) {
+        Track t = g.track;
+        t.samples.assign(g.track.samples.begin() + std::ptrdiff_t(g.first),
+                         g.track.samples.begin() + std::ptrdiff_t(g.last) + 1);
+        return t;
+    };
+    const Track performed = cut(*sudden), reference = cut(*sustained);
+    Take take;
+    take.tracks.push_back(performed);
+    ActionList list;
+    TrackActions ta;
+    ta.id = performed.id;
+    ta.actions.push_back({"Punch", 0, performed.size() - 1, 0.0, 0.0, MatchKind::exact, 0, std::nullopt, ""});
+    list.tracks.push_back(ta);
+    const EffortMargins here = effort_margins(model, performed, 0, performed.size() - 1);
+    const EffortMargins base = effort_margins(model, reference, 0, reference.size() - 1);
+    ClassifyOptions options;
+    std::size_t asked = 0;
+    options.neutral = [&](const ActionSegment& s, const Track& t) -> std::optional<Track> {
+        ++asked;
+        CHECK(s.action == "Punch");
+        CHECK(t.id == performed.id);
+        return reference;
+    };
+    ActionList relative = list;
+    const ClassifyReport report = classify_actions(model, take, relative, options);
+    CHECK(asked == 1);
+    CHECK(report.relative == 1);
+    REQUIRE(relative.tracks[0].actions[0].effort);
+    CHECK(*relative.tracks[0].actions[0].effort->time == (here.time - base.time >= 0.0 ? 1.0 : -1.0));
+    CHECK(*relative.tracks[0].actions[0].effort->weight == (here.weight - base.weight >= 0.0 ? 1.0 : -1.0));
+    // Against itself every Factor reads its positive Element (a margin of 0).
+    options.neutral = [&](const ActionSegment&, const Track&) -> std::optional<Track> { return performed; };
+    ActionList itself = list;
+    classify_actions(model, take, itself, options);
+    CHECK(*itself.tracks[0].actions[0].effort->time == 1.0);
+    CHECK(*itself.tracks[0].actions[0].effort->weight == 1.0);
+    // No neutral performance: the model alone.
+    options.neutral = [](const ActionSegment&, const Track&) -> std::optional<Track> { return std::nullopt; };
+    ActionList alone = list;
+    CHECK(classify_actions(model, take, alone, options).relative == 0);
+    Effort expected = classify_segment(model, performed, 0, performed.size() - 1);
+    expected.space.reset();
+    CHECK(*alone.tracks[0].actions[0].effort == expected);
+    // The margins' signs are naive Bayes's own decisions.
+    CHECK((here.time >= 0.0 ? 1.0 : -1.0) == *classify_segment(model, performed, 0, performed.size() - 1).time);
 }
 
 TEST_CASE("an action list gets an effort on every segment but Idle and unknown ones", "[laban-model]") {
@@ -231,7 +381,7 @@ TEST_CASE("bad Laban model files are errors at their line and column", "[laban-m
     expect_at(text, at + 11, "non-finite number '1e999'");
     // A wrong type, at the value.
     text = replaced("", "\"method\": \"nb\"", "\"method\": 3", at);
-    expect_at(text, at + 10, "method: expected \"nb\", \"hmm-drive\" or \"hmm-element\"");
+    expect_at(text, at + 10, "method: expected \"nb\", \"hmm-drive\", \"hmm-element\" or \"logistic\"");
     text = replaced("\"weight\": {", "\"normalization\": ", "\"normalization\": \"none\", \"y\": ", at);
     expect_at(text, at + 17, "weight.normalization: expected an object");
     // Out of range: an integer class beyond int, a negative epsilon (validate(), located at it).

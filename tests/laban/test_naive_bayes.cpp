@@ -7,6 +7,7 @@
 #include <smd/laban/naive_bayes.hpp>
 
 #include "naive_bayes_json.hpp"
+#include "sklearn_oracle.hpp"
 #include "test_support.hpp"
 
 #include <smd/error.hpp>
@@ -497,7 +498,6 @@ SklearnCase sklearn_case(std::uint64_t seed, int classes, Prior prior, double va
 
 TEST_CASE("naive Bayes: equals scikit-learn's GaussianNB", "[naive-bayes][sklearn]") {
     const char* skip = "scikit-learn not available (Debian python3-sklearn)";
-    if (!std::ifstream("/usr/bin/python3").good()) SMD_SKIP(skip);
     std::vector<SklearnCase> cases;
     nlohmann::json in = {{"cases", nlohmann::json::array()}};
     for (const std::uint64_t seed : {1u, 2u, 3u, 4u})
@@ -507,15 +507,9 @@ TEST_CASE("naive Bayes: equals scikit-learn's GaussianNB", "[naive-bayes][sklear
                 cases.push_back(sklearn_case(seed, classes, prior, cases.size() % 4 == 3 ? 1e-3 : 1e-9, spec));
                 in["cases"].push_back(spec);
             }
-    const std::string dir = smd::test::scratch_dir("naive_bayes_sklearn");
-    const std::string in_path = dir + "/in.json", out_path = dir + "/out.json";
-    std::ofstream(in_path) << in.dump();
-    const std::string command = "/usr/bin/python3 '" + std::string(SMD_LABAN_TEST_DIR) + "/sklearn_gnb.py' '" +
-                                in_path + "' '" + out_path + "'";
-    const int status = std::system(command.c_str());
-    if (WIFEXITED(status) && (WEXITSTATUS(status) == 77 || WEXITSTATUS(status) == 127)) SMD_SKIP(skip);
-    REQUIRE(status == 0);
-    const nlohmann::json out = nlohmann::json::parse(smd::test::slurp(out_path));
+    const std::optional<nlohmann::json> ran = smd::test::run_sklearn_oracle("sklearn_gnb.py", in, "naive_bayes_sklearn");
+    if (!ran) SMD_SKIP(skip);
+    const nlohmann::json& out = *ran;
     REQUIRE(out["cases"].size() == cases.size());
 
     double worst = 0.0;

@@ -35,8 +35,9 @@ std::size_t signal_count(unsigned sets) {
 }
 
 void check_sets(unsigned sets) {
-    if (sets == 0 || (sets & ~static_cast<unsigned>(kAllFeatures)) != 0)
-        throw Error("feature sets: " + std::to_string(sets) + " is not a union of euclidean, equi-affine, moving-frame");
+    if ((sets & kAllFeatures) == 0 || (sets & ~static_cast<unsigned>(kAllFeatures | kPerSize | kLogStatistics)) != 0)
+        throw Error("feature sets: " + std::to_string(sets) +
+                    " is not a union of euclidean, equi-affine, moving-frame (with per-size or not)");
 }
 
 double norm6(const glm::dvec3& linear, const glm::dvec3& angular) {
@@ -48,25 +49,33 @@ double finite_or_zero(double x) { return std::isfinite(x) ? x : 0.0; }
 } // namespace
 
 unsigned parse_feature_sets(std::string_view text) {
-    if (text == "all") return kAllFeatures;
     unsigned sets = 0;
     std::size_t begin = 0;
     while (begin <= text.size()) {
         const std::size_t end = std::min(text.find('+', begin), text.size());
         const std::string_view part = text.substr(begin, end - begin);
         unsigned bit = 0;
-        if (part == "euclidean")
+        if (part == "all")
+            bit = kAllFeatures;
+        else if (part == "euclidean")
             bit = kEuclidean;
         else if (part == "equi-affine")
             bit = kEquiAffine;
         else if (part == "moving-frame")
             bit = kMovingFrame;
+        else if (part == "per-size")
+            bit = kPerSize;
+        else if (part == "log")
+            bit = kLogStatistics;
         else
             throw Error("feature sets '" + std::string(text) + "': unknown set '" + std::string(part) +
-                        "' (use euclidean, equi-affine, moving-frame joined by '+', or all)");
+                        "' (use euclidean, equi-affine, moving-frame joined by '+', or all; '+per-size' to "
+                        "normalize them by the segment's size, '+log' to add the statistics' logarithms)");
         sets |= bit;
         begin = end + 1;
     }
+    if ((sets & kAllFeatures) == 0)
+        throw Error("feature sets '" + std::string(text) + "': per-size and log are rules on feature sets, name some");
     return sets;
 }
 
@@ -81,6 +90,8 @@ std::string format_feature_sets(unsigned sets) {
     add(kEuclidean, "euclidean");
     add(kEquiAffine, "equi-affine");
     add(kMovingFrame, "moving-frame");
+    add(kPerSize, "per-size");
+    add(kLogStatistics, "log");
     return out;
 }
 
@@ -143,6 +154,20 @@ Sequence feature_sequence(const Track& track, std::size_t first, std::size_t las
     const std::size_t p90 = std::min(sorted.size() - 1, static_cast<std::size_t>(0.9 * static_cast<double>(sorted.size())));
     std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(p90), sorted.end());
     const double still = std::max(kStillFloorMps, kStillFraction * sorted[p90]);
+    // The segment's size (kPerSize): its positions' radius of gyration.
+    double size = 1.0;
+    if (sets & kPerSize) {
+        glm::dvec3 mean(0.0);
+        for (std::size_t i = first; i <= last; ++i) mean += window.samples[i].p;
+        mean /= static_cast<double>(last - first + 1);
+        double spread = 0.0;
+        for (std::size_t i = first; i <= last; ++i) {
+            const glm::dvec3 d = window.samples[i].p - mean;
+            spread += glm::dot(d, d);
+        }
+        size = std::max(0.01, std::sqrt(spread / static_cast<double>(last - first + 1)));
+    }
+    const double per_length = 1.0 / size, per_root_length = 1.0 / std::sqrt(size);
 
     Sequence out;
     out.dimension = signal_count(sets);
@@ -156,21 +181,21 @@ Sequence feature_sequence(const Track& track, std::size_t first, std::size_t las
             push(v.z);
         };
         if (sets & kEuclidean) {
-            push(norm6(k.velocity[i], k.angular_velocity[i]));
-            push(norm6(k.acceleration[i], k.angular_acceleration[i]));
-            push(norm6(k.jerk[i], k.angular_jerk[i]));
+            push(norm6(k.velocity[i] * per_length, k.angular_velocity[i]));
+            push(norm6(k.acceleration[i] * per_length, k.angular_acceleration[i]));
+            push(norm6(k.jerk[i] * per_length, k.angular_jerk[i]));
         }
         if (sets & kEquiAffine) {
-            push(k.equi_affine_speed[i]);
-            push(k.equi_affine_acceleration[i]);
+            push(k.equi_affine_speed[i] * per_root_length);
+            push(k.equi_affine_acceleration[i] * per_root_length);
             const bool moving = speeds[i - first] >= still;
-            push(moving ? k.curvature[i] : 0.0);
-            push(moving ? k.torsion[i] : 0.0);
+            push(moving ? k.curvature[i] * size : 0.0);
+            push(moving ? k.torsion[i] * size : 0.0);
         }
         if (sets & kMovingFrame) {
-            push3(k.local_velocity[i]);
-            push3(k.local_acceleration[i]);
-            push3(k.local_jerk[i]);
+            push3(k.local_velocity[i] * per_length);
+            push3(k.local_acceleration[i] * per_length);
+            push3(k.local_jerk[i] * per_length);
             push3(k.local_angular_velocity[i]);
             push3(local_angular_accel[i]);
             push3(local_angular_jerk[i]);
@@ -191,6 +216,11 @@ std::vector<std::string> statistic_names(unsigned sets) {
         out.push_back(s + "_mean");
         out.push_back(s + "_std");
     }
+    if (sets & kLogStatistics) {
+        const std::size_t n = out.size();
+        for (std::size_t k = 0; k < n; ++k)
+            out.push_back("log_abs_" + out[k]);
+    }
     return out;
 }
 
@@ -202,7 +232,7 @@ const std::vector<std::string>& statistic_names() {
 std::vector<double> segment_statistics(const Track& track, std::size_t first, std::size_t last, unsigned sets) {
     const Sequence seq = feature_sequence(track, first, last, sets);
     std::vector<double> stats;
-    stats.reserve(2 * seq.dimension);
+    stats.reserve((sets & kLogStatistics ? 4 : 2) * seq.dimension);
     const double n = static_cast<double>(seq.frames);
     for (std::size_t d = 0; d < seq.dimension; ++d) {
         double mean = 0.0;
@@ -215,6 +245,11 @@ std::vector<double> segment_statistics(const Track& track, std::size_t first, st
         }
         stats.push_back(mean);
         stats.push_back(std::sqrt(var / n));
+    }
+    if (sets & kLogStatistics) {
+        const std::size_t count = stats.size();
+        for (std::size_t k = 0; k < count; ++k)
+            stats.push_back(std::log(std::abs(stats[k]) + 1e-6));
     }
     return stats;
 }

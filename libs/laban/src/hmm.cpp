@@ -21,12 +21,15 @@
 // Cholesky factors (positive definiteness, log det Σ), one triangular solve per state over all of a
 // sequence's frames for the emissions, and one product Δ W Δᵀ per state and sequence for the second
 // moments. The diagonal path (the classifiers', timed by bench_hmm) runs on the kernels of
-// hmm_kernels.hpp (AVX2 + FMA when the processor has them): the log-densities of a whole sequence,
-// the exponentials of its rescaled emissions, and its γ-weighted sums, each over contiguous arrays.
-// The scaled recursions between them are specialised for up to 8 states (the per-frame vectors in
-// registers) and for left-to-right models (two diagonals). Sequences are split into blocks fixed by
-// their number, taken by threads, and the blocks' sums are added in block order: the statistics do
-// not depend on the number of threads. Its cost against the arithmetic floor: docs/benchmarks.md.
+// hmm_kernels.hpp (AVX2 + FMA when the processor has them): the log-densities of a whole sequence
+// (which also tell whether its values are finite), and its γ-weighted sums over the frames where γ
+// is positive. Up to 8 states the scaled recursions run there too, on four sequences of as many
+// frames at once, one per lane of a vector (the rescaled emissions and their exponentials in one
+// pass, then the forward and the backward pass with ξ and γ; specialised per state count and for
+// left-to-right models, two diagonals), their arrays interleaved by lane; each lane is computed as
+// it would be alone. Sequences are split into blocks fixed by their number, taken by threads, and
+// the blocks' sums are added in block order: the statistics do not depend on the number of
+// threads. Its cost against the arithmetic floor: docs/benchmarks.md.
 
 #include <smd/laban/hmm.hpp>
 
@@ -64,11 +67,6 @@ inline double exp_or_zero(double x) { return x < -745.2 ? 0.0 : std::exp(x); }
 
 using detail::fail;
 using detail::num;
-
-// Unrolls the loops over a compile-time number of states also at -O2 (RelWithDebInfo, the default
-// build), where GCC would keep the per-frame vectors in memory and each frame would wait on the
-// previous one's stores.
-#define SMD_UNROLL _Pragma("GCC unroll 8")
 
 // Views of the flat buffers: a state's D × D covariance or second-moment sums (row-major, as
 // GaussianHmm and Statistics store them), a D-vector, and a sequence as D × T (frame t is column t).
@@ -140,40 +138,48 @@ struct EmissionCache {
     explicit EmissionCache(const GaussianHmm& m)
         : EmissionCache(m, detail::diag_kernels(detail::KernelSet::automatic)) {}
 
-    // out[t * N + i] for t in [0, T). whitened: D × T scratch for full covariances (unused for diag).
-    void evaluate(const Sequence& s, double* out, double* whitened) const {
+    // out[t * frame_stride + i * state_stride] for t in [0, T). whitened: D × T scratch for full
+    // covariances (unused for diag). non_finite (diag, when not null): whether some value of the
+    // sequence is infinite or NaN, or a log-density overflowed.
+    void evaluate(const Sequence& s, double* out, double* whitened, std::size_t frame_stride, std::size_t state_stride,
+                  bool* non_finite) const {
         if (covariance == Covariance::full) {
-            evaluate_full(s, out, whitened);
+            evaluate_full(s, out, whitened, frame_stride, state_stride);
+            if (non_finite != nullptr) *non_finite = false;
             return;
         }
         kernels->emissions(s.values.data(), s.frames, dimension, states, means.data(), inv_var.data(), constant.data(),
-                           out);
+                           out, frame_stride, state_stride, non_finite);
     }
+    // out[t * N + i].
     void evaluate(const Sequence& s, double* out) const {
         std::vector<double> whitened(covariance == Covariance::full ? dimension * s.frames : 0);
-        evaluate(s, out, whitened.data());
+        evaluate(s, out, whitened.data(), states, 1, nullptr);
     }
 
     // (x − μ)ᵀ Σ⁻¹ (x − μ) = ‖z‖² with L z = x − μ: one triangular solve per state over all the
     // sequence's frames. Out of line, like add_second_moments and for its reason.
-    [[gnu::noinline]] void evaluate_full(const Sequence& s, double* out, double* whitened) const {
+    [[gnu::noinline]] void evaluate_full(const Sequence& s, double* out, double* whitened, std::size_t frame_stride,
+                                         std::size_t state_stride) const {
         const std::size_t n = states, d = dimension;
         Eigen::Map<Eigen::MatrixXd> z(whitened, static_cast<Eigen::Index>(d), static_cast<Eigen::Index>(s.frames));
         for (std::size_t i = 0; i < n; ++i) {
             z = frames_of(s).colwise() - vector_view(means.data() + i * d, d);
             factors[i].matrixL().solveInPlace(z);
             for (std::size_t t = 0; t < s.frames; ++t)
-                out[t * n + i] = constant[i] - 0.5 * z.col(static_cast<Eigen::Index>(t)).squaredNorm();
+                out[t * frame_stride + i * state_stride] =
+                    constant[i] - 0.5 * z.col(static_cast<Eigen::Index>(t)).squaredNorm();
         }
     }
 };
 
 // Σ_t γ_t(i) (x_t − shift_i)(x_t − shift_i)ᵀ = Δ W Δᵀ (Δ: D × T deviations, W = diag(γ_t(i)), a frame
-// with γ_t(i) ≤ 0 weighing 0) added into each state's D × D sums, one product per state. gamma is
-// T × N; deviation and weighted hold D × T, weight T. Out of line: inlined into e_step_with, Eigen's
+// with γ_t(i) ≤ 0 weighing 0) added into each state's D × D sums, one product per state. γ_t(i) is
+// gamma[t · frame_stride + i · state_stride]; deviation and weighted hold D × T, weight T. Out of line: inlined into e_step_with, Eigen's
 // products take the compiler's inlining budget for it, the scaled recursions are no longer inlined
 // there, and the diagonal iteration (bench_hmm) is 3–7 % slower.
-[[gnu::noinline]] void add_second_moments(const Sequence& seq, const double* gamma, Statistics& st, double* deviation,
+[[gnu::noinline]] void add_second_moments(const Sequence& seq, const double* gamma, std::size_t frame_stride,
+                                          std::size_t state_stride, Statistics& st, double* deviation,
                                           double* weighted, double* weight) {
     const std::size_t n = st.states, d = st.dimension, frames = seq.frames;
     const auto rows = static_cast<Eigen::Index>(d), cols = static_cast<Eigen::Index>(frames);
@@ -181,22 +187,12 @@ struct EmissionCache {
     const ConstVectorView w(weight, cols);
     for (std::size_t i = 0; i < n; ++i) {
         for (std::size_t t = 0; t < frames; ++t) {
-            const double g = gamma[t * n + i];
+            const double g = gamma[t * frame_stride + i * state_stride];
             weight[t] = g > 0.0 ? g : 0.0;
         }
         dev = frames_of(seq).colwise() - vector_view(st.shift.data() + i * d, d);
         wdev = dev * w.asDiagonal();
         matrix_view(st.sum_square.data() + i * d * d, d).noalias() += wdev * dev.transpose();
-    }
-}
-
-// v[0] + … + v[N − 1] as a balanced tree: log2 N additions deep instead of N − 1.
-template <std::size_t N>
-double tree_sum(const double* v) {
-    if constexpr (N == 1) {
-        return v[0];
-    } else {
-        return tree_sum<N / 2>(v) + tree_sum<N - N / 2>(v + N / 2);
     }
 }
 
@@ -211,9 +207,9 @@ struct Lattice {
     std::vector<std::size_t> pred_at; // N + 1
     std::vector<std::size_t> succ;    // CSR by source i: successors j
     std::vector<std::size_t> succ_at;
-    // Up to 8 states the scaled pass runs over the dense N × N transitions (scaled_lanes),
-    // or over the two diagonals of a banded (left-to-right) model.
-    static constexpr std::size_t kDenseStates = 8;
+    // Up to 8 states the scaled pass runs on the kernels' scaled_group, four sequences at once, over
+    // the dense N × N transitions or the two diagonals of a banded (left-to-right) model.
+    static constexpr std::size_t kDenseStates = detail::kGroupStates;
     bool dense = false;
     bool banded = true; // every a_ij > 0 has j = i or j = i + 1
 
@@ -354,14 +350,9 @@ struct Lattice {
         return ll;
     }
 
-    // Below kMinScale a frame's probability mass, relative to its likeliest emission, leaves too
-    // few significant digits in the scaled pass (the forward mass cannot reach the states the frame
-    // looks like: a frame that rescaled by its likeliest reachable term instead could not tell a
-    // state it underflowed on the way from one it never reached); above kMaxScaledBeta a backward
-    // value could multiply a forward value that has lost its precision to underflow (or overflow
-    // itself).
-    static constexpr double kMinScale = 1e-250;
-    static constexpr double kMaxScaledBeta = 1e250;
+    // The bounds of trusted scaling: hmm_kernels.hpp.
+    static constexpr double kMinScale = detail::kMinScale;
+    static constexpr double kMaxScaledBeta = detail::kMaxScaledBeta;
 
     // One sequence in the scaled pass: its log emissions (T × N, kept), and what the pass writes —
     // the rescaled emissions b (T × N), γ in alpha (T × N), the scales (T), Σ_t ξ_t added into xi
@@ -394,147 +385,18 @@ struct Lattice {
         if (lane.ok) kernels.exp_nonpositive(lane.b, frames * n);
     }
 
-    // The forward and backward passes of the scaled pass for up to 8 states, over L sequences of as
-    // many frames at once. The state count is a constant, so the per-frame vectors live in registers
-    // and the loops unroll (through memory, each frame's sums would wait on the previous frame's
-    // stores); the L sequences' recursions are independent chains the processor runs side by side
-    // (one frame's products wait on the previous frame's, so one sequence alone leaves the units
-    // idle). Structural zeros are skipped by their value, or by the band of a left-to-right model
-    // (Banded), in the order of the lists. Each lane is computed as it would be alone. A lane that
-    // fails (kMinScale, kMaxScaledBeta) runs on with benign numbers and ends with ok false.
-    template <std::size_t States, bool Banded, std::size_t L>
-    void scaled_lanes(ScaledLane* lane, std::size_t frames) const {
-        constexpr std::size_t ns = States;
-        double wv[L][States] = {}, bv[L][States] = {}, inv_prev[L], product[L];
-        for (std::size_t l = 0; l < L; ++l) {
-            inv_prev[l] = 1.0;
-            product[l] = 1.0; // Π s_t since the last logarithm taken
-        }
-        // Forward. wv holds the previous frame's values before their normalisation by 1 / s_{t−1}:
-        // the products over the transitions run on them while the division is computed, and are
-        // scaled after, which takes the division off the frame-to-frame path.
-        for (std::size_t t = 0; t < frames; ++t) {
-            SMD_UNROLL
-            for (std::size_t l = 0; l < L; ++l) {
-                double* cur = lane[l].alpha + t * ns;
-                const double* bt = lane[l].b + t * ns;
-                if (t == 0) {
-                    SMD_UNROLL
-                    for (std::size_t j = 0; j < ns; ++j)
-                        wv[l][j] = start[j] * bt[j];
-                } else {
-                    double p[States];
-                    if constexpr (Banded) {
-                        // Predecessors j − 1 and j only: the dense sum's nonzero terms, in its order.
-                        p[0] = wv[l][0] * trans[0];
-                        SMD_UNROLL
-                        for (std::size_t j = 1; j < ns; ++j)
-                            p[j] = wv[l][j - 1] * trans[(j - 1) * ns + j] + wv[l][j] * trans[j * ns + j];
-                    } else {
-                        SMD_UNROLL
-                        for (std::size_t j = 0; j < ns; ++j)
-                            p[j] = 0.0;
-                        SMD_UNROLL
-                        for (std::size_t i = 0; i < ns; ++i) {
-                            const double a = wv[l][i];
-                            const double* row = trans.data() + i * ns;
-                            SMD_UNROLL
-                            for (std::size_t j = 0; j < ns; ++j)
-                                p[j] += a * row[j];
-                        }
-                    }
-                    SMD_UNROLL
-                    for (std::size_t j = 0; j < ns; ++j)
-                        wv[l][j] = p[j] * inv_prev[l] * bt[j];
-                }
-                double s = tree_sum<States>(wv[l]);
-                if (!(s >= kMinScale)) {
-                    lane[l].ok = false;
-                    SMD_UNROLL
-                    for (std::size_t j = 0; j < ns; ++j)
-                        wv[l][j] = 1.0;
-                    s = 1.0;
-                }
-                const double inv = 1.0 / s;
-                SMD_UNROLL
-                for (std::size_t j = 0; j < ns; ++j)
-                    cur[j] = wv[l][j] * inv;
-                inv_prev[l] = inv;
-                lane[l].scale[t] = s;
-                // s in [kMinScale, 1] and the product above 1e-50 before it: no underflow.
-                product[l] *= s;
-                if (product[l] < 1e-50) {
-                    lane[l].ll += std::log(product[l]);
-                    product[l] = 1.0;
-                }
-            }
-        }
-        // Backward, from β̂_{T−1} = 1: w = b̂_{t+1} β̂_{t+1} / s_{t+1}, β̂_t(i) = Σ_j a_ij w_j; ξ_t needs α̂_t
-        // and w, then α̂_t becomes γ_t in the same loop (a second pass over β̂_t would load what was
-        // just stored, a store-forwarding stall per frame).
-        for (std::size_t l = 0; l < L; ++l) {
-            lane[l].ll += std::log(product[l]);
-            SMD_UNROLL
-            for (std::size_t j = 0; j < ns; ++j) {
-                bv[l][j] = 1.0;
-                const double g = lane[l].alpha[(frames - 1) * ns + j];
-                if (g > 0.0) lane[l].occupancy[j] += g;
-            }
-        }
-        for (std::size_t t = frames - 1; t-- > 0;) {
-            SMD_UNROLL
-            for (std::size_t l = 0; l < L; ++l) {
-                const double* b1 = lane[l].b + (t + 1) * ns;
-                const double inv = 1.0 / lane[l].scale[t + 1];
-                double* at = lane[l].alpha + t * ns;
-                double w[States];
-                SMD_UNROLL
-                for (std::size_t j = 0; j < ns; ++j)
-                    w[j] = b1[j] * bv[l][j] * inv;
-                double top = 0.0;
-                SMD_UNROLL
-                for (std::size_t i = 0; i < ns; ++i) {
-                    const double* row = trans.data() + i * ns;
-                    double* xi_row = lane[l].xi + i * ns;
-                    const double a = at[i];
-                    double sum = 0.0;
-                    if constexpr (Banded) {
-                        // Successors i and i + 1 only (a zero transition adds an exact 0).
-                        const double stay = row[i] * w[i];
-                        xi_row[i] += a * stay;
-                        sum = stay;
-                        if (i + 1 < ns) {
-                            const double leave = row[i + 1] * w[i + 1];
-                            xi_row[i + 1] += a * leave;
-                            sum += leave;
-                        }
-                    } else {
-                        SMD_UNROLL
-                        for (std::size_t j = 0; j < ns; ++j) {
-                            if (row[j] == 0.0) continue;
-                            const double tj = row[j] * w[j];
-                            xi_row[j] += a * tj;
-                            sum += tj;
-                        }
-                    }
-                    bv[l][i] = sum;
-                    top = std::max(top, sum);
-                    const double g = a * sum;
-                    at[i] = g;
-                    if (g > 0.0) lane[l].occupancy[i] += g;
-                }
-                if (!(top <= kMaxScaledBeta)) {
-                    lane[l].ok = false;
-                    SMD_UNROLL
-                    for (std::size_t j = 0; j < ns; ++j)
-                        bv[l][j] = 1.0;
-                }
-            }
-        }
-    }
-
-    // The same passes for any number of states, one sequence, through the lists of predecessors
-    // and successors. beta and w are N scratch.
+    // The posteriors of one sequence by Rabiner's scaled recursions (1989, §V-A), for any number of
+    // states, through the lists of predecessors and successors; up to 8 states the kernels'
+    // scaled_group does the same over four sequences at once (hmm_kernels.hpp). Each frame's
+    // emissions relative to its likeliest (rescale_emissions): exp(log b_t(i) − c_t) with
+    // c_t = max_k log b_t(k), forward probabilities normalised to sum 1 per frame (the scale s_t),
+    // backward ones divided by the same scales, so that γ_t(i) = α̂_t(i) β̂_t(i) and ξ_t(i, j) =
+    // α̂_t(i) a_ij b̂_{t+1}(j) β̂_{t+1}(j) / s_{t+1}, and log P(O) = Σ_t (log s_t + c_t). One exponential
+    // per frame and state and a logarithm every few dozen frames (of the scales' running product),
+    // instead of the log lattice's seven per frame and state. The lane ends with ok false when a
+    // scale falls below kMinScale or a backward value exceeds kMaxScaledBeta (the sequence is
+    // near-impossible under the model, or its states separate by hundreds of nats): the caller then
+    // takes the log lattice for it. beta and w are N scratch.
     void scaled_sparse(ScaledLane& lane, std::size_t frames, double* beta, double* w) const {
         double product = 1.0; // Π s_t since the last logarithm taken
         for (std::size_t t = 0; t < frames; ++t) {
@@ -604,61 +466,12 @@ struct Lattice {
         }
     }
 
-    template <std::size_t States>
-    void scaled_fixed(ScaledLane* lane, std::size_t count, std::size_t frames) const {
-        if (count == 2)
-            banded ? scaled_lanes<States, true, 2>(lane, frames) : scaled_lanes<States, false, 2>(lane, frames);
-        else
-            banded ? scaled_lanes<States, true, 1>(lane, frames) : scaled_lanes<States, false, 1>(lane, frames);
-    }
-
-    // Four lanes measured no faster than two (the baseline target's 16 registers hold two).
-    static constexpr std::size_t kMaxLanes = 2;
-
-    // The posteriors of `count` (1, or up to kMaxLanes with up to 8 states) sequences of `frames` frames by
-    // Rabiner's scaled recursions (1989, §V-A): each frame's emissions relative to its likeliest,
-    // exp(log b_t(i) − c_t) with c_t = max_k log b_t(k), forward probabilities normalised to sum 1
-    // per frame (the scale s_t), backward ones divided by the same scales, so that
-    // γ_t(i) = α̂_t(i) β̂_t(i) and ξ_t(i, j) = α̂_t(i) a_ij b̂_{t+1}(j) β̂_{t+1}(j) / s_{t+1}, and
-    // log P(O) = Σ_t (log s_t + c_t). One exponential per frame and state and a logarithm every few
-    // dozen frames (of the scales' running product), instead of the log lattice's seven per frame
-    // and state. A lane ends with ok false when a scale falls below kMinScale or a backward value
-    // exceeds kMaxScaledBeta (the sequence is near-impossible under the model, or its states
-    // separate by hundreds of nats): the caller then takes the log lattice for it. beta and w are N
-    // scratch.
-    void scaled_posteriors(ScaledLane* lane, std::size_t count, std::size_t frames, const detail::DiagKernels& kernels,
-                           double* beta, double* w) const {
-        ScaledLane group[kMaxLanes];
-        std::size_t ready[kMaxLanes], m = 0;
-        for (std::size_t l = 0; l < count; ++l) {
-            rescale_emissions(lane[l], frames, kernels);
-            if (lane[l].ok) ready[m++] = l;
-        }
-        // The lanes that can go on, two at a time.
-        for (std::size_t k = 0; k < m;) {
-            const std::size_t g = m - k >= 2 ? 2 : 1;
-            for (std::size_t l = 0; l < g; ++l)
-                group[l] = lane[ready[k + l]];
-            recursions(group, g, frames, beta, w);
-            for (std::size_t l = 0; l < g; ++l)
-                lane[ready[k + l]] = group[l];
-            k += g;
-        }
-    }
-
-    // count > 1 only with up to 8 states (dense).
-    void recursions(ScaledLane* lane, std::size_t count, std::size_t frames, double* beta, double* w) const {
-        switch (dense ? n : 0) {
-        case 1: scaled_fixed<1>(lane, count, frames); break;
-        case 2: scaled_fixed<2>(lane, count, frames); break;
-        case 3: scaled_fixed<3>(lane, count, frames); break;
-        case 4: scaled_fixed<4>(lane, count, frames); break;
-        case 5: scaled_fixed<5>(lane, count, frames); break;
-        case 6: scaled_fixed<6>(lane, count, frames); break;
-        case 7: scaled_fixed<7>(lane, count, frames); break;
-        case 8: scaled_fixed<8>(lane, count, frames); break;
-        default: scaled_sparse(lane[0], frames, beta, w); break;
-        }
+    // One sequence's scaled pass: rescale_emissions, then scaled_sparse (lane.ok says whether it
+    // can be trusted).
+    void scaled_posteriors(ScaledLane& lane, std::size_t frames, const detail::DiagKernels& kernels, double* beta,
+                           double* w) const {
+        rescale_emissions(lane, frames, kernels);
+        if (lane.ok) scaled_sparse(lane, frames, beta, w);
     }
 
     ViterbiPath viterbi(const double* log_b, std::size_t frames) const {
@@ -761,8 +574,9 @@ Topology topology_of(const GaussianHmm& model) {
 
 namespace {
 
-// One sequence of check_data, checked in place (the single-sequence calls must not copy it).
-void check_sequence(const Sequence& q, std::size_t s, std::size_t dimension) {
+// One sequence of check_data, checked in place (the single-sequence calls must not copy it); its
+// values too unless `values` is false.
+void check_sequence(const Sequence& q, std::size_t s, std::size_t dimension, bool values = true) {
     auto where = [s] { return "sequence " + std::to_string(s); };
     if (q.dimension != dimension)
         fail(where(), "has " + std::to_string(q.dimension) + " features, expected " + std::to_string(dimension));
@@ -771,20 +585,23 @@ void check_sequence(const Sequence& q, std::size_t s, std::size_t dimension) {
         fail(where(), "holds " + std::to_string(q.values.size()) +
                           " values, not frames × features = " + std::to_string(q.frames * q.dimension));
     // The E-step checks every value of every sequence: a kernel first, the place only on failure.
-    if (detail::diag_kernels(detail::KernelSet::automatic).all_finite(q.values.data(), q.values.size())) return;
+    if (!values || detail::diag_kernels(detail::KernelSet::automatic).all_finite(q.values.data(), q.values.size())) return;
     for (std::size_t k = 0; k < q.values.size(); ++k)
         if (!std::isfinite(q.values[k]))
             fail(where() + ", frame " + std::to_string(k / dimension) + ", feature " + std::to_string(k % dimension),
                  "value is not finite (" + num(q.values[k]) + ")");
 }
 
-} // namespace
-
-void check_data(const std::vector<Sequence>& data, std::size_t dimension) {
+// check_data, the values too unless `values` is false.
+void check_data(const std::vector<Sequence>& data, std::size_t dimension, bool values) {
     if (data.empty()) throw Error("HMM data: no sequences");
     for (std::size_t s = 0; s < data.size(); ++s)
-        check_sequence(data[s], s, dimension);
+        check_sequence(data[s], s, dimension, values);
 }
+
+} // namespace
+
+void check_data(const std::vector<Sequence>& data, std::size_t dimension) { check_data(data, dimension, true); }
 
 std::vector<std::size_t> equal_segmentation(std::size_t frames, std::size_t states) {
     std::vector<std::size_t> labels(frames);
@@ -1008,30 +825,28 @@ void add_to(std::vector<double>& total, const std::vector<double>& part) {
         total[k] += part[k];
 }
 
-// One worker's buffers, sized for the longest sequence: nothing in the E-step's loop allocates
-// (but Eigen's products, for full covariances, when D is so large that their blocks outgrow its
-// stack limit).
-// One sequence's buffers (a lane of the scaled pass), sized for the longest sequence.
-struct SequenceBuffers {
-    std::vector<double> log_b, b, alpha, scale, xi, occupancy;
-
-    SequenceBuffers(std::size_t n, std::size_t max_frames)
-        : log_b(max_frames * n), b(log_b.size()), alpha(log_b.size()), scale(max_frames), xi(n * n), occupancy(n) {}
-};
-
-// One worker's buffers: nothing in the E-step's loop allocates (but Eigen's products, for full
-// covariances, when D is so large that their blocks outgrow its stack limit).
+// One worker's buffers, sized for the longest sequence: nothing in the E-step's loop allocates (but
+// Eigen's products, for full covariances, when D is so large that their blocks outgrow its stack
+// limit). The scaled pass's arrays hold `lanes` sequences interleaved (hmm_kernels.hpp's
+// ScaledGroup: value (t, i) of lane l at [(t · N + i) · lanes + l]); with one lane that is the plain
+// T × N layout.
 struct Workspace {
-    SequenceBuffers lane[Lattice::kMaxLanes];
-    std::vector<double> beta, v, q;
+    std::size_t lanes;
+    std::vector<double> log_b, b, alpha, scale; // T × N × lanes, T × lanes
+    // One lane's log emissions and posteriors for the log lattice (T × N), and its scratch.
+    std::vector<double> lane_log_b, lane_gamma, beta, v, q, xi, occupancy;
     // Full covariances: the whitened frames (D × T), a state's deviations x_t − shift_i (D × T), the
     // same weighted by γ_t(i), and the weights.
     std::vector<double> whitened, deviation, weighted, weight;
+    // Whether some emission was not finite (a value of the data, or an overflow): the data are then
+    // checked once the E-step is done.
+    bool non_finite = false;
 
-    Workspace(std::size_t n, std::size_t d, bool full, std::size_t max_frames)
-        : lane{SequenceBuffers(n, max_frames), SequenceBuffers(n, max_frames)}, beta(max_frames * n), v(n), q(n),
-          whitened(full ? d * max_frames : 0), deviation(whitened.size()), weighted(whitened.size()),
-          weight(full ? max_frames : 0) {}
+    Workspace(std::size_t n, std::size_t d, bool full, std::size_t max_frames, std::size_t group_lanes)
+        : lanes(group_lanes), log_b(max_frames * n * lanes), b(log_b.size()), alpha(log_b.size()),
+          scale(max_frames * lanes), lane_log_b(lanes > 1 ? max_frames * n : 0), lane_gamma(lane_log_b.size()),
+          beta(max_frames * n), v(n), q(n), xi(n * n), occupancy(n), whitened(full ? d * max_frames : 0),
+          deviation(whitened.size()), weighted(whitened.size()), weight(full ? max_frames : 0) {}
 };
 
 struct EStepContext {
@@ -1042,23 +857,13 @@ struct EStepContext {
     bool pair_sequences;
 };
 
-// One sequence's statistics added into st, its posteriors in `buffers` from the scaled pass (ok)
-// or, when its scaling cannot be trusted, from the log-space lattice computed here.
-void add_sequence(const EStepContext& c, const Sequence& seq, SequenceBuffers& buffers, bool ok, double ll,
-                  Workspace& w, Statistics& st) {
+// One sequence's statistics added into st from its posteriors: log P(O), γ_t(i) at
+// gamma[t · frame_stride + i · state_stride], Σ_t ξ_t (N × N) and Σ_t γ_t (N, the positive terms),
+// and, if not null, the frames outside which each state's γ is ≤ 0 (the kernels' accumulate).
+void add_posteriors(const EStepContext& c, const Sequence& seq, double ll, const double* gamma,
+                    std::size_t frame_stride, std::size_t state_stride, const double* xi, const double* occupancy,
+                    const std::size_t* range, Workspace& w, Statistics& st) {
     const std::size_t n = st.states, d = st.dimension, frames = seq.frames;
-    const double* gamma = buffers.alpha.data();
-    if (ok) {
-        ++st.scaled_sequences;
-    } else {
-        std::fill(buffers.xi.begin(), buffers.xi.end(), 0.0); // the scaled pass may have begun both
-        std::fill(buffers.occupancy.begin(), buffers.occupancy.end(), 0.0);
-        ll = c.lattice.log_posteriors(buffers.log_b.data(), frames, buffers.alpha.data(), w.beta.data(), w.v.data(),
-                                      w.q.data(), buffers.xi.data());
-        for (std::size_t t = 0; t < frames; ++t)
-            for (std::size_t i = 0; i < n; ++i)
-                if (gamma[t * n + i] > 0.0) buffers.occupancy[i] += gamma[t * n + i];
-    }
     if (ll == neg_inf) {
         // The sequence is impossible under the model (structural zeros): it carries no
         // statistics, and the total log-likelihood says so.
@@ -1066,19 +871,21 @@ void add_sequence(const EStepContext& c, const Sequence& seq, SequenceBuffers& b
         return;
     }
     st.log_likelihood += ll;
-    add_to(st.trans, buffers.xi);
-    add_to(st.occupancy, buffers.occupancy);
+    for (std::size_t k = 0; k < n * n; ++k)
+        st.trans[k] += xi[k];
     for (std::size_t i = 0; i < n; ++i)
-        if (gamma[i] > 0.0) st.start[i] += gamma[i];
+        st.occupancy[i] += occupancy[i];
+    for (std::size_t i = 0; i < n; ++i)
+        if (gamma[i * state_stride] > 0.0) st.start[i] += gamma[i * state_stride];
     if (st.covariance == Covariance::diag) {
-        c.kernels.accumulate(seq.values.data(), frames, d, n, gamma, st.shift.data(), st.sum.data(),
-                             st.sum_square.data());
+        c.kernels.accumulate(seq.values.data(), frames, d, n, gamma, frame_stride, state_stride, range,
+                             st.shift.data(), st.sum.data(), st.sum_square.data());
         return;
     }
     for (std::size_t t = 0; t < frames; ++t) {
         const double* x = seq.frame(t);
         for (std::size_t i = 0; i < n; ++i) {
-            const double g = gamma[t * n + i];
+            const double g = gamma[t * frame_stride + i * state_stride];
             if (!(g > 0.0)) continue;
             const double* mu = st.shift.data() + i * d;
             double* s1 = st.sum.data() + i * d;
@@ -1086,37 +893,89 @@ void add_sequence(const EStepContext& c, const Sequence& seq, SequenceBuffers& b
                 s1[k] += g * (x[k] - mu[k]);
         }
     }
-    add_second_moments(seq, gamma, st, w.deviation.data(), w.weighted.data(), w.weight.data());
+    add_second_moments(seq, gamma, frame_stride, state_stride, st, w.deviation.data(), w.weighted.data(),
+                       w.weight.data());
 }
 
-// The statistics of sequences [first, last) added into st, in order. Two consecutive sequences of
-// as many frames go through the scaled pass together (up to 8 states: Lattice::scaled_lanes); each
-// is computed, and added, as it would be alone.
+// One sequence's statistics from the log-space lattice over its log emissions (T × N), its
+// posteriors into gamma (T × N).
+void add_log_space(const EStepContext& c, const Sequence& seq, const double* log_b, double* gamma, Workspace& w,
+                   Statistics& st) {
+    const std::size_t n = st.states, frames = seq.frames;
+    std::fill(w.xi.begin(), w.xi.end(), 0.0);
+    std::fill(w.occupancy.begin(), w.occupancy.end(), 0.0);
+    const double ll =
+        c.lattice.log_posteriors(log_b, frames, gamma, w.beta.data(), w.v.data(), w.q.data(), w.xi.data());
+    for (std::size_t t = 0; t < frames; ++t)
+        for (std::size_t i = 0; i < n; ++i)
+            if (gamma[t * n + i] > 0.0) w.occupancy[i] += gamma[t * n + i];
+    add_posteriors(c, seq, ll, gamma, n, 1, w.xi.data(), w.occupancy.data(), nullptr, w, st);
+}
+
+// The statistics of sequences [first, last) added into st, in order. Up to 8 states, up to four
+// consecutive sequences of as many frames go through the scaled pass together (the kernels'
+// scaled_group; lanes no sequence fills run on what the buffers held); each is computed, and added,
+// as it would be alone. A sequence whose scaling cannot be trusted goes through the log lattice.
 void e_step_range(const EStepContext& c, const std::vector<Sequence>& data, std::size_t first, std::size_t last,
                   Workspace& w, Statistics& st) {
+    const std::size_t n = st.states, lanes = w.lanes;
     const bool scaled = c.method == detail::EStepMethod::scaled;
     for (std::size_t s = first; s < last;) {
         const std::size_t frames = data[s].frames;
         std::size_t count = 1;
-        if (scaled && c.pair_sequences && c.lattice.dense)
-            while (count < Lattice::kMaxLanes && s + count < last && data[s + count].frames == frames)
+        if (c.pair_sequences)
+            while (count < lanes && s + count < last && data[s + count].frames == frames)
                 ++count;
-        Lattice::ScaledLane lanes[Lattice::kMaxLanes];
         for (std::size_t l = 0; l < count; ++l) {
-            SequenceBuffers& buffers = w.lane[l];
-            c.emission.evaluate(data[s + l], buffers.log_b.data(), w.whitened.data());
-            std::fill(buffers.xi.begin(), buffers.xi.end(), 0.0);
-            std::fill(buffers.occupancy.begin(), buffers.occupancy.end(), 0.0);
-            lanes[l].log_b = buffers.log_b.data();
-            lanes[l].b = buffers.b.data();
-            lanes[l].alpha = buffers.alpha.data();
-            lanes[l].scale = buffers.scale.data();
-            lanes[l].xi = buffers.xi.data();
-            lanes[l].occupancy = buffers.occupancy.data();
+            bool non_finite = false;
+            c.emission.evaluate(data[s + l], w.log_b.data() + l, w.whitened.data(), n * lanes, lanes, &non_finite);
+            w.non_finite = w.non_finite || non_finite;
         }
-        if (scaled) c.lattice.scaled_posteriors(lanes, count, frames, c.kernels, w.beta.data(), w.v.data());
-        for (std::size_t l = 0; l < count; ++l)
-            add_sequence(c, data[s + l], w.lane[l], scaled && lanes[l].ok, lanes[l].ll, w, st);
+        if (lanes > 1) {
+            detail::ScaledGroup group;
+            group.states = n;
+            group.frames = frames;
+            group.banded = c.lattice.banded;
+            group.start = c.lattice.start.data();
+            group.trans = c.lattice.trans.data();
+            group.log_b = w.log_b.data();
+            group.b = w.b.data();
+            group.alpha = w.alpha.data();
+            group.scale = w.scale.data();
+            c.kernels.scaled_group(group);
+            for (std::size_t l = 0; l < count; ++l) {
+                const Sequence& seq = data[s + l];
+                if (group.ok[l]) {
+                    ++st.scaled_sequences;
+                    add_posteriors(c, seq, group.ll[l], w.alpha.data() + l, n * lanes, lanes, group.xi + l * n * n,
+                                   group.occupancy + l * n, group.range + 2 * l * n, w, st);
+                    continue;
+                }
+                for (std::size_t k = 0; k < frames * n; ++k)
+                    w.lane_log_b[k] = w.log_b[k * lanes + l];
+                add_log_space(c, seq, w.lane_log_b.data(), w.lane_gamma.data(), w, st);
+            }
+        } else {
+            const Sequence& seq = data[s];
+            Lattice::ScaledLane lane;
+            if (scaled) {
+                std::fill(w.xi.begin(), w.xi.end(), 0.0);
+                std::fill(w.occupancy.begin(), w.occupancy.end(), 0.0);
+                lane.log_b = w.log_b.data();
+                lane.b = w.b.data();
+                lane.alpha = w.alpha.data();
+                lane.scale = w.scale.data();
+                lane.xi = w.xi.data();
+                lane.occupancy = w.occupancy.data();
+                c.lattice.scaled_posteriors(lane, frames, c.kernels, w.beta.data(), w.v.data());
+            }
+            if (lane.ok) {
+                ++st.scaled_sequences;
+                add_posteriors(c, seq, lane.ll, w.alpha.data(), n, 1, w.xi.data(), w.occupancy.data(), nullptr, w, st);
+            } else {
+                add_log_space(c, seq, w.log_b.data(), w.alpha.data(), w, st);
+            }
+        }
         s += count;
     }
 }
@@ -1127,36 +986,42 @@ std::size_t worker_count(std::size_t requested, std::size_t blocks, std::size_t 
     return std::clamp<std::size_t>(threads, 1, blocks);
 }
 
-// The E-step over checked data: blocks of sequences taken by `threads` workers (the calling thread
-// among them), their sums added in block order.
-Statistics run_e_step(const GaussianHmm& model, const std::vector<Sequence>& data, const detail::EStepOptions& o) {
+// The E-step over data whose shape was checked: blocks of sequences taken by `threads` workers (the
+// calling thread among them), their sums added in block order. Blocks hold whole groups of the
+// scaled pass (four sequences up to 8 states), so that a group is not cut by a block's end. Unless
+// values_checked, the data's values are checked (check_data) when some emission was not finite.
+Statistics run_e_step(const GaussianHmm& model, const std::vector<Sequence>& data, const detail::EStepOptions& o,
+                      bool values_checked) {
     const std::size_t n = model.states, d = model.dimension;
     const bool full = model.covariance == Covariance::full;
     const detail::DiagKernels& kernels = detail::diag_kernels(o.kernels);
     const EmissionCache emission(model, kernels);
     const Lattice lattice = Lattice::of(model);
     const EStepContext context{emission, lattice, kernels, o.method, o.pair_sequences};
+    const std::size_t lanes =
+        o.method == detail::EStepMethod::scaled && lattice.dense ? detail::kGroupLanes : std::size_t{1};
     std::size_t max_frames = 0, total_frames = 0;
     for (const Sequence& q : data) {
         max_frames = std::max(max_frames, q.frames);
         total_frames += q.frames;
     }
     const std::size_t sequences = data.size();
-    const std::size_t blocks = std::min(sequences, kMaxBlocks);
+    const std::size_t groups = (sequences + lanes - 1) / lanes;
+    const std::size_t blocks = std::min(groups, kMaxBlocks);
+    auto block_start = [&](std::size_t b) { return std::min(sequences, b * groups / blocks * lanes); };
     std::vector<Statistics> parts(blocks, empty_statistics(model));
     const std::size_t threads = worker_count(o.threads, blocks, total_frames * n);
     std::vector<Workspace> spaces;
     spaces.reserve(threads);
     for (std::size_t k = 0; k < threads; ++k)
-        spaces.emplace_back(n, d, full, max_frames);
+        spaces.emplace_back(n, d, full, max_frames, lanes);
 
     std::atomic<std::size_t> next{0};
     std::vector<std::exception_ptr> errors(threads);
     auto work = [&](std::size_t worker) {
         try {
             for (std::size_t b = next++; b < blocks; b = next++)
-                e_step_range(context, data, b * sequences / blocks, (b + 1) * sequences / blocks, spaces[worker],
-                             parts[b]);
+                e_step_range(context, data, block_start(b), block_start(b + 1), spaces[worker], parts[b]);
         } catch (...) {
             errors[worker] = std::current_exception();
             next = blocks;
@@ -1175,6 +1040,12 @@ Statistics run_e_step(const GaussianHmm& model, const std::vector<Sequence>& dat
         t.join();
     for (const std::exception_ptr& e : errors)
         if (e) std::rethrow_exception(e);
+    if (!values_checked)
+        for (const Workspace& w : spaces)
+            if (w.non_finite) {
+                check_data(data, d); // throws for the first value that is not finite
+                break;
+            }
 
     Statistics st = std::move(parts[0]);
     for (std::size_t b = 1; b < blocks; ++b) {
@@ -1208,11 +1079,15 @@ Statistics detail::e_step_with(const GaussianHmm& model, const std::vector<Seque
     return e_step_with(model, data, options);
 }
 
+// The values of diagonal data are checked by the emission kernels as they go (a value that is not
+// finite makes its frame's log-densities infinite or NaN), and in full only when one is: reading
+// every value first took 7 % of a diagonal iteration.
 Statistics detail::e_step_with(const GaussianHmm& model, const std::vector<Sequence>& data,
                                const EStepOptions& options) {
     model.validate();
-    check_data(data, model.dimension);
-    return run_e_step(model, data, options);
+    const bool full = model.covariance == Covariance::full;
+    check_data(data, model.dimension, full);
+    return run_e_step(model, data, options, full);
 }
 
 GaussianHmm m_step(const GaussianHmm& model, const Statistics& st, double min_var) {
@@ -1292,7 +1167,7 @@ FitResult fit(GaussianHmm initial, const std::vector<Sequence>& data, const FitP
     options.threads = params.threads;
     for (;;) {
         result.model.validate(); // the data were checked above, once
-        const Statistics st = run_e_step(result.model, data, options);
+        const Statistics st = run_e_step(result.model, data, options, true);
         if (params.progress) params.progress(result.iterations, st.log_likelihood);
         if (!monitor.report(st.log_likelihood)) break;
         result.model = m_step(result.model, st, params.min_var);
@@ -1302,7 +1177,5 @@ FitResult fit(GaussianHmm initial, const std::vector<Sequence>& data, const FitP
     result.converged = monitor.converged();
     return result;
 }
-
-#undef SMD_UNROLL
 
 } // namespace smd::laban

@@ -19,7 +19,7 @@ struct EStepOptions {
     EStepMethod method = EStepMethod::scaled;
     std::size_t threads = 0; // 0: std::thread::hardware_concurrency()
     KernelSet kernels = KernelSet::automatic;
-    bool pair_sequences = true; // two sequences of as many frames through the scaled pass at once
+    bool pair_sequences = true; // up to four sequences of as many frames through the scaled pass at once
 };
 
 Statistics e_step_with(const GaussianHmm& model, const std::vector<Sequence>& data, EStepMethod method);

@@ -17,6 +17,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace smd::laban {
 
@@ -62,6 +63,7 @@ const char* to_string(LabanMethod method) {
     case LabanMethod::naive_bayes: return "nb";
     case LabanMethod::hmm_drive: return "hmm-drive";
     case LabanMethod::hmm_element: return "hmm-element";
+    case LabanMethod::logistic: return "logistic";
     }
     return "nb";
 }
@@ -70,10 +72,20 @@ LabanMethod parse_laban_method(std::string_view text) {
     if (text == "nb") return LabanMethod::naive_bayes;
     if (text == "hmm-drive") return LabanMethod::hmm_drive;
     if (text == "hmm-element") return LabanMethod::hmm_element;
-    throw Error("Laban method '" + std::string(text) + "': use nb, hmm-drive or hmm-element");
+    if (text == "logistic") return LabanMethod::logistic;
+    throw Error("Laban method '" + std::string(text) + "': use nb, hmm-drive, hmm-element or logistic");
 }
 
 void LabanModel::validate() const {
+    if (method == LabanMethod::logistic) {
+        const auto* lr = std::get_if<DriveLogistic>(&classifier);
+        if (!lr) throw Error("Laban model: method logistic holds another classifier");
+        lr->validate();
+        if (lr->feature_names != statistic_names(feature_sets))
+            throw Error("Laban model: the logistic features are not the statistics of '" +
+                        format_feature_sets(feature_sets) + "'");
+        return;
+    }
     if (method == LabanMethod::naive_bayes) {
         const auto* nb = std::get_if<DriveNaiveBayes>(&classifier);
         if (!nb) throw Error("Laban model: method nb holds an HMM classifier");
@@ -84,7 +96,7 @@ void LabanModel::validate() const {
         return;
     }
     const auto* hmm = std::get_if<HmmClassifier>(&classifier);
-    if (!hmm) throw Error(std::string("Laban model: method ") + to_string(method) + " holds a naive Bayes classifier");
+    if (!hmm) throw Error(std::string("Laban model: method ") + to_string(method) + " holds no HMM classifier");
     hmm->validate();
     const HmmMethod expected = method == LabanMethod::hmm_drive ? HmmMethod::drive : HmmMethod::element;
     if (hmm->method != expected)
@@ -96,10 +108,44 @@ void LabanModel::validate() const {
 }
 
 Effort classify_segment(const LabanModel& model, const Track& track, std::size_t first, std::size_t last) {
+    if (const auto* lr = std::get_if<DriveLogistic>(&model.classifier))
+        return classify(*lr, segment_statistics(track, first, last, model.feature_sets));
     if (const auto* nb = std::get_if<DriveNaiveBayes>(&model.classifier))
         return classify(*nb, segment_statistics(track, first, last, model.feature_sets));
     const auto& hmm = std::get<HmmClassifier>(model.classifier);
     return to_effort(classify(hmm, track, first, last).effort);
+}
+
+EffortMargins effort_margins(const LabanModel& model, const Track& track, std::size_t first, std::size_t last) {
+    // The per-axis classifiers over the statistics (naive Bayes, logistic): each axis's log-odds.
+    const auto axes = [&](const auto& drive) {
+        const std::vector<double> x = segment_statistics(track, first, last, model.feature_sets);
+        return EffortMargins{log_odds(drive.space, x), log_odds(drive.time, x), log_odds(drive.weight, x)};
+    };
+    if (const auto* lr = std::get_if<DriveLogistic>(&model.classifier)) return axes(*lr);
+    if (const auto* nb = std::get_if<DriveNaiveBayes>(&model.classifier)) return axes(*nb);
+    EffortMargins m;
+    const auto& hmm = std::get<HmmClassifier>(model.classifier);
+    const std::vector<double> ll = classify(hmm, track, first, last).log_likelihoods;
+    if (hmm.method == HmmMethod::element) {
+        m.space = ll[0] - ll[1];
+        m.time = ll[2] - ll[3];
+        m.weight = ll[4] - ll[5];
+        return m;
+    }
+    // Drives: the likeliest Drive with the positive Element against the likeliest without (the
+    // Drives' log-likelihoods differ by hundreds, so a log-sum-exp is its largest term anyway, and
+    // the smaller side would underflow to −∞).
+    const auto margin = [&](int EffortLabel::*factor) {
+        double plus = -std::numeric_limits<double>::infinity(), minus = plus;
+        for (std::size_t d = 0; d < ll.size(); ++d)
+            (drive_label(d).*factor > 0 ? plus : minus) = std::max(drive_label(d).*factor > 0 ? plus : minus, ll[d]);
+        return plus - minus;
+    };
+    m.space = margin(&EffortLabel::space);
+    m.time = margin(&EffortLabel::time);
+    m.weight = margin(&EffortLabel::weight);
+    return m;
 }
 
 ClassifyReport classify_actions(const LabanModel& model, const Take& take, ActionList& actions,
@@ -116,7 +162,19 @@ ClassifyReport classify_actions(const LabanModel& model, const Take& take, Actio
                 ++report.skipped;
                 continue;
             }
-            Effort e = classify_segment(model, track, s.first, s.last);
+            std::optional<Track> neutral;
+            if (options.neutral) neutral = options.neutral(s, track);
+            Effort e;
+            if (neutral && neutral->size() >= 2) {
+                const EffortMargins here = effort_margins(model, track, s.first, s.last);
+                const EffortMargins base = effort_margins(model, *neutral, 0, neutral->size() - 1);
+                e.space = here.space - base.space >= 0.0 ? 1.0 : -1.0;
+                e.time = here.time - base.time >= 0.0 ? 1.0 : -1.0;
+                e.weight = here.weight - base.weight >= 0.0 ? 1.0 : -1.0;
+                ++report.relative;
+            } else {
+                e = classify_segment(model, track, s.first, s.last);
+            }
             if (!options.space) e.space.reset();
             s.effort = e;
             ++report.classified;
@@ -152,13 +210,13 @@ LabanModel train_laban_model(const LabanDataset& dataset, const std::string& sou
     provenance["trained_by"] = "smd-laban train";
     provenance["dataset"] = params.dataset_name.empty() ? source : params.dataset_name;
     if (!params.note.empty()) provenance["note"] = params.note;
-    if (params.method == LabanMethod::naive_bayes) {
+    if (params.method == LabanMethod::naive_bayes || params.method == LabanMethod::logistic) {
         DriveExamples data;
         data.feature_names = statistic_names(params.feature_sets);
         std::size_t unlabelled = 0;
         for (std::size_t k = 0; k < dataset.examples.size(); ++k) {
             const LabelledExample& x = dataset.examples[k];
-            if (x.space == 0 || x.time == 0 || x.weight == 0) {
+            if (x.space == 0 && x.time == 0 && x.weight == 0) {
                 ++unlabelled;
                 continue;
             }
@@ -171,8 +229,34 @@ LabanModel train_laban_model(const LabanDataset& dataset, const std::string& sou
             data.time.push_back(x.time);
             data.weight.push_back(x.weight);
         }
-        if (data.space.empty())
-            throw Error(at(source, ""), "naive Bayes needs examples with Space, Time and Weight all labelled; none has");
+        const auto labelled = [](const std::vector<int>& v) {
+            return std::count_if(v.begin(), v.end(), [](int l) { return l != 0; });
+        };
+        for (const auto& [axis, labels] : {std::pair{"Space", &data.space}, std::pair{"Time", &data.time},
+                                           std::pair{"Weight", &data.weight}})
+            if (labelled(*labels) == 0)
+                throw Error(at(source, ""), std::string(params.method == LabanMethod::logistic ? "logistic regression"
+                                                                                           : "naive Bayes") +
+                                                " needs examples with " + axis +
+                                                " labelled; none has (each axis trains on the examples that label it)");
+        provenance["examples"] = data.space.size();
+        provenance["examples_per_axis"] = {{"space", labelled(data.space)}, {"time", labelled(data.time)},
+                                           {"weight", labelled(data.weight)}};
+        provenance["examples_skipped_unlabelled"] = unlabelled;
+        if (params.method == LabanMethod::logistic) {
+            model.classifier = [&] {
+                try {
+                    return train_drive_logistic(data.feature_names, data.values, data.space, data.time, data.weight,
+                                                params.logistic);
+                } catch (const Error& e) {
+                    throw Error(at(source, e.location().where), e.message());
+                }
+            }();
+            provenance["c"] = params.logistic.c;
+            model.provenance_json = provenance.dump();
+            model.validate();
+            return model;
+        }
         const DriveNaiveBayes nb = [&] {
             try {
                 return train_drive_naive_bayes(data, params.naive_bayes);
@@ -180,8 +264,6 @@ LabanModel train_laban_model(const LabanDataset& dataset, const std::string& sou
                 throw Error(at(source, e.location().where), e.message());
             }
         }();
-        provenance["examples"] = data.space.size();
-        provenance["examples_skipped_unlabelled"] = unlabelled;
         provenance["folds"] = params.naive_bayes.folds;
         provenance["seed"] = params.naive_bayes.seed;
         nlohmann::json kept;
@@ -217,6 +299,87 @@ LabanModel train_laban_model(const LabanDataset& dataset, const std::string& sou
     return model;
 }
 
+LabanModel adapt_laban_model(const LabanModel& model, std::span<const ExampleTrack> neutral,
+                             std::span<const ExampleTrack> labelled, std::span<const EffortLabel> labels,
+                             AdaptReport* report) {
+    const auto* original = std::get_if<DriveLogistic>(&model.classifier);
+    if (!original)
+        throw Error(std::string("adapting a model to a performer needs a logistic model (smd-laban train --method "
+                                "logistic); this one is ") +
+                    to_string(model.method));
+    if (labels.size() != labelled.size()) throw Error("adapt: one label per labelled example");
+    if (neutral.empty() && labelled.empty()) throw Error("adapt: no neutral and no labelled example to adapt to");
+    LabanModel out = model;
+    DriveLogistic& lr = std::get<DriveLogistic>(out.classifier);
+    AdaptReport r;
+    r.neutral = neutral.size();
+    r.labelled = labelled.size();
+    AxisLogistic* axes[] = {&lr.space, &lr.time, &lr.weight};
+    double EffortMargins::*fields[] = {&EffortMargins::space, &EffortMargins::time, &EffortMargins::weight};
+    int EffortLabel::*label_fields[] = {&EffortLabel::space, &EffortLabel::time, &EffortLabel::weight};
+    const auto statistics = [&](std::span<const ExampleTrack> examples) {
+        std::vector<std::vector<double>> x;
+        x.reserve(examples.size());
+        for (const ExampleTrack& e : examples)
+            x.push_back(segment_statistics(e.track, e.first, e.last, model.feature_sets));
+        return x;
+    };
+    if (!neutral.empty()) {
+        const std::vector<std::vector<double>> x = statistics(neutral);
+        for (std::size_t a = 0; a < 3; ++a) {
+            double mean = 0.0;
+            for (const std::vector<double>& row : x)
+                mean += log_odds(*axes[a], row);
+            mean /= double(neutral.size());
+            axes[a]->bias -= mean;
+            r.shift.*fields[a] = -mean;
+        }
+    }
+    if (!labelled.empty()) {
+        const std::vector<std::vector<double>> x = statistics(labelled);
+        for (std::size_t a = 0; a < 3; ++a) {
+            std::vector<double> m;
+            std::vector<int> y;
+            for (std::size_t k = 0; k < labelled.size(); ++k)
+                if (const int l = labels[k].*label_fields[a]; l != 0) {
+                    m.push_back(log_odds(*axes[a], x[k]));
+                    y.push_back(l);
+                }
+            if (m.empty()) continue;
+            const bool both = std::find(y.begin(), y.end(), 1) != y.end() && std::find(y.begin(), y.end(), -1) != y.end();
+            if (!both) {
+                double mean = 0.0;
+                for (const double v : m)
+                    mean += v;
+                mean /= double(m.size());
+                const double shift = double(y.front()) - mean;
+                axes[a]->bias += shift;
+                r.shift.*fields[a] += shift;
+                continue;
+            }
+            // m' = a m + b, fitted on the raw margins (one feature; its standardization folded back).
+            const AxisLogistic platt = train_axis_logistic(m, 1, y, {1.0, 100});
+            const double gain = platt.weights[0] / platt.scale[0];
+            const double offset = platt.bias - gain * platt.mean[0];
+            for (double& w : axes[a]->weights)
+                w *= gain;
+            axes[a]->bias = gain * axes[a]->bias + offset;
+            r.gain.*fields[a] = gain;
+            r.shift.*fields[a] = gain * r.shift.*fields[a] + offset;
+        }
+    }
+    nlohmann::json provenance = out.provenance_json.empty() ? nlohmann::json::object()
+                                                           : nlohmann::json::parse(out.provenance_json);
+    provenance["adapted"] = {{"neutral_examples", r.neutral},
+                             {"labelled_examples", r.labelled},
+                             {"intercept_shift", {r.shift.space, r.shift.time, r.shift.weight}},
+                             {"gain", {r.gain.space, r.gain.time, r.gain.weight}}};
+    out.provenance_json = provenance.dump();
+    out.validate();
+    if (report) *report = r;
+    return out;
+}
+
 LabanEvaluation evaluate_laban_model(const LabanModel& model, const LabanDataset& dataset, const std::string& source) {
     LabanEvaluation out;
     for (std::size_t k = 0; k < dataset.examples.size(); ++k) {
@@ -244,7 +407,8 @@ LabanModel parse_laban_model(std::string_view text, const std::string& source) {
                         (format.is_string() ? ", got \"" + format.get<std::string>() + "\"" : ""));
     LabanModel m;
     const nlohmann::json& method = member(j, "method", ctx);
-    if (!method.is_string()) ctx.fail_at(method, "method", "expected \"nb\", \"hmm-drive\" or \"hmm-element\"");
+    if (!method.is_string())
+        ctx.fail_at(method, "method", "expected \"nb\", \"hmm-drive\", \"hmm-element\" or \"logistic\"");
     try {
         m.method = parse_laban_method(method.get_ref<const std::string&>());
     } catch (const Error& e) {
@@ -258,7 +422,9 @@ LabanModel parse_laban_model(std::string_view text, const std::string& source) {
         ctx.fail_at(features, "features", e.message());
     }
     const nlohmann::json& classifier = member(j, "classifier", ctx);
-    if (m.method == LabanMethod::naive_bayes)
+    if (m.method == LabanMethod::logistic)
+        m.classifier = drive_logistic_from_json(classifier, ctx);
+    else if (m.method == LabanMethod::naive_bayes)
         m.classifier = drive_nb_from_json(classifier, ctx);
     else
         m.classifier = hmm_classifier_from_json(classifier, ctx);
@@ -282,7 +448,9 @@ std::string format_laban_model(const LabanModel& model) {
     j["format"] = kFormat;
     j["method"] = to_string(model.method);
     j["features"] = format_feature_sets(model.feature_sets);
-    if (const auto* nb = std::get_if<DriveNaiveBayes>(&model.classifier))
+    if (const auto* lr = std::get_if<DriveLogistic>(&model.classifier))
+        j["classifier"] = to_json(*lr);
+    else if (const auto* nb = std::get_if<DriveNaiveBayes>(&model.classifier))
         j["classifier"] = to_json(*nb);
     else
         j["classifier"] = to_json(std::get<HmmClassifier>(model.classifier));

@@ -196,4 +196,58 @@ DriveNaiveBayes drive_nb_from_json(const nlohmann::json& j, const detail::Locate
     return d;
 }
 
+namespace {
+
+nlohmann::json to_json(const AxisLogistic& a) {
+    return nlohmann::json{{"mean", a.mean}, {"scale", a.scale}, {"weights", a.weights},
+                          {"bias", a.bias}, {"c", a.c},         {"rows", a.rows}};
+}
+
+AxisLogistic axis_logistic_from_json(const nlohmann::json& j, std::size_t features, const detail::LocatedJson& ctx,
+                                     const std::string& where) {
+    AxisLogistic a;
+    a.mean = row(member(j, "mean", ctx, where), features, ctx, join(where, "mean"));
+    a.scale = row(member(j, "scale", ctx, where), features, ctx, join(where, "scale"));
+    a.weights = row(member(j, "weights", ctx, where), features, ctx, join(where, "weights"));
+    a.bias = number(member(j, "bias", ctx, where), ctx, join(where, "bias"));
+    a.c = number(member(j, "c", ctx, where), ctx, join(where, "c"));
+    const int rows = integer(member(j, "rows", ctx, where), ctx, join(where, "rows"));
+    if (rows < 0) ctx.fail_at(member(j, "rows", ctx, where), join(where, "rows"), "must not be negative");
+    a.rows = static_cast<std::size_t>(rows);
+    try {
+        a.validate(features);
+    } catch (const Error& e) {
+        const std::string& named = e.location().where;
+        ctx.fail_at(detail::value_at(j, named), join(where, named), e.message());
+    }
+    return a;
+}
+
+} // namespace
+
+nlohmann::json to_json(const DriveLogistic& drive) {
+    return nlohmann::json{{"classifier", "logistic"},
+                          {"feature_names", drive.feature_names},
+                          {"space", to_json(drive.space)},
+                          {"time", to_json(drive.time)},
+                          {"weight", to_json(drive.weight)}};
+}
+
+DriveLogistic drive_logistic_from_json(const nlohmann::json& j, const detail::LocatedJson& ctx) {
+    const nlohmann::json& classifier = member(j, "classifier", ctx, "");
+    if (!classifier.is_string() || classifier.get_ref<const std::string&>() != "logistic")
+        ctx.fail_at(classifier, "classifier", "expected \"logistic\"");
+    DriveLogistic d;
+    const nlohmann::json& names = array(member(j, "feature_names", ctx, ""), 0, ctx, "feature_names");
+    for (std::size_t f = 0; f < names.size(); ++f) {
+        if (!names[f].is_string()) ctx.fail_at(names[f], index("feature_names", f), "expected a string");
+        d.feature_names.push_back(names[f].get<std::string>());
+    }
+    if (d.feature_names.empty()) ctx.fail_at(names, "feature_names", "is empty");
+    d.space = axis_logistic_from_json(member(j, "space", ctx, ""), d.feature_names.size(), ctx, "space");
+    d.time = axis_logistic_from_json(member(j, "time", ctx, ""), d.feature_names.size(), ctx, "time");
+    d.weight = axis_logistic_from_json(member(j, "weight", ctx, ""), d.feature_names.size(), ctx, "weight");
+    return d;
+}
+
 } // namespace smd::laban

@@ -12,6 +12,7 @@
 // and column of the value, naming the member; doubles are written in the shortest
 // form that reads back to the same value, so a model survives a round trip bit for bit.
 
+#include <smd/laban/logistic.hpp>
 #include <smd/laban/naive_bayes.hpp>
 
 
@@ -34,5 +35,11 @@ GaussianNaiveBayes gaussian_nb_from_json(const nlohmann::json& j, const detail::
 AxisNaiveBayes axis_nb_from_json(const nlohmann::json& j, const std::vector<std::string>& feature_names,
                                  const detail::LocatedJson& doc, const std::string& where = "");
 DriveNaiveBayes drive_nb_from_json(const nlohmann::json& j, const detail::LocatedJson& doc);
+
+// The logistic classifiers (logistic.hpp), the other per-axis classifier over the statistics:
+// Axis:  {"mean": [F], "scale": [F], "weights": [F], "bias": b, "c": C, "rows": n}
+// Drive: {"classifier": "logistic", "feature_names": [F], "space": {...}, "time": {...}, "weight": {...}}
+nlohmann::json to_json(const DriveLogistic& drive);
+DriveLogistic drive_logistic_from_json(const nlohmann::json& j, const detail::LocatedJson& doc);
 
 } // namespace smd::laban

@@ -35,10 +35,22 @@ inline constexpr unsigned kEuclidean = 1u;
 inline constexpr unsigned kEquiAffine = 2u;
 inline constexpr unsigned kMovingFrame = 4u;
 inline constexpr unsigned kAllFeatures = kEuclidean | kEquiAffine | kMovingFrame;
+// Not a set but a rule on them (issue 20, "per-size" in text): every signal is made independent of
+// the segment's size, its positions' radius of gyration L about their mean (at least 1 cm) — linear
+// speeds, accelerations and jerks divided by L, the equi-affine speed and acceleration by √L
+// (they scale as the square root of a 3-D curve's size), curvature and torsion multiplied by L;
+// angular rates are already free of size. A large slow gesture is then not read as a small fast
+// one. Decisions: docs/decisions.md#43-motion-quality-recognition.
+inline constexpr unsigned kPerSize = 8u;
+// A rule on the statistics ("+log" in text): each of them followed, after all of them, by
+// log(|x| + 1e-6), named "log_abs_<statistic>", so that a linear classifier can weigh ratios (a
+// speed's standard deviation over its mean: bursts, whatever the size). Per-sample signals are
+// unchanged. Decisions: docs/decisions.md#reading-efforts-of-real-motion.
+inline constexpr unsigned kLogStatistics = 16u;
 
 // "euclidean", "euclidean+equi-affine", "euclidean+equi-affine+moving-frame" (the thesis's three),
-// or any '+'-joined union of euclidean, equi-affine, moving-frame; "all" is all three. Throws
-// smd::Error naming the text otherwise.
+// or any '+'-joined union of euclidean, equi-affine, moving-frame; "all" is all three; "+per-size"
+// adds kPerSize ("all+per-size"), "+log" kLogStatistics. Throws smd::Error naming the text otherwise.
 unsigned parse_feature_sets(std::string_view text);
 std::string format_feature_sets(unsigned sets);
 
@@ -54,7 +66,8 @@ Sequence feature_sequence(const Track& track, std::size_t first, std::size_t las
 Sequence feature_sequence(const Track& track, unsigned sets = kAllFeatures);
 
 // The statistic names of the signals in `sets`: for each, "<signal>_mean" then "<signal>_std" (the
-// naive Bayes features). statistic_names() are the 50 of all sets.
+// naive Bayes features), then with kLogStatistics the same again as "log_abs_…". statistic_names()
+// are the 50 of all sets.
 std::vector<std::string> statistic_names(unsigned sets);
 const std::vector<std::string>& statistic_names();
 

@@ -5,13 +5,14 @@
 //
 // Format smd-laban/1 (JSON):
 //   { "format": "smd-laban/1",
-//     "method": "nb" | "hmm-drive" | "hmm-element",
+//     "method": "nb" | "hmm-drive" | "hmm-element" | "logistic",
 //     "features": "euclidean+equi-affine+moving-frame",   // Table 4.3 sets (features.hpp)
 //     "classifier": { ... },                              // the method's parameters (below)
 //     "provenance": { ... } }                              // optional, free JSON object, kept verbatim
 //   nb:         the three axis classifiers (naive_bayes.hpp) over the segment statistics (mean and
 //               standard deviation) of the signals of "features", named as statistic_names();
-//   hmm-drive / hmm-element: the HMMs, their standardization and curve length (hmm_classifier.hpp).
+//   hmm-drive / hmm-element: the HMMs, their standardization and curve length (hmm_classifier.hpp);
+//   logistic:   the three axes' logistic regressions over the same statistics as nb (logistic.hpp).
 // Readers throw smd::Error naming the file and the member for a wrong format or kind, a missing or
 // malformed member, or a classifier whose features disagree with "features".
 #include <smd/action_list.hpp>
@@ -19,12 +20,14 @@
 #include <smd/laban/dataset.hpp>
 #include <smd/laban/evaluation.hpp>
 #include <smd/laban/hmm_classifier.hpp>
+#include <smd/laban/logistic.hpp>
 #include <smd/laban/naive_bayes.hpp>
 #include <smd/take.hpp>
 #include <smd/track.hpp>
 
 #include <cstddef>
 #include <set>
+#include <span>
 #include <string>
 #include <string_view>
 #include <variant>
@@ -32,15 +35,15 @@
 
 namespace smd::laban {
 
-enum class LabanMethod { naive_bayes, hmm_drive, hmm_element };
-// "nb", "hmm-drive", "hmm-element"; parse throws smd::Error naming the text.
+enum class LabanMethod { naive_bayes, hmm_drive, hmm_element, logistic };
+// "nb", "hmm-drive", "hmm-element", "logistic"; parse throws smd::Error naming the text.
 const char* to_string(LabanMethod method);
 LabanMethod parse_laban_method(std::string_view text);
 
 struct LabanModel {
     LabanMethod method = LabanMethod::naive_bayes;
     unsigned feature_sets = kAllFeatures;
-    std::variant<DriveNaiveBayes, HmmClassifier> classifier;
+    std::variant<DriveNaiveBayes, HmmClassifier, DriveLogistic> classifier;
     std::string provenance_json; // a JSON object's text ("" = none), kept verbatim
     // Throws smd::Error when the classifier's kind or features disagree with method/feature_sets.
     void validate() const;
@@ -50,6 +53,15 @@ struct LabanModel {
 // smd::Error naming the track for a range out of bounds or fewer than 2 samples.
 Effort classify_segment(const LabanModel& model, const Track& track, std::size_t first, std::size_t last);
 
+// Per Factor, the model's log-odds of its positive Element (Direct, Sudden, Strong) over its
+// negative one for samples [first, last]: naive Bayes's log P(+1 | x) − log P(−1 | x); Element HMMs'
+// difference of the two log-likelihoods; Drive HMMs' likeliest Drive with the positive Element
+// minus the likeliest without. Throws like classify_segment.
+struct EffortMargins {
+    double space = 0.0, time = 0.0, weight = 0.0;
+};
+EffortMargins effort_margins(const LabanModel& model, const Track& track, std::size_t first, std::size_t last);
+
 struct ClassifyOptions {
     std::set<std::string> skip_actions{"Idle"}; // stillness has no motion quality to read
     bool skip_unknown = true;                   // segments recognition could not name
@@ -58,9 +70,16 @@ struct ClassifyOptions {
     // its motion tokens, so recognition and Space conflict, and the thesis classifies States (Time ×
     // Weight) there. Set it to also write the model's Space.
     bool space = false;
+    // Per-action reading (issue 20): the segment's action performed neutrally (e.g. synthesized from
+    // its pattern over the segment's duration), or nullopt when there is none. Given one, each
+    // Factor is read relative to it — the sign of the segment's margin minus the neutral's — so a
+    // Stomp, which the model reads Strong-ish however it is performed, is Strong only when it is
+    // stronger than a neutral Stomp. Unset: every segment is read by classify_segment.
+    std::function<std::optional<Track>(const ActionSegment& segment, const Track& track)> neutral;
 };
 struct ClassifyReport {
     std::size_t classified = 0, skipped = 0;
+    std::size_t relative = 0; // of the classified, those read relative to a neutral performance
 };
 // Writes `effort` into every segment of `actions` (whose tracks are found in `take` by id). Throws
 // smd::Error naming the track and the segment when the list does not fit the take (validate_actions).
@@ -74,12 +93,13 @@ struct LabanTrainParams {
     unsigned feature_sets = kAllFeatures;
     HmmClassifierParams hmm;     // method and feature_sets are taken from above
     SelectionParams naive_bayes; // feature selection (folds, seed) of the three axes
+    LogisticParams logistic;     // logistic: the inverse regularization C
     std::string dataset_name;    // recorded in the provenance
     std::string note;            // recorded in the provenance when not empty (e.g. how the data was made)
 };
 // Trains a model of any method on the examples of a dataset (load_example; `source` names the
-// manifest in errors). Naive Bayes trains on the examples with all three Factors labelled (it needs
-// the same rows for the three axes). The provenance records the dataset, the example count, the
+// manifest in errors). Naive Bayes trains each axis on the examples that label its Factor (mocap
+// examples labelled in Time and Weight alone train those two). The provenance records the dataset, the example count, the
 // method's parameters and the kept naive Bayes features by name.
 LabanModel train_laban_model(const LabanDataset& dataset, const std::string& source, const LabanTrainParams& params);
 
@@ -89,6 +109,27 @@ struct LabanEvaluation {
 };
 // Classifies every example (classify_segment) and compares with its labels.
 LabanEvaluation evaluate_laban_model(const LabanModel& model, const LabanDataset& dataset, const std::string& source);
+
+// --- Calibration to a performer (issue 20; the thesis trains per user) -----------------------------
+// A logistic model adapted to one performer's motion, without its training data:
+//   neutral   examples of the performer moving with no particular Effort (a short neutral
+//             performance; labels ignored): each axis's intercept moves so that their mean margin
+//             is 0 — what the performer does by default sits on the boundary between the Elements;
+//   labelled  a few of the performer's labelled examples: each axis's margin m is recalibrated to
+//             a·m + b by a one-feature logistic regression on the examples that label it (Platt
+//             scaling, C = 1), folded into the axis's weights (a) and intercept (b); an axis with
+//             examples of one Element only is shifted as by `neutral`, its examples' mean margin
+//             moved to ±1.
+// Both may be given (neutral first). The provenance records what was done. Throws smd::Error for a
+// model that is not logistic, or no examples at all.
+struct AdaptReport {
+    std::size_t neutral = 0, labelled = 0;
+    EffortMargins shift;  // what was added to each axis's intercept (neutral step)
+    EffortMargins gain{1.0, 1.0, 1.0}; // a of each axis (labelled step)
+};
+LabanModel adapt_laban_model(const LabanModel& model, std::span<const ExampleTrack> neutral,
+                             std::span<const ExampleTrack> labelled, std::span<const EffortLabel> labels,
+                             AdaptReport* report = nullptr);
 
 LabanModel parse_laban_model(std::string_view text, const std::string& source);
 LabanModel read_laban_model(const std::string& path);

@@ -172,7 +172,7 @@ struct DriveNaiveBayes {
 };
 
 // Training data of the three axes: the same rows, one label per axis (−1 / +1, signs:
-// docs/decisions.md#conventions).
+// docs/decisions.md#conventions; 0: the row does not train that axis).
 struct DriveExamples {
     std::vector<std::string> feature_names; // F
     std::vector<double> values;             // rows × F, row-major
