@@ -5,6 +5,12 @@ target_link_libraries(smd_tool_support PUBLIC smd::smd CLI11::CLI11)
 target_compile_definitions(smd_tool_support PRIVATE SMD_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 smd_target_warnings(smd_tool_support)
 
+# The per-action Laban reading's neutral performances, for the tools that read efforts.
+add_library(smd_tool_neutral STATIC common/neutral_actions.cpp)
+target_include_directories(smd_tool_neutral PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
+target_link_libraries(smd_tool_neutral PUBLIC smd::smd smd::recognition)
+smd_target_warnings(smd_tool_neutral)
+
 # A tool is its folder's .cpp files: main.cpp (the CLI wiring) and, where a tool has subcommands or
 # a page to build, one file for each.
 function(smd_add_tool name)
@@ -17,15 +23,15 @@ function(smd_add_tool name)
 endfunction()
 
 smd_add_tool(smd-info)
-smd_add_tool(smd-recognize smd::recognition smd::laban)
+smd_add_tool(smd-recognize smd::recognition smd::laban smd_tool_neutral)
 smd_add_tool(smd-synth smd::recognition smd::laban)
 smd_add_tool(smd-check smd::recognition)
 smd_add_tool(smd-learn smd::recognition)
 smd_add_tool(smd-stylize smd::animation)
 smd_add_tool(smd-extract smd::animation)
 smd_add_tool(smd-character smd::animation)
-smd_add_tool(smd-transfer smd::animation smd::recognition smd::laban smd::story)
-smd_add_tool(smd-laban smd::laban nlohmann_json::nlohmann_json)
+smd_add_tool(smd-transfer smd::animation smd::recognition smd::laban smd::story smd_tool_neutral)
+smd_add_tool(smd-laban smd::laban smd::animation smd::recognition smd_tool_neutral nlohmann_json::nlohmann_json)
 smd_add_tool(smd-record smd::devices)
 include(smd-view/assets.cmake) # three.js and the page, embedded at build time: sets SMD_VIEW_ASSETS
 if(SMD_VIEW_ASSETS)

@@ -6,7 +6,8 @@
 # --covariance is a usage error, bad data names the file, and no failed run leaves its output.
 # features: per-sample signals and the 50 statistics of a take segment. train / eval: the Drive and
 # Element HMM classifiers on rendered Effort gestures (smd-synth --effort), one performer trains and
-# the other tests; a class without examples is named; the model file is checked when read.
+# the other tests; a class without examples is named; the model file is checked when read. mocap:
+# Effort-labelled gestures from a character's clips, trained into a logistic model with the generator's.
 #   test_smd_laban.sh TOOLS_DIR DATA_DIR
 set -uo pipefail
 tools=$1
@@ -232,6 +233,14 @@ jq -e --slurpfile c "$scratch/classified.json" '.tracks == $c[0].tracks' "$scrat
 jq -e '[.tracks[0].actions[] | select(.action == "Jump") | .effort] | .[0].time == 1 and .[0].weight == -1' \
   "$scratch/default.json" >/dev/null ||
   fail "default model on the Jump: $(jq -c '[.tracks[0].actions[] | select(.action == "Jump") | .effort]' "$scratch/default.json")"
+# Read relative to each action performed neutrally: every action but Idle gets an effort, and the
+# reading differs from the model's alone on some segment (it is another reading, not a copy).
+"$tools/smd-recognize" "$take" --laban default --relative-efforts -o "$scratch/relative.json" ||
+  fail "recognize --relative-efforts"
+jq -e '[.tracks[0].actions[] | select(.action != "Idle") | .effort | (.time == 1 or .time == -1) and (.weight == 1 or .weight == -1)] | all and length > 3' \
+  "$scratch/relative.json" >/dev/null || fail "--relative-efforts: $(jq -c '[.tracks[0].actions[] | .effort]' "$scratch/relative.json")"
+[[ $(jq -c '[.tracks[0].actions[].effort]' "$scratch/relative.json") != $(jq -c '[.tracks[0].actions[].effort]' "$scratch/default.json") ]] ||
+  fail "--relative-efforts read exactly as the model alone"
 "$laban" classify "$take" --actions "$scratch/main.actions.json" --model "$scratch/missing.laban.json" \
   -o "$scratch/never.json" 2>"$scratch/err"; rc=$?
 [[ $rc -eq 1 ]] && grep -q "missing.laban.json" "$scratch/err" || fail "missing model: $rc $(cat "$scratch/err")"
@@ -254,6 +263,64 @@ jq -e --slurpfile t "$take" '.tracks[0].actions[0:2] | all(.t0 == $t[0].tracks[0
 "$laban" classify "$take" --actions "$seqs" -o "$scratch/never.json" 2>"$scratch/err"; rc=$?
 [[ $rc -eq 1 ]] || fail "classify with a non-action-list should exit 1, got $rc"
 [[ -e "$scratch/never.json" ]] && fail "a failed classify left its output"
+
+# mocap: Effort-labelled gestures from a character's clips (the mannequin's), both hands, both
+# renderings, every Time x Weight; the takes read as takes; alone they cannot train Space; with the
+# generator's gestures they train a logistic model that evaluates.
+characters=$(cd "$(dirname "$0")/../../data/characters" && pwd)
+"$laban" mocap "$characters/mannequin.glb" -o "$scratch/mocap" 2>"$scratch/err" || fail "mocap failed: $(cat "$scratch/err")"
+grep -q "smd-laban mocap: .*mannequin.glb, 'Walk': [0-9]* gestures of 1.6 s × 2 joints × 2 renderings × 4 Efforts" \
+  "$scratch/err" || fail "mocap progress: $(cat "$scratch/err")"
+n=$(jq '.examples | length' "$scratch/mocap/dataset.json")
+[[ $n -gt 0 && $((n % 16)) -eq 0 ]] || fail "mocap: $n examples, expected a multiple of 2 joints x 2 renderings x 4 Efforts"
+jq -e '[.examples[] | [.time, .weight]] | unique == [[-1,-1],[-1,1],[1,-1],[1,1]]' "$scratch/mocap/dataset.json" >/dev/null ||
+  fail "mocap labels: $(jq -c '[.examples[] | [.time, .weight]] | unique' "$scratch/mocap/dataset.json")"
+jq -e '[.examples[].shape | split(":")[0]] | unique == ["kinematic", "modifiers"]' "$scratch/mocap/dataset.json" >/dev/null ||
+  fail "mocap renderings: $(jq -c '[.examples[].shape] | unique' "$scratch/mocap/dataset.json")"
+first=$(jq -r '.examples[0].take' "$scratch/mocap/dataset.json")
+"$tools/smd-info" "$scratch/mocap/$first" >/dev/null || fail "mocap take $first does not read"
+"$laban" mocap "$characters/mannequin.glb" --rendering kinematic -o "$scratch/mocap-k" 2>/dev/null || fail "mocap --rendering"
+[[ $(jq '.examples | length' "$scratch/mocap-k/dataset.json") -eq $((n / 2)) ]] || fail "mocap --rendering kinematic: not half"
+"$laban" mocap "$characters/mannequin.glb" --rendering cartoon -o "$scratch/mocap-bad" 2>"$scratch/err"; rc=$?
+[[ $rc -eq 1 && ! -e $scratch/mocap-bad ]] || fail "mocap with a bad rendering: exit $rc, output left: $(ls "$scratch")"
+[[ $(cat "$scratch/err") == "smd-laban: error: unknown Effort rendering 'cartoon' (the renderings are 'modifiers' and 'kinematic')" ]] ||
+  fail "mocap bad rendering message: $(cat "$scratch/err")"
+printf 'HIERARCHY\nROOT Hips\n{\n' >"$scratch/cut.bvh"
+"$laban" mocap "$characters/mannequin.glb" "$scratch/cut.bvh" -o "$scratch/mocap-cut" 2>"$scratch/err"; rc=$?
+[[ $rc -eq 1 && ! -e $scratch/mocap-cut && ! -e $scratch/mocap-cut.partial ]] ||
+  fail "mocap with a truncated BVH after a good file: exit $rc, left $(ls -d "$scratch"/mocap-cut* 2>/dev/null)"
+grep -q "cut.bvh" "$scratch/err" || fail "mocap truncated BVH message: $(cat "$scratch/err")"
+"$laban" train --method logistic -q "$scratch/mocap/dataset.json" -o "$scratch/never.laban.json" 2>"$scratch/err"; rc=$?
+[[ $rc -eq 1 && ! -e $scratch/never.laban.json ]] || fail "logistic on mocap alone: exit $rc"
+[[ $(cat "$scratch/err") == "smd-laban: error: $scratch/mocap/dataset.json: logistic regression needs examples with Space labelled; none has (each axis trains on the examples that label it)" ]] ||
+  fail "logistic on mocap alone: $(cat "$scratch/err")"
+{ jq '.examples | map(.take = "effort/" + .take)' "$manifest"; jq '.examples | map(.take = "mocap/" + .take)' "$scratch/mocap/dataset.json"; } |
+  jq -s '{format: "smd-laban-dataset/1", examples: add}' >"$scratch/mixed.json"
+"$laban" train --method logistic -q "$scratch/mixed.json" -o "$scratch/lr.laban.json" || fail "train logistic failed"
+jq -e '.method == "logistic" and .classifier.classifier == "logistic" and .provenance.examples_per_axis.time > .provenance.examples_per_axis.space' \
+  "$scratch/lr.laban.json" >/dev/null || fail "logistic model: $(jq -c '{method, provenance}' "$scratch/lr.laban.json")"
+"$laban" eval --model "$scratch/lr.laban.json" "$scratch/mocap-k/dataset.json" | grep -q "^accuracy: space n/a, time " ||
+  fail "eval of the logistic model on mocap"
+
+# adapt: a performer's neutral performance (mocap --with-neutral's windows as performed) moves the
+# logistic model's boundaries; the adapted model reads; an HMM model cannot be adapted.
+"$laban" mocap "$characters/mannequin.glb" --rendering kinematic --with-neutral -o "$scratch/mocap-n" 2>/dev/null ||
+  fail "mocap --with-neutral"
+jq '.examples |= map(select(.time == 0 and .weight == 0))' "$scratch/mocap-n/dataset.json" >"$scratch/mocap-n/neutral.json"
+[[ $(jq '.examples | length' "$scratch/mocap-n/neutral.json") -gt 0 ]] || fail "mocap --with-neutral wrote no neutral example"
+"$laban" adapt --model "$scratch/lr.laban.json" --neutral "$scratch/mocap-n/neutral.json" -o "$scratch/adapted.laban.json" \
+  2>"$scratch/err" || fail "adapt: $(cat "$scratch/err")"
+grep -q "^smd-laban: adapted to [0-9]* neutral and 0 labelled examples; intercepts moved by space " "$scratch/err" ||
+  fail "adapt summary: $(cat "$scratch/err")"
+jq -e '.provenance.adapted.neutral_examples > 0' "$scratch/adapted.laban.json" >/dev/null || fail "adapt provenance"
+"$laban" eval --model "$scratch/adapted.laban.json" "$scratch/mocap-k/dataset.json" >/dev/null || fail "eval of the adapted model"
+"$laban" adapt --model "$scratch/drive.laban.json" --neutral "$scratch/mocap-n/neutral.json" -o "$scratch/never.laban.json" \
+  2>"$scratch/err"; rc=$?
+[[ $rc -eq 1 && ! -e $scratch/never.laban.json ]] || fail "adapt of an HMM model: exit $rc"
+grep -q "needs a logistic model (smd-laban train --method logistic); this one is hmm-drive" "$scratch/err" ||
+  fail "adapt of an HMM model: $(cat "$scratch/err")"
+"$laban" adapt -o "$scratch/never.laban.json" 2>"$scratch/err"; rc=$?
+[[ $rc -eq 2 ]] || fail "adapt without examples should be a usage error, got $rc"
 
 echo "smd-laban: $failures failure(s)"
 [[ $failures -eq 0 ]]

@@ -19,6 +19,8 @@ Subcommand add_features(CLI::App& app); // features.cpp
 Subcommand add_train(CLI::App& app);    // train.cpp
 Subcommand add_eval(CLI::App& app);     // eval.cpp
 Subcommand add_classify(CLI::App& app); // classify.cpp
+Subcommand add_mocap(CLI::App& app);    // mocap.cpp
+Subcommand add_adapt(CLI::App& app);    // adapt.cpp
 
 // "smd-laban: error: <message> (see --help)" on stderr; returns the usage exit code (2).
 int usage(const std::string& message);

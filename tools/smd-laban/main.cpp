@@ -2,7 +2,8 @@
 // signals or its 50 statistics (§4.3, §4.4.1); `train` and `eval` train and evaluate the naive Bayes
 // (§4.4.1) or the Drive / Element HMM classifiers (§4.4.2) on a dataset manifest
 // (smd-laban-dataset/1); `classify` writes the Effort of every segment into an action list (§5.5);
-// `fit-hmm` trains one Gaussian HMM by Baum–Welch on a sequence file. Each subcommand is in its own
+// `fit-hmm` trains one Gaussian HMM by Baum–Welch on a sequence file; `mocap` makes Effort-labelled
+// gestures from motion capture; `adapt` calibrates a logistic model to a performer. Each subcommand is in its own
 // file (commands.hpp); this one puts them on the command line.
 #include "commands.hpp"
 #include "tool_support.hpp"
@@ -27,7 +28,7 @@ int main(int argc, char** argv) {
     smd::tools::add_common_flags(app, SMD_VERSION);
     app.require_subcommand(1);
     const std::vector<lt::Subcommand> subcommands{lt::add_fit_hmm(app), lt::add_features(app), lt::add_train(app),
-                                                  lt::add_eval(app), lt::add_classify(app)};
+                                                  lt::add_eval(app), lt::add_classify(app), lt::add_mocap(app), lt::add_adapt(app)};
     return smd::tools::run(app, argc, argv, [&] {
         for (const lt::Subcommand& s : subcommands)
             if (s.command->parsed()) return s.run();

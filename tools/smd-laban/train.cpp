@@ -61,11 +61,18 @@ Subcommand add_train(CLI::App& app) {
     auto o = std::make_shared<TrainOptions>();
     CLI::App* cmd = app.add_subcommand("train", "train an Effort classifier on a labelled dataset (*.laban.json out)");
     cmd->add_option("DATASET", o->dataset, "labelled examples (smd-laban-dataset/1)")->required();
-    cmd->add_option("--method", o->method, "nb (naive Bayes, §4.4.1), hmm-drive or hmm-element (§4.4.2)")
+    cmd->add_option("--method", o->method,
+                    "nb (naive Bayes, §4.4.1), hmm-drive or hmm-element (§4.4.2), or logistic (logistic regression "
+                    "per Factor over the same statistics as nb)")
         ->required()
-        ->check(CLI::IsMember({"nb", "hmm-drive", "hmm-element"}));
-    cmd->add_option("--features", o->features, "feature sets: euclidean, equi-affine, moving-frame joined by +, or all")
+        ->check(CLI::IsMember({"nb", "hmm-drive", "hmm-element", "logistic"}));
+    cmd->add_option("--features", o->features,
+                    "feature sets: euclidean, equi-affine, moving-frame joined by +, or all; +per-size normalizes "
+                    "them by the segment's size")
         ->capture_default_str();
+    cmd->add_option("--c", o->params.logistic.c, "logistic: inverse regularization C")
+        ->capture_default_str()
+        ->check(CLI::PositiveNumber);
     cmd->add_option("--states", o->params.hmm.states, "HMMs: left-to-right states")
         ->capture_default_str()
         ->check(CLI::Range(1, 100));

@@ -1,6 +1,7 @@
 // smd-recognize: a take (or capture stream) in, the actions it shows out (smd-actions/1).
 // Thesis §4.2; `calibrate` measures a user's profile from three minimal gestures (§4.2.2).
 #include "recognition_support.hpp"
+#include "neutral_actions.hpp"
 #include "tool_support.hpp"
 
 #include <smd/io.hpp>
@@ -18,7 +19,7 @@ int main(int argc, char** argv) {
                  "smd-recognize"};
     smd::tools::add_common_flags(app, SMD_VERSION);
     std::string take_path, library_path, profile_path, laban_path, output = "-";
-    bool tokens = false, smooth = false, no_templates = false;
+    bool tokens = false, smooth = false, no_templates = false, relative_efforts = false;
     smd::recognition::RecognizeOptions options;
     app.add_option("TAKE", take_path, "take or stream to recognize; - reads standard input");
     app.add_option("-l,--library", library_path, "action library (default: the bundled default library)");
@@ -29,6 +30,10 @@ int main(int argc, char** argv) {
                    "'default' is the bundled data/laban/default.laban.json; 'none' classifies nothing (as "
                    "without --laban)");
     app.add_flag("--tokens", tokens, "also write each track's token stream");
+    app.add_flag("--relative-efforts", relative_efforts,
+                 "with --laban: read each segment's Effort relative to its action performed neutrally "
+                 "(synthesized from the library's pattern over the segment's duration) rather than by the "
+                 "model alone");
     app.add_flag("--smooth", smooth, "Laplacian-smooth positions before tokenizing");
     std::string mode = "global";
     app.add_option("--matcher", mode,
@@ -108,9 +113,12 @@ int main(int argc, char** argv) {
         for (const std::string& w : smd::tools::empty_track_warnings(take, actions, smd::display_name(take_path),
                                                                      options.segmenter.alpha_seconds))
             std::cerr << "smd-recognize: warning: " << w << "\n";
-        if (laban)
+        if (laban) {
+            smd::laban::ClassifyOptions classify;
+            if (relative_efforts) classify.neutral = smd::tools::neutral_performer(library);
             smd::tools::within_file(smd::display_name(take_path),
-                                    [&] { return smd::laban::classify_actions(*laban, take, actions); });
+                                    [&] { return smd::laban::classify_actions(*laban, take, actions, classify); });
+        }
         actions.take = smd::display_name(take_path);
         actions.library = library_path;
         smd::write_actions(actions, output);
