@@ -230,3 +230,43 @@ TEST_CASE("synth effort: Weight scales the strokes within bounds and targets are
         }
     }
 }
+
+TEST_CASE("synth effort: Weight's uniformity is rendered on every action, targets too", "[synth-effort]") {
+    // §4.3: Strong and Light differ in the uniformity of the motion as well as its amplitude. A
+    // target fixes a translation's size (eq. 6.8), so on a Walk to a place only the uniformity tells
+    // Light from Strong: the speed's coefficient of variation over the action.
+    const Script light = with_efforts(main_script(), [](std::size_t) { return effort(0, 0, -1); });
+    const Script strong = with_efforts(main_script(), [](std::size_t) { return effort(0, 0, 1); });
+    const auto variation = [](const smd::Track& t, double rate, std::size_t first, std::size_t last) {
+        std::vector<double> v;
+        v.reserve(last - first);
+        for (std::size_t j = first + 1; j <= last; ++j) {
+            const double step = glm::length(t.samples[j].p - t.samples[j - 1].p);
+            if (step > 1e-9) v.push_back(step * rate);
+        }
+        double mean = 0.0, var = 0.0;
+        for (const double x : v) mean += x / static_cast<double>(v.size());
+        for (const double x : v) var += (x - mean) * (x - mean) / static_cast<double>(v.size());
+        return std::sqrt(var) / mean;
+    };
+    for (const bool human : {false, true}) {
+        SynthParams params;
+        params.human = human;
+        std::vector<SynthesizedAction> pl, ps;
+        const smd::Take a = synthesize_script(light, library(), params, &pl);
+        const smd::Take b = synthesize_script(strong, library(), params, &ps);
+        std::size_t targeted = 0;
+        for (std::size_t i = 0; i < pl.size(); ++i) {
+            if (pl[i].action == "Idle") continue;
+            const double cl = variation(a.tracks[0], a.rate_hz, pl[i].first, pl[i].last);
+            const double cs = variation(b.tracks[0], b.rate_hz, ps[i].first, ps[i].last);
+            INFO("human " << human << ", action " << i << " " << pl[i].action << ": speed variation Light " << cl
+                          << ", Strong " << cs);
+            // Measured: ≤ 0.22× plain, ≤ 0.58× with --human's corners, pauses and tremor (before
+            // uniformity was rendered, Light's bell was the neutral one: 0.8–0.9×).
+            CHECK(cl < (human ? 0.7 : 0.3) * cs);
+            if (light.tracks[0].actions[i].target) ++targeted;
+        }
+        CHECK(targeted == 2); // both Walks aim at a place
+    }
+}

@@ -298,6 +298,38 @@ std::vector<double> warped_speeds(double time, std::size_t n, double floor) {
     return out;
 }
 
+// Weight's uniformity on a straight stroke (§4.3: Strong and Light "mostly differ in the uniform
+// aspect of motions as well as their amplitude"). A curved gesture renders it by following
+// equi-affine arc length (effort_profile.hpp); a straight stroke has none (κ = 0), so Light evens the
+// stroke's speed bell about its mean (kLightEvenness of its variation gone at Light) and Strong
+// sharpens it (each speed's ratio to the mean raised to 1 + kStrongSharpness, renormalized), the
+// mean — the stroke's length — kept either way. Unlike amplitude, this survives the scaling that
+// reaches a target (eq. 6.8): a Light Walk to a place was the neutral Walk there. It shapes the bell
+// before Sudden's beats are blended in, so a Sudden Light stroke keeps its impulses (evening those
+// read Flicks as Sustained: held-out Time 0.97 → 0.81).
+constexpr double kLightEvenness = 0.7;
+constexpr double kStrongSharpness = 0.5;
+void apply_weight_uniformity(std::vector<double>& speeds, double weight) {
+    if (speeds.empty() || weight == 0.0) return;
+    double mean = 0.0;
+    for (const double v : speeds) mean += v;
+    mean /= static_cast<double>(speeds.size());
+    if (!(mean > 0.0)) return;
+    if (weight < 0.0) {
+        const double keep = 1.0 - kLightEvenness * std::min(1.0, -weight);
+        for (double& v : speeds) v = mean + (v - mean) * keep;
+        return;
+    }
+    const double power = 1.0 + kStrongSharpness * std::min(1.0, weight);
+    double sum = 0.0;
+    for (double& v : speeds) {
+        v = std::pow(std::max(v, 0.0) / mean, power);
+        sum += v;
+    }
+    const double scale = mean * static_cast<double>(speeds.size()) / sum;
+    for (double& v : speeds) v *= scale;
+}
+
 // The speed profile of one Effort-rendered stroke of n samples emitting `emissions` tokens (synth.hpp,
 // "Effort"). Sustained … neutral: the Time warp over the whole stroke, floor 0.6 … 0.4, one smooth
 // bell. Neutral … Sudden: blended with a front-loaded impulse at every token's window (floor 0.35):
@@ -306,6 +338,7 @@ std::vector<double> warped_speeds(double time, std::size_t n, double floor) {
 std::vector<double> effort_stroke_profile(const EffortRendering& r, std::size_t n, std::size_t emissions,
                                           double amplitude, const std::vector<double>& bursts, std::size_t offset) {
     std::vector<double> out = warped_speeds(std::min(r.time, 0.0), n, 0.4 - 0.2 * std::min(r.time, 0.0));
+    apply_weight_uniformity(out, r.weight);
     if (r.time > 0.0) {
         const std::size_t beats = std::max<std::size_t>(1, std::min(emissions, n));
         std::size_t start = 0;

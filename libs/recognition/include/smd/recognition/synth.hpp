@@ -49,8 +49,10 @@
 //    the script's: the duration factor is not applied.
 //  - Weight: the square root of the amplitude scale (× 0.84 Light … × 1.16 Strong) on every stroke's
 //    speed, and for Strong bursts of half the law's depth (speed × 1 ± 0.3) across the action, one
-//    burst per ~0.5 s. With a target the end still lands on it (the target fixes the translation's
-//    size).
+//    burst per ~0.5 s. Its uniformity (§4.3) shapes each stroke's bell before Sudden's beats: Light
+//    evens it about its mean (70 % of its variation gone), Strong sharpens it (speed / mean raised to
+//    the power 1.5, renormalized), the stroke's length kept. With a target the end still lands on it
+//    (the target fixes the translation's size, so amplitude is lost there but uniformity is not).
 //  - Space and Flow: not rendered (docs/decisions.md#443-classifiers-comparison-and-discussion); the
 //    label is carried to the action list only.
 // An action without "effort" is synthesized exactly as before (same samples).
