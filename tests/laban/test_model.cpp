@@ -278,6 +278,97 @@ TEST_CASE("the per-action reading: each Factor's margin against the action perfo
     CHECK((here.time >= 0.0 ? 1.0 : -1.0) == *classify_segment(model, performed, 0, performed.size() - 1).time);
 }
 
+TEST_CASE("the action reading: its axes' log-odds are added on segments of its actions, and only there",
+          "[laban-model][logistic]") {
+    const unsigned sets = kEuclidean | kEquiAffine;
+    LabanModel model = logistic_model(sets, false);
+    // An action reading trained on the line gestures as if they were Stomps, with Weight the other
+    // way round: where it applies, it must be seen.
+    std::vector<double> values;
+    std::vector<int> time, weight;
+    for (const Gesture& g : gestures()) {
+        if (g.shape != GestureShape::line) continue;
+        const auto stats = segment_statistics(g.track, g.first, g.last, sets);
+        values.insert(values.end(), stats.begin(), stats.end());
+        time.push_back(static_cast<int>(*g.effort.time));
+        weight.push_back(-static_cast<int>(*g.effort.weight));
+    }
+    ActionReading reading;
+    reading.actions = {"Stomp"};
+    reading.examples = time.size();
+    reading.time = train_axis_logistic(values, statistic_names(sets).size(), time, {1.0, 100});
+    reading.weight = train_axis_logistic(values, statistic_names(sets).size(), weight, {1.0, 100});
+    model.action_reading = reading;
+    model.validate();
+
+    const Gesture& g = *std::find_if(gestures().begin(), gestures().end(),
+                                     [](const Gesture& h) { return h.shape == GestureShape::line; });
+    const std::vector<double> x = segment_statistics(g.track, g.first, g.last, sets);
+    const EffortMargins general = effort_margins(model, g.track, g.first, g.last);
+    const EffortMargins stomp = effort_margins(model, g.track, g.first, g.last, "Stomp");
+    const EffortMargins walk = effort_margins(model, g.track, g.first, g.last, "Walk");
+    CHECK(stomp.space == general.space);
+    CHECK(stomp.time == Approx(general.time + log_odds(reading.time, x)).epsilon(1e-12));
+    CHECK(stomp.weight == Approx(general.weight + log_odds(reading.weight, x)).epsilon(1e-12));
+    CHECK(walk.time == general.time); // an action it does not know: the general reading
+    CHECK(walk.weight == general.weight);
+    const Effort read = classify_segment(model, g.track, g.first, g.last, "Stomp");
+    CHECK(*read.time == (stomp.time >= 0.0 ? 1.0 : -1.0));
+    CHECK(*read.weight == (stomp.weight >= 0.0 ? 1.0 : -1.0));
+    CHECK(classify_segment(model, g.track, g.first, g.last, "Walk") == classify_segment(model, g.track, g.first, g.last));
+    // The flipped Weight dominates on a Stomp: over the line gestures it reads the other way more
+    // often than not, where the general reading is right more often than not.
+    std::size_t agree_general = 0, agree_stomp = 0, lines = 0;
+    for (const Gesture& h : gestures()) {
+        if (h.shape != GestureShape::line) continue;
+        ++lines;
+        agree_general += *classify_segment(model, h.track, h.first, h.last).weight == *h.effort.weight;
+        agree_stomp += *classify_segment(model, h.track, h.first, h.last, "Stomp").weight == *h.effort.weight;
+    }
+    CHECK(agree_general > lines / 2);
+    CHECK(agree_stomp < lines / 2);
+
+    // An action list: the Stomp segment is read with it, unless per_action is off.
+    Take take;
+    take.tracks.push_back(g.track);
+    ActionList list;
+    TrackActions ta;
+    ta.id = g.track.id;
+    ta.actions.push_back({"Stomp", g.first, g.last, 0.0, 0.0, MatchKind::exact, 0, std::nullopt, ""});
+    list.tracks.push_back(ta);
+    ActionList with = list, without = list;
+    CHECK(classify_actions(model, take, with).per_action == 1);
+    CHECK(*with.tracks[0].actions[0].effort->weight == *read.weight);
+    ClassifyOptions off;
+    off.per_action = false;
+    CHECK(classify_actions(model, take, without, off).per_action == 0);
+    CHECK(*without.tracks[0].actions[0].effort->weight == *classify_segment(model, g.track, g.first, g.last).weight);
+
+    // The file keeps it bit for bit.
+    const std::string text = format_laban_model(model);
+    const LabanModel back = parse_laban_model(text, "m.laban.json");
+    REQUIRE(back.action_reading);
+    CHECK(back.action_reading->actions == reading.actions);
+    CHECK(back.action_reading->examples == reading.examples);
+    CHECK(back.action_reading->weight.weights == reading.weight.weights);
+    CHECK(format_laban_model(back) == text);
+    const EffortMargins again = effort_margins(back, g.track, g.first, g.last, "Stomp");
+    CHECK(again.weight == stomp.weight);
+
+    // Only on logistic models, and naming an action.
+    LabanModel nb = naive_bayes_model(sets);
+    nb.action_reading = reading;
+    CHECK(test::error_of([&] { nb.validate(); }) ==
+          "Laban model: an action reading needs a logistic model; this one is nb");
+    LabanModel empty = model;
+    empty.action_reading->actions.clear();
+    CHECK(test::error_of([&] { empty.validate(); }) == "Laban model: the action reading names no action");
+    std::string bad = text;
+    bad.replace(bad.find("\"Stomp\""), 7, "3");
+    CHECK_THAT(test::error_of([&] { parse_laban_model(bad, "m.laban.json"); }),
+               Catch::Contains("m.laban.json: line") && Catch::Contains("action_reading.actions[0]: expected an action name"));
+}
+
 TEST_CASE("an action list gets an effort on every segment but Idle and unknown ones", "[laban-model]") {
     const LabanModel model = naive_bayes_model(kEuclidean | kEquiAffine);
     const Gesture& g = gestures()[3];

@@ -198,6 +198,56 @@ jq '.classifier.models[2].trans[0] = [0.5]' "$scratch/drive.laban.json" >"$scrat
   fail "broken model: $rc $(cat "$scratch/err")"
 [[ -e "$scratch/never.json" ]] && fail "a failed train or eval left its output"
 
+# The per-action reading (train --actions LIBRARY): the examples whose shape is an action of the
+# library (here Stomps performed with every Time x Weight) also train it; eval reads them as that
+# action unless --no-per-action.
+mkdir -p "$scratch/stomps"
+stomps=()
+for seed in 1 2 3; do
+  for t in 1 -1; do
+    for w in 1 -1; do
+      jq -n --argjson t $t --argjson w $w '{format: "smd-script/1", rate_hz: 90, tracks: [{id: "prop",
+        start: {p: [0, 1, 0], yaw: 0}, actions: [{action: "Stomp", duration: 0.9, effort: {time: $t, weight: $w}}]}]}' \
+        >"$scratch/stomps/s.script.json"
+      "$tools/smd-synth" "$scratch/stomps/s.script.json" --human --seed $seed -o "$scratch/stomps/$seed$t$w.smd.json" ||
+        fail "synth of a Stomp"
+      stomps+=("{\"take\": \"stomps/$seed$t$w.smd.json\", \"time\": $t, \"weight\": $w, \"shape\": \"Stomp\"}")
+    done
+  done
+done
+jq --argjson s "[$(IFS=,; echo "${stomps[*]}")]" '.examples |= map(.take = "effort/" + .take) + $s' \
+  "$scratch/effort/p1.json" >"$scratch/with_stomps.json"
+library=$data/../../data/actions/default.library.json
+"$laban" train --method logistic --features euclidean+equi-affine --actions "$library" "$scratch/with_stomps.json" \
+  -o "$scratch/actions.laban.json" 2>"$scratch/err" || fail "train --actions: $(cat "$scratch/err")"
+grep -q "^smd-laban: action reading of 1 actions, trained on 12 of their examples$" "$scratch/err" ||
+  fail "train --actions summary: $(cat "$scratch/err")"
+jq -e '.action_reading.actions == ["Stomp"] and .action_reading.examples == 12 and
+       (.action_reading.weight.weights | length) == 14 and .provenance.action_reading.examples == 12' \
+  "$scratch/actions.laban.json" >/dev/null || fail "action reading: $(jq -c '.action_reading | {actions, examples}' "$scratch/actions.laban.json")"
+jq '{format, examples: [.examples[] | select(.shape == "Stomp")]}' "$scratch/with_stomps.json" >"$scratch/stomps.json"
+"$laban" eval --model "$scratch/actions.laban.json" "$scratch/stomps.json" | head -1 | grep -q "per-action reading) on" ||
+  fail "eval should say it reads with the per-action reading"
+"$laban" eval --model "$scratch/actions.laban.json" "$scratch/stomps.json" --no-per-action | head -1 |
+  grep -q "per-action" && fail "eval --no-per-action still says per-action"
+# Trained on them, the per-action reading reads them (nearly) all, better than the general one.
+"$laban" eval --json --model "$scratch/actions.laban.json" "$scratch/stomps.json" -o "$scratch/stomps.eval.json"
+"$laban" eval --json --no-per-action --model "$scratch/actions.laban.json" "$scratch/stomps.json" \
+  -o "$scratch/stomps.general.json"
+jq -e --slurpfile g "$scratch/stomps.general.json" '.time.accuracy >= 0.9 and .weight.accuracy >= 0.9 and
+  .weight.accuracy > $g[0].weight.accuracy' "$scratch/stomps.eval.json" >/dev/null ||
+  fail "the per-action reading on its own examples: $(jq -c "{time: .time.accuracy, weight: .weight.accuracy}" \
+    "$scratch/stomps.eval.json") against the general $(jq -c "{time: .time.accuracy, weight: .weight.accuracy}" \
+    "$scratch/stomps.general.json")"
+"$laban" train --method nb --actions "$library" "$scratch/with_stomps.json" -o "$scratch/never.json" 2>"$scratch/err"; rc=$?
+[[ $rc -eq 1 && $(cat "$scratch/err") == "smd-laban: error: --actions trains a per-action reading, which needs --method logistic (not nb)" ]] ||
+  fail "--actions with nb: $rc $(cat "$scratch/err")"
+"$laban" train --method logistic --features euclidean --actions "$library" "$scratch/effort/p1.json" \
+  -o "$scratch/never.json" 2>"$scratch/err"; rc=$?
+[[ $rc -eq 1 ]] && grep -q "p1.json: an action reading was asked for, but no example's shape names one of the [0-9]* actions" \
+  "$scratch/err" || fail "--actions without action examples: $rc $(cat "$scratch/err")"
+[[ -e "$scratch/never.json" ]] && fail "a failed train left its output"
+
 # Naive Bayes: train prints the kept features, eval reports, and the model classifies an action list.
 "$laban" train --method nb --features euclidean+equi-affine --folds 3 "$scratch/effort/p1.json" \
   -o "$scratch/nb.laban.json" 2>"$scratch/nb.err" || fail "train nb failed: $(cat "$scratch/nb.err")"
@@ -233,6 +283,27 @@ jq -e --slurpfile c "$scratch/classified.json" '.tracks == $c[0].tracks' "$scrat
 jq -e '[.tracks[0].actions[] | select(.action == "Jump") | .effort] | .[0].time == 1 and .[0].weight == -1' \
   "$scratch/default.json" >/dev/null ||
   fail "default model on the Jump: $(jq -c '[.tracks[0].actions[] | select(.action == "Jump") | .effort]' "$scratch/default.json")"
+# …and every Factor its script sets (data/examples/main.script.json): Side Walk Sustained and Light,
+# the first Walk Light, the Jump Sudden and Light, the Stomp Sudden and Strong — the Walk and the
+# Stomp with the model's per-action reading, which the general one alone misreads.
+script=$data/../../data/examples/main.script.json
+jq -c '[.tracks[0].actions[] | select(.action != "Idle") | [.action, .effort.time, .effort.weight]]' "$script" \
+  >"$scratch/scripted.json"
+jq -c '[.tracks[0].actions[] | select(.action != "Idle") | [.action, .effort.time, .effort.weight]]' \
+  "$scratch/default.json" >"$scratch/read.json"
+jq -e -n --slurpfile s "$scratch/scripted.json" --slurpfile r "$scratch/read.json" '
+  ($s[0] | length) == 5 and ($r[0] | length) == 5 and
+  ([range(5) as $k | $s[0][$k] as $a | $r[0][$k] as $b | $a[0] == $b[0] and
+     ($a[1] == null or $a[1] == $b[1]) and ($a[2] == null or $a[2] == $b[2])] | all) and
+  ([$s[0][] | .[1:][] | select(. != null)] | length) == 7' >/dev/null ||
+  fail "the bundled doodle's efforts: scripted $(cat "$scratch/scripted.json"), read $(cat "$scratch/read.json")"
+"$laban" classify "$take" --actions "$scratch/main.actions.json" --no-per-action -o "$scratch/general.json" \
+  2>"$scratch/err" || fail "classify --no-per-action: $(cat "$scratch/err")"
+grep -q "per-action" "$scratch/err" && fail "--no-per-action still read with the per-action reading: $(cat "$scratch/err")"
+[[ $(jq -c '[.tracks[0].actions[].effort]' "$scratch/general.json") != $(jq -c '[.tracks[0].actions[].effort]' "$scratch/default.json") ]] ||
+  fail "the per-action reading read exactly as the general one"
+"$laban" classify "$take" --actions "$scratch/main.actions.json" -o /dev/null 2>"$scratch/err"
+grep -q "; 5 read with the model's per-action reading$" "$scratch/err" || fail "classify summary: $(cat "$scratch/err")"
 # Read relative to each action performed neutrally: every action but Idle gets an effort, and the
 # reading differs from the model's alone on some segment (it is another reading, not a copy).
 "$tools/smd-recognize" "$take" --laban default --relative-efforts -o "$scratch/relative.json" ||

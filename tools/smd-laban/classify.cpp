@@ -19,7 +19,7 @@ using namespace smd::laban;
 
 struct ClassifyCommand {
     std::string model = "default", take, actions, output = "-";
-    bool keep = false, quiet = false, space = false;
+    bool keep = false, quiet = false, space = false, no_per_action = false;
 };
 
 int classify_take(const ClassifyCommand& o) {
@@ -34,12 +34,16 @@ int classify_take(const ClassifyCommand& o) {
     smd::laban::ClassifyOptions options;
     options.overwrite = !o.keep;
     options.space = o.space;
+    options.per_action = !o.no_per_action;
     const ClassifyReport report = smd::tools::within_file(
         smd::display_name(o.actions), [&] { return classify_actions(model, take, actions, options); });
     smd::write_actions(actions, o.output);
     if (!o.quiet)
         std::cerr << "smd-laban: " << report.classified << " segments classified, " << report.skipped
-                  << " left as they were (Idle, unknown, or already with an effort)\n";
+                  << " left as they were (Idle, unknown, or already with an effort)";
+    if (!o.quiet && report.per_action > 0)
+        std::cerr << "; " << report.per_action << " read with the model's per-action reading";
+    if (!o.quiet) std::cerr << "\n";
     return smd::tools::kExitOk;
 }
 
@@ -56,6 +60,9 @@ Subcommand add_classify(CLI::App& app) {
     cmd->add_flag("--space", o->space,
                   "also write Space (left out by default: §4.4.3, drawing an action Direct or Indirect "
                   "changes its tokens)");
+    cmd->add_flag("--no-per-action", o->no_per_action,
+                  "read every segment with the model's general reading, not its per-action reading of the actions "
+                  "it was trained on");
     cmd->add_option("-o,--output", o->output, "action list to write; - is standard output")->capture_default_str();
     cmd->add_flag("-q,--quiet", o->quiet, "no summary on stderr");
     return {cmd, [o] { return classify_take(*o); }};

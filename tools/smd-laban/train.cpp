@@ -4,6 +4,7 @@
 #include "tool_support.hpp"
 
 #include <smd/io.hpp>
+#include <smd/library.hpp>
 #include <smd/laban/dataset.hpp>
 #include <smd/laban/features.hpp>
 #include <smd/laban/model.hpp>
@@ -19,7 +20,7 @@ namespace {
 using namespace smd::laban;
 
 struct TrainOptions {
-    std::string dataset, method, features = "all", output;
+    std::string dataset, method, features = "all", output, actions;
     LabanTrainParams params;
     bool quiet = false;
 };
@@ -30,6 +31,11 @@ int train(TrainOptions o) {
     o.params.method = parse_laban_method(o.method);
     o.params.feature_sets = parse_feature_sets(o.features);
     o.params.dataset_name = name;
+    if (!o.actions.empty()) {
+        if (o.method != "logistic")
+            throw smd::Error("--actions trains a per-action reading, which needs --method logistic (not " + o.method + ")");
+        for (const smd::ActionSpec& a : smd::read_library(o.actions).actions) o.params.action_names.insert(a.name);
+    }
     if (smd::tools::progress_wanted(o.quiet)) {
         std::cerr << "smd-laban: training " << o.method << " on " << dataset.examples.size() << " examples of " << name
                   << "\n";
@@ -40,6 +46,9 @@ int train(TrainOptions o) {
     }
     const LabanModel model = train_laban_model(dataset, name, o.params);
     write_laban_model(model, o.output);
+    if (!o.quiet && model.action_reading)
+        std::cerr << "smd-laban: action reading of " << model.action_reading->actions.size() << " actions, trained on "
+                  << model.action_reading->examples << " of their examples\n";
     if (!o.quiet && model.method == LabanMethod::naive_bayes) {
         const auto& nb = std::get<DriveNaiveBayes>(model.classifier);
         auto list = [&](const char* axis, const AxisNaiveBayes& a) {
@@ -88,6 +97,10 @@ Subcommand add_train(CLI::App& app) {
     cmd->add_option("--seed", o->params.hmm.seed, "seed of the sub-sampling (HMMs) and of the folds (nb)")
         ->capture_default_str()
         ->each([options](const std::string&) { options->params.naive_bayes.seed = options->params.hmm.seed; });
+    cmd->add_option("--actions", o->actions,
+                    "logistic: a library (smd-library/1) whose actions' examples (their shape is the action's name) "
+                    "also train a per-action reading of Time and Weight, used on segments of those actions")
+        ->check(CLI::ExistingFile);
     cmd->add_option("--note", o->params.note, "a line on where the data came from, kept in the model's provenance");
     cmd->add_option("-o,--output", o->output, "model to write; - is standard output")->required();
     cmd->add_flag("-q,--quiet", o->quiet, "no progress output");

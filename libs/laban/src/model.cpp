@@ -77,6 +77,15 @@ LabanMethod parse_laban_method(std::string_view text) {
 }
 
 void LabanModel::validate() const {
+    if (action_reading) {
+        if (method != LabanMethod::logistic)
+            throw Error(std::string("Laban model: an action reading needs a logistic model; this one is ") +
+                        to_string(method));
+        if (action_reading->actions.empty()) throw Error("Laban model: the action reading names no action");
+        const std::size_t features = statistic_names(feature_sets).size();
+        action_reading->time.validate(features);
+        action_reading->weight.validate(features);
+    }
     if (method == LabanMethod::logistic) {
         const auto* lr = std::get_if<DriveLogistic>(&classifier);
         if (!lr) throw Error("Laban model: method logistic holds another classifier");
@@ -148,6 +157,29 @@ EffortMargins effort_margins(const LabanModel& model, const Track& track, std::s
     return m;
 }
 
+EffortMargins effort_margins(const LabanModel& model, const Track& track, std::size_t first, std::size_t last,
+                             const std::string& action) {
+    EffortMargins m = effort_margins(model, track, first, last);
+    if (model.action_reading && model.action_reading->actions.count(action) > 0) {
+        const std::vector<double> x = segment_statistics(track, first, last, model.feature_sets);
+        m.time += log_odds(model.action_reading->time, x);
+        m.weight += log_odds(model.action_reading->weight, x);
+    }
+    return m;
+}
+
+Effort classify_segment(const LabanModel& model, const Track& track, std::size_t first, std::size_t last,
+                        const std::string& action) {
+    if (!model.action_reading || model.action_reading->actions.count(action) == 0)
+        return classify_segment(model, track, first, last);
+    const EffortMargins m = effort_margins(model, track, first, last, action);
+    Effort e;
+    e.space = m.space >= 0.0 ? 1.0 : -1.0;
+    e.time = m.time >= 0.0 ? 1.0 : -1.0;
+    e.weight = m.weight >= 0.0 ? 1.0 : -1.0;
+    return e;
+}
+
 ClassifyReport classify_actions(const LabanModel& model, const Take& take, ActionList& actions,
                                 const ClassifyOptions& options) {
     validate_actions(actions, take, {});
@@ -164,16 +196,19 @@ ClassifyReport classify_actions(const LabanModel& model, const Take& take, Actio
             }
             std::optional<Track> neutral;
             if (options.neutral) neutral = options.neutral(s, track);
+            const std::string action = options.per_action ? s.action : std::string();
+            const bool per_action = model.action_reading && model.action_reading->actions.count(action) > 0;
+            if (per_action) ++report.per_action;
             Effort e;
             if (neutral && neutral->size() >= 2) {
-                const EffortMargins here = effort_margins(model, track, s.first, s.last);
-                const EffortMargins base = effort_margins(model, *neutral, 0, neutral->size() - 1);
+                const EffortMargins here = effort_margins(model, track, s.first, s.last, action);
+                const EffortMargins base = effort_margins(model, *neutral, 0, neutral->size() - 1, action);
                 e.space = here.space - base.space >= 0.0 ? 1.0 : -1.0;
                 e.time = here.time - base.time >= 0.0 ? 1.0 : -1.0;
                 e.weight = here.weight - base.weight >= 0.0 ? 1.0 : -1.0;
                 ++report.relative;
             } else {
-                e = classify_segment(model, track, s.first, s.last);
+                e = classify_segment(model, track, s.first, s.last, action);
             }
             if (!options.space) e.space.reset();
             s.effort = e;
@@ -202,6 +237,40 @@ auto for_example(const LabanDataset& dataset, std::size_t k, const std::string& 
 
 } // namespace
 
+namespace {
+
+// The action reading's two axes on the action examples' rows (each on the rows that label it).
+ActionReading train_action_reading(const std::vector<double>& values, std::size_t features,
+                                   const std::vector<int>& time, const std::vector<int>& weight,
+                                   const LogisticParams& params, const std::string& source) {
+    ActionReading r;
+    r.examples = time.size();
+    const auto axis = [&](const std::vector<int>& labels, const char* name) {
+        std::vector<double> x;
+        std::vector<int> y;
+        for (std::size_t i = 0; i < labels.size(); ++i) {
+            if (labels[i] == 0) continue;
+            x.insert(x.end(), values.begin() + static_cast<std::ptrdiff_t>(i * features),
+                     values.begin() + static_cast<std::ptrdiff_t>((i + 1) * features));
+            y.push_back(labels[i]);
+        }
+        const bool both = std::count(y.begin(), y.end(), 1) > 0 && std::count(y.begin(), y.end(), -1) > 0;
+        if (!both)
+            throw Error(at(source, ""), std::string("the action reading's ") + name +
+                                            " needs action examples of both its Elements");
+        try {
+            return train_axis_logistic(x, features, y, params);
+        } catch (const Error& e) {
+            throw Error(at(source, std::string("action reading, ") + name), e.message());
+        }
+    };
+    r.time = axis(time, "Time");
+    r.weight = axis(weight, "Weight");
+    return r;
+}
+
+} // namespace
+
 LabanModel train_laban_model(const LabanDataset& dataset, const std::string& source, const LabanTrainParams& params) {
     LabanModel model;
     model.method = params.method;
@@ -213,6 +282,11 @@ LabanModel train_laban_model(const LabanDataset& dataset, const std::string& sou
     if (params.method == LabanMethod::naive_bayes || params.method == LabanMethod::logistic) {
         DriveExamples data;
         data.feature_names = statistic_names(params.feature_sets);
+        struct {
+            std::vector<double> values;
+            std::vector<int> time, weight;
+            std::set<std::string> actions;
+        } action_rows; // the examples of the named actions, for the action reading
         std::size_t unlabelled = 0;
         for (std::size_t k = 0; k < dataset.examples.size(); ++k) {
             const LabelledExample& x = dataset.examples[k];
@@ -228,6 +302,12 @@ LabanModel train_laban_model(const LabanDataset& dataset, const std::string& sou
             data.space.push_back(x.space);
             data.time.push_back(x.time);
             data.weight.push_back(x.weight);
+            if (params.action_names.count(x.shape) > 0 && (x.time != 0 || x.weight != 0)) {
+                action_rows.values.insert(action_rows.values.end(), stats.begin(), stats.end());
+                action_rows.time.push_back(x.time);
+                action_rows.weight.push_back(x.weight);
+                action_rows.actions.insert(x.shape);
+            }
         }
         const auto labelled = [](const std::vector<int>& v) {
             return std::count_if(v.begin(), v.end(), [](int l) { return l != 0; });
@@ -253,6 +333,18 @@ LabanModel train_laban_model(const LabanDataset& dataset, const std::string& sou
                 }
             }();
             provenance["c"] = params.logistic.c;
+            if (!params.action_names.empty()) {
+                if (action_rows.actions.empty())
+                    throw Error(at(source, ""), "an action reading was asked for, but no example's shape names one of "
+                                                "the " + std::to_string(params.action_names.size()) +
+                                                " actions (the examples of an action carry its name as their shape)");
+                model.action_reading = train_action_reading(action_rows.values, data.feature_names.size(),
+                                                            action_rows.time, action_rows.weight, params.logistic,
+                                                            source);
+                model.action_reading->actions = action_rows.actions;
+                provenance["action_reading"] = {{"examples", model.action_reading->examples},
+                                                {"actions", action_rows.actions.size()}};
+            }
             model.provenance_json = provenance.dump();
             model.validate();
             return model;
@@ -380,13 +472,14 @@ LabanModel adapt_laban_model(const LabanModel& model, std::span<const ExampleTra
     return out;
 }
 
-LabanEvaluation evaluate_laban_model(const LabanModel& model, const LabanDataset& dataset, const std::string& source) {
+LabanEvaluation evaluate_laban_model(const LabanModel& model, const LabanDataset& dataset, const std::string& source,
+                                     bool per_action) {
     LabanEvaluation out;
     for (std::size_t k = 0; k < dataset.examples.size(); ++k) {
         const LabelledExample& x = dataset.examples[k];
         const Effort e = for_example(dataset, k, source, [&] {
             const ExampleTrack ex = load_example(dataset, k, source);
-            return classify_segment(model, ex.track, ex.first, ex.last);
+            return classify_segment(model, ex.track, ex.first, ex.last, per_action ? x.shape : std::string());
         });
         out.truths.push_back({x.space, x.time, x.weight});
         auto sign = [](const std::optional<double>& v) { return !v ? 0 : (*v > 0.0 ? 1 : (*v < 0.0 ? -1 : 0)); };
@@ -428,6 +521,29 @@ LabanModel parse_laban_model(std::string_view text, const std::string& source) {
         m.classifier = drive_nb_from_json(classifier, ctx);
     else
         m.classifier = hmm_classifier_from_json(classifier, ctx);
+    if (const nlohmann::json* r = detail::find(j, "action_reading")) {
+        if (!r->is_object()) ctx.fail_at(*r, "action_reading", "expected an object");
+        if (m.method != LabanMethod::logistic)
+            ctx.fail_at(*r, "action_reading", std::string("an action reading needs a logistic model; this one is ") +
+                                                  to_string(m.method));
+        ActionReading reading;
+        const nlohmann::json& names = member(*r, "actions", ctx);
+        if (!names.is_array() || names.empty())
+            ctx.fail_at(names, "action_reading.actions", "expected a non-empty array of action names");
+        for (std::size_t k = 0; k < names.size(); ++k) {
+            if (!names[k].is_string() || names[k].get_ref<const std::string&>().empty())
+                ctx.fail_at(names[k], "action_reading.actions[" + std::to_string(k) + "]", "expected an action name");
+            reading.actions.insert(names[k].get<std::string>());
+        }
+        const nlohmann::json& examples = member(*r, "examples", ctx);
+        if (!examples.is_number_unsigned())
+            ctx.fail_at(examples, "action_reading.examples", "expected a count of training examples");
+        reading.examples = examples.get<std::size_t>();
+        const std::size_t count = statistic_names(m.feature_sets).size();
+        reading.time = axis_logistic_from_json(member(*r, "time", ctx), count, ctx, "action_reading.time");
+        reading.weight = axis_logistic_from_json(member(*r, "weight", ctx), count, ctx, "action_reading.weight");
+        m.action_reading = std::move(reading);
+    }
     if (const nlohmann::json* p = detail::find(j, "provenance")) {
         if (!p->is_object()) ctx.fail_at(*p, "provenance", "expected an object");
         m.provenance_json = p->dump();
@@ -454,6 +570,11 @@ std::string format_laban_model(const LabanModel& model) {
         j["classifier"] = to_json(*nb);
     else
         j["classifier"] = to_json(std::get<HmmClassifier>(model.classifier));
+    if (model.action_reading)
+        j["action_reading"] = {{"actions", model.action_reading->actions},
+                               {"examples", model.action_reading->examples},
+                               {"time", to_json(model.action_reading->time)},
+                               {"weight", to_json(model.action_reading->weight)}};
     if (!model.provenance_json.empty()) j["provenance"] = provenance_value(model.provenance_json);
     return j.dump(1) + "\n";
 }

@@ -196,8 +196,6 @@ DriveNaiveBayes drive_nb_from_json(const nlohmann::json& j, const detail::Locate
     return d;
 }
 
-namespace {
-
 nlohmann::json to_json(const AxisLogistic& a) {
     return nlohmann::json{{"mean", a.mean}, {"scale", a.scale}, {"weights", a.weights},
                           {"bias", a.bias}, {"c", a.c},         {"rows", a.rows}};
@@ -222,8 +220,6 @@ AxisLogistic axis_logistic_from_json(const nlohmann::json& j, std::size_t featur
     }
     return a;
 }
-
-} // namespace
 
 nlohmann::json to_json(const DriveLogistic& drive) {
     return nlohmann::json{{"classifier", "logistic"},

@@ -39,6 +39,9 @@ DriveNaiveBayes drive_nb_from_json(const nlohmann::json& j, const detail::Locate
 // The logistic classifiers (logistic.hpp), the other per-axis classifier over the statistics:
 // Axis:  {"mean": [F], "scale": [F], "weights": [F], "bias": b, "c": C, "rows": n}
 // Drive: {"classifier": "logistic", "feature_names": [F], "space": {...}, "time": {...}, "weight": {...}}
+nlohmann::json to_json(const AxisLogistic& axis);
+AxisLogistic axis_logistic_from_json(const nlohmann::json& j, std::size_t features, const detail::LocatedJson& doc,
+                                     const std::string& where);
 nlohmann::json to_json(const DriveLogistic& drive);
 DriveLogistic drive_logistic_from_json(const nlohmann::json& j, const detail::LocatedJson& doc);
 

@@ -13,6 +13,8 @@
 //               standard deviation) of the signals of "features", named as statistic_names();
 //   hmm-drive / hmm-element: the HMMs, their standardization and curve length (hmm_classifier.hpp);
 //   logistic:   the three axes' logistic regressions over the same statistics as nb (logistic.hpp).
+//   "action_reading" (optional, logistic models only): {"actions": [names], "examples": n,
+//               "time": axis, "weight": axis} — the per-action reading (ActionReading below).
 // Readers throw smd::Error naming the file and the member for a wrong format or kind, a missing or
 // malformed member, or a classifier whose features disagree with "features".
 #include <smd/action_list.hpp>
@@ -26,6 +28,8 @@
 #include <smd/track.hpp>
 
 #include <cstddef>
+#include <functional>
+#include <optional>
 #include <set>
 #include <span>
 #include <string>
@@ -40,12 +44,27 @@ enum class LabanMethod { naive_bayes, hmm_drive, hmm_element, logistic };
 const char* to_string(LabanMethod method);
 LabanMethod parse_laban_method(std::string_view text);
 
+// Per-action reading (issue 20): how the segments of a library's actions vary with Time and Weight.
+// An action is not a free gesture — a Stomp is quick and forceful-looking however it is performed,
+// a Walk repeats its steps — so the model's reading of all motion sits off-centre on most actions
+// (held-out performances of the default library's actions: Weight 0.61). These two logistic axes are
+// trained on performances of the named actions alone, over the model's statistics, and their
+// log-odds are added to the model's on a segment of one of those actions (a product of the two
+// experts: the general one knows Effort in any motion, this one how the actions carry it).
+struct ActionReading {
+    std::set<std::string> actions; // the actions it was trained on, by library name
+    std::size_t examples = 0;      // training examples
+    AxisLogistic time, weight;
+};
+
 struct LabanModel {
     LabanMethod method = LabanMethod::naive_bayes;
     unsigned feature_sets = kAllFeatures;
     std::variant<DriveNaiveBayes, HmmClassifier, DriveLogistic> classifier;
+    std::optional<ActionReading> action_reading; // logistic models only
     std::string provenance_json; // a JSON object's text ("" = none), kept verbatim
-    // Throws smd::Error when the classifier's kind or features disagree with method/feature_sets.
+    // Throws smd::Error when the classifier's kind or features disagree with method/feature_sets, or
+    // an action reading is on another method, names no action, or its axes do not fit the statistics.
     void validate() const;
 };
 
@@ -61,6 +80,13 @@ struct EffortMargins {
     double space = 0.0, time = 0.0, weight = 0.0;
 };
 EffortMargins effort_margins(const LabanModel& model, const Track& track, std::size_t first, std::size_t last);
+// The same for a segment of `action`: when the model's action reading knows the action, its Time and
+// Weight log-odds are added to the model's; otherwise the model's alone.
+EffortMargins effort_margins(const LabanModel& model, const Track& track, std::size_t first, std::size_t last,
+                             const std::string& action);
+// The signs of those margins (Space and Time and Weight each −1 or +1, +1 at 0).
+Effort classify_segment(const LabanModel& model, const Track& track, std::size_t first, std::size_t last,
+                        const std::string& action);
 
 struct ClassifyOptions {
     std::set<std::string> skip_actions{"Idle"}; // stillness has no motion quality to read
@@ -70,6 +96,9 @@ struct ClassifyOptions {
     // its motion tokens, so recognition and Space conflict, and the thesis classifies States (Time ×
     // Weight) there. Set it to also write the model's Space.
     bool space = false;
+    // Read segments of the actions the model's action reading knows with it (effort_margins with the
+    // action). Off: the model's own reading of every segment.
+    bool per_action = true;
     // Per-action reading (issue 20): the segment's action performed neutrally (e.g. synthesized from
     // its pattern over the segment's duration), or nullopt when there is none. Given one, each
     // Factor is read relative to it — the sign of the segment's margin minus the neutral's — so a
@@ -79,7 +108,8 @@ struct ClassifyOptions {
 };
 struct ClassifyReport {
     std::size_t classified = 0, skipped = 0;
-    std::size_t relative = 0; // of the classified, those read relative to a neutral performance
+    std::size_t relative = 0;   // of the classified, those read relative to a neutral performance
+    std::size_t per_action = 0; // of the classified, those read with the model's action reading
 };
 // Writes `effort` into every segment of `actions` (whose tracks are found in `take` by id). Throws
 // smd::Error naming the track and the segment when the list does not fit the take (validate_actions).
@@ -94,6 +124,9 @@ struct LabanTrainParams {
     HmmClassifierParams hmm;     // method and feature_sets are taken from above
     SelectionParams naive_bayes; // feature selection (folds, seed) of the three axes
     LogisticParams logistic;     // logistic: the inverse regularization C
+    // logistic: the examples whose `shape` is one of these action names also train the model's action
+    // reading (ActionReading) on their Time and Weight labels; empty = no action reading.
+    std::set<std::string> action_names;
     std::string dataset_name;    // recorded in the provenance
     std::string note;            // recorded in the provenance when not empty (e.g. how the data was made)
 };
@@ -107,8 +140,11 @@ struct LabanEvaluation {
     Evaluation evaluation;
     std::vector<EffortLabel> truths, predictions; // per example, in manifest order
 };
-// Classifies every example (classify_segment) and compares with its labels.
-LabanEvaluation evaluate_laban_model(const LabanModel& model, const LabanDataset& dataset, const std::string& source);
+// Classifies every example (classify_segment; with `per_action`, an example whose `shape` is an
+// action of the model's action reading is read as a segment of that action) and compares with its
+// labels.
+LabanEvaluation evaluate_laban_model(const LabanModel& model, const LabanDataset& dataset, const std::string& source,
+                                     bool per_action = true);
 
 // --- Calibration to a performer (issue 20; the thesis trains per user) -----------------------------
 // A logistic model adapted to one performer's motion, without its training data:
