@@ -66,6 +66,53 @@ TEST_CASE("logistic regression: the gradient vanishes at the solution", "[logist
     }
 }
 
+TEST_CASE("logistic regression adapted from a prior: a zero prior is plain training; the optimum of its own objective",
+          "[logistic]") {
+    const Data d = two_classes(11, 240, 5);
+    const AxisLogistic plain = train_axis_logistic(d.x, d.features, d.y, {0.3, 100});
+    // A prior of zero weights on the rows' own standardization: the same objective, the same answer.
+    AxisLogistic zero = plain;
+    std::fill(zero.weights.begin(), zero.weights.end(), 0.0);
+    zero.bias = 0.0;
+    const AxisLogistic same = adapt_axis_logistic(zero, d.x, d.features, d.y, {0.3, 100});
+    for (std::size_t f = 0; f < d.features; ++f)
+        CHECK(same.weights[f] == Approx(plain.weights[f]).margin(1e-9));
+    CHECK(same.bias == Approx(plain.bias).margin(1e-9));
+    // From a prior trained on other rows (another seed, shifted classes), refitted on few rows: the
+    // gradient of ½‖w − w_prior‖² + C Σ loss vanishes, and the standardization stays the prior's.
+    Data other = two_classes(12, 200, 5);
+    for (std::size_t r = 0; r < other.y.size(); ++r)
+        other.x[r * other.features] += 0.8 * other.y[r];
+    const AxisLogistic prior = train_axis_logistic(other.x, other.features, other.y, {0.1, 100});
+    const Data few = two_classes(13, 30, 5);
+    for (const double c : {0.01, 1.0}) {
+        const AxisLogistic a = adapt_axis_logistic(prior, few.x, few.features, few.y, {c, 100});
+        CHECK(a.mean == prior.mean);
+        CHECK(a.scale == prior.scale);
+        CHECK(a.rows == 30);
+        std::vector<double> g(d.features, 0.0);
+        double gb = 0.0;
+        for (std::size_t r = 0; r < few.y.size(); ++r) {
+            const std::span<const double> x(few.x.data() + r * few.features, few.features);
+            const double m = log_odds(a, x), y = few.y[r];
+            const double p = 1.0 / (1.0 + std::exp(y * m));
+            for (std::size_t f = 0; f < few.features; ++f)
+                g[f] += -c * y * p * (x[f] - a.mean[f]) / a.scale[f];
+            gb += -c * y * p;
+        }
+        INFO("C = " << c);
+        for (std::size_t f = 0; f < few.features; ++f)
+            CHECK(std::abs(g[f] + a.weights[f] - prior.weights[f]) < 1e-7);
+        CHECK(std::abs(gb) < 1e-7);
+    }
+    // Bad rows are refused as in training, and a prior of the wrong size.
+    CHECK_THAT(smd::test::error_of([&] { (void)adapt_axis_logistic(prior, few.x, 4, few.y, {1.0, 100}); }),
+               Catch::Contains("has 5 weights"));
+    std::vector<int> one_class(few.y.size(), 1);
+    CHECK_THAT(smd::test::error_of([&] { (void)adapt_axis_logistic(prior, few.x, 5, one_class, {1.0, 100}); }),
+               Catch::Contains("needs examples of both classes"));
+}
+
 TEST_CASE("logistic regression: features in other units give the same margins", "[logistic]") {
     const Data d = two_classes(3, 200, 5);
     Data scaled = d;

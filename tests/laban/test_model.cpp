@@ -193,7 +193,9 @@ TEST_CASE("adapting a logistic model to a performer: the neutral on the boundary
         labelled.push_back(example(g));
         labels.push_back({0, static_cast<int>(*g.effort.time), static_cast<int>(*g.effort.weight)});
     }
-    const LabanModel platt = adapt_laban_model(model, {}, labelled, labels, &report);
+    AdaptParams platt_params;
+    platt_params.labelled = AdaptParams::Labelled::platt;
+    const LabanModel platt = adapt_laban_model(model, {}, labelled, labels, &report, platt_params);
     CHECK(report.gain.time > 0.0);
     CHECK(report.gain.space == 1.0); // no Space label: unchanged
     for (std::size_t k = 0; k < gestures().size(); k += 9) {
@@ -203,6 +205,49 @@ TEST_CASE("adapting a logistic model to a performer: the neutral on the boundary
         CHECK(b.time == Approx(report.gain.time * a.time + report.shift.time).margin(1e-7));
         CHECK(b.space == Approx(a.space).margin(1e-12));
     }
+    // Labelled, map (the default): Time and Weight refitted with the model as their prior, Space
+    // (unlabelled) untouched; the refit is the optimum of its objective (gradient 0, computed here).
+    AdaptReport map_report;
+    AdaptParams map_params;
+    map_params.prior_c = 0.5;
+    const LabanModel map = adapt_laban_model(model, {}, labelled, labels, &map_report, map_params);
+    CHECK(map_report.refitted == 2);
+    CHECK_THAT(map.provenance_json, Catch::Contains("\"labelled_method\":\"map\""));
+    const auto& before = std::get<DriveLogistic>(model.classifier);
+    const auto& after = std::get<DriveLogistic>(map.classifier);
+    CHECK(after.space.weights == before.space.weights);
+    CHECK(after.time.mean == before.time.mean); // the prior's standardization is kept
+    CHECK(after.time.weights != before.time.weights);
+    const std::size_t features = before.time.weights.size();
+    std::vector<double> gradient(features + 1, 0.0);
+    for (std::size_t f = 0; f < features; ++f)
+        gradient[f] = after.time.weights[f] - before.time.weights[f];
+    for (std::size_t k = 0; k < labelled.size(); ++k) {
+        const std::vector<double> x = segment_statistics(labelled[k].track, labelled[k].first, labelled[k].last,
+                                                         model.feature_sets);
+        const double y = labels[k].time, m = log_odds(after.time, x);
+        const double p = 1.0 / (1.0 + std::exp(y * m));
+        for (std::size_t f = 0; f < features; ++f)
+            gradient[f] -= 0.5 * y * p * (x[f] - after.time.mean[f]) / after.time.scale[f];
+        gradient[features] -= 0.5 * y * p;
+    }
+    CHECK(*std::max_element(gradient.begin(), gradient.end(), [](double a, double b) {
+        return std::abs(a) < std::abs(b);
+    }) == Approx(0.0).margin(1e-6));
+    // A vanishing C keeps the prior; the refit reads its own examples at least as well as the prior.
+    map_params.prior_c = 1e-9;
+    const LabanModel kept = adapt_laban_model(model, {}, labelled, labels, nullptr, map_params);
+    for (std::size_t f = 0; f < features; ++f)
+        CHECK(std::get<DriveLogistic>(kept.classifier).time.weights[f] ==
+              Approx(before.time.weights[f]).margin(1e-6));
+    std::size_t right_before = 0, right_after = 0;
+    for (std::size_t k = 0; k < labelled.size(); ++k) {
+        right_before += *classify_segment(model, labelled[k].track, labelled[k].first, labelled[k].last).time ==
+                        labels[k].time;
+        right_after += *classify_segment(map, labelled[k].track, labelled[k].first, labelled[k].last).time ==
+                       labels[k].time;
+    }
+    CHECK(right_after >= right_before);
     // Only logistic models adapt.
     CHECK(test::error_of([&] { (void)adapt_laban_model(naive_bayes_model(kEuclidean), neutral, {}, {}); }) ==
           "adapting a model to a performer needs a logistic model (smd-laban train --method logistic); this one is nb");

@@ -392,6 +392,22 @@ grep -q "needs a logistic model (smd-laban train --method logistic); this one is
   fail "adapt of an HMM model: $(cat "$scratch/err")"
 "$laban" adapt -o "$scratch/never.laban.json" 2>"$scratch/err"; rc=$?
 [[ $rc -eq 2 ]] || fail "adapt without examples should be a usage error, got $rc"
+# Labelled examples (the kinematic mocap's): map refits Time and Weight with the model as the prior,
+# and reads them at least as well as the model did; platt rescales the margins.
+"$laban" adapt --model "$scratch/lr.laban.json" --labelled "$scratch/mocap-k/dataset.json" -o "$scratch/map.laban.json" \
+  2>"$scratch/err" || fail "adapt --labelled: $(cat "$scratch/err")"
+grep -q "; 2 Factors refitted with the model as their prior (C = 0.1)$" "$scratch/err" || fail "adapt map summary: $(cat "$scratch/err")"
+jq -e '.provenance.adapted.labelled_method == "map" and .provenance.adapted.refitted_axes == 2' "$scratch/map.laban.json" \
+  >/dev/null || fail "adapt map provenance: $(jq -c .provenance.adapted "$scratch/map.laban.json")"
+before=$("$laban" eval --json --model "$scratch/lr.laban.json" "$scratch/mocap-k/dataset.json" | jq '.time.correct + .weight.correct')
+after=$("$laban" eval --json --model "$scratch/map.laban.json" "$scratch/mocap-k/dataset.json" | jq '.time.correct + .weight.correct')
+((after >= before)) || fail "the map refit reads its own examples worse than the model: $after < $before"
+"$laban" adapt --model "$scratch/lr.laban.json" --labelled "$scratch/mocap-k/dataset.json" --method platt -o "$scratch/platt.laban.json" \
+  2>"$scratch/err" || fail "adapt --method platt: $(cat "$scratch/err")"
+grep -q "; margins scaled by " "$scratch/err" || fail "adapt platt summary: $(cat "$scratch/err")"
+"$laban" adapt --model "$scratch/lr.laban.json" --labelled "$scratch/mocap-k/dataset.json" --method bayes -o "$scratch/never.laban.json" \
+  >/dev/null 2>&1; rc=$?
+[[ $rc -eq 2 && ! -e $scratch/never.laban.json ]] || fail "adapt --method bayes should be a usage error, got $rc"
 
 echo "smd-laban: $failures failure(s)"
 [[ $failures -eq 0 ]]

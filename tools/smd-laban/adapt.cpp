@@ -18,7 +18,8 @@ namespace {
 using namespace smd::laban;
 
 struct AdaptOptions {
-    std::string model = "default", neutral, labelled, output;
+    std::string model = "default", neutral, labelled, output, method = "map";
+    double prior_c = 0.1;
     bool quiet = false;
 };
 
@@ -36,13 +37,23 @@ int adapt(const AdaptOptions& o) {
             labels.push_back({x.space, x.time, x.weight});
     }
     AdaptReport report;
-    const LabanModel adapted = adapt_laban_model(model, neutral, labelled, labels, &report);
+    AdaptParams params;
+    params.labelled = o.method == "platt" ? AdaptParams::Labelled::platt : AdaptParams::Labelled::map;
+    params.prior_c = o.prior_c;
+    const LabanModel adapted = adapt_laban_model(model, neutral, labelled, labels, &report, params);
     write_laban_model(adapted, o.output);
-    if (!o.quiet)
+    if (!o.quiet) {
         std::cerr << "smd-laban: adapted to " << report.neutral << " neutral and " << report.labelled
                   << " labelled examples; intercepts moved by space " << report.shift.space << ", time "
-                  << report.shift.time << ", weight " << report.shift.weight << "; margins scaled by "
-                  << report.gain.space << ", " << report.gain.time << ", " << report.gain.weight << "\n";
+                  << report.shift.time << ", weight " << report.shift.weight;
+        if (params.labelled == AdaptParams::Labelled::platt)
+            std::cerr << "; margins scaled by " << report.gain.space << ", " << report.gain.time << ", "
+                      << report.gain.weight;
+        else if (report.refitted > 0)
+            std::cerr << "; " << report.refitted << " Factors refitted with the model as their prior (C = "
+                      << params.prior_c << ")";
+        std::cerr << "\n";
+    }
     return smd::tools::kExitOk;
 }
 
@@ -57,8 +68,17 @@ Subcommand add_adapt(CLI::App& app) {
                     "the performer moving with no particular Effort (smd-laban-dataset/1; labels ignored): each "
                     "Factor's boundary moves to it");
     cmd->add_option("--labelled", o->labelled,
-                    "a few of the performer's labelled examples (smd-laban-dataset/1): each Factor's margin is "
-                    "recalibrated on them");
+                    "a few of the performer's labelled examples (smd-laban-dataset/1): each Factor is refitted on "
+                    "them (see --method)");
+    cmd->add_option("--method", o->method,
+                    "with --labelled: map refits each Factor with the model's weights as the prior; platt only "
+                    "rescales and shifts each Factor's margin")
+        ->capture_default_str()
+        ->check(CLI::IsMember({"map", "platt"}));
+    cmd->add_option("--prior-c", o->prior_c,
+                    "map: inverse strength of the prior (small: stay near the model; large: fit the examples)")
+        ->capture_default_str()
+        ->check(CLI::PositiveNumber);
     cmd->add_option("-o,--output", o->output, "adapted model to write; - is standard output")->required();
     cmd->add_flag("-q,--quiet", o->quiet, "no summary on stderr");
     return {cmd, [o] { return adapt(*o); }};

@@ -393,7 +393,7 @@ LabanModel train_laban_model(const LabanDataset& dataset, const std::string& sou
 
 LabanModel adapt_laban_model(const LabanModel& model, std::span<const ExampleTrack> neutral,
                              std::span<const ExampleTrack> labelled, std::span<const EffortLabel> labels,
-                             AdaptReport* report) {
+                             AdaptReport* report, const AdaptParams& params) {
     const auto* original = std::get_if<DriveLogistic>(&model.classifier);
     if (!original)
         throw Error(std::string("adapting a model to a performer needs a logistic model (smd-laban train --method "
@@ -439,6 +439,14 @@ LabanModel adapt_laban_model(const LabanModel& model, std::span<const ExampleTra
                 }
             if (m.empty()) continue;
             const bool both = std::find(y.begin(), y.end(), 1) != y.end() && std::find(y.begin(), y.end(), -1) != y.end();
+            if (both && params.labelled == AdaptParams::Labelled::map) {
+                std::vector<double> rows;
+                for (std::size_t k = 0; k < labelled.size(); ++k)
+                    if (labels[k].*label_fields[a] != 0) rows.insert(rows.end(), x[k].begin(), x[k].end());
+                *axes[a] = adapt_axis_logistic(*axes[a], rows, x.front().size(), y, {params.prior_c, 100});
+                ++r.refitted;
+                continue;
+            }
             if (!both) {
                 double mean = 0.0;
                 for (const double v : m)
@@ -464,6 +472,8 @@ LabanModel adapt_laban_model(const LabanModel& model, std::span<const ExampleTra
                                                            : nlohmann::json::parse(out.provenance_json);
     provenance["adapted"] = {{"neutral_examples", r.neutral},
                              {"labelled_examples", r.labelled},
+                             {"labelled_method", params.labelled == AdaptParams::Labelled::map ? "map" : "platt"},
+                             {"refitted_axes", r.refitted},
                              {"intercept_shift", {r.shift.space, r.shift.time, r.shift.weight}},
                              {"gain", {r.gain.space, r.gain.time, r.gain.weight}}};
     out.provenance_json = provenance.dump();

@@ -39,6 +39,13 @@ struct LogisticParams {
 // classes.
 AxisLogistic train_axis_logistic(std::span<const double> values, std::size_t features, std::span<const int> labels,
                                  const LogisticParams& params = {});
+// Adapts a trained axis to new rows (a performer's labelled examples): the maximum a posteriori fit
+// with the prior's weights as the centre of the penalty, ½ ‖w − w_prior‖² + C Σ_i log(1 + exp(−y_i
+// m_i)), on the prior's standardization (its mean and scale kept), from the prior's weights and
+// intercept. Small C stays near the prior; large C fits the rows. Checks the rows as
+// train_axis_logistic does, and the prior against `features`.
+AxisLogistic adapt_axis_logistic(const AxisLogistic& prior, std::span<const double> values, std::size_t features,
+                                 std::span<const int> labels, const LogisticParams& params);
 double log_odds(const AxisLogistic& axis, std::span<const double> x); // the margin w·z + b
 int classify(const AxisLogistic& axis, std::span<const double> x);    // +1 when the margin ≥ 0
 

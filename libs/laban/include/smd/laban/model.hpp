@@ -151,21 +151,30 @@ LabanEvaluation evaluate_laban_model(const LabanModel& model, const LabanDataset
 //   neutral   examples of the performer moving with no particular Effort (a short neutral
 //             performance; labels ignored): each axis's intercept moves so that their mean margin
 //             is 0 — what the performer does by default sits on the boundary between the Elements;
-//   labelled  a few of the performer's labelled examples: each axis's margin m is recalibrated to
-//             a·m + b by a one-feature logistic regression on the examples that label it (Platt
-//             scaling, C = 1), folded into the axis's weights (a) and intercept (b); an axis with
-//             examples of one Element only is shifted as by `neutral`, its examples' mean margin
-//             moved to ±1.
-// Both may be given (neutral first). The provenance records what was done. Throws smd::Error for a
-// model that is not logistic, or no examples at all.
+//   labelled  a few of the performer's labelled examples, per axis on the examples that label it:
+//             map (the default): the axis refitted on them with its own weights as the prior
+//             (adapt_axis_logistic, C = prior_c: the model's knowledge weighs as much as C's
+//             inverse says, the performer's examples move what they show);
+//             platt: the axis's margin m recalibrated to a·m + b by a one-feature logistic
+//             regression (Platt scaling, C = 1), folded into the axis's weights (a) and intercept (b).
+//             An axis with examples of one Element only is shifted as by `neutral`, its examples'
+//             mean margin moved to ±1.
+// Both may be given (neutral first). The per-action reading, if any, is kept as it is. The
+// provenance records what was done. Throws smd::Error for a model that is not logistic, or no
+// examples at all.
+struct AdaptParams {
+    enum class Labelled { map, platt } labelled = Labelled::map;
+    double prior_c = 0.1;
+};
 struct AdaptReport {
     std::size_t neutral = 0, labelled = 0;
-    EffortMargins shift;  // what was added to each axis's intercept (neutral step)
-    EffortMargins gain{1.0, 1.0, 1.0}; // a of each axis (labelled step)
+    EffortMargins shift;  // what was added to each axis's intercept (neutral step; platt)
+    EffortMargins gain{1.0, 1.0, 1.0}; // a of each axis (platt)
+    std::size_t refitted = 0; // axes refitted (map)
 };
 LabanModel adapt_laban_model(const LabanModel& model, std::span<const ExampleTrack> neutral,
                              std::span<const ExampleTrack> labelled, std::span<const EffortLabel> labels,
-                             AdaptReport* report = nullptr);
+                             AdaptReport* report = nullptr, const AdaptParams& params = {});
 
 LabanModel parse_laban_model(std::string_view text, const std::string& source);
 LabanModel read_laban_model(const std::string& path);
