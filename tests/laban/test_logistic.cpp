@@ -41,6 +41,21 @@ Data two_classes(std::uint64_t seed, std::size_t rows, std::size_t features) {
     return d;
 }
 
+// The loss part of the objective's gradient at axis `a`, C Σ −y σ(−y m) (z, 1), per weight then the
+// intercept: the penalty's part is w (training) or w − w_prior (adapting).
+std::vector<double> loss_gradient(const AxisLogistic& a, const Data& d, double c) {
+    std::vector<double> g(d.features + 1, 0.0);
+    for (std::size_t r = 0; r < d.y.size(); ++r) {
+        const std::span<const double> x(d.x.data() + r * d.features, d.features);
+        const double m = log_odds(a, x), y = d.y[r];
+        const double p = 1.0 / (1.0 + std::exp(y * m));
+        for (std::size_t f = 0; f < d.features; ++f)
+            g[f] += -c * y * p * (x[f] - a.mean[f]) / a.scale[f];
+        g[d.features] += -c * y * p;
+    }
+    return g;
+}
+
 } // namespace
 
 TEST_CASE("logistic regression: the gradient vanishes at the solution", "[logistic]") {
@@ -48,20 +63,11 @@ TEST_CASE("logistic regression: the gradient vanishes at the solution", "[logist
         const Data d = two_classes(7, 300, 6);
         const AxisLogistic a = train_axis_logistic(d.x, d.features, d.y, {c, 100});
         // ∂/∂w: w + C Σ −y σ(−y m) z = 0 and ∂/∂b: C Σ −y σ(−y m) = 0.
-        std::vector<double> g(d.features, 0.0);
-        double gb = 0.0;
-        for (std::size_t r = 0; r < d.y.size(); ++r) {
-            const std::span<const double> x(d.x.data() + r * d.features, d.features);
-            const double m = log_odds(a, x), y = d.y[r];
-            const double p = 1.0 / (1.0 + std::exp(y * m));
-            for (std::size_t f = 0; f < d.features; ++f)
-                g[f] += -c * y * p * (x[f] - a.mean[f]) / a.scale[f];
-            gb += -c * y * p;
-        }
+        const std::vector<double> g = loss_gradient(a, d, c);
         INFO("C = " << c);
         for (std::size_t f = 0; f < d.features; ++f)
             CHECK(std::abs(g[f] + a.weights[f]) < 1e-7);
-        CHECK(std::abs(gb) < 1e-7);
+        CHECK(std::abs(g[d.features]) < 1e-7);
         CHECK(a.rows == 300);
     }
 }
@@ -90,20 +96,11 @@ TEST_CASE("logistic regression adapted from a prior: a zero prior is plain train
         CHECK(a.mean == prior.mean);
         CHECK(a.scale == prior.scale);
         CHECK(a.rows == 30);
-        std::vector<double> g(d.features, 0.0);
-        double gb = 0.0;
-        for (std::size_t r = 0; r < few.y.size(); ++r) {
-            const std::span<const double> x(few.x.data() + r * few.features, few.features);
-            const double m = log_odds(a, x), y = few.y[r];
-            const double p = 1.0 / (1.0 + std::exp(y * m));
-            for (std::size_t f = 0; f < few.features; ++f)
-                g[f] += -c * y * p * (x[f] - a.mean[f]) / a.scale[f];
-            gb += -c * y * p;
-        }
+        const std::vector<double> g = loss_gradient(a, few, c);
         INFO("C = " << c);
         for (std::size_t f = 0; f < few.features; ++f)
             CHECK(std::abs(g[f] + a.weights[f] - prior.weights[f]) < 1e-7);
-        CHECK(std::abs(gb) < 1e-7);
+        CHECK(std::abs(g[few.features]) < 1e-7);
     }
     // Bad rows are refused as in training, and a prior of the wrong size.
     CHECK_THAT(smd::test::error_of([&] { (void)adapt_axis_logistic(prior, few.x, 4, few.y, {1.0, 100}); }),
