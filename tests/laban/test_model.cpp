@@ -405,6 +405,11 @@ TEST_CASE("the action reading: its axes' log-odds are added on segments of its a
     nb.action_reading = reading;
     CHECK(test::error_of([&] { nb.validate(); }) ==
           "Laban model: an action reading needs a logistic model; this one is nb");
+    LabanTrainParams nb_params;
+    nb_params.method = LabanMethod::naive_bayes;
+    nb_params.action_names = {"Stomp"};
+    CHECK(test::error_of([&] { (void)train_laban_model({}, "d.json", nb_params); }) ==
+          "d.json: a per-action reading needs the logistic method, not nb");
     LabanModel empty = model;
     empty.action_reading->actions.clear();
     CHECK(test::error_of([&] { empty.validate(); }) == "Laban model: the action reading names no action");

@@ -159,13 +159,14 @@ EffortMargins effort_margins(const LabanModel& model, const Track& track, std::s
 
 EffortMargins effort_margins(const LabanModel& model, const Track& track, std::size_t first, std::size_t last,
                              const std::string& action) {
-    EffortMargins m = effort_margins(model, track, first, last);
-    if (model.action_reading && model.action_reading->actions.count(action) > 0) {
-        const std::vector<double> x = segment_statistics(track, first, last, model.feature_sets);
-        m.time += log_odds(model.action_reading->time, x);
-        m.weight += log_odds(model.action_reading->weight, x);
-    }
-    return m;
+    if (!model.action_reading || model.action_reading->actions.count(action) == 0)
+        return effort_margins(model, track, first, last);
+    // validate(): an action reading is on a logistic model, over the same statistics.
+    const auto& lr = std::get<DriveLogistic>(model.classifier);
+    const ActionReading& ar = *model.action_reading;
+    const std::vector<double> x = segment_statistics(track, first, last, model.feature_sets);
+    return EffortMargins{log_odds(lr.space, x), log_odds(lr.time, x) + log_odds(ar.time, x),
+                         log_odds(lr.weight, x) + log_odds(ar.weight, x)};
 }
 
 Effort classify_segment(const LabanModel& model, const Track& track, std::size_t first, std::size_t last,
@@ -235,10 +236,6 @@ auto for_example(const LabanDataset& dataset, std::size_t k, const std::string& 
     }
 }
 
-} // namespace
-
-namespace {
-
 // The action reading's two axes on the action examples' rows (each on the rows that label it).
 ActionReading train_action_reading(const std::vector<double>& values, std::size_t features,
                                    const std::vector<int>& time, const std::vector<int>& weight,
@@ -272,6 +269,9 @@ ActionReading train_action_reading(const std::vector<double>& values, std::size_
 } // namespace
 
 LabanModel train_laban_model(const LabanDataset& dataset, const std::string& source, const LabanTrainParams& params) {
+    if (!params.action_names.empty() && params.method != LabanMethod::logistic)
+        throw Error(at(source, ""), std::string("a per-action reading needs the logistic method, not ") +
+                                        to_string(params.method));
     LabanModel model;
     model.method = params.method;
     model.feature_sets = params.feature_sets;
