@@ -8,3 +8,7 @@
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 smd_add_library(laban PUBLIC smd::smd
   PRIVATE $<BUILD_INTERFACE:smd::internal> $<BUILD_INTERFACE:Eigen3::Eigen> nlohmann_json::nlohmann_json)
+# The E-step kernels promise the portable and the AVX2 recursions the same bits (hmm_kernels.hpp):
+# GCC and Clang would otherwise fuse a * b + c into one FMA in the AVX2 functions alone (their
+# default -ffp-contract for C++), rounding those sums differently. Explicit FMA intrinsics stay.
+set_source_files_properties(src/hmm_kernels.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")

@@ -187,6 +187,10 @@ jq '.examples |= map(select(.take | test("-punch-") | not))' "$scratch/effort/p1
 "$laban" train --method hmm-drive "$scratch/effort/no_punch.json" -o "$scratch/never.json" -q 2>"$scratch/err"; rc=$?
 [[ $rc -eq 1 ]] && grep -q "no_punch.json: Drive Punch (Direct/Sudden/Strong) has 0 examples; need at least 2" \
   "$scratch/err" || fail "no Punch: $rc $(cat "$scratch/err")"
+"$laban" train --method hmm-drive --features euclidean+log "$scratch/effort/p1.json" -o "$scratch/never.json" -q \
+  2>"$scratch/err"; rc=$?
+[[ $rc -eq 1 ]] && grep -q "p1.json: '+log' adds the logarithms of the segment statistics, which hmm-drive does not read" \
+  "$scratch/err" || fail "+log with HMMs: $rc $(cat "$scratch/err")"
 "$laban" train --method hmm-tree "$scratch/effort/p1.json" -o "$scratch/never.json" >/dev/null 2>&1; rc=$?
 [[ $rc -eq 2 ]] || fail "unknown --method should be a usage error, got $rc"
 "$laban" train "$scratch/effort/p1.json" -o "$scratch/never.json" >/dev/null 2>&1; rc=$?
@@ -306,6 +310,10 @@ grep -q "per-action" "$scratch/err" && fail "--no-per-action still read with the
 grep -q "; 5 read with the model's per-action reading$" "$scratch/err" || fail "classify summary: $(cat "$scratch/err")"
 # Read relative to each action performed neutrally: every action but Idle gets an effort, and the
 # reading differs from the model's alone on some segment (it is another reading, not a copy).
+"$tools/smd-recognize" "$take" --relative-efforts -o "$scratch/never.json" 2>"$scratch/err"; rc=$?
+[[ $rc -eq 2 && ! -e $scratch/never.json &&
+   $(cat "$scratch/err") == "smd-recognize: error: --relative-efforts reads efforts, which needs --laban MODEL (e.g. --laban default)" ]] ||
+  fail "--relative-efforts without --laban: $rc $(cat "$scratch/err")"
 "$tools/smd-recognize" "$take" --laban default --relative-efforts -o "$scratch/relative.json" ||
   fail "recognize --relative-efforts"
 jq -e '[.tracks[0].actions[] | select(.action != "Idle") | .effort | (.time == 1 or .time == -1) and (.weight == 1 or .weight == -1)] | all and length > 3' \
@@ -375,8 +383,11 @@ jq -e '.method == "logistic" and .classifier.classifier == "logistic" and .prove
 
 # adapt: a performer's neutral performance (mocap --with-neutral's windows as performed) moves the
 # logistic model's boundaries; the adapted model reads; an HMM model cannot be adapted.
-"$laban" mocap "$characters/mannequin.glb" --rendering kinematic --with-neutral -o "$scratch/mocap-n" 2>/dev/null ||
+"$laban" mocap "$characters/mannequin.glb" --rendering kinematic --with-neutral -o "$scratch/mocap-n/" 2>/dev/null ||
   fail "mocap --with-neutral"
+# (-o DIR/ is DIR: nothing of the work folder is left inside or beside it.)
+[[ -f $scratch/mocap-n/dataset.json && ! -e $scratch/mocap-n/.partial && ! -e $scratch/mocap-n.partial ]] ||
+  fail "mocap -o DIR/: $(ls -a "$scratch/mocap-n" | head -5)"
 jq '.examples |= map(select(.time == 0 and .weight == 0))' "$scratch/mocap-n/dataset.json" >"$scratch/mocap-n/neutral.json"
 [[ $(jq '.examples | length' "$scratch/mocap-n/neutral.json") -gt 0 ]] || fail "mocap --with-neutral wrote no neutral example"
 "$laban" adapt --model "$scratch/lr.laban.json" --neutral "$scratch/mocap-n/neutral.json" -o "$scratch/adapted.laban.json" \

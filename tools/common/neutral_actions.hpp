@@ -1,8 +1,8 @@
 #pragma once
 // The per-action Laban reading's neutral performances (issue 20): an action segment's action
 // synthesized from its library pattern with no Effort, over the segment's duration at the track's
-// rate (smd-synth's rendering), for smd::laban::ClassifyOptions::neutral. Shared by the tools that
-// read efforts from a take (smd-recognize --laban, smd-laban classify, smd-transfer).
+// rate (smd-synth's rendering), for smd::laban::ClassifyOptions::neutral, as smd-recognize
+// --relative-efforts reads them.
 
 #include <smd/action_list.hpp>
 #include <smd/library.hpp>

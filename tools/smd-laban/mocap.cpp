@@ -61,7 +61,8 @@ int mocap(const MocapOptions& o) {
     for (const std::string& r : o.renderings)
         renderings.push_back(an::parse_effort_rendering(r));
     // Written under a fresh folder, renamed into place at the end: no half-made dataset is left.
-    const fs::path out(o.output);
+    fs::path out = fs::path(o.output).lexically_normal();
+    if (out.filename().empty()) out = out.parent_path(); // "dir/" is dir, not dir/.partial inside it
     const fs::path work = out.string() + ".partial";
     fs::remove_all(work);
     fs::create_directories(work);

@@ -87,6 +87,11 @@ int main(int argc, char** argv) {
             std::cerr << "smd-recognize: error: a TAKE is required (see --help)\n";
             return smd::tools::kExitUsage;
         }
+        if (relative_efforts && (laban_path.empty() || laban_path == "none")) {
+            std::cerr << "smd-recognize: error: --relative-efforts reads efforts, which needs --laban MODEL "
+                         "(e.g. --laban default)\n";
+            return smd::tools::kExitUsage;
+        }
         const smd::Take take = smd::read_any_take(take_path);
         if (library_path.empty()) library_path = smd::tools::bundled_data("actions/default.library.json");
         const smd::Library library = smd::read_library(library_path);

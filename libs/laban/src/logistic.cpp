@@ -3,6 +3,8 @@
 
 #include <smd/error.hpp>
 
+#include "labelled_rows.hpp"
+
 #include <Eigen/Dense>
 
 #include <algorithm>
@@ -188,15 +190,9 @@ DriveLogistic train_drive_logistic(const std::vector<std::string>& feature_names
     const std::tuple<const char*, std::span<const int>, AxisLogistic*> axes[] = {
         {"space", space, &out.space}, {"time", time, &out.time}, {"weight", weight, &out.weight}};
     for (const auto& [name, labels, axis] : axes) {
-        std::vector<double> rows;
-        std::vector<int> kept;
-        for (std::size_t r = 0; r < labels.size(); ++r) {
-            if (labels[r] == 0) continue;
-            rows.insert(rows.end(), values.begin() + std::ptrdiff_t(r * F), values.begin() + std::ptrdiff_t((r + 1) * F));
-            kept.push_back(labels[r]);
-        }
+        const Examples rows = detail::labelled_rows(values, F, labels);
         try {
-            *axis = train_axis_logistic(rows, F, kept, params);
+            *axis = train_axis_logistic(rows.values, F, rows.labels, params);
         } catch (const Error& e) {
             fail(std::string(name) + (e.location().where.empty() ? "" : ", " + e.location().where), e.message());
         }

@@ -9,6 +9,7 @@
 #include <smd/validate.hpp>
 
 #include "hmm_classifier_json.hpp"
+#include "labelled_rows.hpp"
 #include "naive_bayes_json.hpp"
 
 #include <smd/internal/json.hpp>
@@ -32,6 +33,15 @@ Location at(const std::string& source, const std::string& where) {
     l.file = source;
     l.where = where;
     return l;
+}
+
+// Each Factor's Element from its margin: the positive one (Direct, Sudden, Strong) at 0 and above.
+Effort signs_of(const EffortMargins& m) {
+    Effort e;
+    e.space = m.space >= 0.0 ? 1.0 : -1.0;
+    e.time = m.time >= 0.0 ? 1.0 : -1.0;
+    e.weight = m.weight >= 0.0 ? 1.0 : -1.0;
+    return e;
 }
 
 Effort to_effort(const EffortLabel& label) {
@@ -173,12 +183,7 @@ Effort classify_segment(const LabanModel& model, const Track& track, std::size_t
                         const std::string& action) {
     if (!model.action_reading || model.action_reading->actions.count(action) == 0)
         return classify_segment(model, track, first, last);
-    const EffortMargins m = effort_margins(model, track, first, last, action);
-    Effort e;
-    e.space = m.space >= 0.0 ? 1.0 : -1.0;
-    e.time = m.time >= 0.0 ? 1.0 : -1.0;
-    e.weight = m.weight >= 0.0 ? 1.0 : -1.0;
-    return e;
+    return signs_of(effort_margins(model, track, first, last, action));
 }
 
 ClassifyReport classify_actions(const LabanModel& model, const Take& take, ActionList& actions,
@@ -204,9 +209,7 @@ ClassifyReport classify_actions(const LabanModel& model, const Take& take, Actio
             if (neutral && neutral->size() >= 2) {
                 const EffortMargins here = effort_margins(model, track, s.first, s.last, action);
                 const EffortMargins base = effort_margins(model, *neutral, 0, neutral->size() - 1, action);
-                e.space = here.space - base.space >= 0.0 ? 1.0 : -1.0;
-                e.time = here.time - base.time >= 0.0 ? 1.0 : -1.0;
-                e.weight = here.weight - base.weight >= 0.0 ? 1.0 : -1.0;
+                e = signs_of({here.space - base.space, here.time - base.time, here.weight - base.weight});
                 ++report.relative;
             } else {
                 e = classify_segment(model, track, s.first, s.last, action);
@@ -243,20 +246,9 @@ ActionReading train_action_reading(const std::vector<double>& values, std::size_
     ActionReading r;
     r.examples = time.size();
     const auto axis = [&](const std::vector<int>& labels, const char* name) {
-        std::vector<double> x;
-        std::vector<int> y;
-        for (std::size_t i = 0; i < labels.size(); ++i) {
-            if (labels[i] == 0) continue;
-            x.insert(x.end(), values.begin() + static_cast<std::ptrdiff_t>(i * features),
-                     values.begin() + static_cast<std::ptrdiff_t>((i + 1) * features));
-            y.push_back(labels[i]);
-        }
-        const bool both = std::count(y.begin(), y.end(), 1) > 0 && std::count(y.begin(), y.end(), -1) > 0;
-        if (!both)
-            throw Error(at(source, ""), std::string("the action reading's ") + name +
-                                            " needs action examples of both its Elements");
+        const Examples rows = detail::labelled_rows(values, features, labels);
         try {
-            return train_axis_logistic(x, features, y, params);
+            return train_axis_logistic(rows.values, features, rows.labels, params);
         } catch (const Error& e) {
             throw Error(at(source, std::string("action reading, ") + name), e.message());
         }
@@ -269,6 +261,11 @@ ActionReading train_action_reading(const std::vector<double>& values, std::size_
 } // namespace
 
 LabanModel train_laban_model(const LabanDataset& dataset, const std::string& source, const LabanTrainParams& params) {
+    if ((params.feature_sets & kLogStatistics) &&
+        (params.method == LabanMethod::hmm_drive || params.method == LabanMethod::hmm_element))
+        throw Error(at(source, ""), std::string("'+log' adds the logarithms of the segment statistics, which ") +
+                                        to_string(params.method) +
+                                        " does not read (it models the per-sample signals); use nb or logistic");
     if (!params.action_names.empty() && params.method != LabanMethod::logistic)
         throw Error(at(source, ""), std::string("a per-action reading needs the logistic method, not ") +
                                         to_string(params.method));
@@ -429,24 +426,26 @@ LabanModel adapt_laban_model(const LabanModel& model, std::span<const ExampleTra
     }
     if (!labelled.empty()) {
         const std::vector<std::vector<double>> x = statistics(labelled);
+        const std::size_t features = x.front().size();
         for (std::size_t a = 0; a < 3; ++a) {
-            std::vector<double> m;
+            std::vector<double> rows;
             std::vector<int> y;
             for (std::size_t k = 0; k < labelled.size(); ++k)
                 if (const int l = labels[k].*label_fields[a]; l != 0) {
-                    m.push_back(log_odds(*axes[a], x[k]));
+                    rows.insert(rows.end(), x[k].begin(), x[k].end());
                     y.push_back(l);
                 }
-            if (m.empty()) continue;
+            if (y.empty()) continue;
             const bool both = std::find(y.begin(), y.end(), 1) != y.end() && std::find(y.begin(), y.end(), -1) != y.end();
             if (both && params.labelled == AdaptParams::Labelled::map) {
-                std::vector<double> rows;
-                for (std::size_t k = 0; k < labelled.size(); ++k)
-                    if (labels[k].*label_fields[a] != 0) rows.insert(rows.end(), x[k].begin(), x[k].end());
-                *axes[a] = adapt_axis_logistic(*axes[a], rows, x.front().size(), y, {params.prior_c, 100});
+                *axes[a] = adapt_axis_logistic(*axes[a], rows, features, y, {params.prior_c, 100});
                 ++r.refitted;
                 continue;
             }
+            std::vector<double> m; // the margins, for a shift or Platt scaling
+            m.reserve(y.size());
+            for (std::size_t i = 0; i < y.size(); ++i)
+                m.push_back(log_odds(*axes[a], std::span<const double>(rows.data() + i * features, features)));
             if (!both) {
                 double mean = 0.0;
                 for (const double v : m)

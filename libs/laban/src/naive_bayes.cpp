@@ -15,6 +15,7 @@
 
 #include <smd/error.hpp>
 
+#include "labelled_rows.hpp"
 #include "messages.hpp"
 
 #include <algorithm>
@@ -506,15 +507,7 @@ DriveNaiveBayes train_drive_naive_bayes(const DriveExamples& data, const Selecti
     const char* names[] = {"space", "time", "weight"};
     for (std::size_t a = 0; a < 3; ++a) {
         // An axis trains on the rows that label it (0 = not labelled on this axis).
-        Examples e;
-        e.features = data.feature_names.size();
-        const std::vector<int>& labels = *axes[a].first;
-        for (std::size_t r = 0; r < labels.size(); ++r) {
-            if (labels[r] == 0) continue;
-            e.values.insert(e.values.end(), data.values.begin() + std::ptrdiff_t(r * e.features),
-                            data.values.begin() + std::ptrdiff_t((r + 1) * e.features));
-            e.labels.push_back(labels[r]);
-        }
+        const Examples e = detail::labelled_rows(data.values, data.feature_names.size(), *axes[a].first);
         try {
             *axes[a].second = train_axis_naive_bayes(e, params);
         } catch (const Error& err) {
