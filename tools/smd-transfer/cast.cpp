@@ -81,18 +81,15 @@ Cast::Cast(const CastRequest& request) {
     const std::string take_name = display_name(request.take_path);
     for (const auto& [track, file] : request.choices.by_track)
         if (!take.find(track)) {
-            std::string ids;
             std::vector<std::string> known;
             known.reserve(take.tracks.size());
-            for (const Track& t : take.tracks) {
-                ids += (ids.empty() ? "" : ", ") + quoted(t.id);
+            for (const Track& t : take.tracks)
                 known.push_back(t.id);
-            }
             const std::string hint = did_you_mean(track, known);
             throw Error(Location{take_name, {}, {}, {}}, "--character " + track + "=" + file +
                                                              ": the take has no track " + quoted(track) +
                                                              (hint.empty() ? "" : " (" + hint + ")") +
-                                                             " (its tracks: " + ids + ")");
+                                                             " (its tracks: " + quoted_list(known) + ")");
         }
 
     // The library's character, or --character FILE: what every other track plays.

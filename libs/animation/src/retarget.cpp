@@ -320,10 +320,7 @@ Clip Retargeter::retarget(const Clip& source, RetargetReport* report) const {
         return feet;
     };
     const std::vector<std::size_t> source_feet = feet_of(m_source.map), target_feet = feet_of(m_target.map);
-    if (source_feet.empty() || target_feet.empty() || out.frame_count() == 0) {
-        keep_contacts(source, out, r);
-        return out;
-    }
+    if (source_feet.empty() || target_feet.empty() || out.frame_count() == 0) return out; // no feet, no contacts
     const auto lowest = [](const Skeleton& skeleton, const glm::dmat4& placement, std::span<const Transform> pose,
                            const std::vector<std::size_t>& feet, std::vector<glm::dmat4>& world) {
         forward_kinematics(skeleton, pose, world, placement);
@@ -487,12 +484,12 @@ void Retargeter::keep_contacts(const Clip& source, Clip& out, RetargetReport& re
             if (leg.end_offset) {
                 result =
                     solve_chain_ik_to_point(ts, pose, leg.chain, *leg.end_offset, target, options, m_target.placement);
-                keep_attached(ts, m_target.attachments, pose);
             } else {
                 ChainIkOptions chain_options;
                 chain_options.fabrik = options;
                 result = solve_chain_ik(ts, pose, leg.chain, target, chain_options, m_target.placement);
             }
+            keep_attached(ts, m_target.attachments, pose); // helpers on the moved leg (or its IK foot) follow
             if (result.error > std::max(tiny, options.tolerance)) ++report.unreached;
             report.largest_correction = std::max(report.largest_correction, glm::length(faded[f]));
             ++report.corrected;

@@ -1,5 +1,7 @@
 #include <smd/animation/trajectory_transfer.hpp>
 
+#include "operators_internal.hpp"
+
 #include <smd/error.hpp>
 
 #include <glm/gtc/quaternion.hpp>
@@ -115,7 +117,7 @@ TransferredTrajectory transfer_trajectory(const Track& track, std::span<const Pa
             const double t1 = track.samples[s.last].t;
             for (std::size_t i = s.first; i <= s.last; ++i) {
                 const double w = t1 > t0 ? std::clamp((track.samples[i].t - t0) / (t1 - t0), 0.0, 1.0) : 1.0;
-                out.points[i] = a + (b - a) * (w * w * (3.0 - 2.0 * w));
+                out.points[i] = a + (b - a) * detail::smoothstep(w);
             }
             continue;
         }
